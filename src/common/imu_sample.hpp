@@ -1,0 +1,33 @@
+#pragma once
+#include <Eigen/Core>
+
+namespace dkf {
+
+/// One IMU record as a data file gives it. KITTI's OXTS gives instantaneous rates; most logging INS give
+/// increments integrated over the interval that ends at t_s. Both are in the body frame (FRD).
+struct ImuSample {
+  enum class Kind { kRate, kIncrement };
+  double t_s = 0.0;
+  Kind kind = Kind::kRate;
+  Eigen::Vector3d gyro_b = Eigen::Vector3d::Zero();   ///< rad/s (kRate) or rad (kIncrement)
+  Eigen::Vector3d accel_b = Eigen::Vector3d::Zero();  ///< m/s^2 (kRate) or m/s (kIncrement)
+};
+
+/// Angular and velocity increments over (t_s - dt_s, t_s], the form the mechanization integrates.
+struct ImuIncrement {
+  double t_s = 0.0;
+  double dt_s = 0.0;
+  Eigen::Vector3d dtheta_b = Eigen::Vector3d::Zero();  ///< rad
+  Eigen::Vector3d dv_b = Eigen::Vector3d::Zero();      ///< m/s
+};
+
+/// A GNSS position fix of the antenna, geodetic WGS-84, with its standard deviation per NED axis.
+struct GnssFix {
+  double t_s = 0.0;
+  double lat_rad = 0.0;
+  double lon_rad = 0.0;
+  double h_m = 0.0;
+  Eigen::Vector3d sigma_ned_m = Eigen::Vector3d::Constant(1.0);
+};
+
+}  // namespace dkf

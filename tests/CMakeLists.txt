@@ -1,0 +1,15 @@
+include(GoogleTest)
+# dkf_add_test(<name> SOURCES ... LIBS ...): one GoogleTest binary, its cases registered with CTest.
+function(dkf_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dkf_warnings)
+  target_compile_definitions(${name} PRIVATE DKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+foreach(layer geodesy ins filter eval sim io learn dkf cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()
