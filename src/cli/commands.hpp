@@ -1,0 +1,17 @@
+#pragma once
+// Subcommand registry: each cmd_<name>.cpp registers itself, so adding a command touches no other file.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <vector>
+
+namespace dkf::cli {
+
+using CommandSetup = std::function<void(CLI::App& root)>;
+
+std::vector<CommandSetup>& command_registry();
+
+struct RegisterCommand {
+  explicit RegisterCommand(CommandSetup setup) { command_registry().push_back(std::move(setup)); }
+};
+
+}  // namespace dkf::cli

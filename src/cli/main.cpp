@@ -1,0 +1,38 @@
+// dkf: GNSS/IMU integration with the extended and the deep Kalman filter.
+#include <fmt/core.h>
+
+#include <exception>
+
+#include "cli/commands.hpp"
+#include "common/error.hpp"
+
+namespace dkf::cli {
+std::vector<CommandSetup>& command_registry() {
+  static std::vector<CommandSetup> registry;
+  return registry;
+}
+}  // namespace dkf::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "dkf: strapdown INS, error-state EKF and the deep Kalman filter (Hosseinyalamdary 2018) for GNSS/IMU "
+      "integration.\nRun 'dkf <command> --help' for the options of each command."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "dkf 0.1.0");
+  for (const auto& setup : dkf::cli::command_registry()) setup(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const dkf::InputError& e) {
+    fmt::print(stderr, "dkf: error: {}\n", e.what());
+    return 2;
+  } catch (const dkf::NumericalError& e) {
+    fmt::print(stderr, "dkf: numerical failure: {}\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "dkf: error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}
