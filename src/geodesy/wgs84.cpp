@@ -41,8 +41,10 @@ GravityGradient gravity_gradient(double lat_rad, double h_m) {
   const double gamma0 = ge * (1.0 + k * s * s) / std::sqrt(w2);
   // Free-air gradient of the down component, -dg/dh = 2 g / R (1 + f + m - 2 f s^2), Groves Eq. 2.139.
   constexpr double m = kOmegaIe_radps * kOmegaIe_radps * kA_m * kA_m * b / 3.986004418e14;
+  const double height_factor = 1.0 - 2.0 * h_m / kA_m * (1.0 + kF + m - 2.0 * kF * s * s) + 3.0 * h_m * h_m / (kA_m * kA_m);
+  const double dgd_dlat = dgamma0_ds * c * height_factor + gamma0 * 8.0 * kF * s * c * h_m / kA_m;
   const double dgd_dh = -2.0 * gamma0 / kA_m * (1.0 + kF + m - 2.0 * kF * s * s) + 6.0 * gamma0 * h_m / (kA_m * kA_m);
-  return {dgamma0_ds * c, dgd_dh};
+  return {dgd_dlat, dgd_dh};
 }
 
 Vector3d geodetic_to_ecef(double lat_rad, double lon_rad, double h_m) {

@@ -1,0 +1,1 @@
+target_sources(dkf_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/kinematic_truth.cpp)

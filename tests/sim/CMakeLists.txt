@@ -1,0 +1,1 @@
+dkf_add_test(test_sim SOURCES test_kinematic_truth.cpp LIBS dkf_core)
