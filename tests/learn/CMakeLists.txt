@@ -1,0 +1,3 @@
+dkf_add_test(test_learn
+  SOURCES test_gradients.cpp
+  LIBS dkf_learn)
