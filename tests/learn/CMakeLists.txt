@@ -1,3 +1,3 @@
 dkf_add_test(test_learn
-  SOURCES test_gradients.cpp
+  SOURCES test_gradients.cpp test_trainer.cpp
   LIBS dkf_learn)
