@@ -15,6 +15,13 @@ Radii radii(double lat_rad) {
   return {kA_m * (1.0 - kE2) / (w2 * w), kA_m / w};
 }
 
+Radii radii_derivative(double lat_rad) {
+  const double s = std::sin(lat_rad), c = std::cos(lat_rad);
+  const double w2 = 1.0 - kE2 * s * s;
+  const double w = std::sqrt(w2);
+  return {3.0 * kA_m * (1.0 - kE2) * kE2 * s * c / (w2 * w2 * w), kA_m * kE2 * s * c / (w2 * w)};
+}
+
 Vector3d omega_ie_n(double lat_rad) {
   return {kOmegaIe_radps * std::cos(lat_rad), 0.0, -kOmegaIe_radps * std::sin(lat_rad)};
 }
@@ -44,7 +51,7 @@ GravityGradient gravity_gradient(double lat_rad, double h_m) {
   const double height_factor = 1.0 - 2.0 * h_m / kA_m * (1.0 + kF + m - 2.0 * kF * s * s) + 3.0 * h_m * h_m / (kA_m * kA_m);
   const double dgd_dlat = dgamma0_ds * c * height_factor + gamma0 * 8.0 * kF * s * c * h_m / kA_m;
   const double dgd_dh = -2.0 * gamma0 / kA_m * (1.0 + kF + m - 2.0 * kF * s * s) + 6.0 * gamma0 * h_m / (kA_m * kA_m);
-  return {dgd_dlat, dgd_dh};
+  return {dgd_dlat, dgd_dh, -2.0 * 8.08e-9 * h_m * std::cos(2.0 * lat_rad), -8.08e-9 * std::sin(2.0 * lat_rad)};
 }
 
 Vector3d geodetic_to_ecef(double lat_rad, double lon_rad, double h_m) {

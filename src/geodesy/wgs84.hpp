@@ -19,6 +19,8 @@ struct Radii {
   double R_N_m;
 };
 Radii radii(double lat_rad);
+/// d(R_M)/d(lat) and d(R_N)/d(lat), m/rad.
+Radii radii_derivative(double lat_rad);
 
 /// Earth rotation rate resolved in NED.
 Vector3d omega_ie_n(double lat_rad);
@@ -33,9 +35,13 @@ Vector3d gravity_n(double lat_rad, double h_m);
 /// Partial derivatives of the down component of normal gravity with respect to latitude (per rad) and
 /// height (per m), for the error-state model. Somigliana's formula with the free-air gradient
 /// (Groves Eqs. 2.134, 2.139).
+/// The north component of normal gravity off the ellipsoid, g_N = -8.08e-9 h sin(2 lat) m/s^2 (Groves Eq.
+/// 2.140), contributes dgn_dlat and dgn_dh (accurate to about 1 %; the terms are below 1e-8 s^-2).
 struct GravityGradient {
   double dgd_dlat;
   double dgd_dh;
+  double dgn_dlat;
+  double dgn_dh;
 };
 GravityGradient gravity_gradient(double lat_rad, double h_m);
 

@@ -68,3 +68,12 @@ TEST(Wgs84, EarthAndTransportRate) {
   EXPECT_NEAR(w.y(), -10.0 / R.R_M_m, 1e-15);
   EXPECT_EQ(w.x(), 0.0);
 }
+
+TEST(Wgs84, RadiiDerivativeMatchesNumerical) {
+  for (double lat : {0.3, 0.855, -1.1}) {
+    const Radii d = radii_derivative(lat);
+    const double e = 1e-5;
+    EXPECT_NEAR(d.R_M_m, (radii(lat + e).R_M_m - radii(lat - e).R_M_m) / (2 * e), 1e-3);
+    EXPECT_NEAR(d.R_N_m, (radii(lat + e).R_N_m - radii(lat - e).R_N_m) / (2 * e), 1e-3);
+  }
+}

@@ -1,0 +1,108 @@
+#include "filter/ekf.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "filter/system_model.hpp"
+#include "geodesy/wgs84.hpp"
+
+namespace dkf::filter {
+
+namespace g = dkf::geodesy;
+using Eigen::Vector3d;
+
+Ekf::Ekf(const NavState& initial, const EkfOptions& options) : opt_(options), ins_(initial) {
+  const InitialSigmas& s = opt_.initial;
+  const double sa = s.acc_bias_mps2 > 0.0 ? s.acc_bias_mps2 : opt_.imu.acc_bias_sigma_mps2;
+  const double sg = s.gyro_bias_radps > 0.0 ? s.gyro_bias_radps : opt_.imu.gyro_bias_sigma_radps;
+  Vec15 var;
+  var << s.pos_m.cwiseAbs2(), s.vel_mps.cwiseAbs2(), s.att_rad.cwiseAbs2(), Vector3d::Constant(sa * sa),
+      Vector3d::Constant(sg * sg);
+  P_ = var.asDiagonal();
+}
+
+void Ekf::predict(const ImuIncrement& raw) {
+  ImuIncrement inc = raw;
+  inc.dtheta_b -= bias_.b_gyro_b * raw.dt_s;
+  inc.dv_b -= bias_.b_acc_b * raw.dt_s;
+  f_b_ = inc.dv_b / raw.dt_s;
+  omega_b_ = inc.dtheta_b / raw.dt_s;
+  // F at the start of the interval (the state the errors refer to), as in a first-order-hold EKF.
+  const Mat15 F = error_dynamics(ins_.state(), f_b_, opt_.imu);
+  const DiscreteModel d = discretize(F, opt_.imu, raw.dt_s);
+  ins_.propagate(inc);
+  dx_ = d.Phi * dx_;
+  P_ = d.Phi * P_ * d.Phi.transpose() + d.Qd;  // Eq. 14
+}
+
+template <int M>
+UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H, const Eigen::Matrix<double, M, 1>& z,
+                         const Eigen::Matrix<double, M, M>& R, double gate_chi2) {
+  UpdateResult res;
+  const Eigen::Matrix<double, M, 1> y = z - H * dx_;
+  const Eigen::Matrix<double, kStates, M> PHt = P_ * H.transpose();
+  const Eigen::Matrix<double, M, M> S = H * PHt + R;
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
+  if (llt.info() != Eigen::Success) return res;
+  res.nis = y.dot(llt.solve(y));
+  if (gate_chi2 > 0.0 && res.nis > gate_chi2) return res;
+  const Eigen::Matrix<double, kStates, M> K = llt.solve(PHt.transpose()).transpose();  // Eq. 17
+  dx_ += K * y;                                                      // Eq. 15
+  const Mat15 IKH = Mat15::Identity() - K * H;
+  P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();  // Joseph form (Eq. 16, written correctly)
+  P_ = 0.5 * (P_ + P_.transpose());
+  res.accepted = true;
+  return res;
+}
+
+UpdateResult Ekf::update_position(const GnssFix& fix, double dt_since_fix_s) {
+  const NavState& nav = ins_.state();
+  const g::Radii R = g::radii(nav.lat_rad);
+  const double rm = R.R_M_m + nav.h_m, rn = R.R_N_m + nav.h_m, c = std::cos(nav.lat_rad);
+  const Vector3d lever_n = nav.C_bn() * opt_.lever_arm_b_m;
+  // Antenna position predicted by the INS at the time of the fix, minus the fix (Eq. A3 with our sign).
+  const Vector3d ant_n = lever_n - nav.v_n * dt_since_fix_s;
+  Eigen::Vector3d z((nav.lat_rad - fix.lat_rad) * rm + ant_n.x(), (nav.lon_rad - fix.lon_rad) * rn * c + ant_n.y(),
+                    -(nav.h_m - fix.h_m) + ant_n.z());
+  Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Zero();  // Eq. A4, with lever arm
+  H.block<3, 3>(0, kPos).setIdentity();
+  H.block<3, 3>(0, kAtt) = skew(lever_n);
+  const Eigen::Matrix3d Rm = fix.sigma_ned_m.cwiseAbs2().asDiagonal();
+  UpdateResult r = update<3>(H, z, Rm, opt_.innovation_gate_chi2);
+  r.innovation_m = z;
+  return r;
+}
+
+UpdateResult Ekf::update_velocity(const Vector3d& v_n_meas, const Vector3d& sigma_mps) {
+  Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Zero();
+  H.block<3, 3>(0, kVel).setIdentity();
+  const Vector3d z = ins_.state().v_n - v_n_meas;
+  const Eigen::Matrix3d Rm = sigma_mps.cwiseAbs2().asDiagonal();
+  UpdateResult r = update<3>(H, z, Rm, opt_.innovation_gate_chi2);
+  r.innovation_m = z;
+  return r;
+}
+
+template UpdateResult Ekf::update<1>(const Eigen::Matrix<double, 1, kStates>&, const Eigen::Matrix<double, 1, 1>&,
+                                     const Eigen::Matrix<double, 1, 1>&, double);
+template UpdateResult Ekf::update<2>(const Eigen::Matrix<double, 2, kStates>&, const Eigen::Matrix<double, 2, 1>&,
+                                     const Eigen::Matrix<double, 2, 2>&, double);
+template UpdateResult Ekf::update<3>(const Eigen::Matrix<double, 3, kStates>&, const Eigen::Matrix<double, 3, 1>&,
+                                     const Eigen::Matrix<double, 3, 3>&, double);
+
+void Ekf::feedback() {
+  NavState s = ins_.state();
+  const g::Radii R = g::radii(s.lat_rad);
+  s.lat_rad -= dx_(kPos) / (R.R_M_m + s.h_m);
+  s.lon_rad -= dx_(kPos + 1) / ((R.R_N_m + s.h_m) * std::cos(s.lat_rad));
+  s.h_m += dx_(kPos + 2);
+  s.v_n -= dx_.segment<3>(kVel);
+  // C_hat = (I - [phi x]) C  =>  C = exp([phi x]) C_hat.
+  s.q_bn = (quat_from_rotvec(dx_.segment<3>(kAtt)) * s.q_bn).normalized();
+  ins_.set_state(s);
+  bias_.b_acc_b -= dx_.segment<3>(kBa);
+  bias_.b_gyro_b -= dx_.segment<3>(kBg);
+  dx_.setZero();
+}
+
+}  // namespace dkf::filter

@@ -1,0 +1,88 @@
+#pragma once
+// Error-state extended Kalman filter for loosely coupled GNSS/INS integration with closed-loop feedback
+// (the paper's section 3 and Appendix A): the INS integrates the bias-corrected IMU; the filter propagates
+// the error covariance (Eq. 14), updates with GNSS positions (Eqs. 15-17, Joseph form, A3-A4) and feeds the
+// estimated errors back into the INS, after which the error state is zero again.
+#include <optional>
+
+#include "common/imu_sample.hpp"
+#include "common/nav_state.hpp"
+#include "filter/error_state.hpp"
+#include "filter/imu_error_model.hpp"
+#include "ins/strapdown.hpp"
+
+namespace dkf::filter {
+
+/// Initial standard deviations of the error state.
+struct InitialSigmas {
+  Eigen::Vector3d pos_m = Eigen::Vector3d::Constant(0.5);
+  Eigen::Vector3d vel_mps = Eigen::Vector3d::Constant(0.1);
+  Eigen::Vector3d att_rad = Eigen::Vector3d(0.5, 0.5, 1.0) * M_PI / 180.0;
+  double acc_bias_mps2 = 0.0;   ///< 0: the model's steady-state sigma
+  double gyro_bias_radps = 0.0; ///< 0: the model's steady-state sigma
+};
+
+struct EkfOptions {
+  ImuErrorModel imu;
+  InitialSigmas initial;
+  Eigen::Vector3d lever_arm_b_m = Eigen::Vector3d::Zero();  ///< GNSS antenna in the body frame (FRD)
+  /// Reject a fix whose normalised innovation squared exceeds this (chi-square, 3 dof); 0 disables the gate.
+  double innovation_gate_chi2 = 0.0;
+};
+
+struct UpdateResult {
+  bool accepted = false;
+  Eigen::Vector3d innovation_m = Eigen::Vector3d::Zero();  ///< INS antenna position minus GNSS, NED
+  double nis = 0.0;                                        ///< normalised innovation squared
+};
+
+class Ekf {
+ public:
+  Ekf(const NavState& initial, const EkfOptions& options);
+
+  /// Mechanizes one raw increment (the filter removes its bias estimates) and propagates the covariance,
+  /// and the error state with it (x- = Phi x+, Eq. 13; zero after a feedback).
+  void predict(const ImuIncrement& raw);
+
+  /// GNSS position update of the error state and covariance (no feedback yet).
+  /// dt_since_fix_s: how long ago the fix was taken (the antenna position is moved back by v * dt).
+  UpdateResult update_position(const GnssFix& fix, double dt_since_fix_s = 0.0);
+
+  /// Velocity update (NED, m/s) with per-axis sigma.
+  UpdateResult update_velocity(const Eigen::Vector3d& v_n_meas, const Eigen::Vector3d& sigma_mps);
+
+  /// Generic linear update z = H dx + noise(R), z = predicted measurement minus measured. Instantiated for
+  /// M = 1, 2, 3 (fixed sizes: no allocation per epoch).
+  template <int M>
+  UpdateResult update(const Eigen::Matrix<double, M, kStates>& H, const Eigen::Matrix<double, M, 1>& z,
+                      const Eigen::Matrix<double, M, M>& R, double gate_chi2);
+
+  /// Closed-loop feedback: corrects the INS and bias estimates with the error state, then zeroes it.
+  void feedback();
+
+  /// Grows the covariance by a diagonal (m^2, (m/s)^2, rad^2) after a data gap.
+  void inflate(const Vec15& variance_add) { P_.diagonal() += variance_add; }
+
+  const NavState& nav() const { return ins_.state(); }
+  const ImuBias& bias() const { return bias_; }
+  const Vec15& error_state() const { return dx_; }
+  void set_error_state(const Vec15& dx) { dx_ = dx; }
+  const Mat15& covariance() const { return P_; }
+  void set_covariance(const Mat15& P) { P_ = P; }
+  const EkfOptions& options() const { return opt_; }
+  /// Last bias-corrected specific force and angular rate (body, m/s^2 and rad/s).
+  const Eigen::Vector3d& last_f_b() const { return f_b_; }
+  const Eigen::Vector3d& last_omega_b() const { return omega_b_; }
+  void reset_ins_history() { ins_.reset_history(); }
+
+ private:
+  EkfOptions opt_;
+  ins::Strapdown ins_;
+  ImuBias bias_;
+  Vec15 dx_ = Vec15::Zero();
+  Mat15 P_ = Mat15::Zero();
+  Eigen::Vector3d f_b_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega_b_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace dkf::filter

@@ -1,0 +1,108 @@
+#include "filter/system_model.hpp"
+
+#include <cmath>
+
+#include "geodesy/wgs84.hpp"
+
+namespace dkf::filter {
+
+namespace g = dkf::geodesy;
+using Eigen::Vector3d;
+
+Mat15 error_dynamics(const NavState& nav, const Vector3d& f_b, const ImuErrorModel& model) {
+  const double lat = nav.lat_rad, h = nav.h_m;
+  const g::Radii R = g::radii(lat);
+  const double rm = R.R_M_m + h, rn = R.R_N_m + h;
+  const double vn = nav.v_n.x(), ve = nav.v_n.y(), vd = nav.v_n.z();
+  const double s = std::sin(lat), c = std::cos(lat), t = std::tan(lat);
+  const double we = g::kOmegaIe_radps;
+  const Matrix3d C_bn = nav.C_bn();
+  const Vector3d f_n = C_bn * f_b;
+  const Vector3d w_ie = g::omega_ie_n(lat);
+  const Vector3d w_en = g::omega_en_n(lat, h, nav.v_n, R);
+  const g::GravityGradient gg = g::gravity_gradient(lat, h);
+
+  Mat15 F = Mat15::Zero();
+  // Position rows: d(dp)/dt = F_rr dp + dv.
+  F.block<3, 3>(kPos, kPos) << -vd / rm, 0.0, vn / rm,                 //
+      ve * t / rn, -(vd + vn * t) / rn, ve / rn,                        //
+      0.0, 0.0, 0.0;
+  F.block<3, 3>(kPos, kVel).setIdentity();
+
+  // Velocity rows: d(dv)/dt = F_vr dp + F_vv dv + [f_n x] dtheta - C_bn db_acc.
+  Matrix3d F_vr;
+  F_vr << -2.0 * ve * we * c / rm - ve * ve / (rm * rn * c * c), 0.0, vn * vd / (rm * rm) - ve * ve * t / (rn * rn),
+      2.0 * we * (vn * c - vd * s) / rm + vn * ve / (rm * rn * c * c), 0.0, (ve * vd + vn * ve * t) / (rn * rn),
+      2.0 * we * ve * s / rm + gg.dgd_dlat / rm, 0.0, -ve * ve / (rn * rn) - vn * vn / (rm * rm) - gg.dgd_dh;
+  // North gravity off the ellipsoid (Shin drops it too): dg_N = dgn_dlat dlat + dgn_dh dh.
+  F_vr(0, 0) += gg.dgn_dlat / rm;
+  F_vr(0, 2) -= gg.dgn_dh;
+  // The transport rate also changes with latitude through the radii of curvature (Shin drops these
+  // terms, of order v R' / R^3, about 3e-15 s^-1 per metre at car speeds).
+  const g::Radii dR = g::radii_derivative(lat);
+  const Vector3d dwen_dpn(-ve * dR.R_N_m / (rn * rn * rm), vn * dR.R_M_m / (rm * rm * rm),
+                          ve * t * dR.R_N_m / (rn * rn * rm));
+  F_vr.col(0) -= dwen_dpn.cross(nav.v_n);
+  F.block<3, 3>(kVel, kPos) = F_vr;
+  Matrix3d F_vv;
+  F_vv << vd / rm, -2.0 * (we * s + ve * t / rn), vn / rm,     //
+      2.0 * we * s + ve * t / rn, (vd + vn * t) / rn, 2.0 * we * c + ve / rn,  //
+      -2.0 * vn / rm, -2.0 * (we * c + ve / rn), 0.0;
+  F.block<3, 3>(kVel, kVel) = F_vv;
+  F.block<3, 3>(kVel, kAtt) = skew(f_n);
+  F.block<3, 3>(kVel, kBa) = -C_bn;
+
+  // Attitude rows: d(dtheta)/dt = F_pr dp + F_pv dv - [omega_in x] dtheta + C_bn db_gyro.
+  Matrix3d F_pr;
+  F_pr << -we * s / rm, 0.0, ve / (rn * rn),  //
+      0.0, 0.0, -vn / (rm * rm),                //
+      -we * c / rm - ve / (rm * rn * c * c), 0.0, -ve * t / (rn * rn);
+  F_pr.col(0) += dwen_dpn;
+  F.block<3, 3>(kAtt, kPos) = F_pr;
+  Matrix3d F_pv;
+  F_pv << 0.0, 1.0 / rn, 0.0,  //
+      -1.0 / rm, 0.0, 0.0,       //
+      0.0, -t / rn, 0.0;
+  F.block<3, 3>(kAtt, kVel) = F_pv;
+  F.block<3, 3>(kAtt, kAtt) = -skew(w_ie + w_en);
+  F.block<3, 3>(kAtt, kBg) = C_bn;
+
+  // First-order Gauss-Markov biases: db/dt = -beta db + w.
+  F.block<3, 3>(kBa, kBa) = -Matrix3d::Identity() / model.acc_bias_tau_s;
+  F.block<3, 3>(kBg, kBg) = -Matrix3d::Identity() / model.gyro_bias_tau_s;
+  return F;
+}
+
+Eigen::Matrix<double, kStates, 12> noise_input(const NavState& nav) {
+  Eigen::Matrix<double, kStates, 12> G = Eigen::Matrix<double, kStates, 12>::Zero();
+  const Matrix3d C_bn = nav.C_bn();
+  G.block<3, 3>(kVel, 0) = C_bn;
+  G.block<3, 3>(kAtt, 3) = -C_bn;
+  G.block<3, 3>(kBa, 6).setIdentity();
+  G.block<3, 3>(kBg, 9).setIdentity();
+  return G;
+}
+
+DiscreteModel discretize(const Mat15& F, const ImuErrorModel& model, double dt_s) {
+  DiscreteModel d;
+  const Mat15 Fdt = F * dt_s;
+  d.Phi = Mat15::Identity() + Fdt + 0.5 * Fdt * Fdt;
+  const double ea = std::exp(-dt_s / model.acc_bias_tau_s), eg = std::exp(-dt_s / model.gyro_bias_tau_s);
+  d.Phi.block<3, 3>(kBa, kBa) = ea * Matrix3d::Identity();
+  d.Phi.block<3, 3>(kBg, kBg) = eg * Matrix3d::Identity();
+
+  // G Qc G' written out: the white noises are isotropic, so C_bn diag(q) C_bn' = q I.
+  Mat15 GQG = Mat15::Zero();
+  const double q_a = model.vrw_mps_per_sqrt_s * model.vrw_mps_per_sqrt_s;
+  const double q_g = model.arw_rad_per_sqrt_s * model.arw_rad_per_sqrt_s;
+  GQG.block<3, 3>(kVel, kVel) = q_a * Matrix3d::Identity();
+  GQG.block<3, 3>(kAtt, kAtt) = q_g * Matrix3d::Identity();
+  d.Qd = 0.5 * dt_s * (d.Phi * GQG * d.Phi.transpose() + GQG);
+  const double sa2 = model.acc_bias_sigma_mps2 * model.acc_bias_sigma_mps2;
+  const double sg2 = model.gyro_bias_sigma_radps * model.gyro_bias_sigma_radps;
+  d.Qd.block<3, 3>(kBa, kBa) = sa2 * (1.0 - ea * ea) * Matrix3d::Identity();
+  d.Qd.block<3, 3>(kBg, kBg) = sg2 * (1.0 - eg * eg) * Matrix3d::Identity();
+  return d;
+}
+
+}  // namespace dkf::filter

@@ -1,0 +1,70 @@
+#include <gtest/gtest.h>
+
+#include "common/units.hpp"
+#include "filter/ekf.hpp"
+#include "geodesy/wgs84.hpp"
+
+using namespace dkf;
+using namespace dkf::filter;
+
+namespace {
+NavState start() {
+  NavState s;
+  s.lat_rad = 48.98 * units::kDegToRad;
+  s.lon_rad = 8.47 * units::kDegToRad;
+  s.h_m = 120.0;
+  s.q_bn = Quaterniond(dcm_from_euler(Vector3d(0.0, 0.0, 0.5)));
+  return s;
+}
+GnssFix fix_offset(const NavState& s, const Vector3d& d_ned, double sigma) {
+  const geodesy::Radii R = geodesy::radii(s.lat_rad);
+  GnssFix f;
+  f.lat_rad = s.lat_rad + d_ned.x() / (R.R_M_m + s.h_m);
+  f.lon_rad = s.lon_rad + d_ned.y() / ((R.R_N_m + s.h_m) * std::cos(s.lat_rad));
+  f.h_m = s.h_m - d_ned.z();
+  f.sigma_ned_m = Vector3d::Constant(sigma);
+  return f;
+}
+}  // namespace
+
+TEST(EkfUpdate, PositionUpdateMovesTowardsTheFixByTheKalmanGain) {
+  EkfOptions opt;
+  opt.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600, 3600);
+  opt.initial.pos_m = Vector3d::Constant(2.0);
+  Ekf ekf(start(), opt);
+  const NavState s0 = ekf.nav();
+  // GNSS says we are 3 m further north; prior sigma 2 m, fix sigma 2 m: the estimate moves halfway.
+  const UpdateResult r = ekf.update_position(fix_offset(s0, Vector3d(3.0, 0.0, 0.0), 2.0));
+  ASSERT_TRUE(r.accepted);
+  EXPECT_NEAR(r.innovation_m.x(), -3.0, 1e-6);
+  EXPECT_NEAR(ekf.error_state()(kPos), -1.5, 1e-6);
+  EXPECT_NEAR(ekf.covariance()(kPos, kPos), 2.0, 1e-9);  // 4 * 4 / (4 + 4)
+  ekf.feedback();
+  EXPECT_TRUE(ekf.error_state().isZero());
+  const Vector3d moved = geodesy::ned_offset_linear(s0.lat_rad, s0.lon_rad, s0.h_m, ekf.nav().lat_rad,
+                                                    ekf.nav().lon_rad, ekf.nav().h_m);
+  EXPECT_NEAR(moved.x(), 1.5, 1e-6);
+}
+
+TEST(EkfUpdate, LeverArmIsAppliedAndCouplesAttitude) {
+  EkfOptions opt;
+  opt.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600, 3600);
+  opt.lever_arm_b_m = Vector3d(1.0, 0.0, -1.5);
+  Ekf ekf(start(), opt);
+  const NavState s0 = ekf.nav();
+  // A fix exactly at the antenna gives a zero innovation.
+  const Vector3d ant_n = s0.C_bn() * opt.lever_arm_b_m;
+  const UpdateResult r = ekf.update_position(fix_offset(s0, ant_n, 0.1));
+  EXPECT_LT(r.innovation_m.norm(), 1e-6);
+}
+
+TEST(EkfUpdate, InnovationGateRejectsAJump) {
+  EkfOptions opt;
+  opt.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600, 3600);
+  opt.innovation_gate_chi2 = 16.27;  // chi-square 3 dof, p = 0.001
+  Ekf ekf(start(), opt);
+  const UpdateResult r = ekf.update_position(fix_offset(ekf.nav(), Vector3d(50.0, 0.0, 0.0), 0.2));
+  EXPECT_FALSE(r.accepted);
+  EXPECT_GT(r.nis, 16.27);
+  EXPECT_TRUE(ekf.error_state().isZero());
+}
