@@ -1,0 +1,20 @@
+#pragma once
+// A navigation data set as the filters consume it, whatever file format it came from.
+#include <string>
+#include <vector>
+
+#include "common/imu_sample.hpp"
+#include "common/nav_state.hpp"
+
+namespace dkf {
+
+struct Dataset {
+  std::string name;                ///< e.g. "2011_10_03_drive_0034 (10 Hz sync)"
+  std::vector<ImuSample> imu;      ///< in file order (may hold gaps, duplicates, backward steps)
+  std::vector<GnssFix> gnss;       ///< antenna fixes, in time order
+  std::vector<NavState> reference; ///< reference solution (truth), in time order; may be empty
+  /// Time of the first record in the source's own clock (e.g. seconds of day); the t_s above start at 0.
+  double t0_source_s = 0.0;
+};
+
+}  // namespace dkf
