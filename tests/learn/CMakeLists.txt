@@ -1,3 +1,7 @@
 dkf_add_test(test_learn
-  SOURCES test_gradients.cpp test_trainer.cpp
+  SOURCES test_gradients.cpp test_trainer.cpp test_serialize.cpp
   LIBS dkf_learn)
+# Separate binary: it needs the io layer, which links the navigation core.
+dkf_add_test(test_learn_io
+  SOURCES test_model_file.cpp
+  LIBS dkf_io)

@@ -1,0 +1,26 @@
+#pragma once
+// Model files on disk: written atomically (a temporary file in the same directory, then rename),
+// so that a crash mid-write never leaves a half model under the final name.
+#include <filesystem>
+#include <string>
+
+#include "learn/sequence_model.hpp"
+#include "learn/trainer.hpp"
+
+namespace dkf::io {
+
+/// Throws dkf::InputError naming the path when it cannot be written.
+void write_model_file(const std::filesystem::path& path, const learn::SequenceModel<float>& model);
+/// Throws dkf::InputError naming the path and what is wrong (missing, truncated, altered, ...).
+learn::SequenceModel<float> read_model_file(const std::filesystem::path& path);
+
+void write_trainer_state_file(const std::filesystem::path& path,
+                              const learn::TrainerState<float>& state);
+learn::TrainerState<float> read_trainer_state_file(const std::filesystem::path& path);
+
+/// Writes bytes to path atomically. Throws dkf::InputError on failure.
+void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
+/// Reads a whole file. Throws dkf::InputError naming the path when it cannot.
+std::string read_whole_file(const std::filesystem::path& path);
+
+}  // namespace dkf::io
