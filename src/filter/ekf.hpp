@@ -74,6 +74,11 @@ class Ekf {
   const Eigen::Vector3d& last_f_b() const { return f_b_; }
   const Eigen::Vector3d& last_omega_b() const { return omega_b_; }
   void reset_ins_history() { ins_.reset_history(); }
+  /// Moves the INS to a new state (bridging a data gap, re-initialisation); forgets its history.
+  void set_nav(const NavState& s) {
+    ins_.set_state(s);
+    ins_.reset_history();
+  }
 
  private:
   EkfOptions opt_;

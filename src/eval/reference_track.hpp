@@ -1,0 +1,27 @@
+#pragma once
+// The reference solution as a function of time (linear interpolation between records, slerp for attitude).
+#include <optional>
+#include <vector>
+
+#include "common/nav_state.hpp"
+
+namespace dkf::eval {
+
+class ReferenceTrack {
+ public:
+  explicit ReferenceTrack(std::vector<NavState> states);
+  /// The reference at t, or nothing outside its span or across a hole longer than max_hole_s.
+  std::optional<NavState> at(double t_s, double max_hole_s = 0.25) const;
+  bool empty() const { return s_.empty(); }
+  const std::vector<NavState>& states() const { return s_; }
+
+ private:
+  std::vector<NavState> s_;
+};
+
+/// Position error of est against ref in ref's NED frame (m).
+Eigen::Vector3d position_error_ned(const NavState& est, const NavState& ref);
+/// Attitude error (rotation vector of C_est C_ref^T, rad) and velocity error (m/s).
+Eigen::Vector3d attitude_error(const NavState& est, const NavState& ref);
+
+}  // namespace dkf::eval

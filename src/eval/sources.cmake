@@ -1,0 +1,4 @@
+target_sources(dkf_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/reference_track.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/outage_study.cpp
+)

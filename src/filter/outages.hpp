@@ -1,0 +1,40 @@
+#pragma once
+// Simulated GNSS outages: windows during which the filter only predicts.
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace dkf::filter {
+
+struct Outage {
+  double start_s;   ///< from the first epoch of the data
+  double length_s;
+  double end_s() const { return start_s + length_s; }
+};
+
+struct OutageSchedule {
+  std::vector<Outage> list;
+  /// Periodic pattern: every period_s, length_s long, from start_s (disabled when period_s <= 0).
+  double periodic_start_s = 0.0;
+  double periodic_period_s = 0.0;
+  double periodic_length_s = 0.0;
+
+  bool in_outage(double t_s) const {
+    for (const Outage& o : list)
+      if (t_s >= o.start_s && t_s < o.end_s()) return true;
+    if (periodic_period_s > 0.0 && t_s >= periodic_start_s) {
+      const double phase = std::fmod(t_s - periodic_start_s, periodic_period_s);
+      if (phase < periodic_length_s) return true;
+    }
+    return false;
+  }
+  /// The outages within [0, duration_s] as explicit windows (periodic ones expanded).
+  std::vector<Outage> windows(double duration_s) const {
+    std::vector<Outage> w = list;
+    if (periodic_period_s > 0.0)
+      for (double s = periodic_start_s; s < duration_s; s += periodic_period_s) w.push_back({s, periodic_length_s});
+    return w;
+  }
+};
+
+}  // namespace dkf::filter

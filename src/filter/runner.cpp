@@ -1,0 +1,135 @@
+#include "filter/runner.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "common/error.hpp"
+#include "geodesy/wgs84.hpp"
+
+namespace dkf::filter {
+
+FilterRunner::FilterRunner(std::shared_ptr<const std::vector<ImuSample>> imu,
+                           std::shared_ptr<const std::vector<GnssFix>> gnss, const NavState& initial,
+                           const RunOptions& options)
+    : imu_(std::move(imu)), gnss_(std::move(gnss)), opt_(options), ekf_(initial, options.ekf) {
+  if (imu_->size() < 2) throw InputError("the data set has fewer than two IMU records");
+}
+
+FilterRunner::FilterRunner(const FilterRunner& o)
+    : imu_(o.imu_),
+      gnss_(o.gnss_),
+      opt_(o.opt_),
+      ekf_(o.ekf_),
+      builder_(o.builder_),
+      model_(o.model_ ? o.model_->clone() : nullptr),
+      k_(o.k_),
+      j_(o.j_),
+      rec_(o.rec_),
+      stats_(o.stats_) {}
+
+FilterRunner& FilterRunner::operator=(const FilterRunner& o) {
+  if (this != &o) {
+    FilterRunner tmp(o);
+    *this = std::move(tmp);
+  }
+  return *this;
+}
+
+void FilterRunner::bridge_gap(const ImuSample& s, double dt) {
+  // No IMU data: carry the position on at the last velocity and widen the uncertainty accordingly.
+  NavState nav = ekf_.nav();
+  const geodesy::Radii R = geodesy::radii(nav.lat_rad);
+  nav.lat_rad += nav.v_n.x() * dt / (R.R_M_m + nav.h_m);
+  nav.lon_rad += nav.v_n.y() * dt / ((R.R_N_m + nav.h_m) * std::cos(nav.lat_rad));
+  nav.h_m -= nav.v_n.z() * dt;
+  nav.t_s = s.t_s;
+  ekf_.set_nav(nav);
+  const double sa = opt_.gap_accel_sigma_mps2;
+  const Mat15& P = ekf_.covariance();
+  Vec15 add = Vec15::Zero();
+  for (int i = 0; i < 3; ++i) {
+    add(kPos + i) = std::pow(0.5 * sa * dt * dt, 2) + P(kVel + i, kVel + i) * dt * dt;
+    add(kVel + i) = std::pow(sa * dt, 2);
+    add(kAtt + i) = std::pow(opt_.ekf.imu.arw_rad_per_sqrt_s, 2) * dt +
+                    std::pow(opt_.ekf.imu.gyro_bias_sigma_radps * dt, 2);
+  }
+  ekf_.inflate(add);
+  stats_.gaps.push_back({s.t_s - dt, dt});
+}
+
+void FilterRunner::check_health() const {
+  const NavState& n = ekf_.nav();
+  const Mat15& P = ekf_.covariance();
+  bool ok = std::isfinite(n.lat_rad) && std::isfinite(n.lon_rad) && std::isfinite(n.h_m) && n.v_n.allFinite() &&
+            n.q_bn.coeffs().allFinite();
+  for (int i = 0; ok && i < kStates; ++i) ok = std::isfinite(P(i, i)) && P(i, i) > 0.0 && P(i, i) < 1e12;
+  if (!ok)
+    throw NumericalError(fmt::format(
+        "epoch {} (t = {:.3f} s): the solution or its covariance is no longer finite and positive; stopping "
+        "instead of writing NaN (position sigma {:.3g} m)",
+        rec_.index, rec_.t_s, std::sqrt(std::abs(P(0, 0)))));
+}
+
+const EpochRecord& FilterRunner::step() {
+  const ImuSample& s = (*imu_)[k_];
+  rec_ = EpochRecord{};
+  rec_.index = k_;
+  rec_.t_s = s.t_s;
+  if (k_ == 0) {
+    builder_.push(s);
+  } else {
+    const double dt = s.t_s - (*imu_)[k_ - 1].t_s;
+    if (!(dt > 0.0)) throw InputError(fmt::format("IMU record {} (t = {} s) is not after the previous one", k_, s.t_s));
+    if (dt > opt_.max_imu_gap_s) {
+      bridge_gap(s, dt);
+      builder_.reset();
+      builder_.push(s);
+    } else if (auto inc = builder_.push(s)) {
+      ekf_.predict(*inc);
+    }
+  }
+  ++k_;
+  ++stats_.epochs;
+
+  // GNSS fixes that belong to this epoch: at or before it, within the tolerance. Older ones are stale.
+  const auto& gnss = *gnss_;
+  while (j_ < gnss.size() && gnss[j_].t_s < s.t_s - opt_.gnss_time_tolerance_s) ++j_;
+  if (j_ < gnss.size() && gnss[j_].t_s <= s.t_s + 1e-9) {
+    const GnssFix& fix = gnss[j_++];
+    rec_.gnss_due = true;
+    ++stats_.gnss_due;
+    if (opt_.outages.in_outage(fix.t_s)) {
+      rec_.in_outage = true;
+      ++stats_.gnss_hidden;
+      if (model_) {
+        if (auto dx = model_->predict(rec_)) {
+          ekf_.set_error_state(*dx);
+          rec_.dx_posterior = *dx;
+          rec_.model_prior = true;
+          ekf_.feedback();
+        }
+      }
+    } else {
+      const UpdateResult r = ekf_.update_position(fix, s.t_s - fix.t_s);
+      rec_.nis = r.nis;
+      rec_.gnss_used = r.accepted;
+      rec_.gnss_rejected = !r.accepted;
+      if (r.accepted) ++stats_.gnss_used;
+      else ++stats_.gnss_rejected;
+      rec_.dx_posterior = ekf_.error_state();
+      ekf_.feedback();
+    }
+  }
+  rec_.nav = ekf_.nav();
+  rec_.nav.t_s = s.t_s;
+  rec_.bias = ekf_.bias();
+  rec_.sigma = ekf_.covariance().diagonal().cwiseSqrt();
+  rec_.f_b = ekf_.last_f_b();
+  rec_.omega_b = ekf_.last_omega_b();
+  check_health();
+  if (model_ && rec_.gnss_due && !rec_.in_outage) model_->observe(rec_);
+  return rec_;
+}
+
+}  // namespace dkf::filter

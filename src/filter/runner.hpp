@@ -1,0 +1,85 @@
+#pragma once
+// Drives the EKF through a data set one IMU epoch at a time: screened IMU records in, GNSS fixes applied at
+// their epochs unless an outage hides them, data gaps bridged, numerical health checked. Copyable, so an
+// outage study can branch the filter at any epoch.
+#include <memory>
+#include <vector>
+
+#include "common/imu_sample.hpp"
+#include "filter/ekf.hpp"
+#include "filter/epoch_record.hpp"
+#include "filter/modelling_step.hpp"
+#include "filter/outages.hpp"
+#include "ins/increments.hpp"
+
+namespace dkf::filter {
+
+struct RunOptions {
+  EkfOptions ekf;
+  OutageSchedule outages;
+  /// A step between IMU records longer than this is a data gap: it is not integrated.
+  double max_imu_gap_s = 0.25;
+  /// Across a gap the position moves on at the last velocity and the covariance grows as if an unknown
+  /// acceleration of this standard deviation acted during it.
+  double gap_accel_sigma_mps2 = 1.0;
+  /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.
+  double gnss_time_tolerance_s = 0.02;
+};
+
+struct GapEvent {
+  double t_s;
+  double length_s;
+};
+
+struct RunStats {
+  std::size_t epochs = 0;
+  std::size_t gnss_due = 0;
+  std::size_t gnss_used = 0;
+  std::size_t gnss_rejected = 0;
+  std::size_t gnss_hidden = 0;  ///< by simulated outages
+  std::vector<GapEvent> gaps;
+};
+
+class FilterRunner {
+ public:
+  /// imu must be strictly increasing in time (see screen_imu_times); gnss in time order. The filter starts at
+  /// imu.front() with the given initial state.
+  FilterRunner(std::shared_ptr<const std::vector<ImuSample>> imu, std::shared_ptr<const std::vector<GnssFix>> gnss,
+               const NavState& initial, const RunOptions& options);
+  FilterRunner(const FilterRunner& other);
+  FilterRunner& operator=(const FilterRunner& other);
+  FilterRunner(FilterRunner&&) = default;
+  FilterRunner& operator=(FilterRunner&&) = default;
+
+  bool done() const { return k_ >= imu_->size(); }
+  /// Time of the next record to be processed (of the last one when done).
+  double next_time() const { return (*imu_)[std::min(k_, imu_->size() - 1)].t_s; }
+  /// Processes the next IMU record. Throws NumericalError naming the epoch if the solution stops being finite.
+  const EpochRecord& step();
+  const EpochRecord& last() const { return rec_; }
+
+  void set_outages(const OutageSchedule& s) { opt_.outages = s; }
+  void set_modelling_step(std::unique_ptr<ModellingStep> m) { model_ = std::move(m); }
+  ModellingStep* modelling_step() { return model_.get(); }
+  const RunOptions& options() const { return opt_; }
+  const RunStats& stats() const { return stats_; }
+  Ekf& ekf() { return ekf_; }
+  const Ekf& ekf() const { return ekf_; }
+
+ private:
+  void bridge_gap(const ImuSample& s, double dt);
+  void check_health() const;
+
+  std::shared_ptr<const std::vector<ImuSample>> imu_;
+  std::shared_ptr<const std::vector<GnssFix>> gnss_;
+  RunOptions opt_;
+  Ekf ekf_;
+  ins::IncrementBuilder builder_;
+  std::unique_ptr<ModellingStep> model_;
+  std::size_t k_ = 0;  ///< next IMU record
+  std::size_t j_ = 0;  ///< next GNSS fix
+  EpochRecord rec_;
+  RunStats stats_;
+};
+
+}  // namespace dkf::filter

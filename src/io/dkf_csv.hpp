@@ -1,0 +1,25 @@
+#pragma once
+// dkf's own data-set format: three CSV files in one folder, each with a header row naming column and unit.
+//   imu.csv   t_s,wx_radps,wy_radps,wz_radps,ax_mps2,ay_mps2,az_mps2          (rates), or
+//             t_s,dthx_rad,dthy_rad,dthz_rad,dvx_mps,dvy_mps,dvz_mps          (increments over the interval
+//             ending at t_s); body frame front-right-down
+//   gnss.csv  t_s,lat_deg,lon_deg,h_m,sigma_n_m,sigma_e_m,sigma_d_m
+//   truth.csv t_s,lat_deg,lon_deg,h_m,vn_mps,ve_mps,vd_mps,roll_deg,pitch_deg,yaw_deg   (optional)
+// Lines starting with '#' are comments. See docs/formats.md.
+#include <filesystem>
+
+#include "common/dataset.hpp"
+
+namespace dkf::io {
+
+/// Writes imu.csv, gnss.csv and (when the data set has one) truth.csv into dir, each atomically.
+void write_dataset_csv(const Dataset& ds, const std::filesystem::path& dir);
+
+/// Reads a folder written by write_dataset_csv (truth.csv optional).
+Dataset read_dataset_csv(const std::filesystem::path& dir);
+
+std::vector<ImuSample> read_imu_csv(const std::filesystem::path& file);
+std::vector<GnssFix> read_gnss_csv(const std::filesystem::path& file);
+std::vector<NavState> read_truth_csv(const std::filesystem::path& file);
+
+}  // namespace dkf::io

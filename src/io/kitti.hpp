@@ -1,0 +1,42 @@
+#pragma once
+// Readers for the KITTI raw OXTS (RT3003) data, in its two forms:
+//  * the 10 Hz sync folders as downloaded: <drive>_sync/oxts/{data/NNNNNNNNNN.txt, timestamps.txt}, each data
+//    file one line of 30 values (dataformat.txt); the drive folder or the oxts folder may be given;
+//  * the 100 Hz extract stream as CSV (data/kitti/extract_100hz/README.md):
+//    t_s,time_of_day_s,wx,wy,wz,ax,ay,az,lat_deg,lon_deg,alt_m,roll,pitch,yaw,ve,vn,vu
+// KITTI's body frame is x forward, y left, z up and its attitude rotates it into east-north-up with
+// R = Rz(yaw) Ry(pitch) Rx(roll), yaw 0 = east. Both readers convert to dkf's front-right-down body and
+// north-east-down navigation frames. The OXTS position is both the GNSS input and the reference (it is the
+// unit's own GNSS/INS solution at the IMU: lever arm already applied).
+#include <filesystem>
+
+#include "common/dataset.hpp"
+#include "io/text_reader.hpp"
+
+namespace dkf::io {
+
+struct KittiOptions {
+  /// GNSS standard deviation (N, E, D), m: used as is for the 100 Hz CSV (it has no accuracy column) and as
+  /// the floor for the sync folders' per-epoch pos_accuracy when use_pos_accuracy is set.
+  Eigen::Vector3d gnss_sigma_m = Eigen::Vector3d(0.3, 0.3, 0.6);
+  bool use_pos_accuracy = true;
+  /// Vertical sigma as a multiple of pos_accuracy (it is a horizontal figure).
+  double vertical_factor = 2.0;
+  /// GNSS rate taken from the stream (the CSV has a position every 10 ms); 0 keeps every record.
+  double gnss_rate_hz = 10.0;
+};
+
+/// 10 Hz sync folder (drive folder, oxts folder, or a folder with data/ and timestamps.txt).
+Dataset read_kitti_oxts(const std::filesystem::path& folder, const KittiOptions& opt);
+
+/// 100 Hz extract CSV.
+Dataset read_kitti_csv(const std::filesystem::path& file, const KittiOptions& opt);
+
+/// KITTI attitude and velocity to dkf frames (exposed for tests).
+Quaterniond kitti_attitude_to_q_bn(double roll, double pitch, double yaw);
+Vector3d kitti_body_to_frd(const Vector3d& v_flu);
+
+/// Parses "YYYY-MM-DD HH:MM:SS.nnnnnnnnn" to seconds since 1970-01-01 (the clock's own time zone).
+double parse_kitti_timestamp(std::string_view text, const Location& loc);
+
+}  // namespace dkf::io
