@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "common/error.hpp"
+#include "learn/data_parallel.hpp"
 
 namespace dkf::learn {
 
@@ -136,6 +138,8 @@ TrainResult Trainer<S>::fit(const SequenceSet<S>& inputs, const SequenceSet<S>& 
   Mat<S> x, y;
   RecurrentState<S> carry;
   TrainResult result;
+  std::optional<DataParallel<S>> parallel;
+  if (opt_.threads > 1) parallel.emplace(model_, opt_.threads);
   const auto t_start = std::chrono::steady_clock::now();
   const int first_epoch = state_.next_epoch;
 
@@ -151,16 +155,21 @@ TrainResult Trainer<S>::fit(const SequenceSet<S>& inputs, const SequenceSet<S>& 
         const int len = std::min(chunk, T - t0);
         const bool final_chunk = t0 + len == T;
         gather(tr_in, order, first, B, t0, len, x);
+        const bool par = parallel && B >= parallel->shards();
         // Each chunk starts from the state the previous one ended in, as a constant.
-        if (t0 > 0) carry = model_.final_state();
-        model_.forward(x, len, B, t0 > 0 ? &carry : nullptr);
+        if (par) {
+          parallel->forward(x, len, B, t0 > 0);
+        } else {
+          if (t0 > 0) carry = model_.final_state();
+          model_.forward(x, len, B, t0 > 0 ? &carry : nullptr);
+        }
         if (last && !final_chunk) continue;  // the only target is at the end
         if (last)
           gather(tr_tg, order, first, B, 0, 1, y);
         else
           gather(tr_tg, order, first, B, t0, len, y);
         model_.zero_grad();
-        const double L = double(model_.backward(y));
+        const double L = double(par ? parallel->backward(y) : model_.backward(y));
         loss_sum += L * B * (last ? T : len);
         clip_grad_norm(model_.gradients(), opt_.clip_norm);
         optim.step(model_.parameters(), model_.gradients());

@@ -35,7 +35,9 @@ struct TrainerOptions {
   double validation_fraction = 0.1;
   int patience = 0;       ///< epochs without a better validation loss before stopping; 0: never
   bool normalize = true;  ///< fit the model's normalizers on the training split
-  int threads = 1;        ///< Eigen threads for the products; 1 is reproducible bit for bit
+  /// Threads. Above 1 the batch is split across threads (DataParallel); every thread count is
+  /// reproducible bit for bit, but different counts round differently.
+  int threads = 1;
 };
 
 struct EpochReport {

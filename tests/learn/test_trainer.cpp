@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
+#include "learn/data_parallel.hpp"
 #include "learn/trainer.hpp"
 #include "test_helpers.hpp"
 
@@ -227,3 +228,40 @@ TEST_P(Streaming, StepByStepEqualsTheBatch) {
 
 INSTANTIATE_TEST_SUITE_P(AllLayers, Streaming,
                          ::testing::Values(CellType::Rnn, CellType::Lstm, CellType::Gru));
+
+TEST(DataParallel, SplitBatchGivesTheSameGradient) {
+  ModelSpec s = small_spec(CellType::Lstm);
+  SequenceModel<double> whole(s, 3), split(s, 3);
+  const int T = 6, B = 7;
+  const Mat<double> X = random_matrix<double>(2, T * B, 1);
+  const Mat<double> Y = random_matrix<double>(1, T * B, 2);
+  whole.zero_grad();
+  whole.forward(X, T, B);
+  const double L = whole.backward(Y);
+  // Second chunk from the carried state, as truncated BPTT does.
+  const RecurrentState<double> carry = whole.final_state();
+  whole.forward(X, T, B, &carry);
+  const double L2 = whole.backward(Y);
+  DataParallel<double> dp(split, 3);
+  split.zero_grad();
+  dp.forward(X, T, B);
+  const double Ls = dp.backward(Y);
+  dp.forward(X, T, B, true);
+  const double Ls2 = dp.backward(Y);
+  EXPECT_NEAR(L, Ls, 1e-12);
+  EXPECT_NEAR(L2, Ls2, 1e-12);
+  EXPECT_LT((whole.gradients() - split.gradients()).norm(), 1e-12 * whole.gradients().norm());
+}
+
+TEST(Trainer, TwoThreadsAreReproducibleAndLearn) {
+  SequenceSet<float> in, out;
+  toy_task(120, 12, 3, in, out);
+  auto o = small_options();
+  o.threads = 2;
+  o.epochs = 10;
+  SequenceModel<float> a(small_spec(CellType::Gru), 5), b(small_spec(CellType::Gru), 5);
+  const auto r = Trainer<float>(a, o).fit(in, out);
+  Trainer<float>(b, o).fit(in, out);
+  EXPECT_TRUE((a.parameters().array() == b.parameters().array()).all());
+  EXPECT_LT(r.best_val_loss, 0.15);
+}
