@@ -1,1 +1,5 @@
-target_sources(dkf_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/kinematic_truth.cpp)
+target_sources(dkf_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/kinematic_truth.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/motion_profile.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/imu_errors.cpp
+)
