@@ -2,6 +2,7 @@
 // Subcommand registry: each cmd_<name>.cpp registers itself, so adding a command touches no other file.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace dkf::cli {
@@ -9,6 +10,9 @@ namespace dkf::cli {
 using CommandSetup = std::function<void(CLI::App& root)>;
 
 std::vector<CommandSetup>& command_registry();
+
+/// The command line as typed (recorded in result files so a run can be repeated).
+std::string& command_line();
 
 struct RegisterCommand {
   explicit RegisterCommand(CommandSetup setup) { command_registry().push_back(std::move(setup)); }

@@ -11,6 +11,10 @@ std::vector<CommandSetup>& command_registry() {
   static std::vector<CommandSetup> registry;
   return registry;
 }
+std::string& command_line() {
+  static std::string line;
+  return line;
+}
 }  // namespace dkf::cli
 
 int main(int argc, char** argv) {
@@ -18,6 +22,7 @@ int main(int argc, char** argv) {
       "dkf: strapdown INS, error-state EKF and the deep Kalman filter (Hosseinyalamdary 2018) for GNSS/IMU "
       "integration.\nRun 'dkf <command> --help' for the options of each command."};
   app.require_subcommand(1);
+  for (int i = 0; i < argc; ++i) dkf::cli::command_line() += (i ? " " : "") + std::string(argv[i]);
   app.set_version_flag("--version", "dkf 0.1.0");
   for (const auto& setup : dkf::cli::command_registry()) setup(app);
   try {

@@ -36,26 +36,44 @@ FilterRunner& FilterRunner::operator=(const FilterRunner& o) {
   return *this;
 }
 
-void FilterRunner::bridge_gap(const ImuSample& s, double dt) {
-  // No IMU data: carry the position on at the last velocity and widen the uncertainty accordingly.
-  NavState nav = ekf_.nav();
-  const geodesy::Radii R = geodesy::radii(nav.lat_rad);
-  nav.lat_rad += nav.v_n.x() * dt / (R.R_M_m + nav.h_m);
-  nav.lon_rad += nav.v_n.y() * dt / ((R.R_N_m + nav.h_m) * std::cos(nav.lat_rad));
-  nav.h_m -= nav.v_n.z() * dt;
-  nav.t_s = s.t_s;
-  ekf_.set_nav(nav);
-  const double sa = opt_.gap_accel_sigma_mps2;
-  const Mat15& P = ekf_.covariance();
+void FilterRunner::inflate_for_gap(double dt) {
+  const double sa = opt_.gap_accel_sigma_mps2, sw = opt_.gap_rate_sigma_radps;
   Vec15 add = Vec15::Zero();
   for (int i = 0; i < 3; ++i) {
-    add(kPos + i) = std::pow(0.5 * sa * dt * dt, 2) + P(kVel + i, kVel + i) * dt * dt;
+    add(kPos + i) = std::pow(0.5 * sa * dt * dt, 2);
     add(kVel + i) = std::pow(sa * dt, 2);
-    add(kAtt + i) = std::pow(opt_.ekf.imu.arw_rad_per_sqrt_s, 2) * dt +
-                    std::pow(opt_.ekf.imu.gyro_bias_sigma_radps * dt, 2);
+    add(kAtt + i) = std::pow(sw * dt, 2);
   }
   ekf_.inflate(add);
-  stats_.gaps.push_back({s.t_s - dt, dt});
+}
+
+void FilterRunner::bridge_gap(const ImuSample& prev, const ImuSample& s, double dt) {
+  stats_.gaps.push_back({prev.t_s, dt});
+  if (s.kind == ImuSample::Kind::kRate && prev.kind == ImuSample::Kind::kRate) {
+    // A vehicle keeps turning and accelerating through a dropout: interpolate the rates across it.
+    const int n = std::max(1, static_cast<int>(std::ceil(dt / std::max(opt_.nominal_dt_s, 1e-4))));
+    for (int i = 1; i <= n; ++i) {
+      const double w = static_cast<double>(i) / n;
+      ImuSample mid = s;
+      mid.t_s = prev.t_s + w * dt;
+      mid.gyro_b = (1.0 - w) * prev.gyro_b + w * s.gyro_b;
+      mid.accel_b = (1.0 - w) * prev.accel_b + w * s.accel_b;
+      if (i == n) mid = s;
+      if (auto inc = builder_.push(mid)) ekf_.predict(*inc);
+    }
+  } else {
+    // No IMU data: carry the position on at the last velocity.
+    NavState nav = ekf_.nav();
+    const geodesy::Radii R = geodesy::radii(nav.lat_rad);
+    nav.lat_rad += nav.v_n.x() * dt / (R.R_M_m + nav.h_m);
+    nav.lon_rad += nav.v_n.y() * dt / ((R.R_N_m + nav.h_m) * std::cos(nav.lat_rad));
+    nav.h_m -= nav.v_n.z() * dt;
+    nav.t_s = s.t_s;
+    ekf_.set_nav(nav);
+    builder_.reset();
+    builder_.push(s);
+  }
+  inflate_for_gap(dt);
 }
 
 void FilterRunner::check_health() const {
@@ -82,9 +100,7 @@ const EpochRecord& FilterRunner::step() {
     const double dt = s.t_s - (*imu_)[k_ - 1].t_s;
     if (!(dt > 0.0)) throw InputError(fmt::format("IMU record {} (t = {} s) is not after the previous one", k_, s.t_s));
     if (dt > opt_.max_imu_gap_s) {
-      bridge_gap(s, dt);
-      builder_.reset();
-      builder_.push(s);
+      bridge_gap((*imu_)[k_ - 1], s, dt);
     } else if (auto inc = builder_.push(s)) {
       ekf_.predict(*inc);
     }

@@ -19,9 +19,16 @@ struct RunOptions {
   OutageSchedule outages;
   /// A step between IMU records longer than this is a data gap: it is not integrated.
   double max_imu_gap_s = 0.25;
-  /// Across a gap the position moves on at the last velocity and the covariance grows as if an unknown
-  /// acceleration of this standard deviation acted during it.
+  /// Across a gap of rate data the IMU is interpolated linearly between the records on both sides (at the
+  /// median sample interval) and the covariance grows as if an unknown acceleration and an unknown angular
+  /// rate of these standard deviations acted during it. Increment data (whose missing increments cannot be
+  /// interpolated) move on at the last velocity with the same growth.
   double gap_accel_sigma_mps2 = 1.0;
+  double gap_rate_sigma_radps = 0.02;
+  /// Gyro lag behind its time tags, s (see ins/time_alignment.hpp); applied by make_runner.
+  double gyro_lag_s = 0.0;
+  /// Interval used to sub-step an interpolated gap (the data's median interval; set by make_runner).
+  double nominal_dt_s = 0.01;
   /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.
   double gnss_time_tolerance_s = 0.02;
 };
@@ -67,7 +74,8 @@ class FilterRunner {
   const Ekf& ekf() const { return ekf_; }
 
  private:
-  void bridge_gap(const ImuSample& s, double dt);
+  void bridge_gap(const ImuSample& prev, const ImuSample& s, double dt);
+  void inflate_for_gap(double dt);
   void check_health() const;
 
   std::shared_ptr<const std::vector<ImuSample>> imu_;

@@ -1,0 +1,89 @@
+#include "eval/ekf_job.hpp"
+
+#include <chrono>
+
+#include "common/error.hpp"
+#include "eval/statistics.hpp"
+#include "ins/time_alignment.hpp"
+
+namespace dkf::eval {
+
+NavState initial_state(const Dataset& ds, const std::vector<ImuSample>& imu) {
+  if (ds.reference.empty())
+    throw InputError(ds.name + ": no reference solution to initialise the filter from");
+  const ReferenceTrack ref(ds.reference);
+  auto s = ref.at(imu.front().t_s);
+  if (!s) throw InputError(ds.name + ": the reference does not cover the first IMU record");
+  return *s;
+}
+
+filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt, filter::TimeReport& report) {
+  auto imu = std::make_shared<const std::vector<ImuSample>>(
+      ins::shift_gyro(filter::screen_imu_times(ds.imu, opt.max_imu_gap_s, report), opt.gyro_lag_s));
+  auto gnss = std::make_shared<const std::vector<GnssFix>>(ds.gnss);
+  filter::RunOptions o = opt;
+  if (report.median_dt_s > 0.0) o.nominal_dt_s = report.median_dt_s;
+  return filter::FilterRunner(imu, gnss, initial_state(ds, *imu), o);
+}
+
+JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const StudyPlan& plan) {
+  JobResult res;
+  filter::FilterRunner runner = make_runner(ds, opt, res.time_report);
+  const ReferenceTrack ref(ds.reference);
+
+  // The outage study first, from an untouched copy with GNSS throughout.
+  if (plan.enabled && !ref.empty()) {
+    filter::RunOptions study_opt = opt;
+    study_opt.outages = filter::OutageSchedule{};
+    filter::FilterRunner base = runner;
+    base.set_outages(study_opt.outages);
+    const auto windows = plan_outages(plan.lengths_s, plan.per_length, plan.first_start_s,
+                                      ref.states().back().t_s - 1.0, res.time_report);
+    res.study = run_outage_study(base, ref, windows);
+    res.study_summary = summarize_outages(res.study);
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  res.records.reserve(ds.imu.size());
+  while (!runner.done()) res.records.push_back(runner.step());
+  res.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.stats = runner.stats();
+
+  std::vector<double> hz, d3;
+  res.errors.resize(res.records.size());
+  const auto windows = opt.outages.windows(res.records.back().t_s);
+  std::vector<std::vector<double>> win_h(windows.size());
+  std::vector<EpochError> win_last(windows.size());
+  for (std::size_t i = 0; i < res.records.size(); ++i) {
+    const auto& rec = res.records[i];
+    const auto rs = ref.at(rec.t_s);
+    if (!rs) continue;
+    EpochError& e = res.errors[i];
+    e.valid = true;
+    e.pos_ned_m = position_error_ned(rec.nav, *rs);
+    e.vel_ned_mps = rec.nav.v_n - rs->v_n;
+    e.att_rad = attitude_error(rec.nav, *rs);
+    bool in_window = false;
+    for (std::size_t w = 0; w < windows.size(); ++w) {
+      if (rec.t_s >= windows[w].start_s && rec.t_s <= windows[w].end_s()) {
+        in_window = true;
+        win_h[w].push_back(e.pos_ned_m.head<2>().norm());
+        win_last[w] = e;
+      }
+    }
+    if (!in_window) {
+      hz.push_back(e.pos_ned_m.head<2>().norm());
+      d3.push_back(e.pos_ned_m.norm());
+    }
+  }
+  res.rmse_horiz_with_gnss_m = rms(hz);
+  res.rmse_3d_with_gnss_m = rms(d3);
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    if (win_h[w].empty()) continue;
+    res.configured_outages.push_back({windows[w], win_last[w].pos_ned_m.head<2>().norm(), win_last[w].pos_ned_m.norm(),
+                                      rms(win_h[w])});
+  }
+  return res;
+}
+
+}  // namespace dkf::eval

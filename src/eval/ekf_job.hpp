@@ -1,0 +1,53 @@
+#pragma once
+// One complete filter evaluation on a data set: the run with the configured outages (the navigation
+// solution a user gets) and, optionally, the outage study against the reference.
+#include <vector>
+
+#include "common/dataset.hpp"
+#include "eval/outage_study.hpp"
+#include "filter/runner.hpp"
+#include "filter/time_screen.hpp"
+
+namespace dkf::eval {
+
+struct StudyPlan {
+  bool enabled = true;
+  std::vector<double> lengths_s{10.0, 20.0, 30.0, 60.0};
+  int per_length = 10;
+  double first_start_s = 30.0;
+};
+
+struct EpochError {
+  bool valid = false;
+  Eigen::Vector3d pos_ned_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d vel_ned_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d att_rad = Eigen::Vector3d::Zero();
+};
+
+struct WindowMetric {
+  filter::Outage window;
+  double horiz_end_m = 0.0, err3d_end_m = 0.0, rmse_horiz_m = 0.0;
+};
+
+struct JobResult {
+  filter::TimeReport time_report;
+  filter::RunStats stats;
+  std::vector<filter::EpochRecord> records;
+  std::vector<EpochError> errors;  ///< per record, against the reference
+  double rmse_horiz_with_gnss_m = 0.0;
+  double rmse_3d_with_gnss_m = 0.0;
+  std::vector<WindowMetric> configured_outages;
+  std::vector<OutageResult> study;
+  std::vector<OutageSummary> study_summary;
+  double run_seconds = 0.0;  ///< wall time of the main run (no output)
+};
+
+/// The initial state: the reference at the first IMU record (KITTI: the first OXTS record).
+NavState initial_state(const Dataset& ds, const std::vector<ImuSample>& screened_imu);
+
+/// A fresh runner on the screened data, starting from initial_state.
+filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt, filter::TimeReport& report);
+
+JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const StudyPlan& plan);
+
+}  // namespace dkf::eval

@@ -1,0 +1,27 @@
+#pragma once
+// Writes a filter run's results folder (every file atomically; docs/formats.md describes each):
+//   solution.csv      navigation solution per epoch with standard deviations
+//   biases.csv        estimated IMU biases per epoch
+//   errors.csv        errors against the reference per epoch
+//   outage_study.csv  one row per studied outage; outage_curves.csv: error against time inside each
+//   summary.json      every number of the run; summary.md: the same as a short report
+#include <filesystem>
+#include <string>
+
+#include "eval/ekf_job.hpp"
+
+namespace dkf::io {
+
+struct RunDescription {
+  std::string dataset;
+  std::string config_file;
+  std::string command_line;
+  std::string filter_name = "EKF";
+};
+
+void write_results(const std::filesystem::path& dir, const eval::JobResult& res, const RunDescription& desc);
+
+/// The summary as a terminal-friendly text block (also the body of summary.md).
+std::string summary_text(const eval::JobResult& res, const RunDescription& desc);
+
+}  // namespace dkf::io
