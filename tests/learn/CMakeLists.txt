@@ -3,5 +3,5 @@ dkf_add_test(test_learn
   LIBS dkf_learn)
 # Separate binary: it needs the io layer, which links the navigation core.
 dkf_add_test(test_learn_io
-  SOURCES test_model_file.cpp
+  SOURCES test_model_file.cpp test_matrix_csv.cpp
   LIBS dkf_io)
