@@ -127,19 +127,26 @@ FlickerBank make_flicker_bank(double bias_instability, double tau_min_s, double 
   if (bias_instability <= 0.0) return bank;
   if (!(tau_min_s > 0.0) || !(tau_max_s > tau_min_s))
     throw std::invalid_argument("bias instability band: need 0 < tau_min < tau_max");
-  // Four members per decade keep the ripple of the Allan deviation within the flat band below about
-  // 2 %.
-  const int n =
-      std::max(2, static_cast<int>(std::ceil(4.0 * std::log10(tau_max_s / tau_min_s))) + 1);
-  const double step = std::log(tau_max_s / tau_min_s) / (n - 1);
-  for (int i = 0; i < n; ++i) bank.tau_s.push_back(tau_min_s * std::exp(step * i));
-  // Scale so that the Allan deviation at the geometric centre of the band is 0.664 B (IEEE 952
+  // Members at four per decade, from a tenth of the band's lower end to twice its upper end: a
+  // first-order Gauss-Markov process's Allan deviation peaks near tau = 1.9 T and falls off on both
+  // sides, so the bank must reach beyond the band for the sum to be flat inside it (ripple within
+  // about 3 % over the band).
+  const double T_lo = 0.1 * tau_min_s, T_hi = 2.0 * tau_max_s;
+  const int n = std::max(2, static_cast<int>(std::ceil(4.0 * std::log10(T_hi / T_lo))) + 1);
+  const double step = std::log(T_hi / T_lo) / (n - 1);
+  for (int i = 0; i < n; ++i) bank.tau_s.push_back(T_lo * std::exp(step * i));
+  // Scale so that the geometric mean of the Allan deviation over the band is 0.664 B (IEEE 952
   // Table C.2).
-  const double tau_mid = std::sqrt(tau_min_s * tau_max_s);
-  double avar_unit = 0.0;
-  for (double T : bank.tau_s) avar_unit += gauss_markov_allan_variance(1.0, T, tau_mid);
+  double log_sum = 0.0;
+  const int m = 16;
+  for (int j = 0; j < m; ++j) {
+    const double tau = tau_min_s * std::pow(tau_max_s / tau_min_s, (j + 0.5) / m);
+    double avar_unit = 0.0;
+    for (double T : bank.tau_s) avar_unit += gauss_markov_allan_variance(1.0, T, tau);
+    log_sum += 0.5 * std::log(avar_unit);
+  }
   const double target = std::sqrt(2.0 * std::log(2.0) / M_PI) * bias_instability;
-  bank.sigma_each = target / std::sqrt(avar_unit);
+  bank.sigma_each = target / std::exp(log_sum / m);
   return bank;
 }
 

@@ -45,7 +45,7 @@ struct TriadErrors {
   double gm_tau_s = 3600.0;
   double rate_random_walk_density = 0.0;  ///< K: rad/s/sqrt(s) | m/s^2/sqrt(s)
   double bias_instability = 0.0;          ///< B: rad/s | m/s^2
-  double bi_tau_min_s = 1.0;              ///< band over which b_bi has a 1/f spectrum
+  double bi_tau_min_s = 1.0;  ///< averaging times over which b_bi's Allan deviation is flat
   double bi_tau_max_s = 1000.0;
 };
 
@@ -81,7 +81,8 @@ const std::vector<std::string>& imu_grade_names();
 /// The filter model that matches the simulator's white noise and Gauss-Markov terms exactly.
 filter::ImuErrorModel matching_filter_model(const ImuErrorSpec& spec);
 
-/// Bank of Gauss-Markov processes approximating a 1/f bias over [tau_min, tau_max].
+/// Bank of Gauss-Markov processes whose Allan deviation is 0.664 B (within 3 %) for tau in
+/// [tau_min, tau_max].
 struct FlickerBank {
   std::vector<double> tau_s;
   double sigma_each = 0.0;  ///< steady-state sigma of every member
