@@ -1,0 +1,63 @@
+#pragma once
+// Runs the project's error-state EKF on a simulated data set and scores it against the exact truth:
+// estimation errors, their normalised squares (NEES) against the filter's own covariance, and
+// position errors at the end of GNSS outages. This is what the simulator is for: real data have no
+// exact truth.
+#include <vector>
+
+#include "common/dataset.hpp"
+#include "filter/ekf.hpp"
+#include "sim/gnss_sim.hpp"
+#include "sim/rng.hpp"
+
+namespace dkf::sim {
+
+/// Estimate minus truth, in the filter's error convention (filter/error_state.hpp):
+/// dp in NED metres, dv in m/s, dtheta with C_hat = (I - [dtheta x]) C.
+struct NavError {
+  Eigen::Vector3d dp_m, dv_mps, dtheta_rad;
+};
+NavError nav_error(const NavState& estimate, const NavState& truth);
+
+struct FilterScore {
+  std::vector<double> t_s;
+  std::vector<NavError> error;
+  std::vector<Eigen::Vector3d> nees;  ///< (position, velocity, attitude), 3 degrees of freedom each
+};
+
+struct FilterCheckOptions {
+  filter::EkfOptions ekf;
+  double score_every_s = 1.0;
+  std::vector<Outage>
+      withheld;  ///< GNSS fixes in these intervals are not used (on top of the data's own gaps)
+};
+
+/// Runs the EKF from `initial` (at the reference's first epoch) over the data set; GNSS fixes are
+/// used at the IMU epoch they fall on, followed by a feedback. Scores at every score_every_s of the
+/// reference.
+FilterScore run_filter_check(const Dataset& data, const NavState& initial,
+                             const FilterCheckOptions& options);
+
+/// The truth perturbed by a draw from the filter's initial covariance (what a consistent
+/// initialisation is).
+NavState perturbed_initial_state(const NavState& truth, const filter::InitialSigmas& sigmas,
+                                 Rng& rng);
+
+/// Two-sided chi-square bounds for the average of n_runs NEES values of dof degrees of freedom at a
+/// confidence (e.g. 0.95): chi2_inv((1 -+ c) / 2, n dof) / n, Wilson-Hilferty approximation
+/// (accurate to better than 0.5 % for n dof >= 30).
+struct Band {
+  double lo, hi;
+};
+Band averaged_nees_band(int dof, int n_runs, double confidence);
+
+/// Horizontal and 3-D position error at the end of each outage of a list, for one data set.
+struct OutageResult {
+  double start_s, duration_s;
+  Eigen::Vector3d dp_end_m;  ///< NED, estimate minus truth, at the last epoch of the outage
+};
+std::vector<OutageResult> run_outage_check(const Dataset& data, const NavState& initial,
+                                           const filter::EkfOptions& ekf,
+                                           const std::vector<Outage>& outages);
+
+}  // namespace dkf::sim
