@@ -54,8 +54,10 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
   if (cell_ == CellType::Gru) {
     w.gates.colwise() += bih;
   } else {
-    w.gates.colwise() +=
-        bih + bhh;  // both bias vectors, as PyTorch keeps them (torch.nn.LSTM docs)
+    // Both bias vectors, as PyTorch keeps them (torch.nn.LSTM docs); summed into a buffer because
+    // Eigen would evaluate the sum into a fresh temporary for a column-wise update.
+    w.bias = bih + bhh;
+    w.gates.colwise() += w.bias;
   }
 
   switch (cell_) {

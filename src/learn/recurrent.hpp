@@ -21,6 +21,7 @@ struct ParamSlot {
 template <class S>
 struct LayerWork {
   int T = 0, B = 0;
+  Vec<S> bias;    ///< b_ih + b_hh (RNN, LSTM)
   Mat<S> gates;   ///< (G*H) x (T*B): gate activations in PyTorch's gate order
   Mat<S> h;       ///< H x ((T+1)*B): the initial state, then the output at each step
   Mat<S> c;       ///< LSTM: H x ((T+1)*B), cell states with the initial one first

@@ -162,20 +162,22 @@ S SequenceModel<S>::backward(const Eigen::Ref<const Mat<S>>& t) {
   VecMap<S> gb(g + off_bout_, spec_.head_size());
   gW.noalias() += dy_ * top.rightCols(n).transpose();
   gb += dy_.rowwise().sum();
-  dh_.resize(top.rows(), TB);
+  // One gradient buffer per layer, so that every buffer keeps its shape from batch to batch.
+  dh_.resize(layers_.size());
+  auto& dtop = dh_.back();
+  dtop.resize(top.rows(), TB);
   if (n == TB) {
-    dh_.noalias() = W.transpose() * dy_;
+    dtop.noalias() = W.transpose() * dy_;
   } else {
-    dh_.leftCols(TB - n).setZero();
-    dh_.rightCols(n).noalias() = W.transpose() * dy_;
+    dtop.leftCols(TB - n).setZero();
+    dtop.rightCols(n).noalias() = W.transpose() * dy_;
   }
   for (std::size_t l = layers_.size(); l-- > 0;) {
     if (l == 0) {
-      layers_[l].backward(p, g, x_, dh_, nullptr, work_[l]);
+      layers_[l].backward(p, g, x_, dh_[l], nullptr, work_[l]);
     } else {
-      dx_.resize(layers_[l].input_size(), TB);
-      layers_[l].backward(p, g, work_[l - 1].h.rightCols(TB), dh_, &dx_, work_[l]);
-      dh_.swap(dx_);
+      dh_[l - 1].resize(layers_[l].input_size(), TB);
+      layers_[l].backward(p, g, work_[l - 1].h.rightCols(TB), dh_[l], &dh_[l - 1], work_[l]);
     }
   }
   return L;

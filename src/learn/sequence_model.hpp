@@ -90,7 +90,8 @@ class SequenceModel {
 
   // Training workspace: sized on the first batch of a shape, reused afterwards.
   std::vector<LayerWork<S>> work_;
-  Mat<S> x_, y_, dy_, dh_, dx_;
+  Mat<S> x_, y_, dy_;
+  std::vector<Mat<S>> dh_;
   RecurrentState<S> zeros_, final_;
   // Streaming workspace.
   std::vector<LayerWork<S>> swork_;

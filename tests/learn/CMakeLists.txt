@@ -5,3 +5,10 @@ dkf_add_test(test_learn
 dkf_add_test(test_learn_io
   SOURCES test_model_file.cpp test_matrix_csv.cpp
   LIBS dkf_io)
+# The learn layer compiled again with Eigen's run-time allocation check armed (assertions on).
+file(GLOB DKF_LEARN_SOURCES_FOR_TEST CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/learn/*.cpp)
+dkf_add_test(test_learn_no_malloc
+  SOURCES test_no_malloc.cpp ${DKF_LEARN_SOURCES_FOR_TEST}
+  LIBS dkf_learn)
+target_compile_definitions(test_learn_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(test_learn_no_malloc PRIVATE -UNDEBUG)
