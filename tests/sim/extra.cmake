@@ -1,1 +1,1 @@
-dkf_add_test(test_simulator SOURCES test_simulator.cpp test_imu_errors.cpp test_consistency.cpp LIBS dkf_core)
+dkf_add_test(test_simulator SOURCES test_simulator.cpp test_imu_errors.cpp test_consistency.cpp test_allan.cpp LIBS dkf_core)
