@@ -28,6 +28,10 @@ struct GnssFix {
   double lon_rad = 0.0;
   double h_m = 0.0;
   Eigen::Vector3d sigma_ned_m = Eigen::Vector3d::Constant(1.0);
+  /// Velocity (NED, m/s) when the receiver gives one (Doppler), with its standard deviation; sigma 0 = none.
+  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_v_mps = Eigen::Vector3d::Zero();
+  bool has_velocity() const { return sigma_v_mps.minCoeff() > 0.0; }
 };
 
 }  // namespace dkf

@@ -32,7 +32,7 @@ void Ekf::predict(const ImuIncrement& raw) {
   const DiscreteModel d = discretize(F, opt_.imu, raw.dt_s);
   ins_.propagate(inc);
   dx_ = d.Phi * dx_;
-  P_ = d.Phi * P_ * d.Phi.transpose() + d.Qd;  // Eq. 14
+  propagate_covariance(P_, d);  // Eq. 14
 }
 
 template <int M>

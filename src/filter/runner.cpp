@@ -133,6 +133,7 @@ const EpochRecord& FilterRunner::step() {
       rec_.gnss_rejected = !r.accepted;
       if (r.accepted) ++stats_.gnss_used;
       else ++stats_.gnss_rejected;
+      if (opt_.gnss_velocity && fix.has_velocity()) ekf_.update_velocity(fix.v_n, fix.sigma_v_mps);
       rec_.dx_posterior = ekf_.error_state();
       ekf_.feedback();
     }

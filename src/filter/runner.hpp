@@ -29,6 +29,8 @@ struct RunOptions {
   double gyro_lag_s = 0.0;
   /// Interval used to sub-step an interpolated gap (the data's median interval; set by make_runner).
   double nominal_dt_s = 0.01;
+  /// Also update with the fix's velocity when it has one (the paper uses positions only, Eq. A3).
+  bool gnss_velocity = false;
   /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.
   double gnss_time_tolerance_s = 0.02;
 };

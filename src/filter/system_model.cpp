@@ -84,25 +84,55 @@ Eigen::Matrix<double, kStates, 12> noise_input(const NavState& nav) {
 }
 
 DiscreteModel discretize(const Mat15& F, const ImuErrorModel& model, double dt_s) {
+  // F = [Fa Fb; 0 Fd] with Fd diagonal (Gauss-Markov), so (F dt)^2 = [Fa^2  Fa Fb + Fb Fd; 0  Fd^2] dt^2.
   DiscreteModel d;
-  const Mat15 Fdt = F * dt_s;
-  d.Phi = Mat15::Identity() + Fdt + 0.5 * Fdt * Fdt;
+  const Eigen::Matrix<double, 9, 9> Fa = F.topLeftCorner<9, 9>() * dt_s;
+  const Eigen::Matrix<double, 9, 6> Fb = F.topRightCorner<9, 6>() * dt_s;
+  const Eigen::Matrix<double, 6, 1> fd = F.bottomRightCorner<6, 6>().diagonal() * dt_s;
+  d.Phi.setIdentity();
+  d.Phi.topLeftCorner<9, 9>() += Fa + 0.5 * Fa * Fa;
+  d.Phi.topRightCorner<9, 6>() = Fb + 0.5 * (Fa * Fb + Fb * fd.asDiagonal());
+  d.Phi.bottomLeftCorner<6, 9>().setZero();
   const double ea = std::exp(-dt_s / model.acc_bias_tau_s), eg = std::exp(-dt_s / model.gyro_bias_tau_s);
   d.Phi.block<3, 3>(kBa, kBa) = ea * Matrix3d::Identity();
   d.Phi.block<3, 3>(kBg, kBg) = eg * Matrix3d::Identity();
 
-  // G Qc G' written out: the white noises are isotropic, so C_bn diag(q) C_bn' = q I.
-  Mat15 GQG = Mat15::Zero();
+  // Trapezoidal Qd = (Phi G Qc G' Phi' + G Qc G') dt / 2. The white noises are isotropic, so
+  // G Qc G' = q_a I on dv and q_g I on dtheta, and Phi G Qc G' Phi' = q_a Phi_v Phi_v' + q_g Phi_a Phi_a'
+  // with Phi_v, Phi_a the velocity and attitude columns (zero in the bias rows).
   const double q_a = model.vrw_mps_per_sqrt_s * model.vrw_mps_per_sqrt_s;
   const double q_g = model.arw_rad_per_sqrt_s * model.arw_rad_per_sqrt_s;
-  GQG.block<3, 3>(kVel, kVel) = q_a * Matrix3d::Identity();
-  GQG.block<3, 3>(kAtt, kAtt) = q_g * Matrix3d::Identity();
-  d.Qd = 0.5 * dt_s * (d.Phi * GQG * d.Phi.transpose() + GQG);
+  const Eigen::Matrix<double, 9, 3> Pv = d.Phi.block<9, 3>(0, kVel);
+  const Eigen::Matrix<double, 9, 3> Pa = d.Phi.block<9, 3>(0, kAtt);
+  d.Qd.setZero();
+  d.Qd.topLeftCorner<9, 9>() = 0.5 * dt_s * (q_a * Pv * Pv.transpose() + q_g * Pa * Pa.transpose());
+  d.Qd.block<3, 3>(kVel, kVel).diagonal().array() += 0.5 * dt_s * q_a;
+  d.Qd.block<3, 3>(kAtt, kAtt).diagonal().array() += 0.5 * dt_s * q_g;
+  // The biases' own driving noise, exact for a first-order Gauss-Markov process over dt.
   const double sa2 = model.acc_bias_sigma_mps2 * model.acc_bias_sigma_mps2;
   const double sg2 = model.gyro_bias_sigma_radps * model.gyro_bias_sigma_radps;
   d.Qd.block<3, 3>(kBa, kBa) = sa2 * (1.0 - ea * ea) * Matrix3d::Identity();
   d.Qd.block<3, 3>(kBg, kBg) = sg2 * (1.0 - eg * eg) * Matrix3d::Identity();
   return d;
+}
+
+void propagate_covariance(Mat15& P, const DiscreteModel& d) {
+  // Phi = [A B; 0 D], D diagonal; P = [P11 P12; P12' P22].
+  const Eigen::Matrix<double, 9, 9> A = d.Phi.topLeftCorner<9, 9>();
+  const Eigen::Matrix<double, 9, 6> B = d.Phi.topRightCorner<9, 6>();
+  const Eigen::Matrix<double, 6, 1> D = d.Phi.bottomRightCorner<6, 6>().diagonal();
+  const Eigen::Matrix<double, 9, 9> P11 = P.topLeftCorner<9, 9>();
+  const Eigen::Matrix<double, 9, 6> P12 = P.topRightCorner<9, 6>();
+  const Eigen::Matrix<double, 6, 6> P22 = P.bottomRightCorner<6, 6>();
+  const Eigen::Matrix<double, 9, 9> M = A * P11 + B * P12.transpose();
+  const Eigen::Matrix<double, 9, 6> N = A * P12 + B * P22;
+  const Eigen::Matrix<double, 9, 9> TL = M * A.transpose() + N * B.transpose();
+  const Eigen::Matrix<double, 9, 6> TR = N * D.asDiagonal();
+  P.topLeftCorner<9, 9>() = 0.5 * (TL + TL.transpose());
+  P.topRightCorner<9, 6>() = TR;
+  P.bottomLeftCorner<6, 9>() = TR.transpose();
+  P.bottomRightCorner<6, 6>() = D.asDiagonal() * P22 * D.asDiagonal();
+  P += d.Qd;
 }
 
 }  // namespace dkf::filter

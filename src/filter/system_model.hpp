@@ -28,4 +28,9 @@ struct DiscreteModel {
 /// the bias statistics do not depend on the sample interval.
 DiscreteModel discretize(const Mat15& F, const ImuErrorModel& model, double dt_s);
 
+/// P <- Phi P Phi' + Qd (Eq. 14), using the structure of this model: the bias rows of Phi are diagonal
+/// (exp(-dt / tau)). Written out by blocks because Eigen cannot vectorise a 15 x 15 product (225 is odd) and
+/// the dense form costs 2 x 15^3 multiplications per IMU epoch; this one costs about half.
+void propagate_covariance(Mat15& P, const DiscreteModel& d);
+
 }  // namespace dkf::filter

@@ -120,7 +120,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
 
   if (const auto d = root["data"]) {
     r.require_map(d, "data");
-    r.check_keys(d, "data.", {"format", "path", "gnss_rate_hz", "gnss_sigma_m", "use_data_sigma", "vertical_factor"});
+    r.check_keys(d, "data.", {"format", "path", "gnss_rate_hz", "gnss_sigma_m", "gnss_sigma_v_mps", "use_data_sigma",
+                              "vertical_factor"});
     if (d["format"]) {
       c.data.format = r.text(d["format"], "data.format");
       if (c.data.format != "kitti_oxts" && c.data.format != "kitti_csv" && c.data.format != "dkf_csv")
@@ -130,6 +131,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (d["path"]) c.data.path = r.text(d["path"], "data.path");
     if (d["gnss_rate_hz"]) c.data.kitti.gnss_rate_hz = r.non_negative(d["gnss_rate_hz"], "data.gnss_rate_hz");
     if (d["gnss_sigma_m"]) c.data.kitti.gnss_sigma_m = r.vec3(d["gnss_sigma_m"], "data.gnss_sigma_m", true);
+    if (d["gnss_sigma_v_mps"]) c.data.kitti.gnss_sigma_v_mps = r.vec3(d["gnss_sigma_v_mps"], "data.gnss_sigma_v_mps", true);
     if (d["use_data_sigma"]) c.data.kitti.use_pos_accuracy = r.boolean(d["use_data_sigma"], "data.use_data_sigma");
     if (d["vertical_factor"]) c.data.kitti.vertical_factor = r.positive(d["vertical_factor"], "data.vertical_factor");
   }
@@ -153,7 +155,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     r.require_map(f, "filter");
     r.check_keys(f, "filter.", {"lever_arm_m", "init_sigma_pos_m", "init_sigma_vel_mps", "init_sigma_att_deg",
                                 "innovation_gate_chi2", "max_imu_gap_s", "gap_accel_sigma_mps2", "gap_rate_sigma_dps",
-                                "gnss_time_tolerance_s"});
+                                "gnss_time_tolerance_s", "gnss_velocity"});
     auto& e = c.run.ekf;
     if (f["lever_arm_m"]) e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", false);
     if (f["init_sigma_pos_m"]) e.initial.pos_m = r.vec3(f["init_sigma_pos_m"], "filter.init_sigma_pos_m", true);
@@ -163,6 +165,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (f["innovation_gate_chi2"]) e.innovation_gate_chi2 = r.non_negative(f["innovation_gate_chi2"], "filter.innovation_gate_chi2");
     if (f["max_imu_gap_s"]) c.run.max_imu_gap_s = r.positive(f["max_imu_gap_s"], "filter.max_imu_gap_s");
     if (f["gap_accel_sigma_mps2"]) c.run.gap_accel_sigma_mps2 = r.positive(f["gap_accel_sigma_mps2"], "filter.gap_accel_sigma_mps2");
+    if (f["gnss_velocity"]) c.run.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");
     if (f["gap_rate_sigma_dps"])
       c.run.gap_rate_sigma_radps = r.positive(f["gap_rate_sigma_dps"], "filter.gap_rate_sigma_dps") * units::kDegToRad;
     if (f["gnss_time_tolerance_s"]) c.run.gnss_time_tolerance_s = r.positive(f["gnss_time_tolerance_s"], "filter.gnss_time_tolerance_s");

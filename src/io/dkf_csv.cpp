@@ -25,10 +25,18 @@ void write_dataset_csv(const Dataset& ds, const fs::path& dir) {
                        s.gyro_b.z(), s.accel_b.x(), s.accel_b.y(), s.accel_b.z());
   write_file_atomic(dir / "imu.csv", imu);
 
-  std::string gnss = fmt::format("# dkf gnss.csv: {}\nt_s,lat_deg,lon_deg,h_m,sigma_n_m,sigma_e_m,sigma_d_m\n", ds.name);
-  for (const auto& f : ds.gnss)
-    gnss += fmt::format("{:.9f},{:.15f},{:.15f},{:.6f},{:.6g},{:.6g},{:.6g}\n", f.t_s, f.lat_rad * kRadToDeg,
+  bool with_velocity = false;
+  for (const auto& f : ds.gnss) with_velocity = with_velocity || f.has_velocity();
+  std::string gnss = fmt::format("# dkf gnss.csv: {}\nt_s,lat_deg,lon_deg,h_m,sigma_n_m,sigma_e_m,sigma_d_m{}\n", ds.name,
+                                 with_velocity ? ",vn_mps,ve_mps,vd_mps,sigma_vn_mps,sigma_ve_mps,sigma_vd_mps" : "");
+  for (const auto& f : ds.gnss) {
+    gnss += fmt::format("{:.9f},{:.15f},{:.15f},{:.6f},{:.6g},{:.6g},{:.6g}", f.t_s, f.lat_rad * kRadToDeg,
                         f.lon_rad * kRadToDeg, f.h_m, f.sigma_ned_m.x(), f.sigma_ned_m.y(), f.sigma_ned_m.z());
+    if (with_velocity)
+      gnss += fmt::format(",{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g}", f.v_n.x(), f.v_n.y(), f.v_n.z(),
+                          f.sigma_v_mps.x(), f.sigma_v_mps.y(), f.sigma_v_mps.z());
+    gnss += "\n";
+  }
   write_file_atomic(dir / "gnss.csv", gnss);
 
   if (!ds.reference.empty()) {
@@ -89,6 +97,12 @@ std::vector<GnssFix> read_gnss_csv(const fs::path& file) {
     f.h_m = check_height(r[ch], loc);
     f.sigma_ned_m = Vector3d(check_sigma(r[sn], loc, "sigma_n_m"), check_sigma(r[se], loc, "sigma_e_m"),
                              check_sigma(r[sd], loc, "sigma_d_m"));
+    if (t.has("vn_mps")) {
+      f.v_n = Vector3d(r[t.col("vn_mps")], r[t.col("ve_mps")], r[t.col("vd_mps")]);
+      f.sigma_v_mps = Vector3d(check_sigma(r[t.col("sigma_vn_mps")], loc, "sigma_vn_mps"),
+                               check_sigma(r[t.col("sigma_ve_mps")], loc, "sigma_ve_mps"),
+                               check_sigma(r[t.col("sigma_vd_mps")], loc, "sigma_vd_mps"));
+    }
     if (!out.empty() && f.t_s <= out.back().t_s)
       fail(loc, fmt::format("time {} s is not after the previous fix ({} s)", f.t_s, out.back().t_s));
     out.push_back(f);

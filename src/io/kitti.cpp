@@ -161,6 +161,13 @@ Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
       const double s_h = std::max(v[23], opt.gnss_sigma_m.x());
       f.sigma_ned_m = Vector3d(s_h, s_h, std::max(opt.vertical_factor * v[23], opt.gnss_sigma_m.z()));
     }
+    f.v_n = ref.v_n;
+    f.sigma_v_mps = opt.gnss_sigma_v_mps;
+    if (opt.use_pos_accuracy) {
+      if (!(v[24] >= 0.0)) fail(loc, fmt::format("vel_accuracy {} must not be negative", v[24]));
+      const double s_v = std::max(v[24], opt.gnss_sigma_v_mps.x());
+      f.sigma_v_mps = Vector3d(s_v, s_v, std::max(opt.vertical_factor * v[24], opt.gnss_sigma_v_mps.z()));
+    }
     ds.gnss.push_back(f);
   }
   // A data/ file beyond the timestamps would be silently ignored otherwise.
@@ -210,6 +217,8 @@ Dataset read_kitti_csv(const fs::path& file, const KittiOptions& opt) {
       f.lon_rad = ref.lon_rad;
       f.h_m = ref.h_m;
       f.sigma_ned_m = opt.gnss_sigma_m;
+      f.v_n = ref.v_n;
+      f.sigma_v_mps = opt.gnss_sigma_v_mps;
       ds.gnss.push_back(f);
       next_gnss_t = (next_gnss_t < -1e299 ? time : next_gnss_t) + gnss_dt;
       if (next_gnss_t < time - 1e-3) next_gnss_t = time + gnss_dt;  // after a gap, restart the grid

@@ -22,6 +22,9 @@ struct KittiOptions {
   bool use_pos_accuracy = true;
   /// Vertical sigma as a multiple of pos_accuracy (it is a horizontal figure).
   double vertical_factor = 2.0;
+  /// Velocity fixes: the OXTS velocity with vel_accuracy (sync folders; floored by gnss_sigma_v_mps) or
+  /// gnss_sigma_v_mps (CSV). Used by the filter only when filter.gnss_velocity is on.
+  Eigen::Vector3d gnss_sigma_v_mps = Eigen::Vector3d(0.05, 0.05, 0.1);
   /// GNSS rate taken from the stream (the CSV has a position every 10 ms); 0 keeps every record.
   double gnss_rate_hz = 10.0;
 };

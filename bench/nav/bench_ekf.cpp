@@ -1,0 +1,99 @@
+// Speed of the navigation core. Targets (issue 2): one IMU epoch of mechanization plus covariance prediction
+// under 2 us; the whole 100 Hz KITTI drive 2011_10_03_drive_0034 under 0.3 s without writing outputs.
+// Run: build/bench/bench_nav --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "common/units.hpp"
+#include "eval/ekf_job.hpp"
+#include "filter/ekf.hpp"
+#include "filter/system_model.hpp"
+#include "ins/strapdown.hpp"
+#include "io/kitti.hpp"
+
+using namespace dkf;
+
+namespace {
+
+NavState start() {
+  NavState s;
+  s.lat_rad = 48.98 * units::kDegToRad;
+  s.lon_rad = 8.47 * units::kDegToRad;
+  s.h_m = 120.0;
+  s.v_n = Vector3d(10.0, 5.0, 0.1);
+  s.q_bn = Quaterniond(dcm_from_euler(Vector3d(0.01, -0.02, 0.5)));
+  return s;
+}
+
+filter::EkfOptions options() {
+  filter::EkfOptions o;
+  o.imu = filter::ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600.0, 3600.0);
+  return o;
+}
+
+ImuIncrement increment(int i) {
+  const double dt = 0.01;
+  return {i * dt, dt, Vector3d(1e-4, -2e-4, 3e-3) * (1.0 + 1e-3 * (i % 7)), Vector3d(0.02, 0.01, -0.0981)};
+}
+
+}  // namespace
+
+static void BM_Mechanization(benchmark::State& state) {
+  ins::Strapdown ins(start());
+  int i = 0;
+  for (auto _ : state) {
+    ins.propagate(increment(++i));
+    benchmark::DoNotOptimize(ins.state());
+  }
+}
+BENCHMARK(BM_Mechanization);
+
+static void BM_EkfPredict_MechanizationPlusCovariance(benchmark::State& state) {
+  filter::Ekf ekf(start(), options());
+  int i = 0;
+  for (auto _ : state) {
+    ekf.predict(increment(++i));
+    benchmark::DoNotOptimize(ekf.covariance());
+  }
+}
+BENCHMARK(BM_EkfPredict_MechanizationPlusCovariance);
+
+static void BM_ErrorDynamicsAndDiscretize(benchmark::State& state) {
+  const NavState s = start();
+  const auto o = options();
+  for (auto _ : state) {
+    const auto F = filter::error_dynamics(s, Vector3d(0.1, 0.2, -9.8), o.imu);
+    benchmark::DoNotOptimize(filter::discretize(F, o.imu, 0.01));
+  }
+}
+BENCHMARK(BM_ErrorDynamicsAndDiscretize);
+
+static void BM_GnssPositionUpdateAndFeedback(benchmark::State& state) {
+  filter::Ekf ekf(start(), options());
+  GnssFix f;
+  f.lat_rad = ekf.nav().lat_rad + 1e-8;
+  f.lon_rad = ekf.nav().lon_rad;
+  f.h_m = ekf.nav().h_m;
+  f.sigma_ned_m = Vector3d(0.3, 0.3, 0.6);
+  const filter::Mat15 P0 = ekf.covariance();
+  for (auto _ : state) {
+    ekf.set_covariance(P0);
+    benchmark::DoNotOptimize(ekf.update_position(f));
+    ekf.feedback();
+  }
+}
+BENCHMARK(BM_GnssPositionUpdateAndFeedback);
+
+static void BM_WholeDrive_0034_100Hz(benchmark::State& state) {
+  io::KittiOptions ko;
+  const Dataset ds = io::read_kitti_csv(std::string(DKF_SOURCE_DIR) + "/data/kitti/extract_100hz/2011_10_03_drive_0034_extract.csv", ko);
+  filter::RunOptions opt;
+  opt.ekf = options();
+  for (auto _ : state) {
+    filter::TimeReport rep;
+    filter::FilterRunner r = eval::make_runner(ds, opt, rep);
+    while (!r.done()) r.step();
+    benchmark::DoNotOptimize(r.last());
+  }
+  state.counters["epochs"] = static_cast<double>(ds.imu.size());
+}
+BENCHMARK(BM_WholeDrive_0034_100Hz)->Unit(benchmark::kMillisecond);
