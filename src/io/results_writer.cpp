@@ -95,13 +95,14 @@ nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
   const auto& t = r.time_report;
   nlohmann::json ev = nlohmann::json::array();
   for (const auto& e : t.events) {
-    const char* k = e.kind == filter::TimeEvent::Kind::kGap ? "gap"
-                    : e.kind == filter::TimeEvent::Kind::kBackward ? "backward"
-                                                                   : "duplicate";
+    const char* k = e.kind == filter::TimeEvent::Kind::kGap        ? "gap"
+                    : e.kind == filter::TimeEvent::Kind::kBackward  ? "backward"
+                    : e.kind == filter::TimeEvent::Kind::kSynthetic ? "synthetic"
+                                                                    : "duplicate";
     ev.push_back({{"kind", k}, {"record", e.index}, {"t_s", e.t_s}, {"dt_s", e.dt_s}});
   }
   j["imu_time"] = {{"records", t.input_records}, {"kept", t.kept_records}, {"backward_dropped", t.backward},
-                   {"duplicate_dropped", t.duplicate}, {"gaps", t.gaps}, {"longest_gap_s", t.longest_gap_s},
+                   {"duplicate_dropped", t.duplicate}, {"synthetic_dropped", t.synthetic}, {"gaps", t.gaps}, {"longest_gap_s", t.longest_gap_s},
                    {"median_dt_s", t.median_dt_s}, {"events", ev}};
   nlohmann::json gaps = nlohmann::json::array();
   for (const auto& g : r.stats.gaps) gaps.push_back({{"t_s", g.t_s}, {"length_s", g.length_s}});
@@ -127,9 +128,11 @@ std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
   s += fmt::format("# {} on {}\n\n", d.filter_name, d.dataset);
   if (!d.config_file.empty()) s += fmt::format("Configuration: `{}`\n\n", d.config_file);
   const auto& t = r.time_report;
-  s += fmt::format("- IMU records: {} read, {} used ({} backward and {} duplicate time tags dropped); {} gaps longer "
-                   "than the limit (longest {:.3f} s), bridged; median interval {:.4f} s\n",
-                   t.input_records, t.kept_records, t.backward, t.duplicate, t.gaps, t.longest_gap_s, t.median_dt_s);
+  s += fmt::format("- IMU records: {} read, {} used ({} backward and {} duplicate time tags, {} interpolated "
+                   "(synthetic) records dropped); {} gaps longer than the limit (longest {:.3f} s), bridged; median "
+                   "interval {:.4f} s\n",
+                   t.input_records, t.kept_records, t.backward, t.duplicate, t.synthetic, t.gaps, t.longest_gap_s,
+                   t.median_dt_s);
   s += fmt::format("- GNSS fixes: {} due, {} used, {} rejected by the innovation gate, {} hidden by outages\n",
                    r.stats.gnss_due, r.stats.gnss_used, r.stats.gnss_rejected, r.stats.gnss_hidden);
   s += fmt::format("- Position RMSE against the reference with GNSS: {:.3f} m horizontal, {:.3f} m 3D\n",
