@@ -23,7 +23,8 @@ class Yaml {
  public:
   explicit Yaml(std::string source) : source_(std::move(source)) {}
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
+                         const std::string& msg) const {
     const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
     if (line > 0) throw InputError(fmt::format("{}:{}: {}: {}", source_, line, key, msg));
     throw InputError(fmt::format("{}: {}: {}", source_, key, msg));
@@ -33,7 +34,8 @@ class Yaml {
   void map(const YAML::Node& n, const std::string& key) const {
     if (!n.IsMap()) fail(n, key, "expected a mapping of keys");
   }
-  void keys(const YAML::Node& n, const std::string& path, const std::set<std::string>& allowed) const {
+  void keys(const YAML::Node& n, const std::string& path,
+            const std::set<std::string>& allowed) const {
     map(n, path.empty() ? "(top level)" : path);
     for (const auto& kv : n) {
       const std::string k = kv.first.as<std::string>();
@@ -44,7 +46,9 @@ class Yaml {
       }
     }
   }
-  static std::string join(const std::string& path, const std::string& k) { return path.empty() ? k : path + "." + k; }
+  static std::string join(const std::string& path, const std::string& k) {
+    return path.empty() ? k : path + "." + k;
+  }
 
   double number(const YAML::Node& n, const std::string& key) const {
     if (!n.IsScalar()) fail(n, key, "expected a number");
@@ -92,7 +96,8 @@ class Yaml {
   /// Non-negative integer.
   std::uint64_t count(const YAML::Node& n, const std::string& key) const {
     const double v = non_negative(n, key);
-    if (v != std::floor(v) || v > 9.0e15) fail(n, key, fmt::format("expected a whole number, got {}", n.Scalar()));
+    if (v != std::floor(v) || v > 9.0e15)
+      fail(n, key, fmt::format("expected a whole number, got {}", n.Scalar()));
     return static_cast<std::uint64_t>(v);
   }
 
@@ -103,7 +108,8 @@ class Yaml {
 YAML::Node load_yaml(const std::string& text, const std::string& source) {
   try {
     YAML::Node root = YAML::Load(text);
-    if (!root.IsDefined() || root.IsNull()) throw InputError(fmt::format("{}: the file is empty", source));
+    if (!root.IsDefined() || root.IsNull())
+      throw InputError(fmt::format("{}: the file is empty", source));
     return root;
   } catch (const YAML::Exception& e) {
     throw InputError(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
@@ -112,7 +118,8 @@ YAML::Node load_yaml(const std::string& text, const std::string& source) {
 
 Segment parse_segment(const Yaml& y, const YAML::Node& item, const std::string& path) {
   if (!item.IsMap() || item.size() != 1)
-    y.fail(item, path, "expected one segment: a mapping with one key (accelerate, cruise, turn, stop, climb)");
+    y.fail(item, path,
+           "expected one segment: a mapping with one key (accelerate, cruise, turn, stop, climb)");
   const std::string type = item.begin()->first.as<std::string>();
   const YAML::Node p = item.begin()->second;
   const std::string at = path + "." + type;
@@ -154,18 +161,22 @@ Segment parse_segment(const Yaml& y, const YAML::Node& item, const std::string& 
     if (has("dwell_s")) s.dwell_s = y.non_negative(get("dwell_s"), at + ".dwell_s");
   } else if (type == "climb") {
     y.keys(p, at, {"height_m", "duration_s", "ramp_s"});
-    if (!has("height_m") || !has("duration_s")) y.fail(p, at, "height_m and duration_s are required");
+    if (!has("height_m") || !has("duration_s"))
+      y.fail(p, at, "height_m and duration_s are required");
     s.type = Segment::Type::kClimb;
     s.height_m = y.number(get("height_m"), at + ".height_m");
     s.duration_s = y.positive(get("duration_s"), at + ".duration_s");
-    s.ramp_s = has("ramp_s") ? y.non_negative(get("ramp_s"), at + ".ramp_s") : std::min(2.0, 0.25 * s.duration_s);
+    s.ramp_s = has("ramp_s") ? y.non_negative(get("ramp_s"), at + ".ramp_s")
+                             : std::min(2.0, 0.25 * s.duration_s);
   } else {
-    y.fail(item.begin()->first, path, fmt::format("unknown segment type '{}' (accelerate, cruise, turn, stop, climb)", type));
+    y.fail(item.begin()->first, path,
+           fmt::format("unknown segment type '{}' (accelerate, cruise, turn, stop, climb)", type));
   }
   return s;
 }
 
-sim::MotionProfile parse_profile_node(const Yaml& y, const YAML::Node& root, const std::string& path) {
+sim::MotionProfile parse_profile_node(const Yaml& y, const YAML::Node& root,
+                                      const std::string& path) {
   y.keys(root, path, {"name", "start", "segments", "repeat"});
   sim::MotionProfile prof;
   if (root["name"]) prof.name = y.text(root["name"], Yaml::join(path, "name"));
@@ -176,9 +187,12 @@ sim::MotionProfile parse_profile_node(const Yaml& y, const YAML::Node& root, con
   for (const char* k : {"lat_deg", "lon_deg", "h_m"})
     if (!st[k]) y.fail(st, sp, fmt::format("{} is required", k));
   const double lat = y.number(st["lat_deg"], sp + ".lat_deg");
-  if (std::abs(lat) > 89.0) y.fail(st["lat_deg"], sp + ".lat_deg", "must be within +-89 deg (NED is singular at the poles)");
+  if (std::abs(lat) > 89.0)
+    y.fail(st["lat_deg"], sp + ".lat_deg",
+           "must be within +-89 deg (NED is singular at the poles)");
   const double lon = y.number(st["lon_deg"], sp + ".lon_deg");
-  if (lon < -180.0 || lon > 360.0) y.fail(st["lon_deg"], sp + ".lon_deg", "must be within [-180, 360] deg");
+  if (lon < -180.0 || lon > 360.0)
+    y.fail(st["lon_deg"], sp + ".lon_deg", "must be within [-180, 360] deg");
   prof.start.lat_rad = lat * kDeg;
   prof.start.lon_rad = lon * kDeg;
   prof.start.h_m = y.number(st["h_m"], sp + ".h_m");
@@ -187,7 +201,8 @@ sim::MotionProfile parse_profile_node(const Yaml& y, const YAML::Node& root, con
 
   const std::string gp = Yaml::join(path, "segments");
   const YAML::Node segs = root["segments"];
-  if (!segs || !segs.IsSequence() || segs.size() == 0) y.fail(segs ? segs : root, gp, "expected a non-empty list of segments");
+  if (!segs || !segs.IsSequence() || segs.size() == 0)
+    y.fail(segs ? segs : root, gp, "expected a non-empty list of segments");
   std::uint64_t repeat = 1;
   if (root["repeat"]) {
     repeat = y.count(root["repeat"], Yaml::join(path, "repeat"));
@@ -197,7 +212,8 @@ sim::MotionProfile parse_profile_node(const Yaml& y, const YAML::Node& root, con
   std::vector<std::string> paths;
   for (std::uint64_t r = 0; r < repeat; ++r) {
     for (std::size_t i = 0; i < segs.size(); ++i) {
-      const std::string at = fmt::format("{}[{}]", gp, i) + (repeat > 1 ? fmt::format(" (repeat {})", r + 1) : "");
+      const std::string at =
+          fmt::format("{}[{}]", gp, i) + (repeat > 1 ? fmt::format(" (repeat {})", r + 1) : "");
       prof.segments.push_back(parse_segment(y, segs[i], at));
       nodes.push_back(segs[i]);
       paths.push_back(at);
@@ -216,15 +232,17 @@ sim::MotionProfile parse_profile_node(const Yaml& y, const YAML::Node& root, con
   return prof;
 }
 
-void parse_triad(const Yaml& y, const YAML::Node& n, const std::string& path, bool gyro, sim::TriadDatasheet& d) {
+void parse_triad(const Yaml& y, const YAML::Node& n, const std::string& path, bool gyro,
+                 sim::TriadDatasheet& d) {
   // Key names carry the field's units; gyro and accelerometer differ in the unit of each term.
   const std::string bias = gyro ? "bias_deg_h" : "bias_mg";
   const std::string white = gyro ? "arw_deg_sqrt_h" : "vrw_mps_sqrt_h";
   const std::string gm = gyro ? "gm_sigma_deg_h" : "gm_sigma_mg";
   const std::string rrw = gyro ? "rrw_deg_h_sqrt_h" : "acc_rw_mps_h_sqrt_h";
   const std::string bi = gyro ? "bias_instability_deg_h" : "bias_instability_mg";
-  y.keys(n, path, {bias, "scale_factor_ppm", "misalignment_mrad", white, gm, "gm_tau_s", rrw, bi, "bi_tau_min_s",
-                   "bi_tau_max_s"});
+  y.keys(n, path,
+         {bias, "scale_factor_ppm", "misalignment_mrad", white, gm, "gm_tau_s", rrw, bi,
+          "bi_tau_min_s", "bi_tau_max_s"});
   auto set = [&](const std::string& k, double& v) {
     if (n[k]) v = y.non_negative(n[k], path + "." + k);
   };
@@ -247,9 +265,12 @@ void parse_imu(const Yaml& y, const YAML::Node& n, sim::SimConfig& c) {
   if (n["rate_hz"]) c.imu_rate_hz = y.positive(n["rate_hz"], "imu.rate_hz");
   if (n["output"]) {
     const std::string o = y.text(n["output"], "imu.output");
-    if (o == "increments") c.imu_kind = ImuSample::Kind::kIncrement;
-    else if (o == "rates") c.imu_kind = ImuSample::Kind::kRate;
-    else y.fail(n["output"], "imu.output", fmt::format("expected increments or rates, got '{}'", o));
+    if (o == "increments")
+      c.imu_kind = ImuSample::Kind::kIncrement;
+    else if (o == "rates")
+      c.imu_kind = ImuSample::Kind::kRate;
+    else
+      y.fail(n["output"], "imu.output", fmt::format("expected increments or rates, got '{}'", o));
   }
   sim::ImuErrorSpec spec;  // all zero: error-free unless a grade or terms are given
   if (n["grade"]) {
@@ -260,7 +281,8 @@ void parse_imu(const Yaml& y, const YAML::Node& n, sim::SimConfig& c) {
       y.fail(n["grade"], "imu.grade", fmt::format("unknown grade '{}' (known: {})", g, list));
     }
   }
-  sim::TriadDatasheet g = sim::gyro_to_datasheet(spec.gyro), a = sim::accel_to_datasheet(spec.accel);
+  sim::TriadDatasheet g = sim::gyro_to_datasheet(spec.gyro),
+                      a = sim::accel_to_datasheet(spec.accel);
   if (n["gyro"]) parse_triad(y, n["gyro"], "imu.gyro", true, g);
   if (n["accel"]) parse_triad(y, n["accel"], "imu.accel", false, a);
   c.imu.gyro = sim::gyro_from_datasheet(g);
@@ -268,31 +290,52 @@ void parse_imu(const Yaml& y, const YAML::Node& n, sim::SimConfig& c) {
 }
 
 void parse_thermal(const Yaml& y, const YAML::Node& n, sim::ThermalSpec& t) {
-  const std::set<std::string> allowed{"enabled", "sensitivity", "ambient_C", "warmup_rise_K", "warmup_tau_s",
-                                      "time_since_power_on_s", "drift_amplitude_K", "drift_period_min_s",
-                                      "drift_period_max_s", "hysteresis_K", "reference_C", "gyro_c1_deg_h_per_K",
-                                      "gyro_c2_deg_h_per_K2", "gyro_c3_deg_h_per_K3",
-                                      "gyro_gradient_deg_h_per_K_per_min", "acc_c1_mg_per_K", "acc_c2_mg_per_K2",
-                                      "acc_c3_mg_per_K3", "acc_gradient_mg_per_K_per_min"};
+  const std::set<std::string> allowed{"enabled",
+                                      "sensitivity",
+                                      "ambient_C",
+                                      "warmup_rise_K",
+                                      "warmup_tau_s",
+                                      "time_since_power_on_s",
+                                      "drift_amplitude_K",
+                                      "drift_period_min_s",
+                                      "drift_period_max_s",
+                                      "hysteresis_K",
+                                      "reference_C",
+                                      "gyro_c1_deg_h_per_K",
+                                      "gyro_c2_deg_h_per_K2",
+                                      "gyro_c3_deg_h_per_K3",
+                                      "gyro_gradient_deg_h_per_K_per_min",
+                                      "acc_c1_mg_per_K",
+                                      "acc_c2_mg_per_K2",
+                                      "acc_c3_mg_per_K3",
+                                      "acc_gradient_mg_per_K_per_min"};
   y.keys(n, "thermal", allowed);
   t.enabled = true;
   if (n["sensitivity"]) {
     const std::string s = y.text(n["sensitivity"], "thermal.sensitivity");
-    if (s != "industrial_mems") y.fail(n["sensitivity"], "thermal.sensitivity", fmt::format("unknown '{}' (known: industrial_mems)", s));
+    if (s != "industrial_mems")
+      y.fail(n["sensitivity"], "thermal.sensitivity",
+             fmt::format("unknown '{}' (known: industrial_mems)", s));
     t = sim::industrial_mems_thermal();
   }
   if (n["enabled"]) t.enabled = y.boolean(n["enabled"], "thermal.enabled");
   auto num = [&](const char* k, double& v, bool pos) {
-    if (n[k]) v = pos ? y.positive(n[k], std::string("thermal.") + k) : y.number(n[k], std::string("thermal.") + k);
+    if (n[k])
+      v = pos ? y.positive(n[k], std::string("thermal.") + k)
+              : y.number(n[k], std::string("thermal.") + k);
   };
   num("ambient_C", t.ambient_C, false);
   num("warmup_rise_K", t.warmup_rise_K, false);
   num("warmup_tau_s", t.warmup_tau_s, true);
-  if (n["time_since_power_on_s"]) t.time_since_power_on_s = y.non_negative(n["time_since_power_on_s"], "thermal.time_since_power_on_s");
-  if (n["drift_amplitude_K"]) t.drift_amplitude_K = y.non_negative(n["drift_amplitude_K"], "thermal.drift_amplitude_K");
+  if (n["time_since_power_on_s"])
+    t.time_since_power_on_s =
+        y.non_negative(n["time_since_power_on_s"], "thermal.time_since_power_on_s");
+  if (n["drift_amplitude_K"])
+    t.drift_amplitude_K = y.non_negative(n["drift_amplitude_K"], "thermal.drift_amplitude_K");
   num("drift_period_min_s", t.drift_period_min_s, true);
   num("drift_period_max_s", t.drift_period_max_s, true);
-  if (t.drift_period_max_s < t.drift_period_min_s) y.fail(n, "thermal", "drift_period_max_s must be >= drift_period_min_s");
+  if (t.drift_period_max_s < t.drift_period_min_s)
+    y.fail(n, "thermal", "drift_period_max_s must be >= drift_period_min_s");
   if (n["hysteresis_K"]) t.hysteresis_K = y.non_negative(n["hysteresis_K"], "thermal.hysteresis_K");
   num("reference_C", t.reference_C, false);
   auto v3 = [&](const char* k, Eigen::Vector3d& v) {
@@ -314,7 +357,8 @@ void parse_gnss(const Yaml& y, const YAML::Node& n, sim::GnssSpec& g) {
   if (n["rate_hz"]) g.rate_hz = y.positive(n["rate_hz"], "gnss.rate_hz");
   if (n["sigma_ned_m"]) {
     g.sigma_ned_m = y.vec3(n["sigma_ned_m"], "gnss.sigma_ned_m", true);
-    if (!(g.sigma_ned_m.minCoeff() > 0.0)) y.fail(n["sigma_ned_m"], "gnss.sigma_ned_m", "must be positive");
+    if (!(g.sigma_ned_m.minCoeff() > 0.0))
+      y.fail(n["sigma_ned_m"], "gnss.sigma_ned_m", "must be positive");
   }
   if (n["lever_arm_b_m"]) g.lever_arm_b_m = y.vec3(n["lever_arm_b_m"], "gnss.lever_arm_b_m", false);
   if (n["outages"]) {
@@ -323,15 +367,18 @@ void parse_gnss(const Yaml& y, const YAML::Node& n, sim::GnssSpec& g) {
     for (std::size_t i = 0; i < o.size(); ++i) {
       const std::string at = fmt::format("gnss.outages[{}]", i);
       y.keys(o[i], at, {"start_s", "duration_s"});
-      if (!o[i]["start_s"] || !o[i]["duration_s"]) y.fail(o[i], at, "start_s and duration_s are required");
-      g.outages.push_back({y.non_negative(o[i]["start_s"], at + ".start_s"), y.positive(o[i]["duration_s"], at + ".duration_s")});
+      if (!o[i]["start_s"] || !o[i]["duration_s"])
+        y.fail(o[i], at, "start_s and duration_s are required");
+      g.outages.push_back({y.non_negative(o[i]["start_s"], at + ".start_s"),
+                           y.positive(o[i]["duration_s"], at + ".duration_s")});
     }
   }
 }
 
 }  // namespace
 
-sim::MotionProfile parse_motion_profile(const std::string& yaml_text, const std::string& source_name) {
+sim::MotionProfile parse_motion_profile(const std::string& yaml_text,
+                                        const std::string& source_name) {
   const Yaml y(source_name);
   return parse_profile_node(y, load_yaml(yaml_text, source_name), "");
 }
@@ -344,9 +391,10 @@ sim::SimConfig parse_sim_config(const std::string& yaml_text, const std::string&
                                 const std::filesystem::path& base_dir) {
   const Yaml y(source_name);
   const YAML::Node root = load_yaml(yaml_text, source_name);
-  y.keys(root, "", {"name", "seed", "profile", "duration_s", "imu", "thermal", "gnss"});
+  y.keys(root, "", {"name", "seed", "profile", "repeat", "duration_s", "imu", "thermal", "gnss"});
   sim::SimConfig c;
-  if (!root["profile"]) y.fail(root, "profile", "is required (a profile file or an inline profile)");
+  if (!root["profile"])
+    y.fail(root, "profile", "is required (a profile file or an inline profile)");
   const YAML::Node p = root["profile"];
   if (p.IsScalar()) {
     std::filesystem::path f = y.text(p, "profile");
@@ -358,6 +406,14 @@ sim::SimConfig parse_sim_config(const std::string& yaml_text, const std::string&
     }
   } else {
     c.profile = parse_profile_node(y, p, "profile");
+  }
+  if (root["repeat"]) {
+    // The profile's segment list driven this many times (a long drive from a short profile).
+    const std::uint64_t n = y.count(root["repeat"], "repeat");
+    if (n < 1 || n > 1000) y.fail(root["repeat"], "repeat", "must be between 1 and 1000");
+    const std::vector<sim::Segment> one = c.profile.segments;
+    for (std::uint64_t i = 1; i < n; ++i)
+      c.profile.segments.insert(c.profile.segments.end(), one.begin(), one.end());
   }
   c.name = root["name"] ? y.text(root["name"], "name") : c.profile.name;
   if (root["seed"]) c.seed = y.count(root["seed"], "seed");

@@ -89,7 +89,8 @@ Trajectory::Trajectory(const MotionProfile& profile) : start_(profile.start) {
     const Segment& s = profile.segments[i];
     const std::string w = where(i, s.type);
     auto need_positive = [&](double x, const char* what) {
-      if (!(x > 0.0) || !std::isfinite(x)) throw InputError(w + ": " + what + " must be positive");
+      if (!(x > 0.0) || !std::isfinite(x))
+        throw SegmentError(i, w + ": " + what + " must be positive");
     };
     segment_start_s_.push_back(t);
     Piece p;
@@ -97,7 +98,7 @@ Trajectory::Trajectory(const MotionProfile& profile) : start_(profile.start) {
     p.climb_shape = {1.0, 0.0};
     switch (s.type) {
       case Segment::Type::kAccelerate: {
-        if (!(s.target_speed_mps >= 0.0)) throw InputError(w + ": target speed must be >= 0");
+        if (!(s.target_speed_mps >= 0.0)) throw SegmentError(i, w + ": target speed must be >= 0");
         p.dv = s.target_speed_mps - v;
         p.T = s.duration_s;
         if (p.T <= 0.0) {
@@ -111,23 +112,23 @@ Trajectory::Trajectory(const MotionProfile& profile) : start_(profile.start) {
         p.T = s.duration_s;
         if (p.T <= 0.0) {
           need_positive(s.distance_m, "duration_s or distance_m");
-          if (v <= 0.0) throw InputError(w + ": a cruise by distance needs a speed above 0");
+          if (v <= 0.0) throw SegmentError(i, w + ": a cruise by distance needs a speed above 0");
           p.T = s.distance_m / v;
         }
         need_positive(p.T, "duration_s");
         break;
       }
       case Segment::Type::kTurn: {
-        if (v <= 0.0) throw InputError(w + ": cannot turn at standstill (speed is 0)");
+        if (v <= 0.0) throw SegmentError(i, w + ": cannot turn at standstill (speed is 0)");
         if (s.angle_rad == 0.0 || !std::isfinite(s.angle_rad))
-          throw InputError(w + ": angle must be non-zero");
+          throw SegmentError(i, w + ": angle must be non-zero");
         double rate = s.yaw_rate_radps;
         if (rate <= 0.0) {
           need_positive(s.radius_m, "yaw rate or radius");
           rate = v / s.radius_m;
         }
         need_positive(rate, "yaw rate");
-        if (!(s.ramp_s >= 0.0)) throw InputError(w + ": ramp_s must be >= 0");
+        if (!(s.ramp_s >= 0.0)) throw SegmentError(i, w + ": ramp_s must be >= 0");
         // A turn too short to reach the plateau becomes two ramps meeting at the peak rate.
         const double plateau_s = std::abs(s.angle_rad) / rate;
         const double tr = std::min(s.ramp_s, plateau_s);
@@ -145,18 +146,18 @@ Trajectory::Trajectory(const MotionProfile& profile) : start_(profile.start) {
           decel.dv = -v;
           add(decel);
         }
-        if (s.dwell_s < 0.0) throw InputError(w + ": dwell_s must be >= 0");
+        if (s.dwell_s < 0.0) throw SegmentError(i, w + ": dwell_s must be >= 0");
         if (s.dwell_s == 0.0) continue;
         p.T = s.dwell_s;
         break;
       }
       case Segment::Type::kClimb: {
-        if (v <= 0.0) throw InputError(w + ": cannot climb at standstill (speed is 0)");
+        if (v <= 0.0) throw SegmentError(i, w + ": cannot climb at standstill (speed is 0)");
         need_positive(s.duration_s, "duration_s");
         if (s.height_m == 0.0 || !std::isfinite(s.height_m))
-          throw InputError(w + ": height_m must be non-zero");
+          throw SegmentError(i, w + ": height_m must be non-zero");
         if (!(s.ramp_s >= 0.0) || 2.0 * s.ramp_s > s.duration_s)
-          throw InputError(w + ": ramp_s must be between 0 and half of duration_s");
+          throw SegmentError(i, w + ": ramp_s must be between 0 and half of duration_s");
         p.T = s.duration_s;
         p.climb_shape = {p.T, s.ramp_s};
         p.c_peak = s.height_m / p.climb_shape.total();
@@ -205,7 +206,7 @@ Kinematics Trajectory::operator()(double t_s) const {
 
   Kinematics k;
   const double cp = std::cos(psi), sp = std::sin(psi);
-  k.v_n = Vector3d(v * cp, v * sp, -c);
+  k.v_n = Vector3d(v * cp, v * sp, c == 0.0 ? 0.0 : -c);  // no -0 in the files
   k.a_n = Vector3d(dv * cp - v * r * sp, dv * sp + v * r * cp, -dc);
   // The body follows the path: pitch is the flight-path angle (zero whenever c is, so also at
   // rest).

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/error.hpp"
 #include "sim/kinematic_truth.hpp"
 
 namespace dkf::sim {
@@ -55,11 +56,22 @@ struct MotionProfile {
 
 const char* segment_type_name(Segment::Type t);
 
+/// A segment that cannot be driven; index is 0-based, so a reader can point at the segment's line.
+class SegmentError : public InputError {
+ public:
+  SegmentError(std::size_t index, const std::string& message)
+      : InputError(message), index_(index) {}
+  std::size_t index() const { return index_; }
+
+ private:
+  std::size_t index_;
+};
+
 /// A compiled profile: piecewise closed-form kinematics. Cheap to copy (shares the compiled
 /// pieces).
 class Trajectory {
  public:
-  /// Throws dkf::InputError "segment <i> (<type>): <what>" (i from 1) for a segment that cannot be
+  /// Throws SegmentError "segment <i> (<type>): <what>" (i from 1) for a segment that cannot be
   /// driven: a turn or climb at standstill, a non-positive duration, a ramp longer than half its
   /// segment, ...
   explicit Trajectory(const MotionProfile& profile);
