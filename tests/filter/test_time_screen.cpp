@@ -1,0 +1,56 @@
+#include <gtest/gtest.h>
+
+#include "filter/time_screen.hpp"
+
+using namespace dkf;
+using namespace dkf::filter;
+
+namespace {
+ImuSample rec(double t, double v) {
+  return {t, ImuSample::Kind::kRate, Eigen::Vector3d(v, 0.1 * v * v, 0.01), Eigen::Vector3d(0.2, v * v, -9.8)};
+}
+}  // namespace
+
+TEST(TimeScreen, DropsBackwardAndDuplicateRecordsAndReportsGaps) {
+  std::vector<ImuSample> in;
+  for (int i = 0; i < 10; ++i) in.push_back(rec(0.01 * i, std::sin(i)));
+  in.push_back(rec(0.05, 1.0));   // backward
+  in.push_back(rec(0.09, 1.0));   // duplicate of the last kept time
+  in.push_back(rec(1.70, 0.3));   // gap of 1.61 s
+  in.push_back(rec(1.71, 0.5));
+  TimeReport rep;
+  const auto out = screen_imu_times(in, 0.25, rep);
+  EXPECT_EQ(rep.input_records, 14u);
+  EXPECT_EQ(rep.backward, 1u);
+  EXPECT_EQ(rep.duplicate, 1u);
+  EXPECT_EQ(rep.gaps, 1u);
+  EXPECT_NEAR(rep.longest_gap_s, 1.61, 1e-12);
+  EXPECT_EQ(out.size(), 12u);
+  for (std::size_t i = 1; i < out.size(); ++i) EXPECT_GT(out[i].t_s, out[i - 1].t_s);
+  EXPECT_NEAR(rep.median_dt_s, 0.01, 1e-12);
+}
+
+TEST(TimeScreen, InterpolatedRunsAreRecognisedAsAGap) {
+  std::vector<ImuSample> in;
+  for (int i = 0; i < 10; ++i) in.push_back(rec(0.1 * i, std::sin(i)));
+  // A resampler filled 1.0..2.0 s with a straight line between the samples at 0.9 and 2.0 s.
+  const ImuSample a = in.back(), b = rec(2.0, 0.7);
+  for (int i = 1; i < 11; ++i) {
+    const double w = i / 11.0;
+    ImuSample s = a;
+    s.t_s = a.t_s + w * (b.t_s - a.t_s);
+    s.gyro_b = (1 - w) * a.gyro_b + w * b.gyro_b;
+    s.accel_b = (1 - w) * a.accel_b + w * b.accel_b;
+    in.push_back(s);
+  }
+  in.push_back(b);
+  for (int i = 1; i < 5; ++i) in.push_back(rec(2.0 + 0.1 * i, std::cos(i)));
+  TimeReport rep;
+  const auto out = screen_imu_times(in, 0.25, rep);
+  EXPECT_EQ(rep.synthetic, 10u);
+  EXPECT_EQ(rep.gaps, 1u);
+  // Real data is never that straight: nothing else was dropped.
+  EXPECT_EQ(out.size(), in.size() - 10);
+  TimeReport off;
+  EXPECT_EQ(screen_imu_times(in, 0.25, off, 0).size(), in.size());
+}

@@ -1,0 +1,78 @@
+#include <gtest/gtest.h>
+
+#include "common/units.hpp"
+#include "io/config.hpp"
+#include "test_util.hpp"
+
+using namespace dkf;
+using dkf::test::expect_input_error;
+
+TEST(Config, ParsesEveryKeyInFieldUnits) {
+  const auto c = io::parse_run_config(R"(
+data: {format: kitti_csv, path: x.csv, gnss_rate_hz: 5, gnss_sigma_m: [0.2, 0.2, 0.5], use_data_sigma: false}
+imu: {arw_deg_sqrt_h: 0.3, vrw_mps_sqrt_h: 0.1, gyro_bias_deg_h: 4, acc_bias_mgal: 100, gyro_bias_tau_s: 600, acc_bias_tau_s: 900, gyro_lag_s: 0.05}
+filter: {lever_arm_m: [1, 0, -1], init_sigma_att_deg: 2, innovation_gate_chi2: 16.3, max_imu_gap_s: 0.5}
+outages: {list: [[100, 30], [250, 10]], periodic: {start_s: 50, period_s: 100, length_s: 20}}
+study: {enabled: false, lengths_s: [10, 30], per_length: 12}
+output: {dir: out/x}
+)",
+                                      "t.yaml");
+  EXPECT_EQ(c.data.format, "kitti_csv");
+  EXPECT_EQ(c.data.kitti.gnss_rate_hz, 5.0);
+  EXPECT_FALSE(c.data.kitti.use_pos_accuracy);
+  EXPECT_NEAR(c.run.ekf.imu.arw_rad_per_sqrt_s, 0.3 * units::kDegToRad / 60.0, 1e-15);
+  EXPECT_NEAR(c.run.ekf.imu.gyro_bias_sigma_radps, 4.0 * units::kDegToRad / 3600.0, 1e-15);
+  EXPECT_NEAR(c.run.ekf.imu.acc_bias_sigma_mps2, 1e-3, 1e-15);
+  EXPECT_EQ(c.run.ekf.imu.gyro_bias_tau_s, 600.0);
+  EXPECT_EQ(c.run.gyro_lag_s, 0.05);
+  EXPECT_EQ(c.run.ekf.lever_arm_b_m.z(), -1.0);
+  EXPECT_NEAR(c.run.ekf.initial.att_rad.x(), 2.0 * units::kDegToRad, 1e-15);
+  ASSERT_EQ(c.run.outages.list.size(), 2u);
+  EXPECT_TRUE(c.run.outages.in_outage(110.0));
+  EXPECT_TRUE(c.run.outages.in_outage(165.0));   // periodic: 150..170
+  EXPECT_FALSE(c.run.outages.in_outage(175.0));
+  EXPECT_FALSE(c.study.enabled);
+  EXPECT_EQ(c.study.per_length, 12);
+  EXPECT_EQ(c.output_dir, "out/x");
+}
+
+TEST(ConfigBadInput, UnknownKeyNamesLineAndAllowedKeys) {
+  expect_input_error([] { io::parse_run_config("imu:\n  arw_deg_per_sqrt_h: 0.2\n", "c.yaml"); },
+                     {"c.yaml:2", "imu.arw_deg_per_sqrt_h", "unknown key", "arw_deg_sqrt_h"});
+  expect_input_error([] { io::parse_run_config("imus: {}\n", "c.yaml"); }, {"c.yaml:1", "imus", "unknown key"});
+}
+
+TEST(ConfigBadInput, WrongTypesAndRanges) {
+  expect_input_error([] { io::parse_run_config("imu:\n  vrw_mps_sqrt_h: fast\n", "c.yaml"); },
+                     {"c.yaml:2", "imu.vrw_mps_sqrt_h", "expected a number, got 'fast'"});
+  expect_input_error([] { io::parse_run_config("imu: {gyro_bias_deg_h: -2}\n", "c.yaml"); },
+                     {"c.yaml:1", "imu.gyro_bias_deg_h", "positive"});
+  expect_input_error([] { io::parse_run_config("data: {gnss_sigma_m: [1, 2]}\n", "c.yaml"); },
+                     {"data.gnss_sigma_m", "three numbers"});
+  expect_input_error([] { io::parse_run_config("data: {format: rinex}\n", "c.yaml"); }, {"data.format", "'rinex'"});
+  expect_input_error([] { io::parse_run_config("study: {enabled: maybe}\n", "c.yaml"); },
+                     {"study.enabled", "true or false"});
+  expect_input_error([] { io::parse_run_config("outages: {list: [[10]]}\n", "c.yaml"); },
+                     {"outages.list", "[start_s, length_s]"});
+  expect_input_error([] { io::parse_run_config("outages: {periodic: {period_s: 10, length_s: 20}}\n", "c.yaml"); },
+                     {"outages.periodic.length_s", "shorter"});
+  expect_input_error([] { io::parse_run_config("imu: {arw_deg_sqrt_h: .nan}\n", "c.yaml"); }, {"finite"});
+}
+
+TEST(ConfigBadInput, SyntaxErrorAndMissingFile) {
+  expect_input_error([] { io::parse_run_config("imu: {arw: [1, 2\n", "c.yaml"); }, {"c.yaml:", "YAML syntax error"});
+  expect_input_error([] { io::load_run_config("/nonexistent/c.yaml"); }, {"/nonexistent/c.yaml", "no such file"});
+}
+
+TEST(ConfigBadInput, OutageOption) {
+  EXPECT_EQ(io::parse_outage_list("100:30,250:10", "--outages").size(), 2u);
+  expect_input_error([] { io::parse_outage_list("100-30", "--outages"); }, {"--outages", "'100-30'"});
+  expect_input_error([] { io::parse_outage_list("100:-3", "--outages"); }, {"--outages"});
+  expect_input_error([] { io::parse_outage_list("x:3", "--outages"); }, {"--outages", "not a number"});
+}
+
+TEST(Config, ShippedConfigsLoad) {
+  for (const char* f : {"config/kitti_0034_10hz.yaml", "config/kitti_0034_100hz.yaml"}) {
+    EXPECT_NO_THROW(io::load_run_config(dkf::test::source_dir() + "/" + f)) << f;
+  }
+}

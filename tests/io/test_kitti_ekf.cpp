@@ -1,0 +1,39 @@
+// The EKF on the embedded KITTI drive 2011_10_03_drive_0034 with the shipped configurations, against the
+// outage errors of a public GNSS/INS EKF (KF-GINS) on the same drive and stream, quoted in
+// data/kitti/extract_100hz/NOTES-consistency.md (medians, m). The configurations were chosen on other
+// drives (docs/tuning/), so this is a held-out comparison, not a fit.
+#include <gtest/gtest.h>
+
+#include "eval/ekf_job.hpp"
+#include "io/config.hpp"
+#include "test_util.hpp"
+
+using namespace dkf;
+
+namespace {
+void check(const std::string& config, const std::vector<double>& kf_gins_median) {
+  const std::string root = dkf::test::source_dir();
+  io::RunConfig cfg = io::load_run_config(root + "/" + config);
+  cfg.data.path = root + "/" + cfg.data.path.string();
+  const Dataset ds = io::load_dataset(cfg.data);
+  const eval::StudyPlan plan{true, cfg.study.lengths_s, cfg.study.per_length, cfg.study.first_start_s};
+  const auto res = eval::run_ekf_job(ds, cfg.run, plan);
+  ASSERT_EQ(res.study_summary.size(), kf_gins_median.size());
+  for (std::size_t i = 0; i < kf_gins_median.size(); ++i) {
+    const auto& s = res.study_summary[i];
+    std::printf("%s: %.0f s outages (%zu): median %.2f m (KF-GINS %.2f), p95 %.2f m\n", config.c_str(), s.length_s,
+                s.count, s.median_m, kf_gins_median[i], s.p95_m);
+    EXPECT_GE(s.count, 10u);
+    EXPECT_LT(s.median_m, kf_gins_median[i]) << s.length_s << " s";
+  }
+  EXPECT_LT(res.rmse_horiz_with_gnss_m, 0.5);
+}
+}  // namespace
+
+TEST(KittiEkf, HundredHertzBeatsThePublicEkfAtEveryOutageLength) {
+  check("config/kitti_0034_100hz.yaml", {2.58, 7.66, 13.34, 49.09});
+}
+
+TEST(KittiEkf, TenHertzBeatsThePublicEkfAtEveryOutageLength) {
+  check("config/kitti_0034_10hz.yaml", {3.61, 11.41, 28.69, 129.39});
+}
