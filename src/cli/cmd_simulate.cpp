@@ -51,6 +51,8 @@ struct Row {
   std::size_t n;
   double rms_h_m, max_h_m;
   Eigen::Vector2d mean_ne_m;
+  double predicted_rms_h_m;  ///< from the filter's covariance: sqrt(mean(P_nn + P_ee))
+  double mean_nees_h;        ///< horizontal NEES, 2 for a consistent filter
 };
 
 /// The EKF (with the filter model that matches the simulator's white noise and Gauss-Markov terms)
@@ -65,7 +67,7 @@ Row outage_row(const dkf::sim::SimConfig& cfg, const dkf::sim::SimResult& r, dou
   const double end = r.data.reference.back().t_s;
   for (double t = o.outage_first_s; t + len < end; t += std::max(o.outage_every_s, len + 60.0))
     outages.push_back({t, len});
-  Row row{len, outages.size(), 0.0, 0.0, Eigen::Vector2d::Zero()};
+  Row row{len, outages.size(), 0.0, 0.0, Eigen::Vector2d::Zero(), 0.0, 0.0};
   if (outages.empty()) return row;
   const auto res = dkf::sim::run_outage_check(r.data, r.data.reference.front(), ekf, outages);
   for (const auto& x : res) {
@@ -73,7 +75,12 @@ Row outage_row(const dkf::sim::SimConfig& cfg, const dkf::sim::SimResult& r, dou
     row.rms_h_m += h * h;
     row.max_h_m = std::max(row.max_h_m, h);
     row.mean_ne_m += x.dp_end_m.head<2>();
+    const Eigen::Matrix2d P = x.P_pos_m2.topLeftCorner<2, 2>();
+    row.predicted_rms_h_m += P.trace();
+    row.mean_nees_h += x.dp_end_m.head<2>().dot(P.ldlt().solve(x.dp_end_m.head<2>()));
   }
+  row.predicted_rms_h_m = std::sqrt(row.predicted_rms_h_m / res.size());
+  row.mean_nees_h /= static_cast<double>(res.size());
   row.rms_h_m = std::sqrt(row.rms_h_m / res.size());
   row.mean_ne_m /= static_cast<double>(res.size());
   return row;
@@ -90,19 +97,19 @@ void print_outage_table(const dkf::sim::SimConfig& cfg, const dkf::sim::SimResul
   }
   fmt::print(
       "\nEKF outage errors on '{}' (seed {}): filter model = the simulator's white noise + "
-      "Gauss-Markov "
-      "terms; outages from {:.0f} s every {:.0f} s (at least length + 60 s apart)\n",
+      "Gauss-Markov terms; outages from {:.0f} s every {:.0f} s (at least length + 60 s apart)\n",
       cfg.name, cfg.seed, o.outage_first_s, o.outage_every_s);
   fmt::print(
-      "| case | outage s | n | RMS horizontal m | max horizontal m | mean north m | mean east m "
-      "|\n");
-  fmt::print("|---|---|---|---|---|---|---|\n");
+      "| case | outage s | n | RMS horizontal m | max horizontal m | mean north m | mean east m | "
+      "EKF's own RMS m | horizontal NEES (2 if consistent) |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [label, c] : cases) {
     const dkf::sim::SimResult rr = (&c == &cases.front().second) ? r : dkf::sim::simulate(c);
     for (double len : lengths) {
       const Row row = outage_row(c, rr, len, o);
-      fmt::print("| {} | {:.0f} | {} | {:.2f} | {:.2f} | {:+.2f} | {:+.2f} |\n", label, len, row.n,
-                 row.rms_h_m, row.max_h_m, row.mean_ne_m.x(), row.mean_ne_m.y());
+      fmt::print("| {} | {:.0f} | {} | {:.2f} | {:.2f} | {:+.2f} | {:+.2f} | {:.2f} | {:.1f} |\n",
+                 label, len, row.n, row.rms_h_m, row.max_h_m, row.mean_ne_m.x(), row.mean_ne_m.y(),
+                 row.predicted_rms_h_m, row.mean_nees_h);
     }
   }
 }
@@ -112,8 +119,8 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "simulate",
       "Simulate a drive (motion profile, IMU errors, temperature, GNSS) with exact truth and write "
-      "it as a dkf "
-      "data set: imu.csv, gnss.csv, truth.csv, and hidden.csv (the true biases and temperature). "
+      "it as a dkf data set: imu.csv, gnss.csv, truth.csv, and hidden.csv (the true biases and "
+      "temperature). "
       "See docs/simulator.md.");
   cmd->add_option("-c,--config", o->config, "simulation configuration (YAML, config/sim/*.yaml)")
       ->required();

@@ -92,13 +92,17 @@ std::vector<OutageResult> run_outage_check(const Dataset& data, const NavState& 
                                            const fi::EkfOptions& ekf_opt,
                                            const std::vector<Outage>& outages) {
   std::vector<OutageResult> out;
-  for (const Outage& o : outages) out.push_back({o.start_s, o.duration_s, Vector3d::Zero()});
+  for (const Outage& o : outages)
+    out.push_back({o.start_s, o.duration_s, Vector3d::Zero(), Eigen::Matrix3d::Zero()});
   run_ekf(data, initial, ekf_opt, outages, [&](std::size_t k, const fi::Ekf& ekf) {
     const double t = data.reference[k].t_s;
     for (OutageResult& r : out) {
       // The last epoch without a fix: the one just before the first fix after the outage.
       const double end = r.start_s + r.duration_s;
-      if (t >= r.start_s && t < end) r.dp_end_m = nav_error(ekf.nav(), data.reference[k]).dp_m;
+      if (t >= r.start_s && t < end) {
+        r.dp_end_m = nav_error(ekf.nav(), data.reference[k]).dp_m;
+        r.P_pos_m2 = ekf.covariance().block<3, 3>(fi::kPos, fi::kPos);
+      }
     }
   });
   return out;

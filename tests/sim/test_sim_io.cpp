@@ -8,6 +8,7 @@
 #include "common/error.hpp"
 #include "io/dkf_csv.hpp"
 #include "io/profile_reader.hpp"
+#include "sim/filter_check.hpp"
 #include "sim/scenarios.hpp"
 
 using namespace dkf;
@@ -139,4 +140,38 @@ TEST(SimIo, SimulatedDataSetRoundTripsThroughDkfCsv) {
     ASSERT_EQ(back.imu[k].gyro_b, r.data.imu[k].gyro_b) << k;
   EXPECT_NEAR(back.gnss[3].lat_rad, r.data.gnss[3].lat_rad, 1e-15);
   EXPECT_NEAR(back.reference.back().h_m, r.data.reference.back().h_m, 1e-6);
+}
+
+// The hidden-variable data set does what it is for: the EKF, whose model matches every other error
+// term, is consistent on it with the thermal error off (mean horizontal NEES at the outage ends
+// near 2), and the thermal error leaves a systematic error its covariance does not cover (NEES
+// several times larger). Shortened to 900 s at 20 Hz; 30 s outages every 90 s from 180 s (8
+// outages).
+TEST(SimIo, HiddenVariableErrorIsWhatTheEkfCannotModel) {
+  sim::SimConfig c = io::load_sim_config(source_dir() / "config/sim/hidden_variable_drive1.yaml");
+  c.duration_s = 900.0;
+  c.imu_rate_hz = 20.0;
+  ASSERT_TRUE(c.thermal.enabled);
+  filter::EkfOptions ekf;
+  ekf.imu = sim::matching_filter_model(c.imu);
+  ekf.lever_arm_b_m = c.gnss.lever_arm_b_m;
+  std::vector<sim::Outage> outages;
+  for (double t = 180.0; t + 30.0 < 900.0; t += 90.0) outages.push_back({t, 30.0});
+  auto mean_nees_h = [&](const sim::SimConfig& cfg) {
+    const sim::SimResult r = sim::simulate(cfg);
+    const auto res = sim::run_outage_check(r.data, r.data.reference.front(), ekf, outages);
+    double s = 0.0;
+    for (const auto& x : res) {
+      const Eigen::Matrix2d P = x.P_pos_m2.topLeftCorner<2, 2>();
+      s += x.dp_end_m.head<2>().dot(P.ldlt().solve(x.dp_end_m.head<2>()));
+    }
+    return s / static_cast<double>(res.size());
+  };
+  const double with = mean_nees_h(c);
+  c.thermal.enabled = false;
+  const double without = mean_nees_h(c);
+  std::printf("mean horizontal NEES at 30 s outage ends: thermal on %.2f, off %.2f\n", with,
+              without);
+  EXPECT_LT(without, 4.0);
+  EXPECT_GT(with, 2.0 * without);
 }
