@@ -1,10 +1,10 @@
 # 'dkf ekf' on a simulated hidden-variable drive (config/sim/hidden_variable_*.yaml), with the filter told
 # exactly the simulator's white-noise and Gauss-Markov parameters (what the thermal error is not).
-#   dkf simulate --config config/sim/hidden_variable_drive1.yaml --out data/sim/hidden_variable_drive1
-#   dkf ekf --config config/sim/ekf_hidden_variable.yaml --data data/sim/hidden_variable_drive1
+#   dkf simulate --config config/sim/hidden_variable_drive1.yaml --out results/sim/hidden_variable_drive1
+#   dkf ekf --config config/sim/ekf_hidden_variable.yaml --data results/sim/hidden_variable_drive1
 data:
   format: dkf_csv
-  path: data/sim/hidden_variable_drive1
+  path: results/sim/hidden_variable_drive1
 imu:
   arw_deg_sqrt_h: 0.15
   vrw_mps_sqrt_h: 0.03

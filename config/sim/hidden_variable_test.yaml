@@ -2,7 +2,7 @@
 # An IMU whose white noise and Gauss-Markov biases are exactly what the EKF models, plus a temperature-driven
 # bias (warm-up after power-on, slow changes, non-linear curve with hysteresis) that no Gauss-Markov model
 # describes. Drives 1-3 are for training, drive "test" is held out (different seed, ambient and noise).
-#   dkf simulate --config config/sim/hidden_variable_test.yaml --out data/sim/hidden_variable_test
+#   dkf simulate --config config/sim/hidden_variable_test.yaml --out results/sim/hidden_variable_test
 #   dkf simulate --config config/sim/hidden_variable_test.yaml --outage-eval 10,30,60
 name: hidden_variable_test
 seed: 4
