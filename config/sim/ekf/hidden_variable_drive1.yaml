@@ -1,7 +1,7 @@
 # 'dkf ekf' on a simulated hidden-variable drive (config/sim/hidden_variable_*.yaml), with the filter told
 # exactly the simulator's white-noise and Gauss-Markov parameters (what the thermal error is not).
 #   dkf simulate --config config/sim/hidden_variable_drive1.yaml --out results/sim/hidden_variable_drive1
-#   dkf ekf --config config/sim/ekf_hidden_variable.yaml --data results/sim/hidden_variable_drive1
+#   dkf ekf --config config/sim/ekf/hidden_variable_drive1.yaml --data results/sim/hidden_variable_drive1
 data:
   format: dkf_csv
   path: results/sim/hidden_variable_drive1
