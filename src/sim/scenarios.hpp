@@ -86,23 +86,57 @@ inline MotionProfile city_drive() {
   MotionProfile p;
   p.name = "city";
   p.start = {49.0069 * d, 8.4037 * d, 115.0, 30.0 * d, 0.0};
-  auto acc = [](double v, double T_s) { Segment s; s.type = T::kAccelerate; s.target_speed_mps = v; s.duration_s = T_s; return s; };
-  auto cruise = [](double T_s) { Segment s; s.type = T::kCruise; s.duration_s = T_s; return s; };
-  auto turn = [](double deg, double radius) { Segment s; s.type = T::kTurn; s.angle_rad = deg * d; s.radius_m = radius; s.ramp_s = 3.0; return s; };
-  auto stop = [](double T_s, double dwell) { Segment s; s.type = T::kStop; s.duration_s = T_s; s.dwell_s = dwell; return s; };
-  auto climb = [](double h, double T_s) { Segment s; s.type = T::kClimb; s.height_m = h; s.duration_s = T_s; s.ramp_s = 3.0; return s; };
-  // Speeds of 30-50 km/h on the straights, slowing to 5-7 m/s for the corners (lateral acceleration at most
-  // about 3 m/s^2, as in ordinary driving).
-  p.segments = {stop(1.0, 5.0), acc(12.0, 8.0), cruise(20.0), acc(6.0, 4.0), turn(90, 15), acc(13.0, 7.0),
-                cruise(20.0), stop(6.0, 15.0), acc(12.0, 8.0), cruise(15.0), acc(6.0, 4.0), turn(-90, 12),
-                acc(8.0, 4.0), cruise(8.0), acc(5.0, 3.0), turn(-90, 10), acc(14.0, 7.0), cruise(30.0),
-                climb(6.0, 20.0), cruise(10.0), stop(7.0, 20.0), acc(7.0, 5.0), turn(90, 20), cruise(10.0),
-                turn(270, 18), acc(12.0, 5.0), cruise(25.0), turn(-45, 60), climb(-6.0, 25.0), turn(45, 60),
-                stop(6.0, 30.0), acc(6.0, 5.0), turn(-90, 14), acc(11.0, 5.0), cruise(20.0), acc(6.0, 4.0),
-                turn(90, 14), acc(15.0, 8.0), cruise(40.0), stop(7.0, 10.0), acc(6.0, 5.0), turn(-90, 15),
-                acc(12.0, 6.0), cruise(30.0), acc(6.0, 4.0), turn(-90, 15), acc(12.0, 6.0), cruise(25.0),
-                stop(6.0, 20.0), acc(13.0, 8.0), cruise(30.0), acc(6.0, 4.0), turn(90, 16), acc(12.0, 6.0),
-                cruise(30.0), stop(7.0, 20.0)};
+  auto acc = [](double v, double T_s) {
+    Segment s;
+    s.type = T::kAccelerate;
+    s.target_speed_mps = v;
+    s.duration_s = T_s;
+    return s;
+  };
+  auto cruise = [](double T_s) {
+    Segment s;
+    s.type = T::kCruise;
+    s.duration_s = T_s;
+    return s;
+  };
+  auto turn = [](double deg, double radius) {
+    Segment s;
+    s.type = T::kTurn;
+    s.angle_rad = deg * d;
+    s.radius_m = radius;
+    s.ramp_s = 3.0;
+    return s;
+  };
+  auto stop = [](double T_s, double dwell) {
+    Segment s;
+    s.type = T::kStop;
+    s.duration_s = T_s;
+    s.dwell_s = dwell;
+    return s;
+  };
+  auto climb = [](double h, double T_s) {
+    Segment s;
+    s.type = T::kClimb;
+    s.height_m = h;
+    s.duration_s = T_s;
+    s.ramp_s = 3.0;
+    return s;
+  };
+  // Speeds of 30-50 km/h on the straights, slowing to 5-7 m/s for the corners (lateral acceleration
+  // at most about 3 m/s^2, as in ordinary driving).
+  p.segments = {
+      stop(1.0, 5.0),  acc(12.0, 8.0), cruise(20.0),    acc(6.0, 4.0),     turn(90, 15),
+      acc(13.0, 7.0),  cruise(20.0),   stop(6.0, 15.0), acc(12.0, 8.0),    cruise(15.0),
+      acc(6.0, 4.0),   turn(-90, 12),  acc(8.0, 4.0),   cruise(8.0),       acc(5.0, 3.0),
+      turn(-90, 10),   acc(14.0, 7.0), cruise(30.0),    climb(6.0, 20.0),  cruise(10.0),
+      stop(7.0, 20.0), acc(7.0, 5.0),  turn(90, 20),    cruise(10.0),      turn(270, 18),
+      acc(12.0, 5.0),  cruise(25.0),   turn(-45, 60),   climb(-6.0, 25.0), turn(45, 60),
+      stop(6.0, 30.0), acc(6.0, 5.0),  turn(-90, 14),   acc(11.0, 5.0),    cruise(20.0),
+      acc(6.0, 4.0),   turn(90, 14),   acc(15.0, 8.0),  cruise(40.0),      stop(7.0, 10.0),
+      acc(6.0, 5.0),   turn(-90, 15),  acc(12.0, 6.0),  cruise(30.0),      acc(6.0, 4.0),
+      turn(-90, 15),   acc(12.0, 6.0), cruise(25.0),    stop(6.0, 20.0),   acc(13.0, 8.0),
+      cruise(30.0),    acc(6.0, 4.0),  turn(90, 16),    acc(12.0, 6.0),    cruise(30.0),
+      stop(7.0, 20.0)};
   return p;
 }
 
