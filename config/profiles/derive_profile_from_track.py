@@ -52,6 +52,7 @@ def main(path, window_s=8.0):
         return v_to
 
     max_lateral_mps2 = 3.0  # ordinary driving; the recorded corners are taken at this or less
+    max_grade = 0.08
     for i in range(0, len(pts) - w, w):
         j = i + w
         v_end = round(speed[j], 1)
@@ -71,11 +72,15 @@ def main(path, window_s=8.0):
             continue
         rest = float(w)
         if abs(v_end - v) > 0.3:
-            v = change_speed(v, v_end, w / 2)
-            rest -= w / 2
+            v = change_speed(v, v_end, 3.0)
+            rest -= 3.0
         if v > 1.0 and abs(dh) > 1.0 and rest >= 2.0:
-            lines.append('  - climb: {height_m: %.1f, duration_s: %.1f, ramp_s: %.1f}' % (dh, rest, min(1.0, rest / 4)))
-            h_model += dh
+            # Height changes wait for a window without a corner; road grades stay within 8 %, so a backlog
+            # is worked off over several windows rather than in one steep climb.
+            ramp = min(1.0, rest / 4)
+            dh = max(-1.0, min(1.0, dh / (max_grade * v * (rest - ramp)))) * max_grade * v * (rest - ramp)
+            lines.append('  - climb: {height_m: %.1f, duration_s: %.1f, ramp_s: %.1f}' % (dh, rest, ramp))
+            h_model += round(dh, 1)
             rest = 0.0
         if rest > 0.5:
             if v > 0.0:

@@ -52,8 +52,8 @@ segments:
   - accelerate: {to_mps: 10.0, duration_s: 3.0}
   - accelerate: {to_mps: 10.7, duration_s: 3.0}
   - turn: {angle_deg: 46.5, rate_dps: 6.6, ramp_s: 1.0}
-  - accelerate: {to_mps: 3.0, duration_s: 4.0}
-  - climb: {height_m: 50.7, duration_s: 4.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 3.0, duration_s: 3.0}
+  - climb: {height_m: 1.0, duration_s: 5.0, ramp_s: 1.0}
   - accelerate: {to_mps: 12.0, duration_s: 3.0}
   - turn: {angle_deg: -94.7, rate_dps: 13.5, ramp_s: 1.0}
   - accelerate: {to_mps: 13.2, duration_s: 3.0}
@@ -64,9 +64,9 @@ segments:
   - turn: {angle_deg: -73.2, rate_dps: 10.5, ramp_s: 1.0}
   - accelerate: {to_mps: 12.2, duration_s: 3.0}
   - turn: {angle_deg: -7.3, rate_dps: 2.0, ramp_s: 1.0}
-  - accelerate: {to_mps: 12.8, duration_s: 4.0}
-  - climb: {height_m: -14.5, duration_s: 4.0, ramp_s: 1.0}
-  - climb: {height_m: 2.0, duration_s: 8.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.8, duration_s: 3.0}
+  - climb: {height_m: 4.1, duration_s: 5.0, ramp_s: 1.0}
+  - climb: {height_m: 7.2, duration_s: 8.0, ramp_s: 1.0}
   - turn: {angle_deg: -9.6, rate_dps: 2.0, ramp_s: 1.0}
   - accelerate: {to_mps: 11.3, duration_s: 3.0}
   - turn: {angle_deg: -65.3, rate_dps: 9.3, ramp_s: 1.0}
@@ -96,14 +96,14 @@ segments:
   - turn: {angle_deg: 70.0, rate_dps: 10.0, ramp_s: 1.0}
   - accelerate: {to_mps: 12.1, duration_s: 3.0}
   - turn: {angle_deg: 18.9, rate_dps: 2.7, ramp_s: 1.0}
-  - accelerate: {to_mps: 11.3, duration_s: 4.0}
-  - climb: {height_m: 2.2, duration_s: 4.0, ramp_s: 1.0}
-  - accelerate: {to_mps: 10.0, duration_s: 4.0}
-  - climb: {height_m: 5.6, duration_s: 4.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 11.3, duration_s: 3.0}
+  - climb: {height_m: 3.6, duration_s: 5.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 10.0, duration_s: 3.0}
+  - climb: {height_m: 3.2, duration_s: 5.0, ramp_s: 1.0}
   - turn: {angle_deg: 54.6, rate_dps: 7.8, ramp_s: 1.0}
   - accelerate: {to_mps: 9.5, duration_s: 3.0}
-  - accelerate: {to_mps: 12.4, duration_s: 4.0}
-  - climb: {height_m: 15.9, duration_s: 4.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.4, duration_s: 3.0}
+  - climb: {height_m: 4.0, duration_s: 5.0, ramp_s: 1.0}
   - turn: {angle_deg: 11.9, rate_dps: 2.0, ramp_s: 1.0}
   - turn: {angle_deg: -9.9, rate_dps: 2.0, ramp_s: 1.0}
   - accelerate: {to_mps: 7.5, duration_s: 3.0}
@@ -111,10 +111,10 @@ segments:
   - turn: {angle_deg: 74.4, rate_dps: 10.6, ramp_s: 1.0}
   - turn: {angle_deg: 86.9, rate_dps: 12.4, ramp_s: 1.0}
   - accelerate: {to_mps: 8.5, duration_s: 3.0}
-  - accelerate: {to_mps: 13.0, duration_s: 4.0}
-  - climb: {height_m: -3.6, duration_s: 4.0, ramp_s: 1.0}
-  - climb: {height_m: -4.4, duration_s: 8.0, ramp_s: 1.0}
-  - climb: {height_m: -7.2, duration_s: 8.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 13.0, duration_s: 3.0}
+  - climb: {height_m: 4.2, duration_s: 5.0, ramp_s: 1.0}
+  - climb: {height_m: 7.3, duration_s: 8.0, ramp_s: 1.0}
+  - climb: {height_m: 7.3, duration_s: 8.0, ramp_s: 1.0}
   - turn: {angle_deg: -17.2, rate_dps: 2.5, ramp_s: 1.0}
   - turn: {angle_deg: -14.8, rate_dps: 2.1, ramp_s: 1.0}
   - accelerate: {to_mps: 12.5, duration_s: 3.0}
