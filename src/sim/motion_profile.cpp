@@ -10,14 +10,24 @@ namespace dkf::sim {
 
 namespace {
 
-/// Plateau of height 1 entered and left through raised-cosine ramps of length tr, total length T.
-/// P(t) = (1 - cos(pi t / tr)) / 2 on the way up; its derivative is zero at both ends of each ramp.
+/// Plateau of height 1 entered and left through cycloidal ramps of length tr, total length T. On
+/// the way up P(x) = x - sin(2 pi x) / (2 pi), x = t / tr: its first and second derivatives are
+/// zero at both ends of each ramp, so the rate it shapes is C2 and the acceleration and the
+/// Euler-angle accelerations derived from it are continuous. (A raised-cosine ramp is only C1: its
+/// jumps in the second derivative cost the increments' Gauss-Legendre quadrature about 3e-6 m/s per
+/// boundary, visible after a few climbs.)
 struct Plateau {
   double T = 0.0, tr = 0.0;
 
-  double up(double t) const { return 0.5 * (1.0 - std::cos(M_PI * t / tr)); }
-  double up_dot(double t) const { return 0.5 * M_PI / tr * std::sin(M_PI * t / tr); }
-  double up_int(double t) const { return 0.5 * t - 0.5 * tr / M_PI * std::sin(M_PI * t / tr); }
+  double up(double t) const {
+    const double x = t / tr;
+    return x - std::sin(2.0 * M_PI * x) / (2.0 * M_PI);
+  }
+  double up_dot(double t) const { return (1.0 - std::cos(2.0 * M_PI * t / tr)) / tr; }
+  double up_int(double t) const {
+    const double x = t / tr;
+    return tr * (0.5 * x * x + (std::cos(2.0 * M_PI * x) - 1.0) / (4.0 * M_PI * M_PI));
+  }
   double total() const { return T - tr; }  ///< integral over [0, T]
 
   double value(double t) const {
@@ -46,8 +56,8 @@ std::string where(std::size_t i, Segment::Type t) {
 
 }  // namespace
 
-/// One closed-form stretch: speed blends v0 -> v0 + dv over T (raised cosine), yaw rate r_peak *
-/// P(t), climb rate c_peak * Q(t).
+/// One closed-form stretch: speed blends v0 -> v0 + dv over T (cycloidal), yaw rate r_peak * P(t),
+/// climb rate c_peak * Q(t).
 struct Trajectory::Piece {
   double t0 = 0.0, T = 0.0;
   double v0 = 0.0, dv = 0.0;
@@ -195,10 +205,11 @@ Kinematics Trajectory::operator()(double t_s) const {
   const double u = std::clamp(t_s - p.t0, 0.0, p.T);
   const bool past_end = t_s - p.t0 > p.T;
 
-  // Speed: raised-cosine blend; zero acceleration at both ends.
+  // Speed: cycloidal blend S(x) = x - sin(2 pi x) / (2 pi); acceleration and jerk are zero at both
+  // ends.
   const double x = p.T > 0.0 ? u / p.T : 1.0;
-  const double v = p.v0 + p.dv * 0.5 * (1.0 - std::cos(M_PI * x));
-  const double dv = (past_end || p.T <= 0.0) ? 0.0 : p.dv * 0.5 * M_PI / p.T * std::sin(M_PI * x);
+  const double v = p.v0 + p.dv * (x - std::sin(2.0 * M_PI * x) / (2.0 * M_PI));
+  const double dv = (past_end || p.T <= 0.0) ? 0.0 : p.dv * (1.0 - std::cos(2.0 * M_PI * x)) / p.T;
   const double psi = p.psi0 + p.r_peak * p.yaw_shape.integral(u);
   const double r = past_end ? 0.0 : p.r_peak * p.yaw_shape.value(u);
   const double c = past_end ? 0.0 : p.c_peak * p.climb_shape.value(u);

@@ -5,10 +5,10 @@
 // The vehicle state is its horizontal speed v along the heading psi and its climb rate c (up
 // positive):
 //   v_n = (v cos psi, v sin psi, -c),   a_n = dv_n/dt,   rpy = (0, atan2(c, v), psi).
-// Each segment changes one of v, psi (through the yaw rate r = dpsi/dt) or c with a raised-cosine
-// blend, so the longitudinal acceleration, the yaw rate and the climb rate all start and end every
-// segment at zero and are continuous (C1 velocity, C1 attitude): no infinite jerk enters the IMU
-// output, and the increments stay integrable to the precision generate_truth's quadrature gives.
+// Each segment changes one of v, psi (through the yaw rate r = dpsi/dt) or c with a cycloidal blend
+// (x - sin(2 pi x) / (2 pi)), so the longitudinal acceleration, the yaw rate and the climb rate,
+// and their derivatives, start and end every segment at zero: velocity and attitude are C2, the IMU
+// output C1, and the increments stay integrable to the precision generate_truth's quadrature gives.
 // Heading 0 is north and a positive turn is to the right (clockwise seen from above: NED yaw).
 #include <memory>
 #include <string>
@@ -43,7 +43,7 @@ struct Segment {
   double angle_rad = 0.0;       ///< turn: positive right
   double yaw_rate_radps = 0.0;  ///< turn: peak |yaw rate|
   double radius_m = 0.0;        ///< turn: used when yaw_rate_radps is 0
-  double ramp_s = 2.0;          ///< turn, climb: raised-cosine ramp in and out of the plateau
+  double ramp_s = 2.0;          ///< turn, climb: cycloidal ramp in and out of the plateau
   double dwell_s = 0.0;         ///< stop
   double height_m = 0.0;        ///< climb: positive up
 };

@@ -59,6 +59,11 @@ TEST(MotionProfile, KinematicsAreContinuousAndConsistent) {
     EXPECT_LT((l.a_n - r.a_n).norm() + (l.rpy_rate - r.rpy_rate).norm(), 1e-6)
         << "segment " << i + 1;
     EXPECT_LT(traj(t0).rpy_rate.norm(), 1e-9) << "segment " << i + 1;
+    // C2: the jerk (and the Euler accelerations) also agree, one-sided differences over 1e-5 s.
+    const double h2 = 1e-5;
+    const Vector3d jerk_l = (traj(t0 - eps).a_n - traj(t0 - eps - h2).a_n) / h2;
+    const Vector3d jerk_r = (traj(t0 + eps + h2).a_n - traj(t0 + eps).a_n) / h2;
+    EXPECT_LT((jerk_l - jerk_r).norm(), 1e-2) << "segment " << i + 1;
   }
 }
 
@@ -118,13 +123,14 @@ TEST(MotionProfile, RejectsSegmentsThatCannotBeDriven) {
 // 10 min at 100 Hz, here on the city drive (stops, 90-degree corners at 5-7 m/s, a roundabout,
 // climbs).
 //
-// With the project's mechanization as it stands (src/ins/strapdown.cpp) the city drive ends 1.4 cm
-// off at 100 Hz (increments): its velocity update keeps the first-order rotation term 0.5 dtheta x
-// dv but not the second-order one dtheta x (dtheta x dv) / 6, which over a corner at 0.4 rad/s
-// costs about 2e-5 m/s. Adding that term brings the same run to 2 mm (checked outside the tree;
-// reported to the INS owner). Until then this test holds the run to 2 cm at 100 Hz and proves that
-// what is left is the mechanization's O(dt^2) discretisation, not the simulator: at 400 Hz the same
-// drive must come back within 1 cm and the error must shrink by at least 8 (dt^2 predicts 16).
+// With the project's mechanization as it stands (src/ins/strapdown.cpp) the city drive ends 1.2 cm
+// off at 100 Hz: its velocity update keeps the first-order rotation term 0.5 dtheta x dv but not
+// the second-order one dtheta x (dtheta x dv) / 6, which over a corner at 0.4 rad/s costs about
+// 2e-5 m/s. Adding that term brings the same run to 14 micrometres (checked outside the tree;
+// reported to the INS owner), which is the simulator's own accuracy. Until then this test holds the
+// run to 2 cm at 100 Hz and proves that what is left is the mechanization's O(dt^2) discretisation,
+// not the simulator: at 400 Hz the same drive must come back within 1 cm and the error must shrink
+// by at least 8 (dt^2 predicts 16).
 TEST(Simulator, MechanizationReturnsToTruthOnCityDrive) {
   double pos_100 = 0.0;
   for (double rate_hz : {100.0, 400.0}) {
@@ -137,7 +143,7 @@ TEST(Simulator, MechanizationReturnsToTruthOnCityDrive) {
           "%.3e rad\n",
           rate_hz, rates ? "rate" : "increment", e.pos_m, e.vel_mps, e.att_rad);
       if (rate_hz == 100.0) {
-        EXPECT_LT(e.pos_m, rates ? 0.04 : 0.02);
+        EXPECT_LT(e.pos_m, 0.02);
         if (!rates) pos_100 = e.pos_m;
       } else {
         EXPECT_LT(e.pos_m, 0.01);
