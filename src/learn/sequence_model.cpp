@@ -81,7 +81,14 @@ const Mat<S>& SequenceModel<S>::forward(const Eigen::Ref<const Mat<S>>& X, int T
                                         const RecurrentState<S>* initial) {
   if (X.rows() != spec_.input_size || X.cols() != Eigen::Index(T) * B)
     throw std::invalid_argument("SequenceModel::forward: input must be input_size x (T*B)");
-  if (!initial) {
+  if (initial) {
+    bool ok = initial->h.size() == layers_.size() && initial->c.size() == layers_.size();
+    for (std::size_t l = 0; ok && l < layers_.size(); ++l)
+      ok = initial->h[l].rows() == layers_[l].hidden_size() && initial->h[l].cols() == B &&
+           initial->c[l].rows() == layers_[l].hidden_size() && initial->c[l].cols() == B;
+    if (!ok)
+      throw std::invalid_argument("SequenceModel::forward: initial state of the wrong shape");
+  } else {
     if (zeros_.h.empty() || zeros_.h[0].cols() != B) zeros_ = zero_state(B);
     initial = &zeros_;
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -97,6 +98,11 @@ TrainResult Trainer<S>::fit(const SequenceSet<S>& inputs, const SequenceSet<S>& 
   if (val_in) check(*val_in, *val_tg, "validation");
   if (opt_.batch_size < 1) throw InputError("training: batch size must be positive");
 
+  // Threads for this run only: the caller's setting comes back afterwards.
+  struct ThreadsGuard {
+    int previous = num_threads();
+    ~ThreadsGuard() { set_num_threads(previous); }
+  } threads_guard;
   set_num_threads(opt_.threads);
   const std::uint64_t seed = opt_.seed;
 
@@ -214,6 +220,18 @@ TrainResult Trainer<S>::fit(const SequenceSet<S>& inputs, const SequenceSet<S>& 
   result.best_val_loss = state_.best_val_loss;
   resumed_ = false;
   return result;
+}
+
+std::string progress_line(const EpochReport& r) {
+  char buf[200];
+  const double left = r.remaining_s;
+  std::snprintf(buf, sizeof buf,
+                "epoch %d/%d  loss %.6g  val %s%s  lr %.4g  %.1f s, %.0f:%02.0f left", r.epoch + 1,
+                r.epochs, r.train_loss,
+                std::isnan(r.val_loss) ? "-" : std::to_string(r.val_loss).c_str(),
+                r.best && !std::isnan(r.val_loss) ? " *" : "", r.learning_rate, r.elapsed_s,
+                std::floor(left / 60), std::fmod(std::floor(left), 60.0));
+  return buf;
 }
 
 template class Trainer<float>;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "learn/optimizer.hpp"
@@ -68,6 +69,10 @@ struct TrainResult {
   double best_val_loss = std::numeric_limits<double>::quiet_NaN();
   bool stopped_early = false;
 };
+
+/// One line for a terminal: "epoch 3/50  loss 0.0123  val 0.0150 *  lr 0.0499  12.3 s, 3:05 left"
+/// (the star marks the best validation loss so far).
+std::string progress_line(const EpochReport& r);
 
 template <class S>
 class Trainer {

@@ -265,3 +265,33 @@ TEST(Trainer, TwoThreadsAreReproducibleAndLearn) {
   EXPECT_TRUE((a.parameters().array() == b.parameters().array()).all());
   EXPECT_LT(r.best_val_loss, 0.15);
 }
+
+TEST(Trainer, ProgressLineShowsEpochLossesAndTimeLeft) {
+  EpochReport r;
+  r.epoch = 2;
+  r.epochs = 50;
+  r.train_loss = 0.0123;
+  r.val_loss = 0.015;
+  r.best = true;
+  r.learning_rate = 0.0499;
+  r.elapsed_s = 12.3;
+  r.remaining_s = 185;
+  const std::string s = progress_line(r);
+  EXPECT_NE(s.find("epoch 3/50"), std::string::npos) << s;
+  EXPECT_NE(s.find("loss 0.0123"), std::string::npos) << s;
+  EXPECT_NE(s.find("val 0.015"), std::string::npos) << s;
+  EXPECT_NE(s.find(" *"), std::string::npos) << s;
+  EXPECT_NE(s.find("3:05 left"), std::string::npos) << s;
+}
+
+TEST(Trainer, RestoresTheCallersThreadCount) {
+  SequenceSet<float> in, out;
+  toy_task(20, 5, 1, in, out);
+  SequenceModel<float> m(small_spec(CellType::Rnn), 2);
+  auto o = small_options();
+  o.epochs = 1;
+  o.threads = 2;
+  set_num_threads(1);
+  Trainer<float>(m, o).fit(in, out);
+  EXPECT_EQ(num_threads(), 1);
+}

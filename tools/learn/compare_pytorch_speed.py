@@ -113,14 +113,18 @@ def main():
     ap.add_argument("--filter", default="", help="benchmark name regex, for both sides")
     ap.add_argument("--repetitions", type=int, default=5)
     ap.add_argument("--min-time", type=float, default=0.5, help="seconds per repetition")
+    ap.add_argument("--save-json", help="also write bench_learn's JSON here")
     args = ap.parse_args()
 
     data = run_bench(args.bench, args.filter, args.repetitions, args.min_time) if args.bench else json.load(open(args.bench_json))
+    if args.save_json:
+        with open(args.save_json, "w") as f:
+            json.dump(data, f, indent=1)
     ours = {}
     for b in data["benchmarks"]:
         if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
             continue
-        name = b.get("run_name", b["name"]).replace("/real_time", "")
+        name = re.sub(r"/(real_time|iterations:\d+)", "", b.get("run_name", b["name"]))
         ours.setdefault(name, []).append(b["real_time"] * TO_MS[b["time_unit"]])
     flt = re.compile(args.filter) if args.filter else None
     rows = []
