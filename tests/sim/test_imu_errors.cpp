@@ -33,6 +33,15 @@ double pooled_var(const std::vector<Vector3d>& x) {
 
 }  // namespace
 
+TEST(Rng, EngineIsTheStandardOne) {
+  // [rand.predef]: the 10000th output of a default-constructed std::mt19937_64. If this fails, the
+  // toolchain's engine is not the standard's and "same seed, same output" cannot hold across
+  // platforms.
+  std::mt19937_64 e;
+  e.discard(9999);
+  EXPECT_EQ(e(), 9981545732273789042ULL);
+}
+
 TEST(Rng, SameSeedSameBitsAndStreamsIndependent) {
   sim::Rng a(42, sim::Stream::kGyroWhite), b(42, sim::Stream::kGyroWhite),
       c(42, sim::Stream::kAccelWhite);
