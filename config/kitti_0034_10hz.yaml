@@ -20,6 +20,7 @@ filter:
   init_sigma_vel_mps: 0.1
   init_sigma_att_deg: [0.5, 0.5, 2.0]
   max_imu_gap_s: 0.25
+  drop_interpolated_imu: true        # the sync folders fill 100 Hz dropouts with interpolated frames
 outages:
   list: [[100, 30], [250, 30]]       # shown in the trajectory plot
 study:

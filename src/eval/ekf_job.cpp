@@ -19,7 +19,8 @@ NavState initial_state(const Dataset& ds, const std::vector<ImuSample>& imu) {
 
 filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt, filter::TimeReport& report) {
   auto imu = std::make_shared<const std::vector<ImuSample>>(
-      ins::shift_gyro(filter::screen_imu_times(ds.imu, opt.max_imu_gap_s, report), opt.gyro_lag_s));
+      ins::shift_gyro(filter::screen_imu_times(ds.imu, opt.max_imu_gap_s, report, opt.drop_interpolated_imu ? 4 : 0),
+                      opt.gyro_lag_s));
   auto gnss = std::make_shared<const std::vector<GnssFix>>(ds.gnss);
   filter::RunOptions o = opt;
   if (report.median_dt_s > 0.0) o.nominal_dt_s = report.median_dt_s;

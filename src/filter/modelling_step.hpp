@@ -9,13 +9,23 @@
 
 namespace dkf::filter {
 
+/// The modelling step's prediction of the posterior error state, and optionally its variance (a model
+/// trained with the Gaussian negative log-likelihood predicts one); the runner adds the variance to the
+/// covariance while the model bridges an outage, so the filter stays honest about what it does not know.
+struct ModelPrediction {
+  Vec15 dx = Vec15::Zero();
+  Vec15 variance = Vec15::Zero();
+};
+
 class ModellingStep {
  public:
   virtual ~ModellingStep() = default;
-  /// After each epoch at which a GNSS fix was due (used or not), in time order.
+  /// After each epoch at which a GNSS fix was due and used, in time order (rec.dx_posterior is x+_t).
   virtual void observe(const EpochRecord& rec) = 0;
-  /// During an outage, at each epoch at which a fix would have been due: x+-_t, or nothing to keep x-_t.
-  virtual std::optional<Vec15> predict(const EpochRecord& rec) = 0;
+  /// At each epoch at which a fix is due and the model is asked for x+-_t (during an outage; with
+  /// RunOptions::model_prior_with_gnss also before each GNSS update): the prediction, or nothing to keep
+  /// the EKF's prior x-_t. `rec` holds this epoch's IMU and navigation state (before any feedback).
+  virtual std::optional<ModelPrediction> predict(const EpochRecord& rec) = 0;
   /// Deep copy (the outage study branches the whole filter, model state included).
   virtual std::unique_ptr<ModellingStep> clone() const = 0;
 };

@@ -115,16 +115,25 @@ const EpochRecord& FilterRunner::step() {
     const GnssFix& fix = gnss[j_++];
     rec_.gnss_due = true;
     ++stats_.gnss_due;
-    if (opt_.outages.in_outage(fix.t_s)) {
+    rec_.nav = ekf_.nav();
+    rec_.bias = ekf_.bias();
+    rec_.f_b = ekf_.last_f_b();
+    rec_.omega_b = ekf_.last_omega_b();
+    const bool outage = opt_.outages.in_outage(fix.t_s);
+    std::optional<ModelPrediction> pred;
+    if (model_ && (outage || opt_.model_prior_with_gnss)) pred = model_->predict(rec_);
+    if (pred) {
+      // x+-_t replaces the prior x-_t (the paper's section 3).
+      ekf_.set_error_state(pred->dx);
+      ekf_.inflate(pred->variance);
+      rec_.model_prior = true;
+    }
+    if (outage) {
       rec_.in_outage = true;
       ++stats_.gnss_hidden;
-      if (model_) {
-        if (auto dx = model_->predict(rec_)) {
-          ekf_.set_error_state(*dx);
-          rec_.dx_posterior = *dx;
-          rec_.model_prior = true;
-          ekf_.feedback();
-        }
+      if (pred) {
+        rec_.dx_posterior = pred->dx;
+        ekf_.feedback();
       }
     } else {
       const UpdateResult r = ekf_.update_position(fix, s.t_s - fix.t_s);
@@ -145,7 +154,7 @@ const EpochRecord& FilterRunner::step() {
   rec_.f_b = ekf_.last_f_b();
   rec_.omega_b = ekf_.last_omega_b();
   check_health();
-  if (model_ && rec_.gnss_due && !rec_.in_outage) model_->observe(rec_);
+  if (model_ && rec_.gnss_used) model_->observe(rec_);
   return rec_;
 }
 

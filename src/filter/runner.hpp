@@ -25,12 +25,18 @@ struct RunOptions {
   /// interpolated) move on at the last velocity with the same growth.
   double gap_accel_sigma_mps2 = 1.0;
   double gap_rate_sigma_radps = 0.02;
+  /// Drop runs of exactly collinear IMU records as synthetic (a resampler's interpolation across a dropout,
+  /// as in KITTI's sync folders). Off by default: error-free simulated data is exactly collinear too.
+  bool drop_interpolated_imu = false;
   /// Gyro lag behind its time tags, s (see ins/time_alignment.hpp); applied by make_runner.
   double gyro_lag_s = 0.0;
   /// Interval used to sub-step an interpolated gap (the data's median interval; set by make_runner).
   double nominal_dt_s = 0.01;
   /// Also update with the fix's velocity when it has one (the paper uses positions only, Eq. A3).
   bool gnss_velocity = false;
+  /// Use the modelling step's prediction as the prior also when GNSS is available (the E step of the
+  /// paper's expectation-maximisation, Eq. 22); otherwise only during outages.
+  bool model_prior_with_gnss = false;
   /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.
   double gnss_time_tolerance_s = 0.02;
 };

@@ -11,92 +11,9 @@
 #include "common/units.hpp"
 #include "io/dkf_csv.hpp"
 #include "io/text_reader.hpp"
+#include "io/yaml_reader.hpp"
 
 namespace dkf::io {
-
-namespace {
-
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail_at(const YAML::Node& n, const std::string& key, const std::string& msg) const {
-    const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
-    if (line > 0) throw InputError(fmt::format("{}:{}: {}: {}", source_, line, key, msg));
-    throw InputError(fmt::format("{}: {}: {}", source_, key, msg));
-  }
-
-  void require_map(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsMap()) fail_at(n, key, "expected a mapping of keys");
-  }
-
-  /// Rejects keys outside `allowed` in mapping n (a typo would otherwise silently keep a default).
-  void check_keys(const YAML::Node& n, const std::string& prefix, const std::set<std::string>& allowed) const {
-    for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail_at(kv.first, prefix + k, fmt::format("unknown key (allowed here: {})", list));
-      }
-    }
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail_at(n, key, "expected a number");
-    try {
-      const double v = n.as<double>();
-      if (!std::isfinite(v)) fail_at(n, key, "must be finite");
-      return v;
-    } catch (const YAML::BadConversion&) {
-      fail_at(n, key, fmt::format("expected a number, got '{}'", n.Scalar()));
-    }
-  }
-  double positive(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (!(v > 0.0)) fail_at(n, key, fmt::format("must be positive, got {}", v));
-    return v;
-  }
-  double non_negative(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (v < 0.0) fail_at(n, key, fmt::format("must not be negative, got {}", v));
-    return v;
-  }
-  bool boolean(const YAML::Node& n, const std::string& key) const {
-    try {
-      return n.as<bool>();
-    } catch (const YAML::BadConversion&) {
-      fail_at(n, key, fmt::format("expected true or false, got '{}'", n.Scalar()));
-    }
-  }
-  std::string text(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail_at(n, key, "expected a string");
-    return n.as<std::string>();
-  }
-  /// A scalar (all three axes) or a list of three.
-  Eigen::Vector3d vec3(const YAML::Node& n, const std::string& key, bool must_be_positive) const {
-    Eigen::Vector3d v;
-    if (n.IsScalar()) {
-      v.setConstant(must_be_positive ? positive(n, key) : number(n, key));
-    } else if (n.IsSequence() && n.size() == 3) {
-      for (int i = 0; i < 3; ++i) v(i) = must_be_positive ? positive(n[i], key) : number(n[i], key);
-    } else {
-      fail_at(n, key, "expected a number or a list of three numbers");
-    }
-    return v;
-  }
-  std::vector<double> list(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsSequence() || n.size() == 0) fail_at(n, key, "expected a non-empty list of numbers");
-    std::vector<double> v;
-    for (const auto& e : n) v.push_back(positive(e, key));
-    return v;
-  }
-
- private:
-  std::string source_;
-};
-
-}  // namespace
 
 RunConfig default_run_config() {
   RunConfig c;
@@ -114,9 +31,9 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     throw InputError(fmt::format("{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1, e.msg));
   }
   if (root.IsNull()) return c;
-  const Reader r(source_name);
+  const YamlReader r(source_name);
   r.require_map(root, "(top level)");
-  r.check_keys(root, "", {"data", "imu", "filter", "outages", "study", "output"});
+  r.check_keys(root, "", {"data", "imu", "filter", "outages", "study", "output", "deep"});
 
   if (const auto d = root["data"]) {
     r.require_map(d, "data");
@@ -155,7 +72,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     r.require_map(f, "filter");
     r.check_keys(f, "filter.", {"lever_arm_m", "init_sigma_pos_m", "init_sigma_vel_mps", "init_sigma_att_deg",
                                 "innovation_gate_chi2", "max_imu_gap_s", "gap_accel_sigma_mps2", "gap_rate_sigma_dps",
-                                "gnss_time_tolerance_s", "gnss_velocity"});
+                                "gnss_time_tolerance_s", "gnss_velocity", "drop_interpolated_imu"});
     auto& e = c.run.ekf;
     if (f["lever_arm_m"]) e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", false);
     if (f["init_sigma_pos_m"]) e.initial.pos_m = r.vec3(f["init_sigma_pos_m"], "filter.init_sigma_pos_m", true);
@@ -165,6 +82,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (f["innovation_gate_chi2"]) e.innovation_gate_chi2 = r.non_negative(f["innovation_gate_chi2"], "filter.innovation_gate_chi2");
     if (f["max_imu_gap_s"]) c.run.max_imu_gap_s = r.positive(f["max_imu_gap_s"], "filter.max_imu_gap_s");
     if (f["gap_accel_sigma_mps2"]) c.run.gap_accel_sigma_mps2 = r.positive(f["gap_accel_sigma_mps2"], "filter.gap_accel_sigma_mps2");
+    if (f["drop_interpolated_imu"])
+      c.run.drop_interpolated_imu = r.boolean(f["drop_interpolated_imu"], "filter.drop_interpolated_imu");
     if (f["gnss_velocity"]) c.run.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");
     if (f["gap_rate_sigma_dps"])
       c.run.gap_rate_sigma_radps = r.positive(f["gap_rate_sigma_dps"], "filter.gap_rate_sigma_dps") * units::kDegToRad;

@@ -123,14 +123,9 @@ TEST(MotionProfile, RejectsSegmentsThatCannotBeDriven) {
 // 10 min at 100 Hz, here on the city drive (stops, 90-degree corners at 5-7 m/s, a roundabout,
 // climbs).
 //
-// With the project's mechanization as it stands (src/ins/strapdown.cpp) the city drive ends 1.2 cm
-// off at 100 Hz: its velocity update keeps the first-order rotation term 0.5 dtheta x dv but not
-// the second-order one dtheta x (dtheta x dv) / 6, which over a corner at 0.4 rad/s costs about
-// 2e-5 m/s. Adding that term brings the same run to 14 micrometres (checked outside the tree;
-// reported to the INS owner), which is the simulator's own accuracy. Until then this test holds the
-// run to 2 cm at 100 Hz and proves that what is left is the mechanization's O(dt^2) discretisation,
-// not the simulator: at 400 Hz the same drive must come back within 1 cm and the error must shrink
-// by at least 8 (dt^2 predicts 16).
+// With the second-order rotation term dtheta x (dtheta x dv) / 6 in the velocity update
+// (src/ins/strapdown.cpp) the increment input comes back to micrometres; the rate input is limited by
+// the trapezoidal integration of sampled rates (O(dt^2)), so it gets the 1 cm.
 TEST(Simulator, MechanizationReturnsToTruthOnCityDrive) {
   double pos_100 = 0.0;
   for (double rate_hz : {100.0, 400.0}) {
@@ -142,15 +137,11 @@ TEST(Simulator, MechanizationReturnsToTruthOnCityDrive) {
           "[city, %.0f Hz, %s input] after 600 s: position %.3e m, velocity %.3e m/s, attitude "
           "%.3e rad\n",
           rate_hz, rates ? "rate" : "increment", e.pos_m, e.vel_mps, e.att_rad);
-      if (rate_hz == 100.0) {
-        EXPECT_LT(e.pos_m, 0.02);
-        if (!rates) pos_100 = e.pos_m;
-      } else {
-        EXPECT_LT(e.pos_m, 0.01);
-        if (!rates) {
-          EXPECT_LT(e.pos_m, pos_100 / 8.0);
-        }
+      EXPECT_LT(e.pos_m, 0.01);
+      if (!rates) {
+        EXPECT_LT(e.pos_m, 1e-3);
       }
+      (void)pos_100;
       EXPECT_LT(e.vel_mps, 1e-4);
       EXPECT_LT(e.att_rad, 1e-6);
     }

@@ -1,0 +1,132 @@
+#include "dkf/deep_job.hpp"
+
+#include <chrono>
+
+#include "dkf/learned_step.hpp"
+#include "eval/ekf_job.hpp"
+#include "eval/statistics.hpp"
+
+namespace dkf::deep {
+
+OneStepMetrics one_step_metrics(const learn::SequenceModel<float>& model_in, const PosteriorSeries& test,
+                                const FeatureOptions& f, int T, double window_s) {
+  learn::SequenceModel<float> model = model_in;
+  const WindowSet w = make_windows(test, f, T);
+  OneStepMetrics m;
+  const Eigen::Index N = w.inputs.count();
+  if (N == 0) return m;
+  // The last step of each window predicts the epoch after it; the windows start at consecutive epochs, so
+  // together they predict every test epoch once (after the first T).
+  std::vector<double> t, e_ekf, e_dkf;
+  const Eigen::Index chunk = 512;
+  for (Eigen::Index n0 = 0; n0 < N; n0 += chunk) {
+    const Eigen::Index B = std::min(chunk, N - n0);
+    // learn's batched layout is time-major (column t * B + b); the set is sequence-major.
+    learn::Mat<float> X(f.input_size(), B * T);
+    for (Eigen::Index b = 0; b < B; ++b)
+      for (int k = 0; k < T; ++k) X.col(k * B + b) = w.inputs.data.col((n0 + b) * T + k);
+    const learn::Mat<float> Y = model.predict(X, T, static_cast<int>(B));
+    for (Eigen::Index b = 0; b < B; ++b) {
+      const Eigen::VectorXf y = Y.col((T - 1) * B + b).head(f.output_size());
+      const Eigen::VectorXf target = w.targets.data.col((n0 + b) * T + T - 1);
+      // Position components of x+ (the corrections): the error of predicting them.
+      Eigen::Vector3f truth_pos = target.head<3>(), pred_pos = y.head<3>();
+      if (f.target == Target::kIncrement) {
+        const Eigen::VectorXf u = w.inputs.data.col((n0 + b) * T + T - 1);
+        truth_pos += u.head<3>();
+        pred_pos += u.head<3>();
+      }
+      const auto& ep = test.epochs;
+      (void)ep;
+      t.push_back(0.0);
+      e_ekf.push_back(truth_pos.norm());
+      e_dkf.push_back((truth_pos - pred_pos).norm());
+    }
+  }
+  // Times of the predicted epochs, in window order (the same order make_windows used).
+  {
+    std::size_t k = 0, next_break = 0;
+    for (std::size_t i = 0; i + static_cast<std::size_t>(T) < test.epochs.size() && k < t.size(); ++i) {
+      while (next_break < test.breaks.size() && test.breaks[next_break] <= i) ++next_break;
+      if (next_break < test.breaks.size() && test.breaks[next_break] <= i + static_cast<std::size_t>(T)) continue;
+      t[k++] = test.epochs[i + static_cast<std::size_t>(T)].t_s;
+    }
+  }
+  m.rmse_ekf_m = eval::rms(e_ekf);
+  m.rmse_dkf_m = eval::rms(e_dkf);
+  double w0 = t.front();
+  std::vector<double> a, b;
+  for (std::size_t i = 0; i <= t.size(); ++i) {
+    if (i == t.size() || t[i] >= w0 + window_s) {
+      if (!a.empty()) {
+        m.window_start_s.push_back(w0);
+        m.window_rmse_ekf_m.push_back(eval::rms(a));
+        m.window_rmse_dkf_m.push_back(eval::rms(b));
+      }
+      if (i == t.size()) break;
+      w0 += window_s * std::floor((t[i] - w0) / window_s);
+      a.clear();
+      b.clear();
+    }
+    a.push_back(e_ekf[i]);
+    b.push_back(e_dkf[i]);
+  }
+  return m;
+}
+
+DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt, const SplitOptions& split,
+                           const std::vector<Variant>& variants, const Progress& progress) {
+  DeepJobResult res;
+  filter::TimeReport rep;
+  filter::RunOptions opt = ekf_opt;
+  opt.outages = filter::OutageSchedule{};
+  const filter::FilterRunner base = eval::make_runner(ds, opt, rep);
+
+  // E step: the EKF with GNSS throughout gives the posteriors.
+  std::vector<filter::EpochRecord> records;
+  {
+    filter::FilterRunner r = base;
+    while (!r.done()) records.push_back(r.step());
+  }
+  const double t0 = records.front().t_s, t1 = records.back().t_s;
+  res.t_split_s = t0 + split.train_fraction * (t1 - t0);
+  res.t_end_s = t1;
+  const double t_val = res.t_split_s - split.validation_fraction * (res.t_split_s - t0);
+  const PosteriorSeries train = posterior_series(records, t0, t_val);
+  const PosteriorSeries val = posterior_series(records, t_val, res.t_split_s);
+  const PosteriorSeries test = posterior_series(records, res.t_split_s, t1 + 1.0);
+
+  const eval::ReferenceTrack ref(ds.reference);
+  const auto windows = eval::plan_outages(split.outage_lengths_s, split.outages_per_length,
+                                          res.t_split_s + split.test_margin_s, t1 - 1.0, rep);
+  res.ekf_outages = eval::run_outage_study(base, ref, windows);
+  res.ekf_summary = eval::summarize_outages(res.ekf_outages);
+
+  for (const Variant& v : variants) {
+    VariantResult vr;
+    vr.variant = v;
+    vr.training = train_model(train, val, v.features, v.model,
+                              [&](const learn::EpochReport& e) { if (progress) progress(v.name, e); });
+    vr.one_step = one_step_metrics(*vr.training.model, test, v.features, v.model.sequence_length);
+    filter::FilterRunner deep = base;
+    auto step = std::make_unique<LearnedStep>(vr.training.model, v.features, v.model.sequence_length);
+    deep.set_modelling_step(std::move(step));
+    vr.outages = eval::run_outage_study(deep, ref, windows);
+    vr.summary = eval::summarize_outages(vr.outages);
+    // Cost of one prediction, measured over a few hundred calls.
+    {
+      LearnedStep s(vr.training.model, v.features, v.model.sequence_length);
+      for (std::size_t i = 0; i < static_cast<std::size_t>(v.model.sequence_length) && i < test.epochs.size(); ++i)
+        s.observe(test.epochs[i]);
+      const int n = 300;
+      const auto a = std::chrono::steady_clock::now();
+      for (int i = 0; i < n; ++i) (void)s.predict(test.epochs.back());
+      vr.seconds_per_prediction =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count() / static_cast<double>(n);
+    }
+    res.variants.push_back(std::move(vr));
+  }
+  return res;
+}
+
+}  // namespace dkf::deep

@@ -1,0 +1,87 @@
+#include "dkf/training.hpp"
+
+#include <chrono>
+
+#include "common/error.hpp"
+
+namespace dkf::deep {
+
+PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin, double t_end,
+                                 double max_step_s) {
+  PosteriorSeries s;
+  for (const auto& r : records) {
+    if (!r.gnss_used || r.t_s < t_begin || r.t_s >= t_end) continue;
+    if (!s.epochs.empty() && r.t_s - s.epochs.back().t_s > max_step_s) s.breaks.push_back(s.epochs.size());
+    s.epochs.push_back(r);
+  }
+  return s;
+}
+
+WindowSet make_windows(const PosteriorSeries& s, const FeatureOptions& f, int T) {
+  // Window starting at i: inputs at epochs i..i+T-1, targets for epochs i+1..i+T.
+  std::vector<std::size_t> starts;
+  std::size_t next_break = 0;
+  for (std::size_t i = 0; i + static_cast<std::size_t>(T) < s.epochs.size(); ++i) {
+    while (next_break < s.breaks.size() && s.breaks[next_break] <= i) ++next_break;
+    if (next_break < s.breaks.size() && s.breaks[next_break] <= i + static_cast<std::size_t>(T)) continue;
+    starts.push_back(i);
+  }
+  WindowSet w;
+  const auto N = static_cast<Eigen::Index>(starts.size());
+  w.inputs.length = T;
+  w.targets.length = T;
+  w.inputs.data.resize(f.input_size(), N * T);
+  w.targets.data.resize(f.output_size(), N * T);
+  for (Eigen::Index n = 0; n < N; ++n) {
+    const std::size_t i0 = starts[static_cast<std::size_t>(n)];
+    for (int t = 0; t < T; ++t) {
+      const auto& now = s.epochs[i0 + static_cast<std::size_t>(t)];
+      const auto& next = s.epochs[i0 + static_cast<std::size_t>(t) + 1];
+      w.inputs.data.col(n * T + t) = input_vector(f, now.dx_posterior, now);
+      w.targets.data.col(n * T + t) = target_vector(f, next.dx_posterior, now.dx_posterior);
+    }
+  }
+  return w;
+}
+
+TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val, const FeatureOptions& f,
+                         const ModelOptions& m, const std::function<void(const learn::EpochReport&)>& on_progress) {
+  const WindowSet tw = make_windows(train, f, m.sequence_length);
+  const WindowSet vw = make_windows(val, f, m.sequence_length);
+  if (tw.inputs.count() < 10)
+    throw InputError("too few GNSS epochs to train the modelling step (" + std::to_string(tw.inputs.count()) +
+                     " windows of " + std::to_string(m.sequence_length) + ")");
+  learn::ModelSpec spec;
+  spec.cell = m.cell;
+  spec.input_size = f.input_size();
+  spec.hidden_sizes = m.hidden_sizes;
+  spec.output_size = f.output_size();
+  spec.loss = m.loss;
+  spec.output_mode = learn::OutputMode::Sequence;
+  TrainOutcome out;
+  out.model = std::make_shared<learn::SequenceModel<float>>(spec, m.trainer.seed);
+  learn::TrainerOptions topt = m.trainer;
+  const bool have_val = vw.inputs.count() > 0;
+  if (have_val) topt.validation_fraction = 0.0;
+  learn::Trainer<float> trainer(*out.model, topt);
+  if (on_progress) trainer.on_progress = on_progress;
+  const auto t0 = std::chrono::steady_clock::now();
+  out.history = have_val ? trainer.fit(tw.inputs, tw.targets, &vw.inputs, &vw.targets) : trainer.fit(tw.inputs, tw.targets);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.train_windows = static_cast<std::size_t>(tw.inputs.count());
+  out.val_windows = static_cast<std::size_t>(vw.inputs.count());
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+    return s;
+  };
+  out.model->metadata["inputs"] = join(f.input_names());
+  out.model->metadata["outputs"] = join(f.output_names());
+  out.model->metadata["sequence_length"] = std::to_string(m.sequence_length);
+  out.model->metadata["dkf.inputs"] = to_string(f.inputs);
+  out.model->metadata["dkf.target"] = to_string(f.target);
+  out.model->metadata["dkf.outputs"] = to_string(f.outputs);
+  return out;
+}
+
+}  // namespace dkf::deep

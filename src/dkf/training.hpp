@@ -1,0 +1,55 @@
+#pragma once
+// The M step (Eqs. 27-32): training the modelling step on the EKF's posterior error states, section 3's
+// predictive network: inputs x+_{t-T..t-1} (with the chosen extra inputs), targets x+_{t-T+1..t}.
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "dkf/features.hpp"
+#include "filter/epoch_record.hpp"
+#include "learn/sequence_model.hpp"
+#include "learn/trainer.hpp"
+
+namespace dkf::deep {
+
+/// The series of GNSS epochs a model learns from: consecutive epochs with a used fix, in time order.
+struct PosteriorSeries {
+  std::vector<filter::EpochRecord> epochs;
+  /// Indices where the series breaks (a data gap or an outage lies before epochs[i]): no window spans one.
+  std::vector<std::size_t> breaks;
+};
+
+/// Picks the used-GNSS epochs of records with t in [t_begin, t_end); a step longer than max_step_s breaks
+/// the series.
+PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin, double t_end,
+                                 double max_step_s = 0.25);
+
+/// Sliding windows of length T (stride 1) over a series: inputs (input_size x N*T) and one-step-ahead
+/// targets (output_size x N*T), sequence-major as learn::SequenceSet wants them.
+struct WindowSet {
+  learn::SequenceSet<float> inputs, targets;
+};
+WindowSet make_windows(const PosteriorSeries& s, const FeatureOptions& f, int T);
+
+struct ModelOptions {
+  learn::CellType cell = learn::CellType::Lstm;
+  std::vector<int> hidden_sizes{32};
+  learn::LossType loss = learn::LossType::Mse;
+  int sequence_length = 10;
+  learn::TrainerOptions trainer;
+};
+
+struct TrainOutcome {
+  std::shared_ptr<learn::SequenceModel<float>> model;
+  learn::TrainResult history;
+  double seconds = 0.0;
+  std::size_t train_windows = 0, val_windows = 0;
+};
+
+/// Trains on `train` and validates on `val` (time-separated, so overlapping windows do not leak).
+/// on_progress (may be empty) gets every epoch's report.
+TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val, const FeatureOptions& f,
+                         const ModelOptions& m,
+                         const std::function<void(const learn::EpochReport&)>& on_progress = {});
+
+}  // namespace dkf::deep

@@ -1,0 +1,96 @@
+#pragma once
+// Typed access to a YAML document with errors that name the file, the line and the key.
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "common/error.hpp"
+
+namespace dkf::io {
+
+class YamlReader {
+ public:
+  explicit YamlReader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail_at(const YAML::Node& n, const std::string& key, const std::string& msg) const {
+    const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
+    if (line > 0) throw InputError(fmt::format("{}:{}: {}: {}", source_, line, key, msg));
+    throw InputError(fmt::format("{}: {}: {}", source_, key, msg));
+  }
+
+  void require_map(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsMap()) fail_at(n, key, "expected a mapping of keys");
+  }
+
+  /// Rejects keys outside `allowed` in mapping n (a typo would otherwise silently keep a default).
+  void check_keys(const YAML::Node& n, const std::string& prefix, const std::set<std::string>& allowed) const {
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail_at(kv.first, prefix + k, fmt::format("unknown key (allowed here: {})", list));
+      }
+    }
+  }
+
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail_at(n, key, "expected a number");
+    try {
+      const double v = n.as<double>();
+      if (!std::isfinite(v)) fail_at(n, key, "must be finite");
+      return v;
+    } catch (const YAML::BadConversion&) {
+      fail_at(n, key, fmt::format("expected a number, got '{}'", n.Scalar()));
+    }
+  }
+  double positive(const YAML::Node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (!(v > 0.0)) fail_at(n, key, fmt::format("must be positive, got {}", v));
+    return v;
+  }
+  double non_negative(const YAML::Node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (v < 0.0) fail_at(n, key, fmt::format("must not be negative, got {}", v));
+    return v;
+  }
+  bool boolean(const YAML::Node& n, const std::string& key) const {
+    try {
+      return n.as<bool>();
+    } catch (const YAML::BadConversion&) {
+      fail_at(n, key, fmt::format("expected true or false, got '{}'", n.Scalar()));
+    }
+  }
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail_at(n, key, "expected a string");
+    return n.as<std::string>();
+  }
+  /// A scalar (all three axes) or a list of three.
+  Eigen::Vector3d vec3(const YAML::Node& n, const std::string& key, bool must_be_positive) const {
+    Eigen::Vector3d v;
+    if (n.IsScalar()) {
+      v.setConstant(must_be_positive ? positive(n, key) : number(n, key));
+    } else if (n.IsSequence() && n.size() == 3) {
+      for (int i = 0; i < 3; ++i) v(i) = must_be_positive ? positive(n[i], key) : number(n[i], key);
+    } else {
+      fail_at(n, key, "expected a number or a list of three numbers");
+    }
+    return v;
+  }
+  std::vector<double> list(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence() || n.size() == 0) fail_at(n, key, "expected a non-empty list of numbers");
+    std::vector<double> v;
+    for (const auto& e : n) v.push_back(positive(e, key));
+    return v;
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace dkf::io
