@@ -7,8 +7,8 @@ data:
   gnss_sigma_m: [0.1, 0.1, 0.2]      # floor under the OXTS pos_accuracy (10 Hz) / the sigma used (100 Hz)
   gnss_rate_hz: 10                   # GNSS taken from the 100 Hz stream at 10 Hz
 imu:                                 # OXTS RT3003 data sheet: ARW 0.2 deg/sqrt(h), VRW 0.05 m/s/sqrt(h); the
-  arw_deg_sqrt_h: 0.2                # larger values absorb the data's unmodelled errors (time lag, reference
-  vrw_mps_sqrt_h: 1.0                # inconsistency: data/kitti/extract_100hz/NOTES-consistency.md)
+  arw_deg_sqrt_h: 1.0                # larger values absorb the data's unmodelled errors (time lag, reference
+  vrw_mps_sqrt_h: 3.0                # inconsistency: data/kitti/extract_100hz/NOTES-consistency.md)
   gyro_bias_deg_h: 2.0
   acc_bias_mgal: 50
   gyro_bias_tau_s: 3600

@@ -18,6 +18,7 @@ struct EkfArgs {
   bool no_study = false;
   double gnss_rate_hz = -1.0;
   double gate = -1.0;
+  double nhc = -1.0;
 };
 
 void run(const EkfArgs& a) {
@@ -33,6 +34,7 @@ void run(const EkfArgs& a) {
   if (a.no_study) cfg.study.enabled = false;
   if (a.gnss_rate_hz >= 0.0) cfg.data.kitti.gnss_rate_hz = a.gnss_rate_hz;
   if (a.gate >= 0.0) cfg.run.ekf.innovation_gate_chi2 = a.gate;
+  if (a.nhc >= 0.0) cfg.run.nhc_sigma_mps = a.nhc;
 
   const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
   fmt::print("dkf ekf: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", ds.name, ds.imu.size(), ds.gnss.size(),
@@ -66,6 +68,8 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
                   "outages.list");
   cmd->add_option("--gnss-rate", args->gnss_rate_hz, "GNSS rate taken from a 100 Hz KITTI stream (Hz)");
   cmd->add_option("--gate", args->gate, "innovation gate, chi-square with 3 dof (0 disables)");
+  cmd->add_option("--nhc", args->nhc, "non-holonomic constraint sigma, m/s (0 off); overrides filter.nhc_sigma_mps")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-study", args->no_study, "skip the outage study (faster)");
   cmd->callback([args]() { run(*args); });
 });

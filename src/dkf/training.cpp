@@ -46,6 +46,32 @@ WindowSet make_windows(const PosteriorSeries& s, const FeatureOptions& f, int T)
 
 TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val, const FeatureOptions& f,
                          const ModelOptions& m, const std::function<void(const learn::EpochReport&)>& on_progress) {
+  TrainHooks h;
+  h.on_progress = on_progress;
+  return train_model(train, val, f, m, h);
+}
+
+FeatureOptions features_from_metadata(const learn::SequenceModel<float>& model, int& sequence_length) {
+  auto get = [&](const char* key) {
+    const auto it = model.metadata.find(key);
+    if (it == model.metadata.end())
+      throw InputError(std::string("the model has no '") + key + "' in its metadata: not trained by dkf train?");
+    return it->second;
+  };
+  FeatureOptions f;
+  const std::string in = get("dkf.inputs"), tg = get("dkf.target"), out = get("dkf.outputs");
+  f.inputs = in == "errors" ? Inputs::kErrors : Inputs::kErrorsImuNav;
+  f.target = tg == "absolute" ? Target::kAbsolute : Target::kIncrement;
+  f.outputs = out == "pos3" ? Outputs::kPos3 : out == "posvel6" ? Outputs::kPosVel6 : out == "nav9" ? Outputs::kNav9 : Outputs::kAll15;
+  sequence_length = std::stoi(get("sequence_length"));
+  if (model.spec().input_size != f.input_size() || model.spec().output_size != f.output_size())
+    throw InputError("the model's sizes do not match its metadata (inputs " + in + ", outputs " + out + ")");
+  return f;
+}
+
+TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val, const FeatureOptions& f,
+                         const ModelOptions& m, const TrainHooks& hooks) {
+  const auto& on_progress = hooks.on_progress;
   const WindowSet tw = make_windows(train, f, m.sequence_length);
   const WindowSet vw = make_windows(val, f, m.sequence_length);
   if (tw.inputs.count() < 10)
@@ -63,13 +89,11 @@ TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& va
   learn::TrainerOptions topt = m.trainer;
   const bool have_val = vw.inputs.count() > 0;
   if (have_val) topt.validation_fraction = 0.0;
-  learn::Trainer<float> trainer(*out.model, topt);
-  if (on_progress) trainer.on_progress = on_progress;
-  const auto t0 = std::chrono::steady_clock::now();
-  out.history = have_val ? trainer.fit(tw.inputs, tw.targets, &vw.inputs, &vw.targets) : trainer.fit(tw.inputs, tw.targets);
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.train_windows = static_cast<std::size_t>(tw.inputs.count());
-  out.val_windows = static_cast<std::size_t>(vw.inputs.count());
+  if (hooks.resume_model) {
+    if (hooks.resume_model->parameter_count() != out.model->parameter_count())
+      throw InputError("the checkpoint's model does not match this variant's architecture");
+    *out.model = *hooks.resume_model;
+  }
   auto join = [](const std::vector<std::string>& v) {
     std::string s;
     for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
@@ -81,6 +105,15 @@ TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& va
   out.model->metadata["dkf.inputs"] = to_string(f.inputs);
   out.model->metadata["dkf.target"] = to_string(f.target);
   out.model->metadata["dkf.outputs"] = to_string(f.outputs);
+  learn::Trainer<float> trainer(*out.model, topt);
+  if (on_progress) trainer.on_progress = on_progress;
+  if (hooks.on_epoch_end) trainer.on_epoch_end = hooks.on_epoch_end;
+  if (hooks.resume_state) trainer.resume(*hooks.resume_state);
+  const auto t0 = std::chrono::steady_clock::now();
+  out.history = have_val ? trainer.fit(tw.inputs, tw.targets, &vw.inputs, &vw.targets) : trainer.fit(tw.inputs, tw.targets);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.train_windows = static_cast<std::size_t>(tw.inputs.count());
+  out.val_windows = static_cast<std::size_t>(vw.inputs.count());
   return out;
 }
 

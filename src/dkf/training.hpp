@@ -48,8 +48,23 @@ struct TrainOutcome {
 
 /// Trains on `train` and validates on `val` (time-separated, so overlapping windows do not leak).
 /// on_progress (may be empty) gets every epoch's report.
+struct TrainHooks {
+  std::function<void(const learn::EpochReport&)> on_progress;
+  /// Checkpoints: called after every epoch with the model and the trainer's resumable state.
+  std::function<void(const learn::EpochReport&, const learn::SequenceModel<float>&, const learn::TrainerState<float>&)>
+      on_epoch_end;
+  /// Resume an interrupted training: the checkpointed model (same variant) and trainer state.
+  const learn::SequenceModel<float>* resume_model = nullptr;
+  const learn::TrainerState<float>* resume_state = nullptr;
+};
+
 TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val, const FeatureOptions& f,
                          const ModelOptions& m,
                          const std::function<void(const learn::EpochReport&)>& on_progress = {});
+TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val, const FeatureOptions& f,
+                         const ModelOptions& m, const TrainHooks& hooks);
+
+/// Reads the feature options and the sequence length back from a trained model's metadata.
+FeatureOptions features_from_metadata(const learn::SequenceModel<float>& model, int& sequence_length);
 
 }  // namespace dkf::deep

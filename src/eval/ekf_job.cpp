@@ -27,9 +27,11 @@ filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& op
   return filter::FilterRunner(imu, gnss, initial_state(ds, *imu), o);
 }
 
-JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const StudyPlan& plan) {
+JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const StudyPlan& plan,
+                      const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step) {
   JobResult res;
   filter::FilterRunner runner = make_runner(ds, opt, res.time_report);
+  if (make_step) runner.set_modelling_step(make_step());
   const ReferenceTrack ref(ds.reference);
 
   // The outage study first, from an untouched copy with GNSS throughout.

@@ -1,6 +1,8 @@
 #pragma once
 // One complete filter evaluation on a data set: the run with the configured outages (the navigation
 // solution a user gets) and, optionally, the outage study against the reference.
+#include <functional>
+#include <memory>
 #include <vector>
 
 #include "common/dataset.hpp"
@@ -48,6 +50,8 @@ NavState initial_state(const Dataset& ds, const std::vector<ImuSample>& screened
 /// A fresh runner on the screened data, starting from initial_state.
 filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt, filter::TimeReport& report);
 
-JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const StudyPlan& plan);
+/// make_step (may be empty): the modelling step to attach to every run (the deep EKF); empty: the EKF.
+JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const StudyPlan& plan,
+                      const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step = {});
 
 }  // namespace dkf::eval

@@ -83,6 +83,20 @@ UpdateResult Ekf::update_velocity(const Vector3d& v_n_meas, const Vector3d& sigm
   return r;
 }
 
+UpdateResult Ekf::update_nonholonomic(double sigma_lateral_mps, double sigma_vertical_mps) {
+  const NavState& nav = ins_.state();
+  const Eigen::Matrix3d C_nb = nav.C_bn().transpose();
+  const Vector3d v_b = C_nb * nav.v_n;
+  Eigen::Matrix<double, 2, kStates> H = Eigen::Matrix<double, 2, kStates>::Zero();
+  H.block<2, 3>(0, kVel) = C_nb.bottomRows<2>();
+  H.block<2, 3>(0, kAtt) = -(C_nb * skew(nav.v_n)).bottomRows<2>();
+  const Eigen::Vector2d z = v_b.tail<2>();
+  Eigen::Matrix2d R = Eigen::Vector2d(sigma_lateral_mps * sigma_lateral_mps, sigma_vertical_mps * sigma_vertical_mps).asDiagonal();
+  UpdateResult r = update<2>(H, z, R, 0.0);
+  r.innovation_m.head<2>() = z;
+  return r;
+}
+
 template UpdateResult Ekf::update<1>(const Eigen::Matrix<double, 1, kStates>&, const Eigen::Matrix<double, 1, 1>&,
                                      const Eigen::Matrix<double, 1, 1>&, double);
 template UpdateResult Ekf::update<2>(const Eigen::Matrix<double, 2, kStates>&, const Eigen::Matrix<double, 2, 1>&,

@@ -51,6 +51,11 @@ class Ekf {
   /// Velocity update (NED, m/s) with per-axis sigma.
   UpdateResult update_velocity(const Eigen::Vector3d& v_n_meas, const Eigen::Vector3d& sigma_mps);
 
+  /// Non-holonomic constraint for road vehicles: the body-frame velocity has no lateral (y) and no vertical
+  /// (z) component (Shin 2001, section 4.3; the IMU axes are taken as the vehicle's). Pseudo-measurement
+  /// z = [v_b_y, v_b_z] with H = rows 1-2 of [0, C_nb, -C_nb [v_n x], 0, 0].
+  UpdateResult update_nonholonomic(double sigma_lateral_mps, double sigma_vertical_mps);
+
   /// Generic linear update z = H dx + noise(R), z = predicted measurement minus measured. Instantiated for
   /// M = 1, 2, 3 (fixed sizes: no allocation per epoch).
   template <int M>

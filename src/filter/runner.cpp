@@ -107,6 +107,11 @@ const EpochRecord& FilterRunner::step() {
   }
   ++k_;
   ++stats_.epochs;
+  if (opt_.nhc_sigma_mps > 0.0 && s.t_s - last_nhc_t_ >= opt_.nhc_interval_s - 1e-9) {
+    last_nhc_t_ = s.t_s;
+    ekf_.update_nonholonomic(opt_.nhc_sigma_mps, opt_.nhc_sigma_mps);
+    ekf_.feedback();
+  }
 
   // GNSS fixes that belong to this epoch: at or before it, within the tolerance. Older ones are stale.
   const auto& gnss = *gnss_;

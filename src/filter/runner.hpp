@@ -37,6 +37,11 @@ struct RunOptions {
   /// Use the modelling step's prediction as the prior also when GNSS is available (the E step of the
   /// paper's expectation-maximisation, Eq. 22); otherwise only during outages.
   bool model_prior_with_gnss = false;
+  /// Non-holonomic constraint (zero lateral and vertical body velocity) every nhc_interval_s, also during
+  /// outages, with this standard deviation (m/s); 0 turns it off. For road vehicles whose IMU axes are the
+  /// vehicle's.
+  double nhc_sigma_mps = 0.0;
+  double nhc_interval_s = 0.1;
   /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.
   double gnss_time_tolerance_s = 0.02;
 };
@@ -94,6 +99,7 @@ class FilterRunner {
   std::unique_ptr<ModellingStep> model_;
   std::size_t k_ = 0;  ///< next IMU record
   std::size_t j_ = 0;  ///< next GNSS fix
+  double last_nhc_t_ = -1e300;
   EpochRecord rec_;
   RunStats stats_;
 };

@@ -72,7 +72,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     r.require_map(f, "filter");
     r.check_keys(f, "filter.", {"lever_arm_m", "init_sigma_pos_m", "init_sigma_vel_mps", "init_sigma_att_deg",
                                 "innovation_gate_chi2", "max_imu_gap_s", "gap_accel_sigma_mps2", "gap_rate_sigma_dps",
-                                "gnss_time_tolerance_s", "gnss_velocity", "drop_interpolated_imu"});
+                                "gnss_time_tolerance_s", "gnss_velocity", "drop_interpolated_imu", "nhc_sigma_mps",
+                                "nhc_interval_s"});
     auto& e = c.run.ekf;
     if (f["lever_arm_m"]) e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", false);
     if (f["init_sigma_pos_m"]) e.initial.pos_m = r.vec3(f["init_sigma_pos_m"], "filter.init_sigma_pos_m", true);
@@ -82,6 +83,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (f["innovation_gate_chi2"]) e.innovation_gate_chi2 = r.non_negative(f["innovation_gate_chi2"], "filter.innovation_gate_chi2");
     if (f["max_imu_gap_s"]) c.run.max_imu_gap_s = r.positive(f["max_imu_gap_s"], "filter.max_imu_gap_s");
     if (f["gap_accel_sigma_mps2"]) c.run.gap_accel_sigma_mps2 = r.positive(f["gap_accel_sigma_mps2"], "filter.gap_accel_sigma_mps2");
+    if (f["nhc_sigma_mps"]) c.run.nhc_sigma_mps = r.non_negative(f["nhc_sigma_mps"], "filter.nhc_sigma_mps");
+    if (f["nhc_interval_s"]) c.run.nhc_interval_s = r.positive(f["nhc_interval_s"], "filter.nhc_interval_s");
     if (f["drop_interpolated_imu"])
       c.run.drop_interpolated_imu = r.boolean(f["drop_interpolated_imu"], "filter.drop_interpolated_imu");
     if (f["gnss_velocity"]) c.run.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");

@@ -32,6 +32,9 @@ deep::Variant preset_variant(const std::string& preset) {
     m.trainer.epochs = 40;
     m.trainer.patience = 8;
     m.trainer.clip_norm = 1.0;
+    // Chosen on the validation drive 2011_10_03_drive_0027 (config/experiments/dkf_0027_10hz_validation.yaml):
+    // modelling the position corrections only was the one output set that did not make outages worse.
+    v.features.outputs = deep::Outputs::kPos3;
   } else {
     throw InputError("unknown preset '" + preset + "' (fast or paper)");
   }

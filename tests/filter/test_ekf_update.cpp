@@ -68,3 +68,35 @@ TEST(EkfUpdate, InnovationGateRejectsAJump) {
   EXPECT_GT(r.nis, 16.27);
   EXPECT_TRUE(ekf.error_state().isZero());
 }
+
+TEST(EkfUpdate, NonholonomicJacobianMatchesNumericalDifferentiation) {
+  EkfOptions opt;
+  opt.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600, 3600);
+  NavState s = start();
+  s.v_n = Vector3d(8.0, 5.0, 0.3);
+  s.q_bn = Quaterniond(dcm_from_euler(Vector3d(0.03, -0.02, 0.6)));
+  // v_b as a function of the error state (estimate = truth (+) dx): v_b_hat = C_hat^T v_hat.
+  auto vb = [&](const Vec15& dx) {
+    const Matrix3d C_hat = quat_from_rotvec(-dx.segment<3>(kAtt)).toRotationMatrix() * s.C_bn();
+    return Vector3d(C_hat.transpose() * (s.v_n + dx.segment<3>(kVel)));
+  };
+  const Matrix3d C_nb = s.C_bn().transpose();
+  Eigen::Matrix<double, 2, kStates> H = Eigen::Matrix<double, 2, kStates>::Zero();
+  H.block<2, 3>(0, kVel) = C_nb.bottomRows<2>();
+  H.block<2, 3>(0, kAtt) = -(C_nb * skew(s.v_n)).bottomRows<2>();
+  for (int j = 0; j < kStates; ++j) {
+    Vec15 d = Vec15::Zero();
+    d(j) = 1e-6;
+    const Eigen::Vector2d num = (vb(d) - vb(-d)).tail<2>() / 2e-6;
+    EXPECT_NEAR(num(0), H(0, j), 1e-7) << j;
+    EXPECT_NEAR(num(1), H(1, j), 1e-7) << j;
+  }
+  // And the filter's update uses that H: a lateral velocity of 0.5 m/s is pulled towards zero.
+  s.v_n += s.C_bn() * Vector3d(0.0, 0.5, 0.0);
+  opt.initial.vel_mps = Vector3d::Constant(1.0);
+  Ekf ekf(s, opt);
+  const UpdateResult r = ekf.update_nonholonomic(0.05, 0.05);
+  ASSERT_TRUE(r.accepted);
+  ekf.feedback();
+  EXPECT_LT(std::abs((ekf.nav().C_bn().transpose() * ekf.nav().v_n).y()), 0.05);
+}

@@ -1,0 +1,96 @@
+// dkf train: learn the modelling step on a data set (EKF posteriors while GNSS is available) and save it.
+#include <fmt/core.h>
+
+#include "cli/commands.hpp"
+#include "common/error.hpp"
+#include "dkf/training.hpp"
+#include "eval/ekf_job.hpp"
+#include "io/deep_config.hpp"
+#include "io/model_file.hpp"
+
+namespace {
+
+struct Args {
+  std::string config, data, format, model, checkpoint, variant;
+  double until_s = -1.0;
+  bool resume = false, quiet = false;
+  int threads = 1;
+};
+
+void run(const Args& a) {
+  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
+  const dkf::io::DeepConfig deep = dkf::io::load_deep_config(a.config);
+  if (!a.data.empty()) cfg.data.path = a.data;
+  if (!a.format.empty()) cfg.data.format = a.format;
+  const dkf::deep::Variant* v = &deep.variants.front();
+  if (!a.variant.empty()) {
+    v = nullptr;
+    for (const auto& x : deep.variants)
+      if (x.name == a.variant) v = &x;
+    if (!v) throw dkf::InputError(fmt::format("--variant: '{}' is not a variant of {}", a.variant, a.config));
+  }
+  dkf::deep::ModelOptions mo = v->model;
+  mo.trainer.threads = std::max(mo.trainer.threads, a.threads);
+  const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
+  // E step: the EKF with GNSS throughout (the configuration's outages are not applied).
+  dkf::filter::RunOptions opt = cfg.run;
+  opt.outages = {};
+  dkf::filter::TimeReport rep;
+  dkf::filter::FilterRunner r = dkf::eval::make_runner(ds, opt, rep);
+  std::vector<dkf::filter::EpochRecord> recs;
+  while (!r.done()) recs.push_back(r.step());
+  const double t0 = recs.front().t_s;
+  const double t1 = a.until_s > 0.0 ? std::min(a.until_s, recs.back().t_s) : recs.back().t_s;
+  const double tv = t1 - deep.split.validation_fraction * (t1 - t0);
+  const auto train = dkf::deep::posterior_series(recs, t0, tv);
+  const auto val = dkf::deep::posterior_series(recs, tv, t1);
+  fmt::print("dkf train: {}: variant {}, training on {:.1f}..{:.1f} s, validating on {:.1f}..{:.1f} s\n", ds.name,
+             v->name, t0, tv, tv, t1);
+
+  dkf::deep::TrainHooks hooks;
+  if (!a.quiet) hooks.on_progress = [](const dkf::learn::EpochReport& e) { fmt::print("  {}\n", dkf::learn::progress_line(e)); };
+  std::optional<dkf::learn::SequenceModel<float>> resume_model;
+  std::optional<dkf::learn::TrainerState<float>> resume_state;
+  if (!a.checkpoint.empty()) {
+    hooks.on_epoch_end = [&](const dkf::learn::EpochReport&, const dkf::learn::SequenceModel<float>& m,
+                             const dkf::learn::TrainerState<float>& st) {
+      dkf::io::write_model_file(a.checkpoint + ".model", m);
+      dkf::io::write_trainer_state_file(a.checkpoint + ".state", st);
+    };
+    if (a.resume) {
+      resume_model = dkf::io::read_model_file(a.checkpoint + ".model");
+      resume_state = dkf::io::read_trainer_state_file(a.checkpoint + ".state");
+      hooks.resume_model = &*resume_model;
+      hooks.resume_state = &*resume_state;
+      fmt::print("  resuming from {}.model/.state at epoch {}\n", a.checkpoint, resume_state->next_epoch + 1);
+    }
+  } else if (a.resume) {
+    throw dkf::InputError("--resume needs --checkpoint");
+  }
+  auto out = dkf::deep::train_model(train, val, v->features, mo, hooks);
+  out.model->metadata["training_data"] = fmt::format("{}, t in [{:.1f}, {:.1f}) s, EKF posteriors", ds.name, t0, t1);
+  out.model->metadata["variant"] = v->name;
+  dkf::io::write_model_file(a.model, *out.model);
+  fmt::print("dkf train: {} windows, {:.1f} s, best validation loss {:.4g}; model written to {}\n", out.train_windows,
+             out.seconds, out.history.best_val_loss, a.model);
+}
+
+dkf::cli::RegisterCommand reg([](CLI::App& app) {
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("train",
+                                     "Learn the deep Kalman filter's modelling step from the EKF's posterior error "
+                                     "states on a data set (GNSS available throughout) and save the model.");
+  cmd->add_option("-c,--config", a->config, "YAML configuration with a deep: section")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-m,--model", a->model, "model file to write")->required();
+  cmd->add_option("--variant", a->variant, "which deep.variants entry (default: the first)");
+  cmd->add_option("-d,--data", a->data, "data path, overrides data.path");
+  cmd->add_option("--format", a->format, "kitti_oxts | kitti_csv | dkf_csv");
+  cmd->add_option("--until", a->until_s, "train only on t < this (s); the rest stays unseen");
+  cmd->add_option("--checkpoint", a->checkpoint, "write PATH.model and PATH.state after every epoch");
+  cmd->add_flag("--resume", a->resume, "continue an interrupted training from --checkpoint");
+  cmd->add_option("--threads", a->threads, "training threads");
+  cmd->add_flag("-q,--quiet", a->quiet, "no per-epoch progress");
+  cmd->callback([a]() { run(*a); });
+});
+
+}  // namespace
