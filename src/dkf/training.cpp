@@ -1,5 +1,6 @@
 #include "dkf/training.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "common/error.hpp"
@@ -9,6 +10,18 @@ namespace dkf::deep {
 PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin, double t_end,
                                  double max_step_s) {
   PosteriorSeries s;
+  if (max_step_s <= 0.0) {
+    std::vector<double> dts;
+    double last = -1.0;
+    for (const auto& r : records) {
+      if (!r.gnss_due) continue;
+      if (last >= 0.0) dts.push_back(r.t_s - last);
+      last = r.t_s;
+    }
+    if (dts.empty()) return s;
+    std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2), dts.end());
+    max_step_s = 1.5 * dts[dts.size() / 2];
+  }
   for (const auto& r : records) {
     if (!r.gnss_used || r.t_s < t_begin || r.t_s >= t_end) continue;
     if (!s.epochs.empty() && r.t_s - s.epochs.back().t_s > max_step_s) s.breaks.push_back(s.epochs.size());

@@ -19,10 +19,10 @@ struct PosteriorSeries {
   std::vector<std::size_t> breaks;
 };
 
-/// Picks the used-GNSS epochs of records with t in [t_begin, t_end); a step longer than max_step_s breaks
-/// the series.
+/// Picks the used-GNSS epochs of records with t in [t_begin, t_end); a step longer than max_step_s (0: 1.5
+/// times the median GNSS interval) breaks the series.
 PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin, double t_end,
-                                 double max_step_s = 0.25);
+                                 double max_step_s = 0.0);
 
 /// Sliding windows of length T (stride 1) over a series: inputs (input_size x N*T) and one-step-ahead
 /// targets (output_size x N*T), sequence-major as learn::SequenceSet wants them.
