@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Re-runs every experiment whose numbers the README and docs/dkf.md quote, on the embedded data, and
+# writes their report folders under results/ (each with summary.md and PNG figures).
+# The paper preset (3000 hidden units) is slow: pass --with-paper to include it.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/setup.sh" "$root/build" >/dev/null
+cd "$root"
+dkf=./build/dkf
+for c in kitti_0034_10hz kitti_0034_100hz kitti_0034_10hz_position_only kitti_0034_100hz_position_only \
+         kitti_0034_10hz_nhc kitti_0034_100hz_nhc; do
+  $dkf ekf -c config/$c.yaml >/dev/null
+  echo "ekf $c: results/$c/summary.md"
+done
+$dkf simulate --config config/sim/hidden_variable_drive1.yaml --out results/sim/hidden_variable_drive1 >/dev/null
+experiments="dkf_0027_10hz_validation dkf_0034_10hz dkf_0034_100hz dkf_0034_10hz_nhc dkf_sim_hidden_variable"
+[[ "${1:-}" == "--with-paper" ]] && experiments="$experiments paper_0034_10hz"
+for e in $experiments; do
+  $dkf experiment -q -c config/experiments/$e.yaml >/dev/null
+  /usr/bin/python3 tools/plot_experiment.py results/$e >/dev/null
+  echo "experiment $e: results/$e/summary.md"
+done
