@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the main job on the embedded data: the EKF on KITTI
-# 2011_10_03_drive_0034 (10 Hz) with simulated GNSS outages and the outage study; then the plots.
+# 2011_10_03_drive_0034 (10 Hz) with GNSS outages, then the deep EKF against the EKF on the same drive
+# (fast preset: trained on the first 60 % of the drive, tested on the rest, in true GNSS outages), with plots.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh" "$root/build"
 cd "$root"
 ./build/dkf ekf --config config/kitti_0034_10hz.yaml
 /usr/bin/python3 tools/plot_results.py results/kitti_0034_10hz
+./build/dkf experiment --quiet --config config/experiments/demo_dkf_0034_10hz.yaml
+/usr/bin/python3 tools/plot_experiment.py results/demo_dkf_0034_10hz
