@@ -13,6 +13,14 @@ for c in kitti_0034_10hz kitti_0034_100hz kitti_0034_10hz_position_only kitti_00
   echo "ekf $c: results/$c/summary.md"
 done
 $dkf simulate --config config/sim/hidden_variable_drive1.yaml --out results/sim/hidden_variable_drive1 >/dev/null
+# Experiment 3, across drives: the fast model trained on all of drive 2011_10_03_drive_0027 (its last 15 % for
+# validation), then run on the unseen drive 0034 against the EKF with the same settings.
+mkdir -p results/cross
+$dkf train -q -c config/experiments/dkf_0034_10hz.yaml -d data/kitti/raw_sync/2011_10_03_drive_0027_oxts \
+  -m results/cross/fast_trained_on_0027.dkfm >/dev/null
+$dkf run -c config/kitti_0034_10hz_position_only.yaml -m results/cross/fast_trained_on_0027.dkfm \
+  -o results/cross/deep_on_0034 >/dev/null
+echo "experiment 3: results/cross/deep_on_0034/summary.md against results/kitti_0034_10hz_position_only/summary.md"
 experiments="dkf_0027_10hz_validation dkf_0034_10hz dkf_0034_100hz dkf_0034_10hz_nhc dkf_sim_hidden_variable"
 [[ "${1:-}" == "--with-paper" ]] && experiments="$experiments paper_0034_10hz"
 for e in $experiments; do
