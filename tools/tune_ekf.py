@@ -5,7 +5,7 @@ Runs `dkf ekf` over a grid of settings on each validation data set, reads summar
 by the outage-study errors (mean over outage lengths of log(median) + 0.5 log(95th percentile) of the
 horizontal error at the outage end). Prints the table and writes it as CSV.
 
-Example (what produced config/kitti_10hz.yaml and config/kitti_100hz.yaml):
+Example (what chose the settings of config/kitti_0034_*.yaml):
   /usr/bin/python3 tools/tune_ekf.py --rate 10 --grid coarse --out docs/tuning/ekf_10hz_coarse.csv
   /usr/bin/python3 tools/tune_ekf.py --rate 10 --grid refine --out docs/tuning/ekf_10hz_refine.csv
   (and the same with --rate 100)

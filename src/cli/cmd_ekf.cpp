@@ -64,7 +64,8 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_option("--format", args->format, "data format, overrides data.format: kitti_oxts | kitti_csv | dkf_csv");
   cmd->add_option("-o,--out", args->out, "results folder, overrides output.dir");
   cmd->add_option("--outages", args->outages,
-                  "GNSS outages as start_s:length_s[,start_s:length_s...], seconds from the first epoch; replaces "
+                  "GNSS outages as start_s:length_s[,start_s:length_s...], on the data's time axis (KITTI: seconds from the "
+                  "first record); replaces "
                   "outages.list");
   cmd->add_option("--gnss-rate", args->gnss_rate_hz, "GNSS rate taken from a 100 Hz KITTI stream (Hz)");
   cmd->add_option("--gate", args->gate, "innovation gate, chi-square with 3 dof (0 disables)");

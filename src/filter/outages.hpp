@@ -7,7 +7,7 @@
 namespace dkf::filter {
 
 struct Outage {
-  double start_s;   ///< from the first epoch of the data
+  double start_s;   ///< on the data's time axis t_s (the KITTI readers start it at 0 at the first record)
   double length_s;
   double end_s() const { return start_s + length_s; }
 };
