@@ -20,8 +20,15 @@ $dkf train -q -c config/experiments/dkf_0034_10hz.yaml -d data/kitti/raw_sync/20
   -m results/cross/fast_trained_on_0027.dkfm >/dev/null
 $dkf run -c config/kitti_0034_10hz_position_only.yaml -m results/cross/fast_trained_on_0027.dkfm \
   -o results/cross/deep_on_0034 >/dev/null
-echo "experiment 3: results/cross/deep_on_0034/summary.md against results/kitti_0034_10hz_position_only/summary.md"
-experiments="dkf_0027_10hz_validation dkf_0034_10hz dkf_0034_100hz dkf_0034_10hz_nhc dkf_sim_hidden_variable"
+D=data/kitti/raw_sync
+$dkf train -q -c config/experiments/dkf_0034_10hz.yaml -d $D/2011_10_03_drive_0027_oxts -d $D/2011_09_30_drive_0018_oxts \
+  -d $D/2011_10_03_drive_0042_oxts -d $D/2011_09_30_drive_0020_oxts -d $D/2011_09_30_drive_0027_oxts \
+  -d $D/2011_09_30_drive_0034_oxts -d $D/2011_10_03_drive_0047_oxts -m results/cross/fast_trained_on_7_drives.dkfm >/dev/null
+$dkf run -c config/kitti_0034_10hz_position_only.yaml -m results/cross/fast_trained_on_7_drives.dkfm \
+  -o results/cross/deep7_on_0034 >/dev/null
+echo "experiment 3: results/cross/deep_on_0034/ and deep7_on_0034/ against results/kitti_0034_10hz_position_only/"
+
+experiments="dkf_0027_10hz_validation dkf_0034_10hz dkf_0034_10hz_em dkf_0034_100hz dkf_0034_10hz_nhc dkf_sim_hidden_variable"
 [[ "${1:-}" == "--with-paper" ]] && experiments="$experiments paper_0034_10hz"
 for e in $experiments; do
   $dkf experiment -q -c config/experiments/$e.yaml >/dev/null

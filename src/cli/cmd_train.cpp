@@ -1,6 +1,8 @@
 // dkf train: learn the modelling step on a data set (EKF posteriors while GNSS is available) and save it.
 #include <fmt/core.h>
 
+#include <filesystem>
+
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "dkf/training.hpp"
@@ -11,7 +13,8 @@
 namespace {
 
 struct Args {
-  std::string config, data, format, model, checkpoint, variant;
+  std::vector<std::string> data;
+  std::string config, format, model, checkpoint, variant;
   double until_s = -1.0;
   bool resume = false, quiet = false;
   int threads = 1;
@@ -20,8 +23,10 @@ struct Args {
 void run(const Args& a) {
   dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
   const dkf::io::DeepConfig deep = dkf::io::load_deep_config(a.config);
-  if (!a.data.empty()) cfg.data.path = a.data;
   if (!a.format.empty()) cfg.data.format = a.format;
+  std::vector<std::filesystem::path> paths;
+  for (const auto& d : a.data) paths.emplace_back(d);
+  if (paths.empty()) paths.push_back(cfg.data.path);
   const dkf::deep::Variant* v = &deep.variants.front();
   if (!a.variant.empty()) {
     v = nullptr;
@@ -31,21 +36,29 @@ void run(const Args& a) {
   }
   dkf::deep::ModelOptions mo = v->model;
   mo.trainer.threads = std::max(mo.trainer.threads, a.threads);
-  const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
-  // E step: the EKF with GNSS throughout (the configuration's outages are not applied).
-  dkf::filter::RunOptions opt = cfg.run;
-  opt.outages = {};
-  dkf::filter::TimeReport rep;
-  dkf::filter::FilterRunner r = dkf::eval::make_runner(ds, opt, rep);
-  std::vector<dkf::filter::EpochRecord> recs;
-  while (!r.done()) recs.push_back(r.step());
-  const double t0 = recs.front().t_s;
-  const double t1 = a.until_s > 0.0 ? std::min(a.until_s, recs.back().t_s) : recs.back().t_s;
-  const double tv = t1 - deep.split.validation_fraction * (t1 - t0);
-  const auto train = dkf::deep::posterior_series(recs, t0, tv);
-  const auto val = dkf::deep::posterior_series(recs, tv, t1);
-  fmt::print("dkf train: {}: variant {}, training on {:.1f}..{:.1f} s, validating on {:.1f}..{:.1f} s\n", ds.name,
-             v->name, t0, tv, tv, t1);
+  // E step on each data set: the EKF with GNSS throughout (the configuration's outages are not applied);
+  // the last validation_fraction of each set validates. Windows never span two sets.
+  dkf::deep::PosteriorSeries train, val;
+  std::string names;
+  for (const auto& p : paths) {
+    dkf::io::DataConfig dc = cfg.data;
+    dc.path = p;
+    const dkf::Dataset ds = dkf::io::load_dataset(dc);
+    dkf::filter::RunOptions opt = cfg.run;
+    opt.outages = {};
+    dkf::filter::TimeReport rep;
+    dkf::filter::FilterRunner r = dkf::eval::make_runner(ds, opt, rep);
+    std::vector<dkf::filter::EpochRecord> recs;
+    while (!r.done()) recs.push_back(r.step());
+    const double t0 = recs.front().t_s;
+    const double t1 = a.until_s > 0.0 ? std::min(a.until_s, recs.back().t_s) : recs.back().t_s;
+    const double tv = t1 - deep.split.validation_fraction * (t1 - t0);
+    dkf::deep::append_series(train, dkf::deep::posterior_series(recs, t0, tv));
+    dkf::deep::append_series(val, dkf::deep::posterior_series(recs, tv, t1));
+    fmt::print("dkf train: {}: training on {:.1f}..{:.1f} s, validating on {:.1f}..{:.1f} s\n", ds.name, t0, tv, tv, t1);
+    names += (names.empty() ? "" : "; ") + fmt::format("{} t in [{:.1f}, {:.1f}) s", ds.name, t0, t1);
+  }
+  fmt::print("dkf train: variant {}\n", v->name);
 
   dkf::deep::TrainHooks hooks;
   if (!a.quiet) hooks.on_progress = [](const dkf::learn::EpochReport& e) { fmt::print("  {}\n", dkf::learn::progress_line(e)); };
@@ -68,7 +81,7 @@ void run(const Args& a) {
     throw dkf::InputError("--resume needs --checkpoint");
   }
   auto out = dkf::deep::train_model(train, val, v->features, mo, hooks);
-  out.model->metadata["training_data"] = fmt::format("{}, t in [{:.1f}, {:.1f}) s, EKF posteriors", ds.name, t0, t1);
+  out.model->metadata["training_data"] = names + " (EKF posteriors)";
   out.model->metadata["variant"] = v->name;
   dkf::io::write_model_file(a.model, *out.model);
   fmt::print("dkf train: {} windows, {:.1f} s, best validation loss {:.4g}; model written to {}\n", out.train_windows,
@@ -83,7 +96,7 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_option("-c,--config", a->config, "YAML configuration with a deep: section")->required()->check(CLI::ExistingFile);
   cmd->add_option("-m,--model", a->model, "model file to write")->required();
   cmd->add_option("--variant", a->variant, "which deep.variants entry (default: the first)");
-  cmd->add_option("-d,--data", a->data, "data path, overrides data.path");
+  cmd->add_option("-d,--data", a->data, "data path(s), override data.path; repeat to train on several drives");
   cmd->add_option("--format", a->format, "kitti_oxts | kitti_csv | dkf_csv");
   cmd->add_option("--until", a->until_s, "train only on t < this (s); the rest stays unseen");
   cmd->add_option("--checkpoint", a->checkpoint, "write PATH.model and PATH.state after every epoch");

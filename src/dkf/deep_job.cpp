@@ -108,11 +108,37 @@ DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
     vr.training = train_model(train, val, v.features, v.model,
                               [&](const learn::EpochReport& e) { if (progress) progress(v.name, e); });
     vr.one_step = one_step_metrics(*vr.training.model, test, v.features, v.model.sequence_length);
-    filter::FilterRunner deep = base;
-    auto step = std::make_unique<LearnedStep>(vr.training.model, v.features, v.model.sequence_length);
-    deep.set_modelling_step(std::move(step));
-    vr.outages = eval::run_outage_study(deep, ref, windows);
+    const auto study = [&](const std::shared_ptr<learn::SequenceModel<float>>& model) {
+      filter::FilterRunner deep = base;
+      deep.set_modelling_step(std::make_unique<LearnedStep>(model, v.features, v.model.sequence_length));
+      return eval::run_outage_study(deep, ref, windows);
+    };
+    vr.outages = study(vr.training.model);
     vr.summary = eval::summarize_outages(vr.outages);
+    if (split.em_iterations > 0) {
+      vr.em.push_back({0, vr.training.history.best_val_loss, vr.one_step.rmse_dkf_m, vr.summary});
+      std::shared_ptr<learn::SequenceModel<float>> model = vr.training.model;
+      for (int k = 1; k <= split.em_iterations; ++k) {
+        // E step: the posteriors of the drive filtered with the current model as the prior (GNSS throughout).
+        filter::FilterRunner e = base;
+        e.set_modelling_step(std::make_unique<LearnedStep>(model, v.features, v.model.sequence_length));
+        e.set_model_prior_with_gnss(true);
+        std::vector<filter::EpochRecord> rec_k;
+        while (!e.done()) rec_k.push_back(e.step());
+        // M step: retrain on them.
+        const TrainOutcome t = train_model(posterior_series(rec_k, t0, t_val), posterior_series(rec_k, t_val, res.t_split_s),
+                                           v.features, v.model,
+                                           [&](const learn::EpochReport& ep) { if (progress) progress(v.name + " EM" + std::to_string(k), ep); });
+        model = t.model;
+        EmIteration it;
+        it.iteration = k;
+        it.best_val_loss = t.history.best_val_loss;
+        it.one_step_rmse_m = one_step_metrics(*model, posterior_series(rec_k, res.t_split_s, t1 + 1.0), v.features,
+                                              v.model.sequence_length).rmse_dkf_m;
+        it.summary = eval::summarize_outages(study(model));
+        vr.em.push_back(it);
+      }
+    }
     // Cost of one prediction, measured over a few hundred calls.
     {
       LearnedStep s(vr.training.model, v.features, v.model.sequence_length);

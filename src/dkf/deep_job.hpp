@@ -25,6 +25,9 @@ struct SplitOptions {
   std::vector<double> outage_lengths_s{10.0, 20.0, 30.0, 60.0};
   int outages_per_length = 10;
   double test_margin_s = 10.0;        ///< no outage starts within this of the split
+  /// Expectation-maximisation (section 2.1): after the first training, N times: filter the drive with the
+  /// current model as the prior at every GNSS epoch (Eq. 22), retrain on the new posteriors (Eqs. 24-25).
+  int em_iterations = 0;
 };
 
 /// Teacher-forced one-step-ahead prediction of the position correction on the test part (experiment 1).
@@ -34,6 +37,13 @@ struct OneStepMetrics {
   std::vector<double> window_start_s, window_rmse_ekf_m, window_rmse_dkf_m;  ///< 20 s windows
 };
 
+struct EmIteration {
+  int iteration = 0;  ///< 0: trained on the EKF's posteriors
+  double best_val_loss = 0.0;
+  double one_step_rmse_m = 0.0;
+  std::vector<eval::OutageSummary> summary;  ///< the outage study on the test part with this model
+};
+
 struct VariantResult {
   Variant variant;
   TrainOutcome training;
@@ -41,6 +51,7 @@ struct VariantResult {
   std::vector<eval::OutageResult> outages;
   std::vector<eval::OutageSummary> summary;
   double seconds_per_prediction = 0.0;  ///< mean wall time of one modelling-step prediction
+  std::vector<EmIteration> em;  ///< empty without EM
 };
 
 struct DeepJobResult {

@@ -30,6 +30,13 @@ PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records
   return s;
 }
 
+void append_series(PosteriorSeries& a, const PosteriorSeries& b) {
+  const std::size_t off = a.epochs.size();
+  if (off > 0 && !b.epochs.empty()) a.breaks.push_back(off);
+  for (std::size_t br : b.breaks) a.breaks.push_back(off + br);
+  a.epochs.insert(a.epochs.end(), b.epochs.begin(), b.epochs.end());
+}
+
 WindowSet make_windows(const PosteriorSeries& s, const FeatureOptions& f, int T) {
   // Window starting at i: inputs at epochs i..i+T-1, targets for epochs i+1..i+T.
   std::vector<std::size_t> starts;

@@ -24,6 +24,9 @@ struct PosteriorSeries {
 PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin, double t_end,
                                  double max_step_s = 0.0);
 
+/// Appends b to a with a break between them (windows never span two drives).
+void append_series(PosteriorSeries& a, const PosteriorSeries& b);
+
 /// Sliding windows of length T (stride 1) over a series: inputs (input_size x N*T) and one-step-ahead
 /// targets (output_size x N*T), sequence-major as learn::SequenceSet wants them.
 struct WindowSet {

@@ -79,6 +79,7 @@ class FilterRunner {
   const EpochRecord& last() const { return rec_; }
 
   void set_outages(const OutageSchedule& s) { opt_.outages = s; }
+  void set_model_prior_with_gnss(bool on) { opt_.model_prior_with_gnss = on; }
   void set_modelling_step(std::unique_ptr<ModellingStep> m) { model_ = std::move(m); }
   ModellingStep* modelling_step() { return model_.get(); }
   const RunOptions& options() const { return opt_; }

@@ -129,7 +129,7 @@ DeepConfig parse_deep_config(const std::string& yaml_text, const std::string& so
     if (const auto s = d["split"]) {
       r.require_map(s, "deep.split");
       r.check_keys(s, "deep.split.", {"train_fraction", "validation_fraction", "outage_lengths_s", "outages_per_length",
-                                      "test_margin_s"});
+                                      "test_margin_s", "em_iterations"});
       if (s["train_fraction"]) {
         c.split.train_fraction = r.positive(s["train_fraction"], "deep.split.train_fraction");
         if (c.split.train_fraction >= 1.0) r.fail_at(s["train_fraction"], "deep.split.train_fraction", "must be below 1");
@@ -142,6 +142,7 @@ DeepConfig parse_deep_config(const std::string& yaml_text, const std::string& so
       if (s["outage_lengths_s"]) c.split.outage_lengths_s = r.list(s["outage_lengths_s"], "deep.split.outage_lengths_s");
       if (s["outages_per_length"])
         c.split.outages_per_length = static_cast<int>(r.positive(s["outages_per_length"], "deep.split.outages_per_length"));
+      if (s["em_iterations"]) c.split.em_iterations = static_cast<int>(r.non_negative(s["em_iterations"], "deep.split.em_iterations"));
       if (s["test_margin_s"]) c.split.test_margin_s = r.non_negative(s["test_margin_s"], "deep.split.test_margin_s");
     }
     if (const auto vs = d["variants"]) {

@@ -74,6 +74,23 @@ std::string deep_summary_text(const deep::DeepJobResult& r, const std::string& d
     }
     s += "\n";
   }
+  for (const auto& v : r.variants) {
+    if (v.em.empty()) continue;
+    s += fmt::format("\nExpectation-maximisation, variant {} (iteration 0: trained on the EKF's posteriors):\n\n", v.variant.name);
+    s += "| iteration | best val loss | one-step RMSE (m) |";
+    for (const auto& e : r.ekf_summary) s += fmt::format(" median {:.0f} s (m) |", e.length_s);
+    s += "\n|---|---|---|";
+    for (std::size_t i = 0; i < r.ekf_summary.size(); ++i) s += "---|";
+    s += "\n";
+    for (const auto& it : v.em) {
+      s += fmt::format("| {} | {:.4g} | {:.4f} |", it.iteration, it.best_val_loss, it.one_step_rmse_m);
+      for (const auto& e : r.ekf_summary) {
+        const auto* d = find(it.summary, e.length_s);
+        s += d ? fmt::format(" {:.2f} |", d->median_m) : " - |";
+      }
+      s += "\n";
+    }
+  }
   s += "\nVariants:\n\n";
   for (const auto& v : r.variants)
     s += fmt::format("- {} ({} training windows, {} validation; {:.1f} us per prediction)\n", describe(v.variant),
