@@ -128,6 +128,8 @@ def main():
         ours.setdefault(name, []).append(b["real_time"] * TO_MS[b["time_unit"]])
     flt = re.compile(args.filter) if args.filter else None
     rows = []
+    print("dkf medians: " + ", ".join("%s %s" % (k, show(statistics.median(v))) for k, v in ours.items()),
+          file=sys.stderr, flush=True)
     for name, times in ours.items():
         if flt and not flt.search(name):
             continue
@@ -138,12 +140,14 @@ def main():
             print("torch:", name, file=sys.stderr)
             t_ms = torch_train(cell, B, T, H, th, args.repetitions, args.min_time)
             rows.append((name, th, dkf_ms, t_ms))
+            print("  dkf %s, torch %s" % (show(dkf_ms), show(t_ms)), file=sys.stderr, flush=True)
             continue
         m = STEP_RE.match(name)
         if m:
             print("torch:", name, file=sys.stderr)
             t_ms = torch_stream(m.group(1), int(m.group(2)), args.repetitions, args.min_time)
             rows.append((name, 1, dkf_ms, t_ms))
+            print("  dkf %s, torch %s" % (show(dkf_ms), show(t_ms)), file=sys.stderr, flush=True)
     print("torch %s, %d CPUs; medians of %d repetitions (H >= 1000 training: 1 iteration per "
           "repetition for dkf, 1 run for torch)" % (torch.__version__, os.cpu_count(), args.repetitions))
     print()
