@@ -120,7 +120,9 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (s["lengths_s"]) c.study.lengths_s = r.list(s["lengths_s"], "study.lengths_s");
     if (s["per_length"]) {
       const double n = r.positive(s["per_length"], "study.per_length");
-      if (n != std::floor(n)) r.fail_at(s["per_length"], "study.per_length", "must be a whole number");
+      // The bound keeps the cast to int defined (per_length: 1e300 was undefined behaviour; fuzzing).
+      if (n != std::floor(n) || n > 1e6)
+        r.fail_at(s["per_length"], "study.per_length", "must be a whole number up to 1e6");
       c.study.per_length = static_cast<int>(n);
     }
     if (s["first_start_s"]) c.study.first_start_s = r.non_negative(s["first_start_s"], "study.first_start_s");

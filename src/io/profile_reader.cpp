@@ -38,7 +38,9 @@ class Yaml {
             const std::set<std::string>& allowed) const {
     map(n, path.empty() ? "(top level)" : path);
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      // A list or mapping used as a key would make as<std::string>() throw a YAML exception (fuzzing).
+      if (!kv.first.IsScalar()) fail(kv.first, join(path, "(key)"), "a key must be a plain name");
+      const std::string k = kv.first.Scalar();
       if (!allowed.count(k)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -120,7 +122,8 @@ Segment parse_segment(const Yaml& y, const YAML::Node& item, const std::string& 
   if (!item.IsMap() || item.size() != 1)
     y.fail(item, path,
            "expected one segment: a mapping with one key (accelerate, cruise, turn, stop, climb)");
-  const std::string type = item.begin()->first.as<std::string>();
+  if (!item.begin()->first.IsScalar()) y.fail(item, path, "a segment's type must be a plain name");
+  const std::string type = item.begin()->first.Scalar();
   const YAML::Node p = item.begin()->second;
   const std::string at = path + "." + type;
   Segment s;

@@ -30,7 +30,10 @@ class YamlReader {
   /// Rejects keys outside `allowed` in mapping n (a typo would otherwise silently keep a default).
   void check_keys(const YAML::Node& n, const std::string& prefix, const std::set<std::string>& allowed) const {
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      // A list or mapping used as a key ("[a]: 1") would make as<std::string>() throw a YAML exception
+      // that no caller turns into an InputError (found by fuzzing).
+      if (!kv.first.IsScalar()) fail_at(kv.first, prefix + "(key)", "a key must be a plain name");
+      const std::string k = kv.first.Scalar();
       if (!allowed.count(k)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

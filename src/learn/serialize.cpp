@@ -138,6 +138,15 @@ class Reader {
       fail_line("'" + key + "' needs an integer >= " + std::to_string(lo) + ", got '" + v + "'");
     return x;
   }
+  /// A layer or feature size: bounded so that the size arithmetic below cannot overflow and a corrupted
+  /// header cannot ask for an absurd model (found by fuzzing: a header of huge sizes with a valid CRC).
+  int size(const std::string& v, const std::string& key) const {
+    const long long x = integer(v, key, 1);
+    if (x > kMaxSize) fail_line("'" + key + "' = " + v + " is larger than " + std::to_string(kMaxSize));
+    return int(x);
+  }
+  static constexpr long long kMaxSize = 1 << 20;
+  std::size_t remaining() const { return rest_.size(); }
 
   std::string_view payload(long long declared) {
     if (std::size_t(declared) != rest_.size())
@@ -211,13 +220,13 @@ SequenceModel<S> deserialize(std::string_view bytes, std::string_view source) {
     if (key == "cell") {
       spec.cell = parse_cell(value, std::string(source) + ": " + where), seen_cell = true;
     } else if (key == "input_size") {
-      spec.input_size = int(r.integer(value, key, 1)), seen_in = true;
+      spec.input_size = r.size(value, key), seen_in = true;
     } else if (key == "output_size") {
-      spec.output_size = int(r.integer(value, key, 1)), seen_out = true;
+      spec.output_size = r.size(value, key), seen_out = true;
     } else if (key == "hidden_sizes") {
       std::istringstream is(value);
       std::string tok;
-      while (is >> tok) spec.hidden_sizes.push_back(int(r.integer(tok, key, 1)));
+      while (is >> tok) spec.hidden_sizes.push_back(r.size(tok, key));
     } else if (key == "loss") {
       spec.loss = parse_loss(value, std::string(source) + ": " + where);
     } else if (key == "output_mode") {
@@ -250,6 +259,22 @@ SequenceModel<S> deserialize(std::string_view bytes, std::string_view source) {
   if (nout != 0 && nout != spec.output_size)
     r.fail("output_normalizer has " + std::to_string(nout) + " features, the model gives " +
            std::to_string(spec.output_size));
+  // The architecture's parameter count, computed before the model is built: a header whose sizes need
+  // more values than the payload holds is rejected without allocating them.
+  {
+    const long long values = static_cast<long long>(r.remaining() / 4);
+    long long count = 0;
+    int in = spec.input_size;
+    for (int h : spec.hidden_sizes) {
+      count += RecurrentLayer<S>::parameter_count(spec.cell, in, h);
+      if (count > values) break;
+      in = h;
+    }
+    count += static_cast<long long>(spec.head_size()) * (in + 1);
+    if (count > values || nparam > values || nin > values || nout > values)
+      r.fail("the header's sizes need more values than the " + std::to_string(r.remaining()) +
+             "-byte payload holds (truncated or corrupted header)");
+  }
   SequenceModel<S> m(spec);
   if (nparam != m.parameter_count())
     r.fail("the header declares " + std::to_string(nparam) + " parameters, the architecture has " +
@@ -331,6 +356,9 @@ TrainerState<S> deserialize_trainer_state(std::string_view bytes, std::string_vi
   }
   if (nm < 0) r.fail("the header lacks 'sizes'");
   std::string_view p = r.payload(r.integer(value, "data"));
+  // Each size is at most the payload's byte count, so the sum below cannot overflow.
+  if (std::size_t(nm) > p.size() || std::size_t(nv) > p.size() || std::size_t(nb) > p.size())
+    r.fail("payload size does not match the declared sizes");
   if (p.size() != std::size_t((nm + nv + nb) * (f64 ? 8 : 4)))
     r.fail("payload size does not match the declared sizes");
   s.optimizer_m = take<S>(p, nm, f64);
