@@ -4,7 +4,8 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
 
 #include "common/error.hpp"
 
@@ -18,13 +19,15 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
   }
   const std::filesystem::path tmp = path.string() + fmt::format(".tmp{}", ::getpid());
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("{}: cannot be opened for writing", tmp.string()));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
+    // fsync before the rename, so that after a crash the new name never points at unwritten blocks.
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw InputError(fmt::format("{}: cannot be opened for writing ({})", tmp.string(), std::strerror(errno)));
+    const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size() && std::fflush(f) == 0 &&
+                    ::fsync(::fileno(f)) == 0;
+    const int err = errno;
+    if (std::fclose(f) != 0 || !ok) {
       std::filesystem::remove(tmp, ec);
-      throw InputError(fmt::format("{}: write failed (disk full?)", tmp.string()));
+      throw InputError(fmt::format("{}: write failed ({})", tmp.string(), std::strerror(err)));
     }
   }
   std::filesystem::rename(tmp, path, ec);
