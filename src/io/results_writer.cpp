@@ -16,7 +16,7 @@ namespace {
 std::string solution_csv(const eval::JobResult& r) {
   std::string s =
       "time_s,lat_deg,lon_deg,h_m,vn_mps,ve_mps,vd_mps,roll_deg,pitch_deg,yaw_deg,sigma_n_m,sigma_e_m,sigma_d_m,"
-      "sigma_vn_mps,sigma_ve_mps,sigma_vd_mps,sigma_roll_deg,sigma_pitch_deg,sigma_yaw_deg,gnss_used,in_outage,"
+      "sigma_vn_mps,sigma_ve_mps,sigma_vd_mps,sigma_att_n_deg,sigma_att_e_deg,sigma_att_d_deg,gnss_used,in_outage,"
       "model_prior\n";
   s.reserve(r.records.size() * 260);
   for (const auto& e : r.records) {
@@ -49,8 +49,8 @@ std::string biases_csv(const eval::JobResult& r) {
 
 std::string errors_csv(const eval::JobResult& r) {
   std::string s =
-      "time_s,err_n_m,err_e_m,err_d_m,err_horiz_m,err_3d_m,err_vn_mps,err_ve_mps,err_vd_mps,err_roll_deg,err_pitch_deg,"
-      "err_yaw_deg,in_outage\n";
+      "time_s,err_n_m,err_e_m,err_d_m,err_horiz_m,err_3d_m,err_vn_mps,err_ve_mps,err_vd_mps,err_att_n_deg,err_att_e_deg,"
+      "err_att_d_deg,in_outage\n";
   for (std::size_t i = 0; i < r.records.size(); ++i) {
     const auto& e = r.errors[i];
     if (!e.valid) continue;
