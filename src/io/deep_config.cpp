@@ -55,7 +55,8 @@ deep::Variant parse_variant(const YAML::Node& n, const YamlReader& r, const std:
   auto& t = m.trainer;
   auto whole = [&](const char* key) {
     const double x = r.positive(n[key], k + key);
-    if (x != std::floor(x)) r.fail_at(n[key], k + key, "must be a whole number");
+    // The bound keeps the cast defined (1e300 cast to int is undefined behaviour; fuzzing).
+    if (x != std::floor(x) || x > 1e9) r.fail_at(n[key], k + key, "must be a whole number up to 1e9");
     return static_cast<int>(x);
   };
   try {
@@ -66,7 +67,8 @@ deep::Variant parse_variant(const YAML::Node& n, const YamlReader& r, const std:
   }
   if (n["hidden"]) {
     m.hidden_sizes.clear();
-    for (double h : r.list(n["hidden"], k + "hidden")) m.hidden_sizes.push_back(static_cast<int>(h));
+    r.list(n["hidden"], k + "hidden");  // a non-empty list of positive numbers
+    for (const auto& e : n["hidden"]) m.hidden_sizes.push_back(static_cast<int>(r.whole(e, k + "hidden", 1, 1 << 20)));
   }
   if (n["sequence_length"]) m.sequence_length = whole("sequence_length");
   if (n["inputs"]) {
@@ -100,8 +102,8 @@ deep::Variant parse_variant(const YAML::Node& n, const YamlReader& r, const std:
   if (n["momentum"]) t.optimizer.momentum = r.non_negative(n["momentum"], k + "momentum");
   if (n["batch_size"]) t.batch_size = whole("batch_size");
   if (n["epochs"]) t.epochs = whole("epochs");
-  if (n["patience"]) t.patience = static_cast<int>(r.non_negative(n["patience"], k + "patience"));
-  if (n["seed"]) t.seed = static_cast<std::uint64_t>(r.non_negative(n["seed"], k + "seed"));
+  if (n["patience"]) t.patience = static_cast<int>(r.whole(n["patience"], k + "patience", 0, 1000000000));
+  if (n["seed"]) t.seed = static_cast<std::uint64_t>(r.whole(n["seed"], k + "seed", 0, 9000000000000000LL));
   if (n["clip_norm"]) t.clip_norm = r.non_negative(n["clip_norm"], k + "clip_norm");
   if (n["threads"]) t.threads = whole("threads");
   v.name = n["name"] ? r.text(n["name"], k + "name") : v.name + "_" + std::to_string(index);
@@ -141,8 +143,8 @@ DeepConfig parse_deep_config(const std::string& yaml_text, const std::string& so
       }
       if (s["outage_lengths_s"]) c.split.outage_lengths_s = r.list(s["outage_lengths_s"], "deep.split.outage_lengths_s");
       if (s["outages_per_length"])
-        c.split.outages_per_length = static_cast<int>(r.positive(s["outages_per_length"], "deep.split.outages_per_length"));
-      if (s["em_iterations"]) c.split.em_iterations = static_cast<int>(r.non_negative(s["em_iterations"], "deep.split.em_iterations"));
+        c.split.outages_per_length = static_cast<int>(r.whole(s["outages_per_length"], "deep.split.outages_per_length", 1, 1000000));
+      if (s["em_iterations"]) c.split.em_iterations = static_cast<int>(r.whole(s["em_iterations"], "deep.split.em_iterations", 0, 1000000));
       if (s["test_margin_s"]) c.split.test_margin_s = r.non_negative(s["test_margin_s"], "deep.split.test_margin_s");
     }
     if (const auto vs = d["variants"]) {

@@ -62,6 +62,14 @@ class YamlReader {
     if (v < 0.0) fail_at(n, key, fmt::format("must not be negative, got {}", v));
     return v;
   }
+  /// A whole number in [lo, hi]: the bound keeps the caller's cast to an integer type defined (a double
+  /// beyond the type's range, e.g. 1e300, cast to int is undefined behaviour; found by fuzzing).
+  long long whole(const YAML::Node& n, const std::string& key, long long lo, long long hi) const {
+    const double v = number(n, key);
+    if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
+      fail_at(n, key, fmt::format("expected a whole number in [{}, {}], got {}", lo, hi, n.Scalar()));
+    return static_cast<long long>(v);
+  }
   bool boolean(const YAML::Node& n, const std::string& key) const {
     try {
       return n.as<bool>();

@@ -76,3 +76,20 @@ TEST(FuzzRegressions, RunConfigCountBeyondIntRange) {
   expect_input_error([] { io::parse_run_config("study: {per_length: 1e300}\n", "c.yaml"); },
                      {"c.yaml:1", "study.per_length", "whole number"});
 }
+
+// Counts and sizes of the deep: section beyond int's (or uint64's) range were cast (undefined behaviour,
+// UBSan float-cast-overflow in the deep_config fuzz target).
+TEST(FuzzRegressions, DeepConfigCountsBeyondIntRange) {
+  expect_input_error([] { io::parse_deep_config("deep:\n  split:\n    outages_per_length: 1e300\n", "d.yaml"); },
+                     {"d.yaml:3", "deep.split.outages_per_length", "whole number"});
+  expect_input_error([] { io::parse_deep_config("deep:\n  split:\n    em_iterations: 1e300\n", "d.yaml"); },
+                     {"d.yaml:3", "deep.split.em_iterations"});
+  expect_input_error([] { io::parse_deep_config("deep:\n  variants:\n    - {hidden: [8, 1e300]}\n", "d.yaml"); },
+                     {"d.yaml:3", "hidden", "whole number"});
+  expect_input_error([] { io::parse_deep_config("deep:\n  variants:\n    - {seed: 1e300}\n", "d.yaml"); },
+                     {"d.yaml:3", "seed"});
+  expect_input_error([] { io::parse_deep_config("deep:\n  variants:\n    - {patience: 1e300}\n", "d.yaml"); },
+                     {"d.yaml:3", "patience"});
+  expect_input_error([] { io::parse_deep_config("deep:\n  variants:\n    - {epochs: 1e300}\n", "d.yaml"); },
+                     {"d.yaml:3", "epochs", "whole number"});
+}
