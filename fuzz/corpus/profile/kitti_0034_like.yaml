@@ -1,0 +1,121 @@
+# Shaped like KITTI raw 2011_10_03_drive_0034 (residential Karlsruhe, about 8 minutes): speed, heading
+# and height follow the recorded OXTS track in 8 s windows. Derived by
+# config/profiles/derive_profile_from_track.py from data/kitti/extract_100hz/2011_10_03_drive_0034_extract.csv;
+# the profile holds no measurement, only the coarse shape of the drive.
+name: kitti_0034_like
+start: {lat_deg: 48.987561, lon_deg: 8.469695, h_m: 121.1, yaw_deg: 36.1, speed_mps: 0.0}
+segments:
+  - stop: {dwell_s: 5.0}
+  - accelerate: {to_mps: 15.1, duration_s: 6.0}
+  - turn: {angle_deg: 57.6, rate_dps: 8.2, ramp_s: 1.0}
+  - accelerate: {to_mps: 9.0, duration_s: 3.0}
+  - accelerate: {to_mps: 11.8, duration_s: 3.0}
+  - turn: {angle_deg: 38.5, rate_dps: 5.5, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.5, duration_s: 3.0}
+  - turn: {angle_deg: 63.8, rate_dps: 9.1, ramp_s: 1.0}
+  - turn: {angle_deg: -94.3, rate_dps: 13.5, ramp_s: 1.0}
+  - accelerate: {to_mps: 11.4, duration_s: 3.0}
+  - accelerate: {to_mps: 12.4, duration_s: 3.0}
+  - turn: {angle_deg: -39.5, rate_dps: 5.6, ramp_s: 1.0}
+  - accelerate: {to_mps: 9.6, duration_s: 3.0}
+  - turn: {angle_deg: 125.0, rate_dps: 17.9, ramp_s: 1.0}
+  - accelerate: {to_mps: 10.6, duration_s: 3.0}
+  - turn: {angle_deg: -95.5, rate_dps: 13.6, ramp_s: 1.0}
+  - accelerate: {to_mps: 9.4, duration_s: 3.0}
+  - accelerate: {to_mps: 12.0, duration_s: 3.0}
+  - turn: {angle_deg: -64.1, rate_dps: 9.2, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.3, duration_s: 3.0}
+  - turn: {angle_deg: 9.9, rate_dps: 2.0, ramp_s: 1.0}
+  - turn: {angle_deg: 21.2, rate_dps: 3.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 11.5, duration_s: 3.0}
+  - accelerate: {to_mps: 12.0, duration_s: 3.0}
+  - turn: {angle_deg: 11.3, rate_dps: 2.0, ramp_s: 1.0}
+  - turn: {angle_deg: -49.0, rate_dps: 7.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 6.2, duration_s: 3.0}
+  - accelerate: {to_mps: 6.8, duration_s: 3.0}
+  - turn: {angle_deg: -14.3, rate_dps: 2.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 7.5, duration_s: 3.0}
+  - turn: {angle_deg: -105.6, rate_dps: 15.1, ramp_s: 1.0}
+  - turn: {angle_deg: -24.3, rate_dps: 3.5, ramp_s: 1.0}
+  - accelerate: {to_mps: 6.0, duration_s: 3.0}
+  - accelerate: {to_mps: 9.7, duration_s: 3.0}
+  - turn: {angle_deg: 9.7, rate_dps: 2.0, ramp_s: 1.0}
+  - turn: {angle_deg: 44.4, rate_dps: 6.3, ramp_s: 1.0}
+  - accelerate: {to_mps: 5.5, duration_s: 3.0}
+  - accelerate: {to_mps: 8.8, duration_s: 3.0}
+  - turn: {angle_deg: 9.6, rate_dps: 2.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 10.0, duration_s: 3.0}
+  - turn: {angle_deg: 79.5, rate_dps: 11.4, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.0, duration_s: 3.0}
+  - turn: {angle_deg: 27.6, rate_dps: 3.9, ramp_s: 1.0}
+  - turn: {angle_deg: 7.2, rate_dps: 2.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 10.0, duration_s: 3.0}
+  - accelerate: {to_mps: 10.7, duration_s: 3.0}
+  - turn: {angle_deg: 46.5, rate_dps: 6.6, ramp_s: 1.0}
+  - accelerate: {to_mps: 3.0, duration_s: 3.0}
+  - climb: {height_m: 1.0, duration_s: 5.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.0, duration_s: 3.0}
+  - turn: {angle_deg: -94.7, rate_dps: 13.5, ramp_s: 1.0}
+  - accelerate: {to_mps: 13.2, duration_s: 3.0}
+  - turn: {angle_deg: -14.1, rate_dps: 2.0, ramp_s: 1.0}
+  - turn: {angle_deg: -47.7, rate_dps: 6.8, ramp_s: 1.0}
+  - accelerate: {to_mps: 5.5, duration_s: 3.0}
+  - accelerate: {to_mps: 11.6, duration_s: 3.0}
+  - turn: {angle_deg: -73.2, rate_dps: 10.5, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.2, duration_s: 3.0}
+  - turn: {angle_deg: -7.3, rate_dps: 2.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.8, duration_s: 3.0}
+  - climb: {height_m: 4.1, duration_s: 5.0, ramp_s: 1.0}
+  - climb: {height_m: 7.2, duration_s: 8.0, ramp_s: 1.0}
+  - turn: {angle_deg: -9.6, rate_dps: 2.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 11.3, duration_s: 3.0}
+  - turn: {angle_deg: -65.3, rate_dps: 9.3, ramp_s: 1.0}
+  - accelerate: {to_mps: 9.7, duration_s: 3.0}
+  - turn: {angle_deg: 19.2, rate_dps: 2.7, ramp_s: 1.0}
+  - accelerate: {to_mps: 8.5, duration_s: 3.0}
+  - accelerate: {to_mps: 10.6, duration_s: 3.0}
+  - turn: {angle_deg: 88.0, rate_dps: 12.6, ramp_s: 1.0}
+  - turn: {angle_deg: 63.3, rate_dps: 9.0, ramp_s: 1.0}
+  - turn: {angle_deg: 36.6, rate_dps: 5.2, ramp_s: 1.0}
+  - accelerate: {to_mps: 11.5, duration_s: 3.0}
+  - turn: {angle_deg: 40.2, rate_dps: 5.7, ramp_s: 1.0}
+  - turn: {angle_deg: -4.4, rate_dps: 2.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.1, duration_s: 3.0}
+  - turn: {angle_deg: 5.7, rate_dps: 2.0, ramp_s: 1.0}
+  - turn: {angle_deg: 5.3, rate_dps: 2.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 10.9, duration_s: 3.0}
+  - accelerate: {to_mps: 12.1, duration_s: 3.0}
+  - turn: {angle_deg: 6.5, rate_dps: 2.0, ramp_s: 1.0}
+  - turn: {angle_deg: 9.0, rate_dps: 2.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 10.4, duration_s: 3.0}
+  - turn: {angle_deg: 94.8, rate_dps: 13.5, ramp_s: 1.0}
+  - accelerate: {to_mps: 8.4, duration_s: 3.0}
+  - accelerate: {to_mps: 9.1, duration_s: 3.0}
+  - turn: {angle_deg: -95.5, rate_dps: 13.6, ramp_s: 1.0}
+  - accelerate: {to_mps: 10.2, duration_s: 3.0}
+  - turn: {angle_deg: 70.0, rate_dps: 10.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.1, duration_s: 3.0}
+  - turn: {angle_deg: 18.9, rate_dps: 2.7, ramp_s: 1.0}
+  - accelerate: {to_mps: 11.3, duration_s: 3.0}
+  - climb: {height_m: 3.6, duration_s: 5.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 10.0, duration_s: 3.0}
+  - climb: {height_m: 3.2, duration_s: 5.0, ramp_s: 1.0}
+  - turn: {angle_deg: 54.6, rate_dps: 7.8, ramp_s: 1.0}
+  - accelerate: {to_mps: 9.5, duration_s: 3.0}
+  - accelerate: {to_mps: 12.4, duration_s: 3.0}
+  - climb: {height_m: 4.0, duration_s: 5.0, ramp_s: 1.0}
+  - turn: {angle_deg: 11.9, rate_dps: 2.0, ramp_s: 1.0}
+  - turn: {angle_deg: -9.9, rate_dps: 2.0, ramp_s: 1.0}
+  - accelerate: {to_mps: 7.5, duration_s: 3.0}
+  - accelerate: {to_mps: 11.0, duration_s: 3.0}
+  - turn: {angle_deg: 74.4, rate_dps: 10.6, ramp_s: 1.0}
+  - turn: {angle_deg: 86.9, rate_dps: 12.4, ramp_s: 1.0}
+  - accelerate: {to_mps: 8.5, duration_s: 3.0}
+  - accelerate: {to_mps: 13.0, duration_s: 3.0}
+  - climb: {height_m: 4.2, duration_s: 5.0, ramp_s: 1.0}
+  - climb: {height_m: 7.3, duration_s: 8.0, ramp_s: 1.0}
+  - climb: {height_m: 7.3, duration_s: 8.0, ramp_s: 1.0}
+  - turn: {angle_deg: -17.2, rate_dps: 2.5, ramp_s: 1.0}
+  - turn: {angle_deg: -14.8, rate_dps: 2.1, ramp_s: 1.0}
+  - accelerate: {to_mps: 12.5, duration_s: 3.0}
+  - stop: {duration_s: 5.0, dwell_s: 5.0}
