@@ -80,6 +80,74 @@ std::string curves_csv(const eval::JobResult& r) {
   return s;
 }
 
+// The track split into runs of epochs with the same outage flag, each run one feature (an outage's run
+// starts at the last epoch before it, so the line is continuous).
+std::vector<std::pair<bool, std::vector<const filter::EpochRecord*>>> track_runs(const eval::JobResult& r) {
+  std::vector<std::pair<bool, std::vector<const filter::EpochRecord*>>> runs;
+  for (const auto& e : r.records) {
+    if (runs.empty() || runs.back().first != e.in_outage) {
+      std::vector<const filter::EpochRecord*> v;
+      if (!runs.empty()) v.push_back(runs.back().second.back());
+      runs.emplace_back(e.in_outage, std::move(v));
+    }
+    runs.back().second.push_back(&e);
+  }
+  return runs;
+}
+
+std::string geojson(const eval::JobResult& r, const RunDescription& d) {
+  nlohmann::json fc = {{"type", "FeatureCollection"}, {"features", nlohmann::json::array()}};
+  for (const auto& [outage, pts] : track_runs(r)) {
+    nlohmann::json coords = nlohmann::json::array();
+    // Every epoch at 10 Hz, every 10th at higher rates: a viewer needs no more.
+    const std::size_t step = r.stats.epochs > 20000 ? 10 : 1;
+    for (std::size_t i = 0; i < pts.size(); i += step)
+      coords.push_back({pts[i]->nav.lon_rad * kRadToDeg, pts[i]->nav.lat_rad * kRadToDeg, pts[i]->nav.h_m});
+    if (coords.size() < 2 && pts.size() >= 2)
+      coords.push_back({pts.back()->nav.lon_rad * kRadToDeg, pts.back()->nav.lat_rad * kRadToDeg, pts.back()->nav.h_m});
+    fc["features"].push_back({{"type", "Feature"},
+                              {"properties",
+                               {{"kind", outage ? "gnss_outage" : "gnss"},
+                                {"filter", d.filter_name},
+                                {"start_s", pts.front()->t_s},
+                                {"end_s", pts.back()->t_s}}},
+                              {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}});
+  }
+  return fc.dump() + "\n";
+}
+
+std::string xml_escape(const std::string& in) {
+  std::string out;
+  for (char c : in) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string kml(const eval::JobResult& r, const RunDescription& d) {
+  std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\"><Document>\n";
+  s += fmt::format("<name>{} on {}</name>\n", xml_escape(d.filter_name), xml_escape(d.dataset));
+  s += "<Style id=\"gnss\"><LineStyle><color>ff404040</color><width>2</width></LineStyle></Style>\n";
+  s += "<Style id=\"outage\"><LineStyle><color>ff0000ff</color><width>4</width></LineStyle></Style>\n";
+  for (const auto& [outage, pts] : track_runs(r)) {
+    s += fmt::format("<Placemark><name>{} {:.1f}-{:.1f} s</name><styleUrl>#{}</styleUrl><LineString>"
+                     "<altitudeMode>absolute</altitudeMode><coordinates>\n",
+                     outage ? "GNSS outage" : "GNSS", pts.front()->t_s, pts.back()->t_s, outage ? "outage" : "gnss");
+    const std::size_t step = r.stats.epochs > 20000 ? 10 : 1;
+    for (std::size_t i = 0; i < pts.size(); i += step)
+      s += fmt::format("{:.9f},{:.9f},{:.3f}\n", pts[i]->nav.lon_rad * kRadToDeg, pts[i]->nav.lat_rad * kRadToDeg,
+                       pts[i]->nav.h_m);
+    s += "</coordinates></LineString></Placemark>\n";
+  }
+  return s + "</Document></kml>\n";
+}
+
 nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
   nlohmann::json j;
   j["filter"] = d.filter_name;
@@ -159,6 +227,8 @@ void write_results(const std::filesystem::path& dir, const eval::JobResult& r, c
   write_file_atomic(dir / "solution.csv", solution_csv(r));
   write_file_atomic(dir / "biases.csv", biases_csv(r));
   write_file_atomic(dir / "errors.csv", errors_csv(r));
+  write_file_atomic(dir / "solution.geojson", geojson(r, d));
+  write_file_atomic(dir / "solution.kml", kml(r, d));
   if (!r.study.empty()) {
     write_file_atomic(dir / "outage_study.csv", study_csv(r));
     write_file_atomic(dir / "outage_curves.csv", curves_csv(r));

@@ -3,6 +3,7 @@
 //   solution.csv      navigation solution per epoch with standard deviations
 //   biases.csv        estimated IMU biases per epoch
 //   errors.csv        errors against the reference per epoch
+//   solution.geojson, solution.kml   the track for GIS viewers (QGIS, Google Earth), outages as separate features
 //   outage_study.csv  one row per studied outage; outage_curves.csv: error against time inside each
 //   summary.json      every number of the run; summary.md: the same as a short report
 #include <filesystem>
