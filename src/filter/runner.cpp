@@ -115,7 +115,10 @@ const EpochRecord& FilterRunner::step() {
 
   // GNSS fixes that belong to this epoch: at or before it, within the tolerance. Older ones are stale.
   const auto& gnss = *gnss_;
-  while (j_ < gnss.size() && gnss[j_].t_s < s.t_s - opt_.gnss_time_tolerance_s) ++j_;
+  while (j_ < gnss.size() && gnss[j_].t_s < s.t_s - opt_.gnss_time_tolerance_s) {
+    ++j_;
+    ++stats_.gnss_stale;
+  }
   if (j_ < gnss.size() && gnss[j_].t_s <= s.t_s + 1e-9) {
     const GnssFix& fix = gnss[j_++];
     rec_.gnss_due = true;

@@ -57,6 +57,7 @@ struct RunStats {
   std::size_t gnss_used = 0;
   std::size_t gnss_rejected = 0;
   std::size_t gnss_hidden = 0;  ///< by simulated outages
+  std::size_t gnss_stale = 0;   ///< fixes with no IMU epoch within the tolerance after them (inside data gaps)
   std::vector<GapEvent> gaps;
 };
 

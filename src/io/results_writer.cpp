@@ -159,7 +159,8 @@ nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
   j["gnss"] = {{"due", r.stats.gnss_due},
                {"used", r.stats.gnss_used},
                {"rejected_by_gate", r.stats.gnss_rejected},
-               {"hidden_by_outages", r.stats.gnss_hidden}};
+               {"hidden_by_outages", r.stats.gnss_hidden},
+               {"stale_in_data_gaps", r.stats.gnss_stale}};
   const auto& t = r.time_report;
   nlohmann::json ev = nlohmann::json::array();
   for (const auto& e : t.events) {
@@ -201,8 +202,9 @@ std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
                    "interval {:.4f} s\n",
                    t.input_records, t.kept_records, t.backward, t.duplicate, t.synthetic, t.gaps, t.longest_gap_s,
                    t.median_dt_s);
-  s += fmt::format("- GNSS fixes: {} due, {} used, {} rejected by the innovation gate, {} hidden by outages\n",
-                   r.stats.gnss_due, r.stats.gnss_used, r.stats.gnss_rejected, r.stats.gnss_hidden);
+  s += fmt::format("- GNSS fixes: {} due, {} used, {} rejected by the innovation gate, {} hidden by outages, {} "
+                   "without an IMU epoch (in data gaps)\n",
+                   r.stats.gnss_due, r.stats.gnss_used, r.stats.gnss_rejected, r.stats.gnss_hidden, r.stats.gnss_stale);
   s += fmt::format("- Position RMSE against the reference with GNSS: {:.3f} m horizontal, {:.3f} m 3D\n",
                    r.rmse_horiz_with_gnss_m, r.rmse_3d_with_gnss_m);
   s += fmt::format("- Filter run time: {:.3f} s for {} epochs\n", r.run_seconds, r.stats.epochs);
