@@ -31,12 +31,17 @@ void expect_input_error_only(F&& f) {
 /// Readers that take a path get the input through a file private to this process (one per name, so
 /// that parallel fuzzing jobs do not read each other's inputs).
 inline std::filesystem::path write_temp(std::string_view name, std::string_view bytes) {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("dkf-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  const auto p = dir / std::string(name);
+  // Removed when the fuzzer exits normally (libFuzzer calls exit(), which runs static destructors).
+  struct Dir {
+    std::filesystem::path path = std::filesystem::temp_directory_path() / ("dkf-fuzz-" + std::to_string(::getpid()));
+    Dir() { std::filesystem::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  const auto p = dir.path / std::string(name);
   std::ofstream(p, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   return p;
 }
