@@ -37,3 +37,33 @@ TEST(KittiEkf, HundredHertzBeatsThePublicEkfAtEveryOutageLength) {
 TEST(KittiEkf, TenHertzBeatsThePublicEkfAtEveryOutageLength) {
   check("config/kitti_0034_10hz.yaml", {3.61, 11.41, 28.69, 129.39});
 }
+
+TEST(KittiEkf, InnovationGateRejectsA50mJumpInjectedIntoRealData) {
+  const std::string root = dkf::test::source_dir();
+  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_10hz.yaml");
+  cfg.data.path = root + "/" + cfg.data.path.string();
+  Dataset ds = io::load_dataset(cfg.data);
+  cfg.run.ekf.innovation_gate_chi2 = 16.27;  // chi-square, 3 dof, p = 0.001
+  cfg.run.outages = {};
+  const eval::StudyPlan no_study{false, {}, 0, 0.0};
+  const auto clean = eval::run_ekf_job(ds, cfg.run, no_study);
+  // One fix, at t = 200 s, 50 m to the north.
+  std::size_t k = 0;
+  while (ds.gnss[k].t_s < 200.0) ++k;
+  ds.gnss[k].lat_rad += 50.0 / 6.37e6;
+  const auto jumped = eval::run_ekf_job(ds, cfg.run, no_study);
+  EXPECT_EQ(jumped.stats.gnss_rejected, clean.stats.gnss_rejected + 1);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < clean.records.size(); ++i)
+    worst = std::max(worst, eval::position_error_ned(jumped.records[i].nav, clean.records[i].nav).norm());
+  std::printf("50 m jump at t = %.1f s: %zu fixes rejected (clean run: %zu); largest deviation from the clean run %.3f m\n",
+              ds.gnss[k].t_s, jumped.stats.gnss_rejected, clean.stats.gnss_rejected, worst);
+  EXPECT_LT(worst, 0.05);
+  // Without the gate the same jump does pull the solution.
+  cfg.run.ekf.innovation_gate_chi2 = 0.0;
+  const auto ungated = eval::run_ekf_job(ds, cfg.run, no_study);
+  double pulled = 0.0;
+  for (std::size_t i = 0; i < clean.records.size(); ++i)
+    pulled = std::max(pulled, eval::position_error_ned(ungated.records[i].nav, clean.records[i].nav).norm());
+  EXPECT_GT(pulled, 1.0);
+}
