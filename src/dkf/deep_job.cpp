@@ -36,8 +36,6 @@ OneStepMetrics one_step_metrics(const learn::SequenceModel<float>& model_in, con
         truth_pos += u.head<3>();
         pred_pos += u.head<3>();
       }
-      const auto& ep = test.epochs;
-      (void)ep;
       t.push_back(0.0);
       e_ekf.push_back(truth_pos.norm());
       e_dkf.push_back((truth_pos - pred_pos).norm());

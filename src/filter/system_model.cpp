@@ -73,16 +73,6 @@ Mat15 error_dynamics(const NavState& nav, const Vector3d& f_b, const ImuErrorMod
   return F;
 }
 
-Eigen::Matrix<double, kStates, 12> noise_input(const NavState& nav) {
-  Eigen::Matrix<double, kStates, 12> G = Eigen::Matrix<double, kStates, 12>::Zero();
-  const Matrix3d C_bn = nav.C_bn();
-  G.block<3, 3>(kVel, 0) = C_bn;
-  G.block<3, 3>(kAtt, 3) = -C_bn;
-  G.block<3, 3>(kBa, 6).setIdentity();
-  G.block<3, 3>(kBg, 9).setIdentity();
-  return G;
-}
-
 DiscreteModel discretize(const Mat15& F, const ImuErrorModel& model, double dt_s) {
   // F = [Fa Fb; 0 Fd] with Fd diagonal (Gauss-Markov), so (F dt)^2 = [Fa^2  Fa Fb + Fb Fd; 0  Fd^2] dt^2.
   DiscreteModel d;

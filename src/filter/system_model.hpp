@@ -15,9 +15,6 @@ namespace dkf::filter {
 /// f_b: bias-corrected specific force (m/s^2); omega_ib_b is not needed (F depends on it only through C_bn).
 Mat15 error_dynamics(const NavState& nav, const Eigen::Vector3d& f_b, const ImuErrorModel& model);
 
-/// Noise input matrix G (15 x 12) for w = [w_acc, w_gyro, w_bacc, w_bgyro].
-Eigen::Matrix<double, kStates, 12> noise_input(const NavState& nav);
-
 struct DiscreteModel {
   Mat15 Phi;
   Mat15 Qd;

@@ -62,6 +62,19 @@ NavState make_reference(double t, double lat_deg, double lon_deg, double alt, do
   return s;
 }
 
+// The OXTS solution is both the reference and the GNSS input (docs/formats.md).
+GnssFix fix_from_reference(const NavState& ref, const KittiOptions& opt) {
+  GnssFix f;
+  f.t_s = ref.t_s;
+  f.lat_rad = ref.lat_rad;
+  f.lon_rad = ref.lon_rad;
+  f.h_m = ref.h_m;
+  f.sigma_ned_m = opt.gnss_sigma_m;
+  f.v_n = ref.v_n;
+  f.sigma_v_mps = opt.gnss_sigma_v_mps;
+  return f;
+}
+
 fs::path locate_oxts(const fs::path& folder) {
   std::error_code ec;
   if (!fs::exists(folder, ec)) throw InputError(fmt::format("{}: no such folder", folder.string()));
@@ -150,19 +163,12 @@ Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
     ds.imu.push_back(s);
     const NavState ref = make_reference(t, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[10], loc);
     ds.reference.push_back(ref);
-    GnssFix f;
-    f.t_s = t;
-    f.lat_rad = ref.lat_rad;
-    f.lon_rad = ref.lon_rad;
-    f.h_m = ref.h_m;
-    f.sigma_ned_m = opt.gnss_sigma_m;
+    GnssFix f = fix_from_reference(ref, opt);
     if (opt.use_pos_accuracy) {
       if (!(v[23] >= 0.0)) fail(loc, fmt::format("pos_accuracy {} must not be negative", v[23]));
       const double s_h = std::max(v[23], opt.gnss_sigma_m.x());
       f.sigma_ned_m = Vector3d(s_h, s_h, std::max(opt.vertical_factor * v[23], opt.gnss_sigma_m.z()));
     }
-    f.v_n = ref.v_n;
-    f.sigma_v_mps = opt.gnss_sigma_v_mps;
     if (opt.use_pos_accuracy) {
       if (!(v[24] >= 0.0)) fail(loc, fmt::format("vel_accuracy {} must not be negative", v[24]));
       const double s_v = std::max(v[24], opt.gnss_sigma_v_mps.x());
@@ -211,15 +217,7 @@ Dataset read_kitti_csv(const fs::path& file, const KittiOptions& opt) {
     ds.reference.push_back(ref);
     // Take a fix when the next GNSS epoch is due (with 1 ms slack for the 10 ms jitter).
     if (time >= next_gnss_t - 1e-3) {
-      GnssFix f;
-      f.t_s = time;
-      f.lat_rad = ref.lat_rad;
-      f.lon_rad = ref.lon_rad;
-      f.h_m = ref.h_m;
-      f.sigma_ned_m = opt.gnss_sigma_m;
-      f.v_n = ref.v_n;
-      f.sigma_v_mps = opt.gnss_sigma_v_mps;
-      ds.gnss.push_back(f);
+      ds.gnss.push_back(fix_from_reference(ref, opt));
       next_gnss_t = (next_gnss_t < -1e299 ? time : next_gnss_t) + gnss_dt;
       if (next_gnss_t < time - 1e-3) next_gnss_t = time + gnss_dt;  // after a gap, restart the grid
     }

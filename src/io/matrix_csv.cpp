@@ -1,5 +1,7 @@
 #include "io/matrix_csv.hpp"
 
+#include "io/atomic_file.hpp"
+
 #include <charconv>
 #include <cstdio>
 
@@ -72,7 +74,7 @@ void write_matrix_csv(const std::filesystem::path& path, const MatrixCsv& t) {
     }
     s += '\n';
   }
-  write_file_atomically(path, s);
+  write_file_atomic(path, s);
 }
 
 }  // namespace dkf::io

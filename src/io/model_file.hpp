@@ -18,9 +18,4 @@ void write_trainer_state_file(const std::filesystem::path& path,
                               const learn::TrainerState<float>& state);
 learn::TrainerState<float> read_trainer_state_file(const std::filesystem::path& path);
 
-/// Writes bytes to path atomically. Throws dkf::InputError on failure.
-void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
-/// Reads a whole file. Throws dkf::InputError naming the path when it cannot.
-std::string read_whole_file(const std::filesystem::path& path);
-
 }  // namespace dkf::io

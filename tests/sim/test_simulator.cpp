@@ -127,7 +127,6 @@ TEST(MotionProfile, RejectsSegmentsThatCannotBeDriven) {
 // (src/ins/strapdown.cpp) the increment input comes back to micrometres; the rate input is limited by
 // the trapezoidal integration of sampled rates (O(dt^2)), so it gets the 1 cm.
 TEST(Simulator, MechanizationReturnsToTruthOnCityDrive) {
-  double pos_100 = 0.0;
   for (double rate_hz : {100.0, 400.0}) {
     const sim::TruthRun tr = sim::generate_profile_truth(sim::city_drive(), rate_hz, 600.0);
     ASSERT_NEAR(tr.truth.back().t_s, 600.0, 1e-9);
@@ -141,7 +140,6 @@ TEST(Simulator, MechanizationReturnsToTruthOnCityDrive) {
       if (!rates) {
         EXPECT_LT(e.pos_m, 1e-3);
       }
-      (void)pos_100;
       EXPECT_LT(e.vel_mps, 1e-4);
       EXPECT_LT(e.att_rad, 1e-6);
     }
