@@ -1,7 +1,8 @@
 #pragma once
-// Shared by the libFuzzer targets. A parser may reject any input, but only with dkf::InputError (the
-// error the CLI turns into a message and exit status 2); every other exception escapes the target, so
-// that libFuzzer reports it as a crash together with sanitizer findings, hangs and out-of-memory.
+// Shared by the libFuzzer targets. A parser may reject any input, but only with dkf::InputError
+// (the error the CLI turns into a message and exit status 2); every other exception escapes the
+// target, so that libFuzzer reports it as a crash together with sanitizer findings, hangs and
+// out-of-memory.
 #include <unistd.h>
 
 #include <cstddef>
@@ -33,7 +34,8 @@ void expect_input_error_only(F&& f) {
 inline std::filesystem::path write_temp(std::string_view name, std::string_view bytes) {
   // Removed when the fuzzer exits normally (libFuzzer calls exit(), which runs static destructors).
   struct Dir {
-    std::filesystem::path path = std::filesystem::temp_directory_path() / ("dkf-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("dkf-fuzz-" + std::to_string(::getpid()));
     Dir() { std::filesystem::create_directories(path); }
     ~Dir() {
       std::error_code ec;
@@ -42,7 +44,8 @@ inline std::filesystem::path write_temp(std::string_view name, std::string_view 
   };
   static const Dir dir;
   const auto p = dir.path / std::string(name);
-  std::ofstream(p, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(p, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   return p;
 }
 

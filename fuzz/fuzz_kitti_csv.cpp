@@ -1,4 +1,5 @@
-// The KITTI 100 Hz extract reader (read_kitti_csv), column mapping, range checks and GNSS decimation.
+// The KITTI 100 Hz extract reader (read_kitti_csv), column mapping, range checks and GNSS
+// decimation.
 #include "fuzz_common.hpp"
 #include "io/kitti.hpp"
 

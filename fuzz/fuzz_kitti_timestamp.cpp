@@ -6,7 +6,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   dkf::fuzz::expect_input_error_only([&] {
-    const double t = dkf::io::parse_kitti_timestamp(dkf::fuzz::as_text(data, size), {"timestamps.txt", 1});
+    const double t =
+        dkf::io::parse_kitti_timestamp(dkf::fuzz::as_text(data, size), {"timestamps.txt", 1});
     // Years are limited to 1900..2200, so an accepted timestamp is a finite number of seconds.
     if (!std::isfinite(t)) __builtin_trap();
   });

@@ -1,7 +1,7 @@
-// Cost of the deep EKF's modelling step on top of the EKF: one prediction (a window of T inputs through the
-// network) and one observation, for the fast preset (LSTM 32, T = 10, position corrections) and a larger
-// model. The step runs once per GNSS epoch (10 Hz on KITTI), so per 100 Hz IMU epoch it costs a tenth.
-// Target (issue 4): under 20 us per epoch.
+// Cost of the deep EKF's modelling step on top of the EKF: one prediction (a window of T inputs
+// through the network) and one observation, for the fast preset (LSTM 32, T = 10, position
+// corrections) and a larger model. The step runs once per GNSS epoch (10 Hz on KITTI), so per 100
+// Hz IMU epoch it costs a tenth. Target (issue 4): under 20 us per epoch.
 #include <benchmark/benchmark.h>
 
 #include "dkf/learned_step.hpp"

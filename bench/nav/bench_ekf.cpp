@@ -1,6 +1,7 @@
-// Speed of the navigation core. Targets (issue 2): one IMU epoch of mechanization plus covariance prediction
-// under 2 us; the whole 100 Hz KITTI drive 2011_10_03_drive_0034 under 0.3 s without writing outputs.
-// Run: build/bench/bench_nav --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Speed of the navigation core. Targets (issue 2): one IMU epoch of mechanization plus covariance
+// prediction under 2 us; the whole 100 Hz KITTI drive 2011_10_03_drive_0034 under 0.3 s without
+// writing outputs. Run: build/bench/bench_nav --benchmark_repetitions=5
+// --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include "common/units.hpp"
@@ -32,7 +33,8 @@ filter::EkfOptions options() {
 
 ImuIncrement increment(int i) {
   const double dt = 0.01;
-  return {i * dt, dt, Vector3d(1e-4, -2e-4, 3e-3) * (1.0 + 1e-3 * (i % 7)), Vector3d(0.02, 0.01, -0.0981)};
+  return {i * dt, dt, Vector3d(1e-4, -2e-4, 3e-3) * (1.0 + 1e-3 * (i % 7)),
+          Vector3d(0.02, 0.01, -0.0981)};
 }
 
 }  // namespace
@@ -85,7 +87,9 @@ BENCHMARK(BM_GnssPositionUpdateAndFeedback);
 
 static void BM_WholeDrive_0034_100Hz(benchmark::State& state) {
   io::KittiOptions ko;
-  const Dataset ds = io::read_kitti_csv(std::string(DKF_SOURCE_DIR) + "/data/kitti/extract_100hz/2011_10_03_drive_0034_extract.csv", ko);
+  const Dataset ds = io::read_kitti_csv(
+      std::string(DKF_SOURCE_DIR) + "/data/kitti/extract_100hz/2011_10_03_drive_0034_extract.csv",
+      ko);
   filter::RunOptions opt;
   opt.ekf = options();
   for (auto _ : state) {

@@ -1,4 +1,5 @@
-// dkf ekf: the conventional error-state EKF (the paper's baseline) on a data set, with simulated outages.
+// dkf ekf: the conventional error-state EKF (the paper's baseline) on a data set, with simulated
+// outages.
 #include <fmt/core.h>
 
 #include "cli/commands.hpp"
@@ -22,11 +23,13 @@ struct EkfArgs {
 };
 
 void run(const EkfArgs& a) {
-  dkf::io::RunConfig cfg = a.config.empty() ? dkf::io::default_run_config() : dkf::io::load_run_config(a.config);
+  dkf::io::RunConfig cfg =
+      a.config.empty() ? dkf::io::default_run_config() : dkf::io::load_run_config(a.config);
   if (!a.data.empty()) cfg.data.path = a.data;
   if (!a.format.empty()) {
     if (a.format != "kitti_oxts" && a.format != "kitti_csv" && a.format != "dkf_csv")
-      throw dkf::InputError(fmt::format("--format: '{}' is not one of kitti_oxts, kitti_csv, dkf_csv", a.format));
+      throw dkf::InputError(
+          fmt::format("--format: '{}' is not one of kitti_oxts, kitti_csv, dkf_csv", a.format));
     cfg.data.format = a.format;
   }
   if (!a.out.empty()) cfg.output_dir = a.out;
@@ -37,9 +40,10 @@ void run(const EkfArgs& a) {
   if (a.nhc >= 0.0) cfg.run.nhc_sigma_mps = a.nhc;
 
   const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
-  fmt::print("dkf ekf: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", ds.name, ds.imu.size(), ds.gnss.size(),
-             ds.imu.empty() ? 0.0 : ds.imu.back().t_s - ds.imu.front().t_s);
-  const dkf::eval::StudyPlan plan{cfg.study.enabled, cfg.study.lengths_s, cfg.study.per_length, cfg.study.first_start_s};
+  fmt::print("dkf ekf: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", ds.name, ds.imu.size(),
+             ds.gnss.size(), ds.imu.empty() ? 0.0 : ds.imu.back().t_s - ds.imu.front().t_s);
+  const dkf::eval::StudyPlan plan{cfg.study.enabled, cfg.study.lengths_s, cfg.study.per_length,
+                                  cfg.study.first_start_s};
   const dkf::eval::JobResult res = dkf::eval::run_ekf_job(ds, cfg.run, plan);
   dkf::io::RunDescription desc;
   desc.dataset = ds.name;
@@ -47,29 +51,38 @@ void run(const EkfArgs& a) {
   desc.command_line = dkf::cli::command_line();
   dkf::io::write_results(cfg.output_dir, res, desc);
   fmt::print("\n{}\n", dkf::io::summary_text(res, desc));
-  fmt::print("Results in {}/ (solution.csv, biases.csv, errors.csv, outage_study.csv, summary.json, summary.md)\n",
-             cfg.output_dir.string());
+  fmt::print(
+      "Results in {}/ (solution.csv, biases.csv, errors.csv, outage_study.csv, summary.json, "
+      "summary.md)\n",
+      cfg.output_dir.string());
   fmt::print("Plots: /usr/bin/python3 tools/plot_results.py {}\n", cfg.output_dir.string());
 }
 
 dkf::cli::RegisterCommand reg([](CLI::App& app) {
   auto args = std::make_shared<EkfArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "ekf",
-      "Run the 15-state error-state EKF (paper Appendix A) over a data set with GNSS outages, and evaluate it "
-      "against the reference: RMSE with GNSS, errors at the end of each outage, and an outage study.");
-  cmd->add_option("-c,--config", args->config, "YAML configuration (see config/ and docs/configuration.md)")
+  CLI::App* cmd = app.add_subcommand("ekf",
+                                     "Run the 15-state error-state EKF (paper Appendix A) over a "
+                                     "data set with GNSS outages, and evaluate it "
+                                     "against the reference: RMSE with GNSS, errors at the end of "
+                                     "each outage, and an outage study.");
+  cmd->add_option("-c,--config", args->config,
+                  "YAML configuration (see config/ and docs/configuration.md)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("-d,--data", args->data, "data path, overrides data.path (KITTI drive/oxts folder, CSV, or folder)");
-  cmd->add_option("--format", args->format, "data format, overrides data.format: kitti_oxts | kitti_csv | dkf_csv");
+  cmd->add_option("-d,--data", args->data,
+                  "data path, overrides data.path (KITTI drive/oxts folder, CSV, or folder)");
+  cmd->add_option("--format", args->format,
+                  "data format, overrides data.format: kitti_oxts | kitti_csv | dkf_csv");
   cmd->add_option("-o,--out", args->out, "results folder, overrides output.dir");
   cmd->add_option("--outages", args->outages,
-                  "GNSS outages as start_s:length_s[,start_s:length_s...], on the data's time axis (KITTI: seconds from the "
+                  "GNSS outages as start_s:length_s[,start_s:length_s...], on the data's time axis "
+                  "(KITTI: seconds from the "
                   "first record); replaces "
                   "outages.list");
-  cmd->add_option("--gnss-rate", args->gnss_rate_hz, "GNSS rate taken from a 100 Hz KITTI stream (Hz)");
+  cmd->add_option("--gnss-rate", args->gnss_rate_hz,
+                  "GNSS rate taken from a 100 Hz KITTI stream (Hz)");
   cmd->add_option("--gate", args->gate, "innovation gate, chi-square with 3 dof (0 disables)");
-  cmd->add_option("--nhc", args->nhc, "non-holonomic constraint sigma, m/s (0 off); overrides filter.nhc_sigma_mps")
+  cmd->add_option("--nhc", args->nhc,
+                  "non-holonomic constraint sigma, m/s (0 off); overrides filter.nhc_sigma_mps")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-study", args->no_study, "skip the outage study (faster)");
   cmd->callback([args]() { run(*args); });

@@ -1,5 +1,6 @@
-// dkf experiment: the deep Kalman filter against the EKF on one drive (train on its first part, test on the
-// rest): the paper's one-step-ahead protocol and true GNSS outages. Writes a report folder.
+// dkf experiment: the deep Kalman filter against the EKF on one drive (train on its first part,
+// test on the rest): the paper's one-step-ahead protocol and true GNSS outages. Writes a report
+// folder.
 #include <fmt/core.h>
 
 #include "cli/commands.hpp"
@@ -26,30 +27,37 @@ void run(const Args& a) {
   std::vector<dkf::deep::Variant> variants = deep.variants;
   for (auto& v : variants) v.model.trainer.threads = std::max(v.model.trainer.threads, a.threads);
   const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
-  fmt::print("dkf experiment: {} ({} IMU records), {} variant(s)\n", ds.name, ds.imu.size(), variants.size());
+  fmt::print("dkf experiment: {} ({} IMU records), {} variant(s)\n", ds.name, ds.imu.size(),
+             variants.size());
   const auto progress = [&](const std::string& name, const dkf::learn::EpochReport& e) {
     if (!a.quiet) fmt::print("  [{}] {}\n", name, dkf::learn::progress_line(e));
   };
   const auto res = dkf::deep::run_deep_job(ds, cfg.run, deep.split, variants, progress);
   dkf::io::write_deep_report(cfg.output_dir, res, ds.name, a.config, dkf::cli::command_line());
   fmt::print("\n{}\n", dkf::io::deep_summary_text(res, ds.name));
-  fmt::print("Report in {}/ (summary.md, summary.json, outages.csv, one_step_windows.csv, training_history.csv, "
-             "models/)\nPlots: /usr/bin/python3 tools/plot_experiment.py {}\n",
-             cfg.output_dir.string(), cfg.output_dir.string());
+  fmt::print(
+      "Report in {}/ (summary.md, summary.json, outages.csv, one_step_windows.csv, "
+      "training_history.csv, "
+      "models/)\nPlots: /usr/bin/python3 tools/plot_experiment.py {}\n",
+      cfg.output_dir.string(), cfg.output_dir.string());
 }
 
 dkf::cli::RegisterCommand reg([](CLI::App& app) {
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "experiment",
-      "Deep EKF against EKF on one drive: train the modelling step on the first part's EKF posteriors, test on the "
-      "rest (one step ahead as in the paper, and in true GNSS outages). Configuration: the keys of 'dkf ekf' plus "
-      "a deep: section (docs/dkf.md).");
-  cmd->add_option("-c,--config", a->config, "YAML configuration (config/experiments/)")->required()->check(CLI::ExistingFile);
+  CLI::App* cmd = app.add_subcommand("experiment",
+                                     "Deep EKF against EKF on one drive: train the modelling step "
+                                     "on the first part's EKF posteriors, test on the "
+                                     "rest (one step ahead as in the paper, and in true GNSS "
+                                     "outages). Configuration: the keys of 'dkf ekf' plus "
+                                     "a deep: section (docs/dkf.md).");
+  cmd->add_option("-c,--config", a->config, "YAML configuration (config/experiments/)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("-d,--data", a->data, "data path, overrides data.path");
   cmd->add_option("--format", a->format, "kitti_oxts | kitti_csv | dkf_csv");
   cmd->add_option("-o,--out", a->out, "report folder, overrides output.dir");
-  cmd->add_option("--threads", a->threads, "training threads (results are reproducible for a given count)");
+  cmd->add_option("--threads", a->threads,
+                  "training threads (results are reproducible for a given count)");
   cmd->add_flag("-q,--quiet", a->quiet, "no per-epoch progress");
   cmd->callback([a]() { run(*a); });
 });

@@ -13,19 +13,24 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   auto max_lag = std::make_shared<double>(0.2);
   CLI::App* cmd = app.add_subcommand(
       "lag",
-      "Estimate how far the gyro lags its time tags, against the data's reference attitude (grid search). "
+      "Estimate how far the gyro lags its time tags, against the data's reference attitude (grid "
+      "search). "
       "Use the result as imu.gyro_lag_s; estimate it on data you do not test on.");
-  cmd->add_option("-d,--data", cfg->path, "data path (KITTI drive/oxts folder, CSV or dkf folder)")->required();
-  cmd->add_option("--format", cfg->format, "kitti_oxts | kitti_csv | dkf_csv")->capture_default_str();
+  cmd->add_option("-d,--data", cfg->path, "data path (KITTI drive/oxts folder, CSV or dkf folder)")
+      ->required();
+  cmd->add_option("--format", cfg->format, "kitti_oxts | kitti_csv | dkf_csv")
+      ->capture_default_str();
   cmd->add_option("--max-lag", *max_lag, "search range, s")->capture_default_str();
   cmd->callback([cfg, max_lag]() {
     const dkf::Dataset ds = dkf::io::load_dataset(*cfg);
     dkf::filter::TimeReport rep;
     const auto imu = dkf::filter::screen_imu_times(ds.imu, 0.25, rep);
     const auto est = dkf::ins::estimate_gyro_lag(imu, ds.reference, *max_lag);
-    fmt::print("{}: gyro lag {:.3f} s (rate residual against the reference {:.4f} rad/s at zero lag, {:.4f} at "
-               "the best lag)\n",
-               ds.name, est.lag_s, est.rms_at_zero, est.rms_at_best);
+    fmt::print(
+        "{}: gyro lag {:.3f} s (rate residual against the reference {:.4f} rad/s at zero lag, "
+        "{:.4f} at "
+        "the best lag)\n",
+        ds.name, est.lag_s, est.rms_at_zero, est.rms_at_best);
   });
 });
 

@@ -1,4 +1,5 @@
-// dkf run: the deep EKF as a streaming filter on new data, with a trained model bridging GNSS outages.
+// dkf run: the deep EKF as a streaming filter on new data, with a trained model bridging GNSS
+// outages.
 #include <fmt/core.h>
 
 #include "cli/commands.hpp"
@@ -23,17 +24,18 @@ void run(const Args& a) {
   if (!a.out.empty()) cfg.output_dir = a.out;
   if (!a.outages.empty()) cfg.run.outages.list = dkf::io::parse_outage_list(a.outages, "--outages");
   if (a.no_study) cfg.study.enabled = false;
-  auto model = std::make_shared<const dkf::learn::SequenceModel<float>>(dkf::io::read_model_file(a.model));
+  auto model =
+      std::make_shared<const dkf::learn::SequenceModel<float>>(dkf::io::read_model_file(a.model));
   int T = 0;
   const dkf::deep::FeatureOptions f = dkf::deep::features_from_metadata(*model, T);
   const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
   fmt::print("dkf run: {} with model {} ({}, T = {}, trained on: {})\n", ds.name, a.model,
              dkf::learn::to_string(model->spec().cell), T,
              model->metadata.count("training_data") ? model->metadata.at("training_data") : "?");
-  const dkf::eval::StudyPlan plan{cfg.study.enabled, cfg.study.lengths_s, cfg.study.per_length, cfg.study.first_start_s};
-  const auto res = dkf::eval::run_ekf_job(ds, cfg.run, plan, [&]() {
-    return std::make_unique<dkf::deep::LearnedStep>(model, f, T);
-  });
+  const dkf::eval::StudyPlan plan{cfg.study.enabled, cfg.study.lengths_s, cfg.study.per_length,
+                                  cfg.study.first_start_s};
+  const auto res = dkf::eval::run_ekf_job(
+      ds, cfg.run, plan, [&]() { return std::make_unique<dkf::deep::LearnedStep>(model, f, T); });
   dkf::io::RunDescription desc;
   desc.dataset = ds.name;
   desc.config_file = a.config;
@@ -45,11 +47,17 @@ void run(const Args& a) {
 
 dkf::cli::RegisterCommand reg([](CLI::App& app) {
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "run", "Run the deep EKF on a data set as a streaming filter: the EKF, with the trained modelling step "
-             "replacing its prior during GNSS outages. Same outputs as 'dkf ekf'.");
-  cmd->add_option("-c,--config", a->config, "YAML configuration (the keys of dkf ekf)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("-m,--model", a->model, "model written by dkf train")->required()->check(CLI::ExistingFile);
+  CLI::App* cmd =
+      app.add_subcommand("run",
+                         "Run the deep EKF on a data set as a streaming filter: the EKF, with the "
+                         "trained modelling step "
+                         "replacing its prior during GNSS outages. Same outputs as 'dkf ekf'.");
+  cmd->add_option("-c,--config", a->config, "YAML configuration (the keys of dkf ekf)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-m,--model", a->model, "model written by dkf train")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("-d,--data", a->data, "data path, overrides data.path");
   cmd->add_option("--format", a->format, "kitti_oxts | kitti_csv | dkf_csv");
   cmd->add_option("-o,--out", a->out, "results folder, overrides output.dir");

@@ -1,4 +1,5 @@
-// dkf train: learn the modelling step on a data set (EKF posteriors while GNSS is available) and save it.
+// dkf train: learn the modelling step on a data set (EKF posteriors while GNSS is available) and
+// save it.
 #include <fmt/core.h>
 
 #include <filesystem>
@@ -32,12 +33,14 @@ void run(const Args& a) {
     v = nullptr;
     for (const auto& x : deep.variants)
       if (x.name == a.variant) v = &x;
-    if (!v) throw dkf::InputError(fmt::format("--variant: '{}' is not a variant of {}", a.variant, a.config));
+    if (!v)
+      throw dkf::InputError(
+          fmt::format("--variant: '{}' is not a variant of {}", a.variant, a.config));
   }
   dkf::deep::ModelOptions mo = v->model;
   mo.trainer.threads = std::max(mo.trainer.threads, a.threads);
-  // E step on each data set: the EKF with GNSS throughout (the configuration's outages are not applied);
-  // the last validation_fraction of each set validates. Windows never span two sets.
+  // E step on each data set: the EKF with GNSS throughout (the configuration's outages are not
+  // applied); the last validation_fraction of each set validates. Windows never span two sets.
   dkf::deep::PosteriorSeries train, val;
   std::string names;
   for (const auto& p : paths) {
@@ -55,17 +58,23 @@ void run(const Args& a) {
     const double tv = t1 - deep.split.validation_fraction * (t1 - t0);
     dkf::deep::append_series(train, dkf::deep::posterior_series(recs, t0, tv));
     dkf::deep::append_series(val, dkf::deep::posterior_series(recs, tv, t1));
-    fmt::print("dkf train: {}: training on {:.1f}..{:.1f} s, validating on {:.1f}..{:.1f} s\n", ds.name, t0, tv, tv, t1);
-    names += (names.empty() ? "" : "; ") + fmt::format("{} t in [{:.1f}, {:.1f}) s", ds.name, t0, t1);
+    fmt::print("dkf train: {}: training on {:.1f}..{:.1f} s, validating on {:.1f}..{:.1f} s\n",
+               ds.name, t0, tv, tv, t1);
+    names +=
+        (names.empty() ? "" : "; ") + fmt::format("{} t in [{:.1f}, {:.1f}) s", ds.name, t0, t1);
   }
   fmt::print("dkf train: variant {}\n", v->name);
 
   dkf::deep::TrainHooks hooks;
-  if (!a.quiet) hooks.on_progress = [](const dkf::learn::EpochReport& e) { fmt::print("  {}\n", dkf::learn::progress_line(e)); };
+  if (!a.quiet)
+    hooks.on_progress = [](const dkf::learn::EpochReport& e) {
+      fmt::print("  {}\n", dkf::learn::progress_line(e));
+    };
   std::optional<dkf::learn::SequenceModel<float>> resume_model;
   std::optional<dkf::learn::TrainerState<float>> resume_state;
   if (!a.checkpoint.empty()) {
-    hooks.on_epoch_end = [&](const dkf::learn::EpochReport&, const dkf::learn::SequenceModel<float>& m,
+    hooks.on_epoch_end = [&](const dkf::learn::EpochReport&,
+                             const dkf::learn::SequenceModel<float>& m,
                              const dkf::learn::TrainerState<float>& st) {
       dkf::io::write_model_file(a.checkpoint + ".model", m);
       dkf::io::write_trainer_state_file(a.checkpoint + ".state", st);
@@ -75,7 +84,8 @@ void run(const Args& a) {
       resume_state = dkf::io::read_trainer_state_file(a.checkpoint + ".state");
       hooks.resume_model = &*resume_model;
       hooks.resume_state = &*resume_state;
-      fmt::print("  resuming from {}.model/.state at epoch {}\n", a.checkpoint, resume_state->next_epoch + 1);
+      fmt::print("  resuming from {}.model/.state at epoch {}\n", a.checkpoint,
+                 resume_state->next_epoch + 1);
     }
   } else if (a.resume) {
     throw dkf::InputError("--resume needs --checkpoint");
@@ -84,22 +94,27 @@ void run(const Args& a) {
   out.model->metadata["training_data"] = names + " (EKF posteriors)";
   out.model->metadata["variant"] = v->name;
   dkf::io::write_model_file(a.model, *out.model);
-  fmt::print("dkf train: {} windows, {:.1f} s, best validation loss {:.4g}; model written to {}\n", out.train_windows,
-             out.seconds, out.history.best_val_loss, a.model);
+  fmt::print("dkf train: {} windows, {:.1f} s, best validation loss {:.4g}; model written to {}\n",
+             out.train_windows, out.seconds, out.history.best_val_loss, a.model);
 }
 
 dkf::cli::RegisterCommand reg([](CLI::App& app) {
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("train",
-                                     "Learn the deep Kalman filter's modelling step from the EKF's posterior error "
-                                     "states on a data set (GNSS available throughout) and save the model.");
-  cmd->add_option("-c,--config", a->config, "YAML configuration with a deep: section")->required()->check(CLI::ExistingFile);
+  CLI::App* cmd = app.add_subcommand(
+      "train",
+      "Learn the deep Kalman filter's modelling step from the EKF's posterior error "
+      "states on a data set (GNSS available throughout) and save the model.");
+  cmd->add_option("-c,--config", a->config, "YAML configuration with a deep: section")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("-m,--model", a->model, "model file to write")->required();
   cmd->add_option("--variant", a->variant, "which deep.variants entry (default: the first)");
-  cmd->add_option("-d,--data", a->data, "data path(s), override data.path; repeat to train on several drives");
+  cmd->add_option("-d,--data", a->data,
+                  "data path(s), override data.path; repeat to train on several drives");
   cmd->add_option("--format", a->format, "kitti_oxts | kitti_csv | dkf_csv");
   cmd->add_option("--until", a->until_s, "train only on t < this (s); the rest stays unseen");
-  cmd->add_option("--checkpoint", a->checkpoint, "write PATH.model and PATH.state after every epoch");
+  cmd->add_option("--checkpoint", a->checkpoint,
+                  "write PATH.model and PATH.state after every epoch");
   cmd->add_flag("--resume", a->resume, "continue an interrupted training from --checkpoint");
   cmd->add_option("--threads", a->threads, "training threads");
   cmd->add_flag("-q,--quiet", a->quiet, "no per-epoch progress");

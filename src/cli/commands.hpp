@@ -1,5 +1,6 @@
 #pragma once
-// Subcommand registry: each cmd_<name>.cpp registers itself, so adding a command touches no other file.
+// Subcommand registry: each cmd_<name>.cpp registers itself, so adding a command touches no other
+// file.
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>

@@ -19,7 +19,8 @@ std::string& command_line() {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "dkf: strapdown INS, error-state EKF and the deep Kalman filter (Hosseinyalamdary 2018) for GNSS/IMU "
+      "dkf: strapdown INS, error-state EKF and the deep Kalman filter (Hosseinyalamdary 2018) for "
+      "GNSS/IMU "
       "integration.\nRun 'dkf <command> --help' for the options of each command."};
   app.require_subcommand(1);
   for (int i = 0; i < argc; ++i) dkf::cli::command_line() += (i ? " " : "") + std::string(argv[i]);

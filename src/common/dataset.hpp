@@ -9,11 +9,12 @@
 namespace dkf {
 
 struct Dataset {
-  std::string name;                ///< e.g. "2011_10_03_drive_0034 (10 Hz sync)"
-  std::vector<ImuSample> imu;      ///< in file order (may hold gaps, duplicates, backward steps)
-  std::vector<GnssFix> gnss;       ///< antenna fixes, in time order
-  std::vector<NavState> reference; ///< reference solution (truth), in time order; may be empty
-  /// Time of the first record in the source's own clock (e.g. seconds of day); the t_s above start at 0.
+  std::string name;                 ///< e.g. "2011_10_03_drive_0034 (10 Hz sync)"
+  std::vector<ImuSample> imu;       ///< in file order (may hold gaps, duplicates, backward steps)
+  std::vector<GnssFix> gnss;        ///< antenna fixes, in time order
+  std::vector<NavState> reference;  ///< reference solution (truth), in time order; may be empty
+  /// Time of the first record in the source's own clock (e.g. seconds of day); the t_s above start
+  /// at 0.
   double t0_source_s = 0.0;
 };
 

@@ -11,8 +11,8 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The computation cannot go on (a NaN, a covariance that is no longer positive definite). The message
-/// names the epoch. The CLI prints it and exits with status 3.
+/// The computation cannot go on (a NaN, a covariance that is no longer positive definite). The
+/// message names the epoch. The CLI prints it and exits with status 3.
 class NumericalError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

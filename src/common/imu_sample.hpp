@@ -3,8 +3,8 @@
 
 namespace dkf {
 
-/// One IMU record as a data file gives it. KITTI's OXTS gives instantaneous rates; most logging INS give
-/// increments integrated over the interval that ends at t_s. Both are in the body frame (FRD).
+/// One IMU record as a data file gives it. KITTI's OXTS gives instantaneous rates; most logging INS
+/// give increments integrated over the interval that ends at t_s. Both are in the body frame (FRD).
 struct ImuSample {
   enum class Kind { kRate, kIncrement };
   double t_s = 0.0;
@@ -28,7 +28,8 @@ struct GnssFix {
   double lon_rad = 0.0;
   double h_m = 0.0;
   Eigen::Vector3d sigma_ned_m = Eigen::Vector3d::Constant(1.0);
-  /// Velocity (NED, m/s) when the receiver gives one (Doppler), with its standard deviation; sigma 0 = none.
+  /// Velocity (NED, m/s) when the receiver gives one (Doppler), with its standard deviation; sigma
+  /// 0 = none.
   Eigen::Vector3d v_n = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma_v_mps = Eigen::Vector3d::Zero();
   bool has_velocity() const { return sigma_v_mps.minCoeff() > 0.0; }

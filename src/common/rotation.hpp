@@ -2,9 +2,10 @@
 // Attitude helpers. Conventions used throughout dkf:
 //   n: local-level navigation frame, north-east-down (NED).
 //   b: body frame, front-right-down (FRD).
-//   C_bn rotates a body vector into n: v_n = C_bn * v_b; q_bn is the same rotation as a unit quaternion.
-//   Euler angles (roll, pitch, yaw) are the aerospace z-y-x sequence: C_bn = Rz(yaw) * Ry(pitch) * Rx(roll)
-//   (Titterton & Weston, Strapdown Inertial Navigation Technology, 2nd ed., Eq. 3.47).
+//   C_bn rotates a body vector into n: v_n = C_bn * v_b; q_bn is the same rotation as a unit
+//   quaternion. Euler angles (roll, pitch, yaw) are the aerospace z-y-x sequence: C_bn = Rz(yaw) *
+//   Ry(pitch) * Rx(roll) (Titterton & Weston, Strapdown Inertial Navigation Technology, 2nd ed.,
+//   Eq. 3.47).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -56,7 +57,8 @@ inline Matrix3d dcm_from_euler(const Vector3d& rpy) {
 /// Roll, pitch, yaw (rad) of C_bn; yaw in (-pi, pi]. Pitch is clamped at +-90 deg.
 inline Vector3d euler_from_dcm(const Matrix3d& C_bn) {
   const double s = std::clamp(-C_bn(2, 0), -1.0, 1.0);
-  return Vector3d(std::atan2(C_bn(2, 1), C_bn(2, 2)), std::asin(s), std::atan2(C_bn(1, 0), C_bn(0, 0)));
+  return Vector3d(std::atan2(C_bn(2, 1), C_bn(2, 2)), std::asin(s),
+                  std::atan2(C_bn(1, 0), C_bn(0, 0)));
 }
 
 /// Wraps an angle to (-pi, pi].

@@ -8,15 +8,16 @@
 
 namespace dkf::deep {
 
-OneStepMetrics one_step_metrics(const learn::SequenceModel<float>& model_in, const PosteriorSeries& test,
-                                const FeatureOptions& f, int T, double window_s) {
+OneStepMetrics one_step_metrics(const learn::SequenceModel<float>& model_in,
+                                const PosteriorSeries& test, const FeatureOptions& f, int T,
+                                double window_s) {
   learn::SequenceModel<float> model = model_in;
   const WindowSet w = make_windows(test, f, T);
   OneStepMetrics m;
   const Eigen::Index N = w.inputs.count();
   if (N == 0) return m;
-  // The last step of each window predicts the epoch after it; the windows start at consecutive epochs, so
-  // together they predict every test epoch once (after the first T).
+  // The last step of each window predicts the epoch after it; the windows start at consecutive
+  // epochs, so together they predict every test epoch once (after the first T).
   std::vector<double> t, e_ekf, e_dkf;
   const Eigen::Index chunk = 512;
   for (Eigen::Index n0 = 0; n0 < N; n0 += chunk) {
@@ -44,9 +45,12 @@ OneStepMetrics one_step_metrics(const learn::SequenceModel<float>& model_in, con
   // Times of the predicted epochs, in window order (the same order make_windows used).
   {
     std::size_t k = 0, next_break = 0;
-    for (std::size_t i = 0; i + static_cast<std::size_t>(T) < test.epochs.size() && k < t.size(); ++i) {
+    for (std::size_t i = 0; i + static_cast<std::size_t>(T) < test.epochs.size() && k < t.size();
+         ++i) {
       while (next_break < test.breaks.size() && test.breaks[next_break] <= i) ++next_break;
-      if (next_break < test.breaks.size() && test.breaks[next_break] <= i + static_cast<std::size_t>(T)) continue;
+      if (next_break < test.breaks.size() &&
+          test.breaks[next_break] <= i + static_cast<std::size_t>(T))
+        continue;
       t[k++] = test.epochs[i + static_cast<std::size_t>(T)].t_s;
     }
   }
@@ -72,8 +76,9 @@ OneStepMetrics one_step_metrics(const learn::SequenceModel<float>& model_in, con
   return m;
 }
 
-DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt, const SplitOptions& split,
-                           const std::vector<Variant>& variants, const Progress& progress) {
+DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
+                           const SplitOptions& split, const std::vector<Variant>& variants,
+                           const Progress& progress) {
   DeepJobResult res;
   filter::TimeReport rep;
   filter::RunOptions opt = ekf_opt;
@@ -103,12 +108,14 @@ DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
   for (const Variant& v : variants) {
     VariantResult vr;
     vr.variant = v;
-    vr.training = train_model(train, val, v.features, v.model,
-                              [&](const learn::EpochReport& e) { if (progress) progress(v.name, e); });
+    vr.training = train_model(train, val, v.features, v.model, [&](const learn::EpochReport& e) {
+      if (progress) progress(v.name, e);
+    });
     vr.one_step = one_step_metrics(*vr.training.model, test, v.features, v.model.sequence_length);
     const auto study = [&](const std::shared_ptr<learn::SequenceModel<float>>& model) {
       filter::FilterRunner deep = base;
-      deep.set_modelling_step(std::make_unique<LearnedStep>(model, v.features, v.model.sequence_length));
+      deep.set_modelling_step(
+          std::make_unique<LearnedStep>(model, v.features, v.model.sequence_length));
       return eval::run_outage_study(deep, ref, windows);
     };
     vr.outages = study(vr.training.model);
@@ -117,22 +124,29 @@ DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
       vr.em.push_back({0, vr.training.history.best_val_loss, vr.one_step.rmse_dkf_m, vr.summary});
       std::shared_ptr<learn::SequenceModel<float>> model = vr.training.model;
       for (int k = 1; k <= split.em_iterations; ++k) {
-        // E step: the posteriors of the drive filtered with the current model as the prior (GNSS throughout).
+        // E step: the posteriors of the drive filtered with the current model as the prior (GNSS
+        // throughout).
         filter::FilterRunner e = base;
-        e.set_modelling_step(std::make_unique<LearnedStep>(model, v.features, v.model.sequence_length));
+        e.set_modelling_step(
+            std::make_unique<LearnedStep>(model, v.features, v.model.sequence_length));
         e.set_model_prior_with_gnss(true);
         std::vector<filter::EpochRecord> rec_k;
         while (!e.done()) rec_k.push_back(e.step());
         // M step: retrain on them.
-        const TrainOutcome t = train_model(posterior_series(rec_k, t0, t_val), posterior_series(rec_k, t_val, res.t_split_s),
-                                           v.features, v.model,
-                                           [&](const learn::EpochReport& ep) { if (progress) progress(v.name + " EM" + std::to_string(k), ep); });
+        const TrainOutcome t = train_model(posterior_series(rec_k, t0, t_val),
+                                           posterior_series(rec_k, t_val, res.t_split_s),
+                                           v.features, v.model, [&](const learn::EpochReport& ep) {
+                                             if (progress)
+                                               progress(v.name + " EM" + std::to_string(k), ep);
+                                           });
         model = t.model;
         EmIteration it;
         it.iteration = k;
         it.best_val_loss = t.history.best_val_loss;
-        it.one_step_rmse_m = one_step_metrics(*model, posterior_series(rec_k, res.t_split_s, t1 + 1.0), v.features,
-                                              v.model.sequence_length).rmse_dkf_m;
+        it.one_step_rmse_m =
+            one_step_metrics(*model, posterior_series(rec_k, res.t_split_s, t1 + 1.0), v.features,
+                             v.model.sequence_length)
+                .rmse_dkf_m;
         it.summary = eval::summarize_outages(study(model));
         vr.em.push_back(it);
       }
@@ -140,13 +154,15 @@ DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
     // Cost of one prediction, measured over a few hundred calls.
     {
       LearnedStep s(vr.training.model, v.features, v.model.sequence_length);
-      for (std::size_t i = 0; i < static_cast<std::size_t>(v.model.sequence_length) && i < test.epochs.size(); ++i)
+      for (std::size_t i = 0;
+           i < static_cast<std::size_t>(v.model.sequence_length) && i < test.epochs.size(); ++i)
         s.observe(test.epochs[i]);
       const int n = 300;
       const auto a = std::chrono::steady_clock::now();
       for (int i = 0; i < n; ++i) (void)s.predict(test.epochs.back());
       vr.seconds_per_prediction =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count() / static_cast<double>(n);
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count() /
+          static_cast<double>(n);
     }
     res.variants.push_back(std::move(vr));
   }

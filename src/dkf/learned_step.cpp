@@ -2,8 +2,8 @@
 
 namespace dkf::deep {
 
-LearnedStep::LearnedStep(std::shared_ptr<const learn::SequenceModel<float>> model, const FeatureOptions& features,
-                         int sequence_length)
+LearnedStep::LearnedStep(std::shared_ptr<const learn::SequenceModel<float>> model,
+                         const FeatureOptions& features, int sequence_length)
     : model_(std::move(model)),
       work_(std::make_shared<learn::SequenceModel<float>>(*model_)),
       features_(features),
@@ -16,7 +16,8 @@ void LearnedStep::push(const Eigen::VectorXf& u) {
 
 void LearnedStep::observe(const filter::EpochRecord& rec) {
   last_x_ = rec.dx_posterior;
-  // With the model's prior also used under GNSS (EM), the posterior of this epoch replaces the prediction.
+  // With the model's prior also used under GNSS (EM), the posterior of this epoch replaces the
+  // prediction.
   if (predicted_epoch_ == rec.index && !window_.empty()) window_.pop_back();
   push(input_vector(features_, last_x_, rec));
 }

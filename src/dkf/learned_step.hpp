@@ -1,8 +1,9 @@
 #pragma once
-// The learned modelling step (the paper's Eqs. 18-21) as a filter::ModellingStep: it keeps the inputs of
-// the last T GNSS epochs, and predicts x+-_{t} by running the network over that window (the paper's
-// predictive network of Figure 4, used as it was trained: T steps from a zero latent state). While it
-// bridges an outage its own predictions take the place of the posteriors in the window.
+// The learned modelling step (the paper's Eqs. 18-21) as a filter::ModellingStep: it keeps the
+// inputs of the last T GNSS epochs, and predicts x+-_{t} by running the network over that window
+// (the paper's predictive network of Figure 4, used as it was trained: T steps from a zero latent
+// state). While it bridges an outage its own predictions take the place of the posteriors in the
+// window.
 #include <deque>
 #include <memory>
 
@@ -14,8 +15,8 @@ namespace dkf::deep {
 
 class LearnedStep : public filter::ModellingStep {
  public:
-  LearnedStep(std::shared_ptr<const learn::SequenceModel<float>> model, const FeatureOptions& features,
-              int sequence_length);
+  LearnedStep(std::shared_ptr<const learn::SequenceModel<float>> model,
+              const FeatureOptions& features, int sequence_length);
 
   void observe(const filter::EpochRecord& rec) override;
   std::optional<filter::ModelPrediction> predict(const filter::EpochRecord& rec) override;

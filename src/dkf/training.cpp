@@ -7,8 +7,8 @@
 
 namespace dkf::deep {
 
-PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin, double t_end,
-                                 double max_step_s) {
+PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin,
+                                 double t_end, double max_step_s) {
   PosteriorSeries s;
   if (max_step_s <= 0.0) {
     std::vector<double> dts;
@@ -19,12 +19,14 @@ PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records
       last = r.t_s;
     }
     if (dts.empty()) return s;
-    std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2), dts.end());
+    std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2),
+                     dts.end());
     max_step_s = 1.5 * dts[dts.size() / 2];
   }
   for (const auto& r : records) {
     if (!r.gnss_used || r.t_s < t_begin || r.t_s >= t_end) continue;
-    if (!s.epochs.empty() && r.t_s - s.epochs.back().t_s > max_step_s) s.breaks.push_back(s.epochs.size());
+    if (!s.epochs.empty() && r.t_s - s.epochs.back().t_s > max_step_s)
+      s.breaks.push_back(s.epochs.size());
     s.epochs.push_back(r);
   }
   return s;
@@ -43,7 +45,8 @@ WindowSet make_windows(const PosteriorSeries& s, const FeatureOptions& f, int T)
   std::size_t next_break = 0;
   for (std::size_t i = 0; i + static_cast<std::size_t>(T) < s.epochs.size(); ++i) {
     while (next_break < s.breaks.size() && s.breaks[next_break] <= i) ++next_break;
-    if (next_break < s.breaks.size() && s.breaks[next_break] <= i + static_cast<std::size_t>(T)) continue;
+    if (next_break < s.breaks.size() && s.breaks[next_break] <= i + static_cast<std::size_t>(T))
+      continue;
     starts.push_back(i);
   }
   WindowSet w;
@@ -64,39 +67,47 @@ WindowSet make_windows(const PosteriorSeries& s, const FeatureOptions& f, int T)
   return w;
 }
 
-TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val, const FeatureOptions& f,
-                         const ModelOptions& m, const std::function<void(const learn::EpochReport&)>& on_progress) {
+TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val,
+                         const FeatureOptions& f, const ModelOptions& m,
+                         const std::function<void(const learn::EpochReport&)>& on_progress) {
   TrainHooks h;
   h.on_progress = on_progress;
   return train_model(train, val, f, m, h);
 }
 
-FeatureOptions features_from_metadata(const learn::SequenceModel<float>& model, int& sequence_length) {
+FeatureOptions features_from_metadata(const learn::SequenceModel<float>& model,
+                                      int& sequence_length) {
   auto get = [&](const char* key) {
     const auto it = model.metadata.find(key);
     if (it == model.metadata.end())
-      throw InputError(std::string("the model has no '") + key + "' in its metadata: not trained by dkf train?");
+      throw InputError(std::string("the model has no '") + key +
+                       "' in its metadata: not trained by dkf train?");
     return it->second;
   };
   FeatureOptions f;
   const std::string in = get("dkf.inputs"), tg = get("dkf.target"), out = get("dkf.outputs");
   f.inputs = in == "errors" ? Inputs::kErrors : Inputs::kErrorsImuNav;
   f.target = tg == "absolute" ? Target::kAbsolute : Target::kIncrement;
-  f.outputs = out == "pos3" ? Outputs::kPos3 : out == "posvel6" ? Outputs::kPosVel6 : out == "nav9" ? Outputs::kNav9 : Outputs::kAll15;
+  f.outputs = out == "pos3"      ? Outputs::kPos3
+              : out == "posvel6" ? Outputs::kPosVel6
+              : out == "nav9"    ? Outputs::kNav9
+                                 : Outputs::kAll15;
   sequence_length = std::stoi(get("sequence_length"));
   if (model.spec().input_size != f.input_size() || model.spec().output_size != f.output_size())
-    throw InputError("the model's sizes do not match its metadata (inputs " + in + ", outputs " + out + ")");
+    throw InputError("the model's sizes do not match its metadata (inputs " + in + ", outputs " +
+                     out + ")");
   return f;
 }
 
-TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val, const FeatureOptions& f,
-                         const ModelOptions& m, const TrainHooks& hooks) {
+TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val,
+                         const FeatureOptions& f, const ModelOptions& m, const TrainHooks& hooks) {
   const auto& on_progress = hooks.on_progress;
   const WindowSet tw = make_windows(train, f, m.sequence_length);
   const WindowSet vw = make_windows(val, f, m.sequence_length);
   if (tw.inputs.count() < 10)
-    throw InputError("too few GNSS epochs to train the modelling step (" + std::to_string(tw.inputs.count()) +
-                     " windows of " + std::to_string(m.sequence_length) + ")");
+    throw InputError("too few GNSS epochs to train the modelling step (" +
+                     std::to_string(tw.inputs.count()) + " windows of " +
+                     std::to_string(m.sequence_length) + ")");
   learn::ModelSpec spec;
   spec.cell = m.cell;
   spec.input_size = f.input_size();
@@ -130,7 +141,8 @@ TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& va
   if (hooks.on_epoch_end) trainer.on_epoch_end = hooks.on_epoch_end;
   if (hooks.resume_state) trainer.resume(*hooks.resume_state);
   const auto t0 = std::chrono::steady_clock::now();
-  out.history = have_val ? trainer.fit(tw.inputs, tw.targets, &vw.inputs, &vw.targets) : trainer.fit(tw.inputs, tw.targets);
+  out.history = have_val ? trainer.fit(tw.inputs, tw.targets, &vw.inputs, &vw.targets)
+                         : trainer.fit(tw.inputs, tw.targets);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.train_windows = static_cast<std::size_t>(tw.inputs.count());
   out.val_windows = static_cast<std::size_t>(vw.inputs.count());

@@ -1,6 +1,7 @@
 #pragma once
-// The M step (Eqs. 27-32): training the modelling step on the EKF's posterior error states, section 3's
-// predictive network: inputs x+_{t-T..t-1} (with the chosen extra inputs), targets x+_{t-T+1..t}.
+// The M step (Eqs. 27-32): training the modelling step on the EKF's posterior error states, section
+// 3's predictive network: inputs x+_{t-T..t-1} (with the chosen extra inputs), targets
+// x+_{t-T+1..t}.
 #include <functional>
 #include <memory>
 #include <vector>
@@ -12,23 +13,25 @@
 
 namespace dkf::deep {
 
-/// The series of GNSS epochs a model learns from: consecutive epochs with a used fix, in time order.
+/// The series of GNSS epochs a model learns from: consecutive epochs with a used fix, in time
+/// order.
 struct PosteriorSeries {
   std::vector<filter::EpochRecord> epochs;
-  /// Indices where the series breaks (a data gap or an outage lies before epochs[i]): no window spans one.
+  /// Indices where the series breaks (a data gap or an outage lies before epochs[i]): no window
+  /// spans one.
   std::vector<std::size_t> breaks;
 };
 
-/// Picks the used-GNSS epochs of records with t in [t_begin, t_end); a step longer than max_step_s (0: 1.5
-/// times the median GNSS interval) breaks the series.
-PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin, double t_end,
-                                 double max_step_s = 0.0);
+/// Picks the used-GNSS epochs of records with t in [t_begin, t_end); a step longer than max_step_s
+/// (0: 1.5 times the median GNSS interval) breaks the series.
+PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin,
+                                 double t_end, double max_step_s = 0.0);
 
 /// Appends b to a with a break between them (windows never span two drives).
 void append_series(PosteriorSeries& a, const PosteriorSeries& b);
 
-/// Sliding windows of length T (stride 1) over a series: inputs (input_size x N*T) and one-step-ahead
-/// targets (output_size x N*T), sequence-major as learn::SequenceSet wants them.
+/// Sliding windows of length T (stride 1) over a series: inputs (input_size x N*T) and
+/// one-step-ahead targets (output_size x N*T), sequence-major as learn::SequenceSet wants them.
 struct WindowSet {
   learn::SequenceSet<float> inputs, targets;
 };
@@ -54,20 +57,22 @@ struct TrainOutcome {
 struct TrainHooks {
   std::function<void(const learn::EpochReport&)> on_progress;
   /// Checkpoints: called after every epoch with the model and the trainer's resumable state.
-  std::function<void(const learn::EpochReport&, const learn::SequenceModel<float>&, const learn::TrainerState<float>&)>
+  std::function<void(const learn::EpochReport&, const learn::SequenceModel<float>&,
+                     const learn::TrainerState<float>&)>
       on_epoch_end;
   /// Resume an interrupted training: the checkpointed model (same variant) and trainer state.
   const learn::SequenceModel<float>* resume_model = nullptr;
   const learn::TrainerState<float>* resume_state = nullptr;
 };
 
-TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val, const FeatureOptions& f,
-                         const ModelOptions& m,
+TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val,
+                         const FeatureOptions& f, const ModelOptions& m,
                          const std::function<void(const learn::EpochReport&)>& on_progress = {});
-TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val, const FeatureOptions& f,
-                         const ModelOptions& m, const TrainHooks& hooks);
+TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& val,
+                         const FeatureOptions& f, const ModelOptions& m, const TrainHooks& hooks);
 
 /// Reads the feature options and the sequence length back from a trained model's metadata.
-FeatureOptions features_from_metadata(const learn::SequenceModel<float>& model, int& sequence_length);
+FeatureOptions features_from_metadata(const learn::SequenceModel<float>& model,
+                                      int& sequence_length);
 
 }  // namespace dkf::deep

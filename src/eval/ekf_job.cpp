@@ -17,9 +17,11 @@ NavState initial_state(const Dataset& ds, const std::vector<ImuSample>& imu) {
   return *s;
 }
 
-filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt, filter::TimeReport& report) {
+filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt,
+                                 filter::TimeReport& report) {
   auto imu = std::make_shared<const std::vector<ImuSample>>(
-      ins::shift_gyro(filter::screen_imu_times(ds.imu, opt.max_imu_gap_s, report, opt.drop_interpolated_imu ? 4 : 0),
+      ins::shift_gyro(filter::screen_imu_times(ds.imu, opt.max_imu_gap_s, report,
+                                               opt.drop_interpolated_imu ? 4 : 0),
                       opt.gyro_lag_s));
   auto gnss = std::make_shared<const std::vector<GnssFix>>(ds.gnss);
   filter::RunOptions o = opt;
@@ -83,8 +85,8 @@ JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const St
   res.rmse_3d_with_gnss_m = rms(d3);
   for (std::size_t w = 0; w < windows.size(); ++w) {
     if (win_h[w].empty()) continue;
-    res.configured_outages.push_back({windows[w], win_last[w].pos_ned_m.head<2>().norm(), win_last[w].pos_ned_m.norm(),
-                                      rms(win_h[w])});
+    res.configured_outages.push_back({windows[w], win_last[w].pos_ned_m.head<2>().norm(),
+                                      win_last[w].pos_ned_m.norm(), rms(win_h[w])});
   }
   return res;
 }

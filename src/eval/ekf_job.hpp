@@ -48,10 +48,13 @@ struct JobResult {
 NavState initial_state(const Dataset& ds, const std::vector<ImuSample>& screened_imu);
 
 /// A fresh runner on the screened data, starting from initial_state.
-filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt, filter::TimeReport& report);
+filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt,
+                                 filter::TimeReport& report);
 
-/// make_step (may be empty): the modelling step to attach to every run (the deep EKF); empty: the EKF.
-JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const StudyPlan& plan,
-                      const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step = {});
+/// make_step (may be empty): the modelling step to attach to every run (the deep EKF); empty: the
+/// EKF.
+JobResult run_ekf_job(
+    const Dataset& ds, const filter::RunOptions& opt, const StudyPlan& plan,
+    const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step = {});
 
 }  // namespace dkf::eval

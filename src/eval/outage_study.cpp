@@ -7,11 +7,13 @@
 
 namespace dkf::eval {
 
-std::vector<filter::Outage> plan_outages(const std::vector<double>& lengths_s, int per_length, double t_first_s,
-                                         double t_last_s, const filter::TimeReport& gaps, double margin_s) {
+std::vector<filter::Outage> plan_outages(const std::vector<double>& lengths_s, int per_length,
+                                         double t_first_s, double t_last_s,
+                                         const filter::TimeReport& gaps, double margin_s) {
   std::vector<filter::Outage> out;
   for (double len : lengths_s) {
-    // Candidate starts every 0.5 s; keep the ones clear of gaps, then take per_length evenly spaced.
+    // Candidate starts every 0.5 s; keep the ones clear of gaps, then take per_length evenly
+    // spaced.
     std::vector<double> ok;
     for (double s = t_first_s; s + len <= t_last_s; s += 0.5) {
       bool clear = true;
@@ -25,15 +27,18 @@ std::vector<filter::Outage> plan_outages(const std::vector<double>& lengths_s, i
     if (ok.empty()) continue;
     const int n = std::min<int>(per_length, static_cast<int>(ok.size()));
     for (int i = 0; i < n; ++i) {
-      const std::size_t idx = n == 1 ? 0 : static_cast<std::size_t>(std::llround(
-                                               static_cast<double>(i) * static_cast<double>(ok.size() - 1) / (n - 1)));
+      const std::size_t idx =
+          n == 1 ? 0
+                 : static_cast<std::size_t>(std::llround(
+                       static_cast<double>(i) * static_cast<double>(ok.size() - 1) / (n - 1)));
       out.push_back({ok[idx], len});
     }
   }
   return out;
 }
 
-std::vector<OutageResult> run_outage_study(const filter::FilterRunner& base, const ReferenceTrack& ref,
+std::vector<OutageResult> run_outage_study(const filter::FilterRunner& base,
+                                           const ReferenceTrack& ref,
                                            std::vector<filter::Outage> outages) {
   std::sort(outages.begin(), outages.end(),
             [](const filter::Outage& a, const filter::Outage& b) { return a.start_s < b.start_s; });
@@ -79,7 +84,8 @@ std::vector<OutageSummary> summarize_outages(const std::vector<OutageResult>& re
   for (const auto& r : results) by_len[r.window.length_s].push_back(r.horiz_end_m);
   std::vector<OutageSummary> out;
   for (const auto& [len, v] : by_len)
-    out.push_back({len, v.size(), median(v), mean(v), percentile(v, 95.0), *std::max_element(v.begin(), v.end())});
+    out.push_back({len, v.size(), median(v), mean(v), percentile(v, 95.0),
+                   *std::max_element(v.begin(), v.end())});
   return out;
 }
 

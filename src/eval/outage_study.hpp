@@ -1,7 +1,8 @@
 #pragma once
-// GNSS-outage evaluation. One filter run with GNSS throughout is branched at the start of every outage; the
-// branch runs without GNSS to the outage end and is compared with the reference. Each outage is thereby
-// evaluated exactly as in a run that has only that outage, at the cost of one run plus the outage spans.
+// GNSS-outage evaluation. One filter run with GNSS throughout is branched at the start of every
+// outage; the branch runs without GNSS to the outage end and is compared with the reference. Each
+// outage is thereby evaluated exactly as in a run that has only that outage, at the cost of one run
+// plus the outage spans.
 #include <vector>
 
 #include "eval/reference_track.hpp"
@@ -16,17 +17,21 @@ struct OutageResult {
   double horiz_end_m = 0.0;   ///< horizontal error at the outage end
   double err3d_end_m = 0.0;   ///< 3D error at the outage end
   double rmse_horiz_m = 0.0;  ///< RMS of the horizontal error over the outage
-  std::vector<double> t_since_start_s;  ///< error curve inside the outage (every epoch with a reference)
+  std::vector<double>
+      t_since_start_s;  ///< error curve inside the outage (every epoch with a reference)
   std::vector<double> horiz_m;
 };
 
-/// Outage windows of each length spread evenly over [t_first, t_last]: per_length of each, none closer than
-/// margin_s to an IMU data gap (from the time report), all inside the reference's span.
-std::vector<filter::Outage> plan_outages(const std::vector<double>& lengths_s, int per_length, double t_first_s,
-                                         double t_last_s, const filter::TimeReport& gaps, double margin_s = 2.0);
+/// Outage windows of each length spread evenly over [t_first, t_last]: per_length of each, none
+/// closer than margin_s to an IMU data gap (from the time report), all inside the reference's span.
+std::vector<filter::Outage> plan_outages(const std::vector<double>& lengths_s, int per_length,
+                                         double t_first_s, double t_last_s,
+                                         const filter::TimeReport& gaps, double margin_s = 2.0);
 
-/// Runs the study. base must be a fresh runner (nothing processed yet) whose own outage schedule is empty.
-std::vector<OutageResult> run_outage_study(const filter::FilterRunner& base, const ReferenceTrack& ref,
+/// Runs the study. base must be a fresh runner (nothing processed yet) whose own outage schedule is
+/// empty.
+std::vector<OutageResult> run_outage_study(const filter::FilterRunner& base,
+                                           const ReferenceTrack& ref,
                                            std::vector<filter::Outage> outages);
 
 struct OutageSummary {

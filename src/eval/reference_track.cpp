@@ -10,7 +10,8 @@ ReferenceTrack::ReferenceTrack(std::vector<NavState> states) : s_(std::move(stat
 
 std::optional<NavState> ReferenceTrack::at(double t, double max_hole_s) const {
   if (s_.empty() || t < s_.front().t_s - 1e-9 || t > s_.back().t_s + 1e-9) return std::nullopt;
-  auto it = std::lower_bound(s_.begin(), s_.end(), t, [](const NavState& a, double v) { return a.t_s < v; });
+  auto it = std::lower_bound(s_.begin(), s_.end(), t,
+                             [](const NavState& a, double v) { return a.t_s < v; });
   if (it == s_.end()) return s_.back();
   if (std::abs(it->t_s - t) < 1e-9 || it == s_.begin()) return *it;
   const NavState& b = *it;
@@ -28,7 +29,8 @@ std::optional<NavState> ReferenceTrack::at(double t, double max_hole_s) const {
 }
 
 Eigen::Vector3d position_error_ned(const NavState& est, const NavState& ref) {
-  return geodesy::ned_offset_linear(ref.lat_rad, ref.lon_rad, ref.h_m, est.lat_rad, est.lon_rad, est.h_m);
+  return geodesy::ned_offset_linear(ref.lat_rad, ref.lon_rad, ref.h_m, est.lat_rad, est.lon_rad,
+                                    est.h_m);
 }
 
 Eigen::Vector3d attitude_error(const NavState& est, const NavState& ref) {

@@ -1,5 +1,6 @@
 #pragma once
-// The reference solution as a function of time (linear interpolation between records, slerp for attitude).
+// The reference solution as a function of time (linear interpolation between records, slerp for
+// attitude).
 #include <optional>
 #include <vector>
 

@@ -14,7 +14,9 @@ inline double percentile(std::vector<double> v, double p) {
   const std::size_t hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
-inline double median(std::vector<double> v) { return percentile(std::move(v), 50.0); }
+inline double median(std::vector<double> v) {
+  return percentile(std::move(v), 50.0);
+}
 inline double mean(const std::vector<double>& v) {
   if (v.empty()) return std::nan("");
   double s = 0.0;

@@ -16,8 +16,8 @@ Ekf::Ekf(const NavState& initial, const EkfOptions& options) : opt_(options), in
   const double sa = s.acc_bias_mps2 > 0.0 ? s.acc_bias_mps2 : opt_.imu.acc_bias_sigma_mps2;
   const double sg = s.gyro_bias_radps > 0.0 ? s.gyro_bias_radps : opt_.imu.gyro_bias_sigma_radps;
   Vec15 var;
-  var << s.pos_m.cwiseAbs2(), s.vel_mps.cwiseAbs2(), s.att_rad.cwiseAbs2(), Vector3d::Constant(sa * sa),
-      Vector3d::Constant(sg * sg);
+  var << s.pos_m.cwiseAbs2(), s.vel_mps.cwiseAbs2(), s.att_rad.cwiseAbs2(),
+      Vector3d::Constant(sa * sa), Vector3d::Constant(sg * sg);
   P_ = var.asDiagonal();
 }
 
@@ -36,8 +36,9 @@ void Ekf::predict(const ImuIncrement& raw) {
 }
 
 template <int M>
-UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H, const Eigen::Matrix<double, M, 1>& z,
-                         const Eigen::Matrix<double, M, M>& R, double gate_chi2) {
+UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
+                         const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, M>& R,
+                         double gate_chi2) {
   UpdateResult res;
   const Eigen::Matrix<double, M, 1> y = z - H * dx_;
   const Eigen::Matrix<double, kStates, M> PHt = P_ * H.transpose();
@@ -47,9 +48,10 @@ UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H, const Eigen
   res.nis = y.dot(llt.solve(y));
   if (gate_chi2 > 0.0 && res.nis > gate_chi2) return res;
   const Eigen::Matrix<double, kStates, M> K = llt.solve(PHt.transpose()).transpose();  // Eq. 17
-  dx_ += K * y;                                                      // Eq. 15
+  dx_ += K * y;                                                                        // Eq. 15
   const Mat15 IKH = Mat15::Identity() - K * H;
-  P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();  // Joseph form (Eq. 16, written correctly)
+  P_ = IKH * P_ * IKH.transpose() +
+       K * R * K.transpose();  // Joseph form (Eq. 16, written correctly)
   P_ = 0.5 * (P_ + P_.transpose());
   res.accepted = true;
   return res;
@@ -60,11 +62,14 @@ UpdateResult Ekf::update_position(const GnssFix& fix, double dt_since_fix_s) {
   const g::Radii R = g::radii(nav.lat_rad);
   const double rm = R.R_M_m + nav.h_m, rn = R.R_N_m + nav.h_m, c = std::cos(nav.lat_rad);
   const Vector3d lever_n = nav.C_bn() * opt_.lever_arm_b_m;
-  // Antenna position predicted by the INS at the time of the fix, minus the fix (Eq. A3 with our sign).
+  // Antenna position predicted by the INS at the time of the fix, minus the fix (Eq. A3 with our
+  // sign).
   const Vector3d ant_n = lever_n - nav.v_n * dt_since_fix_s;
-  Eigen::Vector3d z((nav.lat_rad - fix.lat_rad) * rm + ant_n.x(), (nav.lon_rad - fix.lon_rad) * rn * c + ant_n.y(),
+  Eigen::Vector3d z((nav.lat_rad - fix.lat_rad) * rm + ant_n.x(),
+                    (nav.lon_rad - fix.lon_rad) * rn * c + ant_n.y(),
                     -(nav.h_m - fix.h_m) + ant_n.z());
-  Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Zero();  // Eq. A4, with lever arm
+  Eigen::Matrix<double, 3, kStates> H =
+      Eigen::Matrix<double, 3, kStates>::Zero();  // Eq. A4, with lever arm
   H.block<3, 3>(0, kPos).setIdentity();
   H.block<3, 3>(0, kAtt) = skew(lever_n);
   const Eigen::Matrix3d Rm = fix.sigma_ned_m.cwiseAbs2().asDiagonal();
@@ -91,17 +96,22 @@ UpdateResult Ekf::update_nonholonomic(double sigma_lateral_mps, double sigma_ver
   H.block<2, 3>(0, kVel) = C_nb.bottomRows<2>();
   H.block<2, 3>(0, kAtt) = -(C_nb * skew(nav.v_n)).bottomRows<2>();
   const Eigen::Vector2d z = v_b.tail<2>();
-  Eigen::Matrix2d R = Eigen::Vector2d(sigma_lateral_mps * sigma_lateral_mps, sigma_vertical_mps * sigma_vertical_mps).asDiagonal();
+  Eigen::Matrix2d R = Eigen::Vector2d(sigma_lateral_mps * sigma_lateral_mps,
+                                      sigma_vertical_mps * sigma_vertical_mps)
+                          .asDiagonal();
   UpdateResult r = update<2>(H, z, R, 0.0);
   r.innovation_m.head<2>() = z;
   return r;
 }
 
-template UpdateResult Ekf::update<1>(const Eigen::Matrix<double, 1, kStates>&, const Eigen::Matrix<double, 1, 1>&,
+template UpdateResult Ekf::update<1>(const Eigen::Matrix<double, 1, kStates>&,
+                                     const Eigen::Matrix<double, 1, 1>&,
                                      const Eigen::Matrix<double, 1, 1>&, double);
-template UpdateResult Ekf::update<2>(const Eigen::Matrix<double, 2, kStates>&, const Eigen::Matrix<double, 2, 1>&,
+template UpdateResult Ekf::update<2>(const Eigen::Matrix<double, 2, kStates>&,
+                                     const Eigen::Matrix<double, 2, 1>&,
                                      const Eigen::Matrix<double, 2, 2>&, double);
-template UpdateResult Ekf::update<3>(const Eigen::Matrix<double, 3, kStates>&, const Eigen::Matrix<double, 3, 1>&,
+template UpdateResult Ekf::update<3>(const Eigen::Matrix<double, 3, kStates>&,
+                                     const Eigen::Matrix<double, 3, 1>&,
                                      const Eigen::Matrix<double, 3, 3>&, double);
 
 void Ekf::feedback() {

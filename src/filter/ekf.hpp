@@ -1,8 +1,9 @@
 #pragma once
-// Error-state extended Kalman filter for loosely coupled GNSS/INS integration with closed-loop feedback
-// (the paper's section 3 and Appendix A): the INS integrates the bias-corrected IMU; the filter propagates
-// the error covariance (Eq. 14), updates with GNSS positions (Eqs. 15-17, Joseph form, A3-A4) and feeds the
-// estimated errors back into the INS, after which the error state is zero again.
+// Error-state extended Kalman filter for loosely coupled GNSS/INS integration with closed-loop
+// feedback (the paper's section 3 and Appendix A): the INS integrates the bias-corrected IMU; the
+// filter propagates the error covariance (Eq. 14), updates with GNSS positions (Eqs. 15-17, Joseph
+// form, A3-A4) and feeds the estimated errors back into the INS, after which the error state is
+// zero again.
 #include <optional>
 
 #include "common/imu_sample.hpp"
@@ -18,15 +19,17 @@ struct InitialSigmas {
   Eigen::Vector3d pos_m = Eigen::Vector3d::Constant(0.5);
   Eigen::Vector3d vel_mps = Eigen::Vector3d::Constant(0.1);
   Eigen::Vector3d att_rad = Eigen::Vector3d(0.5, 0.5, 1.0) * M_PI / 180.0;
-  double acc_bias_mps2 = 0.0;   ///< 0: the model's steady-state sigma
-  double gyro_bias_radps = 0.0; ///< 0: the model's steady-state sigma
+  double acc_bias_mps2 = 0.0;    ///< 0: the model's steady-state sigma
+  double gyro_bias_radps = 0.0;  ///< 0: the model's steady-state sigma
 };
 
 struct EkfOptions {
   ImuErrorModel imu;
   InitialSigmas initial;
-  Eigen::Vector3d lever_arm_b_m = Eigen::Vector3d::Zero();  ///< GNSS antenna in the body frame (FRD)
-  /// Reject a fix whose normalised innovation squared exceeds this (chi-square, 3 dof); 0 disables the gate.
+  Eigen::Vector3d lever_arm_b_m =
+      Eigen::Vector3d::Zero();  ///< GNSS antenna in the body frame (FRD)
+  /// Reject a fix whose normalised innovation squared exceeds this (chi-square, 3 dof); 0 disables
+  /// the gate.
   double innovation_gate_chi2 = 0.0;
 };
 
@@ -40,8 +43,8 @@ class Ekf {
  public:
   Ekf(const NavState& initial, const EkfOptions& options);
 
-  /// Mechanizes one raw increment (the filter removes its bias estimates) and propagates the covariance,
-  /// and the error state with it (x- = Phi x+, Eq. 13; zero after a feedback).
+  /// Mechanizes one raw increment (the filter removes its bias estimates) and propagates the
+  /// covariance, and the error state with it (x- = Phi x+, Eq. 13; zero after a feedback).
   void predict(const ImuIncrement& raw);
 
   /// GNSS position update of the error state and covariance (no feedback yet).
@@ -51,18 +54,20 @@ class Ekf {
   /// Velocity update (NED, m/s) with per-axis sigma.
   UpdateResult update_velocity(const Eigen::Vector3d& v_n_meas, const Eigen::Vector3d& sigma_mps);
 
-  /// Non-holonomic constraint for road vehicles: the body-frame velocity has no lateral (y) and no vertical
-  /// (z) component (Shin 2001, section 4.3; the IMU axes are taken as the vehicle's). Pseudo-measurement
-  /// z = [v_b_y, v_b_z] with H = rows 1-2 of [0, C_nb, -C_nb [v_n x], 0, 0].
+  /// Non-holonomic constraint for road vehicles: the body-frame velocity has no lateral (y) and no
+  /// vertical (z) component (Shin 2001, section 4.3; the IMU axes are taken as the vehicle's).
+  /// Pseudo-measurement z = [v_b_y, v_b_z] with H = rows 1-2 of [0, C_nb, -C_nb [v_n x], 0, 0].
   UpdateResult update_nonholonomic(double sigma_lateral_mps, double sigma_vertical_mps);
 
-  /// Generic linear update z = H dx + noise(R), z = predicted measurement minus measured. Instantiated for
-  /// M = 1, 2, 3 (fixed sizes: no allocation per epoch).
+  /// Generic linear update z = H dx + noise(R), z = predicted measurement minus measured.
+  /// Instantiated for M = 1, 2, 3 (fixed sizes: no allocation per epoch).
   template <int M>
-  UpdateResult update(const Eigen::Matrix<double, M, kStates>& H, const Eigen::Matrix<double, M, 1>& z,
-                      const Eigen::Matrix<double, M, M>& R, double gate_chi2);
+  UpdateResult update(const Eigen::Matrix<double, M, kStates>& H,
+                      const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, M>& R,
+                      double gate_chi2);
 
-  /// Closed-loop feedback: corrects the INS and bias estimates with the error state, then zeroes it.
+  /// Closed-loop feedback: corrects the INS and bias estimates with the error state, then zeroes
+  /// it.
   void feedback();
 
   /// Grows the covariance by a diagonal (m^2, (m/s)^2, rad^2) after a data gap.

@@ -7,7 +7,8 @@
 namespace dkf::filter {
 
 struct Outage {
-  double start_s;   ///< on the data's time axis t_s (the KITTI readers start it at 0 at the first record)
+  double start_s;  ///< on the data's time axis t_s (the KITTI readers start it at 0 at the first
+                   ///< record)
   double length_s;
   double end_s() const { return start_s + length_s; }
 };
@@ -32,7 +33,8 @@ struct OutageSchedule {
   std::vector<Outage> windows(double duration_s) const {
     std::vector<Outage> w = list;
     if (periodic_period_s > 0.0)
-      for (double s = periodic_start_s; s < duration_s; s += periodic_period_s) w.push_back({s, periodic_length_s});
+      for (double s = periodic_start_s; s < duration_s; s += periodic_period_s)
+        w.push_back({s, periodic_length_s});
     return w;
   }
 };

@@ -10,8 +10,8 @@
 namespace dkf::filter {
 
 FilterRunner::FilterRunner(std::shared_ptr<const std::vector<ImuSample>> imu,
-                           std::shared_ptr<const std::vector<GnssFix>> gnss, const NavState& initial,
-                           const RunOptions& options)
+                           std::shared_ptr<const std::vector<GnssFix>> gnss,
+                           const NavState& initial, const RunOptions& options)
     : imu_(std::move(imu)), gnss_(std::move(gnss)), opt_(options), ekf_(initial, options.ekf) {
   if (imu_->size() < 2) throw InputError("the data set has fewer than two IMU records");
 }
@@ -79,14 +79,16 @@ void FilterRunner::bridge_gap(const ImuSample& prev, const ImuSample& s, double 
 void FilterRunner::check_health() const {
   const NavState& n = ekf_.nav();
   const Mat15& P = ekf_.covariance();
-  bool ok = std::isfinite(n.lat_rad) && std::isfinite(n.lon_rad) && std::isfinite(n.h_m) && n.v_n.allFinite() &&
-            n.q_bn.coeffs().allFinite();
-  for (int i = 0; ok && i < kStates; ++i) ok = std::isfinite(P(i, i)) && P(i, i) > 0.0 && P(i, i) < 1e12;
+  bool ok = std::isfinite(n.lat_rad) && std::isfinite(n.lon_rad) && std::isfinite(n.h_m) &&
+            n.v_n.allFinite() && n.q_bn.coeffs().allFinite();
+  for (int i = 0; ok && i < kStates; ++i)
+    ok = std::isfinite(P(i, i)) && P(i, i) > 0.0 && P(i, i) < 1e12;
   if (!ok)
-    throw NumericalError(fmt::format(
-        "epoch {} (t = {:.3f} s): the solution or its covariance is no longer finite and positive; stopping "
-        "instead of writing NaN (position sigma {:.3g} m)",
-        rec_.index, rec_.t_s, std::sqrt(std::abs(P(0, 0)))));
+    throw NumericalError(
+        fmt::format("epoch {} (t = {:.3f} s): the solution or its covariance is no longer finite "
+                    "and positive; stopping "
+                    "instead of writing NaN (position sigma {:.3g} m)",
+                    rec_.index, rec_.t_s, std::sqrt(std::abs(P(0, 0)))));
 }
 
 const EpochRecord& FilterRunner::step() {
@@ -98,7 +100,9 @@ const EpochRecord& FilterRunner::step() {
     builder_.push(s);
   } else {
     const double dt = s.t_s - (*imu_)[k_ - 1].t_s;
-    if (!(dt > 0.0)) throw InputError(fmt::format("IMU record {} (t = {} s) is not after the previous one", k_, s.t_s));
+    if (!(dt > 0.0))
+      throw InputError(
+          fmt::format("IMU record {} (t = {} s) is not after the previous one", k_, s.t_s));
     if (dt > opt_.max_imu_gap_s) {
       bridge_gap((*imu_)[k_ - 1], s, dt);
     } else if (auto inc = builder_.push(s)) {
@@ -113,7 +117,8 @@ const EpochRecord& FilterRunner::step() {
     ekf_.feedback();
   }
 
-  // GNSS fixes that belong to this epoch: at or before it, within the tolerance. Older ones are stale.
+  // GNSS fixes that belong to this epoch: at or before it, within the tolerance. Older ones are
+  // stale.
   const auto& gnss = *gnss_;
   while (j_ < gnss.size() && gnss[j_].t_s < s.t_s - opt_.gnss_time_tolerance_s) {
     ++j_;
@@ -148,8 +153,10 @@ const EpochRecord& FilterRunner::step() {
       rec_.nis = r.nis;
       rec_.gnss_used = r.accepted;
       rec_.gnss_rejected = !r.accepted;
-      if (r.accepted) ++stats_.gnss_used;
-      else ++stats_.gnss_rejected;
+      if (r.accepted)
+        ++stats_.gnss_used;
+      else
+        ++stats_.gnss_rejected;
       if (opt_.gnss_velocity && fix.has_velocity()) ekf_.update_velocity(fix.v_n, fix.sigma_v_mps);
       rec_.dx_posterior = ekf_.error_state();
       ekf_.feedback();

@@ -1,7 +1,7 @@
 #pragma once
-// Drives the EKF through a data set one IMU epoch at a time: screened IMU records in, GNSS fixes applied at
-// their epochs unless an outage hides them, data gaps bridged, numerical health checked. Copyable, so an
-// outage study can branch the filter at any epoch.
+// Drives the EKF through a data set one IMU epoch at a time: screened IMU records in, GNSS fixes
+// applied at their epochs unless an outage hides them, data gaps bridged, numerical health checked.
+// Copyable, so an outage study can branch the filter at any epoch.
 #include <memory>
 #include <vector>
 
@@ -19,27 +19,29 @@ struct RunOptions {
   OutageSchedule outages;
   /// A step between IMU records longer than this is a data gap: it is not integrated.
   double max_imu_gap_s = 0.25;
-  /// Across a gap of rate data the IMU is interpolated linearly between the records on both sides (at the
-  /// median sample interval) and the covariance grows as if an unknown acceleration and an unknown angular
-  /// rate of these standard deviations acted during it. Increment data (whose missing increments cannot be
-  /// interpolated) move on at the last velocity with the same growth.
+  /// Across a gap of rate data the IMU is interpolated linearly between the records on both sides
+  /// (at the median sample interval) and the covariance grows as if an unknown acceleration and an
+  /// unknown angular rate of these standard deviations acted during it. Increment data (whose
+  /// missing increments cannot be interpolated) move on at the last velocity with the same growth.
   double gap_accel_sigma_mps2 = 1.0;
   double gap_rate_sigma_radps = 0.02;
-  /// Drop runs of exactly collinear IMU records as synthetic (a resampler's interpolation across a dropout,
-  /// as in KITTI's sync folders). Off by default: error-free simulated data is exactly collinear too.
+  /// Drop runs of exactly collinear IMU records as synthetic (a resampler's interpolation across a
+  /// dropout, as in KITTI's sync folders). Off by default: error-free simulated data is exactly
+  /// collinear too.
   bool drop_interpolated_imu = false;
   /// Gyro lag behind its time tags, s (see ins/time_alignment.hpp); applied by make_runner.
   double gyro_lag_s = 0.0;
-  /// Interval used to sub-step an interpolated gap (the data's median interval; set by make_runner).
+  /// Interval used to sub-step an interpolated gap (the data's median interval; set by
+  /// make_runner).
   double nominal_dt_s = 0.01;
   /// Also update with the fix's velocity when it has one (the paper uses positions only, Eq. A3).
   bool gnss_velocity = false;
-  /// Use the modelling step's prediction as the prior also when GNSS is available (the E step of the
-  /// paper's expectation-maximisation, Eq. 22); otherwise only during outages.
+  /// Use the modelling step's prediction as the prior also when GNSS is available (the E step of
+  /// the paper's expectation-maximisation, Eq. 22); otherwise only during outages.
   bool model_prior_with_gnss = false;
-  /// Non-holonomic constraint (zero lateral and vertical body velocity) every nhc_interval_s, also during
-  /// outages, with this standard deviation (m/s); 0 turns it off. For road vehicles whose IMU axes are the
-  /// vehicle's.
+  /// Non-holonomic constraint (zero lateral and vertical body velocity) every nhc_interval_s, also
+  /// during outages, with this standard deviation (m/s); 0 turns it off. For road vehicles whose
+  /// IMU axes are the vehicle's.
   double nhc_sigma_mps = 0.0;
   double nhc_interval_s = 0.1;
   /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.
@@ -57,16 +59,18 @@ struct RunStats {
   std::size_t gnss_used = 0;
   std::size_t gnss_rejected = 0;
   std::size_t gnss_hidden = 0;  ///< by simulated outages
-  std::size_t gnss_stale = 0;   ///< fixes with no IMU epoch within the tolerance after them (inside data gaps)
+  std::size_t gnss_stale =
+      0;  ///< fixes with no IMU epoch within the tolerance after them (inside data gaps)
   std::vector<GapEvent> gaps;
 };
 
 class FilterRunner {
  public:
-  /// imu must be strictly increasing in time (see screen_imu_times); gnss in time order. The filter starts at
-  /// imu.front() with the given initial state.
-  FilterRunner(std::shared_ptr<const std::vector<ImuSample>> imu, std::shared_ptr<const std::vector<GnssFix>> gnss,
-               const NavState& initial, const RunOptions& options);
+  /// imu must be strictly increasing in time (see screen_imu_times); gnss in time order. The filter
+  /// starts at imu.front() with the given initial state.
+  FilterRunner(std::shared_ptr<const std::vector<ImuSample>> imu,
+               std::shared_ptr<const std::vector<GnssFix>> gnss, const NavState& initial,
+               const RunOptions& options);
   FilterRunner(const FilterRunner& other);
   FilterRunner& operator=(const FilterRunner& other);
   FilterRunner(FilterRunner&&) = default;
@@ -75,7 +79,8 @@ class FilterRunner {
   bool done() const { return k_ >= imu_->size(); }
   /// Time of the next record to be processed (of the last one when done).
   double next_time() const { return (*imu_)[std::min(k_, imu_->size() - 1)].t_s; }
-  /// Processes the next IMU record. Throws NumericalError naming the epoch if the solution stops being finite.
+  /// Processes the next IMU record. Throws NumericalError naming the epoch if the solution stops
+  /// being finite.
   const EpochRecord& step();
   const EpochRecord& last() const { return rec_; }
 

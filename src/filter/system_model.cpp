@@ -24,16 +24,18 @@ Mat15 error_dynamics(const NavState& nav, const Vector3d& f_b, const ImuErrorMod
 
   Mat15 F = Mat15::Zero();
   // Position rows: d(dp)/dt = F_rr dp + dv.
-  F.block<3, 3>(kPos, kPos) << -vd / rm, 0.0, vn / rm,                 //
-      ve * t / rn, -(vd + vn * t) / rn, ve / rn,                        //
+  F.block<3, 3>(kPos, kPos) << -vd / rm, 0.0, vn / rm,  //
+      ve * t / rn, -(vd + vn * t) / rn, ve / rn,        //
       0.0, 0.0, 0.0;
   F.block<3, 3>(kPos, kVel).setIdentity();
 
   // Velocity rows: d(dv)/dt = F_vr dp + F_vv dv + [f_n x] dtheta - C_bn db_acc.
   Matrix3d F_vr;
-  F_vr << -2.0 * ve * we * c / rm - ve * ve / (rm * rn * c * c), 0.0, vn * vd / (rm * rm) - ve * ve * t / (rn * rn),
-      2.0 * we * (vn * c - vd * s) / rm + vn * ve / (rm * rn * c * c), 0.0, (ve * vd + vn * ve * t) / (rn * rn),
-      2.0 * we * ve * s / rm + gg.dgd_dlat / rm, 0.0, -ve * ve / (rn * rn) - vn * vn / (rm * rm) - gg.dgd_dh;
+  F_vr << -2.0 * ve * we * c / rm - ve * ve / (rm * rn * c * c), 0.0,
+      vn * vd / (rm * rm) - ve * ve * t / (rn * rn),
+      2.0 * we * (vn * c - vd * s) / rm + vn * ve / (rm * rn * c * c), 0.0,
+      (ve * vd + vn * ve * t) / (rn * rn), 2.0 * we * ve * s / rm + gg.dgd_dlat / rm, 0.0,
+      -ve * ve / (rn * rn) - vn * vn / (rm * rm) - gg.dgd_dh;
   // North gravity off the ellipsoid (Shin drops it too): dg_N = dgn_dlat dlat + dgn_dh dh.
   F_vr(0, 0) += gg.dgn_dlat / rm;
   F_vr(0, 2) -= gg.dgn_dh;
@@ -45,7 +47,7 @@ Mat15 error_dynamics(const NavState& nav, const Vector3d& f_b, const ImuErrorMod
   F_vr.col(0) -= dwen_dpn.cross(nav.v_n);
   F.block<3, 3>(kVel, kPos) = F_vr;
   Matrix3d F_vv;
-  F_vv << vd / rm, -2.0 * (we * s + ve * t / rn), vn / rm,     //
+  F_vv << vd / rm, -2.0 * (we * s + ve * t / rn), vn / rm,                     //
       2.0 * we * s + ve * t / rn, (vd + vn * t) / rn, 2.0 * we * c + ve / rn,  //
       -2.0 * vn / rm, -2.0 * (we * c + ve / rn), 0.0;
   F.block<3, 3>(kVel, kVel) = F_vv;
@@ -55,13 +57,13 @@ Mat15 error_dynamics(const NavState& nav, const Vector3d& f_b, const ImuErrorMod
   // Attitude rows: d(dtheta)/dt = F_pr dp + F_pv dv - [omega_in x] dtheta + C_bn db_gyro.
   Matrix3d F_pr;
   F_pr << -we * s / rm, 0.0, ve / (rn * rn),  //
-      0.0, 0.0, -vn / (rm * rm),                //
+      0.0, 0.0, -vn / (rm * rm),              //
       -we * c / rm - ve / (rm * rn * c * c), 0.0, -ve * t / (rn * rn);
   F_pr.col(0) += dwen_dpn;
   F.block<3, 3>(kAtt, kPos) = F_pr;
   Matrix3d F_pv;
   F_pv << 0.0, 1.0 / rn, 0.0,  //
-      -1.0 / rm, 0.0, 0.0,       //
+      -1.0 / rm, 0.0, 0.0,     //
       0.0, -t / rn, 0.0;
   F.block<3, 3>(kAtt, kVel) = F_pv;
   F.block<3, 3>(kAtt, kAtt) = -skew(w_ie + w_en);
@@ -74,7 +76,8 @@ Mat15 error_dynamics(const NavState& nav, const Vector3d& f_b, const ImuErrorMod
 }
 
 DiscreteModel discretize(const Mat15& F, const ImuErrorModel& model, double dt_s) {
-  // F = [Fa Fb; 0 Fd] with Fd diagonal (Gauss-Markov), so (F dt)^2 = [Fa^2  Fa Fb + Fb Fd; 0  Fd^2] dt^2.
+  // F = [Fa Fb; 0 Fd] with Fd diagonal (Gauss-Markov), so (F dt)^2 = [Fa^2  Fa Fb + Fb Fd; 0  Fd^2]
+  // dt^2.
   DiscreteModel d;
   const Eigen::Matrix<double, 9, 9> Fa = F.topLeftCorner<9, 9>() * dt_s;
   const Eigen::Matrix<double, 9, 6> Fb = F.topRightCorner<9, 6>() * dt_s;
@@ -83,13 +86,14 @@ DiscreteModel discretize(const Mat15& F, const ImuErrorModel& model, double dt_s
   d.Phi.topLeftCorner<9, 9>() += Fa + 0.5 * Fa * Fa;
   d.Phi.topRightCorner<9, 6>() = Fb + 0.5 * (Fa * Fb + Fb * fd.asDiagonal());
   d.Phi.bottomLeftCorner<6, 9>().setZero();
-  const double ea = std::exp(-dt_s / model.acc_bias_tau_s), eg = std::exp(-dt_s / model.gyro_bias_tau_s);
+  const double ea = std::exp(-dt_s / model.acc_bias_tau_s),
+               eg = std::exp(-dt_s / model.gyro_bias_tau_s);
   d.Phi.block<3, 3>(kBa, kBa) = ea * Matrix3d::Identity();
   d.Phi.block<3, 3>(kBg, kBg) = eg * Matrix3d::Identity();
 
   // Trapezoidal Qd = (Phi G Qc G' Phi' + G Qc G') dt / 2. The white noises are isotropic, so
-  // G Qc G' = q_a I on dv and q_g I on dtheta, and Phi G Qc G' Phi' = q_a Phi_v Phi_v' + q_g Phi_a Phi_a'
-  // with Phi_v, Phi_a the velocity and attitude columns (zero in the bias rows).
+  // G Qc G' = q_a I on dv and q_g I on dtheta, and Phi G Qc G' Phi' = q_a Phi_v Phi_v' + q_g Phi_a
+  // Phi_a' with Phi_v, Phi_a the velocity and attitude columns (zero in the bias rows).
   const double q_a = model.vrw_mps_per_sqrt_s * model.vrw_mps_per_sqrt_s;
   const double q_g = model.arw_rad_per_sqrt_s * model.arw_rad_per_sqrt_s;
   const Eigen::Matrix<double, 9, 3> Pv = d.Phi.block<9, 3>(0, kVel);

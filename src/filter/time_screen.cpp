@@ -16,14 +16,15 @@ bool on_line(const ImuSample& a, const ImuSample& b, const ImuSample& c) {
   for (int k = 0; k < 6; ++k) {
     const double lin = va(k) + w * (vc(k) - va(k));
     const double scale = std::max({std::abs(va(k)), std::abs(vb(k)), std::abs(vc(k)), 1e-3});
-    // Rounding of the values (1e-9 relative) and of the time tags (1 ns in 0.1 s, i.e. 1e-8 of the change).
+    // Rounding of the values (1e-9 relative) and of the time tags (1 ns in 0.1 s, i.e. 1e-8 of the
+    // change).
     if (std::abs(vb(k) - lin) > 1e-9 * scale + 1e-6 * std::abs(vc(k) - va(k))) return false;
   }
   return true;
 }
 
-// Marks records inside runs of at least min_run collinear records (the run's two ends are real samples
-// that the resampler interpolated between, so they are kept).
+// Marks records inside runs of at least min_run collinear records (the run's two ends are real
+// samples that the resampler interpolated between, so they are kept).
 std::vector<bool> synthetic_records(const std::vector<ImuSample>& in, int min_run) {
   std::vector<bool> synth(in.size(), false);
   if (min_run <= 0 || in.size() < 3) return synth;
@@ -42,8 +43,8 @@ std::vector<bool> synthetic_records(const std::vector<ImuSample>& in, int min_ru
 
 }  // namespace
 
-std::vector<ImuSample> screen_imu_times(const std::vector<ImuSample>& in, double max_gap_s, TimeReport& report,
-                                        int min_synthetic_run) {
+std::vector<ImuSample> screen_imu_times(const std::vector<ImuSample>& in, double max_gap_s,
+                                        TimeReport& report, int min_synthetic_run) {
   report = TimeReport{};
   report.input_records = in.size();
   const std::vector<bool> synth = synthetic_records(in, min_synthetic_run);
@@ -55,7 +56,8 @@ std::vector<ImuSample> screen_imu_times(const std::vector<ImuSample>& in, double
     const ImuSample& s = in[i];
     if (synth[i]) {
       ++report.synthetic;
-      report.events.push_back({TimeEvent::Kind::kSynthetic, i, s.t_s, out.empty() ? 0.0 : s.t_s - out.back().t_s});
+      report.events.push_back(
+          {TimeEvent::Kind::kSynthetic, i, s.t_s, out.empty() ? 0.0 : s.t_s - out.back().t_s});
       continue;
     }
     if (!out.empty()) {
@@ -81,7 +83,8 @@ std::vector<ImuSample> screen_imu_times(const std::vector<ImuSample>& in, double
   }
   report.kept_records = out.size();
   if (!dts.empty()) {
-    std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2), dts.end());
+    std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2),
+                     dts.end());
     report.median_dt_s = dts[dts.size() / 2];
   }
   return out;

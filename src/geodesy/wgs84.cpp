@@ -33,7 +33,8 @@ Vector3d omega_en_n(double lat_rad, double h_m, const Vector3d& v_n, const Radii
 
 Vector3d gravity_n(double lat_rad, double h_m) {
   double gamma_north = 0.0, gamma_up = 0.0;
-  GeographicLib::NormalGravity::WGS84().Gravity(lat_rad * units::kRadToDeg, h_m, gamma_north, gamma_up);
+  GeographicLib::NormalGravity::WGS84().Gravity(lat_rad * units::kRadToDeg, h_m, gamma_north,
+                                                gamma_up);
   return {gamma_north, 0.0, -gamma_up};
 }
 
@@ -44,20 +45,25 @@ GravityGradient gravity_gradient(double lat_rad, double h_m) {
   constexpr double k = (b * gp) / (kA_m * ge) - 1.0;
   const double s = std::sin(lat_rad), c = std::cos(lat_rad);
   const double w2 = 1.0 - kE2 * s * s;
-  const double dgamma0_ds = ge * s * (2.0 * k * w2 + (1.0 + k * s * s) * kE2) / (w2 * std::sqrt(w2));
+  const double dgamma0_ds =
+      ge * s * (2.0 * k * w2 + (1.0 + k * s * s) * kE2) / (w2 * std::sqrt(w2));
   const double gamma0 = ge * (1.0 + k * s * s) / std::sqrt(w2);
-  // Free-air gradient of the down component, -dg/dh = 2 g / R (1 + f + m - 2 f s^2), Groves Eq. 2.139.
+  // Free-air gradient of the down component, -dg/dh = 2 g / R (1 + f + m - 2 f s^2), Groves
+  // Eq. 2.139.
   constexpr double m = kOmegaIe_radps * kOmegaIe_radps * kA_m * kA_m * b / 3.986004418e14;
-  const double height_factor = 1.0 - 2.0 * h_m / kA_m * (1.0 + kF + m - 2.0 * kF * s * s) + 3.0 * h_m * h_m / (kA_m * kA_m);
+  const double height_factor =
+      1.0 - 2.0 * h_m / kA_m * (1.0 + kF + m - 2.0 * kF * s * s) + 3.0 * h_m * h_m / (kA_m * kA_m);
   const double dgd_dlat = dgamma0_ds * c * height_factor + gamma0 * 8.0 * kF * s * c * h_m / kA_m;
-  const double dgd_dh = -2.0 * gamma0 / kA_m * (1.0 + kF + m - 2.0 * kF * s * s) + 6.0 * gamma0 * h_m / (kA_m * kA_m);
-  return {dgd_dlat, dgd_dh, -2.0 * 8.08e-9 * h_m * std::cos(2.0 * lat_rad), -8.08e-9 * std::sin(2.0 * lat_rad)};
+  const double dgd_dh =
+      -2.0 * gamma0 / kA_m * (1.0 + kF + m - 2.0 * kF * s * s) + 6.0 * gamma0 * h_m / (kA_m * kA_m);
+  return {dgd_dlat, dgd_dh, -2.0 * 8.08e-9 * h_m * std::cos(2.0 * lat_rad),
+          -8.08e-9 * std::sin(2.0 * lat_rad)};
 }
 
 Vector3d geodetic_to_ecef(double lat_rad, double lon_rad, double h_m) {
   Vector3d p;
-  GeographicLib::Geocentric::WGS84().Forward(lat_rad * units::kRadToDeg, lon_rad * units::kRadToDeg, h_m, p.x(),
-                                             p.y(), p.z());
+  GeographicLib::Geocentric::WGS84().Forward(lat_rad * units::kRadToDeg, lon_rad * units::kRadToDeg,
+                                             h_m, p.x(), p.y(), p.z());
   return p;
 }
 
@@ -77,14 +83,17 @@ Eigen::Matrix3d C_ne(double lat_rad, double lon_rad) {
   return C;
 }
 
-Vector3d ned_offset_exact(double lat_a, double lon_a, double h_a, double lat_b, double lon_b, double h_b) {
+Vector3d ned_offset_exact(double lat_a, double lon_a, double h_a, double lat_b, double lon_b,
+                          double h_b) {
   const Vector3d d_e = geodetic_to_ecef(lat_b, lon_b, h_b) - geodetic_to_ecef(lat_a, lon_a, h_a);
   return C_ne(lat_a, lon_a).transpose() * d_e;
 }
 
-Vector3d ned_offset_linear(double lat_a, double lon_a, double h_a, double lat_b, double lon_b, double h_b) {
+Vector3d ned_offset_linear(double lat_a, double lon_a, double h_a, double lat_b, double lon_b,
+                           double h_b) {
   const Radii R = radii(lat_a);
-  return {(lat_b - lat_a) * (R.R_M_m + h_a), (lon_b - lon_a) * (R.R_N_m + h_a) * std::cos(lat_a), -(h_b - h_a)};
+  return {(lat_b - lat_a) * (R.R_M_m + h_a), (lon_b - lon_a) * (R.R_N_m + h_a) * std::cos(lat_a),
+          -(h_b - h_a)};
 }
 
 }  // namespace dkf::geodesy

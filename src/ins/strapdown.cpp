@@ -27,7 +27,8 @@ void Strapdown::propagate(const ImuIncrement& inc) {
   const Vector3d dth_prev = have_prev_inc_ ? prev_inc_.dtheta_b : dth;
   const Vector3d dv_prev = have_prev_inc_ ? prev_inc_.dv_b : dv;
 
-  // Mid-epoch quantities by linear extrapolation from the last two epochs (exact for uniform motion).
+  // Mid-epoch quantities by linear extrapolation from the last two epochs (exact for uniform
+  // motion).
   const double ext = prev_dt_s_ > 0.0 ? 0.5 * dt / prev_dt_s_ : 0.0;
   const double lat_mid = cur_.lat_rad + ext * (cur_.lat_rad - prev_.lat_rad);
   const double h_mid = cur_.h_m + ext * (cur_.h_m - prev_.h_m);
@@ -57,8 +58,8 @@ void Strapdown::propagate(const ImuIncrement& inc) {
   next.lat_rad = cur_.lat_rad + 0.5 * (cur_.v_n.x() + next.v_n.x()) / (R.R_M_m + h_avg) * dt;
   const double lat_avg = 0.5 * (cur_.lat_rad + next.lat_rad);
   R = g::radii(lat_avg);
-  next.lon_rad =
-      cur_.lon_rad + 0.5 * (cur_.v_n.y() + next.v_n.y()) / ((R.R_N_m + h_avg) * std::cos(lat_avg)) * dt;
+  next.lon_rad = cur_.lon_rad +
+                 0.5 * (cur_.v_n.y() + next.v_n.y()) / ((R.R_N_m + h_avg) * std::cos(lat_avg)) * dt;
 
   // --- Attitude (Shin 2001, Eqs. 2.56-2.63) ---
   const Vector3d v_avg = 0.5 * (cur_.v_n + next.v_n);

@@ -1,12 +1,13 @@
 #pragma once
 // Strapdown INS mechanization in the local-level NED frame on the WGS-84 ellipsoid.
 //
-// The algorithm is the two-sample (previous + current increment) scheme of Savage, "Strapdown Inertial
-// Navigation Integration Algorithm Design", J. Guidance Control Dyn. 21(1-2), 1998, in the n-frame form
-// of Shin, "Accuracy Improvement of Low Cost INS/GPS for Land Applications", MSc thesis, U. Calgary, 2001,
-// section 2.4: velocity first (with the sculling and rotation compensation and the Coriolis/gravity term
-// at the extrapolated mid-epoch), then position (trapezoidal), then attitude (coning-compensated body
-// rotation vector and the n-frame rotation over the interval, at the interpolated mid-epoch).
+// The algorithm is the two-sample (previous + current increment) scheme of Savage, "Strapdown
+// Inertial Navigation Integration Algorithm Design", J. Guidance Control Dyn. 21(1-2), 1998, in the
+// n-frame form of Shin, "Accuracy Improvement of Low Cost INS/GPS for Land Applications", MSc
+// thesis, U. Calgary, 2001, section 2.4: velocity first (with the sculling and rotation
+// compensation and the Coriolis/gravity term at the extrapolated mid-epoch), then position
+// (trapezoidal), then attitude (coning-compensated body rotation vector and the n-frame rotation
+// over the interval, at the interpolated mid-epoch).
 #include "common/imu_sample.hpp"
 #include "common/nav_state.hpp"
 

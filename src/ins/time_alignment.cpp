@@ -10,7 +10,8 @@ namespace {
 // Gyro value recorded at time t (linear interpolation), or false outside the data.
 bool gyro_at(const std::vector<ImuSample>& imu, double t, Eigen::Vector3d& out) {
   if (imu.empty() || t < imu.front().t_s || t > imu.back().t_s) return false;
-  auto it = std::lower_bound(imu.begin(), imu.end(), t, [](const ImuSample& s, double v) { return s.t_s < v; });
+  auto it = std::lower_bound(imu.begin(), imu.end(), t,
+                             [](const ImuSample& s, double v) { return s.t_s < v; });
   if (it == imu.begin()) {
     out = it->gyro_b;
     return true;
@@ -34,10 +35,10 @@ std::vector<ImuSample> shift_gyro(const std::vector<ImuSample>& imu, double lag_
   return out;
 }
 
-LagEstimate estimate_gyro_lag(const std::vector<ImuSample>& imu, const std::vector<NavState>& ref, double max_lag_s,
-                              double step_s) {
-  // Reference body rate at the midpoint of consecutive reference records (earth rate, 7e-5 rad/s, is
-  // below the resolution this needs and is left in).
+LagEstimate estimate_gyro_lag(const std::vector<ImuSample>& imu, const std::vector<NavState>& ref,
+                              double max_lag_s, double step_s) {
+  // Reference body rate at the midpoint of consecutive reference records (earth rate, 7e-5 rad/s,
+  // is below the resolution this needs and is left in).
   std::vector<double> t_mid;
   std::vector<Eigen::Vector3d> w_ref;
   for (std::size_t k = 1; k < ref.size(); ++k) {

@@ -1,6 +1,7 @@
 #pragma once
-// Output files are written under a temporary name in the same folder and renamed into place, so a run
-// that is killed halfway leaves the previous file intact (rename is atomic within a file system).
+// Output files are written under a temporary name in the same folder and renamed into place, so a
+// run that is killed halfway leaves the previous file intact (rename is atomic within a file
+// system).
 #include <filesystem>
 #include <string_view>
 

@@ -28,7 +28,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1, e.msg));
+    throw InputError(
+        fmt::format("{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1, e.msg));
   }
   if (root.IsNull()) return c;
   const YamlReader r(source_name);
@@ -37,76 +38,115 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
 
   if (const auto d = root["data"]) {
     r.require_map(d, "data");
-    r.check_keys(d, "data.", {"format", "path", "gnss_rate_hz", "gnss_sigma_m", "gnss_sigma_v_mps", "use_data_sigma",
-                              "vertical_factor"});
+    r.check_keys(d, "data.",
+                 {"format", "path", "gnss_rate_hz", "gnss_sigma_m", "gnss_sigma_v_mps",
+                  "use_data_sigma", "vertical_factor"});
     if (d["format"]) {
       c.data.format = r.text(d["format"], "data.format");
-      if (c.data.format != "kitti_oxts" && c.data.format != "kitti_csv" && c.data.format != "dkf_csv")
+      if (c.data.format != "kitti_oxts" && c.data.format != "kitti_csv" &&
+          c.data.format != "dkf_csv")
         r.fail_at(d["format"], "data.format",
                   fmt::format("'{}' is not one of kitti_oxts, kitti_csv, dkf_csv", c.data.format));
     }
     if (d["path"]) c.data.path = r.text(d["path"], "data.path");
-    if (d["gnss_rate_hz"]) c.data.kitti.gnss_rate_hz = r.non_negative(d["gnss_rate_hz"], "data.gnss_rate_hz");
-    if (d["gnss_sigma_m"]) c.data.kitti.gnss_sigma_m = r.vec3(d["gnss_sigma_m"], "data.gnss_sigma_m", true);
-    if (d["gnss_sigma_v_mps"]) c.data.kitti.gnss_sigma_v_mps = r.vec3(d["gnss_sigma_v_mps"], "data.gnss_sigma_v_mps", true);
-    if (d["use_data_sigma"]) c.data.kitti.use_pos_accuracy = r.boolean(d["use_data_sigma"], "data.use_data_sigma");
-    if (d["vertical_factor"]) c.data.kitti.vertical_factor = r.positive(d["vertical_factor"], "data.vertical_factor");
+    if (d["gnss_rate_hz"])
+      c.data.kitti.gnss_rate_hz = r.non_negative(d["gnss_rate_hz"], "data.gnss_rate_hz");
+    if (d["gnss_sigma_m"])
+      c.data.kitti.gnss_sigma_m = r.vec3(d["gnss_sigma_m"], "data.gnss_sigma_m", true);
+    if (d["gnss_sigma_v_mps"])
+      c.data.kitti.gnss_sigma_v_mps = r.vec3(d["gnss_sigma_v_mps"], "data.gnss_sigma_v_mps", true);
+    if (d["use_data_sigma"])
+      c.data.kitti.use_pos_accuracy = r.boolean(d["use_data_sigma"], "data.use_data_sigma");
+    if (d["vertical_factor"])
+      c.data.kitti.vertical_factor = r.positive(d["vertical_factor"], "data.vertical_factor");
   }
   if (const auto m = root["imu"]) {
     r.require_map(m, "imu");
-    r.check_keys(m, "imu.", {"arw_deg_sqrt_h", "vrw_mps_sqrt_h", "gyro_bias_deg_h", "acc_bias_mgal",
-                             "gyro_bias_tau_s", "acc_bias_tau_s", "gyro_lag_s"});
+    r.check_keys(m, "imu.",
+                 {"arw_deg_sqrt_h", "vrw_mps_sqrt_h", "gyro_bias_deg_h", "acc_bias_mgal",
+                  "gyro_bias_tau_s", "acc_bias_tau_s", "gyro_lag_s"});
     auto& im = c.run.ekf.imu;
-    if (m["arw_deg_sqrt_h"]) im.arw_rad_per_sqrt_s = units::deg_per_sqrt_h(r.positive(m["arw_deg_sqrt_h"], "imu.arw_deg_sqrt_h"));
-    if (m["vrw_mps_sqrt_h"]) im.vrw_mps_per_sqrt_s = units::mps_per_sqrt_h(r.positive(m["vrw_mps_sqrt_h"], "imu.vrw_mps_sqrt_h"));
-    if (m["gyro_bias_deg_h"]) im.gyro_bias_sigma_radps = units::deg_per_h(r.positive(m["gyro_bias_deg_h"], "imu.gyro_bias_deg_h"));
-    if (m["acc_bias_mgal"]) im.acc_bias_sigma_mps2 = units::mgal(r.positive(m["acc_bias_mgal"], "imu.acc_bias_mgal"));
-    if (m["gyro_bias_tau_s"]) im.gyro_bias_tau_s = r.positive(m["gyro_bias_tau_s"], "imu.gyro_bias_tau_s");
-    if (m["acc_bias_tau_s"]) im.acc_bias_tau_s = r.positive(m["acc_bias_tau_s"], "imu.acc_bias_tau_s");
+    if (m["arw_deg_sqrt_h"])
+      im.arw_rad_per_sqrt_s =
+          units::deg_per_sqrt_h(r.positive(m["arw_deg_sqrt_h"], "imu.arw_deg_sqrt_h"));
+    if (m["vrw_mps_sqrt_h"])
+      im.vrw_mps_per_sqrt_s =
+          units::mps_per_sqrt_h(r.positive(m["vrw_mps_sqrt_h"], "imu.vrw_mps_sqrt_h"));
+    if (m["gyro_bias_deg_h"])
+      im.gyro_bias_sigma_radps =
+          units::deg_per_h(r.positive(m["gyro_bias_deg_h"], "imu.gyro_bias_deg_h"));
+    if (m["acc_bias_mgal"])
+      im.acc_bias_sigma_mps2 = units::mgal(r.positive(m["acc_bias_mgal"], "imu.acc_bias_mgal"));
+    if (m["gyro_bias_tau_s"])
+      im.gyro_bias_tau_s = r.positive(m["gyro_bias_tau_s"], "imu.gyro_bias_tau_s");
+    if (m["acc_bias_tau_s"])
+      im.acc_bias_tau_s = r.positive(m["acc_bias_tau_s"], "imu.acc_bias_tau_s");
     if (m["gyro_lag_s"]) {
       c.run.gyro_lag_s = r.number(m["gyro_lag_s"], "imu.gyro_lag_s");
-      if (std::abs(c.run.gyro_lag_s) > 1.0) r.fail_at(m["gyro_lag_s"], "imu.gyro_lag_s", "must be within +-1 s");
+      if (std::abs(c.run.gyro_lag_s) > 1.0)
+        r.fail_at(m["gyro_lag_s"], "imu.gyro_lag_s", "must be within +-1 s");
     }
   }
   if (const auto f = root["filter"]) {
     r.require_map(f, "filter");
-    r.check_keys(f, "filter.", {"lever_arm_m", "init_sigma_pos_m", "init_sigma_vel_mps", "init_sigma_att_deg",
-                                "innovation_gate_chi2", "max_imu_gap_s", "gap_accel_sigma_mps2", "gap_rate_sigma_dps",
-                                "gnss_time_tolerance_s", "gnss_velocity", "drop_interpolated_imu", "nhc_sigma_mps",
-                                "nhc_interval_s"});
+    r.check_keys(f, "filter.",
+                 {"lever_arm_m", "init_sigma_pos_m", "init_sigma_vel_mps", "init_sigma_att_deg",
+                  "innovation_gate_chi2", "max_imu_gap_s", "gap_accel_sigma_mps2",
+                  "gap_rate_sigma_dps", "gnss_time_tolerance_s", "gnss_velocity",
+                  "drop_interpolated_imu", "nhc_sigma_mps", "nhc_interval_s"});
     auto& e = c.run.ekf;
     if (f["lever_arm_m"]) e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", false);
-    if (f["init_sigma_pos_m"]) e.initial.pos_m = r.vec3(f["init_sigma_pos_m"], "filter.init_sigma_pos_m", true);
-    if (f["init_sigma_vel_mps"]) e.initial.vel_mps = r.vec3(f["init_sigma_vel_mps"], "filter.init_sigma_vel_mps", true);
+    if (f["init_sigma_pos_m"])
+      e.initial.pos_m = r.vec3(f["init_sigma_pos_m"], "filter.init_sigma_pos_m", true);
+    if (f["init_sigma_vel_mps"])
+      e.initial.vel_mps = r.vec3(f["init_sigma_vel_mps"], "filter.init_sigma_vel_mps", true);
     if (f["init_sigma_att_deg"])
-      e.initial.att_rad = r.vec3(f["init_sigma_att_deg"], "filter.init_sigma_att_deg", true) * units::kDegToRad;
-    if (f["innovation_gate_chi2"]) e.innovation_gate_chi2 = r.non_negative(f["innovation_gate_chi2"], "filter.innovation_gate_chi2");
-    if (f["max_imu_gap_s"]) c.run.max_imu_gap_s = r.positive(f["max_imu_gap_s"], "filter.max_imu_gap_s");
-    if (f["gap_accel_sigma_mps2"]) c.run.gap_accel_sigma_mps2 = r.positive(f["gap_accel_sigma_mps2"], "filter.gap_accel_sigma_mps2");
-    if (f["nhc_sigma_mps"]) c.run.nhc_sigma_mps = r.non_negative(f["nhc_sigma_mps"], "filter.nhc_sigma_mps");
-    if (f["nhc_interval_s"]) c.run.nhc_interval_s = r.positive(f["nhc_interval_s"], "filter.nhc_interval_s");
+      e.initial.att_rad =
+          r.vec3(f["init_sigma_att_deg"], "filter.init_sigma_att_deg", true) * units::kDegToRad;
+    if (f["innovation_gate_chi2"])
+      e.innovation_gate_chi2 =
+          r.non_negative(f["innovation_gate_chi2"], "filter.innovation_gate_chi2");
+    if (f["max_imu_gap_s"])
+      c.run.max_imu_gap_s = r.positive(f["max_imu_gap_s"], "filter.max_imu_gap_s");
+    if (f["gap_accel_sigma_mps2"])
+      c.run.gap_accel_sigma_mps2 =
+          r.positive(f["gap_accel_sigma_mps2"], "filter.gap_accel_sigma_mps2");
+    if (f["nhc_sigma_mps"])
+      c.run.nhc_sigma_mps = r.non_negative(f["nhc_sigma_mps"], "filter.nhc_sigma_mps");
+    if (f["nhc_interval_s"])
+      c.run.nhc_interval_s = r.positive(f["nhc_interval_s"], "filter.nhc_interval_s");
     if (f["drop_interpolated_imu"])
-      c.run.drop_interpolated_imu = r.boolean(f["drop_interpolated_imu"], "filter.drop_interpolated_imu");
-    if (f["gnss_velocity"]) c.run.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");
+      c.run.drop_interpolated_imu =
+          r.boolean(f["drop_interpolated_imu"], "filter.drop_interpolated_imu");
+    if (f["gnss_velocity"])
+      c.run.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");
     if (f["gap_rate_sigma_dps"])
-      c.run.gap_rate_sigma_radps = r.positive(f["gap_rate_sigma_dps"], "filter.gap_rate_sigma_dps") * units::kDegToRad;
-    if (f["gnss_time_tolerance_s"]) c.run.gnss_time_tolerance_s = r.positive(f["gnss_time_tolerance_s"], "filter.gnss_time_tolerance_s");
+      c.run.gap_rate_sigma_radps =
+          r.positive(f["gap_rate_sigma_dps"], "filter.gap_rate_sigma_dps") * units::kDegToRad;
+    if (f["gnss_time_tolerance_s"])
+      c.run.gnss_time_tolerance_s =
+          r.positive(f["gnss_time_tolerance_s"], "filter.gnss_time_tolerance_s");
   }
   if (const auto o = root["outages"]) {
     r.require_map(o, "outages");
     r.check_keys(o, "outages.", {"list", "periodic"});
     if (const auto l = o["list"]) {
-      if (!l.IsSequence()) r.fail_at(l, "outages.list", "expected a list of [start_s, length_s] pairs");
+      if (!l.IsSequence())
+        r.fail_at(l, "outages.list", "expected a list of [start_s, length_s] pairs");
       for (const auto& p : l) {
-        if (!p.IsSequence() || p.size() != 2) r.fail_at(p, "outages.list", "each entry must be [start_s, length_s]");
-        c.run.outages.list.push_back({r.non_negative(p[0], "outages.list start_s"), r.positive(p[1], "outages.list length_s")});
+        if (!p.IsSequence() || p.size() != 2)
+          r.fail_at(p, "outages.list", "each entry must be [start_s, length_s]");
+        c.run.outages.list.push_back({r.non_negative(p[0], "outages.list start_s"),
+                                      r.positive(p[1], "outages.list length_s")});
       }
     }
     if (const auto p = o["periodic"]) {
       r.require_map(p, "outages.periodic");
       r.check_keys(p, "outages.periodic.", {"start_s", "period_s", "length_s"});
-      if (!p["period_s"] || !p["length_s"]) r.fail_at(p, "outages.periodic", "needs period_s and length_s");
-      c.run.outages.periodic_start_s = p["start_s"] ? r.non_negative(p["start_s"], "outages.periodic.start_s") : 0.0;
+      if (!p["period_s"] || !p["length_s"])
+        r.fail_at(p, "outages.periodic", "needs period_s and length_s");
+      c.run.outages.periodic_start_s =
+          p["start_s"] ? r.non_negative(p["start_s"], "outages.periodic.start_s") : 0.0;
       c.run.outages.periodic_period_s = r.positive(p["period_s"], "outages.periodic.period_s");
       c.run.outages.periodic_length_s = r.positive(p["length_s"], "outages.periodic.length_s");
       if (c.run.outages.periodic_length_s >= c.run.outages.periodic_period_s)
@@ -120,12 +160,14 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (s["lengths_s"]) c.study.lengths_s = r.list(s["lengths_s"], "study.lengths_s");
     if (s["per_length"]) {
       const double n = r.positive(s["per_length"], "study.per_length");
-      // The bound keeps the cast to int defined (per_length: 1e300 was undefined behaviour; fuzzing).
+      // The bound keeps the cast to int defined (per_length: 1e300 was undefined behaviour;
+      // fuzzing).
       if (n != std::floor(n) || n > 1e6)
         r.fail_at(s["per_length"], "study.per_length", "must be a whole number up to 1e6");
       c.study.per_length = static_cast<int>(n);
     }
-    if (s["first_start_s"]) c.study.first_start_s = r.non_negative(s["first_start_s"], "study.first_start_s");
+    if (s["first_start_s"])
+      c.study.first_start_s = r.non_negative(s["first_start_s"], "study.first_start_s");
   }
   if (const auto out = root["output"]) {
     r.require_map(out, "output");
@@ -139,7 +181,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   return parse_run_config(read_file(file), file.string());
 }
 
-std::vector<filter::Outage> parse_outage_list(const std::string& text, const std::string& option_name) {
+std::vector<filter::Outage> parse_outage_list(const std::string& text,
+                                              const std::string& option_name) {
   std::vector<filter::Outage> out;
   for (auto item : split_fields(text, ',')) {
     const auto colon = item.find(':');
@@ -149,7 +192,8 @@ std::vector<filter::Outage> parse_outage_list(const std::string& text, const std
     const double s = parse_double(item.substr(0, colon), loc, "start_s");
     const double l = parse_double(item.substr(colon + 1), loc, "length_s");
     if (s < 0.0 || !(l > 0.0))
-      throw InputError(fmt::format("{}: '{}': start must be >= 0 and length > 0", option_name, item));
+      throw InputError(
+          fmt::format("{}: '{}': start must be >= 0 and length > 0", option_name, item));
     out.push_back({s, l});
   }
   if (out.empty()) throw InputError(fmt::format("{}: empty outage list", option_name));
@@ -157,11 +201,13 @@ std::vector<filter::Outage> parse_outage_list(const std::string& text, const std
 }
 
 Dataset load_dataset(const DataConfig& cfg) {
-  if (cfg.path.empty()) throw InputError("data.path is not set (give it in the configuration or with --data)");
+  if (cfg.path.empty())
+    throw InputError("data.path is not set (give it in the configuration or with --data)");
   if (cfg.format == "kitti_oxts") return read_kitti_oxts(cfg.path, cfg.kitti);
   if (cfg.format == "kitti_csv") return read_kitti_csv(cfg.path, cfg.kitti);
   if (cfg.format == "dkf_csv") return read_dataset_csv(cfg.path);
-  throw InputError(fmt::format("data.format '{}' is not one of kitti_oxts, kitti_csv, dkf_csv", cfg.format));
+  throw InputError(
+      fmt::format("data.format '{}' is not one of kitti_oxts, kitti_csv, dkf_csv", cfg.format));
 }
 
 }  // namespace dkf::io

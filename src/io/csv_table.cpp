@@ -9,7 +9,8 @@ namespace dkf::io {
 std::size_t CsvTable::col(const std::string& name) const {
   for (std::size_t i = 0; i < columns.size(); ++i)
     if (columns[i] == name) return i;
-  throw InputError(fmt::format("{}: missing column '{}' (header has: {})", file, name, fmt::join(columns, ",")));
+  throw InputError(
+      fmt::format("{}: missing column '{}' (header has: {})", file, name, fmt::join(columns, ",")));
 }
 
 bool CsvTable::has(const std::string& name) const {
@@ -43,6 +44,8 @@ CsvTable parse_csv_table(std::string_view text, const std::string& source_name) 
   return t;
 }
 
-CsvTable read_csv_table(const std::filesystem::path& path) { return parse_csv_table(read_file(path), path.string()); }
+CsvTable read_csv_table(const std::filesystem::path& path) {
+  return parse_csv_table(read_file(path), path.string());
+}
 
 }  // namespace dkf::io

@@ -21,8 +21,8 @@ struct CsvTable {
   Location loc(std::size_t row) const { return {file, line_of_row[row]}; }
 };
 
-/// Reads the table; every row must have as many numeric fields as the header. An empty table (no rows)
-/// is an error, as is a missing header.
+/// Reads the table; every row must have as many numeric fields as the header. An empty table (no
+/// rows) is an error, as is a missing header.
 CsvTable read_csv_table(const std::filesystem::path& path);
 
 /// Same, from text already in memory (source_name is used in messages).

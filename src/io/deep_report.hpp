@@ -8,8 +8,9 @@
 
 namespace dkf::io {
 
-void write_deep_report(const std::filesystem::path& dir, const deep::DeepJobResult& r, const std::string& dataset,
-                       const std::string& config, const std::string& command_line);
+void write_deep_report(const std::filesystem::path& dir, const deep::DeepJobResult& r,
+                       const std::string& dataset, const std::string& config,
+                       const std::string& command_line);
 std::string deep_summary_text(const deep::DeepJobResult& r, const std::string& dataset);
 
 }  // namespace dkf::io

@@ -1,9 +1,11 @@
 #pragma once
-// dkf's own data-set format: three CSV files in one folder, each with a header row naming column and unit.
+// dkf's own data-set format: three CSV files in one folder, each with a header row naming column
+// and unit.
 //   imu.csv   t_s,wx_radps,wy_radps,wz_radps,ax_mps2,ay_mps2,az_mps2          (rates), or
-//             t_s,dthx_rad,dthy_rad,dthz_rad,dvx_mps,dvy_mps,dvz_mps          (increments over the interval
-//             ending at t_s); body frame front-right-down
-//   gnss.csv  t_s,lat_deg,lon_deg,h_m,sigma_n_m,sigma_e_m,sigma_d_m[,vn_mps,ve_mps,vd_mps,sigma_vn_mps,sigma_ve_mps,sigma_vd_mps]
+//             t_s,dthx_rad,dthy_rad,dthz_rad,dvx_mps,dvy_mps,dvz_mps          (increments over the
+//             interval ending at t_s); body frame front-right-down
+//   gnss.csv
+//   t_s,lat_deg,lon_deg,h_m,sigma_n_m,sigma_e_m,sigma_d_m[,vn_mps,ve_mps,vd_mps,sigma_vn_mps,sigma_ve_mps,sigma_vd_mps]
 //   truth.csv t_s,lat_deg,lon_deg,h_m,vn_mps,ve_mps,vd_mps,roll_deg,pitch_deg,yaw_deg   (optional)
 // Lines starting with '#' are comments. See docs/formats.md.
 #include <filesystem>

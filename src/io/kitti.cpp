@@ -15,14 +15,17 @@ namespace dkf::io {
 namespace fs = std::filesystem;
 using units::kDegToRad;
 
-Vector3d kitti_body_to_frd(const Vector3d& v_flu) { return {v_flu.x(), -v_flu.y(), -v_flu.z()}; }
+Vector3d kitti_body_to_frd(const Vector3d& v_flu) {
+  return {v_flu.x(), -v_flu.y(), -v_flu.z()};
+}
 
 Quaterniond kitti_attitude_to_q_bn(double roll, double pitch, double yaw) {
-  // C_bn (FRD -> NED) = T_ned_enu * R_flu_enu * T_flu_frd, with T_ned_enu swapping east/north and negating up,
-  // and T_flu_frd = diag(1, -1, -1).
-  const Matrix3d R = (Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3d::UnitY()) *
-                      Eigen::AngleAxisd(roll, Vector3d::UnitX()))
-                         .toRotationMatrix();
+  // C_bn (FRD -> NED) = T_ned_enu * R_flu_enu * T_flu_frd, with T_ned_enu swapping east/north and
+  // negating up, and T_flu_frd = diag(1, -1, -1).
+  const Matrix3d R =
+      (Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3d::UnitY()) *
+       Eigen::AngleAxisd(roll, Vector3d::UnitX()))
+          .toRotationMatrix();
   Matrix3d T_ned_enu;
   T_ned_enu << 0, 1, 0, 1, 0, 0, 0, 0, -1;
   const Matrix3d T_flu_frd = Eigen::Vector3d(1, -1, -1).asDiagonal();
@@ -31,7 +34,8 @@ Quaterniond kitti_attitude_to_q_bn(double roll, double pitch, double yaw) {
 
 namespace {
 
-// Days from 1970-01-01 to a civil date (proleptic Gregorian), H. Hinnant's well-known formula, rewritten.
+// Days from 1970-01-01 to a civil date (proleptic Gregorian), H. Hinnant's well-known formula,
+// rewritten.
 long days_from_civil(long y, unsigned m, unsigned d) {
   y -= m <= 2 ? 1 : 0;
   const long era = (y >= 0 ? y : y - 399) / 400;
@@ -50,8 +54,9 @@ T parse_int(std::string_view s, const Location& loc, std::string_view what, T lo
   return v;
 }
 
-NavState make_reference(double t, double lat_deg, double lon_deg, double alt, double roll, double pitch, double yaw,
-                        double vn, double ve, double vu, const Location& loc) {
+NavState make_reference(double t, double lat_deg, double lon_deg, double alt, double roll,
+                        double pitch, double yaw, double vn, double ve, double vu,
+                        const Location& loc) {
   NavState s;
   s.t_s = t;
   s.lat_rad = check_latitude(lat_deg, loc) * kDegToRad;
@@ -79,12 +84,14 @@ fs::path locate_oxts(const fs::path& folder) {
   std::error_code ec;
   if (!fs::exists(folder, ec)) throw InputError(fmt::format("{}: no such folder", folder.string()));
   if (!fs::is_directory(folder, ec))
-    throw InputError(fmt::format("{}: is a file; expected a KITTI drive folder or its oxts folder", folder.string()));
+    throw InputError(fmt::format("{}: is a file; expected a KITTI drive folder or its oxts folder",
+                                 folder.string()));
   if (fs::exists(folder / "timestamps.txt") && fs::is_directory(folder / "data")) return folder;
   if (fs::exists(folder / "oxts" / "timestamps.txt")) return folder / "oxts";
-  throw InputError(fmt::format("{}: not a KITTI oxts folder (expected oxts/timestamps.txt and oxts/data/, or "
-                               "timestamps.txt and data/)",
-                               folder.string()));
+  throw InputError(
+      fmt::format("{}: not a KITTI oxts folder (expected oxts/timestamps.txt and oxts/data/, or "
+                  "timestamps.txt and data/)",
+                  folder.string()));
 }
 
 }  // namespace
@@ -92,7 +99,8 @@ fs::path locate_oxts(const fs::path& folder) {
 double parse_kitti_timestamp(std::string_view text, const Location& loc) {
   text = trim(text);
   // YYYY-MM-DD HH:MM:SS.fraction
-  if (text.size() < 19 || text[4] != '-' || text[7] != '-' || text[10] != ' ' || text[13] != ':' || text[16] != ':')
+  if (text.size() < 19 || text[4] != '-' || text[7] != '-' || text[10] != ' ' || text[13] != ':' ||
+      text[16] != ':')
     fail(loc, fmt::format("timestamp '{}' is not 'YYYY-MM-DD HH:MM:SS.nnnnnnnnn'", text));
   const long y = parse_int<long>(text.substr(0, 4), loc, "year", 1900, 2200);
   const auto mo = parse_int<unsigned>(text.substr(5, 2), loc, "month", 1, 12);
@@ -102,13 +110,16 @@ double parse_kitti_timestamp(std::string_view text, const Location& loc) {
   const auto ss = parse_int<int>(text.substr(17, 2), loc, "second", 0, 60);
   double frac = 0.0;
   if (text.size() > 19) {
-    if (text[19] != '.') fail(loc, fmt::format("timestamp '{}': expected '.' after the seconds", text));
+    if (text[19] != '.')
+      fail(loc, fmt::format("timestamp '{}': expected '.' after the seconds", text));
     const std::string_view f = text.substr(20);
-    if (f.empty() || f.size() > 12) fail(loc, fmt::format("timestamp '{}': bad fraction of second", text));
+    if (f.empty() || f.size() > 12)
+      fail(loc, fmt::format("timestamp '{}': bad fraction of second", text));
     const auto n = parse_int<long long>(f, loc, "fraction of second", 0, 999999999999LL);
     frac = static_cast<double>(n) / std::pow(10.0, static_cast<double>(f.size()));
   }
-  return static_cast<double>(days_from_civil(y, mo, d)) * 86400.0 + hh * 3600.0 + mm * 60.0 + ss + frac;
+  return static_cast<double>(days_from_civil(y, mo, d)) * 86400.0 + hh * 3600.0 + mm * 60.0 + ss +
+         frac;
 }
 
 Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
@@ -121,7 +132,8 @@ Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
     if (trim(ts_lines[i]).empty()) {
       // A blank last line is harmless; a blank line in the middle would shift every frame.
       bool rest_blank = true;
-      for (std::size_t j = i; j < ts_lines.size(); ++j) rest_blank = rest_blank && trim(ts_lines[j]).empty();
+      for (std::size_t j = i; j < ts_lines.size(); ++j)
+        rest_blank = rest_blank && trim(ts_lines[j]).empty();
       if (rest_blank) break;
       fail({ts_file.string(), i + 1}, "empty line inside the timestamps");
     }
@@ -130,7 +142,8 @@ Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
   if (t_abs.empty()) throw InputError(fmt::format("{}: empty file", ts_file.string()));
 
   Dataset ds;
-  ds.name = folder.filename().string() == "oxts" ? folder.parent_path().filename().string() : folder.filename().string();
+  ds.name = folder.filename().string() == "oxts" ? folder.parent_path().filename().string()
+                                                 : folder.filename().string();
   ds.name += " (KITTI OXTS 10 Hz sync)";
   ds.t0_source_s = t_abs.front();
   const std::size_t n = t_abs.size();
@@ -141,8 +154,9 @@ Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
     const fs::path file = oxts / "data" / fmt::format("{:010d}.txt", k);
     std::error_code ec;
     if (!fs::exists(file, ec))
-      throw InputError(fmt::format("{}: missing (timestamps.txt has {} lines, so frames 0..{} are expected)",
-                                   file.string(), n, n - 1));
+      throw InputError(
+          fmt::format("{}: missing (timestamps.txt has {} lines, so frames 0..{} are expected)",
+                      file.string(), n, n - 1));
     const std::string text = read_file(file);
     std::string_view line;
     for (auto l : split_lines(text))
@@ -161,24 +175,28 @@ Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
     s.gyro_b = kitti_body_to_frd(Vector3d(v[17], v[18], v[19]));
     check_imu_plausible(s, loc);
     ds.imu.push_back(s);
-    const NavState ref = make_reference(t, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[10], loc);
+    const NavState ref =
+        make_reference(t, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[10], loc);
     ds.reference.push_back(ref);
     GnssFix f = fix_from_reference(ref, opt);
     if (opt.use_pos_accuracy) {
       if (!(v[23] >= 0.0)) fail(loc, fmt::format("pos_accuracy {} must not be negative", v[23]));
       const double s_h = std::max(v[23], opt.gnss_sigma_m.x());
-      f.sigma_ned_m = Vector3d(s_h, s_h, std::max(opt.vertical_factor * v[23], opt.gnss_sigma_m.z()));
+      f.sigma_ned_m =
+          Vector3d(s_h, s_h, std::max(opt.vertical_factor * v[23], opt.gnss_sigma_m.z()));
     }
     if (opt.use_pos_accuracy) {
       if (!(v[24] >= 0.0)) fail(loc, fmt::format("vel_accuracy {} must not be negative", v[24]));
       const double s_v = std::max(v[24], opt.gnss_sigma_v_mps.x());
-      f.sigma_v_mps = Vector3d(s_v, s_v, std::max(opt.vertical_factor * v[24], opt.gnss_sigma_v_mps.z()));
+      f.sigma_v_mps =
+          Vector3d(s_v, s_v, std::max(opt.vertical_factor * v[24], opt.gnss_sigma_v_mps.z()));
     }
     ds.gnss.push_back(f);
   }
   // A data/ file beyond the timestamps would be silently ignored otherwise.
   if (fs::exists(oxts / "data" / fmt::format("{:010d}.txt", n)))
-    throw InputError(fmt::format("{}: more data files than the {} lines of timestamps.txt", (oxts / "data").string(), n));
+    throw InputError(fmt::format("{}: more data files than the {} lines of timestamps.txt",
+                                 (oxts / "data").string(), n));
   // GNSS fixes must be in time order for the filter; sync timestamps are, but check.
   for (std::size_t k = 1; k < n; ++k)
     if (!(ds.gnss[k].t_s > ds.gnss[k - 1].t_s))
@@ -188,8 +206,9 @@ Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
 
 Dataset read_kitti_csv(const fs::path& file, const KittiOptions& opt) {
   const CsvTable t = read_csv_table(file);
-  const std::array<const char*, 17> names{"t_s", "time_of_day_s", "wx", "wy", "wz", "ax", "ay", "az", "lat_deg",
-                                          "lon_deg", "alt_m", "roll", "pitch", "yaw", "ve", "vn", "vu"};
+  const std::array<const char*, 17> names{
+      "t_s",     "time_of_day_s", "wx",   "wy",    "wz",  "ax", "ay", "az", "lat_deg",
+      "lon_deg", "alt_m",         "roll", "pitch", "yaw", "ve", "vn", "vu"};
   std::array<std::size_t, 17> c{};
   for (std::size_t i = 0; i < names.size(); ++i) c[i] = t.col(names[i]);
   Dataset ds;
@@ -210,9 +229,10 @@ Dataset read_kitti_csv(const fs::path& file, const KittiOptions& opt) {
     s.accel_b = kitti_body_to_frd(Vector3d(r[c[5]], r[c[6]], r[c[7]]));
     check_imu_plausible(s, loc);
     ds.imu.push_back(s);
-    const NavState ref =
-        make_reference(time, r[c[8]], r[c[9]], r[c[10]], r[c[11]], r[c[12]], r[c[13]], r[c[15]], r[c[14]], r[c[16]], loc);
-    // The stream holds out-of-order duplicate records (README.md); the reference and GNSS keep time order.
+    const NavState ref = make_reference(time, r[c[8]], r[c[9]], r[c[10]], r[c[11]], r[c[12]],
+                                        r[c[13]], r[c[15]], r[c[14]], r[c[16]], loc);
+    // The stream holds out-of-order duplicate records (README.md); the reference and GNSS keep time
+    // order.
     if (!ds.reference.empty() && time <= ds.reference.back().t_s) continue;
     ds.reference.push_back(ref);
     // Take a fix when the next GNSS epoch is due (with 1 ms slack for the 10 ms jitter).

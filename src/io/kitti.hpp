@@ -1,13 +1,14 @@
 #pragma once
 // Readers for the KITTI raw OXTS (RT3003) data, in its two forms:
-//  * the 10 Hz sync folders as downloaded: <drive>_sync/oxts/{data/NNNNNNNNNN.txt, timestamps.txt}, each data
+//  * the 10 Hz sync folders as downloaded: <drive>_sync/oxts/{data/NNNNNNNNNN.txt, timestamps.txt},
+//  each data
 //    file one line of 30 values (dataformat.txt); the drive folder or the oxts folder may be given;
 //  * the 100 Hz extract stream as CSV (data/kitti/extract_100hz/README.md):
 //    t_s,time_of_day_s,wx,wy,wz,ax,ay,az,lat_deg,lon_deg,alt_m,roll,pitch,yaw,ve,vn,vu
 // KITTI's body frame is x forward, y left, z up and its attitude rotates it into east-north-up with
-// R = Rz(yaw) Ry(pitch) Rx(roll), yaw 0 = east. Both readers convert to dkf's front-right-down body and
-// north-east-down navigation frames. The OXTS position is both the GNSS input and the reference (it is the
-// unit's own GNSS/INS solution at the IMU: lever arm already applied).
+// R = Rz(yaw) Ry(pitch) Rx(roll), yaw 0 = east. Both readers convert to dkf's front-right-down body
+// and north-east-down navigation frames. The OXTS position is both the GNSS input and the reference
+// (it is the unit's own GNSS/INS solution at the IMU: lever arm already applied).
 #include <filesystem>
 
 #include "common/dataset.hpp"
@@ -16,14 +17,16 @@
 namespace dkf::io {
 
 struct KittiOptions {
-  /// GNSS standard deviation (N, E, D), m: used as is for the 100 Hz CSV (it has no accuracy column) and as
-  /// the floor for the sync folders' per-epoch pos_accuracy when use_pos_accuracy is set.
+  /// GNSS standard deviation (N, E, D), m: used as is for the 100 Hz CSV (it has no accuracy
+  /// column) and as the floor for the sync folders' per-epoch pos_accuracy when use_pos_accuracy is
+  /// set.
   Eigen::Vector3d gnss_sigma_m = Eigen::Vector3d(0.3, 0.3, 0.6);
   bool use_pos_accuracy = true;
   /// Vertical sigma as a multiple of pos_accuracy (it is a horizontal figure).
   double vertical_factor = 2.0;
-  /// Velocity fixes: the OXTS velocity with vel_accuracy (sync folders; floored by gnss_sigma_v_mps) or
-  /// gnss_sigma_v_mps (CSV). Used by the filter only when filter.gnss_velocity is on.
+  /// Velocity fixes: the OXTS velocity with vel_accuracy (sync folders; floored by
+  /// gnss_sigma_v_mps) or gnss_sigma_v_mps (CSV). Used by the filter only when filter.gnss_velocity
+  /// is on.
   Eigen::Vector3d gnss_sigma_v_mps = Eigen::Vector3d(0.05, 0.05, 0.1);
   /// GNSS rate taken from the stream (the CSV has a position every 10 ms); 0 keeps every record.
   double gnss_rate_hz = 10.0;

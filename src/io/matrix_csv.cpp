@@ -1,11 +1,10 @@
 #include "io/matrix_csv.hpp"
 
-#include "io/atomic_file.hpp"
-
 #include <charconv>
 #include <cstdio>
 
 #include "common/error.hpp"
+#include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
 #include "io/text_reader.hpp"
 

@@ -1,8 +1,5 @@
 #include "io/model_file.hpp"
 
-#include "io/atomic_file.hpp"
-#include "io/text_reader.hpp"
-
 #include <unistd.h>
 
 #include <cerrno>
@@ -12,6 +9,8 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/text_reader.hpp"
 #include "learn/serialize.hpp"
 
 namespace dkf::io {

@@ -38,7 +38,8 @@ class Yaml {
             const std::set<std::string>& allowed) const {
     map(n, path.empty() ? "(top level)" : path);
     for (const auto& kv : n) {
-      // A list or mapping used as a key would make as<std::string>() throw a YAML exception (fuzzing).
+      // A list or mapping used as a key would make as<std::string>() throw a YAML exception
+      // (fuzzing).
       if (!kv.first.IsScalar()) fail(kv.first, join(path, "(key)"), "a key must be a plain name");
       const std::string k = kv.first.Scalar();
       if (!allowed.count(k)) {

@@ -3,9 +3,10 @@
 //   solution.csv      navigation solution per epoch with standard deviations
 //   biases.csv        estimated IMU biases per epoch
 //   errors.csv        errors against the reference per epoch
-//   solution.geojson, solution.kml   the track for GIS viewers (QGIS, Google Earth), outages as separate features
-//   outage_study.csv  one row per studied outage; outage_curves.csv: error against time inside each
-//   summary.json      every number of the run; summary.md: the same as a short report
+//   solution.geojson, solution.kml   the track for GIS viewers (QGIS, Google Earth), outages as
+//   separate features outage_study.csv  one row per studied outage; outage_curves.csv: error
+//   against time inside each summary.json      every number of the run; summary.md: the same as a
+//   short report
 #include <filesystem>
 #include <string>
 
@@ -20,7 +21,8 @@ struct RunDescription {
   std::string filter_name = "EKF";
 };
 
-void write_results(const std::filesystem::path& dir, const eval::JobResult& res, const RunDescription& desc);
+void write_results(const std::filesystem::path& dir, const eval::JobResult& res,
+                   const RunDescription& desc);
 
 /// The summary as a terminal-friendly text block (also the body of summary.md).
 std::string summary_text(const eval::JobResult& res, const RunDescription& desc);

@@ -13,7 +13,8 @@ namespace dkf::io {
 
 std::string read_file(const std::filesystem::path& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("{}: no such file", path.string()));
+  if (!std::filesystem::exists(path, ec))
+    throw InputError(fmt::format("{}: no such file", path.string()));
   if (std::filesystem::is_directory(path, ec))
     throw InputError(fmt::format("{}: is a directory, expected a file", path.string()));
   std::ifstream in(path, std::ios::binary);
@@ -63,14 +64,17 @@ std::vector<std::string_view> split_fields(std::string_view line, char delimiter
   std::size_t start = 0;
   while (true) {
     const std::size_t end = line.find(delimiter, start);
-    out.push_back(trim(line.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start)));
+    out.push_back(trim(
+        line.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start)));
     if (end == std::string_view::npos) break;
     start = end + 1;
   }
   return out;
 }
 
-std::string Location::where() const { return line ? fmt::format("{}:{}", file, line) : file; }
+std::string Location::where() const {
+  return line ? fmt::format("{}:{}", file, line) : file;
+}
 
 void fail(const Location& loc, std::string_view message) {
   throw InputError(fmt::format("{}: {}", loc.where(), message));
@@ -82,20 +86,23 @@ double parse_double(std::string_view field, const Location& loc, std::string_vie
   if (field.front() == '+') field.remove_prefix(1);
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
-  if (ec == std::errc::result_out_of_range) fail(loc, fmt::format("column '{}': '{}' is out of range", column, field));
+  if (ec == std::errc::result_out_of_range)
+    fail(loc, fmt::format("column '{}': '{}' is out of range", column, field));
   if (ec != std::errc() || ptr != field.data() + field.size())
     fail(loc, fmt::format("column '{}': '{}' is not a number", column, field));
   if (!std::isfinite(v)) fail(loc, fmt::format("column '{}': '{}' is not finite", column, field));
   return v;
 }
 
-std::vector<double> parse_numbers(std::string_view line, char delimiter, std::size_t expected, const Location& loc) {
+std::vector<double> parse_numbers(std::string_view line, char delimiter, std::size_t expected,
+                                  const Location& loc) {
   const auto fields = split_fields(line, delimiter);
   if (fields.size() != expected)
     fail(loc, fmt::format("expected {} values, found {}{}", expected, fields.size(),
                           fields.size() < expected ? " (truncated line?)" : ""));
   std::vector<double> out(fields.size());
-  for (std::size_t i = 0; i < fields.size(); ++i) out[i] = parse_double(fields[i], loc, fmt::format("#{}", i + 1));
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    out[i] = parse_double(fields[i], loc, fmt::format("#{}", i + 1));
   return out;
 }
 

@@ -13,7 +13,8 @@ std::string read_file(const std::filesystem::path& path);
 /// Splits text into lines, accepting \n and \r\n endings and a last line without a newline.
 std::vector<std::string_view> split_lines(std::string_view text);
 
-/// Splits a line on a delimiter (',' or ' '; ' ' means any run of spaces/tabs). Surrounding blanks are trimmed.
+/// Splits a line on a delimiter (',' or ' '; ' ' means any run of spaces/tabs). Surrounding blanks
+/// are trimmed.
 std::vector<std::string_view> split_fields(std::string_view line, char delimiter);
 
 std::string_view trim(std::string_view s);
@@ -29,7 +30,8 @@ struct Location {
 double parse_double(std::string_view field, const Location& loc, std::string_view column);
 
 /// Parses a whole line of exactly `expected` numbers; throws with the count found when it differs.
-std::vector<double> parse_numbers(std::string_view line, char delimiter, std::size_t expected, const Location& loc);
+std::vector<double> parse_numbers(std::string_view line, char delimiter, std::size_t expected,
+                                  const Location& loc);
 
 /// Throws InputError "file:line: message".
 [[noreturn]] void fail(const Location& loc, std::string_view message);

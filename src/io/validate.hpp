@@ -1,5 +1,6 @@
 #pragma once
-// Range checks shared by the readers: a value outside its physical range is an input error at its line.
+// Range checks shared by the readers: a value outside its physical range is an input error at its
+// line.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -10,7 +11,8 @@
 namespace dkf::io {
 
 inline double check_latitude(double lat_deg, const Location& loc) {
-  if (!(std::abs(lat_deg) <= 90.0)) fail(loc, fmt::format("latitude {} deg is outside [-90, 90]", lat_deg));
+  if (!(std::abs(lat_deg) <= 90.0))
+    fail(loc, fmt::format("latitude {} deg is outside [-90, 90]", lat_deg));
   return lat_deg;
 }
 inline double check_longitude(double lon_deg, const Location& loc) {
@@ -30,9 +32,11 @@ inline double check_sigma(double s, const Location& loc, const char* what) {
 inline void check_imu_plausible(const ImuSample& s, const Location& loc) {
   if (s.kind != ImuSample::Kind::kRate) return;
   if (s.gyro_b.cwiseAbs().maxCoeff() > 50.0)
-    fail(loc, fmt::format("angular rate {} rad/s is implausible (deg/s given as rad/s?)", s.gyro_b.cwiseAbs().maxCoeff()));
+    fail(loc, fmt::format("angular rate {} rad/s is implausible (deg/s given as rad/s?)",
+                          s.gyro_b.cwiseAbs().maxCoeff()));
   if (s.accel_b.cwiseAbs().maxCoeff() > 500.0)
-    fail(loc, fmt::format("specific force {} m/s^2 is implausible", s.accel_b.cwiseAbs().maxCoeff()));
+    fail(loc,
+         fmt::format("specific force {} m/s^2 is implausible", s.accel_b.cwiseAbs().maxCoeff()));
 }
 
 }  // namespace dkf::io

@@ -17,7 +17,8 @@ class YamlReader {
  public:
   explicit YamlReader(std::string source) : source_(std::move(source)) {}
 
-  [[noreturn]] void fail_at(const YAML::Node& n, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void fail_at(const YAML::Node& n, const std::string& key,
+                            const std::string& msg) const {
     const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
     if (line > 0) throw InputError(fmt::format("{}:{}: {}: {}", source_, line, key, msg));
     throw InputError(fmt::format("{}: {}: {}", source_, key, msg));
@@ -28,10 +29,11 @@ class YamlReader {
   }
 
   /// Rejects keys outside `allowed` in mapping n (a typo would otherwise silently keep a default).
-  void check_keys(const YAML::Node& n, const std::string& prefix, const std::set<std::string>& allowed) const {
+  void check_keys(const YAML::Node& n, const std::string& prefix,
+                  const std::set<std::string>& allowed) const {
     for (const auto& kv : n) {
-      // A list or mapping used as a key ("[a]: 1") would make as<std::string>() throw a YAML exception
-      // that no caller turns into an InputError (found by fuzzing).
+      // A list or mapping used as a key ("[a]: 1") would make as<std::string>() throw a YAML
+      // exception that no caller turns into an InputError (found by fuzzing).
       if (!kv.first.IsScalar()) fail_at(kv.first, prefix + "(key)", "a key must be a plain name");
       const std::string k = kv.first.Scalar();
       if (!allowed.count(k)) {
@@ -62,12 +64,14 @@ class YamlReader {
     if (v < 0.0) fail_at(n, key, fmt::format("must not be negative, got {}", v));
     return v;
   }
-  /// A whole number in [lo, hi]: the bound keeps the caller's cast to an integer type defined (a double
-  /// beyond the type's range, e.g. 1e300, cast to int is undefined behaviour; found by fuzzing).
+  /// A whole number in [lo, hi]: the bound keeps the caller's cast to an integer type defined (a
+  /// double beyond the type's range, e.g. 1e300, cast to int is undefined behaviour; found by
+  /// fuzzing).
   long long whole(const YAML::Node& n, const std::string& key, long long lo, long long hi) const {
     const double v = number(n, key);
     if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
-      fail_at(n, key, fmt::format("expected a whole number in [{}, {}], got {}", lo, hi, n.Scalar()));
+      fail_at(n, key,
+              fmt::format("expected a whole number in [{}, {}], got {}", lo, hi, n.Scalar()));
     return static_cast<long long>(v);
   }
   bool boolean(const YAML::Node& n, const std::string& key) const {

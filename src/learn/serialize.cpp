@@ -138,11 +138,13 @@ class Reader {
       fail_line("'" + key + "' needs an integer >= " + std::to_string(lo) + ", got '" + v + "'");
     return x;
   }
-  /// A layer or feature size: bounded so that the size arithmetic below cannot overflow and a corrupted
-  /// header cannot ask for an absurd model (found by fuzzing: a header of huge sizes with a valid CRC).
+  /// A layer or feature size: bounded so that the size arithmetic below cannot overflow and a
+  /// corrupted header cannot ask for an absurd model (found by fuzzing: a header of huge sizes with
+  /// a valid CRC).
   int size(const std::string& v, const std::string& key) const {
     const long long x = integer(v, key, 1);
-    if (x > kMaxSize) fail_line("'" + key + "' = " + v + " is larger than " + std::to_string(kMaxSize));
+    if (x > kMaxSize)
+      fail_line("'" + key + "' = " + v + " is larger than " + std::to_string(kMaxSize));
     return int(x);
   }
   static constexpr long long kMaxSize = 1 << 20;
@@ -259,8 +261,8 @@ SequenceModel<S> deserialize(std::string_view bytes, std::string_view source) {
   if (nout != 0 && nout != spec.output_size)
     r.fail("output_normalizer has " + std::to_string(nout) + " features, the model gives " +
            std::to_string(spec.output_size));
-  // The architecture's parameter count, computed before the model is built: a header whose sizes need
-  // more values than the payload holds is rejected without allocating them.
+  // The architecture's parameter count, computed before the model is built: a header whose sizes
+  // need more values than the payload holds is rejected without allocating them.
   {
     const long long values = static_cast<long long>(r.remaining() / 4);
     long long count = 0;

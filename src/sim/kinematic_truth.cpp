@@ -56,9 +56,11 @@ ImuTruth imu_from_kinematics(double lat_rad, double h_m, const Kinematics& k) {
   const double sp = std::sin(k.rpy.y()), cp = std::cos(k.rpy.y());
   const Vector3d& d = k.rpy_rate;
   // Body rate from Euler-angle rates (Titterton & Weston Eq. 3.52, inverted).
-  const Vector3d omega_nb_b(d.x() - d.z() * sp, d.y() * cr + d.z() * sr * cp, -d.y() * sr + d.z() * cr * cp);
+  const Vector3d omega_nb_b(d.x() - d.z() * sp, d.y() * cr + d.z() * sr * cp,
+                            -d.y() * sr + d.z() * cr * cp);
   const Vector3d g_n = g::gravity_n(lat_rad, h_m);
-  return {omega_nb_b + C_nb * (w_ie + w_en), C_nb * (k.a_n - g_n + (2.0 * w_ie + w_en).cross(k.v_n))};
+  return {omega_nb_b + C_nb * (w_ie + w_en),
+          C_nb * (k.a_n - g_n + (2.0 * w_ie + w_en).cross(k.v_n))};
 }
 
 TruthRun generate_truth(const KinematicsFn& kin, double lat0_rad, double lon0_rad, double h0_m,

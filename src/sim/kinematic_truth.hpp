@@ -1,14 +1,14 @@
 #pragma once
 // Exact truth and error-free IMU output for a trajectory given by its kinematics.
 //
-// A trajectory is described by the earth-relative velocity v_n(t), its derivative a_n(t), the attitude
-// (roll, pitch, yaw)(t) and the Euler-angle rates. Position follows from integrating v_n on the
-// ellipsoid. The IMU output is the inverse of the mechanization equations (Titterton & Weston 2004,
-// Eqs. 3.50, 3.52 and 3.69):
+// A trajectory is described by the earth-relative velocity v_n(t), its derivative a_n(t), the
+// attitude (roll, pitch, yaw)(t) and the Euler-angle rates. Position follows from integrating v_n
+// on the ellipsoid. The IMU output is the inverse of the mechanization equations (Titterton &
+// Weston 2004, Eqs. 3.50, 3.52 and 3.69):
 //   omega_ib_b = omega_nb_b + C_nb (omega_ie_n + omega_en_n)
 //   f_b        = C_nb (a_n - g_n + (2 omega_ie_n + omega_en_n) x v_n)
-// Increments are integrals of these over each sample interval (3-point Gauss-Legendre quadrature, exact
-// for polynomials of degree 5), so a correct mechanization integrates them back to the truth.
+// Increments are integrals of these over each sample interval (3-point Gauss-Legendre quadrature,
+// exact for polynomials of degree 5), so a correct mechanization integrates them back to the truth.
 #include <functional>
 #include <vector>
 
@@ -34,9 +34,10 @@ struct ImuTruth {
 ImuTruth imu_from_kinematics(double lat_rad, double h_m, const Kinematics& k);
 
 struct TruthRun {
-  std::vector<NavState> truth;          ///< at t = 0, dt, 2 dt, ...
-  std::vector<ImuSample> increments;    ///< kIncrement records closing each interval (truth.size() - 1)
-  std::vector<ImuSample> rates;         ///< kRate records at each truth epoch (truth.size())
+  std::vector<NavState> truth;  ///< at t = 0, dt, 2 dt, ...
+  std::vector<ImuSample>
+      increments;                ///< kIncrement records closing each interval (truth.size() - 1)
+  std::vector<ImuSample> rates;  ///< kRate records at each truth epoch (truth.size())
 };
 
 /// Integrates the trajectory from (lat0, lon0, h0) at t = 0 for duration_s at rate_hz.

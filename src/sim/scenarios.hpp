@@ -1,6 +1,6 @@
 #pragma once
-// Analytic trajectories with closed-form kinematics, for verifying the mechanization and the filters
-// against exact truth (GTSAM-style scenario tests).
+// Analytic trajectories with closed-form kinematics, for verifying the mechanization and the
+// filters against exact truth (GTSAM-style scenario tests).
 #include <cmath>
 
 #include "sim/kinematic_truth.hpp"
@@ -33,7 +33,8 @@ inline KinematicsFn constant_turn(double speed_mps, double yaw_rate_radps, doubl
     Kinematics k;
     const double psi = yaw0_rad + yaw_rate_radps * t;
     k.v_n = Vector3d(speed_mps * std::cos(psi), speed_mps * std::sin(psi), 0.0);
-    k.a_n = Vector3d(-speed_mps * yaw_rate_radps * std::sin(psi), speed_mps * yaw_rate_radps * std::cos(psi), 0.0);
+    k.a_n = Vector3d(-speed_mps * yaw_rate_radps * std::sin(psi),
+                     speed_mps * yaw_rate_radps * std::cos(psi), 0.0);
     k.rpy = Vector3d(0.0, 0.0, wrap_pi(psi));
     k.rpy_rate = Vector3d(0.0, 0.0, yaw_rate_radps);
     return k;
@@ -44,8 +45,8 @@ inline KinematicsFn constant_turn(double speed_mps, double yaw_rate_radps, doubl
 inline KinematicsFn climb(double horizontal_speed_mps, double climb_rate_mps, double heading_rad) {
   return [=](double) {
     Kinematics k;
-    k.v_n = Vector3d(horizontal_speed_mps * std::cos(heading_rad), horizontal_speed_mps * std::sin(heading_rad),
-                     -climb_rate_mps);
+    k.v_n = Vector3d(horizontal_speed_mps * std::cos(heading_rad),
+                     horizontal_speed_mps * std::sin(heading_rad), -climb_rate_mps);
     k.rpy = Vector3d(0.0, std::atan2(climb_rate_mps, horizontal_speed_mps), heading_rad);
     return k;
   };
@@ -73,13 +74,14 @@ inline KinematicsFn weaving(double mean_speed_mps) {
 
 }  // namespace dkf::sim
 
-// ---- Road-vehicle motion profiles (config/profiles/city.yaml is the same drive as city_drive()) ----
+// ---- Road-vehicle motion profiles (config/profiles/city.yaml is the same drive as city_drive())
+// ----
 #include "sim/motion_profile.hpp"
 
 namespace dkf::sim {
 
-/// A city drive of about 10 minutes around Karlsruhe: blocks with 90-degree turns both ways, traffic-light
-/// stops, a roundabout, a short hill. Every segment type occurs.
+/// A city drive of about 10 minutes around Karlsruhe: blocks with 90-degree turns both ways,
+/// traffic-light stops, a roundabout, a short hill. Every segment type occurs.
 inline MotionProfile city_drive() {
   using T = Segment::Type;
   constexpr double d = M_PI / 180.0;

@@ -1,20 +1,20 @@
-// The deep Kalman filter's modelling step: windows, training on a learnable correction series, streaming
-// prediction, the model file round trip, and the deep: configuration section.
+// The deep Kalman filter's modelling step: windows, training on a learnable correction series,
+// streaming prediction, the model file round trip, and the deep: configuration section.
 #include <gtest/gtest.h>
 
+#include "../io/test_util.hpp"
 #include "dkf/learned_step.hpp"
 #include "dkf/training.hpp"
 #include "io/deep_config.hpp"
 #include "io/model_file.hpp"
-#include "../io/test_util.hpp"
 
 using namespace dkf;
 using namespace dkf::deep;
 
 namespace {
 
-/// A series of GNSS epochs whose position corrections follow a deterministic non-linear recurrence that a
-/// one-step model can learn (and a zero prediction cannot).
+/// A series of GNSS epochs whose position corrections follow a deterministic non-linear recurrence
+/// that a one-step model can learn (and a zero prediction cannot).
 std::vector<filter::EpochRecord> series(int n, double dt = 0.1) {
   std::vector<filter::EpochRecord> r;
   double a = 0.01, b = -0.004;
@@ -71,7 +71,8 @@ TEST(DeepTraining, LearnsALearnableCorrectionSeriesAndBeatsTheZeroPrediction) {
   const ModelOptions m = small_model();
   const TrainOutcome out = train_model(train, val, f, m);
   const OneStepMetrics met = one_step_metrics(*out.model, test, f, m.sequence_length);
-  std::printf("one-step RMSE: zero prediction %.5f m, learned %.5f m\n", met.rmse_ekf_m, met.rmse_dkf_m);
+  std::printf("one-step RMSE: zero prediction %.5f m, learned %.5f m\n", met.rmse_ekf_m,
+              met.rmse_dkf_m);
   EXPECT_LT(met.rmse_dkf_m, 0.3 * met.rmse_ekf_m);
 }
 
@@ -105,8 +106,9 @@ TEST(LearnedStep, StreamingPredictionEqualsTheBatchPredictionAndClosesTheLoop) {
   // The same prediction from the batch path: the window of the last T observed epochs.
   learn::Mat<float> X(f.input_size(), m.sequence_length);
   for (int t = 0; t < m.sequence_length; ++t)
-    X.col(t) = input_vector(f, recs[static_cast<std::size_t>(20 - m.sequence_length + t)].dx_posterior,
-                            recs[static_cast<std::size_t>(20 - m.sequence_length + t)]);
+    X.col(t) =
+        input_vector(f, recs[static_cast<std::size_t>(20 - m.sequence_length + t)].dx_posterior,
+                     recs[static_cast<std::size_t>(20 - m.sequence_length + t)]);
   learn::SequenceModel<float> copy = *out.model;
   const learn::Mat<float> Y = copy.predict(X, m.sequence_length, 1);
   EXPECT_NEAR(p->dx(0), Y(0, m.sequence_length - 1), 1e-7);
@@ -127,7 +129,8 @@ TEST(DeepModelFile, MetadataRoundTripRestoresTheFeatures) {
   ModelOptions m = small_model();
   m.trainer.epochs = 2;
   m.sequence_length = 7;
-  const auto out = train_model(posterior_series(recs, 0.0, 40.0), posterior_series(recs, 40.0, 60.0), f, m);
+  const auto out =
+      train_model(posterior_series(recs, 0.0, 40.0), posterior_series(recs, 40.0, 60.0), f, m);
   dkf::test::TempDir d;
   io::write_model_file(d.path() / "m.dkfm", *out.model);
   const auto back = io::read_model_file(d.path() / "m.dkfm");
@@ -158,11 +161,15 @@ deep:
   EXPECT_EQ(c.variants[1].model.trainer.batch_size, 800);
   EXPECT_DOUBLE_EQ(c.variants[1].model.trainer.optimizer.learning_rate, 0.05);
   EXPECT_DOUBLE_EQ(c.split.train_fraction, 0.7);
-  dkf::test::expect_input_error([] { io::parse_deep_config("deep: {variants: [{name: x, cel: rnn}]}\n", "d.yaml"); },
-                                {"d.yaml:1", "deep.variants[0].cel", "unknown key"});
-  dkf::test::expect_input_error([] { io::parse_deep_config("deep: {variants: [{outputs: pos4}]}\n", "d.yaml"); },
-                                {"deep.variants[0].outputs", "pos4"});
-  dkf::test::expect_input_error([] { io::parse_deep_config("deep: {split: {train_fraction: 1.5}}\n", "d.yaml"); },
-                                {"deep.split.train_fraction"});
-  dkf::test::expect_input_error([] { io::parse_deep_config("deep: {preset: huge}\n", "d.yaml"); }, {"huge"});
+  dkf::test::expect_input_error(
+      [] { io::parse_deep_config("deep: {variants: [{name: x, cel: rnn}]}\n", "d.yaml"); },
+      {"d.yaml:1", "deep.variants[0].cel", "unknown key"});
+  dkf::test::expect_input_error(
+      [] { io::parse_deep_config("deep: {variants: [{outputs: pos4}]}\n", "d.yaml"); },
+      {"deep.variants[0].outputs", "pos4"});
+  dkf::test::expect_input_error(
+      [] { io::parse_deep_config("deep: {split: {train_fraction: 1.5}}\n", "d.yaml"); },
+      {"deep.split.train_fraction"});
+  dkf::test::expect_input_error([] { io::parse_deep_config("deep: {preset: huge}\n", "d.yaml"); },
+                                {"huge"});
 }

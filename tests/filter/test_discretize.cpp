@@ -9,15 +9,16 @@ TEST(Discretize, GaussMarkovBiasVarianceIsIndependentOfTheSampleInterval) {
   const ImuErrorModel m = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 100.0, 100.0);
   NavState nav;
   nav.lat_rad = 0.8;
-  // From zero variance, after 50 s of propagation the bias variance must be sigma^2 (1 - exp(-2 t / tau))
-  // whether the steps are 0.01 s or 0.1 s.
+  // From zero variance, after 50 s of propagation the bias variance must be sigma^2 (1 - exp(-2 t /
+  // tau)) whether the steps are 0.01 s or 0.1 s.
   for (double dt : {0.01, 0.1}) {
     Mat15 P = Mat15::Zero();
     const Mat15 F = error_dynamics(nav, Eigen::Vector3d(0, 0, -9.8), m);
     const DiscreteModel d = discretize(F, m, dt);
     const int n = static_cast<int>(std::lround(50.0 / dt));
     for (int i = 0; i < n; ++i) P = d.Phi * P * d.Phi.transpose() + d.Qd;
-    const double expect = m.gyro_bias_sigma_radps * m.gyro_bias_sigma_radps * (1.0 - std::exp(-1.0));
+    const double expect =
+        m.gyro_bias_sigma_radps * m.gyro_bias_sigma_radps * (1.0 - std::exp(-1.0));
     EXPECT_NEAR(P(kBg, kBg), expect, 1e-9 * expect) << dt;
     const double expect_a = m.acc_bias_sigma_mps2 * m.acc_bias_sigma_mps2 * (1.0 - std::exp(-1.0));
     EXPECT_NEAR(P(kBa, kBa), expect_a, 1e-9 * expect_a) << dt;
@@ -45,7 +46,8 @@ TEST(Discretize, StructuredCovariancePropagationEqualsTheDenseFormula) {
   const Mat15 F = error_dynamics(nav, Eigen::Vector3d(0.5, -0.3, -9.7), m);
   for (double dt : {0.01, 0.1}) {
     const DiscreteModel d = discretize(F, m, dt);
-    // The closed form of the second-order Phi equals the dense I + F dt + (F dt)^2 / 2 outside the bias blocks.
+    // The closed form of the second-order Phi equals the dense I + F dt + (F dt)^2 / 2 outside the
+    // bias blocks.
     const Mat15 dense = Mat15::Identity() + F * dt + 0.5 * (F * dt) * (F * dt);
     EXPECT_LT((d.Phi.topRows<9>() - dense.topRows<9>()).cwiseAbs().maxCoeff(), 1e-15);
     Eigen::Matrix<double, 15, 15> Lr = Eigen::Matrix<double, 15, 15>::Random();

@@ -41,8 +41,8 @@ TEST(EkfUpdate, PositionUpdateMovesTowardsTheFixByTheKalmanGain) {
   EXPECT_NEAR(ekf.covariance()(kPos, kPos), 2.0, 1e-9);  // 4 * 4 / (4 + 4)
   ekf.feedback();
   EXPECT_TRUE(ekf.error_state().isZero());
-  const Vector3d moved = geodesy::ned_offset_linear(s0.lat_rad, s0.lon_rad, s0.h_m, ekf.nav().lat_rad,
-                                                    ekf.nav().lon_rad, ekf.nav().h_m);
+  const Vector3d moved = geodesy::ned_offset_linear(
+      s0.lat_rad, s0.lon_rad, s0.h_m, ekf.nav().lat_rad, ekf.nav().lon_rad, ekf.nav().h_m);
   EXPECT_NEAR(moved.x(), 1.5, 1e-6);
 }
 

@@ -1,7 +1,8 @@
-// The error-state system matrix F (Eq. A2, completed) against a numerical differentiation of the nonlinear
-// error propagation: both the estimated and the true state follow the continuous mechanization equations,
-// driven by the same IMU output; the error between them is differentiated in time along the flow, and that
-// rate is differentiated with respect to each error state. Term by term.
+// The error-state system matrix F (Eq. A2, completed) against a numerical differentiation of the
+// nonlinear error propagation: both the estimated and the true state follow the continuous
+// mechanization equations, driven by the same IMU output; the error between them is differentiated
+// in time along the flow, and that rate is differentiated with respect to each error state. Term by
+// term.
 #include <gtest/gtest.h>
 
 #include "common/units.hpp"
@@ -42,12 +43,14 @@ Rate rate(const Full& x, const Vector3d& f_meas, const Vector3d& w_meas, const I
   return r;
 }
 
-Matrix3d expm(const Vector3d& phi) { return quat_from_rotvec(phi).toRotationMatrix(); }
+Matrix3d expm(const Vector3d& phi) {
+  return quat_from_rotvec(phi).toRotationMatrix();
+}
 
-// Error (estimate minus truth) after both states flow for tau along their rates. The position and velocity
-// differences are carried as differences so no large numbers are subtracted.
-Vec15 error_after(const Full& xh, const Full& x, const Vector3d& dpos_curv, const Rate& rh, const Rate& r,
-                  double tau) {
+// Error (estimate minus truth) after both states flow for tau along their rates. The position and
+// velocity differences are carried as differences so no large numbers are subtracted.
+Vec15 error_after(const Full& xh, const Full& x, const Vector3d& dpos_curv, const Rate& rh,
+                  const Rate& r, double tau) {
   const double lat = x.lat + tau * r.lat, h = x.h + tau * r.h;
   const g::Radii R = g::radii(lat);
   const double dlat = dpos_curv.x() + tau * (rh.lat - r.lat);
@@ -68,8 +71,8 @@ Vec15 error_rate(const Full& x, const Vec15& dx, const Vector3d& f_meas, const V
                  const ImuErrorModel& m) {
   const g::Radii R = g::radii(x.lat);
   Full xh = x;
-  const Vector3d dcurv(dx(kPos) / (R.R_M_m + x.h), dx(kPos + 1) / ((R.R_N_m + x.h) * std::cos(x.lat)),
-                       -dx(kPos + 2));
+  const Vector3d dcurv(dx(kPos) / (R.R_M_m + x.h),
+                       dx(kPos + 1) / ((R.R_N_m + x.h) * std::cos(x.lat)), -dx(kPos + 2));
   xh.lat += dcurv.x();
   xh.lon += dcurv.y();
   xh.h += dcurv.z();
@@ -79,7 +82,8 @@ Vec15 error_rate(const Full& x, const Vec15& dx, const Vector3d& f_meas, const V
   xh.bg += dx.segment<3>(kBg);
   const Rate rh = rate(xh, f_meas, w_meas, m), r = rate(x, f_meas, w_meas, m);
   const double tau = 1e-2;
-  return (error_after(xh, x, dcurv, rh, r, tau) - error_after(xh, x, dcurv, rh, r, -tau)) / (2.0 * tau);
+  return (error_after(xh, x, dcurv, rh, r, tau) - error_after(xh, x, dcurv, rh, r, -tau)) /
+         (2.0 * tau);
 }
 
 }  // namespace
@@ -97,34 +101,39 @@ TEST(ErrorDynamics, MatchesNumericalDifferentiationTermByTerm) {
     x.bg = Vector3d(1e-5, -2e-5, 3e-5);
     const Vector3d f_meas(0.8, -0.4, -9.7), w_meas(0.01, -0.02, 0.15);
 
-    const Mat15 F = error_dynamics(
-        NavState{0.0, x.lat, x.lon, x.h, x.v, Quaterniond(x.C)}, f_meas - x.ba, m);
+    const Mat15 F =
+        error_dynamics(NavState{0.0, x.lat, x.lon, x.h, x.v, Quaterniond(x.C)}, f_meas - x.ba, m);
     Vec15 eps;
-    eps << Vector3d::Constant(100.0), Vector3d::Constant(0.01), Vector3d::Constant(1e-4), Vector3d::Constant(1e-4),
-        Vector3d::Constant(1e-6);
+    eps << Vector3d::Constant(100.0), Vector3d::Constant(0.01), Vector3d::Constant(1e-4),
+        Vector3d::Constant(1e-4), Vector3d::Constant(1e-6);
     Mat15 F_num;
     for (int j = 0; j < kStates; ++j) {
       Vec15 d = Vec15::Zero();
       d(j) = eps(j);
-      F_num.col(j) = (error_rate(x, d, f_meas, w_meas, m) - error_rate(x, -d, f_meas, w_meas, m)) / (2.0 * eps(j));
+      F_num.col(j) = (error_rate(x, d, f_meas, w_meas, m) - error_rate(x, -d, f_meas, w_meas, m)) /
+                     (2.0 * eps(j));
     }
-    const char* names[] = {"pN", "pE", "pD", "vN", "vE", "vD", "aN", "aE", "aD",
-                           "bax", "bay", "baz", "bgx", "bgy", "bgz"};
-    double worst = 0.0;  // largest relative deviation over the terms that are not (numerically) zero
+    const char* names[] = {"pN", "pE",  "pD",  "vN",  "vE",  "vD",  "aN", "aE",
+                           "aD", "bax", "bay", "baz", "bgx", "bgy", "bgz"};
+    double worst =
+        0.0;  // largest relative deviation over the terms that are not (numerically) zero
     for (int i = 0; i < kStates; ++i) {
       for (int j = 0; j < kStates; ++j) {
-        // Relative 1e-4, above the numerical floor of the central differences for this column (rounding of
-        // order 1e-14 in the error, divided by 2 tau and by 2 eps). The north-gravity terms come from
-        // Groves' 1 % approximation (geodesy/wgs84.hpp) and get 2 %.
+        // Relative 1e-4, above the numerical floor of the central differences for this column
+        // (rounding of order 1e-14 in the error, divided by 2 tau and by 2 eps). The north-gravity
+        // terms come from Groves' 1 % approximation (geodesy/wgs84.hpp) and get 2 %.
         const bool north_gravity = i == kVel && (j == kPos || j == kPos + 2);
         const double rel = north_gravity ? 2e-2 : 1e-4;
         const double tol = rel * std::abs(F_num(i, j)) + 1e-14 / (2 * 1e-2) / (2 * eps(j));
         if (std::abs(F_num(i, j)) > 1e3 * 1e-14 / (2 * 1e-2) / (2 * eps(j)) && !north_gravity)
           worst = std::max(worst, std::abs(F(i, j) - F_num(i, j)) / std::abs(F_num(i, j)));
-        EXPECT_NEAR(F(i, j), F_num(i, j), tol) << "F(" << names[i] << ", " << names[j] << "), scenario " << scenario;
+        EXPECT_NEAR(F(i, j), F_num(i, j), tol)
+            << "F(" << names[i] << ", " << names[j] << "), scenario " << scenario;
       }
     }
-    std::printf("scenario %d: F matches the numerical Jacobian (largest relative deviation of nonzero terms %.1e)\n",
-                scenario, worst);
+    std::printf(
+        "scenario %d: F matches the numerical Jacobian (largest relative deviation of nonzero "
+        "terms %.1e)\n",
+        scenario, worst);
   }
 }

@@ -1,10 +1,10 @@
-// Numerical health over a whole day (docs/robustness.md): the EKF on a stationary vehicle for 24 h at
-// 100 Hz (8.64 million epochs) with GNSS positions at 1 Hz. The IMU is generated on the fly, so memory
-// does not grow with the length of the run. At every epoch the covariance must be finite, symmetric and
-// have a positive diagonal; after every update, and every 1000 epochs halfway between fixes, it must have a
-// Cholesky factor.
-// Also: a covariance that explodes stops the runner with a NumericalError naming the epoch (the NaN case
-// is tests/filter/test_runner.cpp's NaNInTheDataStopsWithTheEpochNamed).
+// Numerical health over a whole day (docs/robustness.md): the EKF on a stationary vehicle for 24 h
+// at 100 Hz (8.64 million epochs) with GNSS positions at 1 Hz. The IMU is generated on the fly, so
+// memory does not grow with the length of the run. At every epoch the covariance must be finite,
+// symmetric and have a positive diagonal; after every update, and every 1000 epochs halfway between
+// fixes, it must have a Cholesky factor. Also: a covariance that explodes stops the runner with a
+// NumericalError naming the epoch (the NaN case is tests/filter/test_runner.cpp's
+// NaNInTheDataStopsWithTheEpochNamed).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
@@ -58,7 +58,8 @@ TEST(LongRun, CovarianceStaysSymmetricPositiveDefiniteOver24HoursAt100Hz) {
   const Vector3d f_b = -(C_nb * geodesy::gravity_n(truth.lat_rad, truth.h_m));
 
   EkfOptions opt;
-  opt.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600.0, 3600.0);  // a tactical-grade MEMS unit
+  opt.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600.0,
+                                          3600.0);  // a tactical-grade MEMS unit
   Ekf ekf(truth, opt);
 
   // White noise of the model's own densities, fixed seed: the run is the same every time.
@@ -97,7 +98,8 @@ TEST(LongRun, CovarianceStaysSymmetricPositiveDefiniteOver24HoursAt100Hz) {
       GnssFix f;
       f.t_s = inc.t_s;
       f.lat_rad = truth.lat_rad + kGnssSigma * unit(rng) / (R.R_M_m + truth.h_m);
-      f.lon_rad = truth.lon_rad + kGnssSigma * unit(rng) / ((R.R_N_m + truth.h_m) * std::cos(truth.lat_rad));
+      f.lon_rad = truth.lon_rad +
+                  kGnssSigma * unit(rng) / ((R.R_N_m + truth.h_m) * std::cos(truth.lat_rad));
       f.h_m = truth.h_m + 2.0 * kGnssSigma * unit(rng);
       f.sigma_ned_m = Vector3d(kGnssSigma, kGnssSigma, 2.0 * kGnssSigma);
       ekf.update_position(f);
@@ -113,13 +115,14 @@ TEST(LongRun, CovarianceStaysSymmetricPositiveDefiniteOver24HoursAt100Hz) {
     ASSERT_LT(a, 1e-9) << "epoch " << k;
     if (k % 1000 == 50 || gnss_epoch) check_llt(k);  // mid-prediction and after each update
     if (HasFatalFailure()) return;
-    if (gnss_epoch) worst_pos_sigma = std::max(worst_pos_sigma, std::sqrt(diag.head<3>().maxCoeff()));
+    if (gnss_epoch)
+      worst_pos_sigma = std::max(worst_pos_sigma, std::sqrt(diag.head<3>().maxCoeff()));
   }
   // With a fix every second the position sigma stays near the fix sigma all day.
   EXPECT_LT(worst_pos_sigma, 2.0 * kGnssSigma);
   // The stationary solution stays at the truth (the fixes are unbiased).
-  const Vector3d err = geodesy::ned_offset_linear(truth.lat_rad, truth.lon_rad, truth.h_m, ekf.nav().lat_rad,
-                                                  ekf.nav().lon_rad, ekf.nav().h_m);
+  const Vector3d err = geodesy::ned_offset_linear(
+      truth.lat_rad, truth.lon_rad, truth.h_m, ekf.nav().lat_rad, ekf.nav().lon_rad, ekf.nav().h_m);
   EXPECT_LT(err.head<2>().norm(), 2.0);
   EXPECT_GT(min_eig_ratio, 0.0);
   EXPECT_GE(llt_checks, kEpochs / 100);
@@ -128,9 +131,11 @@ TEST(LongRun, CovarianceStaysSymmetricPositiveDefiniteOver24HoursAt100Hz) {
   RecordProperty("worst_relative_asymmetry", std::to_string(worst_asymmetry));
   RecordProperty("worst_position_sigma_m", std::to_string(worst_pos_sigma));
   RecordProperty("min_eigenvalue_of_correlation", std::to_string(min_eig_ratio));
-  std::printf("24 h: worst relative asymmetry %.3g, worst position sigma %.3f m, min correlation eigenvalue %.3g, "
-              "final horizontal error %.3f m, %ld Cholesky checks\n",
-              worst_asymmetry, worst_pos_sigma, min_eig_ratio, err.head<2>().norm(), llt_checks);
+  std::printf(
+      "24 h: worst relative asymmetry %.3g, worst position sigma %.3f m, min correlation "
+      "eigenvalue %.3g, "
+      "final horizontal error %.3f m, %ld Cholesky checks\n",
+      worst_asymmetry, worst_pos_sigma, min_eig_ratio, err.head<2>().norm(), llt_checks);
 }
 
 TEST(LongRun, ExplodedCovarianceStopsTheRunnerNamingTheEpoch) {
@@ -161,7 +166,8 @@ TEST(LongRun, ExplodedCovarianceStopsTheRunnerNamingTheEpoch) {
   } catch (const NumericalError& e) {
     EXPECT_GT(completed, 0u);
     EXPECT_LT(completed, imu->size());
-    EXPECT_NE(std::string(e.what()).find(fmt::format("epoch {} ", completed)), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fmt::format("epoch {} ", completed)), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("covariance"), std::string::npos) << e.what();
   }
 }

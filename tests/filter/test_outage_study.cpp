@@ -1,4 +1,5 @@
-// Branching the filter at an outage start gives exactly the result of a run that has only that outage.
+// Branching the filter at an outage start gives exactly the result of a run that has only that
+// outage.
 #include <gtest/gtest.h>
 
 #include "common/units.hpp"
@@ -39,7 +40,8 @@ TEST(OutageStudy, BranchEqualsASeparateRunWithThatOutage) {
     oo.outages.list = {r.window};
     FilterRunner single(imu, gp, tr.truth.front(), oo);
     NavState last;
-    while (!single.done() && single.next_time() <= r.window.end_s() + 1e-9) last = single.step().nav;
+    while (!single.done() && single.next_time() <= r.window.end_s() + 1e-9)
+      last = single.step().nav;
     const double e = eval::position_error_ned(last, *ref.at(last.t_s)).head<2>().norm();
     EXPECT_DOUBLE_EQ(e, r.horiz_end_m);
     EXPECT_GT(r.horiz_end_m, 0.01);  // the outage did drift (not a trivially zero comparison)

@@ -21,8 +21,8 @@ struct Sim {
 
 Sim simulate(double duration_s, double rate_hz) {
   Sim s;
-  s.truth = sim::generate_truth(sim::weaving(12.0), 48.98 * units::kDegToRad, 8.47 * units::kDegToRad, 120.0,
-                                duration_s, rate_hz);
+  s.truth = sim::generate_truth(sim::weaving(12.0), 48.98 * units::kDegToRad,
+                                8.47 * units::kDegToRad, 120.0, duration_s, rate_hz);
   const int step = static_cast<int>(rate_hz / 10.0);
   for (std::size_t i = 0; i < s.truth.truth.size(); i += static_cast<std::size_t>(step)) {
     const NavState& t = s.truth.truth[i];
@@ -72,8 +72,8 @@ TEST(Runner, BridgesADataGapByInterpolatingTheRates) {
   std::vector<ImuSample> imu;
   for (const auto& x : s.truth.rates)
     if (x.t_s < 60.0 || x.t_s > 61.6) imu.push_back(x);
-  FilterRunner r(std::make_shared<std::vector<ImuSample>>(imu), std::make_shared<std::vector<GnssFix>>(s.gnss),
-                 s.truth.truth.front(), options());
+  FilterRunner r(std::make_shared<std::vector<ImuSample>>(imu),
+                 std::make_shared<std::vector<GnssFix>>(s.gnss), s.truth.truth.front(), options());
   const double worst = final_error(r, s.truth.truth);
   ASSERT_EQ(r.stats().gaps.size(), 1u);
   EXPECT_NEAR(r.stats().gaps[0].length_s, 1.61, 0.011);
@@ -92,7 +92,8 @@ TEST(Runner, InnovationGateKeepsASingleWrongFixFromPullingTheSolution) {
     FilterRunner r(std::make_shared<std::vector<ImuSample>>(s.truth.rates),
                    std::make_shared<std::vector<GnssFix>>(s.gnss), s.truth.truth.front(), o);
     const double worst = final_error(r, s.truth.truth);
-    std::printf("gate %.2f: rejected %zu fixes, largest error %.3f m\n", gate, r.stats().gnss_rejected, worst);
+    std::printf("gate %.2f: rejected %zu fixes, largest error %.3f m\n", gate,
+                r.stats().gnss_rejected, worst);
     if (gate > 0.0) {
       EXPECT_EQ(r.stats().gnss_rejected, 1u);
       EXPECT_LT(worst, 0.05);

@@ -7,16 +7,17 @@ using namespace dkf::filter;
 
 namespace {
 ImuSample rec(double t, double v) {
-  return {t, ImuSample::Kind::kRate, Eigen::Vector3d(v, 0.1 * v * v, 0.01), Eigen::Vector3d(0.2, v * v, -9.8)};
+  return {t, ImuSample::Kind::kRate, Eigen::Vector3d(v, 0.1 * v * v, 0.01),
+          Eigen::Vector3d(0.2, v * v, -9.8)};
 }
 }  // namespace
 
 TEST(TimeScreen, DropsBackwardAndDuplicateRecordsAndReportsGaps) {
   std::vector<ImuSample> in;
   for (int i = 0; i < 10; ++i) in.push_back(rec(0.01 * i, std::sin(i)));
-  in.push_back(rec(0.05, 1.0));   // backward
-  in.push_back(rec(0.09, 1.0));   // duplicate of the last kept time
-  in.push_back(rec(1.70, 0.3));   // gap of 1.61 s
+  in.push_back(rec(0.05, 1.0));  // backward
+  in.push_back(rec(0.09, 1.0));  // duplicate of the last kept time
+  in.push_back(rec(1.70, 0.3));  // gap of 1.61 s
   in.push_back(rec(1.71, 0.5));
   TimeReport rep;
   const auto out = screen_imu_times(in, 0.25, rep);

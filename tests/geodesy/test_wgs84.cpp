@@ -30,7 +30,8 @@ TEST(Wgs84, GravityGradientMatchesNumericalDerivative) {
     for (double h : {0.0, 120.0, 3000.0}) {
       const GravityGradient gg = gravity_gradient(lat, h);
       const double dlat = 1e-4, dh = 1.0;
-      const double num_lat = (gravity_n(lat + dlat, h).z() - gravity_n(lat - dlat, h).z()) / (2 * dlat);
+      const double num_lat =
+          (gravity_n(lat + dlat, h).z() - gravity_n(lat - dlat, h).z()) / (2 * dlat);
       const double num_h = (gravity_n(lat, h + dh).z() - gravity_n(lat, h - dh).z()) / (2 * dh);
       EXPECT_NEAR(gg.dgd_dlat, num_lat, 1e-4 * std::abs(num_lat) + 1e-7) << lat << " " << h;
       EXPECT_NEAR(gg.dgd_dh, num_h, 1e-3 * std::abs(num_h)) << lat << " " << h;
@@ -51,7 +52,8 @@ TEST(Wgs84, NedOffsetsAgreeForShortBaselines) {
   const double lat = 48.9876 * units::kDegToRad, lon = 8.4697 * units::kDegToRad, h = 121.1;
   const Radii R = radii(lat);
   // 100 m north, 50 m east, 2 m up.
-  const double lat_b = lat + 100.0 / (R.R_M_m + h), lon_b = lon + 50.0 / ((R.R_N_m + h) * std::cos(lat));
+  const double lat_b = lat + 100.0 / (R.R_M_m + h),
+               lon_b = lon + 50.0 / ((R.R_N_m + h) * std::cos(lat));
   const Vector3d lin = ned_offset_linear(lat, lon, h, lat_b, lon_b, h + 2.0);
   const Vector3d ex = ned_offset_exact(lat, lon, h, lat_b, lon_b, h + 2.0);
   EXPECT_NEAR(lin.x(), 100.0, 1e-9);

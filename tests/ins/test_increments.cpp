@@ -6,8 +6,10 @@ using namespace dkf;
 
 TEST(IncrementBuilder, RatesAreIntegratedTrapezoidallyWithPerSampleDt) {
   ins::IncrementBuilder b;
-  EXPECT_FALSE(b.push({1.0, ImuSample::Kind::kRate, Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0, -10)}));
-  auto inc = b.push({1.1, ImuSample::Kind::kRate, Eigen::Vector3d(3, 0, 0), Eigen::Vector3d(0, 0, -8)});
+  EXPECT_FALSE(
+      b.push({1.0, ImuSample::Kind::kRate, Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0, -10)}));
+  auto inc =
+      b.push({1.1, ImuSample::Kind::kRate, Eigen::Vector3d(3, 0, 0), Eigen::Vector3d(0, 0, -8)});
   ASSERT_TRUE(inc);
   EXPECT_NEAR(inc->dt_s, 0.1, 1e-15);
   EXPECT_NEAR(inc->dtheta_b.x(), 0.2, 1e-15);
@@ -20,10 +22,12 @@ TEST(IncrementBuilder, RatesAreIntegratedTrapezoidallyWithPerSampleDt) {
 TEST(IncrementBuilder, IncrementsPassThroughAndResetForgetsTheClock) {
   ins::IncrementBuilder b;
   b.push({0.0, ImuSample::Kind::kIncrement, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
-  auto inc = b.push({0.01, ImuSample::Kind::kIncrement, Eigen::Vector3d(1e-3, 0, 0), Eigen::Vector3d(0, 0, -0.098)});
+  auto inc = b.push({0.01, ImuSample::Kind::kIncrement, Eigen::Vector3d(1e-3, 0, 0),
+                     Eigen::Vector3d(0, 0, -0.098)});
   ASSERT_TRUE(inc);
   EXPECT_EQ(inc->dtheta_b.x(), 1e-3);
   EXPECT_NEAR(inc->dt_s, 0.01, 1e-15);
   b.reset();
-  EXPECT_FALSE(b.push({2.0, ImuSample::Kind::kIncrement, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}));
+  EXPECT_FALSE(
+      b.push({2.0, ImuSample::Kind::kIncrement, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}));
 }

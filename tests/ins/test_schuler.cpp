@@ -18,7 +18,8 @@ TEST(Schuler, StationaryWithGyroBiasOscillatesWithSchulerPeriod) {
   s0.h_m = h0;
   const Vector3d w_ie = geodesy::omega_ie_n(lat0);
   const Vector3d g_n = geodesy::gravity_n(lat0, h0);
-  // Error-free stationary output plus a 0.05 deg/h bias on the east-pointing gyro (body y, heading north).
+  // Error-free stationary output plus a 0.05 deg/h bias on the east-pointing gyro (body y, heading
+  // north).
   const Vector3d omega_b = w_ie + Vector3d(0.0, units::deg_per_h(0.05), 0.0);
   const Vector3d f_b = -g_n;
   ins::Strapdown ins(s0);
@@ -37,9 +38,9 @@ TEST(Schuler, StationaryWithGyroBiasOscillatesWithSchulerPeriod) {
       north_err.push_back(ins.state().v_n.x());
     }
   }
-  // A gyro bias drives a north velocity error R * bias * (1 - cos(w_s t)) (Titterton & Weston Eq. 12.8),
-  // slowly modulated by earth-rate coupling: remove a least-squares quadratic trend, then time the upward
-  // zero crossings (one sample per second).
+  // A gyro bias drives a north velocity error R * bias * (1 - cos(w_s t)) (Titterton & Weston
+  // Eq. 12.8), slowly modulated by earth-rate coupling: remove a least-squares quadratic trend,
+  // then time the upward zero crossings (one sample per second).
   const auto m = static_cast<Eigen::Index>(north_err.size());
   Eigen::MatrixXd A(m, 3);
   Eigen::VectorXd y(m);
@@ -60,8 +61,10 @@ TEST(Schuler, StationaryWithGyroBiasOscillatesWithSchulerPeriod) {
   const double period_min = (crossings.back() - crossings.front()) / (crossings.size() - 1) / 60.0;
   double amp = 0.0;
   for (double v : north_err) amp = std::max(amp, std::abs(v - mean));
-  std::printf("Schuler period measured: %.2f min (theory 84.4 min), north velocity error amplitude %.3f m/s\n", period_min,
-              amp);
+  std::printf(
+      "Schuler period measured: %.2f min (theory 84.4 min), north velocity error amplitude %.3f "
+      "m/s\n",
+      period_min, amp);
   EXPECT_NEAR(period_min, 84.4, 1.5);
   EXPECT_GT(amp, 0.1);  // the bias must actually excite the loop
 }

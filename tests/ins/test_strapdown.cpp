@@ -31,7 +31,8 @@ Errors run(const sim::KinematicsFn& kin, bool use_rates, double duration_s = 600
   const NavState& e = ins.state();
   const NavState& t = tr.truth.back();
   EXPECT_NEAR(e.t_s, t.t_s, 1e-9);
-  const Vector3d dp = geodesy::ned_offset_exact(t.lat_rad, t.lon_rad, t.h_m, e.lat_rad, e.lon_rad, e.h_m);
+  const Vector3d dp =
+      geodesy::ned_offset_exact(t.lat_rad, t.lon_rad, t.h_m, e.lat_rad, e.lon_rad, e.h_m);
   const double att = rotvec_from_quat(e.q_bn * t.q_bn.conjugate()).norm();
   return {dp.norm(), (e.v_n - t.v_n).norm(), att};
 }
@@ -40,8 +41,9 @@ void check(const char* name, const sim::KinematicsFn& kin) {
   for (bool rates : {false, true}) {
     const Errors err = run(kin, rates);
     // Stated result, so the log shows what the mechanization reaches, not only that it passes.
-    std::printf("[%s, %s input] after 600 s: position %.3e m, velocity %.3e m/s, attitude %.3e rad\n", name,
-                rates ? "rate" : "increment", err.pos_m, err.vel_mps, err.att_rad);
+    std::printf(
+        "[%s, %s input] after 600 s: position %.3e m, velocity %.3e m/s, attitude %.3e rad\n", name,
+        rates ? "rate" : "increment", err.pos_m, err.vel_mps, err.att_rad);
     EXPECT_LT(err.pos_m, 0.01) << name;
     EXPECT_LT(err.vel_mps, 1e-4) << name;
     EXPECT_LT(err.att_rad, 1e-7) << name;
@@ -50,9 +52,21 @@ void check(const char* name, const sim::KinematicsFn& kin) {
 
 }  // namespace
 
-TEST(Strapdown, Stationary) { check("stationary", sim::stationary(0.3)); }
-TEST(Strapdown, ConstantVelocityAlongMeridian) { check("meridian", sim::constant_velocity(20.0, 0.0)); }
-TEST(Strapdown, ConstantVelocityAlongParallel) { check("parallel", sim::constant_velocity(20.0, M_PI / 2)); }
-TEST(Strapdown, ConstantRateTurn) { check("turn", sim::constant_turn(10.0, 3.0 * units::kDegToRad)); }
-TEST(Strapdown, Climbing) { check("climb", sim::climb(15.0, 1.0, 0.7)); }
-TEST(Strapdown, Weaving) { check("weaving", sim::weaving(12.0)); }
+TEST(Strapdown, Stationary) {
+  check("stationary", sim::stationary(0.3));
+}
+TEST(Strapdown, ConstantVelocityAlongMeridian) {
+  check("meridian", sim::constant_velocity(20.0, 0.0));
+}
+TEST(Strapdown, ConstantVelocityAlongParallel) {
+  check("parallel", sim::constant_velocity(20.0, M_PI / 2));
+}
+TEST(Strapdown, ConstantRateTurn) {
+  check("turn", sim::constant_turn(10.0, 3.0 * units::kDegToRad));
+}
+TEST(Strapdown, Climbing) {
+  check("climb", sim::climb(15.0, 1.0, 0.7));
+}
+TEST(Strapdown, Weaving) {
+  check("weaving", sim::weaving(12.0));
+}

@@ -1,5 +1,6 @@
-// Outputs are written to a temporary name and renamed, so a run killed while writing leaves the previous
-// file whole. Tested with a real kill: a child process writes a large file and is killed mid-write.
+// Outputs are written to a temporary name and renamed, so a run killed while writing leaves the
+// previous file whole. Tested with a real kill: a child process writes a large file and is killed
+// mid-write.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -20,7 +21,8 @@ TEST(AtomicFile, ReplacesContentAndLeavesNoTemporary) {
   io::write_file_atomic(d.path() / "a" / "x.txt", "two");
   EXPECT_EQ(io::read_file(d.path() / "a" / "x.txt"), "two");
   int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(d.path() / "a")) n += e.is_regular_file();
+  for (const auto& e : std::filesystem::directory_iterator(d.path() / "a"))
+    n += e.is_regular_file();
   EXPECT_EQ(n, 1);
 }
 

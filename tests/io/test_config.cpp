@@ -29,7 +29,7 @@ output: {dir: out/x}
   EXPECT_NEAR(c.run.ekf.initial.att_rad.x(), 2.0 * units::kDegToRad, 1e-15);
   ASSERT_EQ(c.run.outages.list.size(), 2u);
   EXPECT_TRUE(c.run.outages.in_outage(110.0));
-  EXPECT_TRUE(c.run.outages.in_outage(165.0));   // periodic: 150..170
+  EXPECT_TRUE(c.run.outages.in_outage(165.0));  // periodic: 150..170
   EXPECT_FALSE(c.run.outages.in_outage(175.0));
   EXPECT_FALSE(c.study.enabled);
   EXPECT_EQ(c.study.per_length, 12);
@@ -39,7 +39,8 @@ output: {dir: out/x}
 TEST(ConfigBadInput, UnknownKeyNamesLineAndAllowedKeys) {
   expect_input_error([] { io::parse_run_config("imu:\n  arw_deg_per_sqrt_h: 0.2\n", "c.yaml"); },
                      {"c.yaml:2", "imu.arw_deg_per_sqrt_h", "unknown key", "arw_deg_sqrt_h"});
-  expect_input_error([] { io::parse_run_config("imus: {}\n", "c.yaml"); }, {"c.yaml:1", "imus", "unknown key"});
+  expect_input_error([] { io::parse_run_config("imus: {}\n", "c.yaml"); },
+                     {"c.yaml:1", "imus", "unknown key"});
 }
 
 TEST(ConfigBadInput, WrongTypesAndRanges) {
@@ -49,26 +50,33 @@ TEST(ConfigBadInput, WrongTypesAndRanges) {
                      {"c.yaml:1", "imu.gyro_bias_deg_h", "positive"});
   expect_input_error([] { io::parse_run_config("data: {gnss_sigma_m: [1, 2]}\n", "c.yaml"); },
                      {"data.gnss_sigma_m", "three numbers"});
-  expect_input_error([] { io::parse_run_config("data: {format: rinex}\n", "c.yaml"); }, {"data.format", "'rinex'"});
+  expect_input_error([] { io::parse_run_config("data: {format: rinex}\n", "c.yaml"); },
+                     {"data.format", "'rinex'"});
   expect_input_error([] { io::parse_run_config("study: {enabled: maybe}\n", "c.yaml"); },
                      {"study.enabled", "true or false"});
   expect_input_error([] { io::parse_run_config("outages: {list: [[10]]}\n", "c.yaml"); },
                      {"outages.list", "[start_s, length_s]"});
-  expect_input_error([] { io::parse_run_config("outages: {periodic: {period_s: 10, length_s: 20}}\n", "c.yaml"); },
-                     {"outages.periodic.length_s", "shorter"});
-  expect_input_error([] { io::parse_run_config("imu: {arw_deg_sqrt_h: .nan}\n", "c.yaml"); }, {"finite"});
+  expect_input_error(
+      [] { io::parse_run_config("outages: {periodic: {period_s: 10, length_s: 20}}\n", "c.yaml"); },
+      {"outages.periodic.length_s", "shorter"});
+  expect_input_error([] { io::parse_run_config("imu: {arw_deg_sqrt_h: .nan}\n", "c.yaml"); },
+                     {"finite"});
 }
 
 TEST(ConfigBadInput, SyntaxErrorAndMissingFile) {
-  expect_input_error([] { io::parse_run_config("imu: {arw: [1, 2\n", "c.yaml"); }, {"c.yaml:", "YAML syntax error"});
-  expect_input_error([] { io::load_run_config("/nonexistent/c.yaml"); }, {"/nonexistent/c.yaml", "no such file"});
+  expect_input_error([] { io::parse_run_config("imu: {arw: [1, 2\n", "c.yaml"); },
+                     {"c.yaml:", "YAML syntax error"});
+  expect_input_error([] { io::load_run_config("/nonexistent/c.yaml"); },
+                     {"/nonexistent/c.yaml", "no such file"});
 }
 
 TEST(ConfigBadInput, OutageOption) {
   EXPECT_EQ(io::parse_outage_list("100:30,250:10", "--outages").size(), 2u);
-  expect_input_error([] { io::parse_outage_list("100-30", "--outages"); }, {"--outages", "'100-30'"});
+  expect_input_error([] { io::parse_outage_list("100-30", "--outages"); },
+                     {"--outages", "'100-30'"});
   expect_input_error([] { io::parse_outage_list("100:-3", "--outages"); }, {"--outages"});
-  expect_input_error([] { io::parse_outage_list("x:3", "--outages"); }, {"--outages", "not a number"});
+  expect_input_error([] { io::parse_outage_list("x:3", "--outages"); },
+                     {"--outages", "not a number"});
 }
 
 TEST(Config, ShippedConfigsLoad) {

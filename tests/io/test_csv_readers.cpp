@@ -12,7 +12,8 @@ TEST(DkfCsv, WriteThenReadRoundTrips) {
   Dataset ds;
   ds.name = "roundtrip";
   for (int i = 0; i < 5; ++i) {
-    ds.imu.push_back({0.01 * i, ImuSample::Kind::kIncrement, Vector3d(1e-4, -2e-4, 3e-4) * i, Vector3d(0.01, 0, -0.098)});
+    ds.imu.push_back({0.01 * i, ImuSample::Kind::kIncrement, Vector3d(1e-4, -2e-4, 3e-4) * i,
+                      Vector3d(0.01, 0, -0.098)});
     GnssFix f;
     f.t_s = 0.01 * i;
     f.lat_rad = 0.85 + 1e-7 * i;
@@ -54,7 +55,9 @@ TEST(DkfCsvBadInput, EachClassNamesFileAndLine) {
   expect_input_error([&] { io::read_gnss_csv(p); }, {"g4.csv:2", "'east' is not a number"});
   p = d.write("i1.csv", "t_s,a,b\n0,1,2\n");
   expect_input_error([&] { io::read_imu_csv(p); }, {"i1.csv", "neither rates"});
-  p = d.write("i2.csv", "t_s,wx_radps,wy_radps,wz_radps,ax_mps2,ay_mps2,az_mps2\n0,0,0,100,0,0,-9.8\n");
+  p = d.write("i2.csv",
+              "t_s,wx_radps,wy_radps,wz_radps,ax_mps2,ay_mps2,az_mps2\n0,0,0,100,0,0,-9.8\n");
   expect_input_error([&] { io::read_imu_csv(p); }, {"i2.csv:2", "implausible"});
-  expect_input_error([&] { io::read_dataset_csv(d.path() / "nothing"); }, {"nothing", "no such folder"});
+  expect_input_error([&] { io::read_dataset_csv(d.path() / "nothing"); },
+                     {"nothing", "no such folder"});
 }

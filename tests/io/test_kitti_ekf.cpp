@@ -1,7 +1,7 @@
-// The EKF on the embedded KITTI drive 2011_10_03_drive_0034 with the shipped configurations, against the
-// outage errors of a public GNSS/INS EKF (KF-GINS) on the same drive and stream, quoted in
-// data/kitti/extract_100hz/NOTES-consistency.md (medians, m). The configurations were chosen on other
-// drives (docs/tuning/), so this is a held-out comparison, not a fit.
+// The EKF on the embedded KITTI drive 2011_10_03_drive_0034 with the shipped configurations,
+// against the outage errors of a public GNSS/INS EKF (KF-GINS) on the same drive and stream, quoted
+// in data/kitti/extract_100hz/NOTES-consistency.md (medians, m). The configurations were chosen on
+// other drives (docs/tuning/), so this is a held-out comparison, not a fit.
 #include <gtest/gtest.h>
 
 #include "eval/ekf_job.hpp"
@@ -16,13 +16,14 @@ void check(const std::string& config, const std::vector<double>& kf_gins_median)
   io::RunConfig cfg = io::load_run_config(root + "/" + config);
   cfg.data.path = root + "/" + cfg.data.path.string();
   const Dataset ds = io::load_dataset(cfg.data);
-  const eval::StudyPlan plan{true, cfg.study.lengths_s, cfg.study.per_length, cfg.study.first_start_s};
+  const eval::StudyPlan plan{true, cfg.study.lengths_s, cfg.study.per_length,
+                             cfg.study.first_start_s};
   const auto res = eval::run_ekf_job(ds, cfg.run, plan);
   ASSERT_EQ(res.study_summary.size(), kf_gins_median.size());
   for (std::size_t i = 0; i < kf_gins_median.size(); ++i) {
     const auto& s = res.study_summary[i];
-    std::printf("%s: %.0f s outages (%zu): median %.2f m (KF-GINS %.2f), p95 %.2f m\n", config.c_str(), s.length_s,
-                s.count, s.median_m, kf_gins_median[i], s.p95_m);
+    std::printf("%s: %.0f s outages (%zu): median %.2f m (KF-GINS %.2f), p95 %.2f m\n",
+                config.c_str(), s.length_s, s.count, s.median_m, kf_gins_median[i], s.p95_m);
     EXPECT_GE(s.count, 10u);
     EXPECT_LT(s.median_m, kf_gins_median[i]) << s.length_s << " s";
   }
@@ -55,15 +56,19 @@ TEST(KittiEkf, InnovationGateRejectsA50mJumpInjectedIntoRealData) {
   EXPECT_EQ(jumped.stats.gnss_rejected, clean.stats.gnss_rejected + 1);
   double worst = 0.0;
   for (std::size_t i = 0; i < clean.records.size(); ++i)
-    worst = std::max(worst, eval::position_error_ned(jumped.records[i].nav, clean.records[i].nav).norm());
-  std::printf("50 m jump at t = %.1f s: %zu fixes rejected (clean run: %zu); largest deviation from the clean run %.3f m\n",
-              ds.gnss[k].t_s, jumped.stats.gnss_rejected, clean.stats.gnss_rejected, worst);
+    worst = std::max(worst,
+                     eval::position_error_ned(jumped.records[i].nav, clean.records[i].nav).norm());
+  std::printf(
+      "50 m jump at t = %.1f s: %zu fixes rejected (clean run: %zu); largest deviation from the "
+      "clean run %.3f m\n",
+      ds.gnss[k].t_s, jumped.stats.gnss_rejected, clean.stats.gnss_rejected, worst);
   EXPECT_LT(worst, 0.05);
   // Without the gate the same jump does pull the solution.
   cfg.run.ekf.innovation_gate_chi2 = 0.0;
   const auto ungated = eval::run_ekf_job(ds, cfg.run, no_study);
   double pulled = 0.0;
   for (std::size_t i = 0; i < clean.records.size(); ++i)
-    pulled = std::max(pulled, eval::position_error_ned(ungated.records[i].nav, clean.records[i].nav).norm());
+    pulled = std::max(
+        pulled, eval::position_error_ned(ungated.records[i].nav, clean.records[i].nav).norm());
   EXPECT_GT(pulled, 1.0);
 }

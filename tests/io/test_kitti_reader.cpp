@@ -12,7 +12,8 @@ using dkf::test::TempDir;
 
 namespace {
 
-const std::string kDrive = dkf::test::source_dir() + "/data/kitti/raw_sync/2011_10_03_drive_0034_oxts";
+const std::string kDrive =
+    dkf::test::source_dir() + "/data/kitti/raw_sync/2011_10_03_drive_0034_oxts";
 
 /// A copy of the first n frames of drive 0034 into a temporary oxts folder.
 void copy_frames(const TempDir& d, int n) {
@@ -59,9 +60,11 @@ TEST(KittiOxts, AttitudeConversionMatchesAHandWorkedCase) {
   EXPECT_NEAR((C * Vector3d::UnitY() - Vector3d(-1, 0, 0)).norm(), 0.0, 1e-15);
   EXPECT_NEAR((C * Vector3d::UnitZ() - Vector3d(0, 0, 1)).norm(), 0.0, 1e-15);
   // KITTI pitch positive = front down is NED pitch negative (nose down).
-  EXPECT_NEAR(euler_from_dcm(io::kitti_attitude_to_q_bn(0, 0.1, 0).toRotationMatrix()).y(), -0.1, 1e-12);
+  EXPECT_NEAR(euler_from_dcm(io::kitti_attitude_to_q_bn(0, 0.1, 0).toRotationMatrix()).y(), -0.1,
+              1e-12);
   // KITTI roll positive = left side up is NED roll positive (right wing down).
-  EXPECT_NEAR(euler_from_dcm(io::kitti_attitude_to_q_bn(0.1, 0, 0).toRotationMatrix()).x(), 0.1, 1e-12);
+  EXPECT_NEAR(euler_from_dcm(io::kitti_attitude_to_q_bn(0.1, 0, 0).toRotationMatrix()).x(), 0.1,
+              1e-12);
 }
 
 TEST(KittiOxts, WindowsLineEndingsAreAccepted) {
@@ -79,13 +82,15 @@ TEST(KittiOxts, WindowsLineEndingsAreAccepted) {
 }
 
 TEST(KittiOxtsBadInput, MissingFolder) {
-  expect_input_error([] { io::read_kitti_oxts("/nonexistent/drive", {}); }, {"/nonexistent/drive", "no such folder"});
+  expect_input_error([] { io::read_kitti_oxts("/nonexistent/drive", {}); },
+                     {"/nonexistent/drive", "no such folder"});
 }
 
 TEST(KittiOxtsBadInput, FolderWithoutOxtsLayout) {
   TempDir d;
   d.write("readme.txt", "x");
-  expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); }, {d.path().string(), "not a KITTI oxts folder"});
+  expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); },
+                     {d.path().string(), "not a KITTI oxts folder"});
 }
 
 TEST(KittiOxtsBadInput, EmptyTimestamps) {
@@ -98,7 +103,8 @@ TEST(KittiOxtsBadInput, EmptyTimestamps) {
 TEST(KittiOxtsBadInput, MalformedTimestampNamesLine) {
   TempDir d;
   copy_frames(d, 3);
-  d.write("oxts/timestamps.txt", "2011-10-03 13:55:41.717862376\n2011-10-03 13:5x:41.817892176\n2011-10-03 13:55:41.9\n");
+  d.write("oxts/timestamps.txt",
+          "2011-10-03 13:55:41.717862376\n2011-10-03 13:5x:41.817892176\n2011-10-03 13:55:41.9\n");
   expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); }, {"timestamps.txt:2", "minute"});
 }
 
@@ -108,7 +114,8 @@ TEST(KittiOxtsBadInput, WrongNumberOfValuesNamesFileAndCount) {
   std::string f1 = io::read_file(d.path() / "oxts/data/0000000001.txt");
   f1 = f1.substr(0, f1.rfind(' '));  // truncated line: 29 values
   d.write("oxts/data/0000000001.txt", f1);
-  expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); }, {"0000000001.txt:1", "expected 30 values, found 29"});
+  expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); },
+                     {"0000000001.txt:1", "expected 30 values, found 29"});
 }
 
 TEST(KittiOxtsBadInput, NonNumericNaNAndInf) {
@@ -118,7 +125,8 @@ TEST(KittiOxtsBadInput, NonNumericNaNAndInf) {
     std::string f = io::read_file(d.path() / "oxts/data/0000000001.txt");
     f.replace(0, f.find(' '), bad);
     d.write("oxts/data/0000000001.txt", f);
-    expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); }, {"0000000001.txt:1", "column '#1'"});
+    expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); },
+                       {"0000000001.txt:1", "column '#1'"});
   }
 }
 
@@ -128,7 +136,8 @@ TEST(KittiOxtsBadInput, LatitudeOutOfRange) {
   std::string f = io::read_file(d.path() / "oxts/data/0000000001.txt");
   f.replace(0, f.find(' '), "95.0");
   d.write("oxts/data/0000000001.txt", f);
-  expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); }, {"0000000001.txt:1", "latitude 95"});
+  expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); },
+                     {"0000000001.txt:1", "latitude 95"});
 }
 
 TEST(KittiOxtsBadInput, NegativePosAccuracy) {
@@ -137,9 +146,11 @@ TEST(KittiOxtsBadInput, NegativePosAccuracy) {
   std::string f = io::read_file(d.path() / "oxts/data/0000000001.txt");
   auto fields = io::split_fields(f, ' ');
   std::string out;
-  for (std::size_t i = 0; i < fields.size(); ++i) out += (i ? " " : "") + (i == 23 ? std::string("-0.2") : std::string(fields[i]));
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    out += (i ? " " : "") + (i == 23 ? std::string("-0.2") : std::string(fields[i]));
   d.write("oxts/data/0000000001.txt", out + "\n");
-  expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); }, {"0000000001.txt:1", "pos_accuracy"});
+  expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); },
+                     {"0000000001.txt:1", "pos_accuracy"});
 }
 
 TEST(KittiOxtsBadInput, MissingAndSurplusDataFiles) {
@@ -153,34 +164,42 @@ TEST(KittiOxtsBadInput, MissingAndSurplusDataFiles) {
     TempDir d;
     copy_frames(d, 3);
     d.write("oxts/data/0000000003.txt", io::read_file(d.path() / "oxts/data/0000000002.txt"));
-    expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); }, {"more data files than the 3 lines"});
+    expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); },
+                       {"more data files than the 3 lines"});
   }
 }
 
 TEST(KittiOxtsBadInput, TimestampGoingBackwards) {
   TempDir d;
   copy_frames(d, 3);
-  d.write("oxts/timestamps.txt", "2011-10-03 13:55:41.717862376\n2011-10-03 13:55:41.817892176\n2011-10-03 13:55:41.8\n");
+  d.write("oxts/timestamps.txt",
+          "2011-10-03 13:55:41.717862376\n2011-10-03 13:55:41.817892176\n2011-10-03 13:55:41.8\n");
   expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); }, {"timestamps.txt:3", "not after"});
 }
 
 TEST(KittiCsv, ReadsThe100HzStreamAndKeepsItsGlitchesForTheScreen) {
-  const Dataset ds = io::read_kitti_csv(dkf::test::source_dir() + "/data/kitti/extract_100hz/2011_10_03_drive_0034_extract.csv", {});
+  const Dataset ds = io::read_kitti_csv(
+      dkf::test::source_dir() + "/data/kitti/extract_100hz/2011_10_03_drive_0034_extract.csv", {});
   EXPECT_EQ(ds.imu.size(), 47945u);  // every row, duplicates and backward steps included
   // Reference and GNSS are strictly increasing (out-of-order duplicates skipped there).
-  for (std::size_t i = 1; i < ds.reference.size(); ++i) ASSERT_GT(ds.reference[i].t_s, ds.reference[i - 1].t_s);
+  for (std::size_t i = 1; i < ds.reference.size(); ++i)
+    ASSERT_GT(ds.reference[i].t_s, ds.reference[i - 1].t_s);
   // About 10 Hz GNSS over 484 s.
   EXPECT_NEAR(static_cast<double>(ds.gnss.size()), 4840.0, 60.0);
 }
 
 TEST(KittiCsvBadInput, MissingColumnWrongFieldCountAndEmpty) {
   TempDir d;
-  const std::string header = "t_s,time_of_day_s,wx,wy,wz,ax,ay,az,lat_deg,lon_deg,alt_m,roll,pitch,yaw,ve,vn,vu\n";
+  const std::string header =
+      "t_s,time_of_day_s,wx,wy,wz,ax,ay,az,lat_deg,lon_deg,alt_m,roll,pitch,yaw,ve,vn,vu\n";
   const std::string row = "0,50141.28,0,0,0,0,0,9.8,48.98,8.46,120,0,0,0,0,0,0\n";
   auto p = d.write("a.csv", "t_s,wx\n0,1\n");
-  expect_input_error([&] { io::read_kitti_csv(p, {}); }, {"a.csv", "missing column 'time_of_day_s'"});
-  p = d.write("b.csv", "# comment\n" + header + row + "0.01,50141.29,0,0,0,0,0,9.8,48.98,8.46,120,0,0,0,0,0\n");
-  expect_input_error([&] { io::read_kitti_csv(p, {}); }, {"b.csv:4", "expected 17 values, found 16"});
+  expect_input_error([&] { io::read_kitti_csv(p, {}); },
+                     {"a.csv", "missing column 'time_of_day_s'"});
+  p = d.write("b.csv", "# comment\n" + header + row +
+                           "0.01,50141.29,0,0,0,0,0,9.8,48.98,8.46,120,0,0,0,0,0\n");
+  expect_input_error([&] { io::read_kitti_csv(p, {}); },
+                     {"b.csv:4", "expected 17 values, found 16"});
   p = d.write("c.csv", "");
   expect_input_error([&] { io::read_kitti_csv(p, {}); }, {"c.csv", "empty file"});
   p = d.write("d.csv", header);
@@ -189,5 +208,6 @@ TEST(KittiCsvBadInput, MissingColumnWrongFieldCountAndEmpty) {
   expect_input_error([&] { io::read_kitti_csv(p, {}); }, {"e.csv:2", "latitude -91"});
   p = d.write("f.csv", header + "0,50141.28,0,0,0,0,0,9.8,48.98,8.46,120,0,0,0,0,inf,0\n");
   expect_input_error([&] { io::read_kitti_csv(p, {}); }, {"f.csv:2", "not"});
-  expect_input_error([&] { io::read_kitti_csv(d.path() / "none.csv", {}); }, {"none.csv", "no such file"});
+  expect_input_error([&] { io::read_kitti_csv(d.path() / "none.csv", {}); },
+                     {"none.csv", "no such file"});
 }

@@ -24,8 +24,8 @@ TEST(ResultsWriter, WritesEveryFileWithOutagesAsSeparateGisFeatures) {
   io::RunDescription desc;
   desc.dataset = "a & b <drive>";
   io::write_results(d.path(), r, desc);
-  for (const char* f : {"solution.csv", "biases.csv", "errors.csv", "summary.json", "summary.md", "solution.geojson",
-                        "solution.kml"})
+  for (const char* f : {"solution.csv", "biases.csv", "errors.csv", "summary.json", "summary.md",
+                        "solution.geojson", "solution.kml"})
     EXPECT_TRUE(std::filesystem::exists(d.path() / f)) << f;
   const auto gj = nlohmann::json::parse(io::read_file(d.path() / "solution.geojson"));
   ASSERT_EQ(gj["features"].size(), 3u);
@@ -36,7 +36,9 @@ TEST(ResultsWriter, WritesEveryFileWithOutagesAsSeparateGisFeatures) {
   EXPECT_NE(kml.find("a &amp; b &lt;drive&gt;"), std::string::npos);
   EXPECT_EQ(kml.find("a & b"), std::string::npos);
   std::size_t n = 0;
-  for (std::size_t p = kml.find("<Placemark>"); p != std::string::npos; p = kml.find("<Placemark>", p + 1)) ++n;
+  for (std::size_t p = kml.find("<Placemark>"); p != std::string::npos;
+       p = kml.find("<Placemark>", p + 1))
+    ++n;
   EXPECT_EQ(n, 3u);
   // solution.csv header names each column with its unit.
   const std::string sol = io::read_file(d.path() / "solution.csv");

@@ -15,7 +15,8 @@ class TempDir {
  public:
   TempDir() {
     std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / ("dkf_test_" + std::to_string(rd()) + std::to_string(rd()));
+    path_ = std::filesystem::temp_directory_path() /
+            ("dkf_test_" + std::to_string(rd()) + std::to_string(rd()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
@@ -42,10 +43,13 @@ void expect_input_error(F&& f, std::initializer_list<std::string> fragments) {
     ADD_FAILURE() << "expected an InputError";
   } catch (const InputError& e) {
     const std::string msg = e.what();
-    for (const auto& frag : fragments) EXPECT_NE(msg.find(frag), std::string::npos) << "message: " << msg << "\nmissing: " << frag;
+    for (const auto& frag : fragments)
+      EXPECT_NE(msg.find(frag), std::string::npos) << "message: " << msg << "\nmissing: " << frag;
   }
 }
 
-inline std::string source_dir() { return DKF_SOURCE_DIR; }
+inline std::string source_dir() {
+  return DKF_SOURCE_DIR;
+}
 
 }  // namespace dkf::test

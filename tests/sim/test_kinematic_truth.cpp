@@ -24,8 +24,11 @@ TEST(KinematicTruth, TurnHasConstantBodyRateAndCentripetalForce) {
   EXPECT_NEAR(f.y(), v * r, 2e-3);  // centripetal (right in FRD for a right turn) plus Coriolis
   EXPECT_NEAR(run.rates[500].gyro_b.z(), r, 1e-4);
   // The truth position moves along a circle: after a full revolution it is back near the start.
-  const auto full = sim::generate_truth(sim::constant_turn(v, r), 0.8, 0.1, 50.0, 2 * M_PI / r, 100.0);
+  const auto full =
+      sim::generate_truth(sim::constant_turn(v, r), 0.8, 0.1, 50.0, 2 * M_PI / r, 100.0);
   const auto& a = full.truth.front();
   const auto& b = full.truth.back();
-  EXPECT_LT(geodesy::ned_offset_exact(a.lat_rad, a.lon_rad, a.h_m, b.lat_rad, b.lon_rad, b.h_m).norm(), 0.2);
+  EXPECT_LT(
+      geodesy::ned_offset_exact(a.lat_rad, a.lon_rad, a.h_m, b.lat_rad, b.lon_rad, b.h_m).norm(),
+      0.2);
 }

@@ -124,8 +124,8 @@ TEST(MotionProfile, RejectsSegmentsThatCannotBeDriven) {
 // climbs).
 //
 // With the second-order rotation term dtheta x (dtheta x dv) / 6 in the velocity update
-// (src/ins/strapdown.cpp) the increment input comes back to micrometres; the rate input is limited by
-// the trapezoidal integration of sampled rates (O(dt^2)), so it gets the 1 cm.
+// (src/ins/strapdown.cpp) the increment input comes back to micrometres; the rate input is limited
+// by the trapezoidal integration of sampled rates (O(dt^2)), so it gets the 1 cm.
 TEST(Simulator, MechanizationReturnsToTruthOnCityDrive) {
   for (double rate_hz : {100.0, 400.0}) {
     const sim::TruthRun tr = sim::generate_profile_truth(sim::city_drive(), rate_hz, 600.0);
