@@ -13,6 +13,10 @@ struct Dataset {
   std::vector<ImuSample> imu;       ///< in file order (may hold gaps, duplicates, backward steps)
   std::vector<GnssFix> gnss;        ///< antenna fixes, in time order
   std::vector<NavState> reference;  ///< reference solution (truth), in time order; may be empty
+  /// What the reference holds: an RTK track (RTKLIB .pos) has positions and perhaps velocities but
+  /// no attitude; its NavState::q_bn / v_n are then identity / zero and must not be compared.
+  bool reference_has_velocity = true;
+  bool reference_has_attitude = true;
   /// Time of the first record in the source's own clock (e.g. seconds of day); the t_s above start
   /// at 0.
   double t0_source_s = 0.0;
