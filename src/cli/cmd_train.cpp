@@ -49,6 +49,7 @@ void run(const Args& a) {
     const dkf::Dataset ds = dkf::io::load_dataset(dc);
     dkf::filter::RunOptions opt = cfg.run;
     opt.outages = {};
+    opt.record_smoother_nodes = v->features.targets_from == dkf::deep::TargetSource::kSmoother;
     dkf::filter::TimeReport rep;
     dkf::filter::FilterRunner r = dkf::eval::make_runner(ds, opt, rep);
     std::vector<dkf::filter::EpochRecord> recs;
@@ -56,8 +57,9 @@ void run(const Args& a) {
     const double t0 = recs.front().t_s;
     const double t1 = a.until_s > 0.0 ? std::min(a.until_s, recs.back().t_s) : recs.back().t_s;
     const double tv = t1 - deep.split.validation_fraction * (t1 - t0);
-    dkf::deep::append_series(train, dkf::deep::posterior_series(recs, t0, tv));
-    dkf::deep::append_series(val, dkf::deep::posterior_series(recs, tv, t1));
+    const auto& nodes = r.smoother_nodes();
+    dkf::deep::append_series(train, dkf::deep::training_series(recs, nodes, v->features, t0, tv));
+    dkf::deep::append_series(val, dkf::deep::training_series(recs, nodes, v->features, tv, t1));
     fmt::print("dkf train: {}: training on {:.1f}..{:.1f} s, validating on {:.1f}..{:.1f} s\n",
                ds.name, t0, tv, tv, t1);
     names +=
@@ -91,7 +93,10 @@ void run(const Args& a) {
     throw dkf::InputError("--resume needs --checkpoint");
   }
   auto out = dkf::deep::train_model(train, val, v->features, mo, hooks);
-  out.model->metadata["training_data"] = names + " (EKF posteriors)";
+  out.model->metadata["training_data"] =
+      names + (v->features.targets_from == dkf::deep::TargetSource::kSmoother
+                   ? " (EKF posteriors; targets from the RTS smoother)"
+                   : " (EKF posteriors)");
   out.model->metadata["variant"] = v->name;
   dkf::io::write_model_file(a.model, *out.model);
   fmt::print("dkf train: {} windows, {:.1f} s, best validation loss {:.4g}; model written to {}\n",

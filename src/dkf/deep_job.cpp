@@ -1,5 +1,6 @@
 #include "dkf/deep_job.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "dkf/learned_step.hpp"
@@ -85,18 +86,23 @@ DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
   opt.outages = filter::OutageSchedule{};
   const filter::FilterRunner base = eval::make_runner(ds, opt, rep);
 
-  // E step: the EKF with GNSS throughout gives the posteriors.
+  // E step: the EKF with GNSS throughout gives the posteriors (and, for smoothed targets, the
+  // update events the RTS smoother runs back over).
   std::vector<filter::EpochRecord> records;
+  std::vector<filter::SmootherNode> nodes;
   {
-    filter::FilterRunner r = base;
+    filter::RunOptions o = opt;
+    o.record_smoother_nodes = std::any_of(variants.begin(), variants.end(), [](const Variant& v) {
+      return v.features.targets_from == TargetSource::kSmoother;
+    });
+    filter::FilterRunner r = eval::make_runner(ds, o, rep);
     while (!r.done()) records.push_back(r.step());
+    nodes = r.smoother_nodes();
   }
   const double t0 = records.front().t_s, t1 = records.back().t_s;
   res.t_split_s = t0 + split.train_fraction * (t1 - t0);
   res.t_end_s = t1;
   const double t_val = res.t_split_s - split.validation_fraction * (res.t_split_s - t0);
-  const PosteriorSeries train = posterior_series(records, t0, t_val);
-  const PosteriorSeries val = posterior_series(records, t_val, res.t_split_s);
   const PosteriorSeries test = posterior_series(records, res.t_split_s, t1 + 1.0);
 
   const eval::ReferenceTrack ref(ds.reference);
@@ -108,9 +114,11 @@ DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
   for (const Variant& v : variants) {
     VariantResult vr;
     vr.variant = v;
-    vr.training = train_model(train, val, v.features, v.model, [&](const learn::EpochReport& e) {
-      if (progress) progress(v.name, e);
-    });
+    vr.training = train_model(training_series(records, nodes, v.features, t0, t_val),
+                              training_series(records, nodes, v.features, t_val, res.t_split_s),
+                              v.features, v.model, [&](const learn::EpochReport& e) {
+                                if (progress) progress(v.name, e);
+                              });
     vr.one_step = one_step_metrics(*vr.training.model, test, v.features, v.model.sequence_length);
     const auto study = [&](const std::shared_ptr<learn::SequenceModel<float>>& model) {
       filter::FilterRunner deep = base;
@@ -126,19 +134,21 @@ DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
       for (int k = 1; k <= split.em_iterations; ++k) {
         // E step: the posteriors of the drive filtered with the current model as the prior (GNSS
         // throughout).
-        filter::FilterRunner e = base;
+        filter::RunOptions oe = opt;
+        oe.record_smoother_nodes = v.features.targets_from == TargetSource::kSmoother;
+        filter::FilterRunner e = eval::make_runner(ds, oe, rep);
         e.set_modelling_step(
             std::make_unique<LearnedStep>(model, v.features, v.model.sequence_length));
         e.set_model_prior_with_gnss(true);
         std::vector<filter::EpochRecord> rec_k;
         while (!e.done()) rec_k.push_back(e.step());
-        // M step: retrain on them.
-        const TrainOutcome t = train_model(posterior_series(rec_k, t0, t_val),
-                                           posterior_series(rec_k, t_val, res.t_split_s),
-                                           v.features, v.model, [&](const learn::EpochReport& ep) {
-                                             if (progress)
-                                               progress(v.name + " EM" + std::to_string(k), ep);
-                                           });
+        // M step: retrain on them (the injected priors are known inputs to the smoother).
+        const TrainOutcome t = train_model(
+            training_series(rec_k, e.smoother_nodes(), v.features, t0, t_val),
+            training_series(rec_k, e.smoother_nodes(), v.features, t_val, res.t_split_s),
+            v.features, v.model, [&](const learn::EpochReport& ep) {
+              if (progress) progress(v.name + " EM" + std::to_string(k), ep);
+            });
         model = t.model;
         EmIteration it;
         it.iteration = k;

@@ -58,6 +58,9 @@ filter::Vec15 to_error_state(const FeatureOptions& o, const Eigen::VectorXf& y,
   return x;
 }
 
+std::string to_string(TargetSource v) {
+  return v == TargetSource::kFilter ? "filter" : "smoother";
+}
 std::string to_string(Inputs v) {
   return v == Inputs::kErrors ? "errors" : "errors+imu";
 }

@@ -18,11 +18,16 @@ enum class Target { kAbsolute, kIncrement };
 /// Which error states are modelled (fed in and predicted): position; position and velocity;
 /// position, velocity and attitude; or all 15 (the biases' per-epoch corrections too).
 enum class Outputs { kPos3, kPosVel6, kNav9, kAll15 };
+/// Where the training targets come from: the forward filter's x+ (the paper), or the fixed-interval
+/// RTS smoother's estimate of the same error (filter/rts_smoother.hpp), which also uses the GNSS
+/// after each epoch. Inputs are always the filter's x+: that is what the model sees when deployed.
+enum class TargetSource { kFilter, kSmoother };
 
 struct FeatureOptions {
   Inputs inputs = Inputs::kErrors;
   Target target = Target::kAbsolute;
   Outputs outputs = Outputs::kNav9;
+  TargetSource targets_from = TargetSource::kFilter;
 
   int state_count() const {
     return outputs == Outputs::kPos3      ? 3
@@ -53,5 +58,6 @@ filter::Vec15 to_error_state(const FeatureOptions& o, const Eigen::VectorXf& y,
 std::string to_string(Inputs v);
 std::string to_string(Target v);
 std::string to_string(Outputs v);
+std::string to_string(TargetSource v);
 
 }  // namespace dkf::deep

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
+#include <unordered_map>
 
 #include "common/error.hpp"
 
@@ -32,10 +34,46 @@ PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records
   return s;
 }
 
+PosteriorSeries smoothed_series(const std::vector<filter::EpochRecord>& records,
+                                const std::vector<filter::SmootherNode>& nodes, double t_begin,
+                                double t_end, double max_step_s) {
+  PosteriorSeries s = posterior_series(records, t_begin, t_end, max_step_s);
+  std::size_t b = 0;
+  while (b < nodes.size() && nodes[b].t_s < t_begin) ++b;
+  std::size_t e = b;
+  while (e < nodes.size() && nodes[e].t_s < t_end) ++e;
+  const std::vector<filter::SmoothedError> sm = filter::smooth_closed_loop(nodes, b, e);
+  std::unordered_map<std::size_t, std::size_t> at;  // record index -> smoothed GNSS event
+  for (std::size_t k = b; k < e; ++k)
+    if (nodes[k].gnss) at[nodes[k].record_index] = k - b;
+  s.target_state.reserve(s.epochs.size());
+  for (const auto& r : s.epochs) {
+    const auto it = at.find(r.index);
+    if (it == at.end())
+      throw NumericalError("smoothed_series: no smoother event for the GNSS epoch at t = " +
+                           std::to_string(r.t_s) + " s (was record_smoother_nodes on?)");
+    s.target_state.push_back(sm[it->second].dx);
+  }
+  return s;
+}
+
+PosteriorSeries training_series(const std::vector<filter::EpochRecord>& records,
+                                const std::vector<filter::SmootherNode>& nodes,
+                                const FeatureOptions& f, double t_begin, double t_end) {
+  return f.targets_from == TargetSource::kSmoother ? smoothed_series(records, nodes, t_begin, t_end)
+                                                   : posterior_series(records, t_begin, t_end);
+}
+
 void append_series(PosteriorSeries& a, const PosteriorSeries& b) {
   const std::size_t off = a.epochs.size();
   if (off > 0 && !b.epochs.empty()) a.breaks.push_back(off);
   for (std::size_t br : b.breaks) a.breaks.push_back(off + br);
+  // Targets: keep one list for all epochs as soon as either part has its own.
+  if (!a.target_state.empty() || !b.target_state.empty()) {
+    if (a.target_state.empty())
+      for (std::size_t i = 0; i < off; ++i) a.target_state.push_back(a.epochs[i].dx_posterior);
+    for (std::size_t i = 0; i < b.epochs.size(); ++i) a.target_state.push_back(b.target(i));
+  }
   a.epochs.insert(a.epochs.end(), b.epochs.begin(), b.epochs.end());
 }
 
@@ -58,10 +96,11 @@ WindowSet make_windows(const PosteriorSeries& s, const FeatureOptions& f, int T)
   for (Eigen::Index n = 0; n < N; ++n) {
     const std::size_t i0 = starts[static_cast<std::size_t>(n)];
     for (int t = 0; t < T; ++t) {
-      const auto& now = s.epochs[i0 + static_cast<std::size_t>(t)];
-      const auto& next = s.epochs[i0 + static_cast<std::size_t>(t) + 1];
+      const std::size_t i = i0 + static_cast<std::size_t>(t);
+      const auto& now = s.epochs[i];
       w.inputs.data.col(n * T + t) = input_vector(f, now.dx_posterior, now);
-      w.targets.data.col(n * T + t) = target_vector(f, next.dx_posterior, now.dx_posterior);
+      // An increment target is relative to the input (the deployed model adds it to x+_now).
+      w.targets.data.col(n * T + t) = target_vector(f, s.target(i + 1), now.dx_posterior);
     }
   }
   return w;
@@ -92,6 +131,10 @@ FeatureOptions features_from_metadata(const learn::SequenceModel<float>& model,
               : out == "posvel6" ? Outputs::kPosVel6
               : out == "nav9"    ? Outputs::kNav9
                                  : Outputs::kAll15;
+  // Models written before the smoother existed were trained on the filter's x+.
+  const auto tf = model.metadata.find("dkf.targets_from");
+  f.targets_from = tf != model.metadata.end() && tf->second == "smoother" ? TargetSource::kSmoother
+                                                                          : TargetSource::kFilter;
   sequence_length = std::stoi(get("sequence_length"));
   if (model.spec().input_size != f.input_size() || model.spec().output_size != f.output_size())
     throw InputError("the model's sizes do not match its metadata (inputs " + in + ", outputs " +
@@ -136,6 +179,7 @@ TrainOutcome train_model(const PosteriorSeries& train, const PosteriorSeries& va
   out.model->metadata["dkf.inputs"] = to_string(f.inputs);
   out.model->metadata["dkf.target"] = to_string(f.target);
   out.model->metadata["dkf.outputs"] = to_string(f.outputs);
+  out.model->metadata["dkf.targets_from"] = to_string(f.targets_from);
   learn::Trainer<float> trainer(*out.model, topt);
   if (on_progress) trainer.on_progress = on_progress;
   if (hooks.on_epoch_end) trainer.on_epoch_end = hooks.on_epoch_end;

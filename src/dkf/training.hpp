@@ -8,6 +8,7 @@
 
 #include "dkf/features.hpp"
 #include "filter/epoch_record.hpp"
+#include "filter/rts_smoother.hpp"
 #include "learn/sequence_model.hpp"
 #include "learn/trainer.hpp"
 
@@ -20,12 +21,31 @@ struct PosteriorSeries {
   /// Indices where the series breaks (a data gap or an outage lies before epochs[i]): no window
   /// spans one.
   std::vector<std::size_t> breaks;
+  /// The training target's error state per epoch when it is not the filter's x+ (the RTS
+  /// smoother's); empty: epochs[i].dx_posterior.
+  std::vector<filter::Vec15> target_state;
+  const filter::Vec15& target(std::size_t i) const {
+    return target_state.empty() ? epochs[i].dx_posterior : target_state[i];
+  }
 };
 
 /// Picks the used-GNSS epochs of records with t in [t_begin, t_end); a step longer than max_step_s
 /// (0: 1.5 times the median GNSS interval) breaks the series.
 PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin,
                                  double t_end, double max_step_s = 0.0);
+
+/// posterior_series with the targets replaced by the RTS smoother's estimates, the events of
+/// [t_begin, t_end) smoothed as one interval of their own (nothing after t_end is used, so a
+/// training segment never sees its validation or test data). `nodes` from a run with
+/// RunOptions::record_smoother_nodes over the same records.
+PosteriorSeries smoothed_series(const std::vector<filter::EpochRecord>& records,
+                                const std::vector<filter::SmootherNode>& nodes, double t_begin,
+                                double t_end, double max_step_s = 0.0);
+
+/// The series a variant trains on: filtered or smoothed targets as its features ask.
+PosteriorSeries training_series(const std::vector<filter::EpochRecord>& records,
+                                const std::vector<filter::SmootherNode>& nodes,
+                                const FeatureOptions& f, double t_begin, double t_end);
 
 /// Appends b to a with a break between them (windows never span two drives).
 void append_series(PosteriorSeries& a, const PosteriorSeries& b);

@@ -32,6 +32,7 @@ void Ekf::predict(const ImuIncrement& raw) {
   const DiscreteModel d = discretize(F, opt_.imu, raw.dt_s);
   ins_.propagate(inc);
   dx_ = d.Phi * dx_;
+  if (track_transition_) Phi_acc_ = d.Phi * Phi_acc_;
   propagate_covariance(P_, d);  // Eq. 14
 }
 

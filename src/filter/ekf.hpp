@@ -80,6 +80,18 @@ class Ekf {
   const Mat15& covariance() const { return P_; }
   void set_covariance(const Mat15& P) { P_ = P; }
   const EkfOptions& options() const { return opt_; }
+  /// Keep the product of the transition matrices since the last take_transition() (for the RTS
+  /// smoother; off by default: one 15x15 product per IMU epoch).
+  void set_track_transition(bool on) {
+    track_transition_ = on;
+    Phi_acc_.setIdentity();
+  }
+  /// The error-state transition since the previous call (identity when not tracking); restarts it.
+  Mat15 take_transition() {
+    const Mat15 Phi = Phi_acc_;
+    Phi_acc_.setIdentity();
+    return Phi;
+  }
   /// Last bias-corrected specific force and angular rate (body, m/s^2 and rad/s).
   const Eigen::Vector3d& last_f_b() const { return f_b_; }
   const Eigen::Vector3d& last_omega_b() const { return omega_b_; }
@@ -96,6 +108,8 @@ class Ekf {
   ImuBias bias_;
   Vec15 dx_ = Vec15::Zero();
   Mat15 P_ = Mat15::Zero();
+  bool track_transition_ = false;
+  Mat15 Phi_acc_ = Mat15::Identity();
   Eigen::Vector3d f_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_b_ = Eigen::Vector3d::Zero();
 };

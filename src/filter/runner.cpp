@@ -14,6 +14,7 @@ FilterRunner::FilterRunner(std::shared_ptr<const std::vector<ImuSample>> imu,
                            const NavState& initial, const RunOptions& options)
     : imu_(std::move(imu)), gnss_(std::move(gnss)), opt_(options), ekf_(initial, options.ekf) {
   if (imu_->size() < 2) throw InputError("the data set has fewer than two IMU records");
+  ekf_.set_track_transition(opt_.record_smoother_nodes);
 }
 
 FilterRunner::FilterRunner(const FilterRunner& o)
@@ -26,7 +27,9 @@ FilterRunner::FilterRunner(const FilterRunner& o)
       k_(o.k_),
       j_(o.j_),
       rec_(o.rec_),
-      stats_(o.stats_) {}
+      stats_(o.stats_),
+      nodes_(o.nodes_),
+      pending_(o.pending_) {}
 
 FilterRunner& FilterRunner::operator=(const FilterRunner& o) {
   if (this != &o) {
@@ -91,6 +94,23 @@ void FilterRunner::check_health() const {
                     rec_.index, rec_.t_s, std::sqrt(std::abs(P(0, 0)))));
 }
 
+void FilterRunner::begin_node() {
+  if (!opt_.record_smoother_nodes) return;
+  pending_.record_index = k_ - 1;
+  pending_.t_s = rec_.t_s;
+  pending_.P_prior = ekf_.covariance();
+  pending_.dx_prior = ekf_.error_state();
+}
+
+void FilterRunner::end_node(bool gnss) {
+  if (!opt_.record_smoother_nodes) return;
+  pending_.gnss = gnss;
+  pending_.Phi_from_prev = ekf_.take_transition();
+  pending_.P_post = ekf_.covariance();
+  pending_.dx_post = ekf_.error_state();
+  nodes_.push_back(pending_);
+}
+
 const EpochRecord& FilterRunner::step() {
   const ImuSample& s = (*imu_)[k_];
   rec_ = EpochRecord{};
@@ -113,7 +133,9 @@ const EpochRecord& FilterRunner::step() {
   ++stats_.epochs;
   if (opt_.nhc_sigma_mps > 0.0 && s.t_s - last_nhc_t_ >= opt_.nhc_interval_s - 1e-9) {
     last_nhc_t_ = s.t_s;
+    begin_node();
     ekf_.update_nonholonomic(opt_.nhc_sigma_mps, opt_.nhc_sigma_mps);
+    end_node(false);
     ekf_.feedback();
   }
 
@@ -141,11 +163,15 @@ const EpochRecord& FilterRunner::step() {
       ekf_.inflate(pred->variance);
       rec_.model_prior = true;
     }
+    // An injected model prior is a known input to the smoother: the node's prior is what the
+    // update started from.
+    begin_node();
     if (outage) {
       rec_.in_outage = true;
       ++stats_.gnss_hidden;
       if (pred) {
         rec_.dx_posterior = pred->dx;
+        end_node(false);
         ekf_.feedback();
       }
     } else {
@@ -157,8 +183,11 @@ const EpochRecord& FilterRunner::step() {
         ++stats_.gnss_used;
       else
         ++stats_.gnss_rejected;
-      if (opt_.gnss_velocity && fix.has_velocity()) ekf_.update_velocity(fix.v_n, fix.sigma_v_mps);
+      bool vel_used = false;
+      if (opt_.gnss_velocity && fix.has_velocity())
+        vel_used = ekf_.update_velocity(fix.v_n, fix.sigma_v_mps).accepted;
       rec_.dx_posterior = ekf_.error_state();
+      if (r.accepted || vel_used || pred) end_node(r.accepted);
       ekf_.feedback();
     }
   }

@@ -10,6 +10,7 @@
 #include "filter/epoch_record.hpp"
 #include "filter/modelling_step.hpp"
 #include "filter/outages.hpp"
+#include "filter/rts_smoother.hpp"
 #include "ins/increments.hpp"
 
 namespace dkf::filter {
@@ -46,6 +47,9 @@ struct RunOptions {
   double nhc_interval_s = 0.1;
   /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.
   double gnss_time_tolerance_s = 0.02;
+  /// Log every update event for the RTS smoother (filter/rts_smoother.hpp); costs a 15x15 product
+  /// per IMU epoch and three 15x15 matrices per event, so it is off except for training runs.
+  bool record_smoother_nodes = false;
 };
 
 struct GapEvent {
@@ -90,6 +94,8 @@ class FilterRunner {
   ModellingStep* modelling_step() { return model_.get(); }
   const RunOptions& options() const { return opt_; }
   const RunStats& stats() const { return stats_; }
+  /// The update events so far (empty unless RunOptions::record_smoother_nodes).
+  const std::vector<SmootherNode>& smoother_nodes() const { return nodes_; }
   Ekf& ekf() { return ekf_; }
   const Ekf& ekf() const { return ekf_; }
 
@@ -97,6 +103,9 @@ class FilterRunner {
   void bridge_gap(const ImuSample& prev, const ImuSample& s, double dt);
   void inflate_for_gap(double dt);
   void check_health() const;
+  /// Starts / completes a smoother node around one update event.
+  void begin_node();
+  void end_node(bool gnss);
 
   std::shared_ptr<const std::vector<ImuSample>> imu_;
   std::shared_ptr<const std::vector<GnssFix>> gnss_;
@@ -109,6 +118,8 @@ class FilterRunner {
   double last_nhc_t_ = -1e300;
   EpochRecord rec_;
   RunStats stats_;
+  std::vector<SmootherNode> nodes_;
+  SmootherNode pending_;
 };
 
 }  // namespace dkf::filter

@@ -50,10 +50,10 @@ deep::Variant parse_variant(const YAML::Node& n, const YamlReader& r, const std:
                             std::size_t index) {
   const std::string k = "deep.variants[" + std::to_string(index) + "].";
   r.require_map(n, k);
-  r.check_keys(n, k,
-               {"name", "preset", "cell", "hidden", "sequence_length", "loss", "inputs", "target",
-                "outputs", "optimizer", "learning_rate", "lr_decay", "momentum", "batch_size",
-                "epochs", "patience", "seed", "clip_norm", "threads"});
+  r.check_keys(n, k, {"name",      "preset",        "cell",     "hidden",    "sequence_length",
+                      "loss",      "inputs",        "target",   "outputs",   "targets_from",
+                      "optimizer", "learning_rate", "lr_decay", "momentum",  "batch_size",
+                      "epochs",    "patience",      "seed",     "clip_norm", "threads"});
   deep::Variant v = preset_variant(n["preset"] ? r.text(n["preset"], k + "preset") : preset);
   auto& m = v.model;
   auto& t = m.trainer;
@@ -107,6 +107,15 @@ deep::Variant parse_variant(const YAML::Node& n, const YamlReader& r, const std:
       v.features.outputs = deep::Outputs::kAll15;
     else
       r.fail_at(n["outputs"], k + "outputs", "'" + s + "' is not pos3, posvel6, nav9 or all15");
+  }
+  if (n["targets_from"]) {
+    const std::string s = r.text(n["targets_from"], k + "targets_from");
+    if (s == "filter")
+      v.features.targets_from = deep::TargetSource::kFilter;
+    else if (s == "smoother")
+      v.features.targets_from = deep::TargetSource::kSmoother;
+    else
+      r.fail_at(n["targets_from"], k + "targets_from", "'" + s + "' is not filter or smoother");
   }
   if (n["optimizer"]) {
     const std::string s = r.text(n["optimizer"], k + "optimizer");

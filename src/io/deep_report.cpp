@@ -18,11 +18,12 @@ std::string describe(const deep::Variant& v) {
     if (!h.empty()) h += 'x';
     h += std::to_string(x);
   }
-  return fmt::format("{} {} T={} {} inputs={} target={} outputs={} {} lr={} batch={}", v.name,
-                     learn::to_string(m.cell), m.sequence_length, h,
-                     deep::to_string(v.features.inputs), deep::to_string(v.features.target),
-                     deep::to_string(v.features.outputs), learn::to_string(m.loss),
-                     m.trainer.optimizer.learning_rate, m.trainer.batch_size);
+  return fmt::format(
+      "{} {} T={} {} inputs={} target={} outputs={} targets_from={} {} lr={} batch={}", v.name,
+      learn::to_string(m.cell), m.sequence_length, h, deep::to_string(v.features.inputs),
+      deep::to_string(v.features.target), deep::to_string(v.features.outputs),
+      deep::to_string(v.features.targets_from), learn::to_string(m.loss),
+      m.trainer.optimizer.learning_rate, m.trainer.batch_size);
 }
 
 const eval::OutageSummary* find(const std::vector<eval::OutageSummary>& v, double len) {

@@ -140,6 +140,60 @@ TEST(DeepModelFile, MetadataRoundTripRestoresTheFeatures) {
   EXPECT_EQ(g.outputs, Outputs::kPosVel6);
   EXPECT_EQ(g.inputs, Inputs::kErrorsImuNav);
   EXPECT_EQ(g.target, Target::kIncrement);
+  EXPECT_EQ(g.targets_from, TargetSource::kFilter);
+}
+
+// Smoothed targets: the series carries the smoother's estimates (not the filter's x+), the windows'
+// targets use them and the inputs stay the filter's, each interval is smoothed on its own, and
+// the model's metadata says where its targets came from.
+TEST(DeepTraining, SmoothedTargetsReplaceOnlyTheTargets) {
+  auto recs = series(120);
+  std::vector<filter::SmootherNode> nodes;
+  for (const auto& r : recs) {
+    filter::SmootherNode n;
+    n.record_index = r.index;
+    n.t_s = r.t_s;
+    n.gnss = true;
+    n.dx_post = r.dx_posterior;
+    n.P_prior = 2.0 * filter::Mat15::Identity();
+    n.P_post = filter::Mat15::Identity();
+    n.Phi_from_prev = filter::Mat15::Identity();
+    nodes.push_back(n);
+  }
+  const PosteriorSeries f = posterior_series(recs, 0.0, 8.0);
+  const PosteriorSeries s = smoothed_series(recs, nodes, 0.0, 8.0);
+  ASSERT_EQ(s.epochs.size(), f.epochs.size());
+  ASSERT_EQ(s.target_state.size(), s.epochs.size());
+  // P+ = I, P- = 2I, Phi = I: C = I/2, so s_k = (s_{k+1} + x+_{k+1}) / 2 and the target is
+  // x+_k + s_k; the last epoch of the interval keeps the filter's value.
+  const std::size_t last = s.epochs.size() - 1;
+  EXPECT_DOUBLE_EQ(s.target(last)(0), recs[last].dx_posterior(0));
+  const double s_prev = 0.5 * recs[last].dx_posterior(0);
+  EXPECT_NEAR(s.target(last - 1)(0), recs[last - 1].dx_posterior(0) + s_prev, 1e-15);
+  FeatureOptions fo;
+  fo.outputs = Outputs::kPos3;
+  fo.targets_from = TargetSource::kSmoother;
+  const WindowSet w = make_windows(s, fo, 5);
+  EXPECT_FLOAT_EQ(w.inputs.data(0, 0), static_cast<float>(recs[0].dx_posterior(0)));
+  EXPECT_FLOAT_EQ(w.targets.data(0, 0), static_cast<float>(s.target(1)(0)));
+  EXPECT_NE(w.targets.data(0, 0), w.inputs.data(0, 1));
+  // The validation interval is smoothed apart: its last epoch keeps the filter's x+ too.
+  const PosteriorSeries v = training_series(recs, nodes, fo, 8.0, 12.0);
+  EXPECT_DOUBLE_EQ(v.target(v.epochs.size() - 1)(0), v.epochs.back().dx_posterior(0));
+  // Joining a filtered and a smoothed series keeps one target per epoch.
+  PosteriorSeries j = f;
+  append_series(j, v);
+  ASSERT_EQ(j.target_state.size(), j.epochs.size());
+  EXPECT_DOUBLE_EQ(j.target(0)(0), f.epochs[0].dx_posterior(0));
+
+  ModelOptions m = small_model();
+  m.trainer.epochs = 1;
+  m.sequence_length = 5;
+  const auto out = train_model(s, v, fo, m);
+  int T = 0;
+  EXPECT_EQ(features_from_metadata(*out.model, T).targets_from, TargetSource::kSmoother);
+  // Without the smoother's events the epochs cannot be smoothed: a clear error, not zeros.
+  EXPECT_THROW(smoothed_series(recs, {}, 0.0, 8.0), NumericalError);
 }
 
 TEST(DeepConfig, ParsesVariantsAndRejectsBadKeys) {
@@ -170,6 +224,13 @@ deep:
   dkf::test::expect_input_error(
       [] { io::parse_deep_config("deep: {split: {train_fraction: 1.5}}\n", "d.yaml"); },
       {"deep.split.train_fraction"});
+  dkf::test::expect_input_error(
+      [] { io::parse_deep_config("deep: {variants: [{targets_from: rts}]}\n", "d.yaml"); },
+      {"deep.variants[0].targets_from", "'rts' is not filter or smoother"});
+  EXPECT_EQ(io::parse_deep_config("deep: {variants: [{targets_from: smoother}]}\n", "d.yaml")
+                .variants[0]
+                .features.targets_from,
+            TargetSource::kSmoother);
   dkf::test::expect_input_error([] { io::parse_deep_config("deep: {preset: huge}\n", "d.yaml"); },
                                 {"huge"});
 }
