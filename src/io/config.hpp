@@ -7,14 +7,47 @@
 #include <vector>
 
 #include "filter/runner.hpp"
+#include "io/csv_imu.hpp"
 #include "io/kitti.hpp"
+#include "io/rtklib_pos.hpp"
 
 namespace dkf::io {
 
+/// data.format files: one file per stream, each in its own format (docs/configuration.md).
+struct FilesConfig {
+  struct Imu {
+    std::filesystem::path path;
+    std::string format = "csv";  ///< csv | kfgins | dkf
+    CsvImuFormat csv;
+  } imu;
+  struct Gnss {
+    std::filesystem::path path;
+    std::string format = "rtklib_pos";  ///< rtklib_pos | kfgins | dkf
+    RtklibPosOptions rtklib;
+  } gnss;
+  struct Reference {
+    std::filesystem::path path;         ///< empty: no reference
+    std::string format = "rtklib_pos";  ///< rtklib_pos | kfgins_nav | dkf
+    RtklibPosOptions rtklib;
+  } reference;
+  /// GPS week of the seconds-of-week files, needed when they are mixed with dated ones; -1: none.
+  int gps_week = -1;
+};
+
 struct DataConfig {
-  std::string format = "kitti_oxts";  ///< kitti_oxts | kitti_csv | dkf_csv
-  std::filesystem::path path;
+  std::string format = "kitti_oxts";  ///< kitti_oxts | kitti_csv | dkf_csv | files
+  std::filesystem::path path;         ///< not used by files
   KittiOptions kitti;
+  FilesConfig files;
+};
+
+/// What loading a data.format files data set found out (the tag fit, skipped lines, time bases).
+struct FilesReport {
+  CsvImuReport imu;  ///< csv IMU only
+  std::size_t gnss_dropped_by_quality = 0;
+  std::size_t reference_dropped_by_quality = 0;
+  double t0_gps_s = 0.0;         ///< the first IMU time on the common base
+  bool seconds_of_week = false;  ///< the common base is seconds of the GPS week (no week known)
 };
 
 struct StudyConfig {
@@ -36,8 +69,10 @@ struct RunConfig {
 /// Defaults: OXTS RT3003-class noise (data/kitti/extract_100hz/NOTES-consistency.md).
 RunConfig default_run_config();
 
-/// Loads a YAML file over the defaults. Relative data paths are taken relative to the current
-/// directory.
+/// Loads a YAML file over the defaults. data.path, when relative, is taken relative to the current
+/// directory (the --data option's rule); the paths in data.imu / data.gnss / data.reference
+/// (data.format files) relative to the YAML file's folder, so a configuration and its files can
+/// move together.
 RunConfig load_run_config(const std::filesystem::path& file);
 RunConfig parse_run_config(const std::string& yaml_text, const std::string& source_name);
 
@@ -48,5 +83,9 @@ std::vector<filter::Outage> parse_outage_list(const std::string& text,
 
 /// Loads the data set a configuration names.
 Dataset load_dataset(const DataConfig& cfg);
+
+/// data.format files: reads each stream, puts them on one GPS-seconds time base and makes t_s of
+/// every stream relative to the first IMU time (Dataset::t0_source_s). `report` may be null.
+Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report = nullptr);
 
 }  // namespace dkf::io
