@@ -21,5 +21,9 @@ deep:
     - {name: pos3_imu_gru, outputs: pos3, inputs: errors+imu, cell: gru}
     - {name: pos3_imu_T20, outputs: pos3, inputs: errors+imu, sequence_length: 20}
     - {name: pos3_imu_h64, outputs: pos3, inputs: errors+imu, hidden: [64]}
+    # Targets from the RTS smoother instead of the filter (added in session 2; the preset was fixed before).
+    - {name: pos3_err_smoother, outputs: pos3, inputs: errors, targets_from: smoother}
+    - {name: pos3_imu_smoother, outputs: pos3, inputs: errors+imu, targets_from: smoother}
+    - {name: nav9_err_smoother, outputs: nav9, inputs: errors, targets_from: smoother}
 output:
   dir: results/dkf_0027_10hz_validation

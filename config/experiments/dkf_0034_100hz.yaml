@@ -14,6 +14,7 @@ deep:
   split: {train_fraction: 0.6, validation_fraction: 0.15, outage_lengths_s: [10, 20, 30, 60], outages_per_length: 10}
   variants:
     - {name: fast}                                   # LSTM 32, T = 10, position corrections, error inputs
+    - {name: smoother_targets, targets_from: smoother}   # targets from the RTS smoother (filter/rts_smoother.hpp)
     - {name: imu_inputs, inputs: errors+imu}
     - {name: nll_sigma, loss: gaussian_nll}
 output:

@@ -52,7 +52,7 @@ PosteriorSeries smoothed_series(const std::vector<filter::EpochRecord>& records,
     if (it == at.end())
       throw NumericalError("smoothed_series: no smoother event for the GNSS epoch at t = " +
                            std::to_string(r.t_s) + " s (was record_smoother_nodes on?)");
-    s.target_state.push_back(sm[it->second].dx);
+    s.target_state.push_back(sm[it->second].correction);
   }
   return s;
 }

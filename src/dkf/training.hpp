@@ -34,7 +34,8 @@ struct PosteriorSeries {
 PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records, double t_begin,
                                  double t_end, double max_step_s = 0.0);
 
-/// posterior_series with the targets replaced by the RTS smoother's estimates, the events of
+/// posterior_series with the targets replaced by the RTS smoother's per-event corrections c_k
+/// (filter/rts_smoother.hpp: the smoothed counterpart of x+ as a correction), the events of
 /// [t_begin, t_end) smoothed as one interval of their own (nothing after t_end is used, so a
 /// training segment never sees its validation or test data). `nodes` from a run with
 /// RunOptions::record_smoother_nodes over the same records.

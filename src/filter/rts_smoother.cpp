@@ -31,8 +31,14 @@ std::vector<SmoothedError> smooth_closed_loop(const std::vector<SmootherNode>& n
     Ps = a.P_post + C * (Ps - b.P_prior) * C.transpose();
     Ps = 0.5 * (Ps + Ps.transpose());
     out[k - begin].dx = a.dx_post + s;
+    out[k - begin].residual = s;
     out[k - begin].sigma = Ps.diagonal().cwiseMax(0.0).cwiseSqrt();
   }
+  // The first event of the interval has no smoothed predecessor inside it.
+  out.front().correction = out.front().dx;
+  for (std::size_t k = begin + 1; k < end; ++k)
+    out[k - begin].correction =
+        out[k - begin].dx - nodes[k].Phi_from_prev * out[k - begin - 1].residual;
   return out;
 }
 

@@ -11,6 +11,12 @@
 // with s_k = E[e+_k | all events], and the smoothed error of the INS before the k-th correction is
 //   E[e-_k | all] = x+_k + s_k           (the smoothed counterpart of the filter's x+_k),
 //   Cov[e-_k | all] = P+_k + C_k (P^s_{k+1} - P-_{k+1}) C_k^T   (the same recursion on e+).
+// s_k is a level: the error the filter left in the INS, which persists from event to event. A
+// filter that fed back the smoothed estimates would apply at event k only what the smoothed
+// trajectory adds to its propagated predecessor,
+//   c_k = x+_k + s_k - Phi_k s_{k-1},
+// the smoothed counterpart of the correction x+_k as a per-event quantity (summed over the events,
+// the c_k give the smoothed trajectory). This is what a modelling step that replaces x+ must learn.
 #include <cstddef>
 #include <vector>
 
@@ -34,8 +40,10 @@ struct SmootherNode {
 };
 
 struct SmoothedError {
-  Vec15 dx = Vec15::Zero();     ///< E[e-_k | all events in the interval]
-  Vec15 sigma = Vec15::Zero();  ///< square root of the diagonal of its covariance
+  Vec15 dx = Vec15::Zero();          ///< E[e-_k | all events in the interval]
+  Vec15 sigma = Vec15::Zero();       ///< square root of the diagonal of its covariance
+  Vec15 residual = Vec15::Zero();    ///< s_k = E[e+_k | all]: what the filter's correction left
+  Vec15 correction = Vec15::Zero();  ///< c_k: the smoothed per-event correction
 };
 
 /// Smooths the events [begin, end) of `nodes` as one fixed interval (events outside it are not

@@ -164,12 +164,14 @@ TEST(DeepTraining, SmoothedTargetsReplaceOnlyTheTargets) {
   const PosteriorSeries s = smoothed_series(recs, nodes, 0.0, 8.0);
   ASSERT_EQ(s.epochs.size(), f.epochs.size());
   ASSERT_EQ(s.target_state.size(), s.epochs.size());
-  // P+ = I, P- = 2I, Phi = I: C = I/2, so s_k = (s_{k+1} + x+_{k+1}) / 2 and the target is
-  // x+_k + s_k; the last epoch of the interval keeps the filter's value.
-  const std::size_t last = s.epochs.size() - 1;
-  EXPECT_DOUBLE_EQ(s.target(last)(0), recs[last].dx_posterior(0));
-  const double s_prev = 0.5 * recs[last].dx_posterior(0);
-  EXPECT_NEAR(s.target(last - 1)(0), recs[last - 1].dx_posterior(0) + s_prev, 1e-15);
+  // P+ = I, P- = 2I, Phi = I: C = I/2, so s_k = (s_{k+1} + x+_{k+1}) / 2 backwards from s_last = 0,
+  // and the target is the per-event correction c_k = x+_k + s_k - s_{k-1} (c_0 = x+_0 + s_0).
+  const std::size_t n = s.epochs.size();
+  std::vector<double> sk(n, 0.0);
+  for (std::size_t k = n - 1; k-- > 0;) sk[k] = 0.5 * (sk[k + 1] + recs[k + 1].dx_posterior(0));
+  for (std::size_t k = 0; k < n; ++k)
+    EXPECT_NEAR(s.target(k)(0), recs[k].dx_posterior(0) + sk[k] - (k > 0 ? sk[k - 1] : 0.0), 1e-15)
+        << k;
   FeatureOptions fo;
   fo.outputs = Outputs::kPos3;
   fo.targets_from = TargetSource::kSmoother;
@@ -177,9 +179,13 @@ TEST(DeepTraining, SmoothedTargetsReplaceOnlyTheTargets) {
   EXPECT_FLOAT_EQ(w.inputs.data(0, 0), static_cast<float>(recs[0].dx_posterior(0)));
   EXPECT_FLOAT_EQ(w.targets.data(0, 0), static_cast<float>(s.target(1)(0)));
   EXPECT_NE(w.targets.data(0, 0), w.inputs.data(0, 1));
-  // The validation interval is smoothed apart: its last epoch keeps the filter's x+ too.
+  // The validation interval is smoothed apart: its first epoch has no smoothed predecessor.
   const PosteriorSeries v = training_series(recs, nodes, fo, 8.0, 12.0);
-  EXPECT_DOUBLE_EQ(v.target(v.epochs.size() - 1)(0), v.epochs.back().dx_posterior(0));
+  const PosteriorSeries v_alone = smoothed_series(
+      std::vector<filter::EpochRecord>(recs.begin() + 80, recs.begin() + 120),
+      std::vector<filter::SmootherNode>(nodes.begin() + 80, nodes.begin() + 120), 0.0, 100.0);
+  ASSERT_EQ(v.epochs.size(), v_alone.epochs.size());
+  EXPECT_DOUBLE_EQ(v.target(0)(0), v_alone.target(0)(0));
   // Joining a filtered and a smoothed series keeps one target per epoch.
   PosteriorSeries j = f;
   append_series(j, v);

@@ -99,6 +99,11 @@ void check_against_textbook(bool with_input) {
   double worst = 0.0;
   for (int k = 0; k < N; ++k) worst = std::max(worst, (sm[k].dx - (nominal[k] - ms[k])).norm());
   EXPECT_LT(worst, 1e-9);
+  // The per-event correction: what moves the propagated smoothed state onto the next one.
+  double worst_c = 0.0;
+  for (int k = 1; k < N; ++k)
+    worst_c = std::max(worst_c, (sm[k].correction - (A * ms[k - 1] - ms[k])).norm());
+  EXPECT_LT(worst_c, 1e-9);
   // A sub-interval is smoothed on its own: its last event keeps the filter's value.
   const auto part = filter::smooth_closed_loop(nodes, 5, 20);
   ASSERT_EQ(part.size(), 15u);
