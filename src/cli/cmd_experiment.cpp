@@ -27,6 +27,7 @@ void run(const Args& a) {
   std::vector<dkf::deep::Variant> variants = deep.variants;
   for (auto& v : variants) v.model.trainer.threads = std::max(v.model.trainer.threads, a.threads);
   const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
+  dkf::cli::print_notes(ds);
   fmt::print("dkf experiment: {} ({} IMU records), {} variant(s)\n", ds.name, ds.imu.size(),
              variants.size());
   const auto progress = [&](const std::string& name, const dkf::learn::EpochReport& e) {

@@ -47,6 +47,7 @@ void run(const Args& a) {
     dkf::io::DataConfig dc = cfg.data;
     dc.path = p;
     const dkf::Dataset ds = dkf::io::load_dataset(dc);
+    dkf::cli::print_notes(ds);
     dkf::filter::RunOptions opt = cfg.run;
     opt.outages = {};
     opt.record_smoother_nodes = v->features.targets_from == dkf::deep::TargetSource::kSmoother;

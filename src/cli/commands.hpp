@@ -2,6 +2,7 @@
 // Subcommand registry: each cmd_<name>.cpp registers itself, so adding a command touches no other
 // file.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -14,6 +15,12 @@ std::vector<CommandSetup>& command_registry();
 
 /// The command line as typed (recorded in result files so a run can be repeated).
 std::string& command_line();
+
+/// Prints what was done to a data set after reading it (Dataset::notes), indented.
+template <class DatasetT>
+void print_notes(const DatasetT& ds) {
+  for (const auto& n : ds.notes) std::printf("  %s\n", n.c_str());
+}
 
 struct RegisterCommand {
   explicit RegisterCommand(CommandSetup setup) { command_registry().push_back(std::move(setup)); }

@@ -1,6 +1,8 @@
 #include "eval/ekf_job.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 
 #include "common/error.hpp"
 #include "eval/statistics.hpp"
@@ -9,6 +11,11 @@
 namespace dkf::eval {
 
 NavState initial_state(const Dataset& ds, const std::vector<ImuSample>& imu) {
+  if (ds.initial) return *ds.initial;
+  if (!ds.reference_has_attitude)
+    throw InputError(ds.name +
+                     ": the reference has no attitude to start the filter from: align on the "
+                     "GNSS track (align.mode: track)");
   if (ds.reference.empty())
     throw InputError(ds.name + ": no reference solution to initialise the filter from");
   const ReferenceTrack ref(ds.reference);
@@ -19,12 +26,21 @@ NavState initial_state(const Dataset& ds, const std::vector<ImuSample>& imu) {
 
 filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt,
                                  filter::TimeReport& report) {
-  auto imu = std::make_shared<const std::vector<ImuSample>>(
+  std::vector<ImuSample> screened =
       ins::shift_gyro(filter::screen_imu_times(ds.imu, opt.max_imu_gap_s, report,
                                                opt.drop_interpolated_imu ? 4 : 0),
-                      opt.gyro_lag_s));
+                      opt.gyro_lag_s);
+  // An alignment starts the filter later than the data: the records before it are not used.
+  if (ds.initial) {
+    const double t0 = ds.initial->t_s;
+    screened.erase(screened.begin(),
+                   std::find_if(screened.begin(), screened.end(),
+                                [t0](const ImuSample& s) { return s.t_s >= t0 - 1e-9; }));
+  }
+  auto imu = std::make_shared<const std::vector<ImuSample>>(std::move(screened));
   auto gnss = std::make_shared<const std::vector<GnssFix>>(ds.gnss);
   filter::RunOptions o = opt;
+  o.ekf.initial_bias = ds.initial_bias;
   if (report.median_dt_s > 0.0) o.nominal_dt_s = report.median_dt_s;
   return filter::FilterRunner(imu, gnss, initial_state(ds, *imu), o);
 }
@@ -42,8 +58,11 @@ JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const St
     study_opt.outages = filter::OutageSchedule{};
     filter::FilterRunner base = runner;
     base.set_outages(study_opt.outages);
-    const auto windows = plan_outages(plan.lengths_s, plan.per_length, plan.first_start_s,
-                                      ref.states().back().t_s - 1.0, res.time_report);
+    const double t_end = plan.last_end_s > 0.0
+                             ? std::min(plan.last_end_s, ref.states().back().t_s - 1.0)
+                             : ref.states().back().t_s - 1.0;
+    const auto windows =
+        plan_outages(plan.lengths_s, plan.per_length, plan.first_start_s, t_end, res.time_report);
     res.study = run_outage_study(base, ref, windows);
     res.study_summary = summarize_outages(res.study);
   }
@@ -66,8 +85,11 @@ JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const St
     EpochError& e = res.errors[i];
     e.valid = true;
     e.pos_ned_m = position_error_ned(rec.nav, *rs);
-    e.vel_ned_mps = rec.nav.v_n - rs->v_n;
-    e.att_rad = attitude_error(rec.nav, *rs);
+    // What the reference does not hold is not an error of zero: NaN in the reports.
+    constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+    e.vel_ned_mps = ds.reference_has_velocity ? Eigen::Vector3d(rec.nav.v_n - rs->v_n)
+                                              : Vector3d::Constant(kNan);
+    e.att_rad = ds.reference_has_attitude ? attitude_error(rec.nav, *rs) : Vector3d::Constant(kNan);
     bool in_window = false;
     for (std::size_t w = 0; w < windows.size(); ++w) {
       if (rec.t_s >= windows[w].start_s && rec.t_s <= windows[w].end_s()) {

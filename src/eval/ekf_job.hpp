@@ -17,6 +17,7 @@ struct StudyPlan {
   std::vector<double> lengths_s{10.0, 20.0, 30.0, 60.0};
   int per_length = 10;
   double first_start_s = 30.0;
+  double last_end_s = 0.0;  ///< no outage ends after this (0: the end of the reference)
 };
 
 struct EpochError {

@@ -6,7 +6,15 @@
 
 namespace dkf::eval {
 
-ReferenceTrack::ReferenceTrack(std::vector<NavState> states) : s_(std::move(states)) {}
+ReferenceTrack::ReferenceTrack(std::vector<NavState> states) : s_(std::move(states)) {
+  // A slower reference (an RTK track at 4 Hz) is interpolated across its own interval too.
+  std::vector<double> dt;
+  for (std::size_t i = 1; i < s_.size(); ++i) dt.push_back(s_[i].t_s - s_[i - 1].t_s);
+  if (!dt.empty()) {
+    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+    default_hole_s_ = std::max(default_hole_s_, 1.5 * dt[dt.size() / 2]);
+  }
+}
 
 std::optional<NavState> ReferenceTrack::at(double t, double max_hole_s) const {
   if (s_.empty() || t < s_.front().t_s - 1e-9 || t > s_.back().t_s + 1e-9) return std::nullopt;
@@ -16,7 +24,7 @@ std::optional<NavState> ReferenceTrack::at(double t, double max_hole_s) const {
   if (std::abs(it->t_s - t) < 1e-9 || it == s_.begin()) return *it;
   const NavState& b = *it;
   const NavState& a = *(it - 1);
-  if (b.t_s - a.t_s > max_hole_s) return std::nullopt;
+  if (b.t_s - a.t_s > (max_hole_s > 0.0 ? max_hole_s : default_hole_s_)) return std::nullopt;
   const double w = (t - a.t_s) / (b.t_s - a.t_s);
   NavState r;
   r.t_s = t;

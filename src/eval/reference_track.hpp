@@ -11,13 +11,15 @@ namespace dkf::eval {
 class ReferenceTrack {
  public:
   explicit ReferenceTrack(std::vector<NavState> states);
-  /// The reference at t, or nothing outside its span or across a hole longer than max_hole_s.
-  std::optional<NavState> at(double t_s, double max_hole_s = 0.25) const;
+  /// The reference at t, or nothing outside its span or across a hole longer than max_hole_s
+  /// (<= 0: 0.25 s, or 1.5 times the reference's median interval if that is longer).
+  std::optional<NavState> at(double t_s, double max_hole_s = 0.0) const;
   bool empty() const { return s_.empty(); }
   const std::vector<NavState>& states() const { return s_; }
 
  private:
   std::vector<NavState> s_;
+  double default_hole_s_ = 0.25;
 };
 
 /// Position error of est against ref in ref's NED frame (m).

@@ -11,7 +11,8 @@ namespace dkf::filter {
 namespace g = dkf::geodesy;
 using Eigen::Vector3d;
 
-Ekf::Ekf(const NavState& initial, const EkfOptions& options) : opt_(options), ins_(initial) {
+Ekf::Ekf(const NavState& initial, const EkfOptions& options)
+    : opt_(options), ins_(initial), bias_(options.initial_bias) {
   const InitialSigmas& s = opt_.initial;
   const double sa = s.acc_bias_mps2 > 0.0 ? s.acc_bias_mps2 : opt_.imu.acc_bias_sigma_mps2;
   const double sg = s.gyro_bias_radps > 0.0 ? s.gyro_bias_radps : opt_.imu.gyro_bias_sigma_radps;

@@ -31,6 +31,8 @@ struct EkfOptions {
   /// Reject a fix whose normalised innovation squared exceeds this (chi-square, 3 dof); 0 disables
   /// the gate.
   double innovation_gate_chi2 = 0.0;
+  /// Bias estimates the filter starts from (e.g. a MEMS gyro's mean at rest).
+  ImuBias initial_bias;
 };
 
 struct UpdateResult {
