@@ -10,6 +10,7 @@
 #include "common/error.hpp"
 #include "common/units.hpp"
 #include "io/dkf_csv.hpp"
+#include "io/kfgins.hpp"
 #include "io/text_reader.hpp"
 #include "io/yaml_reader.hpp"
 
@@ -412,8 +413,9 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   }
   if (const auto out = root["output"]) {
     r.require_map(out, "output");
-    r.check_keys(out, "output.", {"dir"});
+    r.check_keys(out, "output.", {"dir", "kfgins"});
     if (out["dir"]) c.output_dir = r.text(out["dir"], "output.dir");
+    if (out["kfgins"]) c.output_kfgins = r.boolean(out["kfgins"], "output.kfgins");
   }
   return c;
 }
@@ -450,8 +452,8 @@ struct Stream {
   std::string what;  ///< for messages: "data.imu (file)"
 };
 
-[[noreturn]] void not_yet(const std::string& key, const std::string& format) {
-  throw InputError(fmt::format("{}: format '{}' is not available in this build", key, format));
+[[noreturn]] void unknown_format(const std::string& key, const std::string& format) {
+  throw InputError(fmt::format("{}: '{}' is not a format of this stream", key, format));
 }
 
 void span_check(double a0, double a1, const std::string& a, double b0, double b1,
@@ -483,8 +485,11 @@ Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report) {
     imu.seconds_of_week = d.report.seconds_of_week;
   } else if (cfg.imu.format == "dkf") {
     ds.imu = read_imu_csv(cfg.imu.path);
+  } else if (cfg.imu.format == "kfgins") {
+    ds.imu = read_kfgins_imu(cfg.imu.path);
+    imu.seconds_of_week = true;
   } else {
-    not_yet("data.imu.format", cfg.imu.format);
+    unknown_format("data.imu.format", cfg.imu.format);
   }
   if (ds.imu.empty()) throw InputError(fmt::format("{}: no IMU records", cfg.imu.path.string()));
   if (cfg.gnss.format == "rtklib_pos") {
@@ -493,8 +498,11 @@ Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report) {
     rep.gnss_dropped_by_quality = d.dropped_by_quality;
   } else if (cfg.gnss.format == "dkf") {
     ds.gnss = read_gnss_csv(cfg.gnss.path);
+  } else if (cfg.gnss.format == "kfgins") {
+    ds.gnss = read_kfgins_gnss(cfg.gnss.path);
+    gnss.seconds_of_week = true;
   } else {
-    not_yet("data.gnss.format", cfg.gnss.format);
+    unknown_format("data.gnss.format", cfg.gnss.format);
   }
   if (ds.gnss.empty()) throw InputError(fmt::format("{}: no GNSS fixes", cfg.gnss.path.string()));
   const bool with_ref = !cfg.reference.path.empty();
@@ -507,8 +515,12 @@ Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report) {
       rep.reference_dropped_by_quality = d.dropped_by_quality;
     } else if (cfg.reference.format == "dkf") {
       ds.reference = read_truth_csv(cfg.reference.path);
+    } else if (cfg.reference.format == "kfgins_nav") {
+      KfginsNav nav = read_kfgins_nav(cfg.reference.path);
+      ds.reference = std::move(nav.states);
+      ref.seconds_of_week = !nav.has_week;
     } else {
-      not_yet("data.reference.format", cfg.reference.format);
+      unknown_format("data.reference.format", cfg.reference.format);
     }
   }
 
@@ -547,6 +559,13 @@ Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report) {
   rep.t0_gps_s = t0;
   if (report) *report = rep;
   return ds;
+}
+
+std::optional<double> gps_time_origin(const DataConfig& cfg, const Dataset& ds) {
+  // Only the files composition puts t0_source_s on GPST; seconds of week are below one week, GPS
+  // seconds of any date after 1980-01-13 above.
+  if (cfg.format != "files") return std::nullopt;
+  return ds.t0_source_s;
 }
 
 Dataset load_dataset(const DataConfig& cfg) {

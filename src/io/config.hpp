@@ -3,6 +3,7 @@
 // default). Unknown keys and values of the wrong type are errors that name the file, the line and
 // the key.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,8 @@ struct RunConfig {
   filter::RunOptions run;
   StudyConfig study;
   std::filesystem::path output_dir = "results/ekf";
+  /// output.kfgins: also write NavResult.nav and ImuErr.txt in KF-GINS's layout.
+  bool output_kfgins = false;
 };
 
 /// Defaults: OXTS RT3003-class noise (data/kitti/extract_100hz/NOTES-consistency.md).
@@ -83,6 +86,10 @@ std::vector<filter::Outage> parse_outage_list(const std::string& text,
 
 /// Loads the data set a configuration names.
 Dataset load_dataset(const DataConfig& cfg);
+
+/// GPS seconds (since 1980-01-06; seconds of week for a week-less KF-GINS set) of t_s = 0 when the
+/// data set's times are on GPST (data.format files), for RunDescription::gps_origin_s; else none.
+std::optional<double> gps_time_origin(const DataConfig& cfg, const Dataset& ds);
 
 /// data.format files: reads each stream, puts them on one GPS-seconds time base and makes t_s of
 /// every stream relative to the first IMU time (Dataset::t0_source_s). `report` may be null.

@@ -6,6 +6,7 @@
 
 #include "common/units.hpp"
 #include "io/atomic_file.hpp"
+#include "io/kfgins.hpp"
 
 namespace dkf::io {
 
@@ -273,8 +274,40 @@ std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
   return s;
 }
 
+namespace {
+
+// KF-GINS's ImuErr.txt layout: time (seconds of week), gyro bias (deg/h) x y z, accel bias (mGal)
+// x y z. KF-GINS adds scale factors; dkf estimates none, so there are 7 columns.
+std::string kfgins_imu_err(const eval::JobResult& r, std::optional<double> gps_origin_s) {
+  std::string s;
+  const double dph = kRadToDeg * 3600.0;
+  for (const auto& e : r.records) {
+    int week = 0;
+    double sow = e.t_s;
+    if (gps_origin_s) gps_week_sow(*gps_origin_s + e.t_s, week, sow);
+    const auto& b = e.bias;
+    s += fmt::format("{:.6f} {:.6f} {:.6f} {:.6f} {:.4f} {:.4f} {:.4f}\n", sow,
+                     b.b_gyro_b.x() * dph, b.b_gyro_b.y() * dph, b.b_gyro_b.z() * dph,
+                     b.b_acc_b.x() / units::kMilliGalToMps2, b.b_acc_b.y() / units::kMilliGalToMps2,
+                     b.b_acc_b.z() / units::kMilliGalToMps2);
+  }
+  return s;
+}
+
+}  // namespace
+
 void write_results(const std::filesystem::path& dir, const eval::JobResult& r,
                    const RunDescription& d) {
+  if (d.kfgins) {
+    std::vector<NavState> nav;
+    nav.reserve(r.records.size());
+    for (const auto& e : r.records) {
+      nav.push_back(e.nav);
+      nav.back().t_s = e.t_s;
+    }
+    write_file_atomic(dir / "NavResult.nav", kfgins_nav_text(nav, d.gps_origin_s));
+    write_file_atomic(dir / "ImuErr.txt", kfgins_imu_err(r, d.gps_origin_s));
+  }
   write_file_atomic(dir / "solution.csv", solution_csv(r));
   write_file_atomic(dir / "biases.csv", biases_csv(r));
   write_file_atomic(dir / "errors.csv", errors_csv(r));

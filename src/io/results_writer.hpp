@@ -7,7 +7,9 @@
 //   separate features outage_study.csv  one row per studied outage; outage_curves.csv: error
 //   against time inside each summary.json      every number of the run; summary.md: the same as a
 //   short report
+//   NavResult.nav, ImuErr.txt   with kfgins: the solution and the biases in KF-GINS's layout
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "eval/ekf_job.hpp"
@@ -19,6 +21,11 @@ struct RunDescription {
   std::string config_file;
   std::string command_line;
   std::string filter_name = "EKF";
+  /// output.kfgins: also write NavResult.nav and ImuErr.txt (KF-GINS layout, docs/formats.md).
+  bool kfgins = false;
+  /// GPS seconds of t_s = 0 when the data set is on GPST (io::gps_time_origin); none: the KF-GINS
+  /// files get week 0 and the data set's own t.
+  std::optional<double> gps_origin_s;
 };
 
 void write_results(const std::filesystem::path& dir, const eval::JobResult& res,

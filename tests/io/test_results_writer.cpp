@@ -44,3 +44,51 @@ TEST(ResultsWriter, WritesEveryFileWithOutagesAsSeparateGisFeatures) {
   const std::string sol = io::read_file(d.path() / "solution.csv");
   EXPECT_EQ(sol.rfind("time_s,lat_deg,lon_deg,h_m,vn_mps", 0), 0u);
 }
+
+#include "common/units.hpp"
+#include "io/config.hpp"
+#include "io/kfgins.hpp"
+
+TEST(ResultsWriter, KfginsLayoutOnRequestReadsBack) {
+  eval::JobResult r;
+  for (int i = 0; i < 5; ++i) {
+    filter::EpochRecord e;
+    e.t_s = 0.01 * i;
+    e.nav.t_s = e.t_s;
+    e.nav.lat_rad = 0.7 + 1e-7 * i;
+    e.nav.lon_rad = -1.8;
+    e.nav.h_m = 1601.5;
+    e.nav.v_n = Vector3d(3.0, -4.0, 0.1);
+    e.nav.q_bn = Quaterniond(dcm_from_euler(Vector3d(0.02, -0.01, -2.0)));
+    e.bias.b_gyro_b = Vector3d(1.0, -2.0, 3.0) * units::kDegToRad / 3600.0;
+    e.bias.b_acc_b = Vector3d(100.0, -50.0, 25.0) * 1e-5;
+    r.records.push_back(e);
+  }
+  r.errors.resize(r.records.size());
+  dkf::test::TempDir d;
+  io::RunDescription desc;
+  io::write_results(d.path(), r, desc);
+  EXPECT_FALSE(std::filesystem::exists(d.path() / "NavResult.nav"));  // off by default
+  desc.kfgins = true;
+  desc.gps_origin_s = 2374 * 604800.0 + 243261.854;
+  io::write_results(d.path(), r, desc);
+  const io::KfginsNav nav = io::read_kfgins_nav(d.path() / "NavResult.nav");
+  ASSERT_TRUE(nav.has_week);
+  ASSERT_EQ(nav.states.size(), 5u);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(nav.states[i].t_s - *desc.gps_origin_s, r.records[i].t_s, 1e-6);
+    EXPECT_NEAR(nav.states[i].lat_rad, r.records[i].nav.lat_rad, 1e-10);
+    EXPECT_NEAR(nav.states[i].v_n.y(), -4.0, 1e-4);
+    EXPECT_NEAR(nav.states[i].q_bn.angularDistance(r.records[i].nav.q_bn), 0.0, 1e-6);
+  }
+  const std::string err = io::read_file(d.path() / "ImuErr.txt");
+  EXPECT_EQ(err.rfind("243261.854000 1.000000 -2.000000 3.000000 100.0000 -50.0000 25.0000\n", 0),
+            0u)
+      << err;
+  // The key that asks for it.
+  EXPECT_TRUE(io::parse_run_config("output: {kfgins: true}\n", "c.yaml").output_kfgins);
+  EXPECT_FALSE(io::parse_run_config("output: {dir: x}\n", "c.yaml").output_kfgins);
+  dkf::test::expect_input_error(
+      [] { io::parse_run_config("output: {kfgins: perhaps}\n", "c.yaml"); },
+      {"c.yaml:1", "output.kfgins", "true or false"});
+}
