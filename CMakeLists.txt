@@ -13,6 +13,32 @@ option(DKF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DKF_BUILD_BENCH "Build the Google Benchmark binaries" ON)
 option(DKF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DKF_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
+option(DKF_BUILD_PYTHON "Build the Python module dkf (python/, docs/python.md) if pybind11 and Python are found" ON)
+
+# The Python module (python/, docs/python.md). Decided before the libraries are defined: the module
+# links the static libraries into a shared object, so they must be position-independent code.
+if(DKF_BUILD_PYTHON AND (DKF_SANITIZE OR DKF_BUILD_FUZZ))
+  # A sanitized extension cannot be loaded by an unsanitized interpreter (the runtime must come first).
+  message(STATUS "dkf: Python module off (DKF_SANITIZE or DKF_BUILD_FUZZ is on)")
+  set(DKF_BUILD_PYTHON OFF)
+endif()
+if(DKF_BUILD_PYTHON)
+  # The system interpreter: the one that has NumPy (a virtual environment first on PATH may not).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the dkf module is built for and tested with")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(STATUS "dkf: Python module skipped: needs python3-dev and pybind11-dev (deps/debian-packages.txt)")
+    set(DKF_BUILD_PYTHON OFF)
+  else()
+    message(STATUS "dkf: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION})")
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  endif()
+endif()
 
 # Warnings for our own targets only (dependencies are included as SYSTEM by their imported targets).
 add_library(dkf_warnings INTERFACE)
@@ -36,6 +62,9 @@ add_subdirectory(src/learn)
 add_subdirectory(src)
 add_subdirectory(src/io)
 add_subdirectory(src/cli)
+if(DKF_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(DKF_BUILD_TESTS)
   enable_testing()

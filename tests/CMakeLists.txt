@@ -13,3 +13,9 @@ foreach(layer geodesy ins filter eval sim io learn dkf cli)
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+# The Python module's test (tests/python), only when the module is built (DKF_BUILD_PYTHON; off
+# without pybind11 / python3-dev and under the sanitizers).
+if(DKF_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()

@@ -1,0 +1,69 @@
+#pragma once
+// Shared pieces of the Python module: the configuration object, the NumPy helpers, and the
+// registration function of each topic's source file (data, ekf, deep, sim).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/dataset.hpp"
+#include "filter/modelling_step.hpp"
+#include "io/config.hpp"
+#include "io/deep_config.hpp"
+
+namespace dkf::python {
+
+namespace py = pybind11;
+
+/// One YAML file as the CLI reads it: the filter run (io::RunConfig) and its deep: section. Kept
+/// together so that a notebook passes one object to run_ekf, train and run_deep, as the CLI passes
+/// one --config file.
+struct Config {
+  io::RunConfig run;
+  io::DeepConfig deep;
+};
+
+/// A new C-contiguous float64 array of rows x cols, to be filled through data().
+inline py::array_t<double> new_table(std::size_t rows, std::size_t cols) {
+  return py::array_t<double>({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
+}
+inline py::array_t<double> new_column(std::size_t rows) {
+  return py::array_t<double>(static_cast<py::ssize_t>(rows));
+}
+
+/// Copies a vector of size n into row `row` of a table with n columns (from column `col`).
+template <class V>
+void put(double* table, std::size_t cols, std::size_t row, std::size_t col, const V& v) {
+  for (Eigen::Index k = 0; k < v.size(); ++k)
+    table[row * cols + col + static_cast<std::size_t>(k)] = v[k];
+}
+
+/// The defaults (RunConfig()): io::default_run_config and the fast preset's deep variant.
+Config default_config();
+
+/// [(start_s, length_s), ...] from Python; throws InputError naming `arg` and the entry.
+std::vector<filter::Outage> to_outages(const std::vector<std::pair<double, double>>& list,
+                                       const std::string& arg);
+
+using OutageList = std::optional<std::vector<std::pair<double, double>>>;
+using StepFactory = std::function<std::unique_ptr<filter::ModellingStep>()>;
+
+/// eval::run_ekf_job (what `dkf ekf` and `dkf run` call) with the GIL released, its result
+/// converted to a dkf.EkfResult. outages / study (when given) override the configuration's, as the
+/// CLI's --outages / --no-study do. make_step empty: the EKF; else the deep EKF.
+py::object run_filter(const std::shared_ptr<const Dataset>& ds, const Config& cfg,
+                      const OutageList& outages, std::optional<bool> study,
+                      const StepFactory& make_step, const std::string& filter_name);
+
+void init_data(py::module_& m);
+void init_ekf(py::module_& m);
+void init_deep(py::module_& m);
+void init_sim(py::module_& m);
+
+}  // namespace dkf::python

@@ -1,0 +1,322 @@
+"""Tests of the Python module dkf (docs/python.md): data loading, the EKF, the deep EKF, errors.
+
+Run by CTest (tests/python/CMakeLists.txt) as /usr/bin/python3 -m unittest test_bindings, with the
+build's module folder on PYTHONPATH and the source tree as the working directory.
+"""
+import json
+import math
+import os
+import pathlib
+import subprocess
+import tempfile
+import threading
+import unittest
+
+import numpy as np
+
+import dkf
+
+ROOT = pathlib.Path(os.environ.get("DKF_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
+KITTI_10HZ = ROOT / "config" / "kitti_0034_10hz.yaml"
+KITTI_DATA = ROOT / "data" / "kitti" / "raw_sync" / "2011_10_03_drive_0034_oxts"
+
+
+def setUpModule():
+    # The configurations name their data relative to the repository, as the CLI reads them.
+    os.chdir(ROOT)
+
+
+def horizontal_rms(result, mask=None):
+    ok = result.error_valid if mask is None else (result.error_valid & mask)
+    e = result.pos_error_ned_m[ok, :2]
+    return float(np.sqrt(np.mean(np.sum(e * e, axis=1))))
+
+
+def normal_gravity_mps2(lat_rad):
+    # Somigliana's WGS-84 normal gravity on the ellipsoid: what a level, resting accelerometer
+    # measures (upwards, hence -g along the FRD z axis).
+    s2 = math.sin(lat_rad) ** 2
+    return 9.7803253359 * (1 + 0.00193185265241 * s2) / math.sqrt(1 - 0.00669437999013 * s2)
+
+
+class KittiTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.cfg = dkf.load_config(KITTI_10HZ)
+        cls.ds = dkf.load_dataset(cls.cfg)
+
+    def test_dataset_arrays(self):
+        ds = self.ds
+        n = ds.imu.shape[0]
+        self.assertGreater(n, 4000)
+        self.assertEqual(ds.imu.shape, (n, 7))
+        self.assertEqual(ds.gnss.shape[1], 13)
+        self.assertEqual(ds.reference.shape[1], 10)
+        self.assertEqual(len(dkf.Dataset.IMU_COLUMNS), 7)
+        self.assertEqual(ds.imu_kind, "rate")
+        for a in (ds.imu, ds.gnss, ds.reference):
+            self.assertTrue(np.all(np.isfinite(a)))
+        # KITTI 0034 is in Karlsruhe; the accelerometer sees about 1 g.
+        self.assertAlmostEqual(float(ds.reference[0, 1]), 49.0, delta=0.2)
+        self.assertAlmostEqual(float(np.median(np.linalg.norm(ds.imu[:, 4:7], axis=1))), 9.81, delta=0.3)
+        # The path form loads the same data.
+        self.assertEqual(dkf.load_dataset(KITTI_DATA).imu.shape, ds.imu.shape)
+
+    def test_ekf_with_gnss(self):
+        r = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False)
+        n = len(r)
+        self.assertGreater(n, 4000)
+        for name, cols in [("v_ned_mps", 3), ("rpy_deg", 3), ("bias_acc_mps2", 3), ("bias_gyro_radps", 3),
+                           ("sigma", 15), ("pos_error_ned_m", 3), ("vel_error_ned_mps", 3), ("att_error_deg", 3)]:
+            self.assertEqual(getattr(r, name).shape, (n, cols), name)
+        for name in ("t_s", "lat_deg", "lon_deg", "h_m", "nis", "gnss_used", "in_outage", "error_valid"):
+            self.assertEqual(getattr(r, name).shape, (n,), name)
+        self.assertTrue(np.all(np.diff(r.t_s) > 0))
+        for a in (r.lat_deg, r.lon_deg, r.h_m, r.v_ned_mps, r.rpy_deg, r.sigma):
+            self.assertTrue(np.all(np.isfinite(a)))
+        self.assertTrue(np.all(r.sigma > 0))
+        self.assertGreater(r.error_valid.mean(), 0.99)
+        self.assertFalse(r.in_outage.any())
+        rms = horizontal_rms(r)
+        self.assertLess(rms, 2.0)
+        self.assertAlmostEqual(rms, r.rmse_horiz_with_gnss_m, delta=0.01)
+        self.assertEqual(r.stats["epochs"], n)
+        self.assertGreater(r.stats["gnss_used"], 0.9 * n)
+        self.assertEqual(r.stats["imu_screening"]["input_records"], self.ds.imu.shape[0])
+        self.assertIn("EKF", r.summary())
+
+    def test_outage_increases_error(self):
+        with_gnss = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False)
+        r = dkf.run_ekf(self.ds, self.cfg, outages=[(100.0, 30.0)], study=False)
+        self.assertEqual(len(r.outages), 1)
+        o = r.outages[0]
+        self.assertEqual((o["start_s"], o["length_s"]), (100.0, 30.0))
+        inside = (r.t_s >= 100.0) & (r.t_s < 130.0)
+        self.assertTrue(np.array_equal(r.in_outage & r.gnss_due, inside & r.gnss_due))
+        # 30 s of dead reckoning drifts metres; with GNSS the filter stays at decimetres.
+        self.assertGreater(o["horiz_end_m"], 1.0)
+        self.assertGreater(o["horiz_end_m"], 5 * with_gnss.rmse_horiz_with_gnss_m)
+        self.assertGreater(horizontal_rms(r, inside), 3 * horizontal_rms(with_gnss, inside))
+        # Its position sigma grows during the outage and shrinks once GNSS is back.
+        k_end = int(np.searchsorted(r.t_s, 130.0)) - 1
+        self.assertGreater(r.sigma[k_end, 0], 3 * with_gnss.sigma[k_end, 0])
+
+    def test_outage_study(self):
+        cfg = self.cfg.copy()
+        cfg.study_lengths_s = [10.0]
+        cfg.study_per_length = 3
+        r = dkf.run_ekf(self.ds.slice(0.0, 200.0), cfg, outages=[], study=True)
+        self.assertEqual(len(r.study), 3)
+        self.assertEqual(len(r.study_summary), 1)
+        self.assertEqual(r.study_summary[0]["count"], 3)
+        for s in r.study:
+            self.assertEqual(s["length_s"], 10.0)
+            self.assertEqual(s["t_since_start_s"].shape, s["horiz_m"].shape)
+            self.assertTrue(0.0 < s["horiz_end_m"] < 50.0)
+        self.assertEqual(self.cfg.study_per_length, 10, "copy() must leave the original alone")
+
+    def test_slice_and_round_trip(self):
+        part = self.ds.slice(50.0, 80.0)
+        self.assertTrue(np.all((part.imu[:, 0] >= 50.0) & (part.imu[:, 0] < 80.0)))
+        r = dkf.run_ekf(part, self.cfg, outages=[], study=False)
+        self.assertAlmostEqual(float(r.t_s[0]), 50.0, delta=0.2)
+        self.assertLess(horizontal_rms(r), 2.0)
+        copy = dkf.Dataset.from_arrays(imu=part.imu, gnss=part.gnss, reference=part.reference)
+        np.testing.assert_allclose(copy.imu, part.imu, rtol=0, atol=0)
+        np.testing.assert_allclose(copy.gnss, part.gnss, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(copy.reference, part.reference, rtol=0, atol=1e-7)
+
+    @unittest.skipUnless(os.environ.get("DKF_CLI"), "DKF_CLI (the dkf program) not given")
+    def test_same_numbers_as_cli(self):
+        # The module calls the library the CLI calls: `dkf ekf` gives the same result, to the bit.
+        r = dkf.run_ekf(self.ds, self.cfg, outages=[(100.0, 30.0)], study=False)
+        with tempfile.TemporaryDirectory() as d:
+            subprocess.run([os.environ["DKF_CLI"], "ekf", "-c", str(KITTI_10HZ), "--outages", "100:30",
+                            "--no-study", "-o", d], check=True, capture_output=True)
+            summary = json.loads((pathlib.Path(d) / "summary.json").read_text())
+        self.assertEqual(summary["epochs"], len(r))
+        self.assertEqual(summary["rmse_with_gnss_m"]["horizontal"], r.rmse_horiz_with_gnss_m)
+        self.assertEqual(summary["outages"][0]["horiz_end_m"], r.outages[0]["horiz_end_m"])
+
+    def test_gil_released(self):
+        # The run releases the GIL: two threads filter at once and both get the full result.
+        results = [None, None]
+
+        def work(i):
+            results[i] = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False)
+
+        threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        np.testing.assert_array_equal(results[0].lat_deg, results[1].lat_deg)
+
+
+class BadInputTest(unittest.TestCase):
+    def test_bad_yaml_names_file_and_key(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = pathlib.Path(d) / "bad.yaml"
+            path.write_text("filter:\n  no_such_key: 1\n")
+            with self.assertRaises(ValueError) as c:
+                dkf.load_config(path)
+            self.assertIsInstance(c.exception, dkf.InputError)
+            self.assertIn("bad.yaml", str(c.exception))
+            self.assertIn("no_such_key", str(c.exception))
+
+    def test_missing_data(self):
+        with self.assertRaisesRegex(ValueError, "no_such_folder"):
+            dkf.load_dataset("no_such_folder", format="kitti_oxts")
+        with self.assertRaisesRegex(ValueError, "no such file"):
+            dkf.load_model("no_such.model")
+
+    def test_arrays_validated(self):
+        imu = np.zeros((10, 7))
+        imu[:, 0] = np.arange(10) * 0.01
+        imu[3, 5] = np.nan
+        with self.assertRaises(ValueError) as c:
+            dkf.Dataset.from_arrays(imu=imu)
+        msg = str(c.exception)
+        self.assertIn("imu", msg)
+        self.assertIn("row 3", msg)
+        self.assertIn("accel_y", msg)
+        imu[3, 5] = 0.0
+        with self.assertRaisesRegex(ValueError, r"gnss: expected an N x 4, 7 or 13 .*got shape \(5, 3\)"):
+            dkf.Dataset.from_arrays(imu=imu, gnss=np.zeros((5, 3)))
+        with self.assertRaisesRegex(ValueError, r"imu: expected an N x 7 array \(t_s, .*got shape \(7,\)"):
+            dkf.Dataset.from_arrays(imu=imu[0])
+        with self.assertRaisesRegex(ValueError, "reference: row 1: time"):
+            dkf.Dataset.from_arrays(imu=imu, reference=np.zeros((2, 10)))
+        with self.assertRaisesRegex(ValueError, "lat_deg 95"):
+            dkf.Dataset.from_arrays(imu=imu, gnss=[[0.0, 95.0, 8.0, 100.0]])
+        with self.assertRaisesRegex(ValueError, "kind"):
+            dkf.Dataset.from_arrays(imu=imu, kind="delta")
+        ds = dkf.Dataset.from_arrays(imu=imu)
+        with self.assertRaisesRegex(ValueError, "no reference"):
+            dkf.run_ekf(ds)
+        with self.assertRaisesRegex(ValueError, "outages: entry 0"):
+            dkf.run_ekf(ds, outages=[(10.0, -1.0)])
+
+
+class StaticArraysTest(unittest.TestCase):
+    """A resting, level IMU facing north with a fixed GNSS antenna: the solution must stay put."""
+
+    def make(self, duration_s=120.0, rate_hz=100.0):
+        lat_deg, lon_deg, h_m = 48.0, 11.0, 500.0
+        lat = math.radians(lat_deg)
+        earth_rate_radps = 7.292115e-5
+        n = int(duration_s * rate_hz) + 1
+        t = np.arange(n) / rate_hz
+        imu = np.zeros((n, 7))
+        imu[:, 0] = t
+        # Body = NED (level, yaw 0): the gyro sees the earth's rotation, the accelerometer -g on z
+        # (gravity corrected for the height with the free-air gradient).
+        imu[:, 1] = earth_rate_radps * math.cos(lat)
+        imu[:, 3] = -earth_rate_radps * math.sin(lat)
+        imu[:, 6] = -(normal_gravity_mps2(lat) - 3.086e-6 * h_m)
+        tg = np.arange(0.0, duration_s + 1e-9, 1.0)
+        gnss = np.column_stack([tg, np.full_like(tg, lat_deg), np.full_like(tg, lon_deg), np.full_like(tg, h_m),
+                                np.full((tg.size, 3), 0.5)])
+        tr = np.arange(0.0, duration_s + 1e-9, 0.1)
+        reference = np.zeros((tr.size, 10))
+        reference[:, :4] = np.column_stack([tr, np.full_like(tr, lat_deg), np.full_like(tr, lon_deg),
+                                            np.full_like(tr, h_m)])
+        return dkf.Dataset.from_arrays(imu=imu, gnss=gnss, reference=reference, kind="rate", name="static")
+
+    def test_stays_put(self):
+        ds = self.make()
+        self.assertEqual(ds.name, "static")
+        r = dkf.run_ekf(ds, dkf.RunConfig(), study=False)
+        self.assertEqual(len(r), ds.imu.shape[0])
+        self.assertTrue(r.error_valid.all())
+        # The inputs are exact, so the mechanization alone keeps it at rest (to well under a
+        # centimetre); a wrong gravity or earth-rate model or frame convention would not.
+        self.assertLess(np.abs(r.pos_error_ned_m).max(), 0.05)
+        self.assertLess(np.abs(r.v_ned_mps).max(), 0.01)
+        self.assertLess(np.abs(r.rpy_deg[:, :2]).max(), 0.01)
+
+    def test_outage_without_motion(self):
+        # 20 s without GNSS at rest, on exact inputs: no drift to speak of.
+        r = dkf.run_ekf(self.make(), dkf.RunConfig(), outages=[(60.0, 20.0)], study=False)
+        self.assertLess(r.outages[0]["horiz_end_m"], 0.1)
+        self.assertGreater(int(r.in_outage.sum()), 0)
+
+
+class DeepTest(unittest.TestCase):
+    def test_train_save_load_run(self):
+        with tempfile.TemporaryDirectory() as d:
+            cfg_path = pathlib.Path(d) / "tiny.yaml"
+            cfg_path.write_text(f"""
+data: {{format: kitti_oxts, path: "{KITTI_DATA}", gnss_sigma_m: [0.05, 0.05, 0.1]}}
+filter: {{gnss_velocity: false, drop_interpolated_imu: true}}
+deep:
+  preset: fast
+  variants:
+    - {{name: tiny, hidden: [8], epochs: 3, patience: 0}}
+    - {{name: tiny_smoothed, hidden: [8], epochs: 2, patience: 0, targets_from: smoother}}
+""")
+            cfg = dkf.load_config(cfg_path)
+            self.assertEqual(cfg.variants, ["tiny", "tiny_smoothed"])
+            ds = dkf.load_dataset(cfg)
+            epochs = []
+            tr = dkf.train(cfg, ds, until_s=250.0, progress=epochs.append)
+            self.assertEqual([e["epoch"] for e in epochs], [0, 1, 2])
+            self.assertEqual(tr.history["train_loss"].shape, (3,))
+            self.assertTrue(np.all(np.isfinite(tr.history["train_loss"])))
+            self.assertGreater(tr.train_windows, 100)
+            self.assertEqual(tr.model.hidden_sizes, [8])
+            self.assertIn("250.0", tr.model.metadata["training_data"])
+
+            path = pathlib.Path(d) / "tiny.model"
+            tr.model.save(path)
+            model = dkf.load_model(path)
+            self.assertEqual(model.sequence_length, tr.model.sequence_length)
+            self.assertEqual(model.metadata, tr.model.metadata)
+
+            outage = [(300.0, 30.0)]
+            deep = dkf.run_deep(ds, cfg, model, outages=outage, study=False)
+            again = dkf.run_deep(ds, cfg, str(path), outages=outage, study=False)
+            self.assertEqual(deep.filter_name, "deep EKF")
+            self.assertGreater(int(deep.model_prior.sum()), 0)
+            self.assertTrue(np.all(np.isfinite(deep.lat_deg)))
+            self.assertLess(deep.rmse_horiz_with_gnss_m, 2.0)
+            self.assertTrue(0.0 < deep.outages[0]["horiz_end_m"] < 200.0)
+            np.testing.assert_array_equal(deep.lat_deg, again.lat_deg)
+
+            # The same training as `dkf train`: the model files are identical, byte for byte (for
+            # the smoother's targets too).
+            smoothed = dkf.train(cfg, ds, variant="tiny_smoothed", until_s=250.0)
+            self.assertIn("smoother", smoothed.model.metadata["training_data"])
+            smoothed.model.save(pathlib.Path(d) / "tiny_smoothed.model")
+            if os.environ.get("DKF_CLI"):
+                for variant in cfg.variants:
+                    cli_model = pathlib.Path(d) / f"cli_{variant}.model"
+                    subprocess.run([os.environ["DKF_CLI"], "train", "-c", str(cfg_path), "-m", str(cli_model),
+                                    "--variant", variant, "--until", "250", "-q"], check=True, capture_output=True)
+                    self.assertEqual(cli_model.read_bytes(), (pathlib.Path(d) / f"{variant}.model").read_bytes(),
+                                     variant)
+
+            # An exception in the progress callback stops the training and reaches the caller.
+            def stop(_):
+                raise KeyboardInterrupt
+
+            with self.assertRaises(KeyboardInterrupt):
+                dkf.train(cfg, ds, progress=stop)
+            with self.assertRaisesRegex(ValueError, "variant 'nope'"):
+                dkf.train(cfg, ds, variant="nope")
+
+
+class SimulateTest(unittest.TestCase):
+    def test_simulate_and_filter(self):
+        ds, hidden = dkf.simulate(ROOT / "config" / "sim" / "hidden_variable_test.yaml", duration_s=30.0,
+                                  seed=3, hidden=True)
+        self.assertEqual(ds.imu_kind, "increment")
+        self.assertEqual(hidden.shape, (ds.imu.shape[0], 8))
+        self.assertAlmostEqual(ds.duration_s, 30.0, delta=0.02)
+        r = dkf.run_ekf(ds, study=False)
+        self.assertTrue(np.all(np.isfinite(r.pos_error_ned_m[r.error_valid])))
+        self.assertLess(horizontal_rms(r), 2.0)
+
+
+if __name__ == "__main__":
+    unittest.main()
