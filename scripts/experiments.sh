@@ -8,7 +8,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 dkf=./build/dkf
 for c in kitti_0034_10hz kitti_0034_100hz kitti_0034_10hz_position_only kitti_0034_100hz_position_only \
-         kitti_0034_10hz_nhc kitti_0034_100hz_nhc; do
+         kitti_0034_10hz_nhc kitti_0034_100hz_nhc mems_0708 mems_0708_nhc; do
   $dkf ekf -c config/$c.yaml >/dev/null
   echo "ekf $c: results/$c/summary.md"
 done
@@ -28,8 +28,9 @@ $dkf run -c config/kitti_0034_10hz_position_only.yaml -m results/cross/fast_trai
   -o results/cross/deep7_on_0034 >/dev/null
 echo "experiment 3: results/cross/deep_on_0034/ and deep7_on_0034/ against results/kitti_0034_10hz_position_only/"
 
-experiments="dkf_0027_10hz_validation dkf_0034_10hz dkf_0034_10hz_em dkf_0034_100hz dkf_0034_10hz_nhc dkf_sim_hidden_variable"
-[[ "${1:-}" == "--with-paper" ]] && experiments="$experiments paper_0034_10hz"
+experiments="dkf_0027_10hz_validation dkf_0034_10hz dkf_0034_10hz_em dkf_0034_100hz dkf_0034_10hz_nhc dkf_sim_hidden_variable
+             dkf_mems_0708 dkf_mems_0708_nhc"
+[[ "${1:-}" == "--with-paper" ]] && experiments="$experiments paper_0034_10hz paper_0034_10hz_T20"
 for e in $experiments; do
   $dkf experiment -q -c config/experiments/$e.yaml >/dev/null
   /usr/bin/python3 tools/plot_experiment.py results/$e >/dev/null

@@ -42,11 +42,14 @@ void run(const EkfArgs& a) {
   const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
   fmt::print("dkf ekf: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", ds.name, ds.imu.size(),
              ds.gnss.size(), ds.imu.empty() ? 0.0 : ds.imu.back().t_s - ds.imu.front().t_s);
+  dkf::cli::print_notes(ds);
   const dkf::eval::StudyPlan plan{cfg.study.enabled, cfg.study.lengths_s, cfg.study.per_length,
-                                  cfg.study.first_start_s};
+                                  cfg.study.first_start_s, cfg.study.last_end_s};
   const dkf::eval::JobResult res = dkf::eval::run_ekf_job(ds, cfg.run, plan);
   dkf::io::RunDescription desc;
   desc.dataset = ds.name;
+  desc.kfgins = cfg.output_kfgins;
+  desc.gps_origin_s = dkf::io::gps_time_origin(cfg.data, ds);
   desc.config_file = a.config;
   desc.command_line = dkf::cli::command_line();
   dkf::io::write_results(cfg.output_dir, res, desc);

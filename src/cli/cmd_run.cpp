@@ -29,6 +29,7 @@ void run(const Args& a) {
   int T = 0;
   const dkf::deep::FeatureOptions f = dkf::deep::features_from_metadata(*model, T);
   const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
+  dkf::cli::print_notes(ds);
   fmt::print("dkf run: {} with model {} ({}, T = {}, trained on: {})\n", ds.name, a.model,
              dkf::learn::to_string(model->spec().cell), T,
              model->metadata.count("training_data") ? model->metadata.at("training_data") : "?");
@@ -38,6 +39,8 @@ void run(const Args& a) {
       ds, cfg.run, plan, [&]() { return std::make_unique<dkf::deep::LearnedStep>(model, f, T); });
   dkf::io::RunDescription desc;
   desc.dataset = ds.name;
+  desc.kfgins = cfg.output_kfgins;
+  desc.gps_origin_s = dkf::io::gps_time_origin(cfg.data, ds);
   desc.config_file = a.config;
   desc.command_line = dkf::cli::command_line();
   desc.filter_name = "deep EKF";

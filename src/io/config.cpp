@@ -263,7 +263,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   if (root.IsNull()) return c;
   const YamlReader r(source_name);
   r.require_map(root, "(top level)");
-  r.check_keys(root, "", {"data", "imu", "filter", "outages", "study", "output", "deep"});
+  r.check_keys(root, "", {"data", "imu", "filter", "outages", "study", "output", "deep", "align"});
 
   if (const auto d = root["data"]) {
     r.require_map(d, "data");
@@ -397,7 +397,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   }
   if (const auto s = root["study"]) {
     r.require_map(s, "study");
-    r.check_keys(s, "study.", {"enabled", "lengths_s", "per_length", "first_start_s"});
+    r.check_keys(s, "study.",
+                 {"enabled", "lengths_s", "per_length", "first_start_s", "last_end_s"});
     if (s["enabled"]) c.study.enabled = r.boolean(s["enabled"], "study.enabled");
     if (s["lengths_s"]) c.study.lengths_s = r.list(s["lengths_s"], "study.lengths_s");
     if (s["per_length"]) {
@@ -410,7 +411,63 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     }
     if (s["first_start_s"])
       c.study.first_start_s = r.non_negative(s["first_start_s"], "study.first_start_s");
+    if (s["last_end_s"]) c.study.last_end_s = r.non_negative(s["last_end_s"], "study.last_end_s");
   }
+  if (const auto a = root["align"]) {
+    r.require_map(a, "align");
+    r.check_keys(a, "align.",
+                 {"mode", "mounting", "mounting_rpy_deg", "imu_time_offset_s", "max_time_offset_s",
+                  "min_speed_mps"});
+    eval::PrepareOptions& p = c.data.align;
+    if (a["mode"]) {
+      const std::string m = r.text(a["mode"], "align.mode");
+      if (m == "auto")
+        p.align = eval::PrepareOptions::Align::kAuto;
+      else if (m == "reference")
+        p.align = eval::PrepareOptions::Align::kReference;
+      else if (m == "track")
+        p.align = eval::PrepareOptions::Align::kTrack;
+      else
+        r.fail_at(a["mode"], "align.mode", "'" + m + "' is not auto, reference or track");
+    }
+    if (a["mounting"]) {
+      const std::string m = r.text(a["mounting"], "align.mounting");
+      if (m == "none")
+        p.mounting = eval::PrepareOptions::Mounting::kNone;
+      else if (m == "estimate")
+        p.mounting = eval::PrepareOptions::Mounting::kEstimate;
+      else if (m == "given")
+        p.mounting = eval::PrepareOptions::Mounting::kGiven;
+      else
+        r.fail_at(a["mounting"], "align.mounting", "'" + m + "' is not none, estimate or given");
+    }
+    if (a["mounting_rpy_deg"]) {
+      if (p.mounting != eval::PrepareOptions::Mounting::kGiven)
+        r.fail_at(a["mounting_rpy_deg"], "align.mounting_rpy_deg",
+                  "only with align.mounting: given");
+      p.mounting_rpy_rad =
+          r.vec3(a["mounting_rpy_deg"], "align.mounting_rpy_deg", false) * units::kDegToRad;
+    } else if (p.mounting == eval::PrepareOptions::Mounting::kGiven) {
+      r.fail_at(a["mounting"], "align.mounting", "given needs align.mounting_rpy_deg");
+    }
+    if (a["imu_time_offset_s"]) {
+      const YAML::Node o = a["imu_time_offset_s"];
+      if (o.IsScalar() && o.Scalar() == "estimate") {
+        p.estimate_time_offset = true;
+      } else {
+        p.imu_time_offset_s = r.number(o, "align.imu_time_offset_s");
+        if (std::abs(p.imu_time_offset_s) > 10.0)
+          r.fail_at(o, "align.imu_time_offset_s", "must be 'estimate' or within +-10 s");
+      }
+    }
+    if (a["max_time_offset_s"]) {
+      p.max_time_offset_s = r.positive(a["max_time_offset_s"], "align.max_time_offset_s");
+      if (p.max_time_offset_s > 10.0)
+        r.fail_at(a["max_time_offset_s"], "align.max_time_offset_s", "must be at most 10 s");
+    }
+    if (a["min_speed_mps"]) p.min_speed_mps = r.positive(a["min_speed_mps"], "align.min_speed_mps");
+  }
+  c.data.align.lever_arm_b_m = c.run.ekf.lever_arm_b_m;
   if (const auto out = root["output"]) {
     r.require_map(out, "output");
     r.check_keys(out, "output.", {"dir", "kfgins"});
@@ -569,6 +626,10 @@ std::optional<double> gps_time_origin(const DataConfig& cfg, const Dataset& ds) 
 }
 
 Dataset load_dataset(const DataConfig& cfg) {
+  return eval::prepare_dataset(read_dataset(cfg), cfg.align);
+}
+
+Dataset read_dataset(const DataConfig& cfg) {
   if (cfg.format == "files") {
     // Only --data can set it here (the YAML rejects data.path with files); ignoring it would run
     // on other files than the user named.
@@ -577,7 +638,25 @@ Dataset load_dataset(const DataConfig& cfg) {
           "data path '{}' (--data) is not used with data.format files: the files are named in "
           "data.imu.path, data.gnss.path and data.reference.path",
           cfg.path.string()));
-    return load_files_dataset(cfg.files);
+    FilesReport rep;
+    Dataset ds = load_files_dataset(cfg.files, &rep);
+    const TagFitReport& tag = rep.imu.tag;
+    if (tag.used)
+      ds.notes.push_back(fmt::format(
+          "IMU times from the RTKLIB time tags {}: {} of {} pairs, sensor clock rate {:.9f}, fit "
+          "residual rms {:.2f} ms, max {:.2f} ms{}",
+          tag.tag_file.filename().string(), tag.pairs_used, tag.pairs, tag.rate,
+          1e3 * tag.rms_residual_s, 1e3 * tag.max_residual_s,
+          tag.crlf_assumed ? " (byte positions matched as CR LF lines)" : ""));
+    if (rep.imu.skipped_lines > 0)
+      ds.notes.push_back(fmt::format("{} malformed IMU lines skipped", rep.imu.skipped_lines));
+    if (rep.gnss_dropped_by_quality > 0)
+      ds.notes.push_back(
+          fmt::format("{} GNSS epochs dropped by their quality flag", rep.gnss_dropped_by_quality));
+    if (rep.reference_dropped_by_quality > 0)
+      ds.notes.push_back(fmt::format("{} reference epochs dropped by their quality flag",
+                                     rep.reference_dropped_by_quality));
+    return ds;
   }
   if (cfg.path.empty())
     throw InputError("data.path is not set (give it in the configuration or with --data)");

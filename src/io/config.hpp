@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/prepare.hpp"
 #include "filter/runner.hpp"
 #include "io/csv_imu.hpp"
 #include "io/kitti.hpp"
@@ -40,6 +41,8 @@ struct DataConfig {
   std::filesystem::path path;         ///< not used by files
   KittiOptions kitti;
   FilesConfig files;
+  /// The align: section: mounting, IMU time offset and alignment, applied after reading.
+  eval::PrepareOptions align;
 };
 
 /// What loading a data.format files data set found out (the tag fit, skipped lines, time bases).
@@ -56,7 +59,8 @@ struct StudyConfig {
   std::vector<double> lengths_s{10.0, 20.0, 30.0, 60.0};
   int per_length = 10;
   double first_start_s =
-      30.0;  ///< no outage starts before the filter has had this long to converge
+      30.0;                 ///< no outage starts before the filter has had this long to converge
+  double last_end_s = 0.0;  ///< no outage ends after this (0: the end of the reference)
 };
 
 struct RunConfig {
@@ -84,8 +88,10 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
 std::vector<filter::Outage> parse_outage_list(const std::string& text,
                                               const std::string& option_name);
 
-/// Loads the data set a configuration names.
+/// Loads the data set a configuration names and prepares it (cfg.align: eval/prepare.hpp).
 Dataset load_dataset(const DataConfig& cfg);
+/// Reads it only, as the files hold it.
+Dataset read_dataset(const DataConfig& cfg);
 
 /// GPS seconds (since 1980-01-06; seconds of week for a week-less KF-GINS set) of t_s = 0 when the
 /// data set's times are on GPST (data.format files), for RunDescription::gps_origin_s; else none.

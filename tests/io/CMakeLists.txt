@@ -2,3 +2,4 @@ dkf_add_test(test_io SOURCES test_kitti_reader.cpp test_csv_readers.cpp test_con
 dkf_add_test(test_kitti_ekf SOURCES test_kitti_ekf.cpp LIBS dkf_io)
 dkf_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS dkf_io)
 dkf_add_test(test_formats SOURCES test_formats.cpp LIBS dkf_io)
+dkf_add_test(test_mems_drive SOURCES test_mems_drive.cpp LIBS dkf_io)

@@ -146,8 +146,11 @@ TEST(KittiOxtsBadInput, NegativePosAccuracy) {
   std::string f = io::read_file(d.path() / "oxts/data/0000000001.txt");
   auto fields = io::split_fields(f, ' ');
   std::string out;
-  for (std::size_t i = 0; i < fields.size(); ++i)
-    out += (i ? " " : "") + (i == 23 ? std::string("-0.2") : std::string(fields[i]));
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    // Appended piecewise: GCC 12's -Wrestrict misfires on const char* + std::string&& here.
+    if (i > 0) out += ' ';
+    out += i == 23 ? std::string("-0.2") : std::string(fields[i]);
+  }
   d.write("oxts/data/0000000001.txt", out + "\n");
   expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); },
                      {"0000000001.txt:1", "pos_accuracy"});
