@@ -368,6 +368,10 @@ void init_data(py::module_& m) {
           [](Config& c, double v) { c.run.study.first_start_s = v; },
           "No study outage starts before this, s.")
       .def_property(
+          "study_last_end_s", [](const Config& c) { return c.run.study.last_end_s; },
+          [](Config& c, double v) { c.run.study.last_end_s = v; },
+          "No study outage ends after this, s (0: the end of the reference).")
+      .def_property(
           "output_dir", [](const Config& c) { return c.run.output_dir; },
           [](Config& c, const std::filesystem::path& v) { c.run.output_dir = v; },
           "Results folder (used by EkfResult.write when given no folder).")

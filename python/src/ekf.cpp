@@ -168,6 +168,7 @@ py::object run_filter(const std::shared_ptr<const Dataset>& ds, const Config& cf
   plan.lengths_s = sc.lengths_s;
   plan.per_length = sc.per_length;
   plan.first_start_s = sc.first_start_s;
+  plan.last_end_s = sc.last_end_s;
   auto job = std::make_shared<eval::JobResult>();
   {
     py::gil_scoped_release nogil;

@@ -105,6 +105,7 @@ class KittiTest(unittest.TestCase):
         cfg = self.cfg.copy()
         cfg.study_lengths_s = [10.0]
         cfg.study_per_length = 3
+        cfg.study_last_end_s = 150.0
         r = dkf.run_ekf(self.ds.slice(0.0, 200.0), cfg, outages=[], study=True)
         self.assertEqual(len(r.study), 3)
         self.assertEqual(len(r.study_summary), 1)
@@ -113,6 +114,7 @@ class KittiTest(unittest.TestCase):
             self.assertEqual(s["length_s"], 10.0)
             self.assertEqual(s["t_since_start_s"].shape, s["horiz_m"].shape)
             self.assertTrue(0.0 < s["horiz_end_m"] < 50.0)
+            self.assertLessEqual(s["start_s"] + s["length_s"], 150.0)
         self.assertEqual(self.cfg.study_per_length, 10, "copy() must leave the original alone")
 
     def test_slice_and_round_trip(self):
