@@ -162,13 +162,8 @@ py::object run_filter(const std::shared_ptr<const Dataset>& ds, const Config& cf
   filter::RunOptions opt = cfg.run.run;
   if (outages) opt.outages.list = to_outages(*outages, "outages");
   const io::StudyConfig& sc = cfg.run.study;
-  // Field by field, so that plan fields the configuration does not set keep their defaults.
-  eval::StudyPlan plan;
+  eval::StudyPlan plan = io::study_plan(sc);
   plan.enabled = study.value_or(sc.enabled);
-  plan.lengths_s = sc.lengths_s;
-  plan.per_length = sc.per_length;
-  plan.first_start_s = sc.first_start_s;
-  plan.last_end_s = sc.last_end_s;
   auto job = std::make_shared<eval::JobResult>();
   {
     py::gil_scoped_release nogil;

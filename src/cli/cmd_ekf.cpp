@@ -43,8 +43,7 @@ void run(const EkfArgs& a) {
   fmt::print("dkf ekf: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", ds.name, ds.imu.size(),
              ds.gnss.size(), ds.imu.empty() ? 0.0 : ds.imu.back().t_s - ds.imu.front().t_s);
   dkf::cli::print_notes(ds);
-  const dkf::eval::StudyPlan plan{cfg.study.enabled, cfg.study.lengths_s, cfg.study.per_length,
-                                  cfg.study.first_start_s, cfg.study.last_end_s};
+  const dkf::eval::StudyPlan plan = dkf::io::study_plan(cfg.study);
   const dkf::eval::JobResult res = dkf::eval::run_ekf_job(ds, cfg.run, plan);
   dkf::io::RunDescription desc;
   desc.dataset = ds.name;

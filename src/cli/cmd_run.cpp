@@ -33,8 +33,7 @@ void run(const Args& a) {
   fmt::print("dkf run: {} with model {} ({}, T = {}, trained on: {})\n", ds.name, a.model,
              dkf::learn::to_string(model->spec().cell), T,
              model->metadata.count("training_data") ? model->metadata.at("training_data") : "?");
-  const dkf::eval::StudyPlan plan{cfg.study.enabled, cfg.study.lengths_s, cfg.study.per_length,
-                                  cfg.study.first_start_s};
+  const dkf::eval::StudyPlan plan = dkf::io::study_plan(cfg.study);
   const auto res = dkf::eval::run_ekf_job(
       ds, cfg.run, plan, [&]() { return std::make_unique<dkf::deep::LearnedStep>(model, f, T); });
   dkf::io::RunDescription desc;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/ekf_job.hpp"
 #include "eval/prepare.hpp"
 #include "filter/runner.hpp"
 #include "io/csv_imu.hpp"
@@ -72,6 +73,9 @@ struct RunConfig {
   /// output.kfgins: also write NavResult.nav and ImuErr.txt in KF-GINS's layout.
   bool output_kfgins = false;
 };
+
+/// The outage study a configuration asks for (one conversion for every caller).
+eval::StudyPlan study_plan(const StudyConfig& c);
 
 /// Defaults: OXTS RT3003-class noise (data/kitti/extract_100hz/NOTES-consistency.md).
 RunConfig default_run_config();

@@ -25,8 +25,7 @@ DriveRun run(const std::string& config) {
   const io::RunConfig cfg = io::load_run_config(root + "/" + config);
   DriveRun r;
   const Dataset ds = eval::prepare_dataset(io::read_dataset(cfg.data), cfg.data.align, &r.prep);
-  const eval::StudyPlan plan{true, cfg.study.lengths_s, cfg.study.per_length,
-                             cfg.study.first_start_s, cfg.study.last_end_s};
+  const eval::StudyPlan plan = io::study_plan(cfg.study);
   r.job = eval::run_ekf_job(ds, cfg.run, plan);
   return r;
 }
