@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <set>
@@ -37,6 +38,13 @@ std::string one_of(const YamlReader& r, const YAML::Node& n, const std::string& 
   std::string list;
   for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
   r.fail_at(n, key, fmt::format("'{}' is not one of {}", v, list));
+}
+
+/// The position of the value in `allowed` (for enums listed in the same order).
+int index_of(const YamlReader& r, const YAML::Node& n, const std::string& key,
+             const std::vector<std::string>& allowed) {
+  const std::string v = one_of(r, n, key, allowed);
+  return static_cast<int>(std::find(allowed.begin(), allowed.end(), v) - allowed.begin());
 }
 
 std::size_t column(const YamlReader& r, const YAML::Node& n, const std::string& key) {
@@ -419,28 +427,13 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                  {"mode", "mounting", "mounting_rpy_deg", "imu_time_offset_s", "max_time_offset_s",
                   "min_speed_mps"});
     eval::PrepareOptions& p = c.data.align;
-    if (a["mode"]) {
-      const std::string m = r.text(a["mode"], "align.mode");
-      if (m == "auto")
-        p.align = eval::PrepareOptions::Align::kAuto;
-      else if (m == "reference")
-        p.align = eval::PrepareOptions::Align::kReference;
-      else if (m == "track")
-        p.align = eval::PrepareOptions::Align::kTrack;
-      else
-        r.fail_at(a["mode"], "align.mode", "'" + m + "' is not auto, reference or track");
-    }
-    if (a["mounting"]) {
-      const std::string m = r.text(a["mounting"], "align.mounting");
-      if (m == "none")
-        p.mounting = eval::PrepareOptions::Mounting::kNone;
-      else if (m == "estimate")
-        p.mounting = eval::PrepareOptions::Mounting::kEstimate;
-      else if (m == "given")
-        p.mounting = eval::PrepareOptions::Mounting::kGiven;
-      else
-        r.fail_at(a["mounting"], "align.mounting", "'" + m + "' is not none, estimate or given");
-    }
+    // The enums in the order of their names.
+    if (a["mode"])
+      p.align = static_cast<eval::PrepareOptions::Align>(
+          index_of(r, a["mode"], "align.mode", {"auto", "reference", "track"}));
+    if (a["mounting"])
+      p.mounting = static_cast<eval::PrepareOptions::Mounting>(
+          index_of(r, a["mounting"], "align.mounting", {"none", "given", "estimate"}));
     if (a["mounting_rpy_deg"]) {
       if (p.mounting != eval::PrepareOptions::Mounting::kGiven)
         r.fail_at(a["mounting_rpy_deg"], "align.mounting_rpy_deg",

@@ -76,7 +76,7 @@ TEST(AlignConfig, ParsesAndRejectsBadValues) {
                   .data.align.estimate_time_offset);
   using dkf::test::expect_input_error;
   expect_input_error([] { io::parse_run_config("align: {mounting: guess}\n", "a.yaml"); },
-                     {"a.yaml:1", "align.mounting", "'guess' is not none, estimate or given"});
+                     {"a.yaml:1", "align.mounting", "'guess' is not one of none, given, estimate"});
   expect_input_error([] { io::parse_run_config("align: {mounting: given}\n", "a.yaml"); },
                      {"align.mounting", "mounting_rpy_deg"});
   expect_input_error(
@@ -87,7 +87,7 @@ TEST(AlignConfig, ParsesAndRejectsBadValues) {
   expect_input_error([] { io::parse_run_config("align: {imu_time_offset_s: 60}\n", "a.yaml"); },
                      {"align.imu_time_offset_s", "within +-10 s"});
   expect_input_error([] { io::parse_run_config("align: {mode: magic}\n", "a.yaml"); },
-                     {"align.mode", "'magic'"});
+                     {"align.mode", "'magic' is not one of auto, reference, track"});
   expect_input_error([] { io::parse_run_config("align: {min_speed: 3}\n", "a.yaml"); },
                      {"align.min_speed", "unknown key"});
 }
