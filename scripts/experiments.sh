@@ -30,7 +30,7 @@ echo "experiment 3: results/cross/deep_on_0034/ and deep7_on_0034/ against resul
 
 experiments="dkf_0027_10hz_validation dkf_0034_10hz dkf_0034_10hz_em dkf_0034_100hz dkf_0034_10hz_nhc dkf_sim_hidden_variable
              dkf_mems_0708 dkf_mems_0708_nhc"
-[[ "${1:-}" == "--with-paper" ]] && experiments="$experiments paper_0034_10hz paper_0034_10hz_T20"
+[[ "${1:-}" == "--with-paper" ]] && experiments="$experiments paper_0034_10hz paper_0034_10hz_T20 paper_0034_10hz_T50"
 for e in $experiments; do
   $dkf experiment -q -c config/experiments/$e.yaml >/dev/null
   /usr/bin/python3 tools/plot_experiment.py results/$e >/dev/null

@@ -10,10 +10,9 @@ filter: {gnss_velocity: false, drop_interpolated_imu: true}
 deep:
   preset: paper
   split: {train_fraction: 0.6, validation_fraction: 0.15, outage_lengths_s: [10, 20, 30, 60], outages_per_length: 10}
-  # The full set (about 20 s per epoch per 10 steps of T on this 2-core machine; T = 50 is five times that):
-  #   - {name: paper_rnn_T20, cell: rnn, sequence_length: 20, outputs: nav9}
-  #   - {name: paper_rnn_T50, cell: rnn, sequence_length: 50, outputs: nav9}
-  #   - {name: paper_lstm_T10, cell: lstm, sequence_length: 10, outputs: nav9}
+  # T = 20 and 50: paper_0034_10hz_T20.yaml, paper_0034_10hz_T50.yaml. The LSTM at this size (four times the
+  # RNN's cost per step, docs/learn.md) was not run:
+  #   - {name: paper_lstm_T10, cell: lstm, sequence_length: 10, outputs: nav9, epochs: 10}
   variants:
     - {name: paper_rnn_T10, cell: rnn, sequence_length: 10, outputs: nav9, epochs: 10}
 output:

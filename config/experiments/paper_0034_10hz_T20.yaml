@@ -1,5 +1,5 @@
 # The paper preset at T = 20 (see paper_0034_10hz.yaml, whose T = 10 run this repeats at twice the sequence length).
-# mini-batches of 800, SGD with learning rate 0.05 and Torch's decay 5e-3; simple RNN with T = 10, 20, 50
+# Its preset: mini-batches of 800, SGD with learning rate 0.05 and Torch's decay 5e-3; simple RNN with T = 10, 20, 50
 # and LSTM with T = 10), the nine navigation error states. Slow: see docs/dkf.md (run with scripts/experiments.sh --with-paper).
 data:
   format: kitti_oxts
@@ -10,10 +10,6 @@ filter: {gnss_velocity: false, drop_interpolated_imu: true}
 deep:
   preset: paper
   split: {train_fraction: 0.6, validation_fraction: 0.15, outage_lengths_s: [10, 20, 30, 60], outages_per_length: 10}
-  # The full set (about 20 s per epoch per 10 steps of T on this 2-core machine; T = 50 is five times that):
-  #   - {name: paper_rnn_T20, cell: rnn, sequence_length: 20, outputs: nav9}
-  #   - {name: paper_rnn_T50, cell: rnn, sequence_length: 50, outputs: nav9}
-  #   - {name: paper_lstm_T10, cell: lstm, sequence_length: 10, outputs: nav9}
   variants:
     - {name: paper_rnn_T20, cell: rnn, sequence_length: 20, outputs: nav9, epochs: 10}
 output:
