@@ -12,6 +12,7 @@
 #include "common/error.hpp"
 #include "dkf/learned_step.hpp"
 #include "dkf/training.hpp"
+#include "dkf/training_data.hpp"
 #include "eval/ekf_job.hpp"
 #include "io/model_file.hpp"
 
@@ -60,35 +61,6 @@ const deep::Variant& pick_variant(const Config& cfg, const std::optional<std::st
                   cfg.run.source.empty() ? "the configuration" : cfg.run.source.string()));
 }
 
-/// The E step of `dkf train` on each data set: the EKF with GNSS throughout (the configuration's
-/// outages are not applied, the RTS smoother's nodes are kept when the variant's targets come from
-/// it); the last validation_fraction of each set validates, and windows never span two sets.
-/// Composed of the library calls cmd_train.cpp makes (make_runner, training_series,
-/// append_series), since the library has no single function for it (see docs/python.md).
-void training_split(const std::vector<std::shared_ptr<Dataset>>& sets, const Config& cfg,
-                    const deep::Variant& v, double until_s, deep::PosteriorSeries& train,
-                    deep::PosteriorSeries& val, std::string& names) {
-  for (const auto& ds : sets) {
-    filter::RunOptions opt = cfg.run.run;
-    opt.outages = {};
-    opt.record_smoother_nodes = v.features.targets_from == deep::TargetSource::kSmoother;
-    filter::TimeReport rep;
-    filter::FilterRunner r = eval::make_runner(*ds, opt, rep);
-    std::vector<filter::EpochRecord> recs;
-    while (!r.done()) recs.push_back(r.step());
-    if (recs.size() < 2)
-      throw InputError(fmt::format("train: {}: fewer than 2 IMU epochs", ds->name));
-    const double t0 = recs.front().t_s;
-    const double t1 = until_s > 0.0 ? std::min(until_s, recs.back().t_s) : recs.back().t_s;
-    const double tv = t1 - cfg.deep.split.validation_fraction * (t1 - t0);
-    const auto& nodes = r.smoother_nodes();
-    deep::append_series(train, deep::training_series(recs, nodes, v.features, t0, tv));
-    deep::append_series(val, deep::training_series(recs, nodes, v.features, tv, t1));
-    names +=
-        (names.empty() ? "" : "; ") + fmt::format("{} t in [{:.1f}, {:.1f}) s", ds->name, t0, t1);
-  }
-}
-
 py::dict epoch_dict(const learn::EpochReport& e) {
   py::dict d;
   d["epoch"] = e.epoch;
@@ -131,14 +103,12 @@ Training train(const Config& cfg, const py::object& datasets,
   deep::TrainOutcome out;
   {
     py::gil_scoped_release nogil;
-    deep::PosteriorSeries train_series, val_series;
-    std::string names;
-    training_split(sets, cfg, v, until_s.value_or(-1.0), train_series, val_series, names);
-    out = deep::train_model(train_series, val_series, v.features, mo, hooks);
-    out.model->metadata["training_data"] =
-        names + (v.features.targets_from == deep::TargetSource::kSmoother
-                     ? " (EKF posteriors; targets from the RTS smoother)"
-                     : " (EKF posteriors)");
+    std::vector<const Dataset*> raw;
+    for (const auto& ds : sets) raw.push_back(ds.get());
+    const deep::TrainingData td = deep::collect_training_data(
+        raw, cfg.run.run, v.features, cfg.deep.split.validation_fraction, until_s.value_or(-1.0));
+    out = deep::train_model(td.train, td.val, v.features, mo, hooks);
+    out.model->metadata["training_data"] = td.description();
     out.model->metadata["variant"] = v.name;
   }
   Training t;

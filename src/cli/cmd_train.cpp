@@ -7,6 +7,7 @@
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "dkf/training.hpp"
+#include "dkf/training_data.hpp"
 #include "eval/ekf_job.hpp"
 #include "io/deep_config.hpp"
 #include "io/model_file.hpp"
@@ -41,31 +42,20 @@ void run(const Args& a) {
   mo.trainer.threads = std::max(mo.trainer.threads, a.threads);
   // E step on each data set: the EKF with GNSS throughout (the configuration's outages are not
   // applied); the last validation_fraction of each set validates. Windows never span two sets.
-  dkf::deep::PosteriorSeries train, val;
-  std::string names;
+  std::vector<dkf::Dataset> data;
   for (const auto& p : paths) {
     dkf::io::DataConfig dc = cfg.data;
     dc.path = p;
-    const dkf::Dataset ds = dkf::io::load_dataset(dc);
-    dkf::cli::print_notes(ds);
-    dkf::filter::RunOptions opt = cfg.run;
-    opt.outages = {};
-    opt.record_smoother_nodes = v->features.targets_from == dkf::deep::TargetSource::kSmoother;
-    dkf::filter::TimeReport rep;
-    dkf::filter::FilterRunner r = dkf::eval::make_runner(ds, opt, rep);
-    std::vector<dkf::filter::EpochRecord> recs;
-    while (!r.done()) recs.push_back(r.step());
-    const double t0 = recs.front().t_s;
-    const double t1 = a.until_s > 0.0 ? std::min(a.until_s, recs.back().t_s) : recs.back().t_s;
-    const double tv = t1 - deep.split.validation_fraction * (t1 - t0);
-    const auto& nodes = r.smoother_nodes();
-    dkf::deep::append_series(train, dkf::deep::training_series(recs, nodes, v->features, t0, tv));
-    dkf::deep::append_series(val, dkf::deep::training_series(recs, nodes, v->features, tv, t1));
-    fmt::print("dkf train: {}: training on {:.1f}..{:.1f} s, validating on {:.1f}..{:.1f} s\n",
-               ds.name, t0, tv, tv, t1);
-    names +=
-        (names.empty() ? "" : "; ") + fmt::format("{} t in [{:.1f}, {:.1f}) s", ds.name, t0, t1);
+    data.push_back(dkf::io::load_dataset(dc));
+    dkf::cli::print_notes(data.back());
   }
+  std::vector<const dkf::Dataset*> sets;
+  for (const auto& ds : data) sets.push_back(&ds);
+  const dkf::deep::TrainingData td = dkf::deep::collect_training_data(
+      sets, cfg.run, v->features, deep.split.validation_fraction, a.until_s);
+  for (const auto& p : td.parts)
+    fmt::print("dkf train: {}: training on {:.1f}..{:.1f} s, validating on {:.1f}..{:.1f} s\n",
+               p.dataset, p.t_begin_s, p.t_split_s, p.t_split_s, p.t_end_s);
   fmt::print("dkf train: variant {}\n", v->name);
 
   dkf::deep::TrainHooks hooks;
@@ -93,11 +83,8 @@ void run(const Args& a) {
   } else if (a.resume) {
     throw dkf::InputError("--resume needs --checkpoint");
   }
-  auto out = dkf::deep::train_model(train, val, v->features, mo, hooks);
-  out.model->metadata["training_data"] =
-      names + (v->features.targets_from == dkf::deep::TargetSource::kSmoother
-                   ? " (EKF posteriors; targets from the RTS smoother)"
-                   : " (EKF posteriors)");
+  auto out = dkf::deep::train_model(td.train, td.val, v->features, mo, hooks);
+  out.model->metadata["training_data"] = td.description();
   out.model->metadata["variant"] = v->name;
   dkf::io::write_model_file(a.model, *out.model);
   fmt::print("dkf train: {} windows, {:.1f} s, best validation loss {:.4g}; model written to {}\n",

@@ -14,6 +14,17 @@ FilterRunner::FilterRunner(std::shared_ptr<const std::vector<ImuSample>> imu,
                            const NavState& initial, const RunOptions& options)
     : imu_(std::move(imu)), gnss_(std::move(gnss)), opt_(options), ekf_(initial, options.ekf) {
   if (imu_->size() < 2) throw InputError("the data set has fewer than two IMU records");
+  // A zero variance would stop the run at its first epoch with a numerical-health message that
+  // hides the cause: an error model left at zero (e.g. a default-constructed ImuErrorModel).
+  static const char* const kBlock[] = {"position", "velocity", "attitude", "accelerometer bias",
+                                       "gyro bias"};
+  const Mat15& P0 = ekf_.covariance();
+  for (int i = 0; i < kStates; ++i)
+    if (!(P0(i, i) > 0.0) || !std::isfinite(P0(i, i)))
+      throw InputError(fmt::format(
+          "the filter's initial {} variance is {} (state {}): give positive initial sigmas and "
+          "IMU bias sigmas (imu.gyro_bias_deg_h, imu.acc_bias_mgal, filter.init_sigma_*)",
+          kBlock[i / 3], P0(i, i), i));
   ekf_.set_track_transition(opt_.record_smoother_nodes);
 }
 

@@ -5,8 +5,12 @@
 #include "../io/test_util.hpp"
 #include "dkf/learned_step.hpp"
 #include "dkf/training.hpp"
+#include "dkf/training_data.hpp"
+#include "io/config.hpp"
 #include "io/deep_config.hpp"
 #include "io/model_file.hpp"
+#include "sim/scenarios.hpp"
+#include "sim/simulate.hpp"
 
 using namespace dkf;
 using namespace dkf::deep;
@@ -239,4 +243,34 @@ deep:
             TargetSource::kSmoother);
   dkf::test::expect_input_error([] { io::parse_deep_config("deep: {preset: huge}\n", "d.yaml"); },
                                 {"huge"});
+}
+
+// The E step over several data sets: each is split in time on its own, windows never span two
+// sets, and the description names each set's interval and where the targets came from.
+TEST(DeepTrainingData, SplitsEachSetInTimeAndBreaksBetweenSets) {
+  sim::SimConfig cfg;
+  cfg.profile = sim::city_drive();
+  cfg.duration_s = 60.0;
+  cfg.imu_rate_hz = 20.0;
+  cfg.gnss.rate_hz = 5.0;
+  Dataset a = sim::simulate(cfg).data, b = a;
+  a.name = "first";
+  b.name = "second";
+  filter::RunOptions run = io::default_run_config().run;
+  FeatureOptions f;
+  f.outputs = Outputs::kPos3;
+  f.targets_from = TargetSource::kSmoother;
+  const TrainingData d = collect_training_data({&a, &b}, run, f, 0.25, 50.0);
+  ASSERT_EQ(d.parts.size(), 2u);
+  EXPECT_DOUBLE_EQ(d.parts[0].t_end_s, 50.0);
+  EXPECT_NEAR(d.parts[0].t_split_s, 50.0 - 0.25 * 50.0, 0.1);
+  for (const auto& e : d.train.epochs) EXPECT_LT(e.t_s, d.parts[0].t_split_s);
+  for (const auto& e : d.val.epochs) EXPECT_GE(e.t_s, d.parts[0].t_split_s);
+  // One break where the second set starts, in each series; the targets are the smoother's.
+  EXPECT_EQ(d.train.breaks.size(), 1u);
+  EXPECT_EQ(d.val.breaks.size(), 1u);
+  EXPECT_EQ(d.train.target_state.size(), d.train.epochs.size());
+  const std::string s = d.description();
+  EXPECT_NE(s.find("first t in [0.0, 50.0) s; second"), std::string::npos) << s;
+  EXPECT_NE(s.find("targets from the RTS smoother"), std::string::npos) << s;
 }

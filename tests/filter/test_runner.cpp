@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "common/error.hpp"
 #include "common/units.hpp"
 #include "eval/reference_track.hpp"
 #include "filter/runner.hpp"
@@ -125,5 +126,20 @@ TEST(Runner, NaNInTheDataStopsWithTheEpochNamed) {
     FAIL() << "expected a NumericalError";
   } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("epoch 25"), std::string::npos) << e.what();
+  }
+}
+
+// A default-constructed error model has zero bias sigmas: the runner says so up front instead of
+// stopping at the first epoch with a numerical-health message.
+TEST(Runner, RejectsZeroInitialVarianceNamingTheState) {
+  auto imu = std::make_shared<const std::vector<ImuSample>>(std::vector<ImuSample>(3));
+  auto gnss = std::make_shared<const std::vector<GnssFix>>();
+  RunOptions opt;  // ImuErrorModel{}: all zero
+  try {
+    FilterRunner r(imu, gnss, NavState{}, opt);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("accelerometer bias variance is 0"), std::string::npos)
+        << e.what();
   }
 }
