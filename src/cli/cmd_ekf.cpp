@@ -48,6 +48,7 @@ void run(const EkfArgs& a) {
   dkf::io::RunDescription desc;
   desc.dataset = ds.name;
   desc.kfgins = cfg.output_kfgins;
+  desc.notes = ds.notes;
   desc.gps_origin_s = dkf::io::gps_time_origin(cfg.data, ds);
   desc.config_file = a.config;
   desc.command_line = dkf::cli::command_line();

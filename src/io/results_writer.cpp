@@ -182,6 +182,7 @@ nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
   nlohmann::json j;
   j["filter"] = d.filter_name;
   j["dataset"] = d.dataset;
+  j["data_notes"] = d.notes;
   j["config_file"] = d.config_file;
   j["command_line"] = d.command_line;
   j["epochs"] = r.stats.epochs;

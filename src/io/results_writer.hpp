@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "eval/ekf_job.hpp"
 
@@ -26,6 +27,8 @@ struct RunDescription {
   /// GPS seconds of t_s = 0 when the data set is on GPST (io::gps_time_origin); none: the KF-GINS
   /// files get week 0 and the data set's own t.
   std::optional<double> gps_origin_s;
+  /// What was done to the data after reading (Dataset::notes: mounting, offsets, alignment).
+  std::vector<std::string> notes;
 };
 
 void write_results(const std::filesystem::path& dir, const eval::JobResult& res,

@@ -23,7 +23,11 @@ TEST(ResultsWriter, WritesEveryFileWithOutagesAsSeparateGisFeatures) {
   dkf::test::TempDir d;
   io::RunDescription desc;
   desc.dataset = "a & b <drive>";
+  desc.notes = {"IMU mounting estimated", "aligned on the GNSS track"};
   io::write_results(d.path(), r, desc);
+  const auto sj = nlohmann::json::parse(io::read_file(d.path() / "summary.json"));
+  ASSERT_EQ(sj["data_notes"].size(), 2u);
+  EXPECT_EQ(sj["data_notes"][1], "aligned on the GNSS track");
   for (const char* f : {"solution.csv", "biases.csv", "errors.csv", "summary.json", "summary.md",
                         "solution.geojson", "solution.kml"})
     EXPECT_TRUE(std::filesystem::exists(d.path() / f)) << f;
