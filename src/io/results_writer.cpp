@@ -250,7 +250,7 @@ std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
       t.longest_gap_s, t.median_dt_s);
   s += fmt::format(
       "- GNSS fixes: {} due, {} used, {} rejected by the innovation gate, {} hidden by outages, {} "
-      "without an IMU epoch (in data gaps)\n",
+      "without an IMU epoch within the tolerance (before the filter starts, or in data gaps)\n",
       r.stats.gnss_due, r.stats.gnss_used, r.stats.gnss_rejected, r.stats.gnss_hidden,
       r.stats.gnss_stale);
   s += fmt::format(
