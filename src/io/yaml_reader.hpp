@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -73,6 +74,22 @@ class YamlReader {
       fail_at(n, key,
               fmt::format("expected a whole number in [{}, {}], got {}", lo, hi, n.Scalar()));
     return static_cast<long long>(v);
+  }
+  /// A text that must be one of `allowed`; the message lists them.
+  std::string one_of(const YAML::Node& n, const std::string& key,
+                     const std::vector<std::string>& allowed) const {
+    const std::string v = text(n, key);
+    for (const auto& a : allowed)
+      if (v == a) return v;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    fail_at(n, key, fmt::format("'{}' is not one of {}", v, list));
+  }
+  /// The position of the value in `allowed` (for enums listed in the same order).
+  int index_of(const YAML::Node& n, const std::string& key,
+               const std::vector<std::string>& allowed) const {
+    const std::string v = one_of(n, key, allowed);
+    return static_cast<int>(std::find(allowed.begin(), allowed.end(), v) - allowed.begin());
   }
   bool boolean(const YAML::Node& n, const std::string& key) const {
     try {
