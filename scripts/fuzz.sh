@@ -9,7 +9,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 shift || true
 build="${DKF_FUZZ_BUILD_DIR:-$root/build-fuzz}"
-all=(csv_table kitti_csv dkf_csv run_config deep_config profile model kitti_timestamp)
+all=(csv_table kitti_csv dkf_csv run_config deep_config profile model kitti_timestamp rtklib_pos rtklib_timetag csv_imu kfgins)
 targets=("$@")
 ((${#targets[@]})) || targets=("${all[@]}")
 
