@@ -24,8 +24,18 @@ NavState initial_state(const Dataset& ds, const std::vector<ImuSample>& imu) {
   return *s;
 }
 
-filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt,
-                                 filter::TimeReport& report) {
+double imu_rate_hz(const Dataset& ds) {
+  std::vector<double> dt;
+  dt.reserve(ds.imu.size());
+  for (std::size_t i = 1; i < ds.imu.size(); ++i)
+    if (ds.imu[i].t_s > ds.imu[i - 1].t_s) dt.push_back(ds.imu[i].t_s - ds.imu[i - 1].t_s);
+  if (dt.empty()) return 0.0;
+  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
+  return 1.0 / dt[dt.size() / 2];
+}
+
+std::vector<ImuSample> prepare_imu(const Dataset& ds, const filter::RunOptions& opt,
+                                   filter::TimeReport& report) {
   std::vector<ImuSample> screened =
       ins::shift_gyro(filter::screen_imu_times(ds.imu, opt.max_imu_gap_s, report,
                                                opt.drop_interpolated_imu ? 4 : 0),
@@ -37,23 +47,31 @@ filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& op
                    std::find_if(screened.begin(), screened.end(),
                                 [t0](const ImuSample& s) { return s.t_s >= t0 - 1e-9; }));
   }
-  auto imu = std::make_shared<const std::vector<ImuSample>>(std::move(screened));
-  auto gnss = std::make_shared<const std::vector<GnssFix>>(ds.gnss);
+  return screened;
+}
+
+filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt,
+                                 filter::TimeReport& report) {
+  auto imu = std::make_shared<const std::vector<ImuSample>>(prepare_imu(ds, opt, report));
+  auto gnss = std::make_shared<const std::vector<GnssFix>>(
+      opt.imu_only ? std::vector<GnssFix>{} : ds.gnss);
   filter::RunOptions o = opt;
   o.ekf.initial_bias = ds.initial_bias;
-  if (report.median_dt_s > 0.0) o.nominal_dt_s = report.median_dt_s;
+  if (report.median_dt_s > 0.0) o.gap_substep_s = report.median_dt_s;
   return filter::FilterRunner(imu, gnss, initial_state(ds, *imu), o);
 }
 
 JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const StudyPlan& plan,
-                      const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step) {
+                      const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step,
+                      const std::function<std::unique_ptr<filter::MotionSource>()>& make_motion) {
   JobResult res;
   filter::FilterRunner runner = make_runner(ds, opt, res.time_report);
   if (make_step) runner.set_modelling_step(make_step());
+  if (make_motion) runner.set_motion_source(make_motion());
   const ReferenceTrack ref(ds.reference);
 
   // The outage study first, from an untouched copy with GNSS throughout.
-  if (plan.enabled && !ref.empty()) {
+  if (plan.enabled && !ref.empty() && !opt.imu_only) {
     filter::RunOptions study_opt = opt;
     study_opt.outages = filter::OutageSchedule{};
     filter::FilterRunner base = runner;

@@ -48,14 +48,25 @@ struct JobResult {
 /// The initial state: the reference at the first IMU record (KITTI: the first OXTS record).
 NavState initial_state(const Dataset& ds, const std::vector<ImuSample>& screened_imu);
 
-/// A fresh runner on the screened data, starting from initial_state.
+/// The IMU's rate from the median interval between increasing records (0 with fewer than two).
+double imu_rate_hz(const Dataset& ds);
+
+/// The IMU records the filter is fed: time-screened (filter/time_screen.hpp), the gyro re-timed by
+/// opt.gyro_lag_s, and those before an alignment's start dropped.
+std::vector<ImuSample> prepare_imu(const Dataset& ds, const filter::RunOptions& opt,
+                                   filter::TimeReport& report);
+
+/// A fresh runner on the screened data, starting from initial_state (with no GNSS when
+/// opt.imu_only).
 filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt,
                                  filter::TimeReport& report);
 
 /// make_step (may be empty): the modelling step to attach to every run (the deep EKF); empty: the
-/// EKF.
+/// EKF. make_motion (may be empty): the motion source (learned measurements) replacing the fixed
+/// non-holonomic constraint.
 JobResult run_ekf_job(
     const Dataset& ds, const filter::RunOptions& opt, const StudyPlan& plan,
-    const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step = {});
+    const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step = {},
+    const std::function<std::unique_ptr<filter::MotionSource>()>& make_motion = {});
 
 }  // namespace dkf::eval

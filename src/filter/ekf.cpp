@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "filter/system_model.hpp"
+#include "filter/vehicle_measurement.hpp"
 #include "geodesy/wgs84.hpp"
 
 namespace dkf::filter {
@@ -28,6 +29,7 @@ void Ekf::predict(const ImuIncrement& raw) {
   inc.dv_b -= bias_.b_acc_b * raw.dt_s;
   f_b_ = inc.dv_b / raw.dt_s;
   omega_b_ = inc.dtheta_b / raw.dt_s;
+  omega_raw_b_ = raw.dtheta_b / raw.dt_s;
   // F at the start of the interval (the state the errors refer to), as in a first-order-hold EKF.
   const Mat15 F = error_dynamics(ins_.state(), f_b_, opt_.imu);
   const DiscreteModel d = discretize(F, opt_.imu, raw.dt_s);
@@ -76,7 +78,7 @@ UpdateResult Ekf::update_position(const GnssFix& fix, double dt_since_fix_s) {
   H.block<3, 3>(0, kAtt) = skew(lever_n);
   const Eigen::Matrix3d Rm = fix.sigma_ned_m.cwiseAbs2().asDiagonal();
   UpdateResult r = update<3>(H, z, Rm, opt_.innovation_gate_chi2);
-  r.innovation_m = z;
+  r.innovation = z;
   return r;
 }
 
@@ -86,25 +88,64 @@ UpdateResult Ekf::update_velocity(const Vector3d& v_n_meas, const Vector3d& sigm
   const Vector3d z = ins_.state().v_n - v_n_meas;
   const Eigen::Matrix3d Rm = sigma_mps.cwiseAbs2().asDiagonal();
   UpdateResult r = update<3>(H, z, Rm, opt_.innovation_gate_chi2);
-  r.innovation_m = z;
+  r.innovation = z;
   return r;
 }
 
 UpdateResult Ekf::update_nonholonomic(double sigma_lateral_mps, double sigma_vertical_mps) {
-  const NavState& nav = ins_.state();
-  const Eigen::Matrix3d C_nb = nav.C_bn().transpose();
-  const Vector3d v_b = C_nb * nav.v_n;
-  Eigen::Matrix<double, 2, kStates> H = Eigen::Matrix<double, 2, kStates>::Zero();
-  H.block<2, 3>(0, kVel) = C_nb.bottomRows<2>();
-  H.block<2, 3>(0, kAtt) = -(C_nb * skew(nav.v_n)).bottomRows<2>();
-  const Eigen::Vector2d z = v_b.tail<2>();
-  Eigen::Matrix2d R = Eigen::Vector2d(sigma_lateral_mps * sigma_lateral_mps,
-                                      sigma_vertical_mps * sigma_vertical_mps)
-                          .asDiagonal();
-  UpdateResult r = update<2>(H, z, R, 0.0);
-  r.innovation_m.head<2>() = z;
+  return update_vehicle_velocity<2>(VehicleFrame{}, {1, 2}, Eigen::Vector2d::Zero(),
+                                    Eigen::Vector2d(sigma_lateral_mps, sigma_vertical_mps));
+}
+
+template <int M>
+UpdateResult Ekf::update_vehicle_velocity(const VehicleFrame& vf, const std::array<int, M>& axes,
+                                          const Eigen::Matrix<double, M, 1>& v_meas_mps,
+                                          const Eigen::Matrix<double, M, 1>& sigma_mps,
+                                          double gate_chi2) {
+  const VehicleVelocity pred = vehicle_velocity(ins_.state(), corrected_omega_b(), vf);
+  Eigen::Matrix<double, M, kStates> H;
+  Eigen::Matrix<double, M, 1> z;
+  for (int i = 0; i < M; ++i) {
+    H.row(i) = pred.H.row(axes[i]);
+    z(i) = pred.v_v_mps(axes[i]) - v_meas_mps(i);
+  }
+  const Eigen::Matrix<double, M, M> R = sigma_mps.cwiseAbs2().asDiagonal();
+  UpdateResult r = update<M>(H, z, R, gate_chi2);
+  r.innovation.template head<M>() = z;
   return r;
 }
+
+UpdateResult Ekf::update_zero_velocity(double sigma_mps) {
+  Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Zero();
+  H.block<3, 3>(0, kVel).setIdentity();
+  const Vector3d z = ins_.state().v_n;
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity() * (sigma_mps * sigma_mps);
+  UpdateResult r = update<3>(H, z, R, 0.0);
+  r.innovation = z;
+  return r;
+}
+
+UpdateResult Ekf::update_zero_rate(double sigma_radps) {
+  const NavState& nav = ins_.state();
+  const Vector3d omega_ie_n = g::omega_ie_n(nav.lat_rad);
+  const Vector3d z = nav.C_bn().transpose() * omega_ie_n - corrected_omega_b();
+  Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Zero();
+  H.block<3, 3>(0, kBg).setIdentity();
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity() * (sigma_radps * sigma_radps);
+  UpdateResult r = update<3>(H, z, R, 0.0);
+  r.innovation = z;
+  return r;
+}
+
+template UpdateResult Ekf::update_vehicle_velocity<1>(const VehicleFrame&, const std::array<int, 1>&,
+                                                      const Eigen::Matrix<double, 1, 1>&,
+                                                      const Eigen::Matrix<double, 1, 1>&, double);
+template UpdateResult Ekf::update_vehicle_velocity<2>(const VehicleFrame&, const std::array<int, 2>&,
+                                                      const Eigen::Matrix<double, 2, 1>&,
+                                                      const Eigen::Matrix<double, 2, 1>&, double);
+template UpdateResult Ekf::update_vehicle_velocity<3>(const VehicleFrame&, const std::array<int, 3>&,
+                                                      const Eigen::Matrix<double, 3, 1>&,
+                                                      const Eigen::Matrix<double, 3, 1>&, double);
 
 template UpdateResult Ekf::update<1>(const Eigen::Matrix<double, 1, kStates>&,
                                      const Eigen::Matrix<double, 1, 1>&,

@@ -4,12 +4,14 @@
 // filter propagates the error covariance (Eq. 14), updates with GNSS positions (Eqs. 15-17, Joseph
 // form, A3-A4) and feeds the estimated errors back into the INS, after which the error state is
 // zero again.
+#include <array>
 #include <optional>
 
 #include "common/imu_sample.hpp"
 #include "common/nav_state.hpp"
 #include "filter/error_state.hpp"
 #include "filter/imu_error_model.hpp"
+#include "filter/motion_source.hpp"
 #include "ins/strapdown.hpp"
 
 namespace dkf::filter {
@@ -37,7 +39,9 @@ struct EkfOptions {
 
 struct UpdateResult {
   bool accepted = false;
-  Eigen::Vector3d innovation_m = Eigen::Vector3d::Zero();  ///< INS antenna position minus GNSS, NED
+  /// Predicted minus measured: m (position updates) or m/s (velocity and motion updates), rad/s
+  /// (zero rate); only the first M components are set by an M-row update.
+  Eigen::Vector3d innovation = Eigen::Vector3d::Zero();
   double nis = 0.0;                                        ///< normalised innovation squared
 };
 
@@ -60,6 +64,21 @@ class Ekf {
   /// vertical (z) component (Shin 2001, section 4.3; the IMU axes are taken as the vehicle's).
   /// Pseudo-measurement z = [v_b_y, v_b_z] with H = rows 1-2 of [0, C_nb, -C_nb [v_n x], 0, 0].
   UpdateResult update_nonholonomic(double sigma_lateral_mps, double sigma_vertical_mps);
+
+  /// Velocity of a point of the vehicle in the vehicle frame (filter/vehicle_measurement.hpp):
+  /// the components `axes` (0 forward, 1 lateral, 2 vertical) are measured as v_meas with sigma.
+  /// The non-holonomic constraint is axes {1, 2} measured as 0; a forward speed is axis 0.
+  template <int M>
+  UpdateResult update_vehicle_velocity(const VehicleFrame& vf, const std::array<int, M>& axes,
+                                       const Eigen::Matrix<double, M, 1>& v_meas_mps,
+                                       const Eigen::Matrix<double, M, 1>& sigma_mps,
+                                       double gate_chi2 = 0.0);
+
+  /// Zero-velocity update (a stop): v_n = 0 with this sigma per axis.
+  UpdateResult update_zero_velocity(double sigma_mps);
+  /// Zero angular-rate update (a stop): the bias-corrected gyro of the last epoch measures only the
+  /// earth's rate, omega_b = C_nb omega_ie_n; z = C_nb omega_ie_n - omega_b = db_g + noise.
+  UpdateResult update_zero_rate(double sigma_radps);
 
   /// Generic linear update z = H dx + noise(R), z = predicted measurement minus measured.
   /// Instantiated for M = 1, 2, 3 (fixed sizes: no allocation per epoch).
@@ -97,6 +116,9 @@ class Ekf {
   /// Last bias-corrected specific force and angular rate (body, m/s^2 and rad/s).
   const Eigen::Vector3d& last_f_b() const { return f_b_; }
   const Eigen::Vector3d& last_omega_b() const { return omega_b_; }
+  /// The last epoch's raw angular rate corrected with the current bias estimate (which an update
+  /// since the epoch may have changed), rad/s.
+  Eigen::Vector3d corrected_omega_b() const { return omega_raw_b_ - bias_.b_gyro_b; }
   void reset_ins_history() { ins_.reset_history(); }
   /// Moves the INS to a new state (bridging a data gap, re-initialisation); forgets its history.
   void set_nav(const NavState& s) {
@@ -114,6 +136,7 @@ class Ekf {
   Mat15 Phi_acc_ = Mat15::Identity();
   Eigen::Vector3d f_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_b_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega_raw_b_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace dkf::filter

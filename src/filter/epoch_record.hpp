@@ -1,8 +1,20 @@
 #pragma once
+#include <limits>
+
 #include "common/nav_state.hpp"
 #include "filter/error_state.hpp"
 
 namespace dkf::filter {
+
+/// The motion pseudo-measurement applied at an epoch (NaN where none).
+struct MotionDiag {
+  static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  bool applied = false;
+  bool stationary = false;
+  double sigma_lat_mps = kNone, sigma_up_mps = kNone;
+  double forward_speed_mps = kNone, sigma_forward_mps = kNone;
+  double p_stationary = kNone;
+};
 
 /// What the filter knows after one IMU epoch.
 struct EpochRecord {
@@ -20,6 +32,7 @@ struct EpochRecord {
   double nis = 0.0;
   Eigen::Vector3d f_b = Eigen::Vector3d::Zero();      ///< bias-corrected specific force, m/s^2
   Eigen::Vector3d omega_b = Eigen::Vector3d::Zero();  ///< bias-corrected angular rate, rad/s
+  MotionDiag motion;
 };
 
 }  // namespace dkf::filter

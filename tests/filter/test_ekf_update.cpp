@@ -36,7 +36,7 @@ TEST(EkfUpdate, PositionUpdateMovesTowardsTheFixByTheKalmanGain) {
   // GNSS says we are 3 m further north; prior sigma 2 m, fix sigma 2 m: the estimate moves halfway.
   const UpdateResult r = ekf.update_position(fix_offset(s0, Vector3d(3.0, 0.0, 0.0), 2.0));
   ASSERT_TRUE(r.accepted);
-  EXPECT_NEAR(r.innovation_m.x(), -3.0, 1e-6);
+  EXPECT_NEAR(r.innovation.x(), -3.0, 1e-6);
   EXPECT_NEAR(ekf.error_state()(kPos), -1.5, 1e-6);
   EXPECT_NEAR(ekf.covariance()(kPos, kPos), 2.0, 1e-9);  // 4 * 4 / (4 + 4)
   ekf.feedback();
@@ -55,7 +55,7 @@ TEST(EkfUpdate, LeverArmIsAppliedAndCouplesAttitude) {
   // A fix exactly at the antenna gives a zero innovation.
   const Vector3d ant_n = s0.C_bn() * opt.lever_arm_b_m;
   const UpdateResult r = ekf.update_position(fix_offset(s0, ant_n, 0.1));
-  EXPECT_LT(r.innovation_m.norm(), 1e-6);
+  EXPECT_LT(r.innovation.norm(), 1e-6);
 }
 
 TEST(EkfUpdate, InnovationGateRejectsAJump) {

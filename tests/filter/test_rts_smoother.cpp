@@ -153,7 +153,7 @@ TEST(RtsSmoother, BeatsFilterAndIsConsistentOnSimulatedDrive) {
   filter::RunOptions opt;
   opt.ekf.imu = sim::matching_filter_model(cfg.imu);
   opt.record_smoother_nodes = true;
-  opt.nominal_dt_s = 1.0 / cfg.imu_rate_hz;
+  opt.gap_substep_s = 1.0 / cfg.imu_rate_hz;
   Eigen::Array3d sse_f = Eigen::Array3d::Zero(), sse_s = Eigen::Array3d::Zero();
   Eigen::Array3d nees_s = Eigen::Array3d::Zero();
   std::size_t n = 0;

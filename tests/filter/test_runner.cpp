@@ -41,7 +41,7 @@ Sim simulate(double duration_s, double rate_hz) {
 RunOptions options() {
   RunOptions o;
   o.ekf.imu = ImuErrorModel::from_datasheet(0.05, 0.02, 0.5, 20.0, 3600.0, 3600.0);
-  o.nominal_dt_s = 0.01;
+  o.gap_substep_s = 0.01;
   return o;
 }
 

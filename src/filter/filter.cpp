@@ -1,0 +1,259 @@
+#include "filter/filter.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "common/error.hpp"
+#include "geodesy/wgs84.hpp"
+
+namespace dkf::filter {
+
+Filter::Filter(const NavState& initial, const FilterOptions& options)
+    : opt_(options), ekf_(initial, options.ekf) {
+  // A zero variance would stop the run at its first epoch with a numerical-health message that
+  // hides the cause: an error model left at zero (e.g. a default-constructed ImuErrorModel).
+  static const char* const kBlock[] = {"position", "velocity", "attitude", "accelerometer bias",
+                                       "gyro bias"};
+  const Mat15& P0 = ekf_.covariance();
+  for (int i = 0; i < kStates; ++i)
+    if (!(P0(i, i) > 0.0) || !std::isfinite(P0(i, i)))
+      throw InputError(fmt::format(
+          "the filter's initial {} variance is {} (state {}): give positive initial sigmas and "
+          "IMU bias sigmas (imu.gyro_bias_deg_h, imu.acc_bias_mgal, filter.init_sigma_*)",
+          kBlock[i / 3], P0(i, i), i));
+  ekf_.set_track_transition(opt_.record_smoother_nodes);
+  set_motion_source(nullptr);
+}
+
+void Filter::set_motion_source(std::unique_ptr<MotionSource> m) {
+  if (!m && opt_.nhc_sigma_mps > 0.0)
+    m = std::make_unique<FixedNhc>(opt_.nhc_sigma_mps, opt_.nhc_sigma_mps);
+  motion_ = std::move(m);
+}
+
+void Filter::inflate_for_gap(double dt) {
+  const double sa = opt_.gap_accel_sigma_mps2, sw = opt_.gap_rate_sigma_radps;
+  Vec15 add = Vec15::Zero();
+  for (int i = 0; i < 3; ++i) {
+    add(kPos + i) = std::pow(0.5 * sa * dt * dt, 2);
+    add(kVel + i) = std::pow(sa * dt, 2);
+    add(kAtt + i) = std::pow(sw * dt, 2);
+  }
+  ekf_.inflate(add);
+}
+
+void Filter::bridge_gap(const ImuSample& prev, const ImuSample& s, double dt) {
+  stats_.gaps.push_back({prev.t_s, dt});
+  if (s.kind == ImuSample::Kind::kRate && prev.kind == ImuSample::Kind::kRate) {
+    // A vehicle keeps turning and accelerating through a dropout: interpolate the rates across it.
+    const int n =
+        std::max(1, static_cast<int>(std::ceil(dt / std::max(opt_.gap_substep_s, 1e-4))));
+    for (int i = 1; i <= n; ++i) {
+      const double w = static_cast<double>(i) / n;
+      ImuSample mid = s;
+      mid.t_s = prev.t_s + w * dt;
+      mid.gyro_b = (1.0 - w) * prev.gyro_b + w * s.gyro_b;
+      mid.accel_b = (1.0 - w) * prev.accel_b + w * s.accel_b;
+      if (i == n) mid = s;
+      if (auto inc = builder_.push(mid)) ekf_.predict(*inc);
+    }
+  } else {
+    // No IMU data: carry the position on at the last velocity.
+    NavState nav = ekf_.nav();
+    const geodesy::Radii R = geodesy::radii(nav.lat_rad);
+    nav.lat_rad += nav.v_n.x() * dt / (R.R_M_m + nav.h_m);
+    nav.lon_rad += nav.v_n.y() * dt / ((R.R_N_m + nav.h_m) * std::cos(nav.lat_rad));
+    nav.h_m -= nav.v_n.z() * dt;
+    nav.t_s = s.t_s;
+    ekf_.set_nav(nav);
+    builder_.reset();
+    builder_.push(s);
+  }
+  inflate_for_gap(dt);
+}
+
+void Filter::check_health() const {
+  const NavState& n = ekf_.nav();
+  const Mat15& P = ekf_.covariance();
+  bool ok = std::isfinite(n.lat_rad) && std::isfinite(n.lon_rad) && std::isfinite(n.h_m) &&
+            n.v_n.allFinite() && n.q_bn.coeffs().allFinite();
+  for (int i = 0; ok && i < kStates; ++i)
+    ok = std::isfinite(P(i, i)) && P(i, i) > 0.0 && P(i, i) < 1e12;
+  if (!ok)
+    throw NumericalError(
+        fmt::format("epoch {} (t = {:.3f} s): the solution or its covariance is no longer finite "
+                    "and positive; stopping "
+                    "instead of writing NaN (position sigma {:.3g} m)",
+                    rec_.index, rec_.t_s, std::sqrt(std::abs(P(0, 0)))));
+}
+
+void Filter::begin_node() {
+  if (!opt_.record_smoother_nodes) return;
+  pending_node_.record_index = k_ - 1;
+  pending_node_.t_s = rec_.t_s;
+  pending_node_.P_prior = ekf_.covariance();
+  pending_node_.dx_prior = ekf_.error_state();
+}
+
+void Filter::end_node(bool gnss) {
+  if (!opt_.record_smoother_nodes) return;
+  pending_node_.gnss = gnss;
+  pending_node_.Phi_from_prev = ekf_.take_transition();
+  pending_node_.P_post = ekf_.covariance();
+  pending_node_.dx_post = ekf_.error_state();
+  nodes_.push_back(pending_node_);
+}
+
+namespace {
+
+bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
+
+/// A measurement the filter can use: every value present is finite and every sigma positive.
+bool usable(const MotionMeasurement& m) {
+  if (m.sigma_lat_up_mps &&
+      !(finite_positive(m.sigma_lat_up_mps->x()) && finite_positive(m.sigma_lat_up_mps->y())))
+    return false;
+  if (m.forward_speed_mps &&
+      !(std::isfinite(*m.forward_speed_mps) && finite_positive(m.sigma_forward_mps)))
+    return false;
+  if (m.stationary && !(finite_positive(m.sigma_zupt_mps) && finite_positive(m.sigma_zaru_radps)))
+    return false;
+  return true;
+}
+
+}  // namespace
+
+void Filter::apply_motion(double t_s) {
+  if (!motion_ || t_s - last_motion_t_ < opt_.motion_interval_s - 1e-9) return;
+  last_motion_t_ = t_s;
+  const MotionContext ctx{t_s, &ekf_.nav(), &ekf_.bias()};
+  const std::optional<MotionMeasurement> m = motion_->measure(ctx);
+  if (!m || !usable(*m)) {
+    ++stats_.motion_silent;
+    return;
+  }
+  MotionDiag& d = rec_.motion;
+  d.p_stationary = m->p_stationary;
+  const VehicleFrame& vf = motion_->vehicle_frame();
+  begin_node();
+  if (m->stationary) {
+    ekf_.update_zero_velocity(m->sigma_zupt_mps);
+    ekf_.update_zero_rate(m->sigma_zaru_radps);
+    d.stationary = true;
+    ++stats_.zero_velocity_updates;
+  } else if (m->sigma_lat_up_mps && m->forward_speed_mps) {
+    const Eigen::Vector2d& s = *m->sigma_lat_up_mps;
+    ekf_.update_vehicle_velocity<3>(vf, {0, 1, 2},
+                                    Eigen::Vector3d(*m->forward_speed_mps, 0.0, 0.0),
+                                    Eigen::Vector3d(m->sigma_forward_mps, s.x(), s.y()));
+  } else if (m->sigma_lat_up_mps) {
+    ekf_.update_vehicle_velocity<2>(vf, {1, 2}, Eigen::Vector2d::Zero(), *m->sigma_lat_up_mps);
+  } else if (m->forward_speed_mps) {
+    ekf_.update_vehicle_velocity<1>(vf, {0}, Eigen::Matrix<double, 1, 1>(*m->forward_speed_mps),
+                                    Eigen::Matrix<double, 1, 1>(m->sigma_forward_mps));
+  }
+  if (m->sigma_lat_up_mps) {
+    d.sigma_lat_mps = m->sigma_lat_up_mps->x();
+    d.sigma_up_mps = m->sigma_lat_up_mps->y();
+  }
+  if (m->forward_speed_mps) {
+    d.forward_speed_mps = *m->forward_speed_mps;
+    d.sigma_forward_mps = m->sigma_forward_mps;
+  }
+  d.applied = true;
+  ++stats_.motion_updates;
+  end_node(false);
+  ekf_.feedback();
+}
+
+void Filter::apply_gnss(const ImuSample& s) {
+  // The fixes that belong to this epoch: at or before it, within the tolerance. Older ones are
+  // stale.
+  while (!pending_.empty() && pending_.front().t_s < s.t_s - opt_.gnss_time_tolerance_s) {
+    pending_.pop_front();
+    ++stats_.gnss_stale;
+  }
+  if (pending_.empty() || pending_.front().t_s > s.t_s + 1e-9) return;
+  const GnssFix fix = pending_.front();
+  pending_.pop_front();
+  rec_.gnss_due = true;
+  ++stats_.gnss_due;
+  rec_.nav = ekf_.nav();
+  rec_.bias = ekf_.bias();
+  rec_.f_b = ekf_.last_f_b();
+  rec_.omega_b = ekf_.last_omega_b();
+  const bool outage = opt_.outages.in_outage(fix.t_s);
+  std::optional<ModelPrediction> pred;
+  if (model_ && (outage || opt_.model_prior_with_gnss)) pred = model_->predict(rec_);
+  if (pred) {
+    // x+-_t replaces the prior x-_t (the paper's section 3).
+    ekf_.set_error_state(pred->dx);
+    ekf_.inflate(pred->variance);
+    rec_.model_prior = true;
+  }
+  // An injected model prior is a known input to the smoother: the node's prior is what the
+  // update started from.
+  begin_node();
+  if (outage) {
+    rec_.in_outage = true;
+    ++stats_.gnss_hidden;
+    if (pred) {
+      rec_.dx_posterior = pred->dx;
+      end_node(false);
+      ekf_.feedback();
+    }
+    return;
+  }
+  const UpdateResult r = ekf_.update_position(fix, s.t_s - fix.t_s);
+  rec_.nis = r.nis;
+  rec_.gnss_used = r.accepted;
+  rec_.gnss_rejected = !r.accepted;
+  if (r.accepted)
+    ++stats_.gnss_used;
+  else
+    ++stats_.gnss_rejected;
+  bool vel_used = false;
+  if (opt_.gnss_velocity && fix.has_velocity())
+    vel_used = ekf_.update_velocity(fix.v_n, fix.sigma_v_mps).accepted;
+  rec_.dx_posterior = ekf_.error_state();
+  if (r.accepted || vel_used || pred) end_node(r.accepted);
+  ekf_.feedback();
+}
+
+const EpochRecord& Filter::feed(const ImuSample& s) {
+  rec_ = EpochRecord{};
+  rec_.index = k_;
+  rec_.t_s = s.t_s;
+  if (!prev_) {
+    builder_.push(s);
+  } else {
+    const double dt = s.t_s - prev_->t_s;
+    if (!(dt > 0.0))
+      throw InputError(fmt::format("IMU record {} (t = {} s) is not after the previous one ({} s)",
+                                   k_, s.t_s, prev_->t_s));
+    if (dt > opt_.max_imu_gap_s) {
+      bridge_gap(*prev_, s, dt);
+    } else if (auto inc = builder_.push(s)) {
+      ekf_.predict(*inc);
+    }
+  }
+  prev_ = s;
+  ++k_;
+  ++stats_.epochs;
+  if (motion_) motion_->observe(s);
+  apply_motion(s.t_s);
+  apply_gnss(s);
+  rec_.nav = ekf_.nav();
+  rec_.nav.t_s = s.t_s;
+  rec_.bias = ekf_.bias();
+  rec_.sigma = ekf_.covariance().diagonal().cwiseSqrt();
+  rec_.f_b = ekf_.last_f_b();
+  rec_.omega_b = ekf_.last_omega_b();
+  check_health();
+  if (model_ && rec_.gnss_used) model_->observe(rec_);
+  if (sink_) sink_(rec_);
+  return rec_;
+}
+
+}  // namespace dkf::filter

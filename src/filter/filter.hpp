@@ -1,0 +1,142 @@
+#pragma once
+// The streaming filter: IMU records and GNSS fixes are pushed in as they arrive, and each IMU record
+// closes one epoch whose result is returned (and handed to the sink, when one is set). A fix is
+// applied at the first IMU epoch at or after its time, within a tolerance; older ones are stale.
+// Data gaps are bridged, vehicle-motion pseudo-measurements (motion_source.hpp) and the deep
+// filter's modelling step (modelling_step.hpp) plug in, and numerical health is checked.
+//
+// A Filter is a plain value: its members copy themselves (plug-ins are cloned), so a copy taken at
+// any epoch continues exactly as the original would; the outage study branches this way.
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "common/imu_sample.hpp"
+#include "filter/cloned.hpp"
+#include "filter/ekf.hpp"
+#include "filter/epoch_record.hpp"
+#include "filter/modelling_step.hpp"
+#include "filter/motion_source.hpp"
+#include "filter/outages.hpp"
+#include "filter/rts_smoother.hpp"
+#include "ins/increments.hpp"
+
+namespace dkf::filter {
+
+struct FilterOptions {
+  EkfOptions ekf;
+  OutageSchedule outages;
+  /// A step between IMU records longer than this is a data gap: it is not integrated.
+  double max_imu_gap_s = 0.25;
+  /// Across a gap of rate data the IMU is interpolated linearly between the records on both sides
+  /// (at gap_substep_s) and the covariance grows as if an unknown acceleration and an unknown
+  /// angular rate of these standard deviations acted during it. Increment data (whose missing
+  /// increments cannot be interpolated) move on at the last velocity with the same growth.
+  double gap_accel_sigma_mps2 = 1.0;
+  double gap_rate_sigma_radps = 0.02;
+  /// Interval used to sub-step an interpolated gap (the data's median interval).
+  double gap_substep_s = 0.01;
+  /// Also update with the fix's velocity when it has one (the paper uses positions only, Eq. A3).
+  bool gnss_velocity = false;
+  /// Use the modelling step's prediction as the prior also when GNSS is available (the E step of
+  /// the paper's expectation-maximisation, Eq. 22); otherwise only during outages.
+  bool model_prior_with_gnss = false;
+  /// Non-holonomic constraint (zero lateral and vertical body velocity) every motion_interval_s,
+  /// also during outages, with this standard deviation (m/s); 0 turns it off. For road vehicles
+  /// whose IMU axes are the vehicle's. A motion source set on the filter replaces it.
+  double nhc_sigma_mps = 0.0;
+  /// Cadence of the motion pseudo-measurements (the fixed constraint or a motion source), s.
+  double motion_interval_s = 0.1;
+  /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.
+  double gnss_time_tolerance_s = 0.02;
+  /// Log every update event for the RTS smoother (filter/rts_smoother.hpp); costs a 15x15 product
+  /// per IMU epoch and three 15x15 matrices per event, so it is off except for training runs.
+  bool record_smoother_nodes = false;
+};
+
+struct GapEvent {
+  double t_s;
+  double length_s;
+};
+
+struct RunStats {
+  std::size_t epochs = 0;
+  std::size_t gnss_due = 0;
+  std::size_t gnss_used = 0;
+  std::size_t gnss_rejected = 0;
+  std::size_t gnss_hidden = 0;  ///< by simulated outages
+  /// Fixes with no IMU epoch within the tolerance after them (inside data gaps).
+  std::size_t gnss_stale = 0;
+  std::size_t motion_updates = 0;  ///< epochs with a motion pseudo-measurement applied
+  std::size_t motion_silent = 0;   ///< epochs at which the motion source had nothing (or NaN)
+  std::size_t zero_velocity_updates = 0;
+  std::vector<GapEvent> gaps;
+};
+
+using EpochSink = std::function<void(const EpochRecord&)>;
+
+class Filter {
+ public:
+  /// Throws InputError when an initial variance is not positive and finite.
+  Filter(const NavState& initial, const FilterOptions& options);
+
+  /// Queues a fix (fixes in time order; one older than the last IMU epoch minus the tolerance is
+  /// stale when its epoch comes).
+  void feed(const GnssFix& fix) { pending_.push_back(fix); }
+  /// Processes one IMU record (strictly after the previous one; throws InputError otherwise) and
+  /// returns the epoch it closes. Throws NumericalError naming the epoch if the solution stops
+  /// being finite.
+  const EpochRecord& feed(const ImuSample& s);
+
+  /// Called with every closed epoch (in addition to feed's return value); empty: none.
+  void set_sink(EpochSink sink) { sink_ = std::move(sink); }
+  void set_outages(const OutageSchedule& s) { opt_.outages = s; }
+  void set_model_prior_with_gnss(bool on) { opt_.model_prior_with_gnss = on; }
+  void set_modelling_step(std::unique_ptr<ModellingStep> m) { model_ = std::move(m); }
+  ModellingStep* modelling_step() { return model_.get(); }
+  /// Replaces the fixed non-holonomic constraint; nullptr restores it.
+  void set_motion_source(std::unique_ptr<MotionSource> m);
+  MotionSource* motion_source() { return motion_.get(); }
+
+  const FilterOptions& options() const { return opt_; }
+  const RunStats& stats() const { return stats_; }
+  const EpochRecord& last() const { return rec_; }
+  /// Time of the last IMU record fed (none before the first).
+  std::optional<double> last_imu_time() const {
+    return prev_ ? std::optional<double>(prev_->t_s) : std::nullopt;
+  }
+  std::size_t pending_fixes() const { return pending_.size(); }
+  /// The update events so far (empty unless FilterOptions::record_smoother_nodes).
+  const std::vector<SmootherNode>& smoother_nodes() const { return nodes_; }
+  Ekf& ekf() { return ekf_; }
+  const Ekf& ekf() const { return ekf_; }
+
+ private:
+  void bridge_gap(const ImuSample& prev, const ImuSample& s, double dt);
+  void inflate_for_gap(double dt);
+  void apply_motion(double t_s);
+  void apply_gnss(const ImuSample& s);
+  void check_health() const;
+  /// Starts / completes a smoother node around one update event.
+  void begin_node();
+  void end_node(bool gnss);
+
+  FilterOptions opt_;
+  Ekf ekf_;
+  ins::IncrementBuilder builder_;
+  Cloned<ModellingStep> model_;
+  Cloned<MotionSource> motion_;
+  std::deque<GnssFix> pending_;
+  std::optional<ImuSample> prev_;
+  std::size_t k_ = 0;  ///< epochs closed
+  double last_motion_t_ = -1e300;
+  EpochRecord rec_;
+  RunStats stats_;
+  std::vector<SmootherNode> nodes_;
+  SmootherNode pending_node_;
+  EpochSink sink_;
+};
+
+}  // namespace dkf::filter

@@ -1,0 +1,180 @@
+// The streaming filter: a copy continues exactly as the original (plug-ins cloned), the outage
+// study equals separate runs with the motion constraint on, and a motion source that has nothing
+// or NaN leaves the filter untouched.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "common/error.hpp"
+#include "eval/outage_study.hpp"
+#include "filter/filter.hpp"
+#include "filter/runner.hpp"
+#include "sim/scenarios.hpp"
+
+using namespace dkf;
+using namespace dkf::filter;
+
+namespace {
+
+struct Drive {
+  sim::TruthRun tr;
+  std::vector<GnssFix> gnss;
+};
+
+Drive make_drive() {
+  Drive d;
+  d.tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 90.0, 50.0);
+  for (auto& s : d.tr.rates) {
+    s.gyro_b += Eigen::Vector3d(2e-5, -1e-5, 3e-5);
+    s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
+  }
+  for (std::size_t i = 0; i < d.tr.truth.size(); i += 10) {
+    GnssFix f;
+    f.t_s = d.tr.truth[i].t_s;
+    f.lat_rad = d.tr.truth[i].lat_rad;
+    f.lon_rad = d.tr.truth[i].lon_rad;
+    f.h_m = d.tr.truth[i].h_m;
+    f.sigma_ned_m = Eigen::Vector3d::Constant(0.1);
+    d.gnss.push_back(f);
+  }
+  return d;
+}
+
+RunOptions nhc_options() {
+  RunOptions o;
+  o.ekf.imu = ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
+  o.nhc_sigma_mps = 0.1;
+  o.motion_interval_s = 0.1;
+  return o;
+}
+
+/// A source that measures a forward speed whose value is NaN every other call.
+class FlakySource final : public MotionSource {
+ public:
+  void observe(const ImuSample&) override { ++seen; }
+  std::optional<MotionMeasurement> measure(const MotionContext&) override {
+    MotionMeasurement m;
+    m.sigma_lat_up_mps = Eigen::Vector2d(0.1, 0.1);
+    m.forward_speed_mps = (calls++ % 2) ? std::numeric_limits<double>::quiet_NaN() : 12.0;
+    m.sigma_forward_mps = 0.5;
+    return m;
+  }
+  const VehicleFrame& vehicle_frame() const override { return vf_; }
+  std::unique_ptr<MotionSource> clone() const override {
+    return std::make_unique<FlakySource>(*this);
+  }
+  int seen = 0, calls = 0;
+
+ private:
+  VehicleFrame vf_;
+};
+
+}  // namespace
+
+TEST(FilterStream, PushingRecordsEqualsTheRunner) {
+  const Drive d = make_drive();
+  const RunOptions o = nhc_options();
+  FilterRunner runner(std::make_shared<std::vector<ImuSample>>(d.tr.rates),
+                      std::make_shared<std::vector<GnssFix>>(d.gnss), d.tr.truth.front(), o);
+  Filter f(d.tr.truth.front(), o);
+  std::size_t j = 0, sunk = 0;
+  f.set_sink([&sunk](const EpochRecord&) { ++sunk; });
+  for (const ImuSample& s : d.tr.rates) {
+    // A live system hands over each fix as it arrives: here, just before the IMU record after it.
+    while (j < d.gnss.size() && d.gnss[j].t_s <= s.t_s + 1e-9) f.feed(d.gnss[j++]);
+    const EpochRecord& a = f.feed(s);
+    const EpochRecord& b = runner.step();
+    ASSERT_EQ(a.nav.lat_rad, b.nav.lat_rad);
+    ASSERT_EQ(a.gnss_used, b.gnss_used);
+  }
+  EXPECT_EQ(sunk, d.tr.rates.size());
+  EXPECT_GT(f.stats().gnss_used, 400u);  // 90 s of 50 Hz records, a fix every 10th
+  EXPECT_GT(f.stats().motion_updates, 800u);
+}
+
+TEST(FilterStream, ACopyContinuesExactlyAsTheOriginal) {
+  // The hand-written copy of the old runner dropped the motion cadence's clock: a copied filter
+  // with the constraint on drifted from the original. The compiler's copy keeps everything.
+  const Drive d = make_drive();
+  RunOptions o = nhc_options();
+  o.motion_interval_s = 0.25;  // not every epoch: the cadence's clock matters
+  Filter a(d.tr.truth.front(), o);
+  a.set_motion_source(std::make_unique<FlakySource>());
+  std::size_t j = 0, i = 0;
+  auto feed = [&](Filter& f, std::size_t k, std::size_t& jj) {
+    const ImuSample& s = d.tr.rates[k];
+    while (jj < d.gnss.size() && d.gnss[jj].t_s <= s.t_s + 1e-9) f.feed(d.gnss[jj++]);
+    f.feed(s);
+  };
+  for (; i < 2007; ++i) feed(a, i, j);
+  Filter b = a;
+  std::size_t jb = j;
+  // Hide GNSS from both so that only the predictions and the motion updates act.
+  OutageSchedule all;
+  all.list = {{0.0, 1e9}};
+  a.set_outages(all);
+  b.set_outages(all);
+  for (std::size_t k = i; k < i + 1500; ++k) {
+    feed(a, k, j);
+    feed(b, k, jb);
+  }
+  EXPECT_EQ(a.ekf().covariance(), b.ekf().covariance());
+  EXPECT_EQ(a.ekf().nav().lat_rad, b.ekf().nav().lat_rad);
+  EXPECT_EQ(a.stats().motion_updates, b.stats().motion_updates);
+  // The plug-in was cloned, not shared: each copy saw its own records.
+  EXPECT_EQ(static_cast<FlakySource*>(b.motion_source())->seen,
+            static_cast<FlakySource*>(a.motion_source())->seen);
+  EXPECT_NE(a.motion_source(), b.motion_source());
+}
+
+TEST(FilterStream, NonFiniteMotionMeasurementsAreCountedAndNeverApplied) {
+  const Drive d = make_drive();
+  RunOptions o = nhc_options();
+  Filter f(d.tr.truth.front(), o);
+  f.set_motion_source(std::make_unique<FlakySource>());
+  std::size_t j = 0;
+  for (const ImuSample& s : d.tr.rates) {
+    while (j < d.gnss.size() && d.gnss[j].t_s <= s.t_s + 1e-9) f.feed(d.gnss[j++]);
+    const EpochRecord& r = f.feed(s);
+    ASSERT_TRUE(r.nav.v_n.allFinite());
+    if (r.motion.applied) {
+      ASSERT_TRUE(std::isfinite(r.motion.forward_speed_mps));
+    }
+  }
+  EXPECT_GT(f.stats().motion_silent, 400u);
+  EXPECT_NEAR(static_cast<double>(f.stats().motion_silent),
+              static_cast<double>(f.stats().motion_updates), 1.0);
+}
+
+TEST(FilterStream, OutageStudyWithTheConstraintEqualsSeparateRuns) {
+  const Drive d = make_drive();
+  RunOptions o = nhc_options();
+  o.motion_interval_s = 0.25;
+  auto imu = std::make_shared<std::vector<ImuSample>>(d.tr.rates);
+  auto gp = std::make_shared<std::vector<GnssFix>>(d.gnss);
+  const FilterRunner base(imu, gp, d.tr.truth.front(), o);
+  const eval::ReferenceTrack ref(d.tr.truth);
+  const std::vector<Outage> outages{{30.03, 10.0}, {47.31, 20.0}};
+  const auto res = eval::run_outage_study(base, ref, outages);
+  ASSERT_EQ(res.size(), 2u);
+  for (const auto& r : res) {
+    RunOptions oo = o;
+    oo.outages.list = {r.window};
+    FilterRunner single(imu, gp, d.tr.truth.front(), oo);
+    NavState last;
+    while (!single.done() && single.next_time() <= r.window.end_s() + 1e-9)
+      last = single.step().nav;
+    const double e = eval::position_error_ned(last, *ref.at(last.t_s)).head<2>().norm();
+    EXPECT_DOUBLE_EQ(e, r.horiz_end_m);
+    EXPECT_GT(r.horiz_end_m, 1e-3);
+  }
+}
+
+TEST(FilterStream, RefusesARecordThatIsNotAfterThePreviousOne) {
+  const Drive d = make_drive();
+  Filter f(d.tr.truth.front(), nhc_options());
+  f.feed(d.tr.rates[0]);
+  f.feed(d.tr.rates[1]);
+  EXPECT_THROW(f.feed(d.tr.rates[1]), InputError);
+}
