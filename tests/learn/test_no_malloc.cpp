@@ -5,6 +5,7 @@
 // choice, not ours.
 #include <gtest/gtest.h>
 
+#include "learn/conv_net.hpp"
 #include "learn/sequence_model.hpp"
 
 using namespace dkf::learn;
@@ -39,3 +40,27 @@ TEST_P(NoMalloc, StepAndTrainingPassAllocateNothingOnceWarm) {
 
 INSTANTIATE_TEST_SUITE_P(AllLayers, NoMalloc,
                          ::testing::Values(CellType::Rnn, CellType::Lstm, CellType::Gru));
+
+TEST(NoMallocConv, PushAndWarmTrainingPassAllocateNothing) {
+  ConvNetSpec s;  // AI-IMU's size, with dropout
+  s.dropout = 0.2;
+  ConvNet<float> net(s, 1);
+  net.input_normalizer.set_identity(6);
+  const Mat<float> raw = Mat<float>::Random(6, 40);
+  const int W = 20, B = 2;  // small: Eigen's packing buffers stay on the stack
+  const Mat<float> X = Mat<float>::Random(6, W * B);
+  const Mat<float> dY = Mat<float>::Random(2, B * net.output_length(W));
+  net.forward(X, W, B, true);
+  net.backward(dY);
+  int outputs = 0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int n = 0; n < 40; ++n) outputs += net.push(raw.col(n).data()) != nullptr;
+  net.reset_stream();
+  for (int n = 0; n < 40; ++n) outputs += net.push(raw.col(n).data()) != nullptr;
+  net.zero_grad();
+  net.forward(X, W, B, true);
+  net.backward(dY);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(outputs, 2 * (40 - net.receptive_field() + 1));
+  EXPECT_TRUE(net.gradients().allFinite());
+}
