@@ -1,0 +1,110 @@
+#include "motion/motion_data.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.hpp"
+#include "eval/reference_track.hpp"
+
+namespace dkf::motion {
+
+Channels imu_channels(const ImuSample& s, double dt_s) {
+  Channels c;
+  if (s.kind == ImuSample::Kind::kRate) {
+    c << s.gyro_b, s.accel_b;
+  } else {
+    c << s.gyro_b / dt_s, s.accel_b / dt_s;
+  }
+  return c;
+}
+
+std::size_t MotionData::records() const {
+  std::size_t n = 0;
+  for (const auto& s : segments) n += s.y.size();
+  return n;
+}
+
+std::size_t MotionData::valid_records() const {
+  std::size_t n = 0;
+  for (const auto& s : segments) n += static_cast<std::size_t>(std::count(s.valid.begin(), s.valid.end(), 1));
+  return n;
+}
+
+MotionData build_motion_data(const Dataset& ds, const std::vector<ImuSample>& imu,
+                             const filter::VehicleFrame& vf, const MotionDataOptions& opt) {
+  if (!ds.reference_has_velocity || !ds.reference_has_attitude)
+    throw InputError(ds.name +
+                     ": the motion model learns from a reference with velocity and attitude; "
+                     "this data set's reference lacks one of them");
+  MotionData out;
+  out.name = ds.name;
+  if (imu.size() < 2) return out;
+  std::vector<double> dts;
+  dts.reserve(imu.size());
+  for (std::size_t i = 1; i < imu.size(); ++i) dts.push_back(imu[i].t_s - imu[i - 1].t_s);
+  std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
+  out.median_dt_s = dts[dts.size() / 2];
+
+  const eval::ReferenceTrack ref(ds.reference);
+  std::vector<Channels> xs;
+  MotionSegment seg;
+  auto close = [&]() {
+    if (!seg.y.empty()) {
+      seg.X.resize(kChannels, static_cast<Eigen::Index>(xs.size()));
+      for (std::size_t i = 0; i < xs.size(); ++i) seg.X.col(static_cast<Eigen::Index>(i)) = xs[i].cast<float>();
+      out.segments.push_back(std::move(seg));
+    }
+    seg = MotionSegment{};
+    xs.clear();
+  };
+  for (std::size_t i = 0; i < imu.size(); ++i) {
+    const double dt = i > 0 ? imu[i].t_s - imu[i - 1].t_s : out.median_dt_s;
+    if (i > 0 && dt > opt.max_gap_s) close();
+    const Channels c = imu_channels(imu[i], dt > 0.0 ? dt : out.median_dt_s);
+    HeadTarget t;
+    bool ok = c.allFinite();
+    if (const auto r = ref.at(imu[i].t_s); r && ok) {
+      const Eigen::Vector3d v_v = vf.C_bv * (r->C_bn().transpose() * r->v_n);
+      t.v_fwd_mps = v_v.x();
+      t.v_lat_mps = v_v.y();
+      t.v_up_mps = v_v.z();
+      t.stationary = r->v_n.norm() < opt.stationary_speed_mps ? 1.0 : 0.0;
+    } else {
+      ok = false;
+    }
+    xs.push_back(ok ? c : Channels::Zero());
+    seg.y.push_back(t);
+    seg.valid.push_back(ok ? 1 : 0);
+  }
+  close();
+  return out;
+}
+
+Eigen::Matrix3d estimate_C_bv(const std::vector<const Dataset*>& sets, double min_speed_mps) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (const Dataset* ds : sets) {
+    if (!ds->reference_has_velocity || !ds->reference_has_attitude) continue;
+    for (const NavState& s : ds->reference) {
+      const Eigen::Vector3d v_b = s.C_bn().transpose() * s.v_n;
+      if (v_b.x() < min_speed_mps) continue;  // forward driving only
+      sum += v_b.normalized();
+      ++n;
+    }
+  }
+  if (n == 0)
+    throw InputError(fmt::format(
+        "no reference record faster than {} m/s forward: the vehicle frame cannot be estimated",
+        min_speed_mps));
+  const Eigen::Vector3d u = sum.normalized();
+  // The smallest rotation taking u onto the forward axis (Rodrigues).
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d axis = u.cross(ex);
+  const double s = axis.norm(), c = u.dot(ex);
+  if (s < 1e-12) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(std::atan2(s, c), axis / s).toRotationMatrix();
+}
+
+}  // namespace dkf::motion

@@ -1,0 +1,110 @@
+#include "motion/motion_model.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <vector>
+
+#include "common/error.hpp"
+
+namespace dkf::motion {
+
+namespace {
+
+std::string join(const double* v, int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i) s += fmt::format("{}{:.17g}", i ? "," : "", v[i]);
+  return s;
+}
+
+std::vector<double> split_numbers(const std::string& text, const std::string& source,
+                                  const std::string& key) {
+  std::vector<double> out;
+  std::size_t p = 0;
+  while (p <= text.size()) {
+    const std::size_t q = std::min(text.find(',', p), text.size());
+    double v = 0.0;
+    const auto r = std::from_chars(text.data() + p, text.data() + q, v);
+    if (r.ec != std::errc() || r.ptr != text.data() + q || !std::isfinite(v))
+      throw InputError(
+          fmt::format("{}: metadata {}: '{}' is not a list of finite numbers", source, key, text));
+    out.push_back(v);
+    p = q + 1;
+  }
+  return out;
+}
+
+const std::string& need(const learn::ConvNet<float>& net, const std::string& key,
+                        const std::string& source) {
+  const auto it = net.metadata.find(key);
+  if (it == net.metadata.end())
+    throw InputError(fmt::format("{}: not a motion model (no metadata {}): train one with "
+                                 "'dkf motion train'",
+                                 source, key));
+  return it->second;
+}
+
+}  // namespace
+
+void MotionModel::store_metadata() {
+  auto& m = net.metadata;
+  m["dkf.kind"] = "motion";
+  m["motion.inputs"] = kInputLayout;
+  m["motion.outputs"] = kOutputLayout;
+  m["motion.imu_rate_hz"] = fmt::format("{:.17g}", imu_rate_hz);
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> C = C_bv;
+  m["motion.C_bv"] = join(C.data(), 9);
+  const double h[6] = {head.sigma_lat_min_mps, head.sigma_lat_max_mps, head.sigma_fwd_min_mps,
+                       head.sigma_fwd_max_mps,  head.speed_mean_mps,    head.speed_std_mps};
+  m["motion.head"] = join(h, 6);
+}
+
+MotionModel MotionModel::from_network(learn::ConvNet<float> net, const std::string& source) {
+  if (need(net, "dkf.kind", source) != "motion")
+    throw InputError(fmt::format("{}: a '{}' model, not a motion model", source,
+                                 net.metadata.at("dkf.kind")));
+  if (const std::string& in = need(net, "motion.inputs", source); in != kInputLayout)
+    throw InputError(fmt::format("{}: trained for the inputs '{}'; this dkf feeds '{}'", source,
+                                 in, kInputLayout));
+  if (const std::string& out = need(net, "motion.outputs", source); out != kOutputLayout)
+    throw InputError(fmt::format("{}: its outputs are '{}'; this dkf reads '{}'", source, out,
+                                 kOutputLayout));
+  if (net.spec().input_channels != 6 || net.spec().head_size != kHeadSize)
+    throw InputError(fmt::format(
+        "{}: the network has {} inputs and {} outputs; a motion model has 6 and {}", source,
+        net.spec().input_channels, net.spec().head_size, kHeadSize));
+  MotionModel mm;
+  const auto rate = split_numbers(need(net, "motion.imu_rate_hz", source), source,
+                                  "motion.imu_rate_hz");
+  if (rate.size() != 1 || !(rate[0] > 0.0))
+    throw InputError(fmt::format("{}: metadata motion.imu_rate_hz must be one positive number",
+                                 source));
+  mm.imu_rate_hz = rate[0];
+  const auto C = split_numbers(need(net, "motion.C_bv", source), source, "motion.C_bv");
+  if (C.size() != 9)
+    throw InputError(fmt::format("{}: metadata motion.C_bv must hold 9 numbers", source));
+  mm.C_bv = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(C.data());
+  if (!(mm.C_bv * mm.C_bv.transpose()).isIdentity(1e-6))
+    throw InputError(fmt::format("{}: metadata motion.C_bv is not a rotation", source));
+  const auto h = split_numbers(need(net, "motion.head", source), source, "motion.head");
+  if (h.size() != 6 || !(h[0] > 0 && h[1] > h[0] && h[2] > 0 && h[3] > h[2] && h[5] > 0))
+    throw InputError(fmt::format("{}: metadata motion.head must hold 0 < sigma_lat_min < "
+                                 "sigma_lat_max, 0 < sigma_fwd_min < sigma_fwd_max, speed mean and "
+                                 "a positive speed spread",
+                                 source));
+  mm.head = {h[0], h[1], h[2], h[3], h[4], h[5]};
+  mm.net = std::move(net);
+  return mm;
+}
+
+void MotionModel::check_rate(double data_rate_hz, const std::string& model_name,
+                             const std::string& data_name) const {
+  if (!(std::abs(data_rate_hz - imu_rate_hz) <= 0.1 * imu_rate_hz))
+    throw InputError(fmt::format(
+        "{}: the motion model was trained on {:.4g} Hz IMU data, but {} is {:.4g} Hz: train one "
+        "for this rate",
+        model_name, imu_rate_hz, data_name, data_rate_hz));
+}
+
+}  // namespace dkf::motion

@@ -1,0 +1,36 @@
+#pragma once
+// A learned vehicle-motion model: the 1-D convolutional network over raw IMU windows
+// (learn/conv_net.hpp), how its head reads (motion_head.hpp), the vehicle frame its targets were
+// expressed in, and the IMU rate and channel layout it was trained for. Everything but the
+// network's tensors travels in the model file's metadata, so a file says what it is for.
+#include <Eigen/Core>
+#include <string>
+
+#include "learn/conv_net.hpp"
+#include "motion/motion_head.hpp"
+
+namespace dkf::motion {
+
+/// The input layout every motion model is trained on (model metadata "motion.inputs").
+inline constexpr const char* kInputLayout =
+    "gyro_x_radps,gyro_y_radps,gyro_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2";
+inline constexpr const char* kOutputLayout =
+    "log_sigma_lat,log_sigma_up,speed,log_sigma_speed,logit_stationary";
+
+struct MotionModel {
+  learn::ConvNet<float> net;
+  HeadSpec head;
+  Eigen::Matrix3d C_bv = Eigen::Matrix3d::Identity();  ///< IMU to vehicle axes
+  double imu_rate_hz = 100.0;
+
+  /// Writes head, C_bv, rate and layouts into net.metadata (before saving).
+  void store_metadata();
+  /// Reads them back from a loaded network; throws InputError naming source_name and the key when
+  /// the file is not a motion model or holds another layout.
+  static MotionModel from_network(learn::ConvNet<float> net, const std::string& source_name);
+  /// Throws InputError naming both when the data's IMU rate is not the model's (within 10 %).
+  void check_rate(double data_rate_hz, const std::string& model_name,
+                  const std::string& data_name) const;
+};
+
+}  // namespace dkf::motion

@@ -1,0 +1,111 @@
+// The learned motion source: silent until its window is full, silent (and counted) after a
+// non-finite record or a gap, the stop and speed measurements chosen by MotionUse, and a clone
+// that continues on its own.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "motion/learned_source.hpp"
+
+using namespace dkf;
+using namespace dkf::motion;
+
+namespace {
+
+/// A network whose output is its head bias only (all weights zero): a known measurement.
+MotionModel constant_model(const Head& out) {
+  learn::ConvNetSpec spec;
+  spec.input_channels = 6;
+  spec.head_size = kHeadSize;
+  spec.layers = {{4, 3, 1}, {4, 3, 2}};
+  MotionModel m{learn::ConvNet<float>(spec, 3), HeadSpec{}, Eigen::Matrix3d::Identity(), 100.0};
+  m.net.parameters().setZero();
+  auto b = m.net.parameter("head.bias");
+  for (int k = 0; k < kHeadSize; ++k) b(k, 0) = static_cast<float>(out[k]);
+  m.head.speed_mean_mps = 10.0;
+  m.head.speed_std_mps = 2.0;
+  return m;
+}
+
+ImuSample sample(double t) {
+  ImuSample s;
+  s.t_s = t;
+  s.accel_b = Eigen::Vector3d(0.1, 0.0, -9.8);
+  return s;
+}
+
+}  // namespace
+
+TEST(LearnedMotion, SilentUntilTheWindowIsFullThenMeasures) {
+  const MotionModel m = constant_model({0.0, 0.0, 0.5, 0.0, -6.0});
+  LearnedMotion src(m, MotionUse{});
+  const int rf = m.net.receptive_field();
+  ASSERT_EQ(rf, 7);
+  for (int i = 0; i < rf - 1; ++i) {
+    src.observe(sample(0.01 * i));
+    EXPECT_FALSE(src.measure({}).has_value());
+  }
+  src.observe(sample(0.01 * (rf - 1)));
+  const auto meas = src.measure({});
+  ASSERT_TRUE(meas.has_value());
+  EXPECT_FALSE(meas->stationary);
+  ASSERT_TRUE(meas->forward_speed_mps.has_value());
+  EXPECT_NEAR(*meas->forward_speed_mps, 11.0, 1e-6);  // 10 + 2 * 0.5
+  const HeadOutput o = decode(m.head, {0.0, 0.0, 0.5, 0.0, -6.0});
+  EXPECT_NEAR(meas->sigma_lat_up_mps->x(), o.sigma_lat_mps, 1e-6);
+  EXPECT_NEAR(meas->sigma_forward_mps, o.sigma_forward_mps, 1e-6);
+}
+
+TEST(LearnedMotion, ANonFiniteRecordOrAGapRestartsTheWindow) {
+  LearnedMotion src(constant_model({0.0, 0.0, 0.0, 0.0, -6.0}), MotionUse{});
+  double t = 0.0;
+  for (int i = 0; i < 20; ++i, t += 0.01) src.observe(sample(t));
+  ASSERT_TRUE(src.measure({}).has_value());
+  ImuSample bad = sample(t);
+  bad.gyro_b.x() = std::numeric_limits<double>::quiet_NaN();
+  src.observe(bad);
+  t += 0.01;
+  EXPECT_FALSE(src.measure({}).has_value());
+  EXPECT_EQ(src.resets(), 1u);
+  for (int i = 0; i < 6; ++i, t += 0.01) src.observe(sample(t));
+  EXPECT_FALSE(src.measure({}).has_value());  // 6 of 7 records since the restart
+  src.observe(sample(t));
+  t += 0.01;
+  EXPECT_TRUE(src.measure({}).has_value());
+  src.observe(sample(t + 1.0));  // a 1 s gap
+  EXPECT_FALSE(src.measure({}).has_value());
+  EXPECT_EQ(src.resets(), 2u);
+}
+
+TEST(LearnedMotion, StopsAndAblationsFollowMotionUse) {
+  const MotionModel still = constant_model({0.0, 0.0, -5.0, 0.0, 4.0});  // p = 0.98
+  MotionUse use;
+  LearnedMotion a(still, use);
+  for (int i = 0; i < 10; ++i) a.observe(sample(0.01 * i));
+  auto m = a.measure({});
+  ASSERT_TRUE(m && m->stationary);
+  EXPECT_EQ(m->sigma_zupt_mps, use.sigma_zupt_mps);
+  use.stops = false;
+  use.speed = false;
+  LearnedMotion b(still, use);
+  for (int i = 0; i < 10; ++i) b.observe(sample(0.01 * i));
+  m = b.measure({});
+  ASSERT_TRUE(m.has_value());
+  EXPECT_FALSE(m->stationary);
+  EXPECT_FALSE(m->forward_speed_mps.has_value());
+  EXPECT_TRUE(m->sigma_lat_up_mps.has_value());
+  EXPECT_GT(m->p_stationary, 0.95);
+}
+
+TEST(LearnedMotion, ACloneKeepsItsOwnWindow) {
+  LearnedMotion a(constant_model({0.0, 0.0, 0.0, 0.0, -6.0}), MotionUse{});
+  for (int i = 0; i < 10; ++i) a.observe(sample(0.01 * i));
+  auto b = a.clone();
+  ImuSample bad = sample(0.1);
+  bad.accel_b.x() = std::numeric_limits<double>::infinity();
+  a.observe(bad);
+  EXPECT_FALSE(a.measure({}).has_value());
+  b->observe(sample(0.1));
+  EXPECT_TRUE(b->measure({}).has_value());
+}

@@ -1,0 +1,98 @@
+// Training targets of the motion model: the vehicle frame recovered from a reference whose IMU is
+// turned in the car, targets in that frame, stops, and segments split at data gaps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/error.hpp"
+#include "motion/motion_data.hpp"
+
+using namespace dkf;
+using namespace dkf::motion;
+
+namespace {
+
+/// A car driving a slow S-curve at 8 m/s with the IMU yawed by 2 deg and pitched by -1.5 deg
+/// in it, stopping for 3 s in the middle; 100 Hz, no errors.
+Dataset turned_imu_drive(const Eigen::Matrix3d& C_vb /* vehicle -> IMU body */) {
+  Dataset ds;
+  ds.name = "synthetic";
+  for (int i = 0; i < 3000; ++i) {
+    const double t = i * 0.01;
+    const bool stopped = t > 12.0 && t < 15.0;
+    const double speed = stopped ? 0.0 : 8.0;
+    const double heading = 0.3 * std::sin(0.2 * t);
+    const Eigen::Matrix3d C_vn = dcm_from_euler(Eigen::Vector3d(0.0, 0.02, heading));
+    NavState s;
+    s.t_s = t;
+    s.lat_rad = 0.8;
+    s.v_n = C_vn * Eigen::Vector3d(speed, 0.0, 0.0);
+    s.q_bn = Quaterniond(C_vn * C_vb.transpose());
+    ds.reference.push_back(s);
+    ImuSample m;
+    m.t_s = t;
+    m.gyro_b = Eigen::Vector3d(0.0, 0.0, 0.06 * std::cos(0.2 * t));
+    m.accel_b = Eigen::Vector3d(0.0, 0.0, -9.81);
+    ds.imu.push_back(m);
+  }
+  return ds;
+}
+
+}  // namespace
+
+TEST(MotionData, RecoversTheImuRotationInTheVehicle) {
+  const Eigen::Matrix3d C_vb = dcm_from_euler(Eigen::Vector3d(0.0, -1.5, 2.0) * M_PI / 180.0);
+  const Dataset ds = turned_imu_drive(C_vb);
+  const Eigen::Matrix3d C_bv = estimate_C_bv({&ds});
+  // The forward axis is recovered (roll about it is not observable from velocity).
+  const Eigen::Vector3d fwd_b = C_bv.transpose() * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d truth_b = C_vb * Eigen::Vector3d::UnitX();
+  EXPECT_LT(std::acos(std::min(1.0, fwd_b.dot(truth_b))), 1e-6);
+  // Targets in that frame: no lateral or vertical velocity anywhere, the speed forward.
+  filter::VehicleFrame vf;
+  vf.C_bv = C_bv;
+  const MotionData md = build_motion_data(ds, ds.imu, vf, {});
+  ASSERT_EQ(md.segments.size(), 1u);
+  double max_lat = 0.0;
+  int stops = 0;
+  for (std::size_t i = 0; i < md.segments[0].y.size(); ++i) {
+    const HeadTarget& t = md.segments[0].y[i];
+    ASSERT_TRUE(md.segments[0].valid[i]);
+    max_lat = std::max({max_lat, std::abs(t.v_lat_mps), std::abs(t.v_up_mps)});
+    if (t.stationary > 0.5) {
+      ++stops;
+      EXPECT_NEAR(t.v_fwd_mps, 0.0, 1e-9);
+    } else {
+      EXPECT_NEAR(t.v_fwd_mps, 8.0, 1e-6);
+    }
+  }
+  EXPECT_LT(max_lat, 1e-6);
+  EXPECT_NEAR(stops, 300, 2);
+  // With the IMU's own axes the lateral velocity is the yaw offset's share of the speed.
+  const MotionData raw = build_motion_data(ds, ds.imu, filter::VehicleFrame{}, {});
+  EXPECT_NEAR(std::abs(raw.segments[0].y[0].v_lat_mps), 8.0 * std::sin(2.0 * M_PI / 180.0), 0.01);
+}
+
+TEST(MotionData, SplitsAtGapsAndMarksRecordsWithoutReference) {
+  Dataset ds = turned_imu_drive(Eigen::Matrix3d::Identity());
+  // A 1 s hole in the IMU and a reference that ends early.
+  ds.imu.erase(ds.imu.begin() + 1000, ds.imu.begin() + 1100);
+  ds.reference.resize(2500);
+  MotionDataOptions o;
+  o.max_gap_s = 0.25;
+  const MotionData md = build_motion_data(ds, ds.imu, filter::VehicleFrame{}, o);
+  ASSERT_EQ(md.segments.size(), 2u);
+  EXPECT_EQ(md.segments[0].y.size(), 1000u);
+  EXPECT_EQ(md.records(), 2900u);
+  EXPECT_NEAR(static_cast<double>(md.valid_records()), 2400.0, 2.0);
+  EXPECT_NEAR(md.median_dt_s, 0.01, 1e-9);
+}
+
+TEST(MotionData, RefusesAReferenceWithoutAttitude) {
+  Dataset ds = turned_imu_drive(Eigen::Matrix3d::Identity());
+  ds.reference_has_attitude = false;
+  EXPECT_THROW(build_motion_data(ds, ds.imu, filter::VehicleFrame{}, {}), InputError);
+  Dataset still;
+  still.reference.resize(10);
+  EXPECT_THROW(estimate_C_bv({&still}), InputError);
+}
