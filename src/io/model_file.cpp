@@ -23,6 +23,18 @@ learn::SequenceModel<float> read_model_file(const std::filesystem::path& path) {
   return learn::deserialize<float>(read_file(path), path.string());
 }
 
+void write_model_file(const std::filesystem::path& path, const learn::ConvNet<float>& net) {
+  write_file_atomic(path, learn::serialize(net));
+}
+
+learn::ConvNet<float> read_conv_net_file(const std::filesystem::path& path) {
+  return learn::deserialize_conv_net<float>(read_file(path), path.string());
+}
+
+std::string read_model_kind(const std::filesystem::path& path) {
+  return learn::model_kind(read_file(path), path.string());
+}
+
 void write_trainer_state_file(const std::filesystem::path& path,
                               const learn::TrainerState<float>& s) {
   write_file_atomic(path, learn::serialize_trainer_state(s));

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 
+#include "learn/conv_net.hpp"
 #include "learn/sequence_model.hpp"
 #include "learn/trainer.hpp"
 
@@ -13,6 +14,13 @@ namespace dkf::io {
 void write_model_file(const std::filesystem::path& path, const learn::SequenceModel<float>& model);
 /// Throws dkf::InputError naming the path and what is wrong (missing, truncated, altered, ...).
 learn::SequenceModel<float> read_model_file(const std::filesystem::path& path);
+
+/// A convolutional network's model file (docs/model-format.md, kind conv_net).
+void write_model_file(const std::filesystem::path& path, const learn::ConvNet<float>& net);
+/// Throws dkf::InputError naming the path, also when the file holds a recurrent model.
+learn::ConvNet<float> read_conv_net_file(const std::filesystem::path& path);
+/// "recurrent" or "conv_net"; checks the magic, version and checksum.
+std::string read_model_kind(const std::filesystem::path& path);
 
 void write_trainer_state_file(const std::filesystem::path& path,
                               const learn::TrainerState<float>& state);

@@ -4,6 +4,7 @@
 #include <bit>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
@@ -219,7 +220,11 @@ SequenceModel<S> deserialize(std::string_view bytes, std::string_view source) {
   bool seen_cell = false, seen_in = false, seen_out = false;
   while (r.next(key, value)) {
     const std::string where = "line " + std::to_string(r.line());
-    if (key == "cell") {
+    if (key == "kind") {
+      if (value != "recurrent")
+        r.fail_line("the file holds a '" + value +
+                    "' model, not a recurrent sequence model (read it as that kind)");
+    } else if (key == "cell") {
       spec.cell = parse_cell(value, std::string(source) + ": " + where), seen_cell = true;
     } else if (key == "input_size") {
       spec.input_size = r.size(value, key), seen_in = true;
@@ -302,6 +307,153 @@ SequenceModel<S> deserialize(std::string_view bytes, std::string_view source) {
   return m;
 }
 
+namespace {
+constexpr std::string_view kConvKind = "conv_net";
+
+std::string layer_token(const ConvLayerSpec& l) {
+  return std::to_string(l.channels) + ":" + std::to_string(l.kernel) + ":" +
+         std::to_string(l.dilation);
+}
+}  // namespace
+
+std::string model_kind(std::string_view bytes, std::string_view source) {
+  Reader r(bytes, source, "dkf-model");
+  std::string key, value;
+  while (r.next(key, value))
+    if (key == "kind") return value;
+  return "recurrent";  // files written before conv nets carry no kind line
+}
+
+template <class S>
+std::string serialize(const ConvNet<S>& m) {
+  const auto& s = m.spec();
+  std::ostringstream h;
+  char dropout[64];
+  std::snprintf(dropout, sizeof dropout, "%.17g", s.dropout);
+  h << "dkf-model " << kModelFormatVersion << "\n";
+  h << "kind " << kConvKind << "\n";
+  h << "input_channels " << s.input_channels << "\n";
+  h << "layers";
+  for (const auto& l : s.layers) h << ' ' << layer_token(l);
+  h << "\nhead_size " << s.head_size << "\n";
+  h << "dropout " << dropout << "\n";
+  h << "input_normalizer " << m.input_normalizer.size() << "\n";
+  for (const auto& [k, v] : m.metadata) {
+    if (k.empty() || k.find_first_of(" \t\n\r") != std::string::npos)
+      throw std::invalid_argument("model metadata key '" + k + "' is empty or has white space");
+    h << "meta " << k << ' ' << escape(v) << "\n";
+  }
+  h << "parameters " << m.parameter_count() << " float32\n";
+  std::string payload;
+  put(payload, m.parameters(), false);
+  put(payload, m.input_normalizer.mean, false);
+  put(payload, m.input_normalizer.std, false);
+  h << "data " << payload.size() << "\n";
+  return seal(h.str() + payload);
+}
+
+template <class S>
+ConvNet<S> deserialize_conv_net(std::string_view bytes, std::string_view source) {
+  Reader r(bytes, source, "dkf-model");
+  ConvNetSpec spec;
+  spec.layers.clear();
+  long long nin = -1, nparam = -1;
+  Metadata meta;
+  std::string key, value;
+  bool seen_kind = false, seen_in = false, seen_head = false, seen_layers = false;
+  while (r.next(key, value)) {
+    if (key == "kind") {
+      if (value != kConvKind) r.fail_line("the file holds a '" + value + "' model, not a conv_net");
+      seen_kind = true;
+    } else if (!seen_kind) {
+      // A recurrent file has no kind line (or "kind recurrent"); its first key is "cell".
+      r.fail_line("the file holds a recurrent model (it has no 'kind conv_net' line before '" +
+                  key + "'), not a conv_net");
+    } else if (key == "input_channels") {
+      spec.input_channels = r.size(value, key), seen_in = true;
+    } else if (key == "layers") {
+      std::istringstream is(value);
+      std::string tok;
+      while (is >> tok) {
+        const auto a = tok.find(':'), b = tok.rfind(':');
+        if (a == std::string::npos || a == b)
+          r.fail_line("'layers' needs channels:kernel:dilation per layer, got '" + tok + "'");
+        spec.layers.push_back({r.size(tok.substr(0, a), "layers channels"),
+                               r.size(tok.substr(a + 1, b - a - 1), "layers kernel"),
+                               r.size(tok.substr(b + 1), "layers dilation")});
+      }
+      seen_layers = true;
+    } else if (key == "head_size") {
+      spec.head_size = r.size(value, key), seen_head = true;
+    } else if (key == "dropout") {
+      char* end = nullptr;
+      spec.dropout = std::strtod(value.c_str(), &end);
+      if (value.empty() || end != value.c_str() + value.size())
+        r.fail_line("'dropout' needs a number, got '" + value + "'");
+    } else if (key == "input_normalizer") {
+      nin = r.integer(value, key);
+    } else if (key == "meta") {
+      const auto sp = value.find(' ');
+      meta[value.substr(0, sp)] = sp == std::string::npos ? "" : unescape(value.substr(sp + 1));
+    } else if (key == "parameters") {
+      const auto sp = value.find(' ');
+      if (sp == std::string::npos || value.substr(sp + 1) != "float32")
+        r.fail_line("'parameters' needs a count and the type float32");
+      nparam = r.integer(value.substr(0, sp), key);
+    } else {
+      r.fail_line("unknown key '" + key + "'");
+    }
+  }
+  if (!seen_kind)
+    r.fail("the file holds a recurrent model (it has no 'kind conv_net' line), not a conv_net");
+  const long long ndata = r.integer(value, "data");
+  if (!seen_in || !seen_layers || !seen_head || nin < 0 || nparam < 0)
+    r.fail(
+        "the header lacks one of input_channels, layers, head_size, input_normalizer, "
+        "parameters");
+  try {
+    spec.validate();
+  } catch (const InputError& e) {
+    r.fail(e.what());
+  }
+  if (nin != 0 && nin != spec.input_channels)
+    r.fail("input_normalizer has " + std::to_string(nin) + " features, the net takes " +
+           std::to_string(spec.input_channels));
+  // The architecture's parameter count before anything is allocated: a header whose sizes need
+  // more values than the payload holds is refused.
+  const long long values = static_cast<long long>(r.remaining() / 4);
+  long long count = 0;
+  int in = spec.input_channels;
+  for (const auto& l : spec.layers) {
+    count += (long long)l.channels * in * l.kernel + l.channels;
+    if (count > values) break;
+    in = l.channels;
+  }
+  count += (long long)spec.head_size * (in + 1);
+  if (count > values || nparam > values || nin > values)
+    r.fail("the header's sizes need more values than the " + std::to_string(r.remaining()) +
+           "-byte payload holds (truncated or corrupted header)");
+  if (nparam != count)
+    r.fail("the header declares " + std::to_string(nparam) + " parameters, the architecture has " +
+           std::to_string(count));
+  std::string_view p = r.payload(ndata);
+  if (p.size() != std::size_t(4 * (nparam + 2 * nin)))
+    r.fail("payload is " + std::to_string(p.size()) + " bytes, the header's sizes need " +
+           std::to_string(4 * (nparam + 2 * nin)));
+  ConvNet<S> m(spec);
+  m.parameters() = take<S>(p, nparam, false);
+  if (nin > 0) {
+    m.input_normalizer.mean = take<S>(p, nin, false);
+    m.input_normalizer.std = take<S>(p, nin, false);
+    for (Eigen::Index i = 0; i < nin; ++i)
+      if (!(m.input_normalizer.std[i] > 0))
+        r.fail("a normalizer standard deviation is not positive");
+  }
+  if (!m.parameters().allFinite()) r.fail("a parameter is not finite");
+  m.metadata = std::move(meta);
+  return m;
+}
+
 template <class S>
 std::string serialize_trainer_state(const TrainerState<S>& s) {
   const bool f64 = sizeof(S) == 8;
@@ -373,6 +525,10 @@ template std::string serialize<float>(const SequenceModel<float>&);
 template std::string serialize<double>(const SequenceModel<double>&);
 template SequenceModel<float> deserialize<float>(std::string_view, std::string_view);
 template SequenceModel<double> deserialize<double>(std::string_view, std::string_view);
+template std::string serialize<float>(const ConvNet<float>&);
+template std::string serialize<double>(const ConvNet<double>&);
+template ConvNet<float> deserialize_conv_net<float>(std::string_view, std::string_view);
+template ConvNet<double> deserialize_conv_net<double>(std::string_view, std::string_view);
 template std::string serialize_trainer_state<float>(const TrainerState<float>&);
 template std::string serialize_trainer_state<double>(const TrainerState<double>&);
 template TrainerState<float> deserialize_trainer_state<float>(std::string_view, std::string_view);

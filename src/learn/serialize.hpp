@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "learn/conv_net.hpp"
 #include "learn/sequence_model.hpp"
 #include "learn/trainer.hpp"
 
@@ -20,6 +21,20 @@ std::string serialize(const SequenceModel<S>& model);
 /// not a dkf model, is of a newer version, is truncated, or fails its checksum.
 template <class S = float>
 SequenceModel<S> deserialize(std::string_view bytes, std::string_view source_name);
+
+/// A convolutional network (ConvNet) in the same container: header line "kind conv_net" first,
+/// then its own keys (docs/model-format.md). Throws std::invalid_argument for a bad metadata key.
+template <class S>
+std::string serialize(const ConvNet<S>& net);
+
+/// As deserialize(); also refuses a file that holds a recurrent model, naming the kind it holds
+/// (and deserialize() refuses a conv net file the same way).
+template <class S = float>
+ConvNet<S> deserialize_conv_net(std::string_view bytes, std::string_view source_name);
+
+/// The kind of model a dkf-model file holds: "recurrent" or "conv_net". Checks the magic, the
+/// version and the checksum (InputError naming `source_name`) but not the rest of the header.
+std::string model_kind(std::string_view bytes, std::string_view source_name);
 
 /// The trainer's resumable state, in its own scalar width, so that a resumed run is exact.
 template <class S>
