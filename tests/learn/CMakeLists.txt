@@ -1,6 +1,6 @@
 dkf_add_test(test_learn
   SOURCES test_gradients.cpp test_trainer.cpp test_serialize.cpp test_pytorch_golden.cpp test_learning.cpp
-          test_conv_net.cpp test_conv_serialize.cpp
+          test_conv_net.cpp test_conv_serialize.cpp test_conv_golden.cpp
   LIBS dkf_learn)
 # Separate binary: it needs the io layer, which links the navigation core.
 dkf_add_test(test_learn_io

@@ -21,6 +21,16 @@ def slot_shapes(cell, input_size, hidden_sizes, head_size):
     return out
 
 
+def conv_slot_shapes(input_channels, layers, head_size):
+    """Conv net: (state_dict key, shape) in buffer order; layers: (channels, kernel, dilation)."""
+    out, n_in = [], input_channels
+    for k, (ch, ker, _dil) in enumerate(layers):
+        out += [("conv.%d.weight" % k, (ch, n_in, ker)), ("conv.%d.bias" % k, (ch,))]
+        n_in = ch
+    out += [("head.weight", (head_size, n_in)), ("head.bias", (head_size,))]
+    return out
+
+
 def escape(s):
     return s.replace("\\", "\\\\").replace("\n", "\\n")
 
@@ -35,6 +45,50 @@ def unescape(s):
             out.append(s[i])
             i += 1
     return "".join(out)
+
+
+def _seal_and_write(path, header, payload):
+    body = ("\n".join(header) + "\n").encode() + payload
+    body += b"crc32 %08x\n" % zlib.crc32(body)
+    tmp = "%s.tmp.%d" % (path, os.getpid())  # then rename: never a half-written model
+    with open(tmp, "wb") as f:
+        f.write(body)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _meta_lines(metadata):
+    out = []
+    for k, v in sorted((metadata or {}).items()):
+        if not k or any(c.isspace() for c in k):
+            raise ValueError("metadata key %r is empty or has white space" % k)
+        out.append("meta %s %s" % (k, escape(v)))
+    return out
+
+
+def write_conv(path, input_channels, layers, head_size, params, dropout=0.0, input_norm=None, metadata=None):
+    """A conv net file (kind conv_net). layers: [(channels, kernel, dilation)]; params: dict key ->
+    numpy array with the shapes of conv_slot_shapes(); input_norm: (mean, std) or None."""
+    flat = []
+    for key, shape in conv_slot_shapes(input_channels, layers, head_size):
+        a = np.asarray(params[key], dtype=np.float32)
+        if a.shape != shape:
+            raise ValueError("%s has shape %s, the sizes given need %s" % (key, a.shape, shape))
+        flat.append(a.reshape(-1))
+    payload = np.concatenate(flat).astype("<f4").tobytes()
+    header = ["dkf-model %d" % VERSION, "kind conv_net", "input_channels %d" % input_channels,
+              "layers " + " ".join("%d:%d:%d" % tuple(l) for l in layers), "head_size %d" % head_size,
+              "dropout %.17g" % dropout, "input_normalizer %d" % (0 if input_norm is None else input_channels)]
+    if input_norm is not None:
+        mean, std = (np.asarray(v, dtype="<f4").reshape(-1) for v in input_norm)
+        if mean.size != input_channels or std.size != input_channels or not (std > 0).all():
+            raise ValueError("the input normalizer needs %d means and %d positive stds" % (input_channels, input_channels))
+        payload += mean.tobytes() + std.tobytes()
+    header += _meta_lines(metadata)
+    header.append("parameters %d float32" % sum(a.size for a in flat))
+    header.append("data %d" % len(payload))
+    _seal_and_write(path, header, payload)
 
 
 def write(path, cell, input_size, hidden_sizes, output_size, params, loss="mse", output_mode="sequence",
@@ -59,21 +113,11 @@ def write(path, cell, input_size, hidden_sizes, output_size, params, loss="mse",
             if mean.size != n or std.size != n or not (std > 0).all():
                 raise ValueError("a normalizer needs %d means and %d positive stds" % (n, n))
             payload += mean.tobytes() + std.tobytes()
-    for k, v in sorted((metadata or {}).items()):
-        if not k or any(c.isspace() for c in k):
-            raise ValueError("metadata key %r is empty or has white space" % k)
-        header.append("meta %s %s" % (k, escape(v)))
+    header += _meta_lines(metadata)
     n_params = sum(a.size for a in flat)
     header.append("parameters %d float32" % n_params)
     header.append("data %d" % len(payload))
-    body = ("\n".join(header) + "\n").encode() + payload
-    body += b"crc32 %08x\n" % zlib.crc32(body)
-    tmp = "%s.tmp.%d" % (path, os.getpid())  # then rename: never a half-written model
-    with open(tmp, "wb") as f:
-        f.write(body)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    _seal_and_write(path, header, payload)
 
 
 def read(path):
@@ -85,7 +129,7 @@ def read(path):
     body = data[:-15]
     if b"%08x" % zlib.crc32(body) != data[-9:-1]:
         raise ValueError("%s: checksum mismatch: the file is corrupted or was altered" % path)
-    m = {"metadata": {}}
+    m = {"metadata": {}, "kind": "recurrent"}
     pos = 0
     while True:
         end = body.index(b"\n", pos)
@@ -95,10 +139,17 @@ def read(path):
         if key == "dkf-model":
             if int(value) > VERSION:
                 raise ValueError("%s: format version %s is newer than this script reads" % (path, value))
-        elif key in ("input_size", "output_size", "input_normalizer", "output_normalizer"):
+        elif key == "kind":
+            m["kind"] = value
+        elif key in ("input_size", "output_size", "input_normalizer", "output_normalizer", "input_channels",
+                     "head_size"):
             m[key] = int(value)
         elif key == "hidden_sizes":
             m[key] = [int(v) for v in value.split()]
+        elif key == "layers":
+            m[key] = [tuple(int(x) for x in tok.split(":")) for tok in value.split()]
+        elif key == "dropout":
+            m[key] = float(value)
         elif key in ("cell", "loss", "output_mode"):
             m[key] = value
         elif key == "meta":
@@ -109,6 +160,10 @@ def read(path):
         elif key == "data":
             break
     payload = np.frombuffer(body[pos:], dtype="<f4")
+    if m["kind"] == "conv_net":
+        return _read_conv_payload(m, payload)
+    if m["kind"] != "recurrent":
+        raise ValueError("%s: unknown model kind %r" % (path, m["kind"]))
     head = m["output_size"] * (2 if m["loss"] == "gaussian_nll" else 1)
     params, off = {}, 0
     for key, shape in slot_shapes(m["cell"], m["input_size"], m["hidden_sizes"], head):
@@ -122,4 +177,16 @@ def read(path):
             off += 2 * n
         else:
             m[name + "_norm"] = None
+    return m
+
+
+def _read_conv_payload(m, payload):
+    params, off = {}, 0
+    for key, shape in conv_slot_shapes(m["input_channels"], m["layers"], m["head_size"]):
+        n = int(np.prod(shape))
+        params[key] = payload[off:off + n].reshape(shape).copy()
+        off += n
+    m["params"] = params
+    n = m["input_channels"]
+    m["input_norm"] = (payload[off:off + n].copy(), payload[off + n:off + 2 * n].copy()) if m["input_normalizer"] else None
     return m

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Convert a dkf model file into a PyTorch state_dict (torch.save), keys "rnn.*" for a
-torch.nn.RNN/LSTM/GRU and "linear.*" for the torch.nn.Linear after it, and print the module
+torch.nn.RNN/LSTM/GRU and "linear.*" for the torch.nn.Linear after it (a conv net file: "conv.<l>.*"
+for an nn.ModuleList of nn.Conv1d and "head.*" for its nn.Linear), and print the module
 definitions that load it. Normalizers and metadata are printed: PyTorch modules have no place
 for them. All layers must have the same hidden size (a torch multi-layer module's constraint).
 
@@ -14,6 +15,23 @@ import torch
 import dkf_model_format as fmt
 
 
+def convert_conv(a, m):
+    sd = {k: torch.from_numpy(v) for k, v in m["params"].items()}
+    torch.save(sd, a.out)
+    n_in, mods = m["input_channels"], []
+    for ch, ker, dil in m["layers"]:
+        mods.append("torch.nn.Conv1d(%d, %d, %d, dilation=%d)" % (n_in, ch, ker, dil))
+        n_in = ch
+    print("wrote %s: conv = torch.nn.ModuleList([%s]), each followed by ReLU and Dropout(%g); "
+          "head = torch.nn.Linear(%d, %d) on the (batch, time, channels) features"
+          % (a.out, ", ".join(mods), m["dropout"], n_in, m["head_size"]))
+    if m["input_norm"] is not None:
+        mean, std = m["input_norm"]
+        print("input normalizer: mean %s std %s" % (mean.tolist(), std.tolist()))
+    for k, v in m["metadata"].items():
+        print("meta %s: %s" % (k, v))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--model", required=True)
@@ -23,6 +41,8 @@ def main():
         m = fmt.read(a.model)
     except (ValueError, OSError) as e:
         sys.exit(str(e))
+    if m["kind"] == "conv_net":
+        return convert_conv(a, m)
     hs = m["hidden_sizes"]
     if len(set(hs)) != 1:
         sys.exit("%s: hidden sizes %s differ; torch.nn.%s needs one size for all layers" % (a.model, hs, m["cell"].upper()))
