@@ -6,6 +6,8 @@
 #include "common/error.hpp"
 #include "eval/ekf_job.hpp"
 #include "io/config.hpp"
+#include "io/motion_model_file.hpp"
+#include "io/motion_writer.hpp"
 #include "io/results_writer.hpp"
 
 namespace {
@@ -20,7 +22,29 @@ struct EkfArgs {
   double gnss_rate_hz = -1.0;
   double gate = -1.0;
   double nhc = -1.0;
+  std::string motion_model, motion_use;
+  bool imu_only = false;
 };
+
+/// "nhc,speed,stops" -> the parts of the learned measurements to use.
+void parse_motion_use(const std::string& text, dkf::motion::MotionUse& u) {
+  u.nhc = u.speed = u.stops = false;
+  std::size_t p = 0;
+  while (p <= text.size()) {
+    const std::size_t q = std::min(text.find(',', p), text.size());
+    const std::string item = text.substr(p, q - p);
+    if (item == "nhc")
+      u.nhc = true;
+    else if (item == "speed")
+      u.speed = true;
+    else if (item == "stops")
+      u.stops = true;
+    else
+      throw dkf::InputError(fmt::format(
+          "--motion-use: '{}' is not one of nhc, speed, stops (comma-separated)", item));
+    p = q + 1;
+  }
+}
 
 void run(const EkfArgs& a) {
   dkf::io::RunConfig cfg =
@@ -38,13 +62,38 @@ void run(const EkfArgs& a) {
   if (a.gnss_rate_hz >= 0.0) cfg.data.kitti.gnss_rate_hz = a.gnss_rate_hz;
   if (a.gate >= 0.0) cfg.run.ekf.innovation_gate_chi2 = a.gate;
   if (a.nhc >= 0.0) cfg.run.nhc_sigma_mps = a.nhc;
+  if (a.imu_only) cfg.run.imu_only = true;
+  if (!a.motion_model.empty()) {
+    if (!cfg.motion) {
+      cfg.motion = dkf::io::MotionConfig{};
+      cfg.motion->use.max_gap_s = cfg.run.max_imu_gap_s;
+    }
+    cfg.motion->model = a.motion_model;
+  }
+  if (!a.motion_use.empty()) {
+    if (!cfg.motion)
+      throw dkf::InputError("--motion-use needs a motion model (--motion-model or motion.model)");
+    parse_motion_use(a.motion_use, cfg.motion->use);
+  }
 
   const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
   fmt::print("dkf ekf: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", ds.name, ds.imu.size(),
              ds.gnss.size(), ds.imu.empty() ? 0.0 : ds.imu.back().t_s - ds.imu.front().t_s);
   dkf::cli::print_notes(ds);
   const dkf::eval::StudyPlan plan = dkf::io::study_plan(cfg.study);
-  const dkf::eval::JobResult res = dkf::eval::run_ekf_job(ds, cfg.run, plan);
+  std::function<std::unique_ptr<dkf::filter::MotionSource>()> make_motion;
+  std::optional<dkf::motion::MotionModel> model;
+  if (cfg.motion) {
+    model = dkf::io::read_motion_model(cfg.motion->model);
+    model->check_rate(dkf::eval::imu_rate_hz(ds), cfg.motion->model.string(), ds.name);
+    make_motion = [&model, &cfg]() {
+      return std::make_unique<dkf::motion::LearnedMotion>(*model, cfg.motion->use);
+    };
+    fmt::print("dkf ekf: learned motion measurements from {}\n", cfg.motion->model.string());
+  }
+  if (cfg.run.imu_only) fmt::print("dkf ekf: IMU only (no GNSS fix is used)\n");
+  const dkf::eval::JobResult res =
+      dkf::eval::run_ekf_job(ds, cfg.run, plan, {}, make_motion);
   dkf::io::RunDescription desc;
   desc.dataset = ds.name;
   desc.kfgins = cfg.output_kfgins;
@@ -53,6 +102,7 @@ void run(const EkfArgs& a) {
   desc.config_file = a.config;
   desc.command_line = dkf::cli::command_line();
   dkf::io::write_results(cfg.output_dir, res, desc);
+  if (cfg.motion || cfg.run.nhc_sigma_mps > 0.0) dkf::io::write_motion_csv(cfg.output_dir, res);
   fmt::print("\n{}\n", dkf::io::summary_text(res, desc));
   fmt::print(
       "Results in {}/ (solution.csv, biases.csv, errors.csv, outage_study.csv, summary.json, "
@@ -88,6 +138,15 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
                   "non-holonomic constraint sigma, m/s (0 off); overrides filter.nhc_sigma_mps")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-study", args->no_study, "skip the outage study (faster)");
+  cmd->add_option("--motion-model", args->motion_model,
+                  "learned motion measurements (a model from 'dkf motion train'); overrides "
+                  "motion.model")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--motion-use", args->motion_use,
+                  "which learned measurements: nhc,speed,stops (comma-separated); overrides "
+                  "motion.use");
+  cmd->add_flag("--imu-only", args->imu_only,
+                "dead reckoning: use no GNSS fix (the filter starts from the reference)");
   cmd->callback([args]() { run(*args); });
 });
 

@@ -39,7 +39,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   if (root.IsNull()) return c;
   const YamlReader r(source_name);
   r.require_map(root, "(top level)");
-  r.check_keys(root, "", {"data", "imu", "filter", "outages", "study", "output", "deep", "align"});
+  r.check_keys(root, "", {"data", "imu", "filter", "outages", "study", "output", "deep", "align", "motion"});
 
   if (const auto d = root["data"]) {
     r.require_map(d, "data");
@@ -111,7 +111,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                  {"lever_arm_m", "init_sigma_pos_m", "init_sigma_vel_mps", "init_sigma_att_deg",
                   "innovation_gate_chi2", "max_imu_gap_s", "gap_accel_sigma_mps2",
                   "gap_rate_sigma_dps", "gnss_time_tolerance_s", "gnss_velocity",
-                  "drop_interpolated_imu", "nhc_sigma_mps", "nhc_interval_s"});
+                  "drop_interpolated_imu", "nhc_sigma_mps", "nhc_interval_s", "imu_only"});
     auto& e = c.run.ekf;
     if (f["lever_arm_m"]) e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", false);
     if (f["init_sigma_pos_m"])
@@ -132,10 +132,11 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (f["nhc_sigma_mps"])
       c.run.nhc_sigma_mps = r.non_negative(f["nhc_sigma_mps"], "filter.nhc_sigma_mps");
     if (f["nhc_interval_s"])
-      c.run.nhc_interval_s = r.positive(f["nhc_interval_s"], "filter.nhc_interval_s");
+      c.run.motion_interval_s = r.positive(f["nhc_interval_s"], "filter.nhc_interval_s");
     if (f["drop_interpolated_imu"])
       c.run.drop_interpolated_imu =
           r.boolean(f["drop_interpolated_imu"], "filter.drop_interpolated_imu");
+    if (f["imu_only"]) c.run.imu_only = r.boolean(f["imu_only"], "filter.imu_only");
     if (f["gnss_velocity"])
       c.run.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");
     if (f["gap_rate_sigma_dps"])
@@ -229,6 +230,43 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (a["min_speed_mps"]) p.min_speed_mps = r.positive(a["min_speed_mps"], "align.min_speed_mps");
   }
   c.data.align.lever_arm_b_m = c.run.ekf.lever_arm_b_m;
+  if (const auto m = root["motion"]) {
+    r.require_map(m, "motion");
+    r.check_keys(m, "motion.",
+                 {"model", "use", "interval_s", "stationary_threshold", "sigma_zupt_mps",
+                  "sigma_zaru_dps", "nhc_sigma_scale", "speed_sigma_scale", "lever_arm_m"});
+    MotionConfig mc;
+    if (!m["model"]) r.fail_at(m, "motion", "needs motion.model (a file from 'dkf motion train')");
+    mc.model = r.text(m["model"], "motion.model");
+    motion::MotionUse& u = mc.use;
+    if (const auto use = m["use"]) {
+      if (!use.IsSequence() || use.size() == 0)
+        r.fail_at(use, "motion.use", "expected a list of nhc, speed, stops");
+      u.nhc = u.speed = u.stops = false;
+      for (const auto& item : use) {
+        const int k = r.index_of(item, "motion.use", {"nhc", "speed", "stops"});
+        (k == 0 ? u.nhc : k == 1 ? u.speed : u.stops) = true;
+      }
+    }
+    if (m["interval_s"]) c.run.motion_interval_s = r.positive(m["interval_s"], "motion.interval_s");
+    if (m["stationary_threshold"]) {
+      u.stationary_threshold =
+          r.positive(m["stationary_threshold"], "motion.stationary_threshold");
+      if (u.stationary_threshold >= 1.0)
+        r.fail_at(m["stationary_threshold"], "motion.stationary_threshold",
+                  "is a probability: give a value in (0, 1)");
+    }
+    if (m["sigma_zupt_mps"]) u.sigma_zupt_mps = r.positive(m["sigma_zupt_mps"], "motion.sigma_zupt_mps");
+    if (m["sigma_zaru_dps"])
+      u.sigma_zaru_radps = r.positive(m["sigma_zaru_dps"], "motion.sigma_zaru_dps") * units::kDegToRad;
+    if (m["nhc_sigma_scale"])
+      u.nhc_sigma_scale = r.positive(m["nhc_sigma_scale"], "motion.nhc_sigma_scale");
+    if (m["speed_sigma_scale"])
+      u.speed_sigma_scale = r.positive(m["speed_sigma_scale"], "motion.speed_sigma_scale");
+    if (m["lever_arm_m"]) u.lever_b_m = r.vec3(m["lever_arm_m"], "motion.lever_arm_m", false);
+    u.max_gap_s = c.run.max_imu_gap_s;
+    c.motion = mc;
+  }
   if (const auto out = root["output"]) {
     r.require_map(out, "output");
     r.check_keys(out, "output.", {"dir", "kfgins"});

@@ -13,6 +13,7 @@
 #include "io/csv_imu.hpp"
 #include "io/kitti.hpp"
 #include "io/rtklib_pos.hpp"
+#include "motion/learned_source.hpp"
 
 namespace dkf::io {
 
@@ -64,11 +65,18 @@ struct StudyConfig {
   double last_end_s = 0.0;  ///< no outage ends after this (0: the end of the reference)
 };
 
+/// The motion: section: learned vehicle-motion measurements replacing the fixed constraint.
+struct MotionConfig {
+  std::filesystem::path model;  ///< relative paths: to the current directory, as data.path
+  motion::MotionUse use;
+};
+
 struct RunConfig {
   std::filesystem::path source;  ///< the YAML file (empty: defaults)
   DataConfig data;
   filter::RunOptions run;
   StudyConfig study;
+  std::optional<MotionConfig> motion;
   std::filesystem::path output_dir = "results/ekf";
   /// output.kfgins: also write NavResult.nav and ImuErr.txt in KF-GINS's layout.
   bool output_kfgins = false;

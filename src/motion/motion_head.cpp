@@ -44,26 +44,29 @@ HeadOutput decode(const HeadSpec& s, const Head& z) {
   return o;
 }
 
-double head_loss(const HeadSpec& s, const Head& z, const HeadTarget& t, Head& dz) {
-  double loss = 0.0, dlog = 0.0;
+double head_loss(const HeadSpec& s, const Head& z, const HeadTarget& t, Head& dz,
+                 LossParts* parts) {
+  LossParts p{};
+  double dlog = 0.0;
   const Bounded lat = bounded_log_sigma(z[0], s.sigma_lat_min_mps, s.sigma_lat_max_mps);
-  loss += nll(t.v_lat_mps, lat.log_sigma, dlog);
+  p[0] = nll(t.v_lat_mps, lat.log_sigma, dlog);
   dz[0] = dlog * lat.dlog_dz;
   const Bounded up = bounded_log_sigma(z[1], s.sigma_lat_min_mps, s.sigma_lat_max_mps);
-  loss += nll(t.v_up_mps, up.log_sigma, dlog);
+  p[1] = nll(t.v_up_mps, up.log_sigma, dlog);
   dz[1] = dlog * up.dlog_dz;
   const Bounded fwd = bounded_log_sigma(z[3], s.sigma_fwd_min_mps, s.sigma_fwd_max_mps);
   const double mu = s.speed_mean_mps + s.speed_std_mps * z[2];
   const double r = t.v_fwd_mps - mu;
-  loss += nll(r, fwd.log_sigma, dlog);
+  p[2] = nll(r, fwd.log_sigma, dlog);
   dz[3] = dlog * fwd.dlog_dz;
   // d/dmu of 0.5 r^2 / sigma^2 = -r / sigma^2.
   dz[2] = -r * std::exp(-2.0 * fwd.log_sigma) * s.speed_std_mps;
   // Binary cross-entropy in its stable form: softplus(z) - y z.
   const double z4 = z[4];
-  loss += std::max(z4, 0.0) + std::log1p(std::exp(-std::abs(z4))) - t.stationary * z4;
+  p[3] = std::max(z4, 0.0) + std::log1p(std::exp(-std::abs(z4))) - t.stationary * z4;
   dz[4] = sigmoid(z4) - t.stationary;
-  return loss;
+  if (parts) *parts = p;
+  return p[0] + p[1] + p[2] + p[3];
 }
 
 }  // namespace dkf::motion

@@ -37,7 +37,12 @@ struct HeadTarget {
 
 HeadOutput decode(const HeadSpec& spec, const Head& z);
 
-/// The loss at one epoch and its gradient with respect to z (written into dz).
-double head_loss(const HeadSpec& spec, const Head& z, const HeadTarget& t, Head& dz);
+/// The loss's parts: lateral, vertical, forward-speed NLL and the stop cross-entropy.
+using LossParts = std::array<double, 4>;
+
+/// The loss at one epoch and its gradient with respect to z (written into dz); parts, when given,
+/// receives the four terms (their sum is the loss).
+double head_loss(const HeadSpec& spec, const Head& z, const HeadTarget& t, Head& dz,
+                 LossParts* parts = nullptr);
 
 }  // namespace dkf::motion

@@ -30,7 +30,7 @@ std::vector<Chunk> make_chunks(const std::vector<MotionData>& data, int W, int o
 /// Loss (summed) and scored count of one batch; fills dY when given.
 double batch_loss(const HeadSpec& head, const Eigen::MatrixXf& Y, const std::vector<Chunk>& chunks,
                   std::size_t first, int B, int W, int L, int rf, Eigen::MatrixXf* dY,
-                  std::size_t& scored) {
+                  std::size_t& scored, LossParts* parts = nullptr) {
   double sum = 0.0;
   for (int b = 0; b < B; ++b) {
     const Chunk& c = chunks[first + static_cast<std::size_t>(b)];
@@ -42,8 +42,11 @@ double batch_loss(const HeadSpec& head, const Eigen::MatrixXf& Y, const std::vec
         continue;
       }
       Head z, dz;
+      LossParts p;
       for (int k = 0; k < kHeadSize; ++k) z[static_cast<std::size_t>(k)] = Y(k, col);
-      sum += head_loss(head, z, c.seg->y[rec], dz);
+      sum += head_loss(head, z, c.seg->y[rec], dz, &p);
+      if (parts)
+        for (std::size_t k = 0; k < p.size(); ++k) (*parts)[k] += p[k];
       ++scored;
       if (dY)
         for (int k = 0; k < kHeadSize; ++k) (*dY)(k, col) = static_cast<float>(dz[static_cast<std::size_t>(k)]);
@@ -64,7 +67,8 @@ void fill_batch(const std::vector<Chunk>& chunks, std::size_t first, int B, int 
 }
 
 double mean_loss(learn::ConvNet<float>& net, const HeadSpec& head,
-                 const std::vector<Chunk>& chunks, int W, int L, int B) {
+                 const std::vector<Chunk>& chunks, int W, int L, int B,
+                 LossParts* parts = nullptr) {
   const int rf = net.spec().receptive_field();
   double sum = 0.0;
   std::size_t scored = 0;
@@ -73,8 +77,10 @@ double mean_loss(learn::ConvNet<float>& net, const HeadSpec& head,
     const int b = static_cast<int>(std::min<std::size_t>(B, chunks.size() - i));
     fill_batch(chunks, i, b, W, net.input_normalizer, X);
     const Eigen::MatrixXf& Y = net.forward(X, W, b, false);
-    sum += batch_loss(head, Y, chunks, i, b, W, L, rf, nullptr, scored);
+    sum += batch_loss(head, Y, chunks, i, b, W, L, rf, nullptr, scored, parts);
   }
+  if (parts && scored)
+    for (double& p : *parts) p /= static_cast<double>(scored);
   return scored ? sum / static_cast<double>(scored) : 0.0;
 }
 
@@ -174,8 +180,11 @@ MotionModel train_motion_model(const std::vector<MotionData>& train,
       adam.step(mm.net.parameters(), mm.net.gradients());
     }
     rep.train_loss.push_back(scored ? sum / static_cast<double>(scored) : 0.0);
-    const double v = va.empty() ? rep.train_loss.back() : mean_loss(mm.net, mm.head, va, W, L, B);
+    LossParts parts{};
+    const double v =
+        va.empty() ? rep.train_loss.back() : mean_loss(mm.net, mm.head, va, W, L, B, &parts);
     rep.val_loss.push_back(v);
+    rep.val_parts.push_back(parts);
     if (v < best_val) {
       best_val = v;
       best = mm.net.parameters();

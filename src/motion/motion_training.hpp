@@ -27,6 +27,7 @@ struct MotionTrainOptions {
 
 struct MotionTrainReport {
   std::vector<double> train_loss, val_loss;  ///< per epoch, mean per scored record
+  std::vector<LossParts> val_parts;          ///< per epoch: lateral, vertical, speed, stops
   int best_epoch = -1;                       ///< 0-based
   double best_val_loss = 0.0;
   std::size_t train_records = 0, val_records = 0;

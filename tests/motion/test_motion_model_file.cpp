@@ -1,0 +1,87 @@
+// Motion model files: a round trip keeps the network, its head and vehicle frame; a file of
+// another kind, another layout or another IMU rate is refused naming the file and the mismatch.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "common/error.hpp"
+#include "common/rotation.hpp"
+#include "io/model_file.hpp"
+#include "io/motion_model_file.hpp"
+
+using namespace dkf;
+
+namespace {
+
+std::filesystem::path temp(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "dkf_test_motion_io";
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+motion::MotionModel small_model() {
+  learn::ConvNetSpec spec;
+  spec.input_channels = 6;
+  spec.head_size = motion::kHeadSize;
+  spec.layers = {{8, 5, 1}, {8, 5, 3}};
+  motion::MotionModel m{learn::ConvNet<float>(spec, 7), motion::HeadSpec{},
+                        dcm_from_euler(Eigen::Vector3d(0.0, 0.01, -0.02)).transpose(), 100.0};
+  m.head.speed_mean_mps = 9.5;
+  m.head.speed_std_mps = 3.25;
+  m.net.input_normalizer.mean = learn::Vec<float>::Constant(6, 0.5f);
+  m.net.input_normalizer.std = learn::Vec<float>::Constant(6, 2.0f);
+  return m;
+}
+
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(MotionModelFile, RoundTripKeepsEverything) {
+  const auto path = temp("m.dkfm");
+  const motion::MotionModel m = small_model();
+  io::write_motion_model(path, m);
+  const motion::MotionModel r = io::read_motion_model(path);
+  EXPECT_EQ(r.net.parameters(), m.net.parameters());
+  EXPECT_EQ(r.net.input_normalizer.std, m.net.input_normalizer.std);
+  EXPECT_LT((r.C_bv - m.C_bv).norm(), 1e-15);
+  EXPECT_EQ(r.head.speed_std_mps, 3.25);
+  EXPECT_EQ(r.imu_rate_hz, 100.0);
+  EXPECT_EQ(r.net.receptive_field(), 17);
+}
+
+TEST(MotionModelFile, RefusesOtherKindsLayoutsAndRates) {
+  // A conv net that is not a motion model.
+  const auto plain = temp("plain.dkfm");
+  learn::ConvNetSpec spec;
+  spec.head_size = motion::kHeadSize;
+  io::write_model_file(plain, learn::ConvNet<float>(spec, 1));
+  EXPECT_NE(error_of([&] { io::read_motion_model(plain); }).find("not a motion model"),
+            std::string::npos);
+  // A recurrent model file.
+  const auto rnn = temp("rnn.dkfm");
+  io::write_model_file(rnn, learn::SequenceModel<float>(learn::ModelSpec{}, 1));
+  EXPECT_NE(error_of([&] { io::read_motion_model(rnn); }).find(rnn.string()), std::string::npos);
+  // Another input layout.
+  motion::MotionModel m = small_model();
+  m.store_metadata();
+  m.net.metadata["motion.inputs"] = "gyro_x_radps,gyro_y_radps";
+  const auto other = temp("other.dkfm");
+  io::write_model_file(other, m.net);
+  const std::string e = error_of([&] { io::read_motion_model(other); });
+  EXPECT_NE(e.find(other.string()), std::string::npos);
+  EXPECT_NE(e.find("trained for the inputs"), std::string::npos);
+  // Another rate.
+  const motion::MotionModel ok = small_model();
+  EXPECT_NE(error_of([&] { ok.check_rate(10.0, "m.dkfm", "drive"); }).find("100 Hz"),
+            std::string::npos);
+  EXPECT_TRUE(error_of([&] { ok.check_rate(100.4, "m.dkfm", "drive"); }).empty());
+}

@@ -1,0 +1,108 @@
+#!/usr/bin/python3
+"""Merges the folds of scripts/motion_loo.sh into one table (docs/motion.md).
+
+Usage: tools/motion_loo_merge.py RESULTS_DIR   (writes RESULTS_DIR/loo.json and loo.md)
+
+Per rate and test drive: IMU-only t_rel / r_rel (KITTI devkit definition) of the free INS, the
+fixed-sigma NHC (sigma chosen on the fold's validation drive) and the learned measurements with
+their ablations; outage-study medians (10/20/30/60 s) of the EKF, the fixed NHC and the learned
+measurements; training cost.
+"""
+import json
+import math
+import statistics
+import sys
+from pathlib import Path
+
+IMU_RUNS = ["imu_free", "imu_fixed_nhc", "imu_learned_nhc", "imu_learned_speed",
+            "imu_learned_nhc_speed", "imu_learned_nhc_speed_stops"]
+STUDY_RUNS = ["study_ekf", "study_fixed_nhc", "study_learned"]
+
+
+def load(p):
+    try:
+        return json.loads(Path(p).read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def fmt(x, nd=2):
+    return "–" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{nd}f}"
+
+
+def main(out):
+    out = Path(out)
+    merged = {}
+    for rate_dir in sorted(out.glob("*hz")):
+        rate = rate_dir.name
+        rows = []
+        for fold in sorted(rate_dir.iterdir()):
+            info = load(fold / "fold.json")
+            if info is None:
+                continue
+            row = {"drive": fold.name, **info}
+            for r in IMU_RUNS:
+                s = load(fold / r / "summary.json")
+                od = (s or {}).get("odometry") or {}
+                row[r] = {"t_rel_pct": od.get("t_rel_pct"), "r_rel_deg_per_100m": od.get("r_rel_deg_per_100m"),
+                          "path_m": od.get("path_length_m"),
+                          "motion": (s or {}).get("motion")}
+            for r in STUDY_RUNS:
+                s = load(fold / r / "summary.json")
+                row[r] = {str(int(x["length_s"])): {"median": x["median_horiz_end_m"], "p95": x["p95_horiz_end_m"]}
+                          for x in (s or {}).get("outage_study", [])}
+            tr = load(fold / "train.json") or {}
+            row["train"] = {k: tr.get(k) for k in ("seconds", "best_epoch", "best_val_loss", "parameters",
+                                                    "train_records", "vehicle_frame_rpy_deg")}
+            rows.append(row)
+        merged[rate] = rows
+    sweep = load(out / "sweep.json")
+    (out / "loo.json").write_text(json.dumps({"folds": merged, "sweep": sweep}, indent=2) + "\n")
+
+    lines = ["# Leave-one-drive-out: learned motion measurements against the fixed NHC", ""]
+    for rate, rows in merged.items():
+        lines += [f"## {rate}: IMU-only dead reckoning, t_rel % (r_rel deg/100 m)", "",
+                  "| test drive | path m | free INS | fixed NHC (sigma) | learned nhc | learned speed | nhc+speed | nhc+speed+stops | training s |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+        means = {r: [] for r in IMU_RUNS}
+        for row in rows:
+            cells = []
+            for r in IMU_RUNS:
+                t, rr = row[r]["t_rel_pct"], row[r]["r_rel_deg_per_100m"]
+                cells.append(f"{fmt(t)} ({fmt(rr)})")
+                if t is not None and not math.isnan(t):
+                    means[r].append(t)
+            cells[1] = f"{cells[1]} [{row['nhc_sigma_mps']}]"
+            lines.append(f"| {row['drive']} | {fmt(row['imu_fixed_nhc']['path_m'], 0)} | " + " | ".join(cells) +
+                         f" | {fmt(row['train']['seconds'], 1)} |")
+        lines.append("| **mean** | | " + " | ".join(fmt(statistics.mean(v)) if v else "–" for v in means.values()) + " | |")
+        lines += ["", f"## {rate}: outage study with GNSS, median horizontal error at the outage end, m", "",
+                  "| test drive | EKF 10/20/30/60 s | fixed NHC | learned | learned / fixed at 30 s | at 60 s |",
+                  "|---|---|---|---|---:|---:|"]
+        ratios = {"30": [], "60": []}
+        for row in rows:
+            def series(r):
+                return "/".join(fmt(row[r].get(L, {}).get("median")) for L in ("10", "20", "30", "60"))
+            rat = []
+            for L in ("30", "60"):
+                a = row["study_learned"].get(L, {}).get("median")
+                b = row["study_fixed_nhc"].get(L, {}).get("median")
+                q = a / b if a is not None and b else None
+                if q is not None:
+                    ratios[L].append(q)
+                rat.append(fmt(q))
+            lines.append(f"| {row['drive']} | {series('study_ekf')} | {series('study_fixed_nhc')} | "
+                         f"{series('study_learned')} | {rat[0]} | {rat[1]} |")
+        lines.append("| **median ratio** | | | | " + " | ".join(
+            fmt(statistics.median(ratios[L])) if ratios[L] else "–" for L in ("30", "60")) + " |")
+        lines.append("")
+    if sweep:
+        lines.append(f"Sweep wall time {sweep.get('wall_s')} s with {sweep.get('jobs')} parallel jobs.")
+    (out / "loo.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
