@@ -3,7 +3,7 @@
 # longer run; CI runs 10). Seeds come from fuzz/corpus/<target>/ (kept read-only); what the fuzzer finds
 # goes to build-fuzz/corpus/<target>/ and crash inputs to build-fuzz/artifacts/. Exits 1 if any target
 # crashed, leaked, hung or ran out of memory. Usage: scripts/fuzz.sh [seconds] [target ...]
-# -O1 as libFuzzer recommends.
+# -O1 as libFuzzer recommends; -g1 (line tables) is what a crash report's stack trace needs.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
@@ -13,7 +13,7 @@ all=(csv_table kitti_csv dkf_csv run_config deep_config profile model kitti_time
 targets=("$@")
 ((${#targets[@]})) || targets=("${all[@]}")
 
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \
   -DDKF_BUILD_FUZZ=ON -DDKF_BUILD_TESTS=OFF -DDKF_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -j"${DKF_JOBS:-$(nproc)}" --target "${targets[@]/#/fuzz_}"
 

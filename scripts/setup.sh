@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Installs the missing Debian packages listed in deps/debian-packages.txt, then configures and builds dkf.
-# Usage: scripts/setup.sh [build-dir]   (default: build; BUILD_TYPE=Release)
+# Usage: scripts/setup.sh [build-dir [target ...]]   (default: build, every target; BUILD_TYPE=Release;
+# extra CMake options in DKF_CMAKE_ARGS, e.g. -DDKF_ARCH=x86-64-v3)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${1:-$root/build}"
+shift || true
+targets=("$@")
 build_type="${BUILD_TYPE:-Release}"
 
 install_missing() {
@@ -24,5 +27,10 @@ install_missing() {
 }
 
 install_missing "$root/deps/debian-packages.txt"
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
-cmake --build "$build_dir" -j"$(nproc)"
+# shellcheck disable=SC2086  # DKF_CMAKE_ARGS is a list of options
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" ${DKF_CMAKE_ARGS:-} >/dev/null
+if ((${#targets[@]})); then
+  cmake --build "$build_dir" -j"$(nproc)" --target "${targets[@]}"
+else
+  cmake --build "$build_dir" -j"$(nproc)"
+fi
