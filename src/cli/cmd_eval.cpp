@@ -109,7 +109,7 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
       "odometry",
       "The KITTI odometry benchmark's relative error of a solution.csv: t_rel (%) and r_rel "
       "(deg/100 m) over segments of 100-800 m along the reference, first frames every 1 s "
-      "(docs/algorithm.md).");
+      "(docs/odometry.md).");
   cmd->add_option("-s,--solution", args->solution, "solution.csv of a run (results/<name>/)")
       ->required()
       ->check(CLI::ExistingFile);
