@@ -70,9 +70,14 @@ void run_odometry(const OdometryArgs& a) {
         "length ({:g} m)",
         r.path_length_m, *std::min_element(opt.lengths_m.begin(), opt.lengths_m.end())));
   fmt::print("\n| length | segments | t_rel (%) | r_rel (deg/100 m) |\n|---|---|---|---|\n");
-  for (const auto& l : r.per_length)
+  for (const auto& l : r.per_length) {
+    if (l.segments == 0) {
+      fmt::print("| {:g} m | 0 | - | - |\n", l.length_m);
+      continue;
+    }
     fmt::print("| {:g} m | {} | {:.3f} | {:.4f} |\n", l.length_m, l.segments, l.t_rel_pct,
                l.r_rel_deg_per_100m);
+  }
   fmt::print("| all | {} | {:.3f} | {:.4f} |\n", r.segments, r.t_rel_pct, r.r_rel_deg_per_100m);
   if (!a.json.empty()) {
     nlohmann::json j;
