@@ -21,6 +21,7 @@ struct OdometryArgs {
   std::string solution;
   std::string config;
   std::string reference;
+  std::string data;
   std::string json;
   double rate_hz = 10.0;
   std::size_t step = 10;
@@ -34,6 +35,8 @@ nlohmann::json number_or_null(double v) {
 void run_odometry(const OdometryArgs& a) {
   if (a.config.empty() == a.reference.empty())
     throw dkf::InputError("dkf eval odometry: give exactly one of --config and --reference");
+  if (!a.data.empty() && a.config.empty())
+    throw dkf::InputError("dkf eval odometry: --data needs --config (it overrides data.path)");
   const std::vector<dkf::NavState> est = dkf::io::read_solution_csv(a.solution);
   std::vector<dkf::NavState> ref;
   std::string ref_name;
@@ -41,7 +44,8 @@ void run_odometry(const OdometryArgs& a) {
     ref = dkf::io::read_solution_csv(a.reference);
     ref_name = a.reference;
   } else {
-    const dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
+    dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
+    if (!a.data.empty()) cfg.data.path = a.data;
     const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
     if (ds.reference.empty())
       throw dkf::InputError(
@@ -121,6 +125,8 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_option("-c,--config", args->config,
                   "YAML configuration whose data set holds the reference (as dkf ekf loads it)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("-d,--data", args->data,
+                  "with --config: data path, overrides data.path (as dkf ekf --data)");
   cmd->add_option("-r,--reference", args->reference, "reference as a solution-format CSV")
       ->check(CLI::ExistingFile);
   cmd->add_option("--json", args->json, "also write the results to this JSON file");
