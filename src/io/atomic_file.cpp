@@ -4,41 +4,66 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 
 #include "common/error.hpp"
 
 namespace dkf::io {
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+AtomicFileWriter::AtomicFileWriter(std::filesystem::path path) : path_(std::move(path)) {
   std::error_code ec;
-  if (path.has_parent_path()) {
-    std::filesystem::create_directories(path.parent_path(), ec);
+  if (path_.has_parent_path()) {
+    std::filesystem::create_directories(path_.parent_path(), ec);
     if (ec)
       throw InputError(
-          fmt::format("{}: cannot create folder: {}", path.parent_path().string(), ec.message()));
+          fmt::format("{}: cannot create folder: {}", path_.parent_path().string(), ec.message()));
   }
-  const std::filesystem::path tmp = path.string() + fmt::format(".tmp{}", ::getpid());
-  {
-    // fsync before the rename, so that after a crash the new name never points at unwritten blocks.
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f)
-      throw InputError(
-          fmt::format("{}: cannot be opened for writing ({})", tmp.string(), std::strerror(errno)));
-    const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size() &&
-                    std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-    const int err = errno;
-    if (std::fclose(f) != 0 || !ok) {
-      std::filesystem::remove(tmp, ec);
-      throw InputError(fmt::format("{}: write failed ({})", tmp.string(), std::strerror(err)));
-    }
+  tmp_ = path_.string() + fmt::format(".tmp{}", ::getpid());
+  f_ = std::fopen(tmp_.c_str(), "wb");
+  if (!f_)
+    throw InputError(
+        fmt::format("{}: cannot be opened for writing ({})", tmp_.string(), std::strerror(errno)));
+  buf_.reserve(kChunkBytes + 4096);
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (!f_) return;
+  std::fclose(f_);
+  std::error_code ec;
+  std::filesystem::remove(tmp_, ec);
+}
+
+void AtomicFileWriter::flush() {
+  if (std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size())
+    throw InputError(fmt::format("{}: write failed ({})", tmp_.string(), std::strerror(errno)));
+  buf_.clear();
+}
+
+void AtomicFileWriter::commit() {
+  if (!f_) throw std::logic_error("AtomicFileWriter::commit called twice");
+  flush();
+  // fsync before the rename, so that after a crash the new name never points at unwritten blocks.
+  const bool ok = std::fflush(f_) == 0 && ::fsync(::fileno(f_)) == 0;
+  const int err = errno;
+  const bool closed = std::fclose(f_) == 0;
+  f_ = nullptr;
+  std::error_code ec;
+  if (!ok || !closed) {
+    std::filesystem::remove(tmp_, ec);
+    throw InputError(fmt::format("{}: write failed ({})", tmp_.string(), std::strerror(err)));
   }
-  std::filesystem::rename(tmp, path, ec);
+  std::filesystem::rename(tmp_, path_, ec);
   if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(fmt::format("{}: cannot rename the temporary file into place", path.string()));
+    std::filesystem::remove(tmp_, ec);
+    throw InputError(
+        fmt::format("{}: cannot rename the temporary file into place", path_.string()));
   }
+}
+
+void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+  AtomicFileWriter w(path);
+  w.buffer().assign(content);
+  w.commit();
 }
 
 }  // namespace dkf::io

@@ -2,12 +2,42 @@
 // Output files are written under a temporary name in the same folder and renamed into place, so a
 // run that is killed halfway leaves the previous file intact (rename is atomic within a file
 // system).
+#include <cstdio>
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace dkf::io {
 
 /// Writes content to path atomically; creates the parent folder. Throws InputError naming the path.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+
+/// The same for a file written piece by piece: rows are appended to buffer() and written out
+/// whenever it holds a chunk (so memory stays bounded whatever the file's length); commit()
+/// flushes, syncs and renames the temporary file into place. Destroyed without commit() (an
+/// exception, an early return), it removes the temporary file and leaves the old one.
+class AtomicFileWriter {
+ public:
+  static constexpr std::size_t kChunkBytes = 1 << 16;
+
+  explicit AtomicFileWriter(std::filesystem::path path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  std::string& buffer() { return buf_; }
+  /// Writes the buffer out when it holds at least a chunk; call after each row.
+  void maybe_flush() {
+    if (buf_.size() >= kChunkBytes) flush();
+  }
+  void commit();
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  void flush();
+  std::filesystem::path path_, tmp_;
+  std::FILE* f_ = nullptr;
+  std::string buf_;
+};
 
 }  // namespace dkf::io

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <iterator>
 
 #include "common/error.hpp"
 #include "common/units.hpp"
@@ -157,19 +158,22 @@ KfginsNav read_kfgins_nav(const std::filesystem::path& file) {
   return out;
 }
 
+void append_kfgins_nav_row(std::string& s, const NavState& x, std::optional<double> gps_origin_s) {
+  int week = 0;
+  double sow = x.t_s;
+  if (gps_origin_s) gps_week_sow(*gps_origin_s + x.t_s, week, sow);
+  const Vector3d rpy = x.rpy() * units::kRadToDeg;
+  fmt::format_to(std::back_inserter(s),
+                 "{:d} {:.6f} {:.9f} {:.9f} {:.4f} {:.4f} {:.4f} {:.4f} {:.5f} {:.5f} {:.5f}\n",
+                 week, sow, x.lat_rad * units::kRadToDeg, x.lon_rad * units::kRadToDeg, x.h_m,
+                 x.v_n.x(), x.v_n.y(), x.v_n.z(), rpy.x(), rpy.y(), rpy.z());
+}
+
 std::string kfgins_nav_text(const std::vector<NavState>& states,
                             std::optional<double> gps_origin_s) {
   std::string s;
   s.reserve(states.size() * 120);
-  for (const auto& x : states) {
-    int week = 0;
-    double sow = x.t_s;
-    if (gps_origin_s) gps_week_sow(*gps_origin_s + x.t_s, week, sow);
-    const Vector3d rpy = x.rpy() * units::kRadToDeg;
-    s += fmt::format("{:d} {:.6f} {:.9f} {:.9f} {:.4f} {:.4f} {:.4f} {:.4f} {:.5f} {:.5f} {:.5f}\n",
-                     week, sow, x.lat_rad * units::kRadToDeg, x.lon_rad * units::kRadToDeg, x.h_m,
-                     x.v_n.x(), x.v_n.y(), x.v_n.z(), rpy.x(), rpy.y(), rpy.z());
-  }
+  for (const auto& x : states) append_kfgins_nav_row(s, x, gps_origin_s);
   return s;
 }
 

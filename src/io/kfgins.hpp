@@ -36,6 +36,9 @@ KfginsNav read_kfgins_nav(const std::filesystem::path& file);
 /// The text of a NavResult.nav: one line "week sow lat lon h vn ve vd roll pitch yaw" per state,
 /// lat/lon with 9 decimals, h and velocity 4, angles 5. gps_origin_s: GPS seconds (since
 /// 1980-01-06, or seconds of week for a week-less data set) of t_s = 0; none: week 0 and sow = t_s.
+/// One line of it, appended to out (the streaming results writer).
+void append_kfgins_nav_row(std::string& out, const NavState& state,
+                           std::optional<double> gps_origin_s);
 std::string kfgins_nav_text(const std::vector<NavState>& states,
                             std::optional<double> gps_origin_s);
 

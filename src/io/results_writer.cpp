@@ -7,73 +7,14 @@
 #include "common/units.hpp"
 #include "io/atomic_file.hpp"
 #include "io/kfgins.hpp"
+#include "io/results_rows.hpp"
+#include "io/track_writer.hpp"
 
 namespace dkf::io {
 
 using units::kRadToDeg;
 
 namespace {
-
-std::string solution_csv(const eval::JobResult& r) {
-  std::string s =
-      "time_s,lat_deg,lon_deg,h_m,vn_mps,ve_mps,vd_mps,roll_deg,pitch_deg,yaw_deg,sigma_n_m,sigma_"
-      "e_m,sigma_d_m,"
-      "sigma_vn_mps,sigma_ve_mps,sigma_vd_mps,sigma_att_n_deg,sigma_att_e_deg,sigma_att_d_deg,gnss_"
-      "used,in_outage,"
-      "model_prior\n";
-  s.reserve(r.records.size() * 260);
-  for (const auto& e : r.records) {
-    const Eigen::Vector3d rpy = e.nav.rpy() * kRadToDeg;
-    const auto& q = e.sigma;
-    s += fmt::format(
-        "{:.6f},{:.10f},{:.10f},{:.4f},{:.4f},{:.4f},{:.4f},{:.5f},{:.5f},{:.5f},{:.4g},{:.4g},{:."
-        "4g},"
-        "{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:d},{:d},{:d}\n",
-        e.t_s, e.nav.lat_rad * kRadToDeg, e.nav.lon_rad * kRadToDeg, e.nav.h_m, e.nav.v_n.x(),
-        e.nav.v_n.y(), e.nav.v_n.z(), rpy.x(), rpy.y(), rpy.z(), q(0), q(1), q(2), q(3), q(4), q(5),
-        q(6) * kRadToDeg, q(7) * kRadToDeg, q(8) * kRadToDeg, e.gnss_used ? 1 : 0,
-        e.in_outage ? 1 : 0, e.model_prior ? 1 : 0);
-  }
-  return s;
-}
-
-std::string biases_csv(const eval::JobResult& r) {
-  std::string s =
-      "time_s,bax_mps2,bay_mps2,baz_mps2,bgx_degph,bgy_degph,bgz_degph,sigma_bax_mps2,sigma_bay_"
-      "mps2,sigma_baz_mps2,"
-      "sigma_bgx_degph,sigma_bgy_degph,sigma_bgz_degph\n";
-  const double dph = kRadToDeg * 3600.0;
-  for (const auto& e : r.records) {
-    const auto& b = e.bias;
-    const auto& q = e.sigma;
-    s += fmt::format(
-        "{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}"
-        "\n",
-        e.t_s, b.b_acc_b.x(), b.b_acc_b.y(), b.b_acc_b.z(), b.b_gyro_b.x() * dph,
-        b.b_gyro_b.y() * dph, b.b_gyro_b.z() * dph, q(9), q(10), q(11), q(12) * dph, q(13) * dph,
-        q(14) * dph);
-  }
-  return s;
-}
-
-std::string errors_csv(const eval::JobResult& r) {
-  std::string s =
-      "time_s,err_n_m,err_e_m,err_d_m,err_horiz_m,err_3d_m,err_vn_mps,err_ve_mps,err_vd_mps,err_"
-      "att_n_deg,err_att_e_deg,"
-      "err_att_d_deg,in_outage\n";
-  for (std::size_t i = 0; i < r.records.size(); ++i) {
-    const auto& e = r.errors[i];
-    if (!e.valid) continue;
-    const Eigen::Vector3d a = e.att_rad * kRadToDeg;
-    s += fmt::format(
-        "{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.5f},{:.5f},{:.5f},{:d}"
-        "\n",
-        r.records[i].t_s, e.pos_ned_m.x(), e.pos_ned_m.y(), e.pos_ned_m.z(),
-        e.pos_ned_m.head<2>().norm(), e.pos_ned_m.norm(), e.vel_ned_mps.x(), e.vel_ned_mps.y(),
-        e.vel_ned_mps.z(), a.x(), a.y(), a.z(), r.records[i].in_outage ? 1 : 0);
-  }
-  return s;
-}
 
 std::string study_csv(const eval::JobResult& r) {
   std::string s = "start_s,length_s,horiz_end_m,err3d_end_m,rmse_horiz_m\n";
@@ -90,92 +31,6 @@ std::string curves_csv(const eval::JobResult& r) {
       s += fmt::format("{:.3f},{:.1f},{:.3f},{:.4f}\n", o.window.start_s, o.window.length_s,
                        o.t_since_start_s[i], o.horiz_m[i]);
   return s;
-}
-
-// The track split into runs of epochs with the same outage flag, each run one feature (an outage's
-// run starts at the last epoch before it, so the line is continuous).
-std::vector<std::pair<bool, std::vector<const filter::EpochRecord*>>> track_runs(
-    const eval::JobResult& r) {
-  std::vector<std::pair<bool, std::vector<const filter::EpochRecord*>>> runs;
-  for (const auto& e : r.records) {
-    if (runs.empty() || runs.back().first != e.in_outage) {
-      std::vector<const filter::EpochRecord*> v;
-      if (!runs.empty()) v.push_back(runs.back().second.back());
-      runs.emplace_back(e.in_outage, std::move(v));
-    }
-    runs.back().second.push_back(&e);
-  }
-  return runs;
-}
-
-std::string geojson(const eval::JobResult& r, const RunDescription& d) {
-  nlohmann::json fc = {{"type", "FeatureCollection"}, {"features", nlohmann::json::array()}};
-  for (const auto& [outage, pts] : track_runs(r)) {
-    nlohmann::json coords = nlohmann::json::array();
-    // Every epoch at 10 Hz, every 10th at higher rates: a viewer needs no more.
-    const std::size_t step = r.stats.epochs > 20000 ? 10 : 1;
-    for (std::size_t i = 0; i < pts.size(); i += step)
-      coords.push_back(
-          {pts[i]->nav.lon_rad * kRadToDeg, pts[i]->nav.lat_rad * kRadToDeg, pts[i]->nav.h_m});
-    if (coords.size() < 2 && pts.size() >= 2)
-      coords.push_back({pts.back()->nav.lon_rad * kRadToDeg, pts.back()->nav.lat_rad * kRadToDeg,
-                        pts.back()->nav.h_m});
-    fc["features"].push_back({{"type", "Feature"},
-                              {"properties",
-                               {{"kind", outage ? "gnss_outage" : "gnss"},
-                                {"filter", d.filter_name},
-                                {"start_s", pts.front()->t_s},
-                                {"end_s", pts.back()->t_s}}},
-                              {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}});
-  }
-  return fc.dump() + "\n";
-}
-
-std::string xml_escape(const std::string& in) {
-  std::string out;
-  for (char c : in) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-std::string kml(const eval::JobResult& r, const RunDescription& d) {
-  std::string s =
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml "
-      "xmlns=\"http://www.opengis.net/kml/2.2\"><Document>\n";
-  s += fmt::format("<name>{} on {}</name>\n", xml_escape(d.filter_name), xml_escape(d.dataset));
-  s +=
-      "<Style id=\"gnss\"><LineStyle><color>ff404040</color><width>2</width></LineStyle></Style>\n";
-  s += "<Style "
-       "id=\"outage\"><LineStyle><color>ff0000ff</color><width>4</width></LineStyle></Style>\n";
-  for (const auto& [outage, pts] : track_runs(r)) {
-    s += fmt::format(
-        "<Placemark><name>{} {:.1f}-{:.1f} s</name><styleUrl>#{}</styleUrl><LineString>"
-        "<altitudeMode>absolute</altitudeMode><coordinates>\n",
-        outage ? "GNSS outage" : "GNSS", pts.front()->t_s, pts.back()->t_s,
-        outage ? "outage" : "gnss");
-    const std::size_t step = r.stats.epochs > 20000 ? 10 : 1;
-    for (std::size_t i = 0; i < pts.size(); i += step)
-      s += fmt::format("{:.9f},{:.9f},{:.3f}\n", pts[i]->nav.lon_rad * kRadToDeg,
-                       pts[i]->nav.lat_rad * kRadToDeg, pts[i]->nav.h_m);
-    s += "</coordinates></LineString></Placemark>\n";
-  }
-  return s + "</Document></kml>\n";
 }
 
 nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
@@ -275,52 +130,85 @@ std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
   return s;
 }
 
-namespace {
-
-// KF-GINS's ImuErr.txt layout: time (seconds of week), gyro bias (deg/h) x y z, accel bias (mGal)
-// x y z. KF-GINS adds scale factors; dkf estimates none, so there are 7 columns.
-std::string kfgins_imu_err(const eval::JobResult& r, std::optional<double> gps_origin_s) {
-  std::string s;
-  const double dph = kRadToDeg * 3600.0;
-  for (const auto& e : r.records) {
-    int week = 0;
-    double sow = e.t_s;
-    if (gps_origin_s) gps_week_sow(*gps_origin_s + e.t_s, week, sow);
-    const auto& b = e.bias;
-    s += fmt::format("{:.6f} {:.6f} {:.6f} {:.6f} {:.4f} {:.4f} {:.4f}\n", sow,
-                     b.b_gyro_b.x() * dph, b.b_gyro_b.y() * dph, b.b_gyro_b.z() * dph,
-                     b.b_acc_b.x() / units::kMilliGalToMps2, b.b_acc_b.y() / units::kMilliGalToMps2,
-                     b.b_acc_b.z() / units::kMilliGalToMps2);
+struct ResultsWriter::Files {
+  Files(const std::filesystem::path& dir, const RunDescription& d, const TrackLayout& layout)
+      : dir(dir),
+        desc(d),
+        solution(dir / "solution.csv"),
+        biases(dir / "biases.csv"),
+        errors(dir / "errors.csv"),
+        geojson(dir / "solution.geojson", d.filter_name, layout.point_step),
+        kml(dir / "solution.kml", d.filter_name, d.dataset, layout.point_step) {
+    if (d.kfgins) {
+      nav.emplace(dir / "NavResult.nav");
+      imu_err.emplace(dir / "ImuErr.txt");
+    }
+    solution.buffer() += kSolutionCsvHeader;
+    biases.buffer() += kBiasesCsvHeader;
+    errors.buffer() += kErrorsCsvHeader;
   }
-  return s;
+  std::filesystem::path dir;
+  RunDescription desc;
+  std::optional<AtomicFileWriter> nav, imu_err;
+  AtomicFileWriter solution, biases, errors;
+  GeoJsonTrackWriter geojson;
+  KmlTrackWriter kml;
+};
+
+ResultsWriter::ResultsWriter(const std::filesystem::path& dir, const RunDescription& desc,
+                             const TrackLayout& layout)
+    : files_(std::make_unique<Files>(dir, desc, layout)) {}
+
+ResultsWriter::~ResultsWriter() = default;
+
+void ResultsWriter::append(const filter::EpochRecord& e, const eval::EpochError& err) {
+  Files& f = *files_;
+  if (f.nav) {
+    NavState x = e.nav;
+    x.t_s = e.t_s;
+    append_kfgins_nav_row(f.nav->buffer(), x, f.desc.gps_origin_s);
+    f.nav->maybe_flush();
+    append_kfgins_imu_err_row(f.imu_err->buffer(), e, f.desc.gps_origin_s);
+    f.imu_err->maybe_flush();
+  }
+  append_solution_row(f.solution.buffer(), e);
+  f.solution.maybe_flush();
+  append_biases_row(f.biases.buffer(), e);
+  f.biases.maybe_flush();
+  append_errors_row(f.errors.buffer(), e, err);
+  f.errors.maybe_flush();
+  f.geojson.add(e, e.in_outage);
+  f.kml.add(e, e.in_outage);
 }
 
-}  // namespace
+void ResultsWriter::finish(const eval::JobResult& r) {
+  Files& f = *files_;
+  if (f.nav) {
+    f.nav->commit();
+    f.imu_err->commit();
+  }
+  f.solution.commit();
+  f.biases.commit();
+  f.errors.commit();
+  f.geojson.commit();
+  f.kml.commit();
+  if (!r.study.empty()) {
+    write_file_atomic(f.dir / "outage_study.csv", study_csv(r));
+    write_file_atomic(f.dir / "outage_curves.csv", curves_csv(r));
+  }
+  nlohmann::json j = summary_json(r, f.desc);
+  write_file_atomic(f.dir / "summary.json", j.dump(2) + "\n");
+  write_file_atomic(f.dir / "summary.md", summary_text(r, f.desc));
+}
 
 void write_results(const std::filesystem::path& dir, const eval::JobResult& r,
                    const RunDescription& d) {
-  if (d.kfgins) {
-    std::vector<NavState> nav;
-    nav.reserve(r.records.size());
-    for (const auto& e : r.records) {
-      nav.push_back(e.nav);
-      nav.back().t_s = e.t_s;
-    }
-    write_file_atomic(dir / "NavResult.nav", kfgins_nav_text(nav, d.gps_origin_s));
-    write_file_atomic(dir / "ImuErr.txt", kfgins_imu_err(r, d.gps_origin_s));
-  }
-  write_file_atomic(dir / "solution.csv", solution_csv(r));
-  write_file_atomic(dir / "biases.csv", biases_csv(r));
-  write_file_atomic(dir / "errors.csv", errors_csv(r));
-  write_file_atomic(dir / "solution.geojson", geojson(r, d));
-  write_file_atomic(dir / "solution.kml", kml(r, d));
-  if (!r.study.empty()) {
-    write_file_atomic(dir / "outage_study.csv", study_csv(r));
-    write_file_atomic(dir / "outage_curves.csv", curves_csv(r));
-  }
-  nlohmann::json j = summary_json(r, d);
-  write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
-  write_file_atomic(dir / "summary.md", summary_text(r, d));
+  TrackLayout layout;
+  // Every epoch at 10 Hz, every 10th at higher rates: a viewer needs no more.
+  layout.point_step = r.stats.epochs > 20000 ? 10 : 1;
+  ResultsWriter w(dir, d, layout);
+  for (std::size_t i = 0; i < r.records.size(); ++i) w.append(r.records[i], r.errors[i]);
+  w.finish(r);
 }
 
 }  // namespace dkf::io

@@ -1,14 +1,18 @@
 #pragma once
-// Writes a filter run's results folder (every file atomically; docs/formats.md describes each):
+// Writes a filter run's results folder (docs/formats.md describes each file):
 //   solution.csv      navigation solution per epoch with standard deviations
 //   biases.csv        estimated IMU biases per epoch
 //   errors.csv        errors against the reference per epoch
 //   solution.geojson, solution.kml   the track for GIS viewers (QGIS, Google Earth), outages as
-//   separate features outage_study.csv  one row per studied outage; outage_curves.csv: error
-//   against time inside each summary.json      every number of the run; summary.md: the same as a
-//   short report
+//                     separate features
+//   outage_study.csv  one row per studied outage; outage_curves.csv: error against time inside each
+//   summary.json      every number of the run; summary.md: the same as a short report
 //   NavResult.nav, ImuErr.txt   with kfgins: the solution and the biases in KF-GINS's layout
+// The per-epoch files are streamed: ResultsWriter takes one epoch at a time and writes rows out in
+// chunks, so memory does not grow with the drive. The folder is replaced as a whole
+// (io/staged_folder.hpp): a run killed while writing leaves the earlier run's folder as it was.
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +35,33 @@ struct RunDescription {
   std::vector<std::string> notes;
 };
 
+/// What the streaming writer must know before the first epoch.
+struct TrackLayout {
+  /// Every how many epochs the GIS track takes a point (write_results: 1 up to 20000 epochs, 10
+  /// above, as a viewer needs no more).
+  std::size_t point_step = 1;
+};
+
+/// The results folder, one epoch at a time. append() each epoch in time order, then finish() with
+/// the run's totals (JobResult's records and errors are not read there, so a streaming caller may
+/// leave them empty). Until finish() returns, the folder at dir is the earlier run's (or absent).
+class ResultsWriter {
+ public:
+  ResultsWriter(const std::filesystem::path& dir, const RunDescription& desc,
+                const TrackLayout& layout);
+  ~ResultsWriter();
+  ResultsWriter(const ResultsWriter&) = delete;
+  ResultsWriter& operator=(const ResultsWriter&) = delete;
+
+  void append(const filter::EpochRecord& rec, const eval::EpochError& err);
+  void finish(const eval::JobResult& totals);
+
+ private:
+  struct Files;
+  std::unique_ptr<Files> files_;
+};
+
+/// The whole result at once: a loop over ResultsWriter.
 void write_results(const std::filesystem::path& dir, const eval::JobResult& res,
                    const RunDescription& desc);
 

@@ -47,3 +47,33 @@ TEST(AtomicFile, KilledWriterLeavesThePreviousFileIntact) {
   // Either the old content or one complete new version, never a torn file.
   EXPECT_TRUE(now == "previous result\n" || now.size() == (64u << 20)) << now.size();
 }
+
+TEST(AtomicFileWriter, WritesInChunksAndLeavesTheOldFileWhenNotCommitted) {
+  dkf::test::TempDir d;
+  const auto p = d.write("f.csv", "old\n");
+  const auto entries = [&] {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(d.path())) ++n;
+    return n;
+  };
+  {
+    io::AtomicFileWriter w(p);
+    for (int i = 0; i < 20000; ++i) {
+      w.buffer() += "0123456789\n";
+      w.maybe_flush();
+    }
+    // Bounded: 220 kB of rows went through a buffer of at most a chunk (plus one row).
+    EXPECT_LT(w.buffer().size(), io::AtomicFileWriter::kChunkBytes);
+    EXPECT_EQ(entries(), 2u);  // the old file and the temporary one
+  }                            // destroyed without commit, as when an exception passes
+  EXPECT_EQ(io::read_file(p), "old\n");
+  EXPECT_EQ(entries(), 1u);
+  io::AtomicFileWriter w(p);
+  for (int i = 0; i < 20000; ++i) {
+    w.buffer() += "0123456789\n";
+    w.maybe_flush();
+  }
+  w.commit();
+  EXPECT_EQ(io::read_file(p).size(), 220000u);
+  EXPECT_EQ(entries(), 1u);
+}

@@ -1,0 +1,24 @@
+#pragma once
+// One row of each per-epoch results file (docs/formats.md), appended to a buffer: the streaming
+// ResultsWriter and the whole-file functions format through these, so both write the same bytes.
+#include <optional>
+#include <string>
+
+#include "eval/ekf_job.hpp"
+
+namespace dkf::io {
+
+extern const char* const kSolutionCsvHeader;
+extern const char* const kBiasesCsvHeader;
+extern const char* const kErrorsCsvHeader;
+
+void append_solution_row(std::string& out, const filter::EpochRecord& e);
+void append_biases_row(std::string& out, const filter::EpochRecord& e);
+/// Nothing for an epoch without a reference (err.valid false).
+void append_errors_row(std::string& out, const filter::EpochRecord& e, const eval::EpochError& err);
+/// KF-GINS's ImuErr.txt: time (seconds of week), gyro bias (deg/h) x y z, accel bias (mGal) x y z.
+/// KF-GINS adds scale factors; dkf estimates none, so there are 7 columns.
+void append_kfgins_imu_err_row(std::string& out, const filter::EpochRecord& e,
+                               std::optional<double> gps_origin_s);
+
+}  // namespace dkf::io
