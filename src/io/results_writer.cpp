@@ -8,6 +8,7 @@
 #include "io/atomic_file.hpp"
 #include "io/kfgins.hpp"
 #include "io/results_rows.hpp"
+#include "io/staged_folder.hpp"
 #include "io/track_writer.hpp"
 
 namespace dkf::io {
@@ -130,9 +131,19 @@ std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
   return s;
 }
 
+namespace {
+// The files a results folder holds that the writer owns: never carried over from an earlier run.
+std::vector<std::string> owned_names() {
+  return {"solution.csv", "biases.csv",       "errors.csv",        "solution.geojson",
+          "solution.kml", "outage_study.csv", "outage_curves.csv", "summary.json",
+          "summary.md",   "NavResult.nav",    "ImuErr.txt"};
+}
+}  // namespace
+
 struct ResultsWriter::Files {
-  Files(const std::filesystem::path& dir, const RunDescription& d, const TrackLayout& layout)
-      : dir(dir),
+  Files(const std::filesystem::path& target, const RunDescription& d, const TrackLayout& layout)
+      : staged(target, owned_names()),
+        dir(staged.path()),
         desc(d),
         solution(dir / "solution.csv"),
         biases(dir / "biases.csv"),
@@ -147,6 +158,7 @@ struct ResultsWriter::Files {
     biases.buffer() += kBiasesCsvHeader;
     errors.buffer() += kErrorsCsvHeader;
   }
+  StagedFolder staged;  // first member: created before, removed after the files in it
   std::filesystem::path dir;
   RunDescription desc;
   std::optional<AtomicFileWriter> nav, imu_err;
@@ -199,6 +211,7 @@ void ResultsWriter::finish(const eval::JobResult& r) {
   nlohmann::json j = summary_json(r, f.desc);
   write_file_atomic(f.dir / "summary.json", j.dump(2) + "\n");
   write_file_atomic(f.dir / "summary.md", summary_text(r, f.desc));
+  f.staged.commit();
 }
 
 void write_results(const std::filesystem::path& dir, const eval::JobResult& r,

@@ -44,7 +44,9 @@ struct TrackLayout {
 
 /// The results folder, one epoch at a time. append() each epoch in time order, then finish() with
 /// the run's totals (JobResult's records and errors are not read there, so a streaming caller may
-/// leave them empty). Until finish() returns, the folder at dir is the earlier run's (or absent).
+/// leave them empty). The files go to a temporary sibling folder; finish() swaps it into place
+/// (io/staged_folder.hpp: files in dir that the writer does not own are kept). Until finish()
+/// returns, the folder at dir is the earlier run's (or absent); destroyed before, it leaves it so.
 class ResultsWriter {
  public:
   ResultsWriter(const std::filesystem::path& dir, const RunDescription& desc,
