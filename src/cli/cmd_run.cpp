@@ -43,6 +43,7 @@ void run(const Args& a) {
   desc.gps_origin_s = dkf::io::gps_time_origin(cfg.data, ds);
   desc.config_file = a.config;
   desc.command_line = dkf::cli::command_line();
+  desc.outage_windows = cfg.run.outages.windows(res.records.empty() ? 0.0 : res.records.back().t_s);
   desc.filter_name = "deep EKF";
   dkf::io::write_results(cfg.output_dir, res, desc);
   fmt::print("\n{}\nResults in {}/\n", dkf::io::summary_text(res, desc), cfg.output_dir.string());

@@ -145,6 +145,7 @@ struct ResultsWriter::Files {
       : staged(target, owned_names()),
         dir(staged.path()),
         desc(d),
+        outages(layout.outages),
         solution(dir / "solution.csv"),
         biases(dir / "biases.csv"),
         errors(dir / "errors.csv"),
@@ -159,8 +160,14 @@ struct ResultsWriter::Files {
     errors.buffer() += kErrorsCsvHeader;
   }
   StagedFolder staged;  // first member: created before, removed after the files in it
+  bool in_outage(double t_s) const {
+    for (const auto& o : outages)
+      if (t_s >= o.start_s && t_s < o.end_s()) return true;
+    return false;
+  }
   std::filesystem::path dir;
   RunDescription desc;
+  std::vector<filter::Outage> outages;
   std::optional<AtomicFileWriter> nav, imu_err;
   AtomicFileWriter solution, biases, errors;
   GeoJsonTrackWriter geojson;
@@ -189,8 +196,9 @@ void ResultsWriter::append(const filter::EpochRecord& e, const eval::EpochError&
   f.biases.maybe_flush();
   append_errors_row(f.errors.buffer(), e, err);
   f.errors.maybe_flush();
-  f.geojson.add(e, e.in_outage);
-  f.kml.add(e, e.in_outage);
+  const bool outage = f.in_outage(e.t_s);
+  f.geojson.add(e, outage);
+  f.kml.add(e, outage);
 }
 
 void ResultsWriter::finish(const eval::JobResult& r) {
@@ -219,6 +227,9 @@ void write_results(const std::filesystem::path& dir, const eval::JobResult& r,
   TrackLayout layout;
   // Every epoch at 10 Hz, every 10th at higher rates: a viewer needs no more.
   layout.point_step = r.stats.epochs > 20000 ? 10 : 1;
+  layout.outages = d.outage_windows;
+  if (layout.outages.empty())
+    for (const auto& o : r.configured_outages) layout.outages.push_back(o.window);
   ResultsWriter w(dir, d, layout);
   for (std::size_t i = 0; i < r.records.size(); ++i) w.append(r.records[i], r.errors[i]);
   w.finish(r);

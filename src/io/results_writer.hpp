@@ -33,6 +33,10 @@ struct RunDescription {
   std::optional<double> gps_origin_s;
   /// What was done to the data after reading (Dataset::notes: mounting, offsets, alignment).
   std::vector<std::string> notes;
+  /// The configured outage windows (filter::OutageSchedule::windows), where the GIS track splits
+  /// into GNSS and outage features. Empty: write_results takes JobResult::configured_outages (which
+  /// leaves out a window without a reference epoch in it).
+  std::vector<filter::Outage> outage_windows;
 };
 
 /// What the streaming writer must know before the first epoch.
@@ -40,6 +44,11 @@ struct TrackLayout {
   /// Every how many epochs the GIS track takes a point (write_results: 1 up to 20000 epochs, 10
   /// above, as a viewer needs no more).
   std::size_t point_step = 1;
+  /// Where the track splits: an epoch at t_s is in an outage feature when start_s <= t_s < end_s
+  /// for one of them (the rule of filter::OutageSchedule::in_outage). Not the per-epoch in_outage
+  /// flag: the runner sets it only where a fix was due, so at 100 Hz IMU and 10 Hz GNSS it is on at
+  /// one epoch in ten and the track would alternate.
+  std::vector<filter::Outage> outages;
 };
 
 /// The results folder, one epoch at a time. append() each epoch in time order, then finish() with

@@ -20,6 +20,7 @@ TEST(ResultsWriter, WritesEveryFileWithOutagesAsSeparateGisFeatures) {
   }
   r.errors.resize(r.records.size());
   r.stats.epochs = r.records.size();
+  r.configured_outages.push_back({{2.0, 1.0}, 0.0, 0.0, 0.0});  // the features follow the windows
   dkf::test::TempDir d;
   io::RunDescription desc;
   desc.dataset = "a & b <drive>";

@@ -1,0 +1,83 @@
+// GIS outage features follow the configured outage windows, whatever the IMU and GNSS rates: at
+// 100 Hz IMU and 10 Hz GNSS the per-epoch in_outage flag is set only at the epochs where a fix was
+// due (one in ten), which once split the track into hundreds of two-point pieces.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "eval/ekf_job.hpp"
+#include "io/config.hpp"
+#include "io/results_writer.hpp"
+#include "io/text_reader.hpp"
+#include "test_util.hpp"
+
+using namespace dkf;
+
+namespace {
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST(TrackOutages, OneFeaturePerConfiguredOutageAtHundredHertzImuAndTenHertzGnss) {
+  eval::JobResult r;
+  const std::vector<filter::Outage> windows{{20.0, 10.0}, {50.0, 5.0}};
+  for (int i = 0; i < 8000; ++i) {  // 80 s at 100 Hz
+    filter::EpochRecord e;
+    e.t_s = 0.01 * i;
+    e.nav.lat_rad = 0.85 + 1e-8 * i;
+    e.nav.lon_rad = 0.15;
+    e.gnss_due = i % 10 == 0;  // 10 Hz GNSS
+    bool inside = false;
+    for (const auto& w : windows) inside = inside || (e.t_s >= w.start_s && e.t_s < w.end_s());
+    e.in_outage = e.gnss_due && inside;  // what the runner sets
+    r.records.push_back(e);
+  }
+  for (const auto& w : windows) r.configured_outages.push_back({w, 0.0, 0.0, 0.0});
+  r.errors.resize(r.records.size());
+  r.stats.epochs = r.records.size();
+  dkf::test::TempDir d;
+  io::write_results(d.path(), r, {});
+  const auto gj = nlohmann::json::parse(io::read_file(d.path() / "solution.geojson"));
+  const auto& f = gj["features"];
+  ASSERT_EQ(f.size(), 5u);  // gnss, outage, gnss, outage, gnss
+  const std::vector<std::string> kinds{"gnss", "gnss_outage", "gnss", "gnss_outage", "gnss"};
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(f[i]["properties"]["kind"], kinds[i]) << i;
+  // The 10 s outage: from the last epoch before it (19.99 s) to its last epoch (29.99 s), 1001
+  // points; the 5 s one 501.
+  EXPECT_NEAR(f[1]["properties"]["start_s"].get<double>(), 19.99, 1e-9);
+  EXPECT_NEAR(f[1]["properties"]["end_s"].get<double>(), 29.99, 1e-9);
+  EXPECT_EQ(f[1]["geometry"]["coordinates"].size(), 1001u);
+  EXPECT_EQ(f[3]["geometry"]["coordinates"].size(), 501u);
+  // Continuous: each feature starts where the one before ended.
+  for (std::size_t i = 1; i < 5; ++i)
+    EXPECT_EQ(f[i]["geometry"]["coordinates"][0], f[i - 1]["geometry"]["coordinates"].back());
+  const std::string kml = io::read_file(d.path() / "solution.kml");
+  EXPECT_EQ(count_of(kml, "<Placemark>"), 5u);
+  EXPECT_EQ(count_of(kml, "<styleUrl>#outage</styleUrl>"), 2u);
+}
+
+TEST(TrackOutages, ShippedHundredHertzKittiRunHasOneFeatureEachWay) {
+  const std::string root = dkf::test::source_dir();
+  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_100hz.yaml");
+  cfg.data.path = root + "/" + cfg.data.path.string();
+  const Dataset ds = io::load_dataset(cfg.data);
+  ASSERT_EQ(cfg.run.outages.list.size(), 2u);  // [[100, 30], [250, 30]]
+  const auto res = eval::run_ekf_job(ds, cfg.run, {false, {}, 0, 0.0});
+  dkf::test::TempDir d;
+  io::write_results(d.path(), res, {});
+  const auto gj = nlohmann::json::parse(io::read_file(d.path() / "solution.geojson"));
+  const auto& f = gj["features"];
+  ASSERT_EQ(f.size(), 5u);
+  EXPECT_EQ(f[1]["properties"]["kind"], "gnss_outage");
+  EXPECT_EQ(f[3]["properties"]["kind"], "gnss_outage");
+  EXPECT_NEAR(f[1]["properties"]["start_s"].get<double>(), 100.0, 0.02);
+  EXPECT_NEAR(f[1]["properties"]["end_s"].get<double>(), 130.0, 0.02);
+  EXPECT_NEAR(f[3]["properties"]["start_s"].get<double>(), 250.0, 0.02);
+  EXPECT_NEAR(f[3]["properties"]["end_s"].get<double>(), 280.0, 0.02);
+  EXPECT_EQ(count_of(io::read_file(d.path() / "solution.kml"), "<Placemark>"), 5u);
+}
