@@ -7,7 +7,6 @@
 #include "eval/ekf_job.hpp"
 #include "io/config.hpp"
 #include "io/motion_model_file.hpp"
-#include "io/motion_writer.hpp"
 #include "io/results_writer.hpp"
 
 namespace {
@@ -23,6 +22,7 @@ struct EkfArgs {
   double gate = -1.0;
   double nhc = -1.0;
   std::string motion_model, motion_use;
+  double motion_speed_scale = -1.0, motion_nhc_scale = -1.0;
   bool imu_only = false;
 };
 
@@ -70,6 +70,11 @@ void run(const EkfArgs& a) {
     }
     cfg.motion->model = a.motion_model;
   }
+  if ((a.motion_speed_scale > 0.0 || a.motion_nhc_scale > 0.0) && !cfg.motion)
+    throw dkf::InputError(
+        "--motion-speed-scale / --motion-nhc-scale need a motion model (--motion-model)");
+  if (a.motion_speed_scale > 0.0) cfg.motion->use.speed_sigma_scale = a.motion_speed_scale;
+  if (a.motion_nhc_scale > 0.0) cfg.motion->use.nhc_sigma_scale = a.motion_nhc_scale;
   if (!a.motion_use.empty()) {
     if (!cfg.motion)
       throw dkf::InputError("--motion-use needs a motion model (--motion-model or motion.model)");
@@ -102,8 +107,13 @@ void run(const EkfArgs& a) {
   desc.config_file = a.config;
   desc.command_line = dkf::cli::command_line();
   desc.outage_windows = cfg.run.outages.windows(res.records.empty() ? 0.0 : res.records.back().t_s);
+  desc.motion_csv = cfg.motion || cfg.run.nhc_sigma_mps > 0.0;
+  desc.motion_source = cfg.motion ? "learned " + cfg.motion->model.string()
+                       : cfg.run.nhc_sigma_mps > 0.0
+                           ? fmt::format("fixed NHC sigma {} m/s", cfg.run.nhc_sigma_mps)
+                           : "none";
+  if (cfg.run.imu_only) desc.filter_name = "EKF, IMU only";
   dkf::io::write_results(cfg.output_dir, res, desc);
-  if (cfg.motion || cfg.run.nhc_sigma_mps > 0.0) dkf::io::write_motion_csv(cfg.output_dir, res);
   fmt::print("\n{}\n", dkf::io::summary_text(res, desc));
   fmt::print(
       "Results in {}/ (solution.csv, biases.csv, errors.csv, outage_study.csv, summary.json, "
@@ -146,6 +156,12 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_option("--motion-use", args->motion_use,
                   "which learned measurements: nhc,speed,stops (comma-separated); overrides "
                   "motion.use");
+  cmd->add_option("--motion-speed-scale", args->motion_speed_scale,
+                  "multiplies the learned speed sigma; overrides motion.speed_sigma_scale")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--motion-nhc-scale", args->motion_nhc_scale,
+                  "multiplies the learned lateral/vertical sigmas; overrides motion.nhc_sigma_scale")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--imu-only", args->imu_only,
                 "dead reckoning: use no GNSS fix (the filter starts from the reference)");
   cmd->callback([args]() { run(*args); });

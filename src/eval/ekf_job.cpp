@@ -121,6 +121,16 @@ JobResult run_ekf_job(const Dataset& ds, const filter::RunOptions& opt, const St
       d3.push_back(e.pos_ned_m.norm());
     }
   }
+  if (ds.reference_has_attitude && ds.reference.size() > 1) {
+    std::vector<NavState> est;
+    est.reserve(res.records.size());
+    for (const auto& rec : res.records) est.push_back(rec.nav);
+    try {
+      res.odometry = evaluate_odometry(est, ds.reference);
+    } catch (const std::exception&) {
+      // A track too short or too sparse for the metric: the summary leaves it out.
+    }
+  }
   res.rmse_horiz_with_gnss_m = rms(hz);
   res.rmse_3d_with_gnss_m = rms(d3);
   for (std::size_t w = 0; w < windows.size(); ++w) {

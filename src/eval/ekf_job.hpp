@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/dataset.hpp"
+#include "eval/odometry.hpp"
 #include "eval/outage_study.hpp"
 #include "filter/runner.hpp"
 #include "filter/time_screen.hpp"
@@ -43,6 +44,8 @@ struct JobResult {
   std::vector<OutageResult> study;
   std::vector<OutageSummary> study_summary;
   double run_seconds = 0.0;  ///< wall time of the main run (no output)
+  /// The KITTI odometry relative error of the run against the reference (when it has attitude).
+  std::optional<OdometryEvaluation> odometry;
 };
 
 /// The initial state: the reference at the first IMU record (KITTI: the first OXTS record).

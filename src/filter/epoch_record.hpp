@@ -11,6 +11,7 @@ struct MotionDiag {
   static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   bool applied = false;
   bool stationary = false;
+  bool speed_rejected = false;
   double sigma_lat_mps = kNone, sigma_up_mps = kNone;
   double forward_speed_mps = kNone, sigma_forward_mps = kNone;
   double p_stationary = kNone;

@@ -142,16 +142,18 @@ void Filter::apply_motion(double t_s) {
     ekf_.update_zero_rate(m->sigma_zaru_radps);
     d.stationary = true;
     ++stats_.zero_velocity_updates;
-  } else if (m->sigma_lat_up_mps && m->forward_speed_mps) {
-    const Eigen::Vector2d& s = *m->sigma_lat_up_mps;
-    ekf_.update_vehicle_velocity<3>(vf, {0, 1, 2},
-                                    Eigen::Vector3d(*m->forward_speed_mps, 0.0, 0.0),
-                                    Eigen::Vector3d(m->sigma_forward_mps, s.x(), s.y()));
-  } else if (m->sigma_lat_up_mps) {
-    ekf_.update_vehicle_velocity<2>(vf, {1, 2}, Eigen::Vector2d::Zero(), *m->sigma_lat_up_mps);
-  } else if (m->forward_speed_mps) {
-    ekf_.update_vehicle_velocity<1>(vf, {0}, Eigen::Matrix<double, 1, 1>(*m->forward_speed_mps),
-                                    Eigen::Matrix<double, 1, 1>(m->sigma_forward_mps));
+  } else {
+    // The constraint and the speed are independent measurements (diagonal noise): one after the
+    // other, so that the speed alone can be gated.
+    if (m->sigma_lat_up_mps)
+      ekf_.update_vehicle_velocity<2>(vf, {1, 2}, Eigen::Vector2d::Zero(), *m->sigma_lat_up_mps);
+    if (m->forward_speed_mps) {
+      const UpdateResult r = ekf_.update_vehicle_velocity<1>(
+          vf, {0}, Eigen::Matrix<double, 1, 1>(*m->forward_speed_mps),
+          Eigen::Matrix<double, 1, 1>(m->sigma_forward_mps), m->speed_gate_chi2);
+      d.speed_rejected = !r.accepted;
+      if (!r.accepted) ++stats_.motion_speed_rejected;
+    }
   }
   if (m->sigma_lat_up_mps) {
     d.sigma_lat_mps = m->sigma_lat_up_mps->x();

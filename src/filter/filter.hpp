@@ -72,6 +72,7 @@ struct RunStats {
   std::size_t motion_updates = 0;  ///< epochs with a motion pseudo-measurement applied
   std::size_t motion_silent = 0;   ///< epochs at which the motion source had nothing (or NaN)
   std::size_t zero_velocity_updates = 0;
+  std::size_t motion_speed_rejected = 0;  ///< learned speeds the gate rejected
   std::vector<GapEvent> gaps;
 };
 

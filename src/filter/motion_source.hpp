@@ -31,6 +31,10 @@ struct MotionMeasurement {
   /// Forward (x) vehicle speed, m/s, and its sigma.
   std::optional<double> forward_speed_mps;
   double sigma_forward_mps = 0.0;
+  /// Reject the forward speed when its normalised innovation squared exceeds this (chi-square, 1
+  /// degree of freedom); 0: never. A learned speed outside what the network saw in training can
+  /// be confidently wrong; the filter's own velocity covariance then tells.
+  double speed_gate_chi2 = 0.0;
   /// The vehicle stands still: zero velocity (sigma, m/s) and zero body rate besides the earth's
   /// (sigma, rad/s).
   bool stationary = false;

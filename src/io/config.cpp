@@ -234,7 +234,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     r.require_map(m, "motion");
     r.check_keys(m, "motion.",
                  {"model", "use", "interval_s", "stationary_threshold", "sigma_zupt_mps",
-                  "sigma_zaru_dps", "nhc_sigma_scale", "speed_sigma_scale", "lever_arm_m"});
+                  "sigma_zaru_dps", "nhc_sigma_scale", "speed_sigma_scale", "speed_gate_chi2",
+                  "lever_arm_m"});
     MotionConfig mc;
     if (!m["model"]) r.fail_at(m, "motion", "needs motion.model (a file from 'dkf motion train')");
     mc.model = r.text(m["model"], "motion.model");
@@ -263,6 +264,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       u.nhc_sigma_scale = r.positive(m["nhc_sigma_scale"], "motion.nhc_sigma_scale");
     if (m["speed_sigma_scale"])
       u.speed_sigma_scale = r.positive(m["speed_sigma_scale"], "motion.speed_sigma_scale");
+    if (m["speed_gate_chi2"])
+      u.speed_gate_chi2 = r.non_negative(m["speed_gate_chi2"], "motion.speed_gate_chi2");
     if (m["lever_arm_m"]) u.lever_b_m = r.vec3(m["lever_arm_m"], "motion.lever_arm_m", false);
     u.max_gap_s = c.run.max_imu_gap_s;
     c.motion = mc;

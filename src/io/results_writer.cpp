@@ -87,6 +87,26 @@ nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
                   {"p95_horiz_end_m", s.p95_m},
                   {"max_horiz_end_m", s.max_m}});
   j["outage_study"] = st;
+  j["motion"] = {{"source", d.motion_source},
+                 {"updates", r.stats.motion_updates},
+                 {"silent_epochs", r.stats.motion_silent},
+                 {"zero_velocity_updates", r.stats.zero_velocity_updates},
+                 {"speeds_rejected_by_gate", r.stats.motion_speed_rejected}};
+  if (r.odometry) {
+    const eval::OdometryResult& o = r.odometry->result;
+    nlohmann::json pl = nlohmann::json::array();
+    for (const auto& l : o.per_length)
+      pl.push_back({{"length_m", l.length_m},
+                    {"segments", l.segments},
+                    {"t_rel_pct", l.t_rel_pct},
+                    {"r_rel_deg_per_100m", l.r_rel_deg_per_100m}});
+    j["odometry"] = {{"t_rel_pct", o.t_rel_pct},
+                     {"r_rel_deg_per_100m", o.r_rel_deg_per_100m},
+                     {"segments", o.segments},
+                     {"path_length_m", o.path_length_m},
+                     {"frames", o.frames},
+                     {"per_length", pl}};
+  }
   return j;
 }
 
@@ -132,11 +152,32 @@ std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
 }
 
 namespace {
+
+constexpr const char* kMotionCsvHeader =
+    "t_s,stationary,p_stationary,sigma_lat_mps,sigma_up_mps,speed_mps,sigma_speed_mps,"
+    "ins_speed_mps,ref_speed_mps\n";
+
+/// One motion pseudo-measurement: what was applied, the INS's forward speed before it, and the
+/// reference's (the INS's minus the velocity error, along the body x axis).
+void append_motion_row(std::string& out, const filter::EpochRecord& rec,
+                       const eval::EpochError& err) {
+  const filter::MotionDiag& m = rec.motion;
+  const Eigen::Matrix3d C_nb = rec.nav.C_bn().transpose();
+  const double ins_speed = (C_nb * rec.nav.v_n).x();
+  const double ref_speed = err.valid && err.vel_ned_mps.allFinite()
+                               ? (C_nb * (rec.nav.v_n - err.vel_ned_mps)).x()
+                               : std::numeric_limits<double>::quiet_NaN();
+  fmt::format_to(std::back_inserter(out),
+                 "{:.3f},{},{:.4g},{:.4g},{:.4g},{:.4f},{:.4g},{:.4f},{:.4f}\n", rec.t_s,
+                 m.stationary ? 1 : 0, m.p_stationary, m.sigma_lat_mps, m.sigma_up_mps,
+                 m.forward_speed_mps, m.sigma_forward_mps, ins_speed, ref_speed);
+}
+
 // The files a results folder holds that the writer owns: never carried over from an earlier run.
 std::vector<std::string> owned_names() {
   return {"solution.csv", "biases.csv",       "errors.csv",        "solution.geojson",
           "solution.kml", "outage_study.csv", "outage_curves.csv", "summary.json",
-          "summary.md",   "NavResult.nav",    "ImuErr.txt"};
+          "summary.md",   "NavResult.nav",    "ImuErr.txt",        "motion.csv"};
 }
 }  // namespace
 
@@ -155,6 +196,10 @@ struct ResultsWriter::Files {
       nav.emplace(dir / "NavResult.nav");
       imu_err.emplace(dir / "ImuErr.txt");
     }
+    if (d.motion_csv) {
+      motion.emplace(dir / "motion.csv");
+      motion->buffer() += kMotionCsvHeader;
+    }
     solution.buffer() += kSolutionCsvHeader;
     biases.buffer() += kBiasesCsvHeader;
     errors.buffer() += kErrorsCsvHeader;
@@ -168,7 +213,7 @@ struct ResultsWriter::Files {
   std::filesystem::path dir;
   RunDescription desc;
   std::vector<filter::Outage> outages;
-  std::optional<AtomicFileWriter> nav, imu_err;
+  std::optional<AtomicFileWriter> nav, imu_err, motion;
   AtomicFileWriter solution, biases, errors;
   GeoJsonTrackWriter geojson;
   KmlTrackWriter kml;
@@ -196,6 +241,10 @@ void ResultsWriter::append(const filter::EpochRecord& e, const eval::EpochError&
   f.biases.maybe_flush();
   append_errors_row(f.errors.buffer(), e, err);
   f.errors.maybe_flush();
+  if (f.motion && e.motion.applied) {
+    append_motion_row(f.motion->buffer(), e, err);
+    f.motion->maybe_flush();
+  }
   const bool outage = f.in_outage(e.t_s);
   f.geojson.add(e, outage);
   f.kml.add(e, outage);
@@ -207,6 +256,7 @@ void ResultsWriter::finish(const eval::JobResult& r) {
     f.nav->commit();
     f.imu_err->commit();
   }
+  if (f.motion) f.motion->commit();
   f.solution.commit();
   f.biases.commit();
   f.errors.commit();

@@ -8,6 +8,7 @@
 //   outage_study.csv  one row per studied outage; outage_curves.csv: error against time inside each
 //   summary.json      every number of the run; summary.md: the same as a short report
 //   NavResult.nav, ImuErr.txt   with kfgins: the solution and the biases in KF-GINS's layout
+//   motion.csv        with a motion source: the pseudo-measurements applied
 // The per-epoch files are streamed: ResultsWriter takes one epoch at a time and writes rows out in
 // chunks, so memory does not grow with the drive. The folder is replaced as a whole
 // (io/staged_folder.hpp): a run killed while writing leaves the earlier run's folder as it was.
@@ -37,6 +38,9 @@ struct RunDescription {
   /// into GNSS and outage features. Empty: write_results takes JobResult::configured_outages (which
   /// leaves out a window without a reference epoch in it).
   std::vector<filter::Outage> outage_windows;
+  /// Also write motion.csv (the motion pseudo-measurements applied), and what produced them.
+  bool motion_csv = false;
+  std::string motion_source = "none";
 };
 
 /// What the streaming writer must know before the first epoch.

@@ -58,6 +58,7 @@ std::optional<filter::MotionMeasurement> LearnedMotion::measure(const filter::Mo
   if (use_.speed) {
     m.forward_speed_mps = o.forward_speed_mps;
     m.sigma_forward_mps = o.sigma_forward_mps * use_.speed_sigma_scale;
+    m.speed_gate_chi2 = use_.speed_gate_chi2;
   }
   if (!m.sigma_lat_up_mps && !m.forward_speed_mps) return std::nullopt;
   return m;

@@ -21,6 +21,8 @@ struct MotionUse {
   /// Multiplies the learned sigmas (1: as learned); chosen on validation drives if at all.
   double nhc_sigma_scale = 1.0;
   double speed_sigma_scale = 1.0;
+  /// Chi-square gate (1 dof) on the learned speed's innovation; 0: none.
+  double speed_gate_chi2 = 9.0;
   /// A longer step between records resets the network's window (it is silent until refilled).
   double max_gap_s = 0.25;
   /// The vehicle frame's lever arm: from the IMU to the point whose lateral and vertical velocity

@@ -1,0 +1,131 @@
+// dkf stream: the filter behind a logger or a ROS bridge. Records (io/stream_records.hpp) come in
+// on standard input, one per line, as they are produced; each IMU record closes an epoch whose
+// solution row (solution.csv's layout) goes to standard output at once. The per-epoch latency
+// (reading the line to the row written) is reported on standard error at the end.
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "common/error.hpp"
+#include "filter/filter.hpp"
+#include "io/config.hpp"
+#include "io/motion_model_file.hpp"
+#include "io/results_rows.hpp"
+#include "io/stream_records.hpp"
+
+namespace {
+
+struct Args {
+  std::string config, motion_model;
+  int flush_every = 1;
+  bool quiet = false;
+};
+
+void run(const Args& a) {
+  const dkf::io::RunConfig cfg =
+      a.config.empty() ? dkf::io::default_run_config() : dkf::io::load_run_config(a.config);
+  std::optional<dkf::motion::MotionModel> model;
+  std::string model_path = a.motion_model;
+  if (model_path.empty() && cfg.motion) model_path = cfg.motion->model.string();
+  if (!model_path.empty()) model = dkf::io::read_motion_model(model_path);
+  dkf::motion::MotionUse use = cfg.motion ? cfg.motion->use : dkf::motion::MotionUse{};
+
+  std::optional<dkf::filter::Filter> filter;
+  std::string out = dkf::io::kSolutionCsvHeader;
+  std::fwrite(out.data(), 1, out.size(), stdout);
+  std::fflush(stdout);
+  out.clear();
+  std::vector<double> latency_us, dts;
+  std::optional<double> last_t;
+  std::string line;
+  std::size_t n = 0, epochs = 0, pending_rows = 0;
+  using clock = std::chrono::steady_clock;
+  while (std::getline(std::cin, line)) {
+    ++n;
+    const auto t0 = clock::now();
+    const auto rec = dkf::io::parse_stream_line(line, {"stdin", n});
+    if (!rec) continue;
+    using K = dkf::io::StreamRecord::Kind;
+    if (rec->kind == K::kInit) {
+      if (filter) dkf::io::fail({"stdin", n}, "a second init record (the filter is running)");
+      filter.emplace(rec->init, cfg.run);
+      if (model) filter->set_motion_source(std::make_unique<dkf::motion::LearnedMotion>(*model, use));
+      continue;
+    }
+    if (!filter)
+      dkf::io::fail({"stdin", n}, "an init record must come first (the filter's initial state)");
+    if (rec->kind == K::kGnss) {
+      filter->feed(rec->gnss);
+      continue;
+    }
+    const dkf::filter::EpochRecord& e = [&]() -> const dkf::filter::EpochRecord& {
+      try {
+        return filter->feed(rec->imu);
+      } catch (const dkf::InputError& err) {
+        dkf::io::fail({"stdin", n}, err.what());
+      }
+    }();
+    dkf::io::append_solution_row(out, e);
+    ++epochs;
+    // The model's rate is checked once the stream has shown its own (median of 50 intervals).
+    if (model) {
+      if (last_t) dts.push_back(rec->imu.t_s - *last_t);
+      last_t = rec->imu.t_s;
+      if (dts.size() == 50) {
+        std::nth_element(dts.begin(), dts.begin() + 25, dts.end());
+        model->check_rate(1.0 / dts[25], model_path, "the IMU on standard input");
+        dts.push_back(0.0);  // checked: never again
+      }
+    }
+    if (++pending_rows >= static_cast<std::size_t>(a.flush_every)) {
+      std::fwrite(out.data(), 1, out.size(), stdout);
+      std::fflush(stdout);
+      out.clear();
+      pending_rows = 0;
+    }
+    latency_us.push_back(std::chrono::duration<double, std::micro>(clock::now() - t0).count());
+  }
+  std::fwrite(out.data(), 1, out.size(), stdout);
+  std::fflush(stdout);
+  if (!a.quiet && !latency_us.empty()) {
+    std::sort(latency_us.begin(), latency_us.end());
+    auto q = [&](double p) {
+      return latency_us[std::min(latency_us.size() - 1,
+                                 static_cast<std::size_t>(p * static_cast<double>(latency_us.size())))];
+    };
+    const auto& st = filter->stats();
+    fmt::print(stderr,
+               "dkf stream: {} epochs, {} GNSS fixes used ({} stale, {} rejected); latency per "
+               "epoch (line read to row written) median {:.2f} us, p99 {:.2f} us, max {:.2f} us\n",
+               epochs, st.gnss_used, st.gnss_stale, st.gnss_rejected, q(0.5), q(0.99),
+               latency_us.back());
+  }
+}
+
+dkf::cli::RegisterCommand reg([](CLI::App& app) {
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "stream",
+      "Run the filter on records from standard input (init / imu / gnss lines, docs/formats.md) "
+      "and write a solution row to standard output as each IMU epoch closes");
+  cmd->add_option("-c,--config", args->config,
+                  "YAML configuration for the filter options (its data section is not used)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--motion-model", args->motion_model,
+                  "learned motion measurements (a model from 'dkf motion train')")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--flush-every", args->flush_every,
+                  "write the output after this many epochs (1: every epoch, lowest latency)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("-q,--quiet", args->quiet, "no latency report on standard error");
+  cmd->callback([args]() { run(*args); });
+});
+
+}  // namespace
