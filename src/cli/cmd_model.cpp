@@ -68,7 +68,23 @@ void eval(const EvalArgs& a) {
              a.output);
 }
 
+void conv_info(const std::string& path) {
+  const auto m = dkf::io::read_conv_net_file(path);
+  const auto& s = m.spec();
+  fmt::print(
+      "model file: {}\nkind: conv_net\ninput channels: {}\nlayers (channels:kernel:dilation):",
+      path, s.input_channels);
+  for (const auto& l : s.layers) fmt::print(" {}:{}:{}", l.channels, l.kernel, l.dilation);
+  fmt::print(
+      "\nreceptive field: {} samples\nhead size: {}\ntraining dropout: {}\nparameters: {}\n"
+      "normalized inputs: {}\n",
+      s.receptive_field(), s.head_size, s.dropout, m.parameter_count(),
+      m.input_normalizer.empty() ? "no" : "yes");
+  for (const auto& [k, v] : m.metadata) fmt::print("meta {}: {}\n", k, v);
+}
+
 void info(const std::string& path) {
+  if (dkf::io::read_model_kind(path) == "conv_net") return conv_info(path);
   const auto m = dkf::io::read_model_file(path);
   const auto& s = m.spec();
   fmt::print("model file: {}\ncell: {}\ninput size: {}\nhidden sizes:", path,
@@ -99,7 +115,8 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   ev->callback([args] { eval(*args); });
 
   auto path = std::make_shared<std::string>();
-  auto* in = model->add_subcommand("info", "Print a model file's architecture and metadata");
+  auto* in = model->add_subcommand(
+      "info", "Print a model file's architecture and metadata (recurrent or conv net)");
   in->add_option("--model", *path, "model file")->required();
   in->callback([path] { info(*path); });
 });
