@@ -57,11 +57,17 @@ void Conv1dLayer<S>::backward(S* grads, const Eigen::Ref<const Mat<S>>& dZ, int 
   if (!dX) return;
   w.dcol.resize(Eigen::Index(k_) * in_, Eigen::Index(B) * L);
   w.dcol.noalias() = w.wperm.transpose() * dZ;
-  dX->setZero(in_, Eigen::Index(B) * W);
-  for (int b = 0; b < B; ++b)
-    for (int t = 0; t < k_; ++t)
-      dX->block(0, Eigen::Index(b) * W + Eigen::Index(t) * d_, in_, L) +=
-          w.dcol.block(Eigen::Index(t) * in_, Eigen::Index(b) * L, in_, L);
+  // col2im: tap 0 covers the first L columns of each sequence, so it assigns (no separate
+  // zeroing pass over dX) and only the last span() columns start from zero.
+  dX->resize(in_, Eigen::Index(B) * W);
+  for (int b = 0; b < B; ++b) {
+    const Eigen::Index x0 = Eigen::Index(b) * W, c0 = Eigen::Index(b) * L;
+    dX->block(0, x0, in_, L) = w.dcol.block(0, c0, in_, L);
+    dX->block(0, x0 + L, in_, span()).setZero();
+    for (int t = 1; t < k_; ++t)
+      dX->block(0, x0 + Eigen::Index(t) * d_, in_, L) +=
+          w.dcol.block(Eigen::Index(t) * in_, c0, in_, L);
+  }
 }
 
 template <class S>

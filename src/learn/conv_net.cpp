@@ -189,8 +189,9 @@ void ConvNet<S>::backward(const Eigen::Ref<const Mat<S>>& dY) {
   for (std::size_t l = n; l-- > 0;) {
     // Through dropout and ReLU: an activation is positive exactly where the unit was kept and its
     // input positive, and there its derivative is the dropout scale (0 at 0, as PyTorch's ReLU).
+    // Branch-free (the ReLU pattern is unpredictable): multiply by the 0/1 indicator.
     auto& d = dact_[l];
-    d = (work_[l].out.array() > S(0)).select(d.array() * scale_, S(0));
+    d.array() *= (work_[l].out.array() > S(0)).template cast<S>() * scale_;
     layers_[l].backward(g, d, widths_[l], B_, l > 0 ? &dact_[l - 1] : nullptr, work_[l]);
   }
 }
