@@ -1,5 +1,6 @@
 #include "learn/conv_net.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -75,8 +76,6 @@ ConvNet<S>::ConvNet(const ConvNetSpec& spec, std::uint64_t seed) : spec_(spec) {
   slots_.push_back({"head.bias", off_bh_, spec_.head_size, 1});
   params_.setZero(off_bh_ + spec_.head_size);
   grads_.setZero(params_.size());
-  work_.resize(layers_.size());
-  dact_.resize(layers_.size());
   widths_.resize(layers_.size());
   init_parameters(seed);
   seed_dropout(seed);
@@ -140,36 +139,72 @@ const Mat<S>& ConvNet<S>::forward(const Eigen::Ref<const Mat<S>>& X, int W, int 
   const double keep = 1.0 - spec_.dropout;
   scale_ = drop ? S(1.0 / keep) : S(1);
   // A draw keeps an activation when its top 53 bits, as a fraction, are below keep.
-  const std::uint64_t threshold = std::uint64_t(std::ldexp(keep, 53));
-  const S* p = params_.data();
+  threshold_ = std::uint64_t(std::ldexp(keep, 53));
+  // Each forward with dropout takes one key from the generator; a unit's mask is a hash of the key
+  // and the unit's position, so it does not depend on how the batch is split across threads.
+  const std::uint64_t key = drop ? splitmix64(dropout_state_) : 0;
   int w = W;
   for (std::size_t l = 0; l < layers_.size(); ++l) {
     widths_[l] = w;
-    if (l == 0)
-      layers_[l].forward(p, X, w, B, work_[l]);
-    else
-      layers_[l].forward(p, work_[l - 1].out, w, B, work_[l]);
     w -= layers_[l].span();
-    // ReLU, then inverted dropout (Srivastava et al., JMLR 2014; scaled at training time so that
-    // inference needs no change), in place.
-    auto& a = work_[l].out;
-    if (!drop) {
-      a = a.cwiseMax(S(0));
-    } else {
-      S* v = a.data();
-      for (Eigen::Index i = 0; i < a.size(); ++i) {
-        const bool kept = (splitmix64(dropout_state_) >> 11) < threshold;
-        v[i] = (kept && v[i] > S(0)) ? v[i] * scale_ : S(0);
-      }
-    }
+  }
+  // One chunk per thread (the threads of set_num_threads), never more than the batch has.
+  const int n = std::max(1, std::min(num_threads(), B));
+  if (int(chunks_.size()) != n) chunks_.resize(std::size_t(n));
+  for (int c = 0; c < n; ++c) {
+    chunks_[c].b0 = int(std::int64_t(B) * c / n);
+    chunks_[c].nb = int(std::int64_t(B) * (c + 1) / n) - chunks_[c].b0;
+    chunks_[c].work.resize(layers_.size());
+    chunks_[c].dact.resize(layers_.size());
   }
   B_ = B;
-  const auto& top = work_.back().out;
-  const Eigen::Map<const RowMat<S>> Wh(p + off_wh_, spec_.head_size, top.rows());
-  y_.resize(spec_.head_size, top.cols());
-  y_.noalias() = Wh * top;
-  y_.colwise() += Eigen::Map<const Vec<S>>(p + off_bh_, spec_.head_size);
+  y_.resize(spec_.head_size, Eigen::Index(B) * output_length(W));
+  if (n == 1) {
+    forward_chunk(X, W, chunks_[0], drop, key);
+  } else {
+    // Inside the parallel region Eigen's products run single-threaded (it checks
+    // omp_get_num_threads()), so the threads do not oversubscribe the cores.
+#pragma omp parallel for num_threads(n) schedule(static, 1)
+    for (int c = 0; c < n; ++c) forward_chunk(X, W, chunks_[c], drop, key);
+  }
   return y_;
+}
+
+template <class S>
+void ConvNet<S>::forward_chunk(const Eigen::Ref<const Mat<S>>& X, int W, Chunk& ch, bool drop,
+                               std::uint64_t key) {
+  const S* p = params_.data();
+  const auto Xc = X.middleCols(Eigen::Index(ch.b0) * W, Eigen::Index(ch.nb) * W);
+  for (std::size_t l = 0; l < layers_.size(); ++l) {
+    const int w = widths_[l];
+    if (l == 0)
+      layers_[l].forward(p, Xc, w, ch.nb, ch.work[l]);
+    else
+      layers_[l].forward(p, ch.work[l - 1].out, w, ch.nb, ch.work[l]);
+    // ReLU, then inverted dropout (Srivastava et al., JMLR 2014; scaled at training time so that
+    // inference needs no change), in place.
+    auto& a = ch.work[l].out;
+    if (!drop) {
+      a = a.cwiseMax(S(0));
+      continue;
+    }
+    // The unit's position in the whole batch (layer l, row r, column b0 L + j) picks its draw, in
+    // SplitMix64's counter form: state = key + position * gamma.
+    const Eigen::Index L = w - layers_[l].span();
+    const std::uint64_t base = key ^ (0x632BE59BD9B4E019ull * (l + 1));
+    const std::uint64_t first = std::uint64_t(Eigen::Index(ch.b0) * L * a.rows());
+    S* v = a.data();
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      std::uint64_t state = base + (first + std::uint64_t(i)) * 0x9E3779B97F4A7C15ull;
+      const bool kept = (splitmix64(state) >> 11) < threshold_;
+      v[i] = (kept && v[i] > S(0)) ? v[i] * scale_ : S(0);
+    }
+  }
+  const auto& top = ch.work.back().out;
+  const Eigen::Map<const RowMat<S>> Wh(p + off_wh_, spec_.head_size, top.rows());
+  auto y = y_.middleCols(Eigen::Index(ch.b0) * output_length(widths_[0]), top.cols());
+  y.noalias() = Wh * top;
+  y.colwise() += Eigen::Map<const Vec<S>>(p + off_bh_, spec_.head_size);
 }
 
 template <class S>
@@ -177,22 +212,38 @@ void ConvNet<S>::backward(const Eigen::Ref<const Mat<S>>& dY) {
   if (B_ == 0) throw std::logic_error("ConvNet::backward before forward");
   if (dY.rows() != y_.rows() || dY.cols() != y_.cols())
     throw std::invalid_argument("ConvNet::backward: dY must be head_size x (B*L) of the forward");
+  const int n = int(chunks_.size());
+  if (n == 1) {
+    backward_chunk(dY, chunks_[0], grads_.data());
+    return;
+  }
+#pragma omp parallel for num_threads(n) schedule(static, 1)
+  for (int c = 0; c < n; ++c) {
+    chunks_[c].grads.setZero(grads_.size());
+    backward_chunk(dY, chunks_[c], chunks_[c].grads.data());
+  }
+  for (const auto& c : chunks_) grads_ += c.grads;  // a fixed order: reproducible per thread count
+}
+
+template <class S>
+void ConvNet<S>::backward_chunk(const Eigen::Ref<const Mat<S>>& dY, Chunk& ch, S* g) {
   const S* p = params_.data();
-  S* g = grads_.data();
-  const auto& top = work_.back().out;
+  const auto& top = ch.work.back().out;
+  const auto dYc = dY.middleCols(Eigen::Index(ch.b0) * output_length(widths_[0]), top.cols());
   const Eigen::Map<const RowMat<S>> Wh(p + off_wh_, spec_.head_size, top.rows());
-  Eigen::Map<RowMat<S>>(g + off_wh_, spec_.head_size, top.rows()).noalias() += dY * top.transpose();
-  Eigen::Map<Vec<S>>(g + off_bh_, spec_.head_size) += dY.rowwise().sum();
+  Eigen::Map<RowMat<S>>(g + off_wh_, spec_.head_size, top.rows()).noalias() +=
+      dYc * top.transpose();
+  Eigen::Map<Vec<S>>(g + off_bh_, spec_.head_size) += dYc.rowwise().sum();
   const std::size_t n = layers_.size();
-  dact_[n - 1].resize(top.rows(), top.cols());
-  dact_[n - 1].noalias() = Wh.transpose() * dY;
+  ch.dact[n - 1].resize(top.rows(), top.cols());
+  ch.dact[n - 1].noalias() = Wh.transpose() * dYc;
   for (std::size_t l = n; l-- > 0;) {
     // Through dropout and ReLU: an activation is positive exactly where the unit was kept and its
     // input positive, and there its derivative is the dropout scale (0 at 0, as PyTorch's ReLU).
     // Branch-free (the ReLU pattern is unpredictable): multiply by the 0/1 indicator.
-    auto& d = dact_[l];
-    d.array() *= (work_[l].out.array() > S(0)).template cast<S>() * scale_;
-    layers_[l].backward(g, d, widths_[l], B_, l > 0 ? &dact_[l - 1] : nullptr, work_[l]);
+    auto& d = ch.dact[l];
+    d.array() *= (ch.work[l].out.array() > S(0)).template cast<S>() * scale_;
+    layers_[l].backward(g, d, widths_[l], ch.nb, l > 0 ? &ch.dact[l - 1] : nullptr, ch.work[l]);
   }
 }
 

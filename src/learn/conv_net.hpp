@@ -98,12 +98,22 @@ class ConvNet {
   Vec<S> params_, grads_;
   std::uint64_t dropout_state_ = 0;
 
-  // Training workspace, sized on the first batch of a shape.
-  std::vector<Conv1dWork<S>> work_;
-  std::vector<Mat<S>> dact_;  ///< gradient w.r.t. each layer's activated output
-  std::vector<int> widths_;   ///< input width of each layer in the last forward
+  // Training workspace, sized on the first batch of a shape. With several threads the batch is
+  // split into contiguous runs of sequences, one per thread, each with its own buffers.
+  struct Chunk {
+    int b0 = 0, nb = 0;               ///< sequences [b0, b0 + nb)
+    std::vector<Conv1dWork<S>> work;  ///< per layer
+    std::vector<Mat<S>> dact;         ///< gradient w.r.t. each layer's activated output
+    Vec<S> grads;                     ///< this chunk's gradient (unused with one chunk)
+  };
+  void forward_chunk(const Eigen::Ref<const Mat<S>>& X, int W, Chunk& c, bool drop,
+                     std::uint64_t mask_key);
+  void backward_chunk(const Eigen::Ref<const Mat<S>>& dY, Chunk& c, S* grads);
+  std::vector<Chunk> chunks_;
+  std::vector<int> widths_;  ///< input width of each layer in the last forward
   int B_ = 0;
   S scale_ = S(1);  ///< 1 / keep probability of the last forward's dropout, 1 without
+  std::uint64_t threshold_ = 0;
   Mat<S> y_;
 
   // Streaming state: ring_[l] holds the last span + 1 inputs of layer l.

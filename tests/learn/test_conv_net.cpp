@@ -207,3 +207,23 @@ TEST(ConvNet, BadShapesAreRefused) {
   net.forward(Mat<float>::Zero(3, 20), 10, 2);
   EXPECT_THROW(net.backward(Mat<float>::Zero(2, 3)), std::invalid_argument);
 }
+
+TEST(ConvNet, BatchSplitAcrossThreadsGivesTheSameOutputsMasksAndGradients) {
+  ConvNet<double> one(small_spec(0.25), 8), two = one;
+  const int W = 26, B = 5;
+  const Mat<double> X = random_matrix<double>(3, W * B, 12);
+  const Mat<double> dY = random_matrix<double>(2, B * one.output_length(W), 13);
+  set_num_threads(1);
+  one.zero_grad();
+  const Mat<double> y1 = one.forward(X, W, B, true);
+  one.backward(dY);
+  set_num_threads(2);
+  two.zero_grad();
+  const Mat<double> y2 = two.forward(X, W, B, true);
+  two.backward(dY);
+  set_num_threads(1);
+  // The same dropout masks whatever the split (another mask would differ by O(0.1)); the products
+  // may block, and so round, differently on fewer columns.
+  EXPECT_LT((y1 - y2).norm(), 1e-12 * y1.norm());
+  EXPECT_LT((one.gradients() - two.gradients()).norm(), 1e-12 * one.gradients().norm());
+}
