@@ -309,6 +309,7 @@ SequenceModel<S> deserialize(std::string_view bytes, std::string_view source) {
 
 namespace {
 constexpr std::string_view kConvKind = "conv_net";
+constexpr long long kMaxStreamValues = 1 << 24;  // 64 MiB of float ring buffers
 
 std::string layer_token(const ConvLayerSpec& l) {
   return std::to_string(l.channels) + ":" + std::to_string(l.kernel) + ":" +
@@ -415,6 +416,20 @@ ConvNet<S> deserialize_conv_net(std::string_view bytes, std::string_view source)
     spec.validate();
   } catch (const InputError& e) {
     r.fail(e.what());
+  }
+  // The streaming ring buffers are allocated with the net and hold no parameters, so a header of
+  // few parameters but a huge dilation would ask for them unchecked by the payload size.
+  {
+    long long ring = 0;
+    int in = spec.input_channels;
+    for (const auto& l : spec.layers) {
+      ring += (long long)in * ((long long)(l.kernel - 1) * l.dilation + 1);
+      in = l.channels;
+    }
+    if (ring > kMaxStreamValues)
+      r.fail("the layers' receptive fields need " + std::to_string(ring) +
+             " buffered values for streaming, more than " + std::to_string(kMaxStreamValues) +
+             " (corrupted header?)");
   }
   if (nin != 0 && nin != spec.input_channels)
     r.fail("input_normalizer has " + std::to_string(nin) + " features, the net takes " +

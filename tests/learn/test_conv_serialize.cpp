@@ -139,4 +139,8 @@ TEST(ConvSerialize, MismatchedSizesAreNamed) {
   expect(with_line(bytes, "head_size", "colour blue"), "unknown key 'colour'");
   expect(with_line(bytes, "head_size", "meta x y"), "the header lacks one of");
   expect(with_line(bytes, "data", "data 12"), "payload is");
+  // Few parameters, but streaming buffers of 300 x 60001 values.
+  expect(with_line(with_line(bytes, "input_channels", "input_channels 300"), "layers",
+                   "layers 6:3:30000 5:4:3"),
+         "buffered values for streaming");
 }
