@@ -2,8 +2,10 @@
 # Leave-one-drive-out evaluation of the learned motion measurements (docs/motion.md) on the nine
 # KITTI drives in data/kitti, at 100 Hz (extract streams) and 10 Hz (sync folders).
 # Per fold (test drive d): the next drive in the list (cyclically) validates, the other seven train.
-#   1. dkf motion train on the seven, early stopping on the validation drive;
-#   2. the fixed non-holonomic sigma chosen on the validation drive (IMU-only t_rel, grid below);
+#   1. dkf motion train on the seven for each candidate network (below), early stopping on the
+#      validation drive; the candidate with the lowest validation loss is kept;
+#   2. on the validation drive (IMU-only t_rel): the fixed non-holonomic sigma (grid below) and the
+#      learned speed's sigma scale (grid below);
 #   3. on the test drive: IMU-only dead reckoning (fixed NHC; learned, and its ablations) and the
 #      outage study with GNSS (EKF without constraint, fixed NHC, learned).
 # Nothing is chosen on the test drive. Folds are independent processes: run through GNU parallel
@@ -18,11 +20,14 @@ drives=(2011_09_30_drive_0016 2011_09_30_drive_0018 2011_09_30_drive_0020 2011_0
         2011_09_30_drive_0034 2011_10_03_drive_0027 2011_10_03_drive_0034 2011_10_03_drive_0042
         2011_10_03_drive_0047)
 nhc_grid=(0.03 0.1 0.3 1.0)
+nets=("32:5:1,32:5:3" "32:5:1,32:5:3,32:5:9")   # AI-IMU's (receptive field 17) and one more dilated layer (53)
+speed_scales=(1 3)
 epochs="${MOTION_EPOCHS:-30}"
 
 path_of() {  # rate drive
   if [[ $1 == 100 ]]; then echo "data/kitti/extract_100hz/$2_extract.csv"; else echo "data/kitti/raw_sync/$2_oxts"; fi
 }
+less() { /usr/bin/python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < float(sys.argv[2]) else 1)" "$1" "$2"; }
 t_rel_of() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['odometry']['t_rel_pct'])" "$1"; }
 
 run_fold() {
@@ -36,34 +41,51 @@ run_fold() {
     [[ $k == "$i" || $k == $(((i + 1) % n)) ]] && continue
     train_args+=(--train "$(path_of "$rate" "${drives[$k]}")")
   done
-  local t0=$SECONDS
-  "$dkf" motion train -c "$cfg" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
-    -o "$dir/motion.dkfm" --report "$dir/train.json" --epochs "$epochs" >"$dir/train.log"
+  local t0=$SECONDS best_net="" best_loss=""
+  for ((c = 0; c < ${#nets[@]}; ++c)); do
+    "$dkf" motion train -c "$cfg" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
+      --layers "${nets[$c]}" -o "$dir/motion_$c.dkfm" --report "$dir/train_$c.json" \
+      --epochs "$epochs" >"$dir/train_$c.log"
+    local l; l=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['best_val_loss'])" "$dir/train_$c.json")
+    if [[ -z $best_loss ]] || less "$l" "$best_loss"; then best_net=$c best_loss=$l; fi
+  done
+  cp "$dir/motion_$best_net.dkfm" "$dir/motion.dkfm"
+  cp "$dir/train_$best_net.json" "$dir/train.json"
   local train_s=$((SECONDS - t0))
-  # The fixed constraint's sigma, chosen on the validation drive.
+  # The fixed constraint's sigma and the learned speed's scale, chosen on the validation drive.
   local best="" best_t=""
   for s in "${nhc_grid[@]}"; do
     "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "$val")" --imu-only --nhc "$s" -o "$dir/val_nhc_$s" >/dev/null
     local t; t=$(t_rel_of "$dir/val_nhc_$s/summary.json")
-    if [[ -z $best_t ]] || /usr/bin/python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < float(sys.argv[2]) else 1)" "$t" "$best_t"; then
-      best=$s best_t=$t
-    fi
+    if [[ -z $best_t ]] || less "$t" "$best_t"; then best=$s best_t=$t; fi
   done
-  echo "{\"test\": \"$test\", \"val\": \"$val\", \"rate_hz\": $rate, \"nhc_sigma_mps\": $best, \"val_t_rel_pct\": $best_t, \"train_wall_s\": $train_s}" >"$dir/fold.json"
+  # The learned variant for the study: with or without the learned speed, and its sigma scale.
+  local choice="" choice_t="" scale=1 use_chosen=""
+  for cand in "nhc,stops 1" "nhc,speed,stops 1" "nhc,speed,stops 3"; do
+    local u=${cand% *} k=${cand#* }
+    "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "$val")" --imu-only --motion-model "$dir/motion.dkfm" \
+      --motion-use "$u" --motion-speed-scale "$k" -o "$dir/val_learned" >/dev/null
+    local t; t=$(t_rel_of "$dir/val_learned/summary.json")
+    if [[ -z $choice_t ]] || less "$t" "$choice_t"; then choice_t=$t use_chosen=$u scale=$k; fi
+  done
+  echo "{\"test\": \"$test\", \"val\": \"$val\", \"rate_hz\": $rate, \"nhc_sigma_mps\": $best, \"val_t_rel_pct\": $best_t, \"net\": \"${nets[$best_net]}\", \"learned_use\": \"$use_chosen\", \"speed_sigma_scale\": $scale, \"val_learned_t_rel_pct\": $choice_t, \"train_wall_s\": $train_s}" >"$dir/fold.json"
   local data; data=$(path_of "$rate" "$test")
   # IMU only (dead reckoning from the reference's first state).
   "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc "$best" -o "$dir/imu_fixed_nhc" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc 0 -o "$dir/imu_free" >/dev/null
   for use in nhc speed nhc,speed nhc,speed,stops; do
     "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/motion.dkfm" --motion-use "$use" \
-      -o "$dir/imu_learned_${use//,/_}" >/dev/null
+      --motion-speed-scale "$scale" -o "$dir/imu_learned_${use//,/_}" >/dev/null
   done
   # The outage study with GNSS.
   "$dkf" ekf -c "$cfg" -d "$data" --nhc 0 -o "$dir/study_ekf" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --nhc "$best" -o "$dir/study_fixed_nhc" >/dev/null
-  "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/motion.dkfm" --motion-use nhc,speed,stops \
-    -o "$dir/study_learned" >/dev/null
-  echo "fold ${rate} Hz $test done (training ${train_s} s, fixed sigma $best m/s)"
+  "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/motion.dkfm" --motion-use "$use_chosen" \
+    --motion-speed-scale "$scale" -o "$dir/imu_learned_chosen" >/dev/null
+  "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/motion.dkfm" --motion-use "$use_chosen" \
+    --motion-speed-scale "$scale" -o "$dir/study_learned" >/dev/null
+  rm -rf "$dir"/val_*  # keep the fold's folder small: fold.json holds what was chosen
+  echo "fold ${rate} Hz $test done (training ${train_s} s, net ${nets[$best_net]}, fixed sigma $best m/s, learned $use_chosen x$scale)"
 }
 
 if [[ ${1:-} == --fold ]]; then

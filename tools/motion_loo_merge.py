@@ -14,7 +14,7 @@ import statistics
 import sys
 from pathlib import Path
 
-IMU_RUNS = ["imu_free", "imu_fixed_nhc", "imu_learned_nhc", "imu_learned_speed",
+IMU_RUNS = ["imu_free", "imu_fixed_nhc", "imu_learned_chosen", "imu_learned_nhc", "imu_learned_speed",
             "imu_learned_nhc_speed", "imu_learned_nhc_speed_stops"]
 STUDY_RUNS = ["study_ekf", "study_fixed_nhc", "study_learned"]
 
@@ -62,8 +62,8 @@ def main(out):
     lines = ["# Leave-one-drive-out: learned motion measurements against the fixed NHC", ""]
     for rate, rows in merged.items():
         lines += [f"## {rate}: IMU-only dead reckoning, t_rel % (r_rel deg/100 m)", "",
-                  "| test drive | path m | free INS | fixed NHC (sigma) | learned nhc | learned speed | nhc+speed | nhc+speed+stops | training s |",
-                  "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+                  "| test drive | path m | free INS | fixed NHC [sigma] | learned, chosen on val [use] | learned nhc | learned speed | nhc+speed | nhc+speed+stops | training s |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         means = {r: [] for r in IMU_RUNS}
         for row in rows:
             cells = []
@@ -73,6 +73,7 @@ def main(out):
                 if t is not None and not math.isnan(t):
                     means[r].append(t)
             cells[1] = f"{cells[1]} [{row['nhc_sigma_mps']}]"
+            cells[2] = f"{cells[2]} [{row.get('learned_use')} x{row.get('speed_sigma_scale')}]"
             lines.append(f"| {row['drive']} | {fmt(row['imu_fixed_nhc']['path_m'], 0)} | " + " | ".join(cells) +
                          f" | {fmt(row['train']['seconds'], 1)} |")
         lines.append("| **mean** | | " + " | ".join(fmt(statistics.mean(v)) if v else "–" for v in means.values()) + " | |")

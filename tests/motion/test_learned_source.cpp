@@ -109,3 +109,47 @@ TEST(LearnedMotion, ACloneKeepsItsOwnWindow) {
   b->observe(sample(0.1));
   EXPECT_TRUE(b->measure({}).has_value());
 }
+
+#include "eval/outage_study.hpp"
+#include "filter/runner.hpp"
+#include "sim/scenarios.hpp"
+
+TEST(LearnedMotion, OutageStudyWithTheLearnedSourceEqualsSeparateRuns) {
+  // The study branches copies of one run; with a learned source (its window state included) each
+  // branch must be what a run with only that outage gives.
+  auto tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 60.0, 100.0);
+  for (auto& s : tr.rates) s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
+  std::vector<GnssFix> gnss;
+  for (std::size_t i = 0; i < tr.truth.size(); i += 10) {
+    GnssFix f;
+    f.t_s = tr.truth[i].t_s;
+    f.lat_rad = tr.truth[i].lat_rad;
+    f.lon_rad = tr.truth[i].lon_rad;
+    f.h_m = tr.truth[i].h_m;
+    f.sigma_ned_m = Eigen::Vector3d::Constant(0.1);
+    gnss.push_back(f);
+  }
+  filter::RunOptions o;
+  o.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
+  o.motion_interval_s = 0.1;
+  auto imu = std::make_shared<std::vector<ImuSample>>(tr.rates);
+  auto gp = std::make_shared<std::vector<GnssFix>>(gnss);
+  const MotionModel model = constant_model({0.0, 0.0, 0.4, -1.0, -6.0});
+  filter::FilterRunner base(imu, gp, tr.truth.front(), o);
+  base.set_motion_source(std::make_unique<LearnedMotion>(model, MotionUse{}));
+  const eval::ReferenceTrack ref(tr.truth);
+  const auto res = eval::run_outage_study(base, ref, {{20.05, 10.0}, {33.3, 15.0}});
+  ASSERT_EQ(res.size(), 2u);
+  for (const auto& r : res) {
+    filter::RunOptions oo = o;
+    oo.outages.list = {r.window};
+    filter::FilterRunner single(imu, gp, tr.truth.front(), oo);
+    single.set_motion_source(std::make_unique<LearnedMotion>(model, MotionUse{}));
+    NavState last;
+    while (!single.done() && single.next_time() <= r.window.end_s() + 1e-9)
+      last = single.step().nav;
+    EXPECT_DOUBLE_EQ(eval::position_error_ned(last, *ref.at(last.t_s)).head<2>().norm(),
+                     r.horiz_end_m);
+    EXPECT_GT(single.stats().motion_updates, 100u);
+  }
+}
