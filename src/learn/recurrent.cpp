@@ -7,6 +7,10 @@ template <class S>
 using CRowMap = Eigen::Map<const RowMat<S>>;
 template <class S>
 using CVecMap = Eigen::Map<const Vec<S>>;
+template <class S>
+using ArrMap = Eigen::Map<Eigen::Array<S, Eigen::Dynamic, 1>>;
+template <class S>
+using CArrMap = Eigen::Map<const Eigen::Array<S, Eigen::Dynamic, 1>>;
 }  // namespace
 
 template <class S>
@@ -49,24 +53,28 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
   w.gates.resize(G, TB);
   w.h.resize(H, TB + B);
   w.h.leftCols(B) = h0;
-  // The input side of every gate at every step is one matrix product, outside the time loop.
-  w.gates.noalias() = Wih * X;
+  // A zero initial state (the default) contributes nothing to the first recurrent product nor to
+  // the recurrent weight gradient of the first step: both are skipped.
+  w.zero_h0 = h0.isZero(0);
+  // The gates start at their bias, then the input side of every gate at every step is added as one
+  // matrix product outside the time loop (one pass over the buffer instead of three).
   if (cell_ == CellType::Gru) {
-    w.gates.colwise() += bih;
+    w.gates = bih.replicate(1, TB);
   } else {
-    // Both bias vectors, as PyTorch keeps them (torch.nn.LSTM docs); summed into a buffer because
-    // Eigen would evaluate the sum into a fresh temporary for a column-wise update.
+    // Both bias vectors, as PyTorch keeps them (torch.nn.LSTM docs).
     w.bias = bih + bhh;
-    w.gates.colwise() += w.bias;
+    w.gates = w.bias.replicate(1, TB);
   }
+  w.gates.noalias() += Wih * X;
 
   switch (cell_) {
     case CellType::Rnn:
+      // The activations are the outputs: stored once, in h (Eq. 20 with sigma = tanh).
       for (int t = 0; t < T; ++t) {
-        auto g = w.gates.middleCols(Eigen::Index(t) * B, B);
-        g.noalias() += Whh * w.h.middleCols(Eigen::Index(t) * B, B);
-        g = g.array().tanh();  // Eq. 20 with sigma = tanh
-        w.h.middleCols(Eigen::Index(t + 1) * B, B) = g;
+        const Eigen::Index s = Eigen::Index(t) * B;
+        auto g = w.gates.middleCols(s, B);
+        if (t > 0 || !w.zero_h0) g.noalias() += Whh * w.h.middleCols(s, B);
+        w.h.middleCols(s + B, B) = g.array().tanh();
       }
       break;
     case CellType::Lstm:
@@ -76,16 +84,22 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
       for (int t = 0; t < T; ++t) {
         const Eigen::Index s = Eigen::Index(t) * B;
         auto g = w.gates.middleCols(s, B);
-        g.noalias() += Whh * w.h.middleCols(s, B);
-        g.topRows(2 * H) = g.topRows(2 * H).array().logistic();  // i (Eq. 34), f (Eq. 33)
-        g.middleRows(2 * H, H) = g.middleRows(2 * H, H).array().tanh();
-        g.bottomRows(H) = g.bottomRows(H).array().logistic();  // o (Eq. 35)
-        // Eq. 36, with the candidate g squashed by tanh as in torch.nn.LSTM
-        w.c.middleCols(s + B, B) = g.middleRows(H, H).cwiseProduct(w.c.middleCols(s, B)) +
-                                   g.topRows(H).cwiseProduct(g.middleRows(2 * H, H));
-        w.tanh_c.middleCols(s, B) = w.c.middleCols(s + B, B).array().tanh();
-        w.h.middleCols(s + B, B) =
-            g.bottomRows(H).cwiseProduct(w.tanh_c.middleCols(s, B));  // Eq. 37
+        if (t > 0 || !w.zero_h0) g.noalias() += Whh * w.h.middleCols(s, B);
+        // One pass per sequence over its 4H pre-activations, while they are in cache: the
+        // activations replace them (the backward pass needs them), then the cell and the output.
+        for (Eigen::Index b = 0; b < B; ++b) {
+          S* a = w.gates.col(s + b).data();
+          ArrMap<S> i(a, H), f(a + H, H), c(a + 2 * H, H), o(a + 3 * H, H);
+          i = i.logistic();  // Eq. 34
+          f = f.logistic();  // Eq. 33
+          c = c.tanh();      // the candidate, squashed by tanh as in torch.nn.LSTM
+          o = o.logistic();  // Eq. 35
+          auto cn = w.c.col(s + B + b).array();
+          auto tc = w.tanh_c.col(s + b).array();
+          cn = f * w.c.col(s + b).array() + i * c;  // Eq. 36
+          tc = cn.tanh();
+          w.h.col(s + B + b).array() = o * tc;  // Eq. 37
+        }
       }
       break;
     case CellType::Gru:
@@ -120,13 +134,16 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
   w.dgx.resize(G, TB);
   const S one(1);
 
+  // Bias gradient, summed over the batch and the steps while each column of dgx is in cache.
+  w.dbias.setZero(G);
   switch (cell_) {
     case CellType::Rnn:
       for (int t = T - 1; t >= 0; --t) {
         const Eigen::Index s = Eigen::Index(t) * B;
-        const auto a = w.gates.middleCols(s, B).array();
+        const auto a = w.h.middleCols(s + B, B).array();
         auto d = w.dgx.middleCols(s, B);
         d = dH.middleCols(s, B).array() * (one - a.square());
+        for (Eigen::Index b = 0; b < B; ++b) w.dbias += d.col(b);
         if (t > 0) dH.middleCols(s - B, B).noalias() += Whh.transpose() * d;
       }
       break;
@@ -134,19 +151,24 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
       w.dc.setZero(H, B);
       for (int t = T - 1; t >= 0; --t) {
         const Eigen::Index s = Eigen::Index(t) * B;
-        const auto g = w.gates.middleCols(s, B);
-        const auto i = g.topRows(H).array(), f = g.middleRows(H, H).array();
-        const auto c = g.middleRows(2 * H, H).array(), o = g.bottomRows(H).array();
-        const auto tc = w.tanh_c.middleCols(s, B).array();
-        const auto dh = dH.middleCols(s, B).array();
-        auto d = w.dgx.middleCols(s, B);
-        d.bottomRows(H) = dh * tc * o * (one - o);
-        w.dc.array() += dh * o * (one - tc.square());
-        d.topRows(H) = w.dc.array() * c * i * (one - i);
-        d.middleRows(H, H) = w.dc.array() * w.c.middleCols(s, B).array() * f * (one - f);
-        d.middleRows(2 * H, H) = w.dc.array() * i * (one - c.square());
-        w.dc.array() *= f;
-        if (t > 0) dH.middleCols(s - B, B).noalias() += Whh.transpose() * d;
+        // Eqs. 33-37 differentiated, one pass per sequence over its gates.
+        for (Eigen::Index b = 0; b < B; ++b) {
+          const S* a = w.gates.col(s + b).data();
+          CArrMap<S> i(a, H), f(a + H, H), c(a + 2 * H, H), o(a + 3 * H, H);
+          S* dp = w.dgx.col(s + b).data();
+          ArrMap<S> di(dp, H), df(dp + H, H), dg(dp + 2 * H, H), dout(dp + 3 * H, H);
+          const auto tc = w.tanh_c.col(s + b).array();
+          const auto dh = dH.col(s + b).array();
+          auto dc = w.dc.col(b).array();
+          dout = dh * tc * o * (one - o);
+          dc += dh * o * (one - tc.square());
+          di = dc * c * i * (one - i);
+          df = dc * w.c.col(s + b).array() * f * (one - f);
+          dg = dc * i * (one - c.square());
+          dc *= f;
+          w.dbias += w.dgx.col(s + b);
+        }
+        if (t > 0) dH.middleCols(s - B, B).noalias() += Whh.transpose() * w.dgx.middleCols(s, B);
       }
       break;
     case CellType::Gru:
@@ -174,16 +196,20 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
       break;
   }
 
-  // Parameter gradients summed over all steps: one product each, outside the time loop.
-  const auto hprev = w.h.leftCols(TB);
+  // Parameter gradients summed over all steps and the batch: one product each, outside the time
+  // loop, with the long dimension T*B as the depth of the product. The first step's recurrent
+  // term is left out when the initial state was zero.
+  const Eigen::Index skip = w.zero_h0 ? B : 0;
+  const auto hprev = w.h.middleCols(skip, TB - skip);
   gWih.noalias() += w.dgx * X.transpose();
-  gbih += w.dgx.rowwise().sum();
   if (cell_ == CellType::Gru) {
-    gWhh.noalias() += w.dgh * hprev.transpose();
+    gbih += w.dgx.rowwise().sum();
+    gWhh.noalias() += w.dgh.rightCols(TB - skip) * hprev.transpose();
     gbhh += w.dgh.rowwise().sum();
   } else {
-    gWhh.noalias() += w.dgx * hprev.transpose();
-    gbhh += w.dgx.rowwise().sum();
+    gbih += w.dbias;
+    gWhh.noalias() += w.dgx.rightCols(TB - skip) * hprev.transpose();
+    gbhh += w.dbias;
   }
   if (dX) dX->noalias() = Wih.transpose() * w.dgx;
 }

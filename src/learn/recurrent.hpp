@@ -21,16 +21,19 @@ struct ParamSlot {
 template <class S>
 struct LayerWork {
   int T = 0, B = 0;
-  Vec<S> bias;    ///< b_ih + b_hh (RNN, LSTM)
-  Mat<S> gates;   ///< (G*H) x (T*B): gate activations in PyTorch's gate order
-  Mat<S> h;       ///< H x ((T+1)*B): the initial state, then the output at each step
-  Mat<S> c;       ///< LSTM: H x ((T+1)*B), cell states with the initial one first
+  bool zero_h0 = false;  ///< the initial state was zero: its recurrent products are skipped
+  Vec<S> bias;           ///< b_ih + b_hh (RNN, LSTM)
+  Mat<S>
+      gates;  ///< (G*H) x (T*B), PyTorch's gate order: LSTM, GRU activations; RNN pre-activations
+  Mat<S> h;   ///< H x ((T+1)*B): the initial state, then the output at each step
+  Mat<S> c;   ///< LSTM: H x ((T+1)*B), cell states with the initial one first
   Mat<S> tanh_c;  ///< LSTM: H x (T*B)
   Mat<S> ghn;     ///< GRU: H x (T*B), W_hn h + b_hn, which the reset gate multiplies
   Mat<S> gh;      ///< GRU: (3H) x B scratch for the recurrent product of one step
   Mat<S> dgx;     ///< backward: gradient of the input-side pre-activations, (G*H) x (T*B)
   Mat<S> dgh;     ///< GRU backward: gradient of the recurrent-side pre-activations
   Mat<S> dc;      ///< LSTM backward: H x B, gradient carried along the cell state
+  Vec<S> dbias;   ///< RNN, LSTM backward: gradient of the summed bias, G
 };
 
 template <class S>
