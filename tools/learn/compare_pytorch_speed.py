@@ -1,9 +1,6 @@
 #!/usr/bin/python3
-"""Time PyTorch (Debian's python3-torch, CPU) on the configurations of bench_learn and print the ratio.
-
-Runs bench_learn (or reads its --benchmark_format=json output), parses the benchmark names
-(BM_<Cell>TrainStep/B<b>_T<t>_H<h>_threads<n>, BM_<Cell>Step/H<h>), times the same work in PyTorch
-in this same run, and prints a Markdown table of medians with torch / dkf.
+"""Time PyTorch (Debian's python3-torch, CPU) on the configurations of bench_learn, interleaved with
+bench_learn itself, and print a Markdown table of medians with the ratio torch / dkf.
 
 The work timed is the same on both sides: a one-layer torch.nn.RNN (tanh) or torch.nn.LSTM with 15
 inputs, followed by torch.nn.Linear to 15 outputs; a training step is zero_grad, forward over the
@@ -11,8 +8,24 @@ whole sequence, mean squared error, backward, and an SGD update with the learnin
 0.05 / (1 + k * 5e-3); a streaming step is one time step at batch 1 with the carried state, under
 torch.no_grad().
 
-  /usr/bin/python3 tools/learn/compare_pytorch_speed.py --bench build/bench/bench_learn
-  /usr/bin/python3 tools/learn/compare_pytorch_speed.py --bench-json results.json --filter H128
+A fair peer: PyTorch multiplies matrices with whatever libblas.so.3 Debian's alternatives point at.
+The script reads /proc/self/maps of the PyTorch process to name the BLAS it loaded, and refuses to
+run on the reference BLAS (libblas3), which no PyTorch user has, unless --allow-reference-blas is
+given, in which case every PyTorch number is marked. Install OpenBLAS with
+  apt-get install -y libopenblas0-pthread      (deps/debian-packages-optional.txt)
+Each thread count runs PyTorch in its own process with OPENBLAS_NUM_THREADS, OMP_NUM_THREADS and
+MKL_NUM_THREADS set to it and OMP_WAIT_POLICY=passive (the BLAS reads them when it loads); dkf's
+bench_learn gets OMP_WAIT_POLICY=passive too.
+
+Interleaved: each of --rounds rounds runs bench_learn once (one repetition of every selected
+benchmark) and then one PyTorch process per thread count (one repetition of every selected
+configuration); odd rounds start with PyTorch. The table gives the median over rounds of each side.
+Training at H >= 1000 is one step per repetition, and runs in the first --big-rounds rounds only.
+
+  /usr/bin/python3 tools/learn/compare_pytorch_speed.py --bench build/bench/bench_learn \
+      --filter 'H128|H64' --rounds 5
+  /usr/bin/python3 tools/learn/compare_pytorch_speed.py --bench build/bench/bench_learn \
+      --filter 'TrainStep/B800' --rounds 1
 """
 import argparse
 import json
@@ -23,39 +36,52 @@ import subprocess
 import sys
 import time
 
-import torch
-
 FEATURES = 15
 TRAIN_RE = re.compile(r"^BM_(Rnn|Lstm)TrainStep/B(\d+)_T(\d+)_H(\d+)_threads(\d+)")
 STEP_RE = re.compile(r"^BM_(Rnn|Lstm)Step/H(\d+)")
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
+BIG_H = 1000
 
 
-def make(cell, hidden):
+# ---------------------------------------------------------------- the PyTorch side (a worker process)
+
+def loaded_blas():
+    """(kind, path) of the BLAS this process mapped: 'openblas', 'mkl', 'blis', 'reference' or '?'."""
+    paths = set()
+    with open("/proc/self/maps") as f:
+        for line in f:
+            p = line.split()[-1]
+            if re.search(r"lib(open)?blas|libmkl|libblis", os.path.basename(p)):
+                paths.add(os.path.realpath(p))
+    for kind, pat in (("openblas", r"openblas"), ("mkl", r"mkl"), ("blis", r"blis")):
+        hit = sorted(p for p in paths if re.search(pat, p))
+        if hit:
+            return kind, hit[0]
+    ref = sorted(p for p in paths if re.search(r"/blas/libblas\.so", p))
+    if ref:
+        return "reference", ref[0]
+    return "?", ", ".join(sorted(paths)) or "no BLAS mapped"
+
+
+def time_once(fn, min_time, max_iters=None):
+    """Mean time of one call over at least min_time seconds (or max_iters calls), in ms."""
+    n, start = 0, time.perf_counter()
+    while True:
+        fn()
+        n += 1
+        elapsed = time.perf_counter() - start
+        if elapsed >= min_time or (max_iters and n >= max_iters):
+            return elapsed / n * 1e3
+
+
+def torch_models(torch, cell, hidden):
     rnn = torch.nn.LSTM(FEATURES, hidden) if cell == "Lstm" else torch.nn.RNN(FEATURES, hidden, nonlinearity="tanh")
     return rnn, torch.nn.Linear(hidden, FEATURES)
 
 
-def time_median(fn, repetitions, min_time, max_iters=None):
-    """Median over repetitions of the mean time of one call, in ms."""
-    fn()  # warm-up: allocator, first-touch of the buffers
-    out = []
-    for _ in range(repetitions):
-        n, start = 0, time.perf_counter()
-        while True:
-            fn()
-            n += 1
-            elapsed = time.perf_counter() - start
-            if elapsed >= min_time or (max_iters and n >= max_iters):
-                break
-        out.append(elapsed / n * 1e3)
-    return statistics.median(out)
-
-
-def torch_train(cell, B, T, H, threads, repetitions, min_time):
-    torch.set_num_threads(threads)
+def torch_train_fn(torch, cell, B, T, H):
     torch.manual_seed(1)
-    rnn, lin = make(cell, H)
+    rnn, lin = torch_models(torch, cell, H)
     params = list(rnn.parameters()) + list(lin.parameters())
     opt = torch.optim.SGD(params, lr=0.05)
     x = torch.randn(T, B, FEATURES)
@@ -72,14 +98,12 @@ def torch_train(cell, B, T, H, threads, repetitions, min_time):
         opt.step()
         k[0] += 1
 
-    big = H >= 1000
-    return time_median(step, 1 if big else repetitions, 0 if big else min_time, 1 if big else None)
+    return step
 
 
-def torch_stream(cell, H, repetitions, min_time):
-    torch.set_num_threads(1)
+def torch_stream_fn(torch, cell, H):
     torch.manual_seed(1)
-    rnn, lin = make(cell, H)
+    rnn, lin = torch_models(torch, cell, H)
     xs = torch.randn(64, 1, 1, FEATURES)
     state = [None, 0]
 
@@ -89,72 +113,174 @@ def torch_stream(cell, H, repetitions, min_time):
             lin(y)
         state[1] = (state[1] + 1) & 63
 
-    return time_median(step, repetitions, min_time)
+    return step
 
 
-def run_bench(binary, flt, repetitions, min_time):
-    cmd = [binary, "--benchmark_format=json", "--benchmark_repetitions=%d" % repetitions,
-           "--benchmark_report_aggregates_only=true", "--benchmark_min_time=%g" % min_time]
-    if flt:
-        cmd.append("--benchmark_filter=" + flt)
-    print("running:", " ".join(cmd), file=sys.stderr)
-    return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+def worker(spec):
+    """Runs in a child process whose environment fixes the thread count; prints JSON."""
+    import torch
+    threads, min_time = spec["threads"], spec["min_time"]
+    torch.set_num_threads(threads)
+    torch.ones(64, 64) @ torch.ones(64, 64)  # loads the BLAS
+    kind, path = loaded_blas()
+    out = {"torch": torch.__version__, "blas": kind, "blas_path": path, "threads": threads,
+           "torch_threads": torch.get_num_threads(), "times_ms": {}}
+    for name in spec["names"]:
+        m = TRAIN_RE.match(name)
+        if m:
+            cell, B, T, H = m.group(1), *map(int, m.groups()[1:4])
+            fn = torch_train_fn(torch, cell, B, T, H)
+            big = H >= BIG_H
+        else:
+            m = STEP_RE.match(name)
+            fn = torch_stream_fn(torch, m.group(1), int(m.group(2)))
+            big = False
+        fn()  # warm-up: allocator, first touch of the buffers
+        out["times_ms"][name] = time_once(fn, 0 if big else min_time, 1 if big else None)
+    json.dump(out, sys.stdout)
 
 
-def show(ms):
-    return "%.3g us" % (ms * 1e3) if ms < 1 else "%.4g ms" % ms if ms < 1e4 else "%.4g s" % (ms / 1e3)
+def run_torch(names, threads, min_time):
+    env = dict(os.environ)
+    for v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        env[v] = str(threads)
+    env["OMP_WAIT_POLICY"] = "passive"
+    spec = json.dumps({"threads": threads, "min_time": min_time, "names": names})
+    r = subprocess.run([sys.executable, os.path.abspath(__file__), "--torch-worker", spec], env=env,
+                       check=True, capture_output=True, text=True)
+    return json.loads(r.stdout)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    src = ap.add_mutually_exclusive_group(required=True)
-    src.add_argument("--bench", help="path to bench_learn, run now")
-    src.add_argument("--bench-json", help="bench_learn --benchmark_format=json output")
-    ap.add_argument("--filter", default="", help="benchmark name regex, for both sides")
-    ap.add_argument("--repetitions", type=int, default=5)
-    ap.add_argument("--min-time", type=float, default=0.5, help="seconds per repetition")
-    ap.add_argument("--save-json", help="also write bench_learn's JSON here")
-    args = ap.parse_args()
+# ---------------------------------------------------------------- the dkf side and the table
 
-    data = run_bench(args.bench, args.filter, args.repetitions, args.min_time) if args.bench else json.load(open(args.bench_json))
-    if args.save_json:
-        with open(args.save_json, "w") as f:
-            json.dump(data, f, indent=1)
+def parse_bench(data):
     ours = {}
     for b in data["benchmarks"]:
         if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
             continue
         name = re.sub(r"/(real_time|iterations:\d+)", "", b.get("run_name", b["name"]))
         ours.setdefault(name, []).append(b["real_time"] * TO_MS[b["time_unit"]])
-    flt = re.compile(args.filter) if args.filter else None
-    rows = []
-    print("dkf medians: " + ", ".join("%s %s" % (k, show(statistics.median(v))) for k, v in ours.items()),
-          file=sys.stderr, flush=True)
-    for name, times in ours.items():
-        if flt and not flt.search(name):
-            continue
-        dkf_ms = statistics.median(times)
-        m = TRAIN_RE.match(name)
-        if m:
-            cell, B, T, H, th = m.group(1), *map(int, m.groups()[1:])
-            print("torch:", name, file=sys.stderr)
-            t_ms = torch_train(cell, B, T, H, th, args.repetitions, args.min_time)
-            rows.append((name, th, dkf_ms, t_ms))
-            print("  dkf %s, torch %s" % (show(dkf_ms), show(t_ms)), file=sys.stderr, flush=True)
-            continue
-        m = STEP_RE.match(name)
-        if m:
-            print("torch:", name, file=sys.stderr)
-            t_ms = torch_stream(m.group(1), int(m.group(2)), args.repetitions, args.min_time)
-            rows.append((name, 1, dkf_ms, t_ms))
-            print("  dkf %s, torch %s" % (show(dkf_ms), show(t_ms)), file=sys.stderr, flush=True)
-    print("torch %s, %d CPUs; medians of %d repetitions (H >= 1000 training: 1 iteration per "
-          "repetition for dkf, 1 run for torch)" % (torch.__version__, os.cpu_count(), args.repetitions))
+    return ours
+
+
+def run_bench(binary, flt, min_time):
+    cmd = [binary, "--benchmark_format=json", "--benchmark_min_time=%g" % min_time]
+    if flt:
+        cmd.append("--benchmark_filter=" + flt)
+    env = dict(os.environ, OMP_WAIT_POLICY="passive")
+    return parse_bench(json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True, env=env).stdout))
+
+
+def threads_of(name):
+    m = TRAIN_RE.match(name)
+    return int(m.group(5)) if m else 1
+
+
+def is_big(name):
+    m = TRAIN_RE.match(name)
+    return bool(m) and int(m.group(4)) >= BIG_H
+
+
+def show(ms):
+    return "%.3g us" % (ms * 1e3) if ms < 1 else "%.4g ms" % ms if ms < 1e4 else "%.4g s" % (ms / 1e3)
+
+
+def log(*a):
+    print(*a, file=sys.stderr, flush=True)
+
+
+def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--torch-worker":
+        return worker(json.loads(sys.argv[2]))
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    src = ap.add_mutually_exclusive_group(required=True)
+    src.add_argument("--bench", help="path to bench_learn, run now, interleaved with PyTorch")
+    src.add_argument("--bench-json", help="bench_learn --benchmark_format=json output (not interleaved)")
+    ap.add_argument("--filter", default="", help="benchmark name regex, for both sides")
+    ap.add_argument("--rounds", type=int, default=5, help="interleaved rounds (medians over them)")
+    ap.add_argument("--big-rounds", type=int, default=1, help="rounds that include H >= 1000 training")
+    ap.add_argument("--min-time", type=float, default=0.5, help="seconds per repetition")
+    ap.add_argument("--allow-reference-blas", action="store_true",
+                    help="time PyTorch even on Debian's reference BLAS (rows marked)")
+    ap.add_argument("--save-json", help="write every round's times of both sides here")
+    args = ap.parse_args()
+
+    # Which names: from bench_learn's list (or the given JSON), filtered.
+    if args.bench:
+        listed = subprocess.run([args.bench, "--benchmark_list_tests=true"] +
+                                (["--benchmark_filter=" + args.filter] if args.filter else []),
+                                check=True, capture_output=True, text=True).stdout.split()
+        names = [re.sub(r"/(real_time|iterations:\d+)", "", n) for n in listed]
+    else:
+        given = parse_bench(json.load(open(args.bench_json)))
+        flt = re.compile(args.filter) if args.filter else None
+        names = [n for n in given if not flt or flt.search(n)]
+    names = [n for n in names if TRAIN_RE.match(n) or STEP_RE.match(n)]
+    if not names:
+        sys.exit("compare_pytorch_speed: no benchmark matches the filter %r" % args.filter)
+    thread_counts = sorted({threads_of(n) for n in names})
+
+    # The BLAS check before any timing: a child with the 1-thread environment.
+    probe = run_torch([], 1, 0)
+    log("PyTorch %s loaded %s BLAS: %s" % (probe["torch"], probe["blas"], probe["blas_path"]))
+    reference = probe["blas"] == "reference"
+    if reference and not args.allow_reference_blas:
+        sys.exit("compare_pytorch_speed: PyTorch loaded Debian's reference BLAS (%s), which no PyTorch "
+                 "user has; install OpenBLAS (apt-get install -y libopenblas0-pthread) or pass "
+                 "--allow-reference-blas to time it anyway, marked" % probe["blas_path"])
+
+    dkf = {n: [] for n in names}
+    torch_t = {n: [] for n in names}
+    blas_seen = set()
+    load = [os.getloadavg()[0]]
+    rounds = 1 if args.bench_json else args.rounds
+    for r in range(rounds):
+        sel = [n for n in names if not is_big(n) or r < args.big_rounds]
+        if not sel:
+            break
+
+        def dkf_side():
+            if args.bench_json:
+                got = {n: given[n] for n in sel}
+            else:
+                flt = "^(" + "|".join(re.escape(n) for n in sel) + ")(/|$)"
+                got = run_bench(args.bench, flt, args.min_time)
+            for n in sel:
+                dkf[n].extend(got.get(n, []))
+
+        def torch_side():
+            for th in thread_counts:
+                mine = [n for n in sel if threads_of(n) == th]
+                if mine:
+                    res = run_torch(mine, th, args.min_time)
+                    blas_seen.add("%s (%s)" % (res["blas"], res["blas_path"]))
+                    for n, t in res["times_ms"].items():
+                        torch_t[n].append(t)
+
+        sides = (torch_side, dkf_side) if r % 2 else (dkf_side, torch_side)
+        for side in sides:
+            side()
+        load.append(os.getloadavg()[0])
+        log("round %d/%d done, load average %.1f" % (r + 1, rounds, load[-1]))
+        for n in sel:
+            log("  %s: dkf %s, torch %s" % (n, show(dkf[n][-1]), show(torch_t[n][-1])))
+
+    if args.save_json:
+        with open(args.save_json, "w") as f:
+            json.dump({"dkf_ms": dkf, "torch_ms": torch_t, "blas": sorted(blas_seen), "load": load}, f, indent=1)
+    mark = " (reference BLAS)" if reference else ""
+    print("PyTorch %s on %s; %d CPUs; load average (1 min) %.1f-%.1f during the runs; medians of %d "
+          "interleaved rounds (H >= %d training: %d round(s), one step each)"
+          % (probe["torch"], ", ".join(sorted(blas_seen)) or probe["blas"], os.cpu_count(), min(load),
+             max(load), rounds, BIG_H, min(args.big_rounds, rounds)))
     print()
-    print("| benchmark | threads | dkf | PyTorch | PyTorch / dkf |")
-    print("|---|---:|---:|---:|---:|")
-    for name, th, d, t in rows:
-        print("| %s | %d | %s | %s | %.2f |" % (name, th, show(d), show(t), t / d))
+    print("| benchmark | threads | dkf | PyTorch%s | PyTorch / dkf | rounds |" % mark)
+    print("|---|---:|---:|---:|---:|---:|")
+    for n in names:
+        if not dkf[n] or not torch_t[n]:
+            continue
+        d, t = statistics.median(dkf[n]), statistics.median(torch_t[n])
+        print("| %s | %d | %s | %s | %.2f | %d |" % (n, threads_of(n), show(d), show(t), t / d, len(dkf[n])))
     sys.stdout.flush()
 
 
