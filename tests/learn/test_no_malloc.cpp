@@ -1,39 +1,118 @@
 // "No allocation inside the time loop": this binary compiles the learn layer itself with
 // EIGEN_RUNTIME_NO_MALLOC and assertions on, so that any heap allocation by Eigen while allocation
-// is forbidden aborts the test. Shapes are small: Eigen's matrix-product packing buffers live on
-// the stack up to EIGEN_STACK_ALLOCATION_LIMIT (128 KiB) and on the heap beyond, which is Eigen's
-// choice, not ours.
+// is forbidden aborts the test, and it counts every operator new of the process (std::vector,
+// std::string), which Eigen's check does not see. Shapes are small: Eigen's matrix-product packing
+// buffers live on the stack up to EIGEN_STACK_ALLOCATION_LIMIT (128 KiB) and on the heap beyond,
+// which is Eigen's choice, not ours.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "learn/data_parallel.hpp"
+#include "learn/optimizer.hpp"
 #include "learn/sequence_model.hpp"
+
+namespace {
+std::atomic<long> g_news{0};
+}  // namespace
+
+// Counting replacements of the global allocation functions ([new.delete.single]); the aligned and
+// array forms forward to these.
+void* operator new(std::size_t n) {
+  ++g_news;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 using namespace dkf::learn;
 
-class NoMalloc : public ::testing::TestWithParam<CellType> {};
+// The instrument itself: a container's allocation is counted (otherwise the tests below pass
+// whatever the library does).
+TEST(NoMallocCounter, SeesOperatorNew) {
+  const long before = g_news;
+  auto* v = new std::vector<int>(100);
+  EXPECT_GE(g_news - before, 2);
+  delete v;
+}
+
+class NoMalloc : public ::testing::TestWithParam<CellType> {
+ protected:
+  ModelSpec spec() const {
+    ModelSpec s;
+    s.cell = GetParam();
+    s.input_size = 3;
+    s.hidden_sizes = {8, 6};
+    s.output_size = 2;
+    s.loss = LossType::GaussianNll;
+    return s;
+  }
+};
 
 TEST_P(NoMalloc, StepAndTrainingPassAllocateNothingOnceWarm) {
-  ModelSpec s;
-  s.cell = GetParam();
-  s.input_size = 3;
-  s.hidden_sizes = {8, 6};
-  s.output_size = 2;
-  s.loss = LossType::GaussianNll;
-  SequenceModel<float> m(s, 1);
+  SequenceModel<float> m(spec(), 1);
   m.input_normalizer.set_identity(3);
   m.output_normalizer.set_identity(2);
   const int T = 5, B = 4;
   const Mat<float> X = Mat<float>::Random(3, T * B), Y = Mat<float>::Random(2, T * B);
   const Vec<float> x = Vec<float>::Random(3);
+  OptimizerOptions o;
+  o.type = OptimizerType::Adam;
+  Optimizer<float> opt(o, m.parameter_count());
   // Warm-up: the first call of each shape sizes the workspace.
   m.step(x);
   m.forward(X, T, B);
   m.backward(Y);
+  opt.step(m.parameters(), m.gradients());
+  const long news = g_news;
   Eigen::internal::set_is_malloc_allowed(false);
   for (int k = 0; k < 10; ++k) m.step(x);
-  m.zero_grad();
-  m.forward(X, T, B);
-  const float L = m.backward(Y);
+  // A whole training step: gradients zeroed, forward, backward through time, the update.
+  float L = 0;
+  for (int k = 0; k < 3; ++k) {
+    m.zero_grad();
+    m.forward(X, T, B);
+    L = m.backward(Y);
+    opt.step(m.parameters(), m.gradients());
+  }
   Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_news - news, 0) << "operator new called inside the step or the training step";
+  EXPECT_TRUE(std::isfinite(L));
+}
+
+// The training step as the Trainer runs it with two threads: the batch split over replicas.
+TEST_P(NoMalloc, DataParallelTrainingStepAllocatesNothingOnceWarm) {
+  SequenceModel<float> m(spec(), 1);
+  DataParallel<float> par(m, 2);
+  const int T = 5, B = 6;
+  const Mat<float> X = Mat<float>::Random(3, T * B), Y = Mat<float>::Random(2, T * B);
+  OptimizerOptions o;
+  Optimizer<float> opt(o, m.parameter_count());
+  for (int k = 0; k < 2; ++k) {  // warm-up, the OpenMP thread pool included
+    m.zero_grad();
+    par.forward(X, T, B, k > 0);
+    par.backward(Y);
+    opt.step(m.parameters(), m.gradients());
+  }
+  const long news = g_news;
+  Eigen::internal::set_is_malloc_allowed(false);
+  float L = 0;
+  for (int k = 0; k < 3; ++k) {
+    m.zero_grad();
+    par.forward(X, T, B, true);
+    L = par.backward(Y);
+    opt.step(m.parameters(), m.gradients());
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_news - news, 0) << "operator new called inside the data-parallel training step";
   EXPECT_TRUE(std::isfinite(L));
 }
 
