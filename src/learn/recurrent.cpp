@@ -58,13 +58,14 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
   w.zero_h0 = h0.isZero(0);
   // The gates start at their bias, then the input side of every gate at every step is added as one
   // matrix product outside the time loop (one pass over the buffer instead of three).
-  if (cell_ == CellType::Gru) {
-    w.gates = bih.replicate(1, TB);
-  } else {
-    // Both bias vectors, as PyTorch keeps them (torch.nn.LSTM docs).
+  // Both bias vectors for the RNN and the LSTM, as PyTorch keeps them (torch.nn.LSTM docs); the GRU
+  // adds b_hn inside the reset gate's product. Column by column: Eigen's replicate() is a scalar
+  // loop.
+  if (cell_ == CellType::Gru)
+    w.bias = bih;
+  else
     w.bias = bih + bhh;
-    w.gates = w.bias.replicate(1, TB);
-  }
+  for (Eigen::Index j = 0; j < TB; ++j) w.gates.col(j) = w.bias;
   w.gates.noalias() += Wih * X;
 
   switch (cell_) {

@@ -22,7 +22,7 @@ template <class S>
 struct LayerWork {
   int T = 0, B = 0;
   bool zero_h0 = false;  ///< the initial state was zero: its recurrent products are skipped
-  Vec<S> bias;           ///< b_ih + b_hh (RNN, LSTM)
+  Vec<S> bias;           ///< b_ih + b_hh (RNN, LSTM), b_ih (GRU): where the gates start
   Mat<S>
       gates;  ///< (G*H) x (T*B), PyTorch's gate order: LSTM, GRU activations; RNN pre-activations
   Mat<S> h;   ///< H x ((T+1)*B): the initial state, then the output at each step

@@ -19,17 +19,18 @@ namespace {
 std::atomic<long> g_news{0};
 }  // namespace
 
-// Counting replacements of the global allocation functions ([new.delete.single]); the aligned and
-// array forms forward to these.
-void* operator new(std::size_t n) {
+// Counting replacements of the global allocation functions ([new.delete.single]); the array
+// forms forward to these (the aligned ones do not; nothing here uses them). Not inlined: GCC
+// would otherwise pair a call of new with free() and warn (-Wmismatched-new-delete).
+[[gnu::noinline]] void* operator new(std::size_t n) {
   ++g_news;
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept {
+[[gnu::noinline]] void operator delete(void* p) noexcept {
   std::free(p);
 }
-void operator delete(void* p, std::size_t) noexcept {
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
   std::free(p);
 }
 
