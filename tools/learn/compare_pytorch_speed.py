@@ -64,14 +64,15 @@ def loaded_blas():
 
 
 def time_once(fn, min_time, max_iters=None):
-    """Mean time of one call over at least min_time seconds (or max_iters calls), in ms."""
-    n, start = 0, time.perf_counter()
+    """Mean wall and process CPU time of one call over at least min_time seconds (or max_iters
+    calls), in ms."""
+    n, start, cpu0 = 0, time.perf_counter(), time.process_time()
     while True:
         fn()
         n += 1
         elapsed = time.perf_counter() - start
         if elapsed >= min_time or (max_iters and n >= max_iters):
-            return elapsed / n * 1e3
+            return elapsed / n * 1e3, (time.process_time() - cpu0) / n * 1e3
 
 
 def torch_models(torch, cell, hidden):
@@ -124,7 +125,7 @@ def worker(spec):
     torch.ones(64, 64) @ torch.ones(64, 64)  # loads the BLAS
     kind, path = loaded_blas()
     out = {"torch": torch.__version__, "blas": kind, "blas_path": path, "threads": threads,
-           "torch_threads": torch.get_num_threads(), "times_ms": {}}
+           "torch_threads": torch.get_num_threads(), "times_ms": {}, "cpu_ms": {}}
     for name in spec["names"]:
         m = TRAIN_RE.match(name)
         if m:
@@ -136,7 +137,7 @@ def worker(spec):
             fn = torch_stream_fn(torch, m.group(1), int(m.group(2)))
             big = False
         fn()  # warm-up: allocator, first touch of the buffers
-        out["times_ms"][name] = time_once(fn, 0 if big else min_time, 1 if big else None)
+        out["times_ms"][name], out["cpu_ms"][name] = time_once(fn, 0 if big else min_time, 1 if big else None)
     json.dump(out, sys.stdout)
 
 
@@ -154,12 +155,14 @@ def run_torch(names, threads, min_time):
 # ---------------------------------------------------------------- the dkf side and the table
 
 def parse_bench(data):
+    """name -> [(wall ms, CPU ms of the main thread)]"""
     ours = {}
     for b in data["benchmarks"]:
         if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
             continue
         name = re.sub(r"/(real_time|iterations:\d+)", "", b.get("run_name", b["name"]))
-        ours.setdefault(name, []).append(b["real_time"] * TO_MS[b["time_unit"]])
+        u = TO_MS[b["time_unit"]]
+        ours.setdefault(name, []).append((b["real_time"] * u, b["cpu_time"] * u))
     return ours
 
 
@@ -229,7 +232,7 @@ def main():
                  "user has; install OpenBLAS (apt-get install -y libopenblas0-pthread) or pass "
                  "--allow-reference-blas to time it anyway, marked" % probe["blas_path"])
 
-    dkf = {n: [] for n in names}
+    dkf = {n: [] for n in names}  # (wall, CPU) per round
     torch_t = {n: [] for n in names}
     blas_seen = set()
     load = [os.getloadavg()[0]]
@@ -255,7 +258,7 @@ def main():
                     res = run_torch(mine, th, args.min_time)
                     blas_seen.add("%s (%s)" % (res["blas"], res["blas_path"]))
                     for n, t in res["times_ms"].items():
-                        torch_t[n].append(t)
+                        torch_t[n].append((t, res["cpu_ms"][n]))
 
         sides = (torch_side, dkf_side) if r % 2 else (dkf_side, torch_side)
         for side in sides:
@@ -263,7 +266,8 @@ def main():
         load.append(os.getloadavg()[0])
         log("round %d/%d done, load average %.1f" % (r + 1, rounds, load[-1]))
         for n in sel:
-            log("  %s: dkf %s, torch %s" % (n, show(dkf[n][-1]), show(torch_t[n][-1])))
+            log("  %s: dkf %s (CPU %s), torch %s (CPU %s)" % (n, show(dkf[n][-1][0]), show(dkf[n][-1][1]),
+                                                             show(torch_t[n][-1][0]), show(torch_t[n][-1][1])))
 
     if args.save_json:
         with open(args.save_json, "w") as f:
@@ -274,13 +278,20 @@ def main():
           % (probe["torch"], ", ".join(sorted(blas_seen)) or probe["blas"], os.cpu_count(), min(load),
              max(load), rounds, BIG_H, min(args.big_rounds, rounds)))
     print()
-    print("| benchmark | threads | dkf | PyTorch%s | PyTorch / dkf | rounds |" % mark)
-    print("|---|---:|---:|---:|---:|---:|")
+    # Wall time is what a user waits for; on a loaded machine it also measures the share of a core
+    # each side got, so the CPU time of 1-thread rows (all the work is on one thread) is shown too.
+    print("| benchmark | threads | dkf | PyTorch%s | PyTorch / dkf | CPU: dkf | CPU: PyTorch | CPU ratio | rounds |"
+          % mark)
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for n in names:
         if not dkf[n] or not torch_t[n]:
             continue
-        d, t = statistics.median(dkf[n]), statistics.median(torch_t[n])
-        print("| %s | %d | %s | %s | %.2f | %d |" % (n, threads_of(n), show(d), show(t), t / d, len(dkf[n])))
+        d, t = (statistics.median(x[0] for x in v) for v in (dkf[n], torch_t[n]))
+        cpu = "| | | "
+        if threads_of(n) == 1:
+            dc, tc = (statistics.median(x[1] for x in v) for v in (dkf[n], torch_t[n]))
+            cpu = "| %s | %s | %.2f " % (show(dc), show(tc), tc / dc)
+        print("| %s | %d | %s | %s | %.2f %s| %d |" % (n, threads_of(n), show(d), show(t), t / d, cpu, len(dkf[n])))
     sys.stdout.flush()
 
 
