@@ -1,7 +1,10 @@
 // Training steps (forward, backward through time, SGD update) and streaming inference steps, named
 // after their configuration: BM_<Cell>TrainStep/B<batch>_T<length>_H<hidden>_threads<n> and
-// BM_<Cell>Step/H<hidden>. Inputs and outputs have 15 features, the size of a 15-state INS error
-// vector. tools/learn/compare_pytorch_speed.py parses these names and times PyTorch on each.
+// BM_<Cell>Step/H<hidden>; BM_GemmCeiling/M<m>_K<k>_N<n> is Eigen's float matrix product alone at
+// the shape of one step's recurrent product (W_hh h), the ceiling the training step can reach on
+// this machine under its present load (counter GFLOP_per_s, from CPU time). Inputs and outputs have
+// 15 features, the size of a 15-state INS error vector. tools/learn/compare_pytorch_speed.py parses
+// these names and times PyTorch on each.
 #include <benchmark/benchmark.h>
 
 #include <optional>
@@ -74,6 +77,22 @@ void stream_step(benchmark::State& state, CellType cell, int H) {
   }
 }
 
+// C += A B with A row-major, as W_hh is stored.
+void gemm_ceiling(benchmark::State& state, Eigen::Index m, Eigen::Index k, Eigen::Index n) {
+  set_num_threads(1);
+  const RowMat<float> A = noise(m, k, 5);
+  const Mat<float> Bm = noise(k, n, 6);
+  Mat<float> C = Mat<float>::Zero(m, n);
+  for (auto _ : state) {
+    C.noalias() += A * Bm;
+    benchmark::DoNotOptimize(C.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(2e-9 * double(m) * double(k) * double(n) * double(state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
+
 struct TrainConfig {
   int B, T, H;
 };
@@ -98,6 +117,13 @@ const bool registered = [] {
           ->UseRealTime()
           ->Unit(benchmark::kMicrosecond);
     }
+  }
+  for (const auto& k : configs) {
+    const int G = 4 * k.H;  // the LSTM's
+    const std::string name = "BM_GemmCeiling/M" + std::to_string(G) + "_K" + std::to_string(k.H) +
+                             "_N" + std::to_string(k.B);
+    benchmark::RegisterBenchmark(name.c_str(), gemm_ceiling, G, k.H, k.B)
+        ->Unit(benchmark::kMillisecond);
   }
   return true;
 }();
