@@ -45,22 +45,37 @@ BIG_H = 1000
 
 # ---------------------------------------------------------------- the PyTorch side (a worker process)
 
+def classify_blas(path):
+    for kind, pat in (("openblas", r"openblas"), ("mkl", r"mkl"), ("blis", r"blis"), ("reference", r"/blas/libblas\.so")):
+        if re.search(pat, path):
+            return kind
+    return "?"
+
+
 def loaded_blas():
-    """(kind, path) of the BLAS this process mapped: 'openblas', 'mkl', 'blis', 'reference' or '?'."""
-    paths = set()
+    """(kind, path) of the BLAS whose sgemm_ this process calls: 'openblas', 'mkl', 'blis',
+    'reference' or '?'. Debian's PyTorch links libblas.so.3; several BLAS can be mapped at once
+    (OpenBLAS's liblapack.so.3 beside a reference libblas.so.3 put first by LD_LIBRARY_PATH), so
+    the answer is the file that holds the sgemm_ of the library loaded under that name."""
+    maps = []
     with open("/proc/self/maps") as f:
         for line in f:
-            p = line.split()[-1]
-            if re.search(r"lib(open)?blas|libmkl|libblis", os.path.basename(p)):
-                paths.add(os.path.realpath(p))
-    for kind, pat in (("openblas", r"openblas"), ("mkl", r"mkl"), ("blis", r"blis")):
-        hit = sorted(p for p in paths if re.search(pat, p))
-        if hit:
-            return kind, hit[0]
-    ref = sorted(p for p in paths if re.search(r"/blas/libblas\.so", p))
-    if ref:
-        return "reference", ref[0]
-    return "?", ", ".join(sorted(paths)) or "no BLAS mapped"
+            parts = line.split()
+            if len(parts) >= 6:
+                lo, hi = (int(x, 16) for x in parts[0].split("-"))
+                maps.append((lo, hi, os.path.realpath(parts[-1])))
+    if any(os.path.basename(p).startswith("libblas.so") for _, _, p in maps):
+        import ctypes
+        lib = ctypes.CDLL("libblas.so.3")  # the one already loaded under that name
+        addr = ctypes.cast(lib.sgemm_, ctypes.c_void_p).value
+        for lo, hi, p in maps:
+            if lo <= addr < hi:
+                return classify_blas(p), p
+    paths = sorted({p for _, _, p in maps if re.search(r"lib(open)?blas|libmkl|libblis", os.path.basename(p))})
+    for p in paths:
+        if classify_blas(p) != "?":
+            return classify_blas(p), p
+    return "?", ", ".join(paths) or "no BLAS mapped"
 
 
 def time_once(fn, min_time, max_iters=None):
