@@ -42,7 +42,13 @@ void run(const Args& a) {
   std::fwrite(out.data(), 1, out.size(), stdout);
   std::fflush(stdout);
   out.clear();
-  std::vector<double> latency_us, dts;
+  // Latency quantiles from a fixed histogram (0.05 us bins up to 200 us): memory must not grow
+  // with the stream.
+  constexpr double kBinUs = 0.05;
+  std::vector<std::size_t> hist(4000, 0);
+  std::size_t timed = 0;
+  double max_us = 0.0;
+  std::vector<double> dts;
   std::optional<double> last_t;
   std::string line;
   std::size_t n = 0, epochs = 0, pending_rows = 0;
@@ -90,22 +96,26 @@ void run(const Args& a) {
       out.clear();
       pending_rows = 0;
     }
-    latency_us.push_back(std::chrono::duration<double, std::micro>(clock::now() - t0).count());
+    const double us = std::chrono::duration<double, std::micro>(clock::now() - t0).count();
+    ++hist[std::min(hist.size() - 1, static_cast<std::size_t>(us / kBinUs))];
+    ++timed;
+    max_us = std::max(max_us, us);
   }
   std::fwrite(out.data(), 1, out.size(), stdout);
   std::fflush(stdout);
-  if (!a.quiet && !latency_us.empty()) {
-    std::sort(latency_us.begin(), latency_us.end());
+  if (!a.quiet && timed > 0) {
     auto q = [&](double p) {
-      return latency_us[std::min(latency_us.size() - 1,
-                                 static_cast<std::size_t>(p * static_cast<double>(latency_us.size())))];
+      const auto want = static_cast<std::size_t>(p * static_cast<double>(timed));
+      std::size_t seen = 0;
+      for (std::size_t b = 0; b < hist.size(); ++b)
+        if ((seen += hist[b]) > want) return (static_cast<double>(b) + 0.5) * kBinUs;
+      return max_us;
     };
     const auto& st = filter->stats();
     fmt::print(stderr,
                "dkf stream: {} epochs, {} GNSS fixes used ({} stale, {} rejected); latency per "
                "epoch (line read to row written) median {:.2f} us, p99 {:.2f} us, max {:.2f} us\n",
-               epochs, st.gnss_used, st.gnss_stale, st.gnss_rejected, q(0.5), q(0.99),
-               latency_us.back());
+               epochs, st.gnss_used, st.gnss_stale, st.gnss_rejected, q(0.5), q(0.99), max_us);
   }
 }
 
