@@ -54,16 +54,21 @@ T parse_int(std::string_view s, const Location& loc, std::string_view what, T lo
   return v;
 }
 
-NavState make_reference(double t, double lat_deg, double lon_deg, double alt, double roll,
-                        double pitch, double yaw, double vn, double ve, double vu,
-                        const Location& loc) {
+// One OXTS pose as the files hold it (dataformat.txt): degrees, metres, radians, m/s east-north-up.
+struct OxtsPose {
+  double lat_deg = 0.0, lon_deg = 0.0, alt_m = 0.0;
+  double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
+  double vn_mps = 0.0, ve_mps = 0.0, vu_mps = 0.0;
+};
+
+NavState make_reference(double t_s, const OxtsPose& p, const Location& loc) {
   NavState s;
-  s.t_s = t;
-  s.lat_rad = check_latitude(lat_deg, loc) * kDegToRad;
-  s.lon_rad = check_longitude(lon_deg, loc) * kDegToRad;
-  s.h_m = check_height(alt, loc);
-  s.v_n = Vector3d(vn, ve, -vu);
-  s.q_bn = kitti_attitude_to_q_bn(roll, pitch, yaw);
+  s.t_s = t_s;
+  s.lat_rad = check_latitude(p.lat_deg, loc) * kDegToRad;
+  s.lon_rad = check_longitude(p.lon_deg, loc) * kDegToRad;
+  s.h_m = check_height(p.alt_m, loc);
+  s.v_n = Vector3d(p.vn_mps, p.ve_mps, -p.vu_mps);
+  s.q_bn = kitti_attitude_to_q_bn(p.roll_rad, p.pitch_rad, p.yaw_rad);
   return s;
 }
 
@@ -175,8 +180,22 @@ Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
     s.gyro_b = kitti_body_to_frd(Vector3d(v[17], v[18], v[19]));
     check_imu_plausible(s, loc);
     ds.imu.push_back(s);
-    const NavState ref =
-        make_reference(t, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[10], loc);
+    // dataformat.txt: lat lon alt roll pitch yaw vn ve vf vl vu ...
+    const NavState ref = make_reference(t,
+                                        {.lat_deg = v[0],
+                                         .lon_deg = v[1],
+                                         .alt_m = v[2],
+                                         .roll_rad = v[3],
+                                         .pitch_rad = v[4],
+                                         .yaw_rad = v[5],
+                                         .vn_mps = v[6],
+                                         .ve_mps = v[7],
+                                         .vu_mps = v[10]},
+                                        loc);
+    // Backward and duplicate time tags: the IMU record stays, for the filter's time screening to
+    // report and drop (filter/time_screen.hpp, summary.json imu_time); the reference and the GNSS
+    // keep time order by leaving it out. The same rule as read_kitti_csv.
+    if (!ds.reference.empty() && !(t > ds.reference.back().t_s)) continue;
     ds.reference.push_back(ref);
     GnssFix f = fix_from_reference(ref, opt);
     if (opt.use_pos_accuracy) {
@@ -197,10 +216,6 @@ Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
   if (fs::exists(oxts / "data" / fmt::format("{:010d}.txt", n)))
     throw InputError(fmt::format("{}: more data files than the {} lines of timestamps.txt",
                                  (oxts / "data").string(), n));
-  // GNSS fixes must be in time order for the filter; sync timestamps are, but check.
-  for (std::size_t k = 1; k < n; ++k)
-    if (!(ds.gnss[k].t_s > ds.gnss[k - 1].t_s))
-      fail({ts_file.string(), k + 1}, "timestamp is not after the previous one");
   return ds;
 }
 
@@ -229,10 +244,20 @@ Dataset read_kitti_csv(const fs::path& file, const KittiOptions& opt) {
     s.accel_b = kitti_body_to_frd(Vector3d(r[c[5]], r[c[6]], r[c[7]]));
     check_imu_plausible(s, loc);
     ds.imu.push_back(s);
-    const NavState ref = make_reference(time, r[c[8]], r[c[9]], r[c[10]], r[c[11]], r[c[12]],
-                                        r[c[13]], r[c[15]], r[c[14]], r[c[16]], loc);
-    // The stream holds out-of-order duplicate records (README.md); the reference and GNSS keep time
-    // order.
+    const NavState ref = make_reference(time,
+                                        {.lat_deg = r[c[8]],
+                                         .lon_deg = r[c[9]],
+                                         .alt_m = r[c[10]],
+                                         .roll_rad = r[c[11]],
+                                         .pitch_rad = r[c[12]],
+                                         .yaw_rad = r[c[13]],
+                                         .vn_mps = r[c[15]],
+                                         .ve_mps = r[c[14]],
+                                         .vu_mps = r[c[16]]},
+                                        loc);
+    // The stream holds out-of-order duplicate records (README.md): the IMU record stays, for the
+    // filter's time screening to report and drop; the reference and GNSS keep time order by leaving
+    // it out. The same rule as read_kitti_oxts.
     if (!ds.reference.empty() && time <= ds.reference.back().t_s) continue;
     ds.reference.push_back(ref);
     // Take a fix when the next GNSS epoch is due (with 1 ms slack for the 10 ms jitter).

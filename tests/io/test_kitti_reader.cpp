@@ -172,12 +172,16 @@ TEST(KittiOxtsBadInput, MissingAndSurplusDataFiles) {
   }
 }
 
-TEST(KittiOxtsBadInput, TimestampGoingBackwards) {
+// A timestamp going backwards is screened, not refused (tests/io/test_kitti_screening.cpp).
+TEST(KittiOxts, TimestampGoingBackwardsIsKeptForTheScreen) {
   TempDir d;
   copy_frames(d, 3);
   d.write("oxts/timestamps.txt",
           "2011-10-03 13:55:41.717862376\n2011-10-03 13:55:41.817892176\n2011-10-03 13:55:41.8\n");
-  expect_input_error([&] { io::read_kitti_oxts(d.path(), {}); }, {"timestamps.txt:3", "not after"});
+  const Dataset ds = io::read_kitti_oxts(d.path(), {});
+  EXPECT_EQ(ds.imu.size(), 3u);
+  EXPECT_EQ(ds.reference.size(), 2u);
+  EXPECT_EQ(ds.gnss.size(), 2u);
 }
 
 TEST(KittiCsv, ReadsThe100HzStreamAndKeepsItsGlitchesForTheScreen) {
