@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "io/csv_source.hpp"
 
 namespace dkf::io {
 
@@ -19,33 +20,28 @@ bool CsvTable::has(const std::string& name) const {
   return false;
 }
 
-CsvTable parse_csv_table(std::string_view text, const std::string& source_name) {
+namespace {
+// The table is the record source's records kept (one implementation of the CSV rules).
+CsvTable collect(CsvRecordSource& src) {
   CsvTable t;
-  t.file = source_name;
-  const auto lines = split_lines(text);
-  bool have_header = false;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const std::string_view line = trim(lines[i]);
-    if (line.empty() || line.front() == '#') continue;
-    const Location loc{source_name, i + 1};
-    if (!have_header) {
-      for (auto f : split_fields(line, ',')) {
-        if (f.empty()) fail(loc, "empty column name in the header row");
-        t.columns.emplace_back(f);
-      }
-      have_header = true;
-      continue;
-    }
-    t.rows.push_back(parse_numbers(line, ',', t.columns.size(), loc));
-    t.line_of_row.push_back(i + 1);
+  t.file = src.file();
+  t.columns = src.columns();
+  while (src.next()) {
+    t.rows.push_back(src.values());
+    t.line_of_row.push_back(src.line());
   }
-  if (!have_header) throw InputError(fmt::format("{}: empty file (no header row)", source_name));
-  if (t.rows.empty()) throw InputError(fmt::format("{}: header row but no data rows", source_name));
   return t;
+}
+}  // namespace
+
+CsvTable parse_csv_table(std::string_view text, const std::string& source_name) {
+  CsvRecordSource src(text, source_name);
+  return collect(src);
 }
 
 CsvTable read_csv_table(const std::filesystem::path& path) {
-  return parse_csv_table(read_file(path), path.string());
+  CsvRecordSource src(path);
+  return collect(src);
 }
 
 }  // namespace dkf::io

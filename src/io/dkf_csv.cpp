@@ -5,7 +5,7 @@
 #include "common/error.hpp"
 #include "common/units.hpp"
 #include "io/atomic_file.hpp"
-#include "io/csv_table.hpp"
+#include "io/csv_source.hpp"
 #include "io/validate.hpp"
 
 namespace dkf::io {
@@ -58,62 +58,74 @@ void write_dataset_csv(const Dataset& ds, const fs::path& dir) {
   }
 }
 
-std::vector<ImuSample> read_imu_csv(const fs::path& file) {
-  const CsvTable t = read_csv_table(file);
-  ImuSample::Kind kind;
-  std::array<std::size_t, 6> c{};
+// The readers take one record at a time (io/csv_source.hpp): no whole-file table in memory.
+
+ImuCsvSource::ImuCsvSource(const fs::path& file) : src_(std::make_unique<CsvRecordSource>(file)) {
+  const CsvRecordSource& t = *src_;
   if (t.has("wx_radps")) {
-    kind = ImuSample::Kind::kRate;
-    c = {t.col("wx_radps"), t.col("wy_radps"), t.col("wz_radps"),
-         t.col("ax_mps2"),  t.col("ay_mps2"),  t.col("az_mps2")};
+    kind_ = ImuSample::Kind::kRate;
+    c_ = {t.col("wx_radps"), t.col("wy_radps"), t.col("wz_radps"),
+          t.col("ax_mps2"),  t.col("ay_mps2"),  t.col("az_mps2")};
   } else if (t.has("dthx_rad")) {
-    kind = ImuSample::Kind::kIncrement;
-    c = {t.col("dthx_rad"), t.col("dthy_rad"), t.col("dthz_rad"),
-         t.col("dvx_mps"),  t.col("dvy_mps"),  t.col("dvz_mps")};
+    kind_ = ImuSample::Kind::kIncrement;
+    c_ = {t.col("dthx_rad"), t.col("dthy_rad"), t.col("dthz_rad"),
+          t.col("dvx_mps"),  t.col("dvy_mps"),  t.col("dvz_mps")};
   } else {
     throw InputError(
         fmt::format("{}: header names neither rates (wx_radps,...) nor increments (dthx_rad,...)",
                     file.string()));
   }
-  const std::size_t ct = t.col("t_s");
+  ct_ = t.col("t_s");
+}
+
+ImuCsvSource::~ImuCsvSource() = default;
+
+bool ImuCsvSource::next(ImuSample& s) {
+  CsvRecordSource& t = *src_;
+  if (!t.next()) return false;
+  s = ImuSample{};
+  s.t_s = t[ct_];
+  s.kind = kind_;
+  s.gyro_b = Vector3d(t[c_[0]], t[c_[1]], t[c_[2]]);
+  s.accel_b = Vector3d(t[c_[3]], t[c_[4]], t[c_[5]]);
+  check_imu_plausible(s, t.loc());
+  return true;
+}
+
+std::vector<ImuSample> read_imu_csv(const fs::path& file) {
+  ImuCsvSource src(file);
   std::vector<ImuSample> out;
-  out.reserve(t.rows.size());
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    const auto& r = t.rows[i];
-    ImuSample s;
-    s.t_s = r[ct];
-    s.kind = kind;
-    s.gyro_b = Vector3d(r[c[0]], r[c[1]], r[c[2]]);
-    s.accel_b = Vector3d(r[c[3]], r[c[4]], r[c[5]]);
-    check_imu_plausible(s, t.loc(i));
-    out.push_back(s);
-  }
+  ImuSample s;
+  while (src.next(s)) out.push_back(s);
   return out;
 }
 
 std::vector<GnssFix> read_gnss_csv(const fs::path& file) {
-  const CsvTable t = read_csv_table(file);
+  CsvRecordSource t(file);
   const std::size_t ct = t.col("t_s"), cla = t.col("lat_deg"), clo = t.col("lon_deg"),
                     ch = t.col("h_m");
   const std::size_t sn = t.col("sigma_n_m"), se = t.col("sigma_e_m"), sd = t.col("sigma_d_m");
+  const bool with_velocity = t.has("vn_mps");
+  std::array<std::size_t, 6> cv{};
+  if (with_velocity)
+    cv = {t.col("vn_mps"),       t.col("ve_mps"),       t.col("vd_mps"),
+          t.col("sigma_vn_mps"), t.col("sigma_ve_mps"), t.col("sigma_vd_mps")};
   std::vector<GnssFix> out;
-  out.reserve(t.rows.size());
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    const auto& r = t.rows[i];
-    const Location loc = t.loc(i);
+  while (t.next()) {
+    const Location loc = t.loc();
     GnssFix f;
-    f.t_s = r[ct];
-    f.lat_rad = check_latitude(r[cla], loc) * kDegToRad;
-    f.lon_rad = check_longitude(r[clo], loc) * kDegToRad;
-    f.h_m = check_height(r[ch], loc);
+    f.t_s = t[ct];
+    f.lat_rad = check_latitude(t[cla], loc) * kDegToRad;
+    f.lon_rad = check_longitude(t[clo], loc) * kDegToRad;
+    f.h_m = check_height(t[ch], loc);
     f.sigma_ned_m =
-        Vector3d(check_sigma(r[sn], loc, "sigma_n_m"), check_sigma(r[se], loc, "sigma_e_m"),
-                 check_sigma(r[sd], loc, "sigma_d_m"));
-    if (t.has("vn_mps")) {
-      f.v_n = Vector3d(r[t.col("vn_mps")], r[t.col("ve_mps")], r[t.col("vd_mps")]);
-      f.sigma_v_mps = Vector3d(check_sigma(r[t.col("sigma_vn_mps")], loc, "sigma_vn_mps"),
-                               check_sigma(r[t.col("sigma_ve_mps")], loc, "sigma_ve_mps"),
-                               check_sigma(r[t.col("sigma_vd_mps")], loc, "sigma_vd_mps"));
+        Vector3d(check_sigma(t[sn], loc, "sigma_n_m"), check_sigma(t[se], loc, "sigma_e_m"),
+                 check_sigma(t[sd], loc, "sigma_d_m"));
+    if (with_velocity) {
+      f.v_n = Vector3d(t[cv[0]], t[cv[1]], t[cv[2]]);
+      f.sigma_v_mps = Vector3d(check_sigma(t[cv[3]], loc, "sigma_vn_mps"),
+                               check_sigma(t[cv[4]], loc, "sigma_ve_mps"),
+                               check_sigma(t[cv[5]], loc, "sigma_vd_mps"));
     }
     if (!out.empty() && f.t_s <= out.back().t_s)
       fail(loc,
@@ -124,23 +136,21 @@ std::vector<GnssFix> read_gnss_csv(const fs::path& file) {
 }
 
 std::vector<NavState> read_truth_csv(const fs::path& file) {
-  const CsvTable t = read_csv_table(file);
+  CsvRecordSource t(file);
   const std::size_t ct = t.col("t_s"), cla = t.col("lat_deg"), clo = t.col("lon_deg"),
                     ch = t.col("h_m");
   const std::size_t cvn = t.col("vn_mps"), cve = t.col("ve_mps"), cvd = t.col("vd_mps");
   const std::size_t cr = t.col("roll_deg"), cp = t.col("pitch_deg"), cy = t.col("yaw_deg");
   std::vector<NavState> out;
-  out.reserve(t.rows.size());
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    const auto& r = t.rows[i];
-    const Location loc = t.loc(i);
+  while (t.next()) {
+    const Location loc = t.loc();
     NavState s;
-    s.t_s = r[ct];
-    s.lat_rad = check_latitude(r[cla], loc) * kDegToRad;
-    s.lon_rad = check_longitude(r[clo], loc) * kDegToRad;
-    s.h_m = check_height(r[ch], loc);
-    s.v_n = Vector3d(r[cvn], r[cve], r[cvd]);
-    s.q_bn = Quaterniond(dcm_from_euler(Vector3d(r[cr], r[cp], r[cy]) * kDegToRad));
+    s.t_s = t[ct];
+    s.lat_rad = check_latitude(t[cla], loc) * kDegToRad;
+    s.lon_rad = check_longitude(t[clo], loc) * kDegToRad;
+    s.h_m = check_height(t[ch], loc);
+    s.v_n = Vector3d(t[cvn], t[cve], t[cvd]);
+    s.q_bn = Quaterniond(dcm_from_euler(Vector3d(t[cr], t[cp], t[cy]) * kDegToRad));
     if (!out.empty() && s.t_s <= out.back().t_s)
       fail(loc,
            fmt::format("time {} s is not after the previous record ({} s)", s.t_s, out.back().t_s));

@@ -8,7 +8,9 @@
 //   t_s,lat_deg,lon_deg,h_m,sigma_n_m,sigma_e_m,sigma_d_m[,vn_mps,ve_mps,vd_mps,sigma_vn_mps,sigma_ve_mps,sigma_vd_mps]
 //   truth.csv t_s,lat_deg,lon_deg,h_m,vn_mps,ve_mps,vd_mps,roll_deg,pitch_deg,yaw_deg   (optional)
 // Lines starting with '#' are comments. See docs/formats.md.
+#include <array>
 #include <filesystem>
+#include <memory>
 
 #include "common/dataset.hpp"
 
@@ -20,6 +22,25 @@ void write_dataset_csv(const Dataset& ds, const std::filesystem::path& dir);
 /// Reads a folder written by write_dataset_csv (truth.csv optional).
 Dataset read_dataset_csv(const std::filesystem::path& dir);
 
+class CsvRecordSource;
+
+/// imu.csv one record at a time, read in chunks (memory does not grow with the file). The header
+/// is checked on construction; next() throws InputError at a bad line (file:line).
+class ImuCsvSource {
+ public:
+  explicit ImuCsvSource(const std::filesystem::path& file);
+  ~ImuCsvSource();
+  /// The next record; false after the last.
+  bool next(ImuSample& out);
+
+ private:
+  std::unique_ptr<CsvRecordSource> src_;
+  ImuSample::Kind kind_ = ImuSample::Kind::kRate;
+  std::array<std::size_t, 6> c_{};
+  std::size_t ct_ = 0;
+};
+
+/// The whole file: a loop over ImuCsvSource.
 std::vector<ImuSample> read_imu_csv(const std::filesystem::path& file);
 std::vector<GnssFix> read_gnss_csv(const std::filesystem::path& file);
 std::vector<NavState> read_truth_csv(const std::filesystem::path& file);

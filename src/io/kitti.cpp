@@ -6,7 +6,7 @@
 
 #include "common/error.hpp"
 #include "common/units.hpp"
-#include "io/csv_table.hpp"
+#include "io/csv_source.hpp"
 #include "io/text_reader.hpp"
 #include "io/validate.hpp"
 
@@ -219,50 +219,67 @@ Dataset read_kitti_oxts(const fs::path& folder, const KittiOptions& opt) {
   return ds;
 }
 
+namespace {
+constexpr std::array<const char*, 17> kCsvColumns{
+    "t_s",     "time_of_day_s", "wx",   "wy",    "wz",  "ax", "ay", "az", "lat_deg",
+    "lon_deg", "alt_m",         "roll", "pitch", "yaw", "ve", "vn", "vu"};
+}  // namespace
+
+KittiCsvSource::KittiCsvSource(const fs::path& file)
+    : src_(std::make_unique<CsvRecordSource>(file)) {
+  for (std::size_t i = 0; i < kCsvColumns.size(); ++i) c_[i] = src_->col(kCsvColumns[i]);
+}
+
+KittiCsvSource::~KittiCsvSource() = default;
+
+bool KittiCsvSource::next(KittiCsvRecord& out) {
+  CsvRecordSource& r = *src_;
+  if (!r.next()) return false;
+  const Location loc = r.loc();
+  const double time = r[c_[0]];
+  out.time_of_day_s = r[c_[1]];
+  ImuSample& s = out.imu;
+  s = ImuSample{};
+  s.t_s = time;
+  s.kind = ImuSample::Kind::kRate;
+  s.gyro_b = kitti_body_to_frd(Vector3d(r[c_[2]], r[c_[3]], r[c_[4]]));
+  s.accel_b = kitti_body_to_frd(Vector3d(r[c_[5]], r[c_[6]], r[c_[7]]));
+  check_imu_plausible(s, loc);
+  out.reference = make_reference(time,
+                                 {.lat_deg = r[c_[8]],
+                                  .lon_deg = r[c_[9]],
+                                  .alt_m = r[c_[10]],
+                                  .roll_rad = r[c_[11]],
+                                  .pitch_rad = r[c_[12]],
+                                  .yaw_rad = r[c_[13]],
+                                  .vn_mps = r[c_[15]],
+                                  .ve_mps = r[c_[14]],
+                                  .vu_mps = r[c_[16]]},
+                                 loc);
+  return true;
+}
+
 Dataset read_kitti_csv(const fs::path& file, const KittiOptions& opt) {
-  const CsvTable t = read_csv_table(file);
-  const std::array<const char*, 17> names{
-      "t_s",     "time_of_day_s", "wx",   "wy",    "wz",  "ax", "ay", "az", "lat_deg",
-      "lon_deg", "alt_m",         "roll", "pitch", "yaw", "ve", "vn", "vu"};
-  std::array<std::size_t, 17> c{};
-  for (std::size_t i = 0; i < names.size(); ++i) c[i] = t.col(names[i]);
+  KittiCsvSource src(file);
   Dataset ds;
   ds.name = file.stem().string() + " (KITTI OXTS 100 Hz extract)";
-  ds.t0_source_s = t.rows.front()[c[1]];
-  ds.imu.reserve(t.rows.size());
-  ds.reference.reserve(t.rows.size());
   const double gnss_dt = opt.gnss_rate_hz > 0.0 ? 1.0 / opt.gnss_rate_hz : 0.0;
   double next_gnss_t = -1e300;
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    const auto& r = t.rows[i];
-    const Location loc = t.loc(i);
-    const double time = r[c[0]];
-    ImuSample s;
-    s.t_s = time;
-    s.kind = ImuSample::Kind::kRate;
-    s.gyro_b = kitti_body_to_frd(Vector3d(r[c[2]], r[c[3]], r[c[4]]));
-    s.accel_b = kitti_body_to_frd(Vector3d(r[c[5]], r[c[6]], r[c[7]]));
-    check_imu_plausible(s, loc);
-    ds.imu.push_back(s);
-    const NavState ref = make_reference(time,
-                                        {.lat_deg = r[c[8]],
-                                         .lon_deg = r[c[9]],
-                                         .alt_m = r[c[10]],
-                                         .roll_rad = r[c[11]],
-                                         .pitch_rad = r[c[12]],
-                                         .yaw_rad = r[c[13]],
-                                         .vn_mps = r[c[15]],
-                                         .ve_mps = r[c[14]],
-                                         .vu_mps = r[c[16]]},
-                                        loc);
+  KittiCsvRecord rec;
+  bool first = true;
+  while (src.next(rec)) {
+    if (first) ds.t0_source_s = rec.time_of_day_s;
+    first = false;
+    ds.imu.push_back(rec.imu);
+    const double time = rec.imu.t_s;
     // The stream holds out-of-order duplicate records (README.md): the IMU record stays, for the
     // filter's time screening to report and drop; the reference and GNSS keep time order by leaving
     // it out. The same rule as read_kitti_oxts.
-    if (!ds.reference.empty() && time <= ds.reference.back().t_s) continue;
-    ds.reference.push_back(ref);
+    if (!ds.reference.empty() && !(time > ds.reference.back().t_s)) continue;
+    ds.reference.push_back(rec.reference);
     // Take a fix when the next GNSS epoch is due (with 1 ms slack for the 10 ms jitter).
     if (time >= next_gnss_t - 1e-3) {
-      ds.gnss.push_back(fix_from_reference(ref, opt));
+      ds.gnss.push_back(fix_from_reference(rec.reference, opt));
       next_gnss_t = (next_gnss_t < -1e299 ? time : next_gnss_t) + gnss_dt;
       if (next_gnss_t < time - 1e-3) next_gnss_t = time + gnss_dt;  // after a gap, restart the grid
     }

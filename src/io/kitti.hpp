@@ -9,7 +9,9 @@
 // R = Rz(yaw) Ry(pitch) Rx(roll), yaw 0 = east. Both readers convert to dkf's front-right-down body
 // and north-east-down navigation frames. The OXTS position is both the GNSS input and the reference
 // (it is the unit's own GNSS/INS solution at the IMU: lever arm already applied).
+#include <array>
 #include <filesystem>
+#include <memory>
 
 #include "common/dataset.hpp"
 #include "io/text_reader.hpp"
@@ -35,7 +37,31 @@ struct KittiOptions {
 /// 10 Hz sync folder (drive folder, oxts folder, or a folder with data/ and timestamps.txt).
 Dataset read_kitti_oxts(const std::filesystem::path& folder, const KittiOptions& opt);
 
-/// 100 Hz extract CSV.
+/// One record of the 100 Hz extract CSV in dkf frames.
+struct KittiCsvRecord {
+  ImuSample imu;
+  NavState reference;  ///< the OXTS solution (also the GNSS input)
+  double time_of_day_s = 0.0;
+};
+
+class CsvRecordSource;
+
+/// The 100 Hz extract CSV one record at a time, read in chunks (memory does not grow with the
+/// file); the header is checked on construction, next() throws InputError at a bad line.
+class KittiCsvSource {
+ public:
+  explicit KittiCsvSource(const std::filesystem::path& file);
+  ~KittiCsvSource();
+  bool next(KittiCsvRecord& out);
+
+ private:
+  std::unique_ptr<CsvRecordSource> src_;
+  std::array<std::size_t, 17> c_{};
+};
+
+/// 100 Hz extract CSV, the whole file (a loop over KittiCsvSource). Records with backward or
+/// duplicate time tags stay in Dataset::imu (the filter's time screening reports and drops them)
+/// and are left out of the reference and the GNSS; the same for the sync folders.
 Dataset read_kitti_csv(const std::filesystem::path& file, const KittiOptions& opt);
 
 /// KITTI attitude and velocity to dkf frames (exposed for tests).
