@@ -8,14 +8,19 @@ function(dkf_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
-foreach(layer geodesy ins filter eval sim io learn dkf cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
-    add_subdirectory(${layer})
+# Every layer's tests. A missing folder is an error, not a silently smaller test suite.
+foreach(layer geodesy ins filter sim io learn dkf)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    message(FATAL_ERROR "tests/${layer}/CMakeLists.txt is missing (tests/CMakeLists.txt lists the layers)")
   endif()
+  add_subdirectory(${layer})
 endforeach()
 
 # The Python module's test (tests/python), only when the module is built (DKF_BUILD_PYTHON; off
 # without pybind11 / python3-dev and under the sanitizers).
-if(DKF_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+if(DKF_BUILD_PYTHON)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+    message(FATAL_ERROR "tests/python/CMakeLists.txt is missing while DKF_BUILD_PYTHON is on")
+  endif()
   add_subdirectory(python)
 endif()

@@ -86,8 +86,8 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
         fmt::print(
             "{}   | {:.4g} deg/sqrt(h) | {:.4g} deg/sqrt(h) | {:.4g} deg/h | {:.4g} deg/h at "
             "{:.0f} s | {:.4g} deg/h/sqrt(h)\n",
-            names[ax], d.white, g.white, d.bias_instability, g.bias_instability,
-            f.bias_instability_tau_s, d.rate_random_walk);
+            names[ax], d.arw_deg_sqrt_h, g.arw_deg_sqrt_h, d.bias_instability_deg_h,
+            g.bias_instability_deg_h, f.bias_instability_tau_s, d.rrw_deg_h_sqrt_h);
       } else {
         const auto d = dkf::sim::accel_to_datasheet(
             {0, 0, 0, f.white, 0, 1, f.rate_random_walk, f.bias_instability});
@@ -96,8 +96,8 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
         fmt::print(
             "{}   | {:.4g} m/s/sqrt(h) | {:.4g} m/s/sqrt(h) | {:.4g} mg | {:.4g} mg at {:.0f} s | "
             "{:.4g} m/s/h/sqrt(h)\n",
-            names[ax], d.white, g.white, d.bias_instability, g.bias_instability,
-            f.bias_instability_tau_s, d.rate_random_walk);
+            names[ax], d.vrw_mps_sqrt_h, g.vrw_mps_sqrt_h, d.bias_instability_mg,
+            g.bias_instability_mg, f.bias_instability_tau_s, d.rw_mps_h_sqrt_h);
       }
     }
     if (!o->out.empty()) {

@@ -70,9 +70,11 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (d["gnss_rate_hz"])
       c.data.kitti.gnss_rate_hz = r.non_negative(d["gnss_rate_hz"], "data.gnss_rate_hz");
     if (d["gnss_sigma_m"])
-      c.data.kitti.gnss_sigma_m = r.vec3(d["gnss_sigma_m"], "data.gnss_sigma_m", true);
+      c.data.kitti.gnss_sigma_m =
+          r.vec3(d["gnss_sigma_m"], "data.gnss_sigma_m", YamlReader::Sign::kPositive);
     if (d["gnss_sigma_v_mps"])
-      c.data.kitti.gnss_sigma_v_mps = r.vec3(d["gnss_sigma_v_mps"], "data.gnss_sigma_v_mps", true);
+      c.data.kitti.gnss_sigma_v_mps =
+          r.vec3(d["gnss_sigma_v_mps"], "data.gnss_sigma_v_mps", YamlReader::Sign::kPositive);
     if (d["use_data_sigma"])
       c.data.kitti.use_pos_accuracy = r.boolean(d["use_data_sigma"], "data.use_data_sigma");
     if (d["vertical_factor"])
@@ -113,14 +115,18 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                   "gap_rate_sigma_dps", "gnss_time_tolerance_s", "gnss_velocity",
                   "drop_interpolated_imu", "nhc_sigma_mps", "nhc_interval_s"});
     auto& e = c.run.ekf;
-    if (f["lever_arm_m"]) e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", false);
+    if (f["lever_arm_m"])
+      e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", YamlReader::Sign::kAny);
     if (f["init_sigma_pos_m"])
-      e.initial.pos_m = r.vec3(f["init_sigma_pos_m"], "filter.init_sigma_pos_m", true);
+      e.initial.pos_m =
+          r.vec3(f["init_sigma_pos_m"], "filter.init_sigma_pos_m", YamlReader::Sign::kPositive);
     if (f["init_sigma_vel_mps"])
-      e.initial.vel_mps = r.vec3(f["init_sigma_vel_mps"], "filter.init_sigma_vel_mps", true);
+      e.initial.vel_mps =
+          r.vec3(f["init_sigma_vel_mps"], "filter.init_sigma_vel_mps", YamlReader::Sign::kPositive);
     if (f["init_sigma_att_deg"])
-      e.initial.att_rad =
-          r.vec3(f["init_sigma_att_deg"], "filter.init_sigma_att_deg", true) * units::kDegToRad;
+      e.initial.att_rad = r.vec3(f["init_sigma_att_deg"], "filter.init_sigma_att_deg",
+                                 YamlReader::Sign::kPositive) *
+                          units::kDegToRad;
     if (f["innovation_gate_chi2"])
       e.innovation_gate_chi2 =
           r.non_negative(f["innovation_gate_chi2"], "filter.innovation_gate_chi2");
@@ -207,7 +213,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
         r.fail_at(a["mounting_rpy_deg"], "align.mounting_rpy_deg",
                   "only with align.mounting: given");
       p.mounting_rpy_rad =
-          r.vec3(a["mounting_rpy_deg"], "align.mounting_rpy_deg", false) * units::kDegToRad;
+          r.vec3(a["mounting_rpy_deg"], "align.mounting_rpy_deg", YamlReader::Sign::kAny) *
+          units::kDegToRad;
     } else if (p.mounting == eval::PrepareOptions::Mounting::kGiven) {
       r.fail_at(a["mounting"], "align.mounting", "given needs align.mounting_rpy_deg");
     }

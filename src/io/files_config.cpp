@@ -155,8 +155,9 @@ RtklibPosOptions parse_rtklib_options(const YamlReader& r, const YAML::Node& n,
       o.quality_factor[rtk_quality_from_name(kv.first.Scalar())] =
           r.positive(kv.second, k + "." + kv.first.Scalar());
   }
-  if (n["floor_m"]) o.floor_m = r.vec3(n["floor_m"], pre + ".floor_m", false);
-  if (n["floor_v_mps"]) o.floor_v_mps = r.vec3(n["floor_v_mps"], pre + ".floor_v_mps", false);
+  if (n["floor_m"]) o.floor_m = r.vec3(n["floor_m"], pre + ".floor_m", YamlReader::Sign::kAny);
+  if (n["floor_v_mps"])
+    o.floor_v_mps = r.vec3(n["floor_v_mps"], pre + ".floor_v_mps", YamlReader::Sign::kAny);
   if (o.floor_m.minCoeff() < 0.0) r.fail_at(n["floor_m"], pre + ".floor_m", "must not be negative");
   if (o.floor_v_mps.minCoeff() < 0.0)
     r.fail_at(n["floor_v_mps"], pre + ".floor_v_mps", "must not be negative");

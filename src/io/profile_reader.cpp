@@ -10,6 +10,7 @@
 #include "common/error.hpp"
 #include "common/units.hpp"
 #include "io/text_reader.hpp"
+#include "io/yaml_reader.hpp"
 
 namespace dkf::io {
 
@@ -18,94 +19,23 @@ namespace {
 using sim::Segment;
 constexpr double kDeg = units::kDegToRad;
 
-/// Typed access to YAML values with errors at "file:line: key.path: what".
-class Yaml {
+// YamlReader (io/yaml_reader.hpp) with the profile files' key paths: "a.b" joined by dots and a
+// mapping check before the key check.
+class Yaml : public YamlReader {
  public:
-  explicit Yaml(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
-                         const std::string& msg) const {
-    const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
-    if (line > 0) throw InputError(fmt::format("{}:{}: {}: {}", source_, line, key, msg));
-    throw InputError(fmt::format("{}: {}: {}", source_, key, msg));
-  }
-  const std::string& source() const { return source_; }
-
-  void map(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsMap()) fail(n, key, "expected a mapping of keys");
-  }
+  using YamlReader::YamlReader;
   void keys(const YAML::Node& n, const std::string& path,
             const std::set<std::string>& allowed) const {
-    map(n, path.empty() ? "(top level)" : path);
-    for (const auto& kv : n) {
-      // A list or mapping used as a key would make as<std::string>() throw a YAML exception
-      // (fuzzing).
-      if (!kv.first.IsScalar()) fail(kv.first, join(path, "(key)"), "a key must be a plain name");
-      const std::string k = kv.first.Scalar();
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, join(path, k), fmt::format("unknown key (allowed here: {})", list));
-      }
-    }
+    require_map(n, path.empty() ? "(top level)" : path);
+    check_keys(n, path.empty() ? path : path + ".", allowed);
   }
   static std::string join(const std::string& path, const std::string& k) {
     return path.empty() ? k : path + "." + k;
   }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a number");
-    double v = 0.0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::BadConversion&) {
-      fail(n, key, fmt::format("expected a number, got '{}'", n.Scalar()));
-    }
-    if (!std::isfinite(v)) fail(n, key, "must be finite");
-    return v;
-  }
-  double positive(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (!(v > 0.0)) fail(n, key, fmt::format("must be positive, got {}", v));
-    return v;
-  }
-  double non_negative(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (v < 0.0) fail(n, key, fmt::format("must not be negative, got {}", v));
-    return v;
-  }
-  std::string text(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a string");
-    return n.Scalar();
-  }
-  bool boolean(const YAML::Node& n, const std::string& key) const {
-    try {
-      return n.as<bool>();
-    } catch (const YAML::BadConversion&) {
-      fail(n, key, fmt::format("expected true or false, got '{}'", n.Scalar()));
-    }
-  }
-  Eigen::Vector3d vec3(const YAML::Node& n, const std::string& key, bool non_neg) const {
-    Eigen::Vector3d v;
-    if (n.IsScalar()) {
-      v.setConstant(non_neg ? non_negative(n, key) : number(n, key));
-    } else if (n.IsSequence() && n.size() == 3) {
-      for (int i = 0; i < 3; ++i) v(i) = non_neg ? non_negative(n[i], key) : number(n[i], key);
-    } else {
-      fail(n, key, "expected a number or a list of three numbers");
-    }
-    return v;
-  }
-  /// Non-negative integer.
+  /// A whole number >= 0 (seed, repeat).
   std::uint64_t count(const YAML::Node& n, const std::string& key) const {
-    const double v = non_negative(n, key);
-    if (v != std::floor(v) || v > 9.0e15)
-      fail(n, key, fmt::format("expected a whole number, got {}", n.Scalar()));
-    return static_cast<std::uint64_t>(v);
+    return static_cast<std::uint64_t>(whole(n, key, 0, 9'000'000'000'000'000LL));
   }
-
- private:
-  std::string source_;
 };
 
 YAML::Node load_yaml(const std::string& text, const std::string& source) {
@@ -121,9 +51,11 @@ YAML::Node load_yaml(const std::string& text, const std::string& source) {
 
 Segment parse_segment(const Yaml& y, const YAML::Node& item, const std::string& path) {
   if (!item.IsMap() || item.size() != 1)
-    y.fail(item, path,
-           "expected one segment: a mapping with one key (accelerate, cruise, turn, stop, climb)");
-  if (!item.begin()->first.IsScalar()) y.fail(item, path, "a segment's type must be a plain name");
+    y.fail_at(
+        item, path,
+        "expected one segment: a mapping with one key (accelerate, cruise, turn, stop, climb)");
+  if (!item.begin()->first.IsScalar())
+    y.fail_at(item, path, "a segment's type must be a plain name");
   const std::string type = item.begin()->first.Scalar();
   const YAML::Node p = item.begin()->second;
   const std::string at = path + "." + type;
@@ -131,7 +63,7 @@ Segment parse_segment(const Yaml& y, const YAML::Node& item, const std::string& 
   auto get = [&](const char* k) { return p[k]; };
   auto has = [&](const char* k) { return static_cast<bool>(p[k]); };
   auto one_of = [&](const char* a, const char* b) {
-    if (has(a) == has(b)) y.fail(p, at, fmt::format("give exactly one of {} and {}", a, b));
+    if (has(a) == has(b)) y.fail_at(p, at, fmt::format("give exactly one of {} and {}", a, b));
   };
   if (type == "accelerate") {
     y.keys(p, at, {"to_mps", "to_kmh", "duration_s", "accel_mps2"});
@@ -150,11 +82,11 @@ Segment parse_segment(const Yaml& y, const YAML::Node& item, const std::string& 
     if (has("distance_m")) s.distance_m = y.positive(get("distance_m"), at + ".distance_m");
   } else if (type == "turn") {
     y.keys(p, at, {"angle_deg", "rate_dps", "radius_m", "ramp_s"});
-    if (!has("angle_deg")) y.fail(p, at, "angle_deg is required (positive: to the right)");
+    if (!has("angle_deg")) y.fail_at(p, at, "angle_deg is required (positive: to the right)");
     one_of("rate_dps", "radius_m");
     s.type = Segment::Type::kTurn;
     s.angle_rad = y.number(get("angle_deg"), at + ".angle_deg") * kDeg;
-    if (s.angle_rad == 0.0) y.fail(get("angle_deg"), at + ".angle_deg", "must not be zero");
+    if (s.angle_rad == 0.0) y.fail_at(get("angle_deg"), at + ".angle_deg", "must not be zero");
     if (has("rate_dps")) s.yaw_rate_radps = y.positive(get("rate_dps"), at + ".rate_dps") * kDeg;
     if (has("radius_m")) s.radius_m = y.positive(get("radius_m"), at + ".radius_m");
     if (has("ramp_s")) s.ramp_s = y.non_negative(get("ramp_s"), at + ".ramp_s");
@@ -166,15 +98,16 @@ Segment parse_segment(const Yaml& y, const YAML::Node& item, const std::string& 
   } else if (type == "climb") {
     y.keys(p, at, {"height_m", "duration_s", "ramp_s"});
     if (!has("height_m") || !has("duration_s"))
-      y.fail(p, at, "height_m and duration_s are required");
+      y.fail_at(p, at, "height_m and duration_s are required");
     s.type = Segment::Type::kClimb;
     s.height_m = y.number(get("height_m"), at + ".height_m");
     s.duration_s = y.positive(get("duration_s"), at + ".duration_s");
     s.ramp_s = has("ramp_s") ? y.non_negative(get("ramp_s"), at + ".ramp_s")
                              : std::min(2.0, 0.25 * s.duration_s);
   } else {
-    y.fail(item.begin()->first, path,
-           fmt::format("unknown segment type '{}' (accelerate, cruise, turn, stop, climb)", type));
+    y.fail_at(
+        item.begin()->first, path,
+        fmt::format("unknown segment type '{}' (accelerate, cruise, turn, stop, climb)", type));
   }
   return s;
 }
@@ -186,17 +119,17 @@ sim::MotionProfile parse_profile_node(const Yaml& y, const YAML::Node& root,
   if (root["name"]) prof.name = y.text(root["name"], Yaml::join(path, "name"));
   const std::string sp = Yaml::join(path, "start");
   const YAML::Node st = root["start"];
-  if (!st) y.fail(root, sp, "is required (lat_deg, lon_deg, h_m, yaw_deg, speed_mps)");
+  if (!st) y.fail_at(root, sp, "is required (lat_deg, lon_deg, h_m, yaw_deg, speed_mps)");
   y.keys(st, sp, {"lat_deg", "lon_deg", "h_m", "yaw_deg", "speed_mps"});
   for (const char* k : {"lat_deg", "lon_deg", "h_m"})
-    if (!st[k]) y.fail(st, sp, fmt::format("{} is required", k));
+    if (!st[k]) y.fail_at(st, sp, fmt::format("{} is required", k));
   const double lat = y.number(st["lat_deg"], sp + ".lat_deg");
   if (std::abs(lat) > 89.0)
-    y.fail(st["lat_deg"], sp + ".lat_deg",
-           "must be within +-89 deg (NED is singular at the poles)");
+    y.fail_at(st["lat_deg"], sp + ".lat_deg",
+              "must be within +-89 deg (NED is singular at the poles)");
   const double lon = y.number(st["lon_deg"], sp + ".lon_deg");
   if (lon < -180.0 || lon > 360.0)
-    y.fail(st["lon_deg"], sp + ".lon_deg", "must be within [-180, 360] deg");
+    y.fail_at(st["lon_deg"], sp + ".lon_deg", "must be within [-180, 360] deg");
   prof.start.lat_rad = lat * kDeg;
   prof.start.lon_rad = lon * kDeg;
   prof.start.h_m = y.number(st["h_m"], sp + ".h_m");
@@ -206,11 +139,11 @@ sim::MotionProfile parse_profile_node(const Yaml& y, const YAML::Node& root,
   const std::string gp = Yaml::join(path, "segments");
   const YAML::Node segs = root["segments"];
   if (!segs || !segs.IsSequence() || segs.size() == 0)
-    y.fail(segs ? segs : root, gp, "expected a non-empty list of segments");
+    y.fail_at(segs ? segs : root, gp, "expected a non-empty list of segments");
   std::uint64_t repeat = 1;
   if (root["repeat"]) {
     repeat = y.count(root["repeat"], Yaml::join(path, "repeat"));
-    if (repeat < 1) y.fail(root["repeat"], Yaml::join(path, "repeat"), "must be at least 1");
+    if (repeat < 1) y.fail_at(root["repeat"], Yaml::join(path, "repeat"), "must be at least 1");
   }
   std::vector<YAML::Node> nodes;
   std::vector<std::string> paths;
@@ -229,39 +162,60 @@ sim::MotionProfile parse_profile_node(const Yaml& y, const YAML::Node& root,
     const std::size_t i = std::min(e.index(), nodes.size() - 1);
     const std::string what = e.what();
     const std::size_t colon = what.find(": ");
-    y.fail(nodes[i], paths[i], colon == std::string::npos ? what : what.substr(colon + 2));
+    y.fail_at(nodes[i], paths[i], colon == std::string::npos ? what : what.substr(colon + 2));
   } catch (const InputError& e) {
-    y.fail(st, sp, e.what());
+    y.fail_at(st, sp, e.what());
   }
   return prof;
 }
 
-void parse_triad(const Yaml& y, const YAML::Node& n, const std::string& path, bool gyro,
-                 sim::TriadDatasheet& d) {
-  // Key names carry the field's units; gyro and accelerometer differ in the unit of each term.
-  const std::string bias = gyro ? "bias_deg_h" : "bias_mg";
-  const std::string white = gyro ? "arw_deg_sqrt_h" : "vrw_mps_sqrt_h";
-  const std::string gm = gyro ? "gm_sigma_deg_h" : "gm_sigma_mg";
-  const std::string rrw = gyro ? "rrw_deg_h_sqrt_h" : "acc_rw_mps_h_sqrt_h";
-  const std::string bi = gyro ? "bias_instability_deg_h" : "bias_instability_mg";
+// One sensor triad's terms; the key names carry the units, which differ between gyro and
+// accelerometer, so each caller names its own keys and fields.
+struct TriadKeys {
+  const char *bias, *white, *gm, *rrw, *bi;
+};
+struct TriadFields {
+  double &bias, &scale_factor_ppm, &misalignment_mrad, &white, &gm, &gm_tau_s, &rrw, &bi,
+      &bi_tau_min_s, &bi_tau_max_s;
+};
+
+void parse_triad(const Yaml& y, const YAML::Node& n, const std::string& path, const TriadKeys& k,
+                 const TriadFields& d) {
   y.keys(n, path,
-         {bias, "scale_factor_ppm", "misalignment_mrad", white, gm, "gm_tau_s", rrw, bi,
+         {k.bias, "scale_factor_ppm", "misalignment_mrad", k.white, k.gm, "gm_tau_s", k.rrw, k.bi,
           "bi_tau_min_s", "bi_tau_max_s"});
-  auto set = [&](const std::string& k, double& v) {
-    if (n[k]) v = y.non_negative(n[k], path + "." + k);
+  auto set = [&](const std::string& key, double& v) {
+    if (n[key]) v = y.non_negative(n[key], path + "." + key);
   };
-  set(bias, d.bias);
+  set(k.bias, d.bias);
   set("scale_factor_ppm", d.scale_factor_ppm);
   set("misalignment_mrad", d.misalignment_mrad);
-  set(white, d.white);
-  set(gm, d.gm_sigma);
+  set(k.white, d.white);
+  set(k.gm, d.gm);
   if (n["gm_tau_s"]) d.gm_tau_s = y.positive(n["gm_tau_s"], path + ".gm_tau_s");
-  set(rrw, d.rate_random_walk);
-  set(bi, d.bias_instability);
+  set(k.rrw, d.rrw);
+  set(k.bi, d.bi);
   if (n["bi_tau_min_s"]) d.bi_tau_min_s = y.positive(n["bi_tau_min_s"], path + ".bi_tau_min_s");
   if (n["bi_tau_max_s"]) d.bi_tau_max_s = y.positive(n["bi_tau_max_s"], path + ".bi_tau_max_s");
-  if (d.bias_instability > 0.0 && !(d.bi_tau_max_s > d.bi_tau_min_s))
-    y.fail(n, path, "bi_tau_max_s must be greater than bi_tau_min_s");
+  if (d.bi > 0.0 && !(d.bi_tau_max_s > d.bi_tau_min_s))
+    y.fail_at(n, path, "bi_tau_max_s must be greater than bi_tau_min_s");
+}
+
+void parse_gyro(const Yaml& y, const YAML::Node& n, sim::GyroDatasheet& d) {
+  parse_triad(
+      y, n, "imu.gyro",
+      {"bias_deg_h", "arw_deg_sqrt_h", "gm_sigma_deg_h", "rrw_deg_h_sqrt_h",
+       "bias_instability_deg_h"},
+      {d.bias_deg_h, d.scale_factor_ppm, d.misalignment_mrad, d.arw_deg_sqrt_h, d.gm_sigma_deg_h,
+       d.gm_tau_s, d.rrw_deg_h_sqrt_h, d.bias_instability_deg_h, d.bi_tau_min_s, d.bi_tau_max_s});
+}
+
+void parse_accel(const Yaml& y, const YAML::Node& n, sim::AccelDatasheet& d) {
+  parse_triad(
+      y, n, "imu.accel",
+      {"bias_mg", "vrw_mps_sqrt_h", "gm_sigma_mg", "acc_rw_mps_h_sqrt_h", "bias_instability_mg"},
+      {d.bias_mg, d.scale_factor_ppm, d.misalignment_mrad, d.vrw_mps_sqrt_h, d.gm_sigma_mg,
+       d.gm_tau_s, d.rw_mps_h_sqrt_h, d.bias_instability_mg, d.bi_tau_min_s, d.bi_tau_max_s});
 }
 
 void parse_imu(const Yaml& y, const YAML::Node& n, sim::SimConfig& c) {
@@ -274,7 +228,8 @@ void parse_imu(const Yaml& y, const YAML::Node& n, sim::SimConfig& c) {
     else if (o == "rates")
       c.imu_kind = ImuSample::Kind::kRate;
     else
-      y.fail(n["output"], "imu.output", fmt::format("expected increments or rates, got '{}'", o));
+      y.fail_at(n["output"], "imu.output",
+                fmt::format("expected increments or rates, got '{}'", o));
   }
   sim::ImuErrorSpec spec;  // all zero: error-free unless a grade or terms are given
   if (n["grade"]) {
@@ -282,13 +237,13 @@ void parse_imu(const Yaml& y, const YAML::Node& n, sim::SimConfig& c) {
     if (g != "none" && !sim::imu_grade_preset(g, spec)) {
       std::string list = "none";
       for (const auto& name : sim::imu_grade_names()) list += ", " + name;
-      y.fail(n["grade"], "imu.grade", fmt::format("unknown grade '{}' (known: {})", g, list));
+      y.fail_at(n["grade"], "imu.grade", fmt::format("unknown grade '{}' (known: {})", g, list));
     }
   }
-  sim::TriadDatasheet g = sim::gyro_to_datasheet(spec.gyro),
-                      a = sim::accel_to_datasheet(spec.accel);
-  if (n["gyro"]) parse_triad(y, n["gyro"], "imu.gyro", true, g);
-  if (n["accel"]) parse_triad(y, n["accel"], "imu.accel", false, a);
+  sim::GyroDatasheet g = sim::gyro_to_datasheet(spec.gyro);
+  sim::AccelDatasheet a = sim::accel_to_datasheet(spec.accel);
+  if (n["gyro"]) parse_gyro(y, n["gyro"], g);
+  if (n["accel"]) parse_accel(y, n["accel"], a);
   c.imu.gyro = sim::gyro_from_datasheet(g);
   c.imu.accel = sim::accel_from_datasheet(a);
 }
@@ -318,8 +273,8 @@ void parse_thermal(const Yaml& y, const YAML::Node& n, sim::ThermalSpec& t) {
   if (n["sensitivity"]) {
     const std::string s = y.text(n["sensitivity"], "thermal.sensitivity");
     if (s != "industrial_mems")
-      y.fail(n["sensitivity"], "thermal.sensitivity",
-             fmt::format("unknown '{}' (known: industrial_mems)", s));
+      y.fail_at(n["sensitivity"], "thermal.sensitivity",
+                fmt::format("unknown '{}' (known: industrial_mems)", s));
     t = sim::industrial_mems_thermal();
   }
   if (n["enabled"]) t.enabled = y.boolean(n["enabled"], "thermal.enabled");
@@ -339,11 +294,11 @@ void parse_thermal(const Yaml& y, const YAML::Node& n, sim::ThermalSpec& t) {
   num("drift_period_min_s", t.drift_period_min_s, true);
   num("drift_period_max_s", t.drift_period_max_s, true);
   if (t.drift_period_max_s < t.drift_period_min_s)
-    y.fail(n, "thermal", "drift_period_max_s must be >= drift_period_min_s");
+    y.fail_at(n, "thermal", "drift_period_max_s must be >= drift_period_min_s");
   if (n["hysteresis_K"]) t.hysteresis_K = y.non_negative(n["hysteresis_K"], "thermal.hysteresis_K");
   num("reference_C", t.reference_C, false);
   auto v3 = [&](const char* k, Eigen::Vector3d& v) {
-    if (n[k]) v = y.vec3(n[k], std::string("thermal.") + k, false);
+    if (n[k]) v = y.vec3(n[k], std::string("thermal.") + k, YamlReader::Sign::kAny);
   };
   v3("gyro_c1_deg_h_per_K", t.gyro_c1_degph);
   v3("gyro_c2_deg_h_per_K2", t.gyro_c2_degph);
@@ -360,19 +315,18 @@ void parse_gnss(const Yaml& y, const YAML::Node& n, sim::GnssSpec& g) {
   if (n["enabled"]) g.enabled = y.boolean(n["enabled"], "gnss.enabled");
   if (n["rate_hz"]) g.rate_hz = y.positive(n["rate_hz"], "gnss.rate_hz");
   if (n["sigma_ned_m"]) {
-    g.sigma_ned_m = y.vec3(n["sigma_ned_m"], "gnss.sigma_ned_m", true);
-    if (!(g.sigma_ned_m.minCoeff() > 0.0))
-      y.fail(n["sigma_ned_m"], "gnss.sigma_ned_m", "must be positive");
+    g.sigma_ned_m = y.vec3(n["sigma_ned_m"], "gnss.sigma_ned_m", YamlReader::Sign::kPositive);
   }
-  if (n["lever_arm_b_m"]) g.lever_arm_b_m = y.vec3(n["lever_arm_b_m"], "gnss.lever_arm_b_m", false);
+  if (n["lever_arm_b_m"])
+    g.lever_arm_b_m = y.vec3(n["lever_arm_b_m"], "gnss.lever_arm_b_m", YamlReader::Sign::kAny);
   if (n["outages"]) {
     const YAML::Node o = n["outages"];
-    if (!o.IsSequence()) y.fail(o, "gnss.outages", "expected a list of {start_s, duration_s}");
+    if (!o.IsSequence()) y.fail_at(o, "gnss.outages", "expected a list of {start_s, duration_s}");
     for (std::size_t i = 0; i < o.size(); ++i) {
       const std::string at = fmt::format("gnss.outages[{}]", i);
       y.keys(o[i], at, {"start_s", "duration_s"});
       if (!o[i]["start_s"] || !o[i]["duration_s"])
-        y.fail(o[i], at, "start_s and duration_s are required");
+        y.fail_at(o[i], at, "start_s and duration_s are required");
       g.outages.push_back({y.non_negative(o[i]["start_s"], at + ".start_s"),
                            y.positive(o[i]["duration_s"], at + ".duration_s")});
     }
@@ -398,7 +352,7 @@ sim::SimConfig parse_sim_config(const std::string& yaml_text, const std::string&
   y.keys(root, "", {"name", "seed", "profile", "repeat", "duration_s", "imu", "thermal", "gnss"});
   sim::SimConfig c;
   if (!root["profile"])
-    y.fail(root, "profile", "is required (a profile file or an inline profile)");
+    y.fail_at(root, "profile", "is required (a profile file or an inline profile)");
   const YAML::Node p = root["profile"];
   if (p.IsScalar()) {
     std::filesystem::path f = y.text(p, "profile");
@@ -406,7 +360,7 @@ sim::SimConfig parse_sim_config(const std::string& yaml_text, const std::string&
     try {
       c.profile = load_motion_profile(f);
     } catch (const InputError& e) {
-      y.fail(p, "profile", e.what());
+      y.fail_at(p, "profile", e.what());
     }
   } else {
     c.profile = parse_profile_node(y, p, "profile");
@@ -414,7 +368,7 @@ sim::SimConfig parse_sim_config(const std::string& yaml_text, const std::string&
   if (root["repeat"]) {
     // The profile's segment list driven this many times (a long drive from a short profile).
     const std::uint64_t n = y.count(root["repeat"], "repeat");
-    if (n < 1 || n > 1000) y.fail(root["repeat"], "repeat", "must be between 1 and 1000");
+    if (n < 1 || n > 1000) y.fail_at(root["repeat"], "repeat", "must be between 1 and 1000");
     const std::vector<sim::Segment> one = c.profile.segments;
     for (std::uint64_t i = 1; i < n; ++i)
       c.profile.segments.insert(c.profile.segments.end(), one.begin(), one.end());

@@ -102,13 +102,20 @@ class YamlReader {
     if (!n.IsScalar()) fail_at(n, key, "expected a string");
     return n.as<std::string>();
   }
+  /// What vec3 accepts of each element.
+  enum class Sign { kAny, kPositive, kNonNegative };
   /// A scalar (all three axes) or a list of three.
-  Eigen::Vector3d vec3(const YAML::Node& n, const std::string& key, bool must_be_positive) const {
+  Eigen::Vector3d vec3(const YAML::Node& n, const std::string& key, Sign sign) const {
+    const auto one = [&](const YAML::Node& e) {
+      return sign == Sign::kPositive      ? positive(e, key)
+             : sign == Sign::kNonNegative ? non_negative(e, key)
+                                          : number(e, key);
+    };
     Eigen::Vector3d v;
     if (n.IsScalar()) {
-      v.setConstant(must_be_positive ? positive(n, key) : number(n, key));
+      v.setConstant(one(n));
     } else if (n.IsSequence() && n.size() == 3) {
-      for (int i = 0; i < 3; ++i) v(i) = must_be_positive ? positive(n[i], key) : number(n[i], key);
+      for (int i = 0; i < 3; ++i) v(i) = one(n[i]);
     } else {
       fail_at(n, key, "expected a number or a list of three numbers");
     }

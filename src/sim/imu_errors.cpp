@@ -18,61 +18,61 @@ constexpr double kMpsPerHPerSqrtH = 1.0 / (3600.0 * 60.0);
 constexpr double kDegPerHPerSqrtH = u::kDegToRad / (3600.0 * 60.0);
 }  // namespace
 
-TriadErrors gyro_from_datasheet(const TriadDatasheet& d) {
+TriadErrors gyro_from_datasheet(const GyroDatasheet& d) {
   TriadErrors e;
-  e.bias_sigma = u::deg_per_h(d.bias);
+  e.bias_sigma = u::deg_per_h(d.bias_deg_h);
   e.scale_factor_sigma = d.scale_factor_ppm * 1e-6;
   e.misalignment_sigma_rad = d.misalignment_mrad * 1e-3;
-  e.white_density = u::deg_per_sqrt_h(d.white);
-  e.gm_sigma = u::deg_per_h(d.gm_sigma);
+  e.white_density = u::deg_per_sqrt_h(d.arw_deg_sqrt_h);
+  e.gm_sigma = u::deg_per_h(d.gm_sigma_deg_h);
   e.gm_tau_s = d.gm_tau_s;
-  e.rate_random_walk_density = d.rate_random_walk * kDegPerHPerSqrtH;
-  e.bias_instability = u::deg_per_h(d.bias_instability);
+  e.rate_random_walk_density = d.rrw_deg_h_sqrt_h * kDegPerHPerSqrtH;
+  e.bias_instability = u::deg_per_h(d.bias_instability_deg_h);
   e.bi_tau_min_s = d.bi_tau_min_s;
   e.bi_tau_max_s = d.bi_tau_max_s;
   return e;
 }
 
-TriadErrors accel_from_datasheet(const TriadDatasheet& d) {
+TriadErrors accel_from_datasheet(const AccelDatasheet& d) {
   TriadErrors e;
-  e.bias_sigma = d.bias * kMg;
+  e.bias_sigma = d.bias_mg * kMg;
   e.scale_factor_sigma = d.scale_factor_ppm * 1e-6;
   e.misalignment_sigma_rad = d.misalignment_mrad * 1e-3;
-  e.white_density = u::mps_per_sqrt_h(d.white);
-  e.gm_sigma = d.gm_sigma * kMg;
+  e.white_density = u::mps_per_sqrt_h(d.vrw_mps_sqrt_h);
+  e.gm_sigma = d.gm_sigma_mg * kMg;
   e.gm_tau_s = d.gm_tau_s;
-  e.rate_random_walk_density = d.rate_random_walk * kMpsPerHPerSqrtH;
-  e.bias_instability = d.bias_instability * kMg;
+  e.rate_random_walk_density = d.rw_mps_h_sqrt_h * kMpsPerHPerSqrtH;
+  e.bias_instability = d.bias_instability_mg * kMg;
   e.bi_tau_min_s = d.bi_tau_min_s;
   e.bi_tau_max_s = d.bi_tau_max_s;
   return e;
 }
 
-TriadDatasheet gyro_to_datasheet(const TriadErrors& e) {
-  TriadDatasheet d;
-  d.bias = e.bias_sigma / u::deg_per_h(1.0);
+GyroDatasheet gyro_to_datasheet(const TriadErrors& e) {
+  GyroDatasheet d;
+  d.bias_deg_h = e.bias_sigma / u::deg_per_h(1.0);
   d.scale_factor_ppm = e.scale_factor_sigma * 1e6;
   d.misalignment_mrad = e.misalignment_sigma_rad * 1e3;
-  d.white = e.white_density / u::deg_per_sqrt_h(1.0);
-  d.gm_sigma = e.gm_sigma / u::deg_per_h(1.0);
+  d.arw_deg_sqrt_h = e.white_density / u::deg_per_sqrt_h(1.0);
+  d.gm_sigma_deg_h = e.gm_sigma / u::deg_per_h(1.0);
   d.gm_tau_s = e.gm_tau_s;
-  d.rate_random_walk = e.rate_random_walk_density / kDegPerHPerSqrtH;
-  d.bias_instability = e.bias_instability / u::deg_per_h(1.0);
+  d.rrw_deg_h_sqrt_h = e.rate_random_walk_density / kDegPerHPerSqrtH;
+  d.bias_instability_deg_h = e.bias_instability / u::deg_per_h(1.0);
   d.bi_tau_min_s = e.bi_tau_min_s;
   d.bi_tau_max_s = e.bi_tau_max_s;
   return d;
 }
 
-TriadDatasheet accel_to_datasheet(const TriadErrors& e) {
-  TriadDatasheet d;
-  d.bias = e.bias_sigma / kMg;
+AccelDatasheet accel_to_datasheet(const TriadErrors& e) {
+  AccelDatasheet d;
+  d.bias_mg = e.bias_sigma / kMg;
   d.scale_factor_ppm = e.scale_factor_sigma * 1e6;
   d.misalignment_mrad = e.misalignment_sigma_rad * 1e3;
-  d.white = e.white_density / u::mps_per_sqrt_h(1.0);
-  d.gm_sigma = e.gm_sigma / kMg;
+  d.vrw_mps_sqrt_h = e.white_density / u::mps_per_sqrt_h(1.0);
+  d.gm_sigma_mg = e.gm_sigma / kMg;
   d.gm_tau_s = e.gm_tau_s;
-  d.rate_random_walk = e.rate_random_walk_density / kMpsPerHPerSqrtH;
-  d.bias_instability = e.bias_instability / kMg;
+  d.rw_mps_h_sqrt_h = e.rate_random_walk_density / kMpsPerHPerSqrtH;
+  d.bias_instability_mg = e.bias_instability / kMg;
   d.bi_tau_min_s = e.bi_tau_min_s;
   d.bi_tau_max_s = e.bi_tau_max_s;
   return d;
@@ -87,7 +87,8 @@ bool imu_grade_preset(const std::string& name, ImuErrorSpec& out) {
   // Representative values, not one product's; docs/simulator.md lists them with the data sheets
   // they are in the range of. Order: bias, SF ppm, misalignment mrad, white, GM sigma, GM tau, RRW,
   // BI, BI band.
-  TriadDatasheet g, a;
+  GyroDatasheet g;
+  AccelDatasheet a;
   if (name == "consumer_mems") {
     g = {360.0, 5000.0, 5.0, 0.6, 30.0, 300.0, 10.0, 20.0, 1.0, 1000.0};
     a = {30.0, 5000.0, 5.0, 0.15, 2.0, 300.0, 0.0, 0.2, 1.0, 1000.0};

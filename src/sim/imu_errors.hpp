@@ -54,25 +54,37 @@ struct ImuErrorSpec {
   TriadErrors accel;
 };
 
-/// The same parameters in the units data sheets use (see docs/simulator.md for the table):
-/// gyro: deg/h, ppm, mrad, deg/sqrt(h), deg/h, s, deg/h/sqrt(h), deg/h;
-/// accelerometer: mg, ppm, mrad, m/s/sqrt(h), mg, s, m/s/h/sqrt(h), mg.
-struct TriadDatasheet {
-  double bias = 0.0;
+/// The same parameters in the units data sheets use (docs/simulator.md has the table); the field
+/// names say the unit. Aggregate order: bias, scale factor, misalignment, white noise, GM sigma, GM
+/// tau, rate random walk, bias instability, bias-instability band.
+struct GyroDatasheet {
+  double bias_deg_h = 0.0;
   double scale_factor_ppm = 0.0;
   double misalignment_mrad = 0.0;
-  double white = 0.0;
-  double gm_sigma = 0.0;
+  double arw_deg_sqrt_h = 0.0;  ///< angle random walk
+  double gm_sigma_deg_h = 0.0;
   double gm_tau_s = 3600.0;
-  double rate_random_walk = 0.0;
-  double bias_instability = 0.0;
+  double rrw_deg_h_sqrt_h = 0.0;  ///< rate random walk
+  double bias_instability_deg_h = 0.0;
   double bi_tau_min_s = 1.0;
   double bi_tau_max_s = 1000.0;
 };
-TriadErrors gyro_from_datasheet(const TriadDatasheet& d);
-TriadErrors accel_from_datasheet(const TriadDatasheet& d);
-TriadDatasheet gyro_to_datasheet(const TriadErrors& e);
-TriadDatasheet accel_to_datasheet(const TriadErrors& e);
+struct AccelDatasheet {
+  double bias_mg = 0.0;
+  double scale_factor_ppm = 0.0;
+  double misalignment_mrad = 0.0;
+  double vrw_mps_sqrt_h = 0.0;  ///< velocity random walk
+  double gm_sigma_mg = 0.0;
+  double gm_tau_s = 3600.0;
+  double rw_mps_h_sqrt_h = 0.0;  ///< acceleration random walk
+  double bias_instability_mg = 0.0;
+  double bi_tau_min_s = 1.0;
+  double bi_tau_max_s = 1000.0;
+};
+TriadErrors gyro_from_datasheet(const GyroDatasheet& d);
+TriadErrors accel_from_datasheet(const AccelDatasheet& d);
+GyroDatasheet gyro_to_datasheet(const TriadErrors& e);
+AccelDatasheet accel_to_datasheet(const TriadErrors& e);
 
 /// Grade presets (values and sources in docs/simulator.md). Returns false for an unknown name.
 bool imu_grade_preset(const std::string& name, ImuErrorSpec& out);

@@ -138,12 +138,13 @@ TEST(RtsSmoother, BeatsFilterAndIsConsistentOnSimulatedDrive) {
   cfg.profile = sim::city_drive();
   cfg.duration_s = 300.0;
   cfg.imu_rate_hz = 20.0;
-  sim::TriadDatasheet gs, as;
-  gs.white = 0.3;
-  gs.gm_sigma = 10.0;
+  sim::GyroDatasheet gs;
+  sim::AccelDatasheet as;
+  gs.arw_deg_sqrt_h = 0.3;
+  gs.gm_sigma_deg_h = 10.0;
   gs.gm_tau_s = 500.0;
-  as.white = 0.05;
-  as.gm_sigma = 0.5;
+  as.vrw_mps_sqrt_h = 0.05;
+  as.gm_sigma_mg = 0.5;
   as.gm_tau_s = 500.0;
   cfg.imu.gyro = sim::gyro_from_datasheet(gs);
   cfg.imu.accel = sim::accel_from_datasheet(as);

@@ -22,12 +22,13 @@ Dataset mounted_drive(const Vector3d& rpy_deg, double tag_offset_s) {
   cfg.duration_s = 300.0;
   cfg.imu_rate_hz = 100.0;
   cfg.imu_kind = ImuSample::Kind::kRate;
-  sim::TriadDatasheet g, a;
-  g.white = 0.3;
-  g.gm_sigma = 20.0;
+  sim::GyroDatasheet g;
+  sim::AccelDatasheet a;
+  g.arw_deg_sqrt_h = 0.3;
+  g.gm_sigma_deg_h = 20.0;
   g.gm_tau_s = 300.0;
-  a.white = 0.1;
-  a.gm_sigma = 2.0;
+  a.vrw_mps_sqrt_h = 0.1;
+  a.gm_sigma_mg = 2.0;
   a.gm_tau_s = 300.0;
   cfg.imu.gyro = sim::gyro_from_datasheet(g);
   cfg.imu.accel = sim::accel_from_datasheet(a);

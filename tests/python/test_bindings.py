@@ -8,8 +8,10 @@ import math
 import os
 import pathlib
 import subprocess
+import sys
 import tempfile
 import threading
+import time
 import unittest
 
 import numpy as np
@@ -141,18 +143,49 @@ class KittiTest(unittest.TestCase):
         self.assertEqual(summary["outages"][0]["horiz_end_m"], r.outages[0]["horiz_end_m"])
 
     def test_gil_released(self):
-        # The run releases the GIL: two threads filter at once and both get the full result.
+        # While one thread is inside run_ekf, a pure-Python thread keeps running. If the run held
+        # the GIL, that thread would wait for it until the run returned, and no tick would fall in
+        # the middle of the run (the switch interval is shortened so that the handover around the
+        # call's start and end stays far from the middle).
+        ticks = []
+        stop = threading.Event()
+
+        def ticker():
+            while not stop.is_set():
+                ticks.append(time.perf_counter())
+                sum(range(50))  # some bytecode between ticks
+
+        old_interval = sys.getswitchinterval()
+        sys.setswitchinterval(1e-4)
+        t = threading.Thread(target=ticker)
+        t.start()
+        try:
+            t0 = time.perf_counter()
+            first = dkf.run_ekf(self.ds, self.cfg, outages=[], study=True)
+            t1 = time.perf_counter()
+        finally:
+            stop.set()
+            t.join()
+            sys.setswitchinterval(old_interval)
+        span = t1 - t0
+        self.assertGreater(span, 0.02, "the run is too short to tell")
+        middle = [x for x in ticks if t0 + 0.25 * span < x < t1 - 0.25 * span]
+        self.assertGreater(len(middle), 10,
+                           f"{len(middle)} ticks of another thread in the middle {span / 2:.3f} s "
+                           "of the run: it holds the GIL")
+        # Two runs at once both get the full result.
         results = [None, None]
 
         def work(i):
             results[i] = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False)
 
         threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
         np.testing.assert_array_equal(results[0].lat_deg, results[1].lat_deg)
+        self.assertEqual(len(first), len(results[0]))
 
 
 class BadInputTest(unittest.TestCase):

@@ -1,2 +1,3 @@
 dkf_add_test(test_sim SOURCES test_kinematic_truth.cpp LIBS dkf_core)
-include(${CMAKE_CURRENT_SOURCE_DIR}/extra.cmake OPTIONAL)
+dkf_add_test(test_simulator SOURCES test_simulator.cpp test_imu_errors.cpp test_consistency.cpp test_allan.cpp LIBS dkf_core)
+dkf_add_test(test_sim_io SOURCES test_sim_io.cpp LIBS dkf_io)

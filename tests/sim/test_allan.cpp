@@ -40,13 +40,14 @@ TEST(Allan, PureWhiteNoiseHasSlopeMinusHalf) {
 
 TEST(Allan, RecoversRandomWalksAndBiasInstabilityFromStaticRecord) {
   const double rate_hz = 10.0, hours = 6.0;
-  sim::TriadDatasheet g, a;
-  g.white = 0.1;              // deg/sqrt(h)
-  g.bias_instability = 10.0;  // deg/h
+  sim::GyroDatasheet g;
+  sim::AccelDatasheet a;
+  g.arw_deg_sqrt_h = 0.1;
+  g.bias_instability_deg_h = 10.0;
   g.bi_tau_min_s = 1.0;
   g.bi_tau_max_s = 2000.0;
-  a.white = 0.02;            // m/s/sqrt(h)
-  a.bias_instability = 0.1;  // mg
+  a.vrw_mps_sqrt_h = 0.02;
+  a.bias_instability_mg = 0.1;
   a.bi_tau_min_s = 1.0;
   a.bi_tau_max_s = 2000.0;
   sim::ImuErrorSpec spec{sim::gyro_from_datasheet(g), sim::accel_from_datasheet(a)};
@@ -65,28 +66,29 @@ TEST(Allan, RecoversRandomWalksAndBiasInstabilityFromStaticRecord) {
         eval::fit_allan(eval::overlapping_allan_deviation(xg, 1.0 / rate_hz), 1.0, 10.0, 2000.0);
     const eval::AllanFit fa =
         eval::fit_allan(eval::overlapping_allan_deviation(xa, 1.0 / rate_hz), 1.0, 10.0, 2000.0);
-    const sim::TriadDatasheet rg =
+    const sim::GyroDatasheet rg =
         sim::gyro_to_datasheet({0, 0, 0, fg.white, 0, 1, 0, fg.bias_instability});
-    const sim::TriadDatasheet ra =
+    const sim::AccelDatasheet ra =
         sim::accel_to_datasheet({0, 0, 0, fa.white, 0, 1, 0, fa.bias_instability});
-    const sim::TriadDatasheet gg =
+    const sim::GyroDatasheet gg =
         sim::gyro_to_datasheet({0, 0, 0, fg.white_slope, 0, 1, 0, fg.bias_instability_min});
-    const sim::TriadDatasheet ga =
+    const sim::AccelDatasheet ga =
         sim::accel_to_datasheet({0, 0, 0, fa.white_slope, 0, 1, 0, fa.bias_instability_min});
     std::printf(
         "axis %d fit: ARW %.4f deg/sqrt(h) (set %.4f), gyro BI %.3f deg/h (set %.3f); VRW %.5f "
         "m/s/sqrt(h) "
         "(set %.5f), accel BI %.4f mg (set %.4f)\n",
-        axis, rg.white, g.white, rg.bias_instability, g.bias_instability, ra.white, a.white,
-        ra.bias_instability, a.bias_instability);
+        axis, rg.arw_deg_sqrt_h, g.arw_deg_sqrt_h, rg.bias_instability_deg_h,
+        g.bias_instability_deg_h, ra.vrw_mps_sqrt_h, a.vrw_mps_sqrt_h, ra.bias_instability_mg,
+        a.bias_instability_mg);
     std::printf(
         "axis %d graphical: ARW %.4f, gyro BI %.3f (min at %.0f s); VRW %.5f, accel BI %.4f (min "
         "at %.0f s)\n",
-        axis, gg.white, gg.bias_instability, fg.bias_instability_tau_s, ga.white,
-        ga.bias_instability, fa.bias_instability_tau_s);
-    EXPECT_NEAR(rg.white / g.white, 1.0, 0.10);
-    EXPECT_NEAR(ra.white / a.white, 1.0, 0.10);
-    EXPECT_NEAR(rg.bias_instability / g.bias_instability, 1.0, 0.10);
-    EXPECT_NEAR(ra.bias_instability / a.bias_instability, 1.0, 0.10);
+        axis, gg.arw_deg_sqrt_h, gg.bias_instability_deg_h, fg.bias_instability_tau_s,
+        ga.vrw_mps_sqrt_h, ga.bias_instability_mg, fa.bias_instability_tau_s);
+    EXPECT_NEAR(rg.arw_deg_sqrt_h / g.arw_deg_sqrt_h, 1.0, 0.10);
+    EXPECT_NEAR(ra.vrw_mps_sqrt_h / a.vrw_mps_sqrt_h, 1.0, 0.10);
+    EXPECT_NEAR(rg.bias_instability_deg_h / g.bias_instability_deg_h, 1.0, 0.10);
+    EXPECT_NEAR(ra.bias_instability_mg / a.bias_instability_mg, 1.0, 0.10);
   }
 }

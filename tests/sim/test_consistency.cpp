@@ -35,12 +35,13 @@ sim::SimConfig config() {
   c.profile = sim::city_drive();
   c.duration_s = 600.0;
   c.imu_rate_hz = 20.0;
-  sim::TriadDatasheet g, a;
-  g.white = 0.3;      // deg/sqrt(h)
-  g.gm_sigma = 10.0;  // deg/h
+  sim::GyroDatasheet g;
+  sim::AccelDatasheet a;
+  g.arw_deg_sqrt_h = 0.3;
+  g.gm_sigma_deg_h = 10.0;
   g.gm_tau_s = 500.0;
-  a.white = 0.05;    // m/s/sqrt(h)
-  a.gm_sigma = 0.5;  // mg
+  a.vrw_mps_sqrt_h = 0.05;
+  a.gm_sigma_mg = 0.5;
   a.gm_tau_s = 500.0;
   c.imu.gyro = sim::gyro_from_datasheet(g);
   c.imu.accel = sim::accel_from_datasheet(a);
@@ -73,6 +74,8 @@ McResult monte_carlo(double filter_noise_scale) {
     const NavState x0 = sim::perturbed_initial_state(truth.truth.front(), opt.ekf.initial, rng);
     const sim::FilterScore s = sim::run_filter_check(sr.data, x0, opt);
     if (r.mean_nees.empty()) r.mean_nees.assign(s.nees.size(), Eigen::Vector3d::Zero());
+    // Every run must score the same epochs; a run that scores fewer would be averaged as zeros.
+    EXPECT_EQ(s.nees.size(), r.mean_nees.size()) << "run " << run;
     for (std::size_t i = 0; i < s.nees.size(); ++i) r.mean_nees[i] += s.nees[i] / kRuns;
   }
   const sim::Band band = sim::averaged_nees_band(3, kRuns, 0.95);
@@ -91,6 +94,10 @@ McResult monte_carlo(double filter_noise_scale) {
   return r;
 }
 
+// 600 s scored every second: fewer epochs than this and a fraction means little (no epochs at all
+// made the fractions NaN, so that "not consistent" held for a filter that never ran).
+constexpr std::size_t kMinEpochs = 500;
+
 bool consistent(const McResult& r) {
   return r.fraction_inside.minCoeff() >= 0.9;
 }
@@ -107,16 +114,22 @@ TEST(Consistency, NeesBandCoversChiSquareQuantiles) {
 
 TEST(Consistency, AveragedNeesInsideBandWhenNoiseMatches) {
   const McResult r = monte_carlo(1.0);
+  ASSERT_GE(r.mean_nees.size(), kMinEpochs);
+  ASSERT_TRUE(r.fraction_inside.allFinite());
   EXPECT_TRUE(consistent(r)) << "fraction of epochs inside the 95 % band: "
                              << r.fraction_inside.transpose();
 }
 
 TEST(Consistency, NegativeControlNoiseTenTimesTooLargeFails) {
   const McResult r = monte_carlo(10.0);
+  ASSERT_GE(r.mean_nees.size(), kMinEpochs);
+  ASSERT_TRUE(r.fraction_inside.allFinite());
   EXPECT_FALSE(consistent(r)) << r.fraction_inside.transpose();
 }
 
 TEST(Consistency, NegativeControlNoiseTenTimesTooSmallFails) {
   const McResult r = monte_carlo(0.1);
+  ASSERT_GE(r.mean_nees.size(), kMinEpochs);
+  ASSERT_TRUE(r.fraction_inside.allFinite());
   EXPECT_FALSE(consistent(r)) << r.fraction_inside.transpose();
 }

@@ -187,11 +187,17 @@ TEST(ImuErrors, FlickerBankHasFlatAllanDeviation) {
 }
 
 TEST(ImuErrors, DatasheetUnitsRoundTripAndPresets) {
-  sim::TriadDatasheet g{50.0, 500.0, 0.5, 0.3, 10.0, 500.0, 1.0, 5.0, 1.0, 1000.0};
-  const sim::TriadDatasheet back = sim::gyro_to_datasheet(sim::gyro_from_datasheet(g));
-  EXPECT_NEAR(back.bias, 50.0, 1e-12);
-  EXPECT_NEAR(back.white, 0.3, 1e-12);
-  EXPECT_NEAR(back.rate_random_walk, 1.0, 1e-12);
+  sim::GyroDatasheet g{50.0, 500.0, 0.5, 0.3, 10.0, 500.0, 1.0, 5.0, 1.0, 1000.0};
+  const sim::GyroDatasheet back = sim::gyro_to_datasheet(sim::gyro_from_datasheet(g));
+  EXPECT_NEAR(back.bias_deg_h, 50.0, 1e-12);
+  EXPECT_NEAR(back.arw_deg_sqrt_h, 0.3, 1e-12);
+  EXPECT_NEAR(back.rrw_deg_h_sqrt_h, 1.0, 1e-12);
+  const sim::AccelDatasheet a{2.0, 0.0, 0.0, 0.05, 0.5, 100.0, 0.01, 0.1, 1.0, 1000.0};
+  const sim::AccelDatasheet aback = sim::accel_to_datasheet(sim::accel_from_datasheet(a));
+  EXPECT_NEAR(aback.bias_mg, 2.0, 1e-12);
+  EXPECT_NEAR(aback.vrw_mps_sqrt_h, 0.05, 1e-12);
+  EXPECT_NEAR(aback.rw_mps_h_sqrt_h, 0.01, 1e-12);
+  EXPECT_NEAR(aback.bias_instability_mg, 0.1, 1e-12);
   EXPECT_NEAR(sim::gyro_from_datasheet(g).white_density, 0.3 * M_PI / 180.0 / 60.0, 1e-18);
   EXPECT_NEAR(sim::accel_from_datasheet({1.0}).bias_sigma, 9.80665e-3, 1e-15);
   for (const std::string& name : sim::imu_grade_names()) {

@@ -118,7 +118,7 @@ TEST(SimIo, ConfigOverridesPresetTermsInDatasheetUnits) {
   EXPECT_EQ(c.seed, 9u);
   EXPECT_EQ(c.imu_rate_hz, 50.0);
   EXPECT_EQ(c.profile.segments.size(), 2 * sim::city_drive().segments.size());
-  EXPECT_NEAR(sim::gyro_to_datasheet(c.imu.gyro).white, 0.5, 1e-12);
+  EXPECT_NEAR(sim::gyro_to_datasheet(c.imu.gyro).arw_deg_sqrt_h, 0.5, 1e-12);
   EXPECT_EQ(c.imu.gyro.bias_sigma, tactical.gyro.bias_sigma);
   EXPECT_EQ(c.imu.accel.white_density, tactical.accel.white_density);
 }

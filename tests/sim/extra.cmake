@@ -1,2 +1,0 @@
-dkf_add_test(test_simulator SOURCES test_simulator.cpp test_imu_errors.cpp test_consistency.cpp test_allan.cpp LIBS dkf_core)
-dkf_add_test(test_sim_io SOURCES test_sim_io.cpp LIBS dkf_io)
