@@ -273,7 +273,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       u.speed_sigma_scale = r.positive(m["speed_sigma_scale"], "motion.speed_sigma_scale");
     if (m["speed_gate_chi2"])
       u.speed_gate_chi2 = r.non_negative(m["speed_gate_chi2"], "motion.speed_gate_chi2");
-    if (m["lever_arm_m"]) u.lever_b_m = r.vec3(m["lever_arm_m"], "motion.lever_arm_m", false);
+    if (m["lever_arm_m"]) u.lever_b_m = r.vec3(m["lever_arm_m"], "motion.lever_arm_m", YamlReader::Sign::kAny);
     u.max_gap_s = c.run.max_imu_gap_s;
     c.motion = mc;
   }
