@@ -59,6 +59,14 @@ run_fold() {
     local t; t=$(t_rel_of "$dir/val_nhc_$s/summary.json")
     if [[ -z $best_t ]] || less "$t" "$best_t"; then best=$s best_t=$t; fi
   done
+  # The same constraint in the vehicle frame the model was trained in (its sigma chosen likewise).
+  local bestv="" bestv_t=""
+  for s in "${nhc_grid[@]}"; do
+    "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "$val")" --imu-only --nhc "$s" --nhc-frame "$dir/motion.dkfm" \
+      -o "$dir/val_nhcv_$s" >/dev/null
+    local t; t=$(t_rel_of "$dir/val_nhcv_$s/summary.json")
+    if [[ -z $bestv_t ]] || less "$t" "$bestv_t"; then bestv=$s bestv_t=$t; fi
+  done
   # The learned variant for the study: with or without the learned speed, and its sigma scale.
   local choice="" choice_t="" scale=1 use_chosen=""
   for cand in "nhc,stops 1" "nhc,speed,stops 1" "nhc,speed,stops 3"; do
@@ -68,10 +76,12 @@ run_fold() {
     local t; t=$(t_rel_of "$dir/val_learned/summary.json")
     if [[ -z $choice_t ]] || less "$t" "$choice_t"; then choice_t=$t use_chosen=$u scale=$k; fi
   done
-  echo "{\"test\": \"$test\", \"val\": \"$val\", \"rate_hz\": $rate, \"nhc_sigma_mps\": $best, \"val_t_rel_pct\": $best_t, \"net\": \"${nets[$best_net]}\", \"learned_use\": \"$use_chosen\", \"speed_sigma_scale\": $scale, \"val_learned_t_rel_pct\": $choice_t, \"train_wall_s\": $train_s}" >"$dir/fold.json"
+  echo "{\"test\": \"$test\", \"val\": \"$val\", \"rate_hz\": $rate, \"nhc_sigma_mps\": $best, \"nhc_vframe_sigma_mps\": $bestv, \"val_t_rel_pct\": $best_t, \"net\": \"${nets[$best_net]}\", \"learned_use\": \"$use_chosen\", \"speed_sigma_scale\": $scale, \"val_learned_t_rel_pct\": $choice_t, \"train_wall_s\": $train_s}" >"$dir/fold.json"
   local data; data=$(path_of "$rate" "$test")
   # IMU only (dead reckoning from the reference's first state).
   "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc "$best" -o "$dir/imu_fixed_nhc" >/dev/null
+  "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc "$bestv" --nhc-frame "$dir/motion.dkfm" \
+    -o "$dir/imu_fixed_nhc_vframe" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc 0 -o "$dir/imu_free" >/dev/null
   for use in nhc speed nhc,speed nhc,speed,stops; do
     "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/motion.dkfm" --motion-use "$use" \
@@ -80,6 +90,8 @@ run_fold() {
   # The outage study with GNSS.
   "$dkf" ekf -c "$cfg" -d "$data" --nhc 0 -o "$dir/study_ekf" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --nhc "$best" -o "$dir/study_fixed_nhc" >/dev/null
+  "$dkf" ekf -c "$cfg" -d "$data" --nhc "$bestv" --nhc-frame "$dir/motion.dkfm" \
+    -o "$dir/study_fixed_nhc_vframe" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/motion.dkfm" --motion-use "$use_chosen" \
     --motion-speed-scale "$scale" -o "$dir/imu_learned_chosen" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/motion.dkfm" --motion-use "$use_chosen" \

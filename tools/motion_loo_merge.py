@@ -14,9 +14,9 @@ import statistics
 import sys
 from pathlib import Path
 
-IMU_RUNS = ["imu_free", "imu_fixed_nhc", "imu_learned_chosen", "imu_learned_nhc", "imu_learned_speed",
+IMU_RUNS = ["imu_free", "imu_fixed_nhc", "imu_fixed_nhc_vframe", "imu_learned_chosen", "imu_learned_nhc", "imu_learned_speed",
             "imu_learned_nhc_speed", "imu_learned_nhc_speed_stops"]
-STUDY_RUNS = ["study_ekf", "study_fixed_nhc", "study_learned"]
+STUDY_RUNS = ["study_ekf", "study_fixed_nhc", "study_fixed_nhc_vframe", "study_learned"]
 
 
 def load(p):
@@ -62,8 +62,8 @@ def main(out):
     lines = ["# Leave-one-drive-out: learned motion measurements against the fixed NHC", ""]
     for rate, rows in merged.items():
         lines += [f"## {rate}: IMU-only dead reckoning, t_rel % (r_rel deg/100 m)", "",
-                  "| test drive | path m | free INS | fixed NHC [sigma] | learned, chosen on val [use] | learned nhc | learned speed | nhc+speed | nhc+speed+stops | training s |",
-                  "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+                  "| test drive | path m | free INS | fixed NHC [sigma] | fixed NHC, vehicle frame [sigma] | learned, chosen on val [use] | learned nhc | learned speed | nhc+speed | nhc+speed+stops | training s |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         means = {r: [] for r in IMU_RUNS}
         for row in rows:
             cells = []
@@ -73,14 +73,16 @@ def main(out):
                 if t is not None and not math.isnan(t):
                     means[r].append(t)
             cells[1] = f"{cells[1]} [{row['nhc_sigma_mps']}]"
-            cells[2] = f"{cells[2]} [{row.get('learned_use')} x{row.get('speed_sigma_scale')}]"
+            cells[2] = f"{cells[2]} [{row.get('nhc_vframe_sigma_mps')}]"
+            cells[3] = f"{cells[3]} [{row.get('learned_use')} x{row.get('speed_sigma_scale')}]"
             lines.append(f"| {row['drive']} | {fmt(row['imu_fixed_nhc']['path_m'], 0)} | " + " | ".join(cells) +
                          f" | {fmt(row['train']['seconds'], 1)} |")
         lines.append("| **mean** | | " + " | ".join(fmt(statistics.mean(v)) if v else "–" for v in means.values()) + " | |")
         lines += ["", f"## {rate}: outage study with GNSS, median horizontal error at the outage end, m", "",
-                  "| test drive | EKF 10/20/30/60 s | fixed NHC | learned | learned / fixed at 30 s | at 60 s |",
-                  "|---|---|---|---|---:|---:|"]
+                  "| test drive | EKF 10/20/30/60 s | fixed NHC | fixed NHC, vehicle frame | learned | learned / fixed at 30 s | at 60 s | learned / fixed (vehicle frame) at 30 s | at 60 s |",
+                  "|---|---|---|---|---|---:|---:|---:|---:|"]
         ratios = {"30": [], "60": []}
+        ratios_v = {"30": [], "60": []}
         for row in rows:
             def series(r):
                 return "/".join(fmt(row[r].get(L, {}).get("median")) for L in ("10", "20", "30", "60"))
@@ -92,10 +94,17 @@ def main(out):
                 if q is not None:
                     ratios[L].append(q)
                 rat.append(fmt(q))
+            for L in ("30", "60"):
+                a = row["study_learned"].get(L, {}).get("median")
+                b = row.get("study_fixed_nhc_vframe", {}).get(L, {}).get("median")
+                q = a / b if a is not None and b else None
+                if q is not None:
+                    ratios_v[L].append(q)
+                rat.append(fmt(q))
             lines.append(f"| {row['drive']} | {series('study_ekf')} | {series('study_fixed_nhc')} | "
-                         f"{series('study_learned')} | {rat[0]} | {rat[1]} |")
-        lines.append("| **median ratio** | | | | " + " | ".join(
-            fmt(statistics.median(ratios[L])) if ratios[L] else "–" for L in ("30", "60")) + " |")
+                         f"{series('study_fixed_nhc_vframe')} | {series('study_learned')} | " + " | ".join(rat) + " |")
+        lines.append("| **median ratio** | | | | | " + " | ".join(
+            fmt(statistics.median(r[L])) if r[L] else "–" for r in (ratios, ratios_v) for L in ("30", "60")) + " |")
         lines.append("")
     if sweep:
         lines.append(f"Sweep wall time {sweep.get('wall_s')} s with {sweep.get('jobs')} parallel jobs.")

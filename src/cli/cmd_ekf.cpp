@@ -21,7 +21,7 @@ struct EkfArgs {
   double gnss_rate_hz = -1.0;
   double gate = -1.0;
   double nhc = -1.0;
-  std::string motion_model, motion_use;
+  std::string motion_model, motion_use, nhc_frame;
   double motion_speed_scale = -1.0, motion_nhc_scale = -1.0;
   bool imu_only = false;
 };
@@ -96,6 +96,17 @@ void run(const EkfArgs& a) {
     };
     fmt::print("dkf ekf: learned motion measurements from {}\n", cfg.motion->model.string());
   }
+  if (!a.nhc_frame.empty()) {
+    // The classical constraint with a fixed sigma, but in the vehicle frame a motion model was
+    // trained in: the baseline that separates the learned sigmas from the estimated mounting.
+    if (cfg.motion) throw dkf::InputError("--nhc-frame and a motion model exclude each other");
+    if (!(cfg.run.nhc_sigma_mps > 0.0))
+      throw dkf::InputError("--nhc-frame needs the fixed constraint on (--nhc SIGMA > 0)");
+    dkf::filter::VehicleFrame vf;
+    vf.C_bv = dkf::io::read_motion_model(a.nhc_frame).C_bv;
+    const double s = cfg.run.nhc_sigma_mps;
+    make_motion = [vf, s]() { return std::make_unique<dkf::filter::FixedNhc>(s, s, vf); };
+  }
   if (cfg.run.imu_only) fmt::print("dkf ekf: IMU only (no GNSS fix is used)\n");
   const dkf::eval::JobResult res =
       dkf::eval::run_ekf_job(ds, cfg.run, plan, {}, make_motion);
@@ -110,7 +121,10 @@ void run(const EkfArgs& a) {
   desc.motion_csv = cfg.motion || cfg.run.nhc_sigma_mps > 0.0;
   desc.motion_source = cfg.motion ? "learned " + cfg.motion->model.string()
                        : cfg.run.nhc_sigma_mps > 0.0
-                           ? fmt::format("fixed NHC sigma {} m/s", cfg.run.nhc_sigma_mps)
+                           ? fmt::format("fixed NHC sigma {} m/s{}", cfg.run.nhc_sigma_mps,
+                                         a.nhc_frame.empty()
+                                             ? ""
+                                             : " in the vehicle frame of " + a.nhc_frame)
                            : "none";
   if (cfg.run.imu_only) desc.filter_name = "EKF, IMU only";
   dkf::io::write_results(cfg.output_dir, res, desc);
@@ -162,6 +176,10 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_option("--motion-nhc-scale", args->motion_nhc_scale,
                   "multiplies the learned lateral/vertical sigmas; overrides motion.nhc_sigma_scale")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--nhc-frame", args->nhc_frame,
+                  "apply the fixed constraint (--nhc) in the vehicle frame stored in this motion "
+                  "model file (the IMU-to-vehicle rotation estimated from its training drives)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--imu-only", args->imu_only,
                 "dead reckoning: use no GNSS fix (the filter starts from the reference)");
   cmd->callback([args]() { run(*args); });
