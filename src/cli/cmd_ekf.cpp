@@ -108,8 +108,7 @@ void run(const EkfArgs& a) {
     make_motion = [vf, s]() { return std::make_unique<dkf::filter::FixedNhc>(s, s, vf); };
   }
   if (cfg.run.imu_only) fmt::print("dkf ekf: IMU only (no GNSS fix is used)\n");
-  const dkf::eval::JobResult res =
-      dkf::eval::run_ekf_job(ds, cfg.run, plan, {}, make_motion);
+  const dkf::eval::JobResult res = dkf::eval::run_ekf_job(ds, cfg.run, plan, {}, make_motion);
   dkf::io::RunDescription desc;
   desc.dataset = ds.name;
   desc.kfgins = cfg.output_kfgins;
@@ -119,13 +118,12 @@ void run(const EkfArgs& a) {
   desc.command_line = dkf::cli::command_line();
   desc.outage_windows = cfg.run.outages.windows(res.records.empty() ? 0.0 : res.records.back().t_s);
   desc.motion_csv = cfg.motion || cfg.run.nhc_sigma_mps > 0.0;
-  desc.motion_source = cfg.motion ? "learned " + cfg.motion->model.string()
-                       : cfg.run.nhc_sigma_mps > 0.0
-                           ? fmt::format("fixed NHC sigma {} m/s{}", cfg.run.nhc_sigma_mps,
-                                         a.nhc_frame.empty()
-                                             ? ""
-                                             : " in the vehicle frame of " + a.nhc_frame)
-                           : "none";
+  desc.motion_source =
+      cfg.motion ? "learned " + cfg.motion->model.string()
+      : cfg.run.nhc_sigma_mps > 0.0
+          ? fmt::format("fixed NHC sigma {} m/s{}", cfg.run.nhc_sigma_mps,
+                        a.nhc_frame.empty() ? "" : " in the vehicle frame of " + a.nhc_frame)
+          : "none";
   if (cfg.run.imu_only) desc.filter_name = "EKF, IMU only";
   dkf::io::write_results(cfg.output_dir, res, desc);
   fmt::print("\n{}\n", dkf::io::summary_text(res, desc));
@@ -173,8 +171,9 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_option("--motion-speed-scale", args->motion_speed_scale,
                   "multiplies the learned speed sigma; overrides motion.speed_sigma_scale")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--motion-nhc-scale", args->motion_nhc_scale,
-                  "multiplies the learned lateral/vertical sigmas; overrides motion.nhc_sigma_scale")
+  cmd->add_option(
+         "--motion-nhc-scale", args->motion_nhc_scale,
+         "multiplies the learned lateral/vertical sigmas; overrides motion.nhc_sigma_scale")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--nhc-frame", args->nhc_frame,
                   "apply the fixed constraint (--nhc) in the vehicle frame stored in this motion "

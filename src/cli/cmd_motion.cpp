@@ -38,8 +38,8 @@ std::vector<dkf::learn::ConvLayerSpec> parse_layers(const std::string& text) {
     if (std::sscanf(item.c_str(), "%d%c%d%c%d%n", &l.channels, &c1, &l.kernel, &c2, &l.dilation,
                     &used) != 5 ||
         c1 != ':' || c2 != ':' || used != static_cast<int>(item.size()))
-      throw dkf::InputError(fmt::format(
-          "--layers: '{}' is not channels:kernel:dilation (e.g. 32:5:1,32:5:3)", item));
+      throw dkf::InputError(
+          fmt::format("--layers: '{}' is not channels:kernel:dilation (e.g. 32:5:1,32:5:3)", item));
     out.push_back(l);
     p = q + 1;
   }
@@ -84,9 +84,10 @@ void run(const Args& a) {
   dkf::filter::VehicleFrame vf;
   if (a.estimate_frame) vf.C_bv = dkf::motion::estimate_C_bv(sets);
   const Eigen::Vector3d rpy = dkf::euler_from_dcm(vf.C_bv.transpose()) * 180.0 / M_PI;
-  fmt::print("dkf motion train: vehicle frame from the training drives: IMU roll {:.3f}, pitch "
-             "{:.3f}, yaw {:.3f} deg in the vehicle\n",
-             rpy.x(), rpy.y(), rpy.z());
+  fmt::print(
+      "dkf motion train: vehicle frame from the training drives: IMU roll {:.3f}, pitch "
+      "{:.3f}, yaw {:.3f} deg in the vehicle\n",
+      rpy.x(), rpy.y(), rpy.z());
 
   dkf::motion::MotionDataOptions mdo;
   mdo.max_gap_s = cfg.run.max_imu_gap_s;
@@ -118,10 +119,11 @@ void run(const Args& a) {
         e + 1, rep.train_loss[e], rep.val_loss[e], rep.val_parts[e][0], rep.val_parts[e][1],
         rep.val_parts[e][2], rep.val_parts[e][3],
         static_cast<int>(e) == rep.best_epoch ? "  (kept)" : "");
-  fmt::print("dkf motion train: {} parameters, receptive field {} records, {} training and {} "
-             "validation records, {:.1f} s; model written to {}\n",
-             rep.parameters, m.net.receptive_field(), rep.train_records, rep.val_records,
-             rep.seconds, a.model);
+  fmt::print(
+      "dkf motion train: {} parameters, receptive field {} records, {} training and {} "
+      "validation records, {:.1f} s; model written to {}\n",
+      rep.parameters, m.net.receptive_field(), rep.train_records, rep.val_records, rep.seconds,
+      a.model);
   if (!a.report.empty()) {
     nlohmann::json j = {{"train", a.train},
                         {"val", a.val},

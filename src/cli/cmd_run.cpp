@@ -8,12 +8,13 @@
 #include "eval/ekf_job.hpp"
 #include "io/config.hpp"
 #include "io/model_file.hpp"
+#include "io/motion_model_file.hpp"
 #include "io/results_writer.hpp"
 
 namespace {
 
 struct Args {
-  std::string config, data, format, model, out, outages;
+  std::string config, data, format, model, out, outages, motion_model;
   bool no_study = false;
 };
 
@@ -34,8 +35,26 @@ void run(const Args& a) {
              dkf::learn::to_string(model->spec().cell), T,
              model->metadata.count("training_data") ? model->metadata.at("training_data") : "?");
   const dkf::eval::StudyPlan plan = dkf::io::study_plan(cfg.study);
+  if (!a.motion_model.empty()) {
+    if (!cfg.motion) {
+      cfg.motion = dkf::io::MotionConfig{};
+      cfg.motion->use.max_gap_s = cfg.run.max_imu_gap_s;
+    }
+    cfg.motion->model = a.motion_model;
+  }
+  // The learned motion measurements beside the modelling step (motion: section or option).
+  std::function<std::unique_ptr<dkf::filter::MotionSource>()> make_motion;
+  std::optional<dkf::motion::MotionModel> motion;
+  if (cfg.motion) {
+    motion = dkf::io::read_motion_model(cfg.motion->model);
+    motion->check_rate(dkf::eval::imu_rate_hz(ds), cfg.motion->model.string(), ds.name);
+    make_motion = [&motion, &cfg]() {
+      return std::make_unique<dkf::motion::LearnedMotion>(*motion, cfg.motion->use);
+    };
+  }
   const auto res = dkf::eval::run_ekf_job(
-      ds, cfg.run, plan, [&]() { return std::make_unique<dkf::deep::LearnedStep>(model, f, T); });
+      ds, cfg.run, plan, [&]() { return std::make_unique<dkf::deep::LearnedStep>(model, f, T); },
+      make_motion);
   dkf::io::RunDescription desc;
   desc.dataset = ds.name;
   desc.kfgins = cfg.output_kfgins;
@@ -45,6 +64,11 @@ void run(const Args& a) {
   desc.command_line = dkf::cli::command_line();
   desc.outage_windows = cfg.run.outages.windows(res.records.empty() ? 0.0 : res.records.back().t_s);
   desc.filter_name = "deep EKF";
+  desc.motion_csv = cfg.motion || cfg.run.nhc_sigma_mps > 0.0;
+  if (cfg.motion)
+    desc.motion_source = "learned " + cfg.motion->model.string();
+  else if (cfg.run.nhc_sigma_mps > 0.0)
+    desc.motion_source = fmt::format("fixed NHC sigma {} m/s", cfg.run.nhc_sigma_mps);
   dkf::io::write_results(cfg.output_dir, res, desc);
   fmt::print("\n{}\nResults in {}/\n", dkf::io::summary_text(res, desc), cfg.output_dir.string());
 }
@@ -66,6 +90,9 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_option("--format", a->format, "kitti_oxts | kitti_csv | dkf_csv");
   cmd->add_option("-o,--out", a->out, "results folder, overrides output.dir");
   cmd->add_option("--outages", a->outages, "GNSS outages start_s:length_s[,...]");
+  cmd->add_option("--motion-model", a->motion_model,
+                  "learned motion measurements beside the modelling step (dkf motion train)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--no-study", a->no_study, "skip the outage study");
   cmd->callback([a]() { run(*a); });
 });

@@ -62,7 +62,8 @@ void run(const Args& a) {
     if (rec->kind == K::kInit) {
       if (filter) dkf::io::fail({"stdin", n}, "a second init record (the filter is running)");
       filter.emplace(rec->init, cfg.run);
-      if (model) filter->set_motion_source(std::make_unique<dkf::motion::LearnedMotion>(*model, use));
+      if (model)
+        filter->set_motion_source(std::make_unique<dkf::motion::LearnedMotion>(*model, use));
       continue;
     }
     if (!filter)

@@ -53,8 +53,8 @@ std::vector<ImuSample> prepare_imu(const Dataset& ds, const filter::RunOptions& 
 filter::FilterRunner make_runner(const Dataset& ds, const filter::RunOptions& opt,
                                  filter::TimeReport& report) {
   auto imu = std::make_shared<const std::vector<ImuSample>>(prepare_imu(ds, opt, report));
-  auto gnss = std::make_shared<const std::vector<GnssFix>>(
-      opt.imu_only ? std::vector<GnssFix>{} : ds.gnss);
+  auto gnss =
+      std::make_shared<const std::vector<GnssFix>>(opt.imu_only ? std::vector<GnssFix>{} : ds.gnss);
   filter::RunOptions o = opt;
   o.ekf.initial_bias = ds.initial_bias;
   if (report.median_dt_s > 0.0) o.gap_substep_s = report.median_dt_s;

@@ -137,13 +137,16 @@ UpdateResult Ekf::update_zero_rate(double sigma_radps) {
   return r;
 }
 
-template UpdateResult Ekf::update_vehicle_velocity<1>(const VehicleFrame&, const std::array<int, 1>&,
+template UpdateResult Ekf::update_vehicle_velocity<1>(const VehicleFrame&,
+                                                      const std::array<int, 1>&,
                                                       const Eigen::Matrix<double, 1, 1>&,
                                                       const Eigen::Matrix<double, 1, 1>&, double);
-template UpdateResult Ekf::update_vehicle_velocity<2>(const VehicleFrame&, const std::array<int, 2>&,
+template UpdateResult Ekf::update_vehicle_velocity<2>(const VehicleFrame&,
+                                                      const std::array<int, 2>&,
                                                       const Eigen::Matrix<double, 2, 1>&,
                                                       const Eigen::Matrix<double, 2, 1>&, double);
-template UpdateResult Ekf::update_vehicle_velocity<3>(const VehicleFrame&, const std::array<int, 3>&,
+template UpdateResult Ekf::update_vehicle_velocity<3>(const VehicleFrame&,
+                                                      const std::array<int, 3>&,
                                                       const Eigen::Matrix<double, 3, 1>&,
                                                       const Eigen::Matrix<double, 3, 1>&, double);
 

@@ -42,7 +42,7 @@ struct UpdateResult {
   /// Predicted minus measured: m (position updates) or m/s (velocity and motion updates), rad/s
   /// (zero rate); only the first M components are set by an M-row update.
   Eigen::Vector3d innovation = Eigen::Vector3d::Zero();
-  double nis = 0.0;                                        ///< normalised innovation squared
+  double nis = 0.0;  ///< normalised innovation squared
 };
 
 class Ekf {

@@ -47,8 +47,7 @@ void Filter::bridge_gap(const ImuSample& prev, const ImuSample& s, double dt) {
   stats_.gaps.push_back({prev.t_s, dt});
   if (s.kind == ImuSample::Kind::kRate && prev.kind == ImuSample::Kind::kRate) {
     // A vehicle keeps turning and accelerating through a dropout: interpolate the rates across it.
-    const int n =
-        std::max(1, static_cast<int>(std::ceil(dt / std::max(opt_.gap_substep_s, 1e-4))));
+    const int n = std::max(1, static_cast<int>(std::ceil(dt / std::max(opt_.gap_substep_s, 1e-4))));
     for (int i = 1; i <= n; ++i) {
       const double w = static_cast<double>(i) / n;
       ImuSample mid = s;
@@ -107,7 +106,9 @@ void Filter::end_node(bool gnss) {
 
 namespace {
 
-bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
+bool finite_positive(double x) {
+  return std::isfinite(x) && x > 0.0;
+}
 
 /// A measurement the filter can use: every value present is finite and every sigma positive.
 bool usable(const MotionMeasurement& m) {

@@ -1,7 +1,7 @@
 #pragma once
-// The streaming filter: IMU records and GNSS fixes are pushed in as they arrive, and each IMU record
-// closes one epoch whose result is returned (and handed to the sink, when one is set). A fix is
-// applied at the first IMU epoch at or after its time, within a tolerance; older ones are stale.
+// The streaming filter: IMU records and GNSS fixes are pushed in as they arrive, and each IMU
+// record closes one epoch whose result is returned (and handed to the sink, when one is set). A fix
+// is applied at the first IMU epoch at or after its time, within a tolerance; older ones are stale.
 // Data gaps are bridged, vehicle-motion pseudo-measurements (motion_source.hpp) and the deep
 // filter's modelling step (modelling_step.hpp) plug in, and numerical health is checked.
 //

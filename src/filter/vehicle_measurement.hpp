@@ -1,6 +1,6 @@
 #pragma once
-// The velocity of a point of the vehicle, resolved in the vehicle frame, as the INS predicts it, and
-// its Jacobian with respect to the 15-state error (filter/error_state.hpp):
+// The velocity of a point of the vehicle, resolved in the vehicle frame, as the INS predicts it,
+// and its Jacobian with respect to the 15-state error (filter/error_state.hpp):
 //   v_v = C_bv (C_nb v_n + omega_nb_b x l_b)
 // (Shin 2001, section 4.3, with the lever arm; omega_nb is taken as the bias-corrected gyro rate:
 // the earth and transport rates are below 1e-4 rad/s on a car, 1e-4 m/s with a 1 m lever arm).

@@ -39,7 +39,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   if (root.IsNull()) return c;
   const YamlReader r(source_name);
   r.require_map(root, "(top level)");
-  r.check_keys(root, "", {"data", "imu", "filter", "outages", "study", "output", "deep", "align", "motion"});
+  r.check_keys(root, "",
+               {"data", "imu", "filter", "outages", "study", "output", "deep", "align", "motion"});
 
   if (const auto d = root["data"]) {
     r.require_map(d, "data");
@@ -239,10 +240,10 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   c.data.align.lever_arm_b_m = c.run.ekf.lever_arm_b_m;
   if (const auto m = root["motion"]) {
     r.require_map(m, "motion");
-    r.check_keys(m, "motion.",
-                 {"model", "use", "interval_s", "stationary_threshold", "sigma_zupt_mps",
-                  "sigma_zaru_dps", "nhc_sigma_scale", "speed_sigma_scale", "speed_gate_chi2",
-                  "lever_arm_m"});
+    r.check_keys(
+        m, "motion.",
+        {"model", "use", "interval_s", "stationary_threshold", "sigma_zupt_mps", "sigma_zaru_dps",
+         "nhc_sigma_scale", "speed_sigma_scale", "speed_gate_chi2", "lever_arm_m"});
     MotionConfig mc;
     if (!m["model"]) r.fail_at(m, "motion", "needs motion.model (a file from 'dkf motion train')");
     mc.model = r.text(m["model"], "motion.model");
@@ -258,22 +259,24 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     }
     if (m["interval_s"]) c.run.motion_interval_s = r.positive(m["interval_s"], "motion.interval_s");
     if (m["stationary_threshold"]) {
-      u.stationary_threshold =
-          r.positive(m["stationary_threshold"], "motion.stationary_threshold");
+      u.stationary_threshold = r.positive(m["stationary_threshold"], "motion.stationary_threshold");
       if (u.stationary_threshold >= 1.0)
         r.fail_at(m["stationary_threshold"], "motion.stationary_threshold",
                   "is a probability: give a value in (0, 1)");
     }
-    if (m["sigma_zupt_mps"]) u.sigma_zupt_mps = r.positive(m["sigma_zupt_mps"], "motion.sigma_zupt_mps");
+    if (m["sigma_zupt_mps"])
+      u.sigma_zupt_mps = r.positive(m["sigma_zupt_mps"], "motion.sigma_zupt_mps");
     if (m["sigma_zaru_dps"])
-      u.sigma_zaru_radps = r.positive(m["sigma_zaru_dps"], "motion.sigma_zaru_dps") * units::kDegToRad;
+      u.sigma_zaru_radps =
+          r.positive(m["sigma_zaru_dps"], "motion.sigma_zaru_dps") * units::kDegToRad;
     if (m["nhc_sigma_scale"])
       u.nhc_sigma_scale = r.positive(m["nhc_sigma_scale"], "motion.nhc_sigma_scale");
     if (m["speed_sigma_scale"])
       u.speed_sigma_scale = r.positive(m["speed_sigma_scale"], "motion.speed_sigma_scale");
     if (m["speed_gate_chi2"])
       u.speed_gate_chi2 = r.non_negative(m["speed_gate_chi2"], "motion.speed_gate_chi2");
-    if (m["lever_arm_m"]) u.lever_b_m = r.vec3(m["lever_arm_m"], "motion.lever_arm_m", YamlReader::Sign::kAny);
+    if (m["lever_arm_m"])
+      u.lever_b_m = r.vec3(m["lever_arm_m"], "motion.lever_arm_m", YamlReader::Sign::kAny);
     u.max_gap_s = c.run.max_imu_gap_s;
     c.motion = mc;
   }

@@ -100,12 +100,9 @@ nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
                     {"segments", l.segments},
                     {"t_rel_pct", l.t_rel_pct},
                     {"r_rel_deg_per_100m", l.r_rel_deg_per_100m}});
-    j["odometry"] = {{"t_rel_pct", o.t_rel_pct},
-                     {"r_rel_deg_per_100m", o.r_rel_deg_per_100m},
-                     {"segments", o.segments},
-                     {"path_length_m", o.path_length_m},
-                     {"frames", o.frames},
-                     {"per_length", pl}};
+    j["odometry"] = {{"t_rel_pct", o.t_rel_pct}, {"r_rel_deg_per_100m", o.r_rel_deg_per_100m},
+                     {"segments", o.segments},   {"path_length_m", o.path_length_m},
+                     {"frames", o.frames},       {"per_length", pl}};
   }
   return j;
 }

@@ -17,8 +17,8 @@ std::optional<StreamRecord> parse_stream_line(std::string_view line, const Locat
   StreamRecord r;
   auto need = [&](std::size_t n, const char* layout) {
     if (v.size() != n)
-      fail(loc, fmt::format("a {} record has {} numbers ({}), this one {}", f[0], n, layout,
-                            v.size()));
+      fail(loc,
+           fmt::format("a {} record has {} numbers ({}), this one {}", f[0], n, layout, v.size()));
   };
   using units::kDegToRad;
   if (f[0] == "imu") {

@@ -28,7 +28,8 @@ std::size_t MotionData::records() const {
 
 std::size_t MotionData::valid_records() const {
   std::size_t n = 0;
-  for (const auto& s : segments) n += static_cast<std::size_t>(std::count(s.valid.begin(), s.valid.end(), 1));
+  for (const auto& s : segments)
+    n += static_cast<std::size_t>(std::count(s.valid.begin(), s.valid.end(), 1));
   return n;
 }
 
@@ -53,7 +54,8 @@ MotionData build_motion_data(const Dataset& ds, const std::vector<ImuSample>& im
   auto close = [&]() {
     if (!seg.y.empty()) {
       seg.X.resize(kChannels, static_cast<Eigen::Index>(xs.size()));
-      for (std::size_t i = 0; i < xs.size(); ++i) seg.X.col(static_cast<Eigen::Index>(i)) = xs[i].cast<float>();
+      for (std::size_t i = 0; i < xs.size(); ++i)
+        seg.X.col(static_cast<Eigen::Index>(i)) = xs[i].cast<float>();
       out.segments.push_back(std::move(seg));
     }
     seg = MotionSegment{};

@@ -35,8 +35,10 @@ double nll(double r, double log_sigma, double& dlog) {
 
 HeadOutput decode(const HeadSpec& s, const Head& z) {
   HeadOutput o;
-  o.sigma_lat_mps = std::exp(bounded_log_sigma(z[0], s.sigma_lat_min_mps, s.sigma_lat_max_mps).log_sigma);
-  o.sigma_up_mps = std::exp(bounded_log_sigma(z[1], s.sigma_lat_min_mps, s.sigma_lat_max_mps).log_sigma);
+  o.sigma_lat_mps =
+      std::exp(bounded_log_sigma(z[0], s.sigma_lat_min_mps, s.sigma_lat_max_mps).log_sigma);
+  o.sigma_up_mps =
+      std::exp(bounded_log_sigma(z[1], s.sigma_lat_min_mps, s.sigma_lat_max_mps).log_sigma);
   o.forward_speed_mps = s.speed_mean_mps + s.speed_std_mps * z[2];
   o.sigma_forward_mps =
       std::exp(bounded_log_sigma(z[3], s.sigma_fwd_min_mps, s.sigma_fwd_max_mps).log_sigma);

@@ -39,9 +39,10 @@ const std::string& need(const learn::ConvNet<float>& net, const std::string& key
                         const std::string& source) {
   const auto it = net.metadata.find(key);
   if (it == net.metadata.end())
-    throw InputError(fmt::format("{}: not a motion model (no metadata {}): train one with "
-                                 "'dkf motion train'",
-                                 source, key));
+    throw InputError(
+        fmt::format("{}: not a motion model (no metadata {}): train one with "
+                    "'dkf motion train'",
+                    source, key));
   return it->second;
 }
 
@@ -56,30 +57,30 @@ void MotionModel::store_metadata() {
   Eigen::Matrix<double, 3, 3, Eigen::RowMajor> C = C_bv;
   m["motion.C_bv"] = join(C.data(), 9);
   const double h[6] = {head.sigma_lat_min_mps, head.sigma_lat_max_mps, head.sigma_fwd_min_mps,
-                       head.sigma_fwd_max_mps,  head.speed_mean_mps,    head.speed_std_mps};
+                       head.sigma_fwd_max_mps, head.speed_mean_mps,    head.speed_std_mps};
   m["motion.head"] = join(h, 6);
 }
 
 MotionModel MotionModel::from_network(learn::ConvNet<float> net, const std::string& source) {
   if (need(net, "dkf.kind", source) != "motion")
-    throw InputError(fmt::format("{}: a '{}' model, not a motion model", source,
-                                 net.metadata.at("dkf.kind")));
+    throw InputError(
+        fmt::format("{}: a '{}' model, not a motion model", source, net.metadata.at("dkf.kind")));
   if (const std::string& in = need(net, "motion.inputs", source); in != kInputLayout)
-    throw InputError(fmt::format("{}: trained for the inputs '{}'; this dkf feeds '{}'", source,
-                                 in, kInputLayout));
+    throw InputError(fmt::format("{}: trained for the inputs '{}'; this dkf feeds '{}'", source, in,
+                                 kInputLayout));
   if (const std::string& out = need(net, "motion.outputs", source); out != kOutputLayout)
-    throw InputError(fmt::format("{}: its outputs are '{}'; this dkf reads '{}'", source, out,
-                                 kOutputLayout));
+    throw InputError(
+        fmt::format("{}: its outputs are '{}'; this dkf reads '{}'", source, out, kOutputLayout));
   if (net.spec().input_channels != 6 || net.spec().head_size != kHeadSize)
-    throw InputError(fmt::format(
-        "{}: the network has {} inputs and {} outputs; a motion model has 6 and {}", source,
-        net.spec().input_channels, net.spec().head_size, kHeadSize));
+    throw InputError(
+        fmt::format("{}: the network has {} inputs and {} outputs; a motion model has 6 and {}",
+                    source, net.spec().input_channels, net.spec().head_size, kHeadSize));
   MotionModel mm;
-  const auto rate = split_numbers(need(net, "motion.imu_rate_hz", source), source,
-                                  "motion.imu_rate_hz");
+  const auto rate =
+      split_numbers(need(net, "motion.imu_rate_hz", source), source, "motion.imu_rate_hz");
   if (rate.size() != 1 || !(rate[0] > 0.0))
-    throw InputError(fmt::format("{}: metadata motion.imu_rate_hz must be one positive number",
-                                 source));
+    throw InputError(
+        fmt::format("{}: metadata motion.imu_rate_hz must be one positive number", source));
   mm.imu_rate_hz = rate[0];
   const auto C = split_numbers(need(net, "motion.C_bv", source), source, "motion.C_bv");
   if (C.size() != 9)
@@ -89,10 +90,11 @@ MotionModel MotionModel::from_network(learn::ConvNet<float> net, const std::stri
     throw InputError(fmt::format("{}: metadata motion.C_bv is not a rotation", source));
   const auto h = split_numbers(need(net, "motion.head", source), source, "motion.head");
   if (h.size() != 6 || !(h[0] > 0 && h[1] > h[0] && h[2] > 0 && h[3] > h[2] && h[5] > 0))
-    throw InputError(fmt::format("{}: metadata motion.head must hold 0 < sigma_lat_min < "
-                                 "sigma_lat_max, 0 < sigma_fwd_min < sigma_fwd_max, speed mean and "
-                                 "a positive speed spread",
-                                 source));
+    throw InputError(
+        fmt::format("{}: metadata motion.head must hold 0 < sigma_lat_min < "
+                    "sigma_lat_max, 0 < sigma_fwd_min < sigma_fwd_max, speed mean and "
+                    "a positive speed spread",
+                    source));
   mm.head = {h[0], h[1], h[2], h[3], h[4], h[5]};
   mm.net = std::move(net);
   return mm;

@@ -49,7 +49,8 @@ double batch_loss(const HeadSpec& head, const Eigen::MatrixXf& Y, const std::vec
         for (std::size_t k = 0; k < p.size(); ++k) (*parts)[k] += p[k];
       ++scored;
       if (dY)
-        for (int k = 0; k < kHeadSize; ++k) (*dY)(k, col) = static_cast<float>(dz[static_cast<std::size_t>(k)]);
+        for (int k = 0; k < kHeadSize; ++k)
+          (*dY)(k, col) = static_cast<float>(dz[static_cast<std::size_t>(k)]);
     }
   }
   (void)W;
@@ -66,9 +67,8 @@ void fill_batch(const std::vector<Chunk>& chunks, std::size_t first, int B, int 
   norm.normalize(X);
 }
 
-double mean_loss(learn::ConvNet<float>& net, const HeadSpec& head,
-                 const std::vector<Chunk>& chunks, int W, int L, int B,
-                 LossParts* parts = nullptr) {
+double mean_loss(learn::ConvNet<float>& net, const HeadSpec& head, const std::vector<Chunk>& chunks,
+                 int W, int L, int B, LossParts* parts = nullptr) {
   const int rf = net.spec().receptive_field();
   double sum = 0.0;
   std::size_t scored = 0;

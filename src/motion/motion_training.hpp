@@ -14,7 +14,7 @@
 namespace dkf::motion {
 
 struct MotionTrainOptions {
-  learn::ConvNetSpec net;  ///< input_channels and head_size are set by the trainer
+  learn::ConvNetSpec net;   ///< input_channels and head_size are set by the trainer
   int chunk_outputs = 500;  ///< epochs scored per training sequence
   int batch = 16;           ///< sequences per step
   int epochs = 30;

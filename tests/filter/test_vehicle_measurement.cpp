@@ -66,8 +66,8 @@ TEST(VehicleMeasurement, JacobianMatchesCentralDifferences) {
   const double scale = at_truth.H.cwiseAbs().maxCoeff();
   EXPECT_GT(scale, 1.0);
   EXPECT_LT((num - at_truth.H).cwiseAbs().maxCoeff(), 1e-6 * scale) << "analytic\n"
-                                                                     << at_truth.H << "\nnumerical\n"
-                                                                     << num;
+                                                                    << at_truth.H << "\nnumerical\n"
+                                                                    << num;
   // Position does not enter; the lever arm is what couples the gyro bias.
   EXPECT_EQ((at_truth.H.block<3, 3>(0, kPos).norm()), 0.0);
   EXPECT_GT((at_truth.H.block<3, 3>(0, kBg).norm()), 0.5);

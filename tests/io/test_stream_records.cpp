@@ -31,9 +31,9 @@ TEST(StreamRecords, ParsesEachKind) {
 
 TEST(StreamRecords, RefusesMalformedLinesNamingTheLine) {
   const io::Location loc{"stdin", 17};
-  for (const char* bad :
-       {"imu,1.5,0.01,0.02", "imu,1.5,0.01,0.02,0.03,0.1,0.2,x", "gps,1,2,3", "gnss,1,49,8,100,0,0.1,0.1",
-        "gnss,1,95,8,100,1,1,1", "init,0,49,8.4", "imu,nan,0,0,0,0,0,0"}) {
+  for (const char* bad : {"imu,1.5,0.01,0.02", "imu,1.5,0.01,0.02,0.03,0.1,0.2,x", "gps,1,2,3",
+                          "gnss,1,49,8,100,0,0.1,0.1", "gnss,1,95,8,100,1,1,1", "init,0,49,8.4",
+                          "imu,nan,0,0,0,0,0,0"}) {
     try {
       parse_stream_line(bad, loc);
       ADD_FAILURE() << "accepted: " << bad;
