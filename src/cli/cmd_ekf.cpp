@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include "cli/commands.hpp"
+#include "cli/motion_plugin.hpp"
 #include "common/error.hpp"
 #include "eval/ekf_job.hpp"
 #include "io/config.hpp"
@@ -63,13 +64,7 @@ void run(const EkfArgs& a) {
   if (a.gate >= 0.0) cfg.run.ekf.innovation_gate_chi2 = a.gate;
   if (a.nhc >= 0.0) cfg.run.nhc_sigma_mps = a.nhc;
   if (a.imu_only) cfg.run.imu_only = true;
-  if (!a.motion_model.empty()) {
-    if (!cfg.motion) {
-      cfg.motion = dkf::io::MotionConfig{};
-      cfg.motion->use.max_gap_s = cfg.run.max_imu_gap_s;
-    }
-    cfg.motion->model = a.motion_model;
-  }
+  dkf::cli::set_motion_model(cfg, a.motion_model);
   if ((a.motion_speed_scale > 0.0 || a.motion_nhc_scale > 0.0) && !cfg.motion)
     throw dkf::InputError(
         "--motion-speed-scale / --motion-nhc-scale need a motion model (--motion-model)");
@@ -86,16 +81,9 @@ void run(const EkfArgs& a) {
              ds.gnss.size(), ds.imu.empty() ? 0.0 : ds.imu.back().t_s - ds.imu.front().t_s);
   dkf::cli::print_notes(ds);
   const dkf::eval::StudyPlan plan = dkf::io::study_plan(cfg.study);
-  std::function<std::unique_ptr<dkf::filter::MotionSource>()> make_motion;
-  std::optional<dkf::motion::MotionModel> model;
-  if (cfg.motion) {
-    model = dkf::io::read_motion_model(cfg.motion->model);
-    model->check_rate(dkf::eval::imu_rate_hz(ds), cfg.motion->model.string(), ds.name);
-    make_motion = [&model, &cfg]() {
-      return std::make_unique<dkf::motion::LearnedMotion>(*model, cfg.motion->use);
-    };
+  dkf::cli::MotionFactory make_motion = dkf::cli::learned_motion(cfg, ds);
+  if (make_motion)
     fmt::print("dkf ekf: learned motion measurements from {}\n", cfg.motion->model.string());
-  }
   if (!a.nhc_frame.empty()) {
     // The classical constraint with a fixed sigma, but in the vehicle frame a motion model was
     // trained in: the baseline that separates the learned sigmas from the estimated mounting.

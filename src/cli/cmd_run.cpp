@@ -3,12 +3,12 @@
 #include <fmt/core.h>
 
 #include "cli/commands.hpp"
+#include "cli/motion_plugin.hpp"
 #include "dkf/learned_step.hpp"
 #include "dkf/training.hpp"
 #include "eval/ekf_job.hpp"
 #include "io/config.hpp"
 #include "io/model_file.hpp"
-#include "io/motion_model_file.hpp"
 #include "io/results_writer.hpp"
 
 namespace {
@@ -35,23 +35,9 @@ void run(const Args& a) {
              dkf::learn::to_string(model->spec().cell), T,
              model->metadata.count("training_data") ? model->metadata.at("training_data") : "?");
   const dkf::eval::StudyPlan plan = dkf::io::study_plan(cfg.study);
-  if (!a.motion_model.empty()) {
-    if (!cfg.motion) {
-      cfg.motion = dkf::io::MotionConfig{};
-      cfg.motion->use.max_gap_s = cfg.run.max_imu_gap_s;
-    }
-    cfg.motion->model = a.motion_model;
-  }
   // The learned motion measurements beside the modelling step (motion: section or option).
-  std::function<std::unique_ptr<dkf::filter::MotionSource>()> make_motion;
-  std::optional<dkf::motion::MotionModel> motion;
-  if (cfg.motion) {
-    motion = dkf::io::read_motion_model(cfg.motion->model);
-    motion->check_rate(dkf::eval::imu_rate_hz(ds), cfg.motion->model.string(), ds.name);
-    make_motion = [&motion, &cfg]() {
-      return std::make_unique<dkf::motion::LearnedMotion>(*motion, cfg.motion->use);
-    };
-  }
+  dkf::cli::set_motion_model(cfg, a.motion_model);
+  const dkf::cli::MotionFactory make_motion = dkf::cli::learned_motion(cfg, ds);
   const auto res = dkf::eval::run_ekf_job(
       ds, cfg.run, plan, [&]() { return std::make_unique<dkf::deep::LearnedStep>(model, f, T); },
       make_motion);

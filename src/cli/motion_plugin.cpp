@@ -1,0 +1,26 @@
+#include "cli/motion_plugin.hpp"
+
+#include "eval/ekf_job.hpp"
+#include "io/motion_model_file.hpp"
+
+namespace dkf::cli {
+
+void set_motion_model(io::RunConfig& cfg, const std::string& path) {
+  if (path.empty()) return;
+  if (!cfg.motion) {
+    cfg.motion = io::MotionConfig{};
+    cfg.motion->use.max_gap_s = cfg.run.max_imu_gap_s;
+  }
+  cfg.motion->model = path;
+}
+
+MotionFactory learned_motion(const io::RunConfig& cfg, const Dataset& ds) {
+  if (!cfg.motion) return {};
+  auto model =
+      std::make_shared<const motion::MotionModel>(io::read_motion_model(cfg.motion->model));
+  model->check_rate(eval::imu_rate_hz(ds), cfg.motion->model.string(), ds.name);
+  const motion::MotionUse use = cfg.motion->use;
+  return [model, use]() { return std::make_unique<motion::LearnedMotion>(*model, use); };
+}
+
+}  // namespace dkf::cli

@@ -1,0 +1,26 @@
+#pragma once
+// The learned motion measurements of a run, for the commands that run the filter (dkf ekf, dkf
+// run): the model named by --motion-model or the motion: section, read once and checked against the
+// data's IMU rate, and a factory that gives every filter (and every outage-study branch) its own
+// source.
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "common/dataset.hpp"
+#include "filter/motion_source.hpp"
+#include "io/config.hpp"
+
+namespace dkf::cli {
+
+using MotionFactory = std::function<std::unique_ptr<filter::MotionSource>()>;
+
+/// --motion-model: sets cfg.motion->model (creating the section with its defaults); nothing for an
+/// empty path.
+void set_motion_model(io::RunConfig& cfg, const std::string& path);
+
+/// With a motion section: reads the model (InputError naming the file for a wrong kind, layout or
+/// rate) and returns the factory; an empty factory without one.
+MotionFactory learned_motion(const io::RunConfig& cfg, const Dataset& ds);
+
+}  // namespace dkf::cli
