@@ -96,14 +96,26 @@ void check(const std::map<std::string, std::string>& got) {
   EXPECT_EQ(n_want, got.size()) << "files written beside the golden set";
 }
 
+// The hashes are of the Release build (scripts/test.sh): the sanitizer build's -O1 and its
+// instruction set (DKF_ARCH=x86-64-v3 in CI) move the last printed digits of some numbers, so
+// byte identity is only defined for the build the hashes were taken with.
+#if defined(__SANITIZE_ADDRESS__)
+#define DKF_SKIP_OUTSIDE_RELEASE() \
+  GTEST_SKIP() << "golden hashes are of the Release build; this is the sanitizer build"
+#else
+#define DKF_SKIP_OUTSIDE_RELEASE() (void)0
+#endif
+
 }  // namespace
 
 TEST(ResultsGolden, Kitti0034TenHertzWithAShortStudyIsByteIdentical) {
+  DKF_SKIP_OUTSIDE_RELEASE();
   // A two-outage study (not the shipped 40) keeps the test short and still writes both study files.
   check(run_case("kitti_0034_10hz", "config/kitti_0034_10hz.yaml", {true, {10.0}, 2, 30.0}));
 }
 
 TEST(ResultsGolden, Kitti0034HundredHertzWithoutStudyIsByteIdentical) {
+  DKF_SKIP_OUTSIDE_RELEASE();
   // 48k epochs: the GIS track takes every 10th point here.
   check(run_case("kitti_0034_100hz", "config/kitti_0034_100hz.yaml", {false, {}, 0, 0.0}));
 }
