@@ -13,7 +13,9 @@ cd "$root"
 ./build/dkf experiment --quiet --config config/experiments/demo_dkf_0034_10hz.yaml
 /usr/bin/python3 tools/plot_experiment.py results/demo_dkf_0034_10hz
 # The module target exists only where pybind11 and python3-dev were found (CMakeLists.txt).
-if cmake --build build --target help | grep -q dkf_python; then
+# (The list is read whole first: grep -q would close the pipe early, and pipefail would fail the test.)
+targets="$(cmake --build build --target help)"
+if [[ "$targets" == *dkf_python* ]]; then
   cmake --build build -j"$(nproc)" --target dkf_python
   echo "Python module: PYTHONPATH=build/python /usr/bin/python3 -c 'import dkf' (docs/python.md)"
 fi
