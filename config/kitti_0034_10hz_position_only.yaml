@@ -15,6 +15,9 @@ imu:                                 # OXTS RT3003 data sheet: ARW 0.2 deg/sqrt(
   acc_bias_tau_s: 3600
   gyro_lag_s: 0.0                    # re-timing the gyro by the 55 ms measured with 'dkf lag' did not help on validation
 filter:
+  innovation_gate_chi2: 16.27         # GNSS gate (chi-square 3 dof, p = 0.001) with re-acquisition of a drifting
+  gnss_reacquire_drift_mps: 0.5      # INS: the defaults, chosen on the validation drives (docs/gnss-integrity.md)
+  gnss_reacquire_after_s: 10
   gnss_velocity: false               # positions only, as the paper's Eq. A3
   init_sigma_pos_m: 0.5
   init_sigma_vel_mps: 0.1

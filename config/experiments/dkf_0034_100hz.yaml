@@ -8,7 +8,7 @@ data:
   gnss_rate_hz: 10
   gnss_sigma_m: [0.1, 0.1, 0.2]
 imu: {arw_deg_sqrt_h: 1.0, vrw_mps_sqrt_h: 3.0, gyro_bias_deg_h: 2.0, acc_bias_mgal: 50}
-filter: {gnss_velocity: false, drop_interpolated_imu: false}
+filter: {gnss_velocity: false, drop_interpolated_imu: false, innovation_gate_chi2: 0}  # gate off: the figures of docs/dkf.md and docs/motion.md were measured without it
 deep:
   preset: fast
   split: {train_fraction: 0.6, validation_fraction: 0.15, outage_lengths_s: [10, 20, 30, 60], outages_per_length: 10}

@@ -17,3 +17,4 @@ deep:
     - {name: imu_inputs, inputs: errors+imu}
 output:
   dir: results/dkf_0034_10hz_nhc
+filter: {innovation_gate_chi2: 0}  # gate off: the figures of docs/dkf.md and docs/motion.md were measured without it

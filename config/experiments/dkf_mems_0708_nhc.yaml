@@ -28,6 +28,7 @@ align:
 # Noise chosen on the training part only (outages ending before 325 s; docs/tuning/mems_0708_training_part.txt).
 imu: {arw_deg_sqrt_h: 3.0, vrw_mps_sqrt_h: 0.2, gyro_bias_deg_h: 100, acc_bias_mgal: 5000, gyro_bias_tau_s: 300, acc_bias_tau_s: 300}
 filter:
+  innovation_gate_chi2: 0            # gate off: the figures of docs/dkf.md and docs/motion.md were measured without it
   lever_arm_m: [0.0, -0.05, 0.0]
   nhc_sigma_mps: 0.1
   init_sigma_att_deg: [2, 2, 5]

@@ -8,6 +8,7 @@ data:
   path: results/sim/hidden_variable_drive1
 imu: {arw_deg_sqrt_h: 0.15, vrw_mps_sqrt_h: 0.03, gyro_bias_deg_h: 3.0, acc_bias_mgal: 147.1, gyro_bias_tau_s: 1000, acc_bias_tau_s: 1000}
 filter:
+  innovation_gate_chi2: 0            # gate off: the figures of docs/dkf.md and docs/motion.md were measured without it
   lever_arm_m: [0.8, -0.3, -1.2]
   max_imu_gap_s: 0.25
 deep:

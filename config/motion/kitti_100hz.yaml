@@ -16,6 +16,7 @@ imu:                                 # OXTS RT3003 data sheet: ARW 0.2 deg/sqrt(
   acc_bias_tau_s: 3600
   gyro_lag_s: 0.0                    # re-timing the gyro by the 55 ms measured with 'dkf lag' did not help on validation
 filter:
+  innovation_gate_chi2: 0            # gate off: the figures of docs/dkf.md and docs/motion.md were measured without it
   nhc_sigma_mps: 0.0                 # off here: the leave-one-out script chooses it per fold on the validation drive (--nhc)
   gnss_velocity: true                # also the OXTS velocity (vel_accuracy): better on validation
   init_sigma_pos_m: 0.5

@@ -21,6 +21,8 @@ struct EkfArgs {
   bool no_study = false;
   double gnss_rate_hz = -1.0;
   double gate = -1.0;
+  double adapt_tau = -1.0, reacquire_after = -1.0, adapt_min_fraction = -1.0, drift = -1.0;
+  std::vector<std::string> faults;
   double nhc = -1.0;
   std::string motion_model, motion_use, nhc_frame;
   double motion_speed_scale = -1.0, motion_nhc_scale = -1.0;
@@ -58,10 +60,22 @@ void run(const EkfArgs& a) {
     cfg.data.format = a.format;
   }
   if (!a.out.empty()) cfg.output_dir = a.out;
-  if (!a.outages.empty()) cfg.run.outages.list = dkf::io::parse_outage_list(a.outages, "--outages");
+  if (a.outages == "none")
+    cfg.run.outages = {};
+  else if (!a.outages.empty())
+    cfg.run.outages.list = dkf::io::parse_outage_list(a.outages, "--outages");
   if (a.no_study) cfg.study.enabled = false;
   if (a.gnss_rate_hz >= 0.0) cfg.data.kitti.gnss_rate_hz = a.gnss_rate_hz;
   if (a.gate >= 0.0) cfg.run.ekf.innovation_gate_chi2 = a.gate;
+  if (a.adapt_tau >= 0.0)
+    cfg.run.gnss_pos_adapt.time_constant_s = cfg.run.gnss_vel_adapt.time_constant_s = a.adapt_tau;
+  if (a.reacquire_after >= 0.0) cfg.run.gnss_reacquire_after_s = a.reacquire_after;
+  if (a.drift >= 0.0) cfg.run.gnss_reacquire_drift_mps = a.drift;
+  if (a.adapt_min_fraction > 0.0)
+    cfg.run.gnss_pos_adapt.min_fraction = cfg.run.gnss_vel_adapt.min_fraction =
+        a.adapt_min_fraction;
+  for (const std::string& f : a.faults)
+    cfg.data.gnss_faults.push_back(dkf::eval::parse_gnss_fault(f, "--gnss-fault"));
   if (a.nhc >= 0.0) cfg.run.nhc_sigma_mps = a.nhc;
   if (a.imu_only) cfg.run.imu_only = true;
   dkf::cli::set_motion_model(cfg, a.motion_model);
@@ -139,12 +153,31 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_option("-o,--out", args->out, "results folder, overrides output.dir");
   cmd->add_option("--outages", args->outages,
                   "GNSS outages as start_s:length_s[,start_s:length_s...], on the data's time axis "
-                  "(KITTI: seconds from the "
-                  "first record); replaces "
-                  "outages.list");
+                  "(KITTI: seconds from the first record); replaces outages.list ('none': no "
+                  "outages, also no periodic ones)");
   cmd->add_option("--gnss-rate", args->gnss_rate_hz,
                   "GNSS rate taken from a 100 Hz KITTI stream (Hz)");
   cmd->add_option("--gate", args->gate, "innovation gate, chi-square with 3 dof (0 disables)");
+  cmd->add_option("--gnss-adapt-tau", args->adapt_tau,
+                  "time constant (s) of the GNSS noise adapted from the innovations (0 off); "
+                  "overrides filter.gnss_adapt_tau_s")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gnss-fault", args->faults,
+                  "inject a GNSS fault: kind,start_s,duration_s,north_m,east_m,down_m with kind "
+                  "jump (one fix), step or ramp; repeatable; adds to the gnss_faults: section");
+  cmd->add_option("--gnss-adapt-min-fraction", args->adapt_min_fraction,
+                  "the adapted GNSS sigma is at least this fraction of the fix's (0-1]; overrides "
+                  "filter.gnss_adapt_min_fraction")
+      ->check(CLI::Range(1e-6, 1.0));
+  cmd->add_option("--gnss-reacquire-drift", args->drift,
+                  "re-acquire a rejected fix whose innovation stayed within 1 m + this rate (m/s) "
+                  "times the time since the last accepted fix of that fix's (0 off); overrides "
+                  "filter.gnss_reacquire_drift_mps")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gnss-reacquire-after", args->reacquire_after,
+                  "re-acquire GNSS after every fix was rejected this long, s (0 never); overrides "
+                  "filter.gnss_reacquire_after_s")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--nhc", args->nhc,
                   "non-holonomic constraint sigma, m/s (0 off); overrides filter.nhc_sigma_mps")
       ->check(CLI::NonNegativeNumber);

@@ -33,6 +33,9 @@ struct GnssFix {
   Eigen::Vector3d v_n = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma_v_mps = Eigen::Vector3d::Zero();
   bool has_velocity() const { return sigma_v_mps.minCoeff() > 0.0; }
+  /// The receiver's solution quality where the format has one (RTKLIB's Q: 1 fix, 2 float, 3
+  /// SBAS, 4 DGPS, 5 single, 6 PPP); 0: not given.
+  int quality = 0;
 };
 
 }  // namespace dkf

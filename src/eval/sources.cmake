@@ -5,4 +5,5 @@ target_sources(dkf_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/allan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/prepare.cpp
   ${CMAKE_CURRENT_LIST_DIR}/odometry.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/gnss_faults.cpp
 )

@@ -50,6 +50,7 @@ UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   if (llt.info() != Eigen::Success) return res;
   res.nis = y.dot(llt.solve(y));
+  res.innovation_var.template head<M>() = S.diagonal();
   if (gate_chi2 > 0.0 && res.nis > gate_chi2) return res;
   const Eigen::Matrix<double, kStates, M> K = llt.solve(PHt.transpose()).transpose();  // Eq. 17
   dx_ += K * y;                                                                        // Eq. 15
@@ -61,7 +62,8 @@ UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
   return res;
 }
 
-UpdateResult Ekf::update_position(const GnssFix& fix, double dt_since_fix_s) {
+UpdateResult Ekf::update_position(const GnssFix& fix, double dt_since_fix_s,
+                                  std::optional<double> gate_chi2) {
   const NavState& nav = ins_.state();
   const g::Radii R = g::radii(nav.lat_rad);
   const double rm = R.R_M_m + nav.h_m, rn = R.R_N_m + nav.h_m, c = std::cos(nav.lat_rad);
@@ -77,17 +79,18 @@ UpdateResult Ekf::update_position(const GnssFix& fix, double dt_since_fix_s) {
   H.block<3, 3>(0, kPos).setIdentity();
   H.block<3, 3>(0, kAtt) = skew(lever_n);
   const Eigen::Matrix3d Rm = fix.sigma_ned_m.cwiseAbs2().asDiagonal();
-  UpdateResult r = update<3>(H, z, Rm, opt_.innovation_gate_chi2);
+  UpdateResult r = update<3>(H, z, Rm, gate_chi2.value_or(opt_.innovation_gate_chi2));
   r.innovation = z;
   return r;
 }
 
-UpdateResult Ekf::update_velocity(const Vector3d& v_n_meas, const Vector3d& sigma_mps) {
+UpdateResult Ekf::update_velocity(const Vector3d& v_n_meas, const Vector3d& sigma_mps,
+                                  std::optional<double> gate_chi2) {
   Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Zero();
   H.block<3, 3>(0, kVel).setIdentity();
   const Vector3d z = ins_.state().v_n - v_n_meas;
   const Eigen::Matrix3d Rm = sigma_mps.cwiseAbs2().asDiagonal();
-  UpdateResult r = update<3>(H, z, Rm, opt_.innovation_gate_chi2);
+  UpdateResult r = update<3>(H, z, Rm, gate_chi2.value_or(opt_.innovation_gate_chi2));
   r.innovation = z;
   return r;
 }

@@ -43,6 +43,8 @@ struct UpdateResult {
   /// (zero rate); only the first M components are set by an M-row update.
   Eigen::Vector3d innovation = Eigen::Vector3d::Zero();
   double nis = 0.0;  ///< normalised innovation squared
+  /// The diagonal of the innovation covariance S = H P- H^T + R (first M components).
+  Eigen::Vector3d innovation_var = Eigen::Vector3d::Zero();
 };
 
 class Ekf {
@@ -55,10 +57,13 @@ class Ekf {
 
   /// GNSS position update of the error state and covariance (no feedback yet).
   /// dt_since_fix_s: how long ago the fix was taken (the antenna position is moved back by v * dt).
-  UpdateResult update_position(const GnssFix& fix, double dt_since_fix_s = 0.0);
+  /// gate_chi2: the innovation gate for this update (none: EkfOptions::innovation_gate_chi2).
+  UpdateResult update_position(const GnssFix& fix, double dt_since_fix_s = 0.0,
+                               std::optional<double> gate_chi2 = std::nullopt);
 
-  /// Velocity update (NED, m/s) with per-axis sigma.
-  UpdateResult update_velocity(const Eigen::Vector3d& v_n_meas, const Eigen::Vector3d& sigma_mps);
+  /// Velocity update (NED, m/s) with per-axis sigma (gate as for update_position).
+  UpdateResult update_velocity(const Eigen::Vector3d& v_n_meas, const Eigen::Vector3d& sigma_mps,
+                               std::optional<double> gate_chi2 = std::nullopt);
 
   /// Non-holonomic constraint for road vehicles: the body-frame velocity has no lateral (y) and no
   /// vertical (z) component (Shin 2001, section 4.3; the IMU axes are taken as the vehicle's).

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/error.hpp"
@@ -10,7 +11,10 @@
 namespace dkf::filter {
 
 Filter::Filter(const NavState& initial, const FilterOptions& options)
-    : opt_(options), ekf_(initial, options.ekf) {
+    : opt_(options),
+      ekf_(initial, options.ekf),
+      pos_noise_(options.gnss_pos_adapt),
+      vel_noise_(options.gnss_vel_adapt) {
   // A zero variance would stop the run at its first epoch with a numerical-health message that
   // hides the cause: an error model left at zero (e.g. a default-constructed ImuErrorModel).
   static const char* const kBlock[] = {"position", "velocity", "attitude", "accelerometer bias",
@@ -208,20 +212,108 @@ void Filter::apply_gnss(const ImuSample& s) {
     }
     return;
   }
-  const UpdateResult r = ekf_.update_position(fix, s.t_s - fix.t_s);
-  rec_.nis = r.nis;
-  rec_.gnss_used = r.accepted;
-  rec_.gnss_rejected = !r.accepted;
-  if (r.accepted)
-    ++stats_.gnss_used;
-  else
-    ++stats_.gnss_rejected;
+  const UpdateResult r = update_gnss_position(fix, s.t_s - fix.t_s);
   bool vel_used = false;
-  if (opt_.gnss_velocity && fix.has_velocity())
-    vel_used = ekf_.update_velocity(fix.v_n, fix.sigma_v_mps).accepted;
+  if (opt_.gnss_velocity && fix.has_velocity()) {
+    update_gnss_velocity(fix);
+    vel_used = !rec_.gnss_vel_rejected;
+  }
   rec_.dx_posterior = ekf_.error_state();
   if (r.accepted || vel_used || pred) end_node(r.accepted);
   ekf_.feedback();
+}
+
+bool Filter::should_reacquire(double t_s) const {
+  const int n = std::min(opt_.gnss_reacquire_fixes, kReacquireMax);
+  if (n < 1 || rejected_run_ < static_cast<std::size_t>(n)) return false;
+  // The ring holds the newest rejected innovation at rejected_run_ - 1.
+  const auto innov = [&](int back) {
+    return rejected_innov_[(rejected_run_ - 1 - static_cast<std::size_t>(back)) % kReacquireMax];
+  };
+  if (opt_.gnss_reacquire_drift_mps > 0.0 && rejected_run_ <= kReacquireMax) {
+    // Only the newest fix's time is kept: the budget at t_s bounds the older fixes' too.
+    const double budget =
+        opt_.gnss_reacquire_spread_m + opt_.gnss_reacquire_drift_mps * (t_s - last_accepted_t_);
+    bool drift = true;
+    for (int i = 0; i < n && drift; ++i) drift = (innov(i) - last_accepted_innov_).norm() <= budget;
+    if (drift) return true;
+  }
+  // After this long on the INS alone GNSS is the better bet, whatever the innovations do (a MEMS
+  // INS drifts so fast that they never settle).
+  return opt_.gnss_reacquire_after_s > 0.0 &&
+         t_s - rejecting_since_t_ >= opt_.gnss_reacquire_after_s;
+}
+
+UpdateResult Filter::update_gnss_position(const GnssFix& given, double dt_since_fix_s) {
+  GnssFix fix = given;
+  fix.sigma_ned_m = pos_noise_.sigma(given.sigma_ned_m);
+  if (fix.t_s - last_fix_tried_t_ >= 5.0) {
+    // GNSS resumes (after an outage or a gap): rejections before it are not part of a run now.
+    resumed_t_ = fix.t_s;
+    rejected_run_ = 0;
+  }
+  last_fix_tried_t_ = fix.t_s;
+  const double gate = opt_.ekf.innovation_gate_chi2;
+  UpdateResult r = ekf_.update_position(fix, dt_since_fix_s, gate);
+  stats_.nis_pos.add(r.nis);
+  const std::size_t q = static_cast<std::size_t>(std::clamp(fix.quality, 0, 7));
+  ++stats_.gnss_tried_by_quality[q];
+  if (fix.t_s - resumed_t_ < 10.0) stats_.nis_pos_resumed.add(r.nis);
+  rec_.nis = r.nis;
+  rec_.gnss_innovation_m = r.innovation;
+  rec_.gnss_innovation_sigma_m = r.innovation_var.cwiseSqrt();
+  rec_.gnss_gate_chi2 = gate;
+  if (!r.accepted) {
+    if (rejected_run_ == 0) rejecting_since_t_ = fix.t_s;
+    rejected_innov_[rejected_run_ % kReacquireMax] = r.innovation;
+    ++rejected_run_;
+    if (should_reacquire(fix.t_s)) {
+      // The INS drifted further than its covariance says: widen the position variances by the
+      // squared innovation (which the fix then mostly corrects), and the velocity variances by the
+      // squared drift rate since the last accepted fix (at most 1 s back counts: a drift built up
+      // over an outage is a position error more than a velocity one), and apply it without the
+      // gate.
+      const double since_s = std::max(1.0, std::min(fix.t_s - last_accepted_t_, 1e6));
+      Vec15 add = Vec15::Zero();
+      add.head<3>() = r.innovation.cwiseAbs2();
+      add.segment<3>(3) = (r.innovation / since_s).cwiseAbs2();
+      ekf_.inflate(add);
+      r = ekf_.update_position(fix, dt_since_fix_s, 0.0);
+      rec_.gnss_reacquired = r.accepted;
+      if (r.accepted) ++stats_.gnss_reacquired;
+    }
+  }
+  if (r.accepted) {
+    rejected_run_ = 0;
+    last_accepted_t_ = fix.t_s;
+    last_accepted_innov_ = r.innovation;
+    pos_noise_.observe(fix.t_s, r.innovation, r.innovation_var - fix.sigma_ned_m.cwiseAbs2());
+    ++stats_.gnss_used;
+  } else {
+    ++stats_.gnss_rejected;
+    ++stats_.gnss_rejected_by_quality[q];
+  }
+  rec_.gnss_quality = fix.quality;
+  rec_.gnss_used = r.accepted;
+  rec_.gnss_rejected = !r.accepted;
+  return r;
+}
+
+void Filter::update_gnss_velocity(const GnssFix& fix) {
+  const Eigen::Vector3d sigma = vel_noise_.sigma(fix.sigma_v_mps);
+  const UpdateResult r = ekf_.update_velocity(fix.v_n, sigma);
+  stats_.nis_vel.add(r.nis);
+  rec_.gnss_vel_rejected = !r.accepted;
+  rec_.gnss_vel_tried = true;
+  rec_.gnss_vel_innovation_mps = r.innovation;
+  rec_.gnss_vel_innovation_sigma_mps = r.innovation_var.cwiseSqrt();
+  rec_.gnss_vel_nis = r.nis;
+  if (r.accepted) {
+    vel_noise_.observe(fix.t_s, r.innovation, r.innovation_var - sigma.cwiseAbs2());
+    ++stats_.gnss_vel_used;
+  } else {
+    ++stats_.gnss_vel_rejected;
+  }
 }
 
 const EpochRecord& Filter::feed(const ImuSample& s) {

@@ -7,6 +7,7 @@
 //
 // A Filter is a plain value: its members copy themselves (plug-ins are cloned), so a copy taken at
 // any epoch continues exactly as the original would; the outage study branches this way.
+#include <array>
 #include <cstddef>
 #include <deque>
 #include <functional>
@@ -17,6 +18,8 @@
 #include "filter/cloned.hpp"
 #include "filter/ekf.hpp"
 #include "filter/epoch_record.hpp"
+#include "filter/gnss_noise_adapter.hpp"
+#include "filter/innovation_stats.hpp"
 #include "filter/modelling_step.hpp"
 #include "filter/motion_source.hpp"
 #include "filter/outages.hpp"
@@ -51,6 +54,26 @@ struct FilterOptions {
   double motion_interval_s = 0.1;
   /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.
   double gnss_time_tolerance_s = 0.02;
+  /// Re-acquisition behind the innovation gate (EkfOptions::innovation_gate_chi2). A fix the gate
+  /// rejects is applied after all (its position variances widened by the squared innovation first)
+  /// when the last gnss_reacquire_fixes rejected fixes tell that the INS drifted rather than GNSS
+  /// jumped, by either test:
+  ///  - drift: each lies within gnss_reacquire_spread_m + gnss_reacquire_drift_mps * (time since
+  ///    the last accepted fix) of the last accepted fix's innovation: the innovation grew as a
+  ///    drifting INS makes it grow, where a jump or a step in GNSS moves it at once;
+  ///  - lock-out: every fix has been rejected for gnss_reacquire_after_s (after a long outage whose
+  ///    covariance is too small for the drift, or a fault the drift test let in, such as a slow
+  ///    ramp, whose end then looks like a step).
+  /// Without it a covariance too small for the data (correlated GNSS errors, an optimistic IMU
+  /// model) locks GNSS out and the solution diverges. 0 / 0: the test is off.
+  double gnss_reacquire_after_s = 0.0;
+  double gnss_reacquire_drift_mps = 0.0;
+  int gnss_reacquire_fixes = 3;
+  double gnss_reacquire_spread_m = 1.0;
+  /// GNSS noise adapted from the innovations (filter/gnss_noise_adapter.hpp), for positions (m)
+  /// and velocities (m/s).
+  GnssNoiseAdaptation gnss_pos_adapt;
+  GnssNoiseAdaptation gnss_vel_adapt{0.0, 2.0, 0.5, 1.0};
   /// Log every update event for the RTS smoother (filter/rts_smoother.hpp); costs a 15x15 product
   /// per IMU epoch and three 15x15 matrices per event, so it is off except for training runs.
   bool record_smoother_nodes = false;
@@ -66,6 +89,9 @@ struct RunStats {
   std::size_t gnss_due = 0;
   std::size_t gnss_used = 0;
   std::size_t gnss_rejected = 0;
+  std::size_t gnss_reacquired = 0;  ///< fixes applied by re-acquisition after a run of rejections
+  std::size_t gnss_vel_used = 0;
+  std::size_t gnss_vel_rejected = 0;
   std::size_t gnss_hidden = 0;  ///< by simulated outages
   /// Fixes with no IMU epoch within the tolerance after them (inside data gaps).
   std::size_t gnss_stale = 0;
@@ -74,6 +100,13 @@ struct RunStats {
   std::size_t zero_velocity_updates = 0;
   std::size_t motion_speed_rejected = 0;  ///< learned speeds the gate rejected
   std::vector<GapEvent> gaps;
+  /// NIS of every GNSS update tried (accepted or rejected), before the gate's decision.
+  InnovationStats nis_pos, nis_vel;
+  /// The position NIS of the fixes within 10 s after GNSS resumed from at least 5 s without a
+  /// fix (an outage or a data gap), where a covariance grown by free inertial navigation is tested.
+  InnovationStats nis_pos_resumed;
+  /// GNSS position updates tried and rejected, by the fix's quality flag (GnssFix::quality, 0-7).
+  std::array<std::size_t, 8> gnss_tried_by_quality{}, gnss_rejected_by_quality{};
 };
 
 using EpochSink = std::function<void(const EpochRecord&)>;
@@ -119,6 +152,10 @@ class Filter {
   void inflate_for_gap(double dt);
   void apply_motion(double t_s);
   void apply_gnss(const ImuSample& s);
+  /// The position update of one fix with the gate, re-acquisition and noise adaptation.
+  UpdateResult update_gnss_position(const GnssFix& fix, double dt_since_fix_s);
+  void update_gnss_velocity(const GnssFix& fix);
+  bool should_reacquire(double t_s) const;
   void check_health() const;
   /// Starts / completes a smoother node around one update event.
   void begin_node();
@@ -133,6 +170,16 @@ class Filter {
   std::optional<ImuSample> prev_;
   std::size_t k_ = 0;  ///< epochs closed
   double last_motion_t_ = -1e300;
+  GnssNoiseAdapter pos_noise_, vel_noise_;
+  double last_fix_tried_t_ = -1e300;   ///< the last fix given to an update (accepted or not)
+  double resumed_t_ = -1e300;          ///< when GNSS last resumed after >= 5 s without a fix
+  double rejecting_since_t_ = -1e300;  ///< first fix of the current run of rejections
+  double last_accepted_t_ = -1e300;    ///< the last accepted position fix, and its innovation
+  Eigen::Vector3d last_accepted_innov_ = Eigen::Vector3d::Zero();
+  std::size_t rejected_run_ = 0;  ///< length of that run
+  /// The last rejected position innovations (ring of kReacquireMax), for the consistency test.
+  static constexpr int kReacquireMax = 16;
+  std::array<Eigen::Vector3d, kReacquireMax> rejected_innov_{};
   EpochRecord rec_;
   RunStats stats_;
   std::vector<SmootherNode> nodes_;

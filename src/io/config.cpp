@@ -23,6 +23,11 @@ namespace fs = std::filesystem;
 RunConfig default_run_config() {
   RunConfig c;
   c.run.ekf.imu = filter::ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600.0, 3600.0);
+  // The GNSS gate is on by default, with re-acquisition (docs/gnss-integrity.md: chosen on the
+  // validation drives 2011_10_03_drive_0027 and 2011_09_30_drive_0018).
+  c.run.ekf.innovation_gate_chi2 = 16.27;
+  c.run.gnss_reacquire_drift_mps = 0.5;
+  c.run.gnss_reacquire_after_s = 10.0;
   return c;
 }
 
@@ -40,7 +45,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   const YamlReader r(source_name);
   r.require_map(root, "(top level)");
   r.check_keys(root, "",
-               {"data", "imu", "filter", "outages", "study", "output", "deep", "align", "motion"});
+               {"data", "imu", "filter", "outages", "study", "output", "deep", "align", "motion",
+                "gnss_faults"});
 
   if (const auto d = root["data"]) {
     r.require_map(d, "data");
@@ -111,10 +117,28 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   if (const auto f = root["filter"]) {
     r.require_map(f, "filter");
     r.check_keys(f, "filter.",
-                 {"lever_arm_m", "init_sigma_pos_m", "init_sigma_vel_mps", "init_sigma_att_deg",
-                  "innovation_gate_chi2", "max_imu_gap_s", "gap_accel_sigma_mps2",
-                  "gap_rate_sigma_dps", "gnss_time_tolerance_s", "gnss_velocity",
-                  "drop_interpolated_imu", "nhc_sigma_mps", "nhc_interval_s", "imu_only"});
+                 {"lever_arm_m",
+                  "init_sigma_pos_m",
+                  "init_sigma_vel_mps",
+                  "init_sigma_att_deg",
+                  "innovation_gate_chi2",
+                  "max_imu_gap_s",
+                  "gap_accel_sigma_mps2",
+                  "gap_rate_sigma_dps",
+                  "gnss_time_tolerance_s",
+                  "gnss_velocity",
+                  "drop_interpolated_imu",
+                  "nhc_sigma_mps",
+                  "nhc_interval_s",
+                  "imu_only",
+                  "gnss_reacquire_after_s",
+                  "gnss_reacquire_drift_mps",
+                  "gnss_reacquire_fixes",
+                  "gnss_reacquire_spread_m",
+                  "gnss_adapt_tau_s",
+                  "gnss_adapt_sigma_max_m",
+                  "gnss_adapt_sigma_max_mps",
+                  "gnss_adapt_min_fraction"});
     auto& e = c.run.ekf;
     if (f["lever_arm_m"])
       e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", YamlReader::Sign::kAny);
@@ -152,6 +176,40 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (f["gnss_time_tolerance_s"])
       c.run.gnss_time_tolerance_s =
           r.positive(f["gnss_time_tolerance_s"], "filter.gnss_time_tolerance_s");
+    if (f["gnss_reacquire_after_s"])
+      c.run.gnss_reacquire_after_s =
+          r.non_negative(f["gnss_reacquire_after_s"], "filter.gnss_reacquire_after_s");
+    if (f["gnss_reacquire_drift_mps"])
+      c.run.gnss_reacquire_drift_mps =
+          r.non_negative(f["gnss_reacquire_drift_mps"], "filter.gnss_reacquire_drift_mps");
+    if (f["gnss_reacquire_fixes"]) {
+      const double n = r.positive(f["gnss_reacquire_fixes"], "filter.gnss_reacquire_fixes");
+      if (n != std::floor(n) || n > 16)
+        r.fail_at(f["gnss_reacquire_fixes"], "filter.gnss_reacquire_fixes",
+                  "must be a whole number from 1 to 16");
+      c.run.gnss_reacquire_fixes = static_cast<int>(n);
+    }
+    if (f["gnss_reacquire_spread_m"])
+      c.run.gnss_reacquire_spread_m =
+          r.positive(f["gnss_reacquire_spread_m"], "filter.gnss_reacquire_spread_m");
+    if (f["gnss_adapt_tau_s"]) {
+      const double tau = r.non_negative(f["gnss_adapt_tau_s"], "filter.gnss_adapt_tau_s");
+      c.run.gnss_pos_adapt.time_constant_s = tau;
+      c.run.gnss_vel_adapt.time_constant_s = tau;
+    }
+    if (f["gnss_adapt_min_fraction"]) {
+      const double m = r.positive(f["gnss_adapt_min_fraction"], "filter.gnss_adapt_min_fraction");
+      if (m > 1.0)
+        r.fail_at(f["gnss_adapt_min_fraction"], "filter.gnss_adapt_min_fraction",
+                  "must be in (0, 1]: a fraction of the fix's sigma");
+      c.run.gnss_pos_adapt.min_fraction = c.run.gnss_vel_adapt.min_fraction = m;
+    }
+    if (f["gnss_adapt_sigma_max_m"])
+      c.run.gnss_pos_adapt.sigma_max =
+          r.positive(f["gnss_adapt_sigma_max_m"], "filter.gnss_adapt_sigma_max_m");
+    if (f["gnss_adapt_sigma_max_mps"])
+      c.run.gnss_vel_adapt.sigma_max =
+          r.positive(f["gnss_adapt_sigma_max_mps"], "filter.gnss_adapt_sigma_max_mps");
   }
   if (const auto o = root["outages"]) {
     r.require_map(o, "outages");
@@ -238,6 +296,30 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (a["min_speed_mps"]) p.min_speed_mps = r.positive(a["min_speed_mps"], "align.min_speed_mps");
   }
   c.data.align.lever_arm_b_m = c.run.ekf.lever_arm_b_m;
+  if (const auto g = root["gnss_faults"]) {
+    if (!g.IsSequence())
+      r.fail_at(
+          g, "gnss_faults",
+          "expected a list of {kind: jump|step|ramp, start_s, duration_s, offset_m: [n, e, d]}");
+    for (const auto& item : g) {
+      r.require_map(item, "gnss_faults entry");
+      r.check_keys(item, "gnss_faults.", {"kind", "start_s", "duration_s", "offset_m"});
+      eval::GnssFault f;
+      if (!item["kind"] || !item["start_s"] || !item["offset_m"])
+        r.fail_at(item, "gnss_faults entry", "needs kind, start_s and offset_m");
+      const int k = r.index_of(item["kind"], "gnss_faults.kind", {"jump", "step", "ramp"});
+      f.kind = k == 0   ? eval::GnssFault::Kind::kJump
+               : k == 1 ? eval::GnssFault::Kind::kStep
+                        : eval::GnssFault::Kind::kRamp;
+      f.start_s = r.non_negative(item["start_s"], "gnss_faults.start_s");
+      if (item["duration_s"])
+        f.duration_s = r.non_negative(item["duration_s"], "gnss_faults.duration_s");
+      if (k != 0 && !(f.duration_s > 0.0))
+        r.fail_at(item, "gnss_faults entry", "a step or ramp needs a positive duration_s");
+      f.offset_ned_m = r.vec3(item["offset_m"], "gnss_faults.offset_m", YamlReader::Sign::kAny);
+      c.data.gnss_faults.push_back(f);
+    }
+  }
   if (const auto m = root["motion"]) {
     r.require_map(m, "motion");
     r.check_keys(
@@ -323,7 +405,12 @@ std::vector<filter::Outage> parse_outage_list(const std::string& text,
 }
 
 Dataset load_dataset(const DataConfig& cfg) {
-  return eval::prepare_dataset(read_dataset(cfg), cfg.align);
+  Dataset ds = eval::prepare_dataset(read_dataset(cfg), cfg.align);
+  if (!cfg.gnss_faults.empty()) {
+    ds.gnss = eval::inject_gnss_faults(ds.gnss, cfg.gnss_faults);
+    ds.notes.push_back(eval::describe_gnss_faults(cfg.gnss_faults));
+  }
+  return ds;
 }
 
 Dataset read_dataset(const DataConfig& cfg) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "eval/ekf_job.hpp"
+#include "eval/gnss_faults.hpp"
 #include "eval/prepare.hpp"
 #include "filter/runner.hpp"
 #include "io/csv_imu.hpp"
@@ -45,6 +46,8 @@ struct DataConfig {
   FilesConfig files;
   /// The align: section: mounting, IMU time offset and alignment, applied after reading.
   eval::PrepareOptions align;
+  /// The gnss_faults: section (and --gnss-fault): faults injected into the fixes after reading.
+  std::vector<eval::GnssFault> gnss_faults;
 };
 
 /// What loading a data.format files data set found out (the tag fit, skipped lines, time bases).

@@ -43,11 +43,32 @@ nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
   j["command_line"] = d.command_line;
   j["epochs"] = r.stats.epochs;
   j["run_seconds"] = r.run_seconds;
+  const auto nis = [](const filter::InnovationStats& n) {
+    return nlohmann::json{{"count", n.count},
+                          {"mean", n.mean()},
+                          {"mean_over_expected", n.mean_ratio()},
+                          {"share_outside_95_band", n.share_outside_95()},
+                          {"max", n.max_nis}};
+  };
   j["gnss"] = {{"due", r.stats.gnss_due},
                {"used", r.stats.gnss_used},
                {"rejected_by_gate", r.stats.gnss_rejected},
+               {"reacquired", r.stats.gnss_reacquired},
+               {"velocity_used", r.stats.gnss_vel_used},
+               {"velocity_rejected_by_gate", r.stats.gnss_vel_rejected},
                {"hidden_by_outages", r.stats.gnss_hidden},
-               {"stale_in_data_gaps", r.stats.gnss_stale}};
+               {"stale_in_data_gaps", r.stats.gnss_stale},
+               {"nis_position", nis(r.stats.nis_pos)},
+               {"nis_position_after_resume", nis(r.stats.nis_pos_resumed)},
+               {"nis_velocity", nis(r.stats.nis_vel)}};
+  // Per quality flag, where the data has one (RTKLIB's Q): a float solution may be rejected where a
+  // fix must not be.
+  nlohmann::json byq = nlohmann::json::object();
+  for (int q = 1; q < 8; ++q)
+    if (r.stats.gnss_tried_by_quality[q])
+      byq[std::to_string(q)] = {{"tried", r.stats.gnss_tried_by_quality[q]},
+                                {"rejected_by_gate", r.stats.gnss_rejected_by_quality[q]}};
+  if (!byq.empty()) j["gnss"]["by_quality"] = byq;
   const auto& t = r.time_report;
   nlohmann::json ev = nlohmann::json::array();
   for (const auto& e : t.events) {
@@ -126,6 +147,14 @@ std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
       "without an IMU epoch within the tolerance (before the filter starts, or in data gaps)\n",
       r.stats.gnss_due, r.stats.gnss_used, r.stats.gnss_rejected, r.stats.gnss_hidden,
       r.stats.gnss_stale);
+  const filter::InnovationStats& np = r.stats.nis_pos;
+  if (np.count)
+    s += fmt::format(
+        "- GNSS position NIS: mean {:.2f} ({:.2f} x the expected 3), {:.1f} % outside the 95 % "
+        "band (expected 5 %); within 10 s after GNSS resumed: mean {:.2f} over {} fixes; {} fixes "
+        "re-acquired after a run of rejections\n",
+        np.mean(), np.mean_ratio(), 100.0 * np.share_outside_95(), r.stats.nis_pos_resumed.mean(),
+        r.stats.nis_pos_resumed.count, r.stats.gnss_reacquired);
   s += fmt::format(
       "- Position RMSE against the reference with GNSS: {:.3f} m horizontal, {:.3f} m 3D\n",
       r.rmse_horiz_with_gnss_m, r.rmse_3d_with_gnss_m);
@@ -154,6 +183,30 @@ constexpr const char* kMotionCsvHeader =
     "t_s,stationary,p_stationary,sigma_lat_mps,sigma_up_mps,speed_mps,sigma_speed_mps,"
     "ins_speed_mps,ref_speed_mps\n";
 
+constexpr const char* kInnovationsCsvHeader =
+    "t_s,kind,innov_n,innov_e,innov_d,sigma_n,sigma_e,sigma_d,nis,gate_chi2,result,quality\n";
+
+/// The GNSS updates tried at an epoch: position (m) and velocity (m/s) innovations, INS minus fix,
+/// their standard deviations from the filter's S, the NIS, the gate and what became of the fix
+/// (used, rejected, or reacquired: applied after a run of rejections, its innovation before).
+void append_innovation_rows(std::string& out, const filter::EpochRecord& e) {
+  const auto row = [&](const char* kind, const Eigen::Vector3d& y, const Eigen::Vector3d& s,
+                       double nis, const char* result) {
+    fmt::format_to(std::back_inserter(out),
+                   "{:.3f},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{}\n",
+                   e.t_s, kind, y.x(), y.y(), y.z(), s.x(), s.y(), s.z(), nis, e.gnss_gate_chi2,
+                   result, e.gnss_quality);
+  };
+  if (e.gnss_used || e.gnss_rejected)
+    row("position", e.gnss_innovation_m, e.gnss_innovation_sigma_m, e.nis,
+        e.gnss_reacquired ? "reacquired"
+        : e.gnss_used     ? "used"
+                          : "rejected");
+  if (e.gnss_vel_tried)
+    row("velocity", e.gnss_vel_innovation_mps, e.gnss_vel_innovation_sigma_mps, e.gnss_vel_nis,
+        e.gnss_vel_rejected ? "rejected" : "used");
+}
+
 /// One motion pseudo-measurement: what was applied, the INS's forward speed before it, and the
 /// reference's (the INS's minus the velocity error, along the body x axis).
 void append_motion_row(std::string& out, const filter::EpochRecord& rec,
@@ -172,9 +225,10 @@ void append_motion_row(std::string& out, const filter::EpochRecord& rec,
 
 // The files a results folder holds that the writer owns: never carried over from an earlier run.
 std::vector<std::string> owned_names() {
-  return {"solution.csv", "biases.csv",       "errors.csv",        "solution.geojson",
-          "solution.kml", "outage_study.csv", "outage_curves.csv", "summary.json",
-          "summary.md",   "NavResult.nav",    "ImuErr.txt",        "motion.csv"};
+  return {"solution.csv",        "biases.csv",       "errors.csv",        "solution.geojson",
+          "solution.kml",        "outage_study.csv", "outage_curves.csv", "summary.json",
+          "summary.md",          "NavResult.nav",    "ImuErr.txt",        "motion.csv",
+          "gnss_innovations.csv"};
 }
 }  // namespace
 
@@ -187,6 +241,7 @@ struct ResultsWriter::Files {
         solution(dir / "solution.csv"),
         biases(dir / "biases.csv"),
         errors(dir / "errors.csv"),
+        innovations(dir / "gnss_innovations.csv"),
         geojson(dir / "solution.geojson", d.filter_name, layout.point_step),
         kml(dir / "solution.kml", d.filter_name, d.dataset, layout.point_step) {
     if (d.kfgins) {
@@ -200,6 +255,7 @@ struct ResultsWriter::Files {
     solution.buffer() += kSolutionCsvHeader;
     biases.buffer() += kBiasesCsvHeader;
     errors.buffer() += kErrorsCsvHeader;
+    innovations.buffer() += kInnovationsCsvHeader;
   }
   StagedFolder staged;  // first member: created before, removed after the files in it
   bool in_outage(double t_s) const {
@@ -211,7 +267,7 @@ struct ResultsWriter::Files {
   RunDescription desc;
   std::vector<filter::Outage> outages;
   std::optional<AtomicFileWriter> nav, imu_err, motion;
-  AtomicFileWriter solution, biases, errors;
+  AtomicFileWriter solution, biases, errors, innovations;
   GeoJsonTrackWriter geojson;
   KmlTrackWriter kml;
 };
@@ -238,6 +294,10 @@ void ResultsWriter::append(const filter::EpochRecord& e, const eval::EpochError&
   f.biases.maybe_flush();
   append_errors_row(f.errors.buffer(), e, err);
   f.errors.maybe_flush();
+  if (e.gnss_used || e.gnss_rejected || e.gnss_vel_tried) {
+    append_innovation_rows(f.innovations.buffer(), e);
+    f.innovations.maybe_flush();
+  }
   if (f.motion && e.motion.applied) {
     append_motion_row(f.motion->buffer(), e, err);
     f.motion->maybe_flush();
@@ -257,6 +317,7 @@ void ResultsWriter::finish(const eval::JobResult& r) {
   f.solution.commit();
   f.biases.commit();
   f.errors.commit();
+  f.innovations.commit();
   f.geojson.commit();
   f.kml.commit();
   if (!r.study.empty()) {

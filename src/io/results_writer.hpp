@@ -9,6 +9,7 @@
 //   summary.json      every number of the run; summary.md: the same as a short report
 //   NavResult.nav, ImuErr.txt   with kfgins: the solution and the biases in KF-GINS's layout
 //   motion.csv        with a motion source: the pseudo-measurements applied
+//   gnss_innovations.csv  every GNSS update tried: innovation, its sigma, NIS, gate, used/rejected
 // The per-epoch files are streamed: ResultsWriter takes one epoch at a time and writes rows out in
 // chunks, so memory does not grow with the drive. The folder is replaced as a whole
 // (io/staged_folder.hpp): a run killed while writing leaves the earlier run's folder as it was.

@@ -175,6 +175,7 @@ RtklibPosData read_rtklib_pos(const std::filesystem::path& file, const RtklibPos
     fix.lat_rad = check_latitude(v[0], loc) * units::kDegToRad;
     fix.lon_rad = check_longitude(v[1], loc) * units::kDegToRad;
     fix.h_m = check_height(v[2], loc);
+    fix.quality = info.quality;
     const double factor = opt.quality_factor[info.quality];
     const Vector3d sd(check_sd(v[5], loc, "sdn"), check_sd(v[6], loc, "sde"),
                       check_sd(v[7], loc, "sdu"));

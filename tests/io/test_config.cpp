@@ -63,6 +63,52 @@ TEST(ConfigBadInput, WrongTypesAndRanges) {
                      {"finite"});
 }
 
+TEST(Config, GnssIntegrityKeysAndFaults) {
+  const auto c = io::parse_run_config(R"(
+filter: {innovation_gate_chi2: 21.1, gnss_reacquire_after_s: 12, gnss_reacquire_fixes: 8, gnss_reacquire_spread_m: 2, gnss_adapt_tau_s: 30, gnss_adapt_sigma_max_m: 4, gnss_adapt_sigma_max_mps: 0.5}
+gnss_faults:
+  - {kind: jump, start_s: 100, offset_m: [20, 0, 0]}
+  - {kind: ramp, start_s: 200, duration_s: 30, offset_m: [10, 10, 0]}
+)",
+                                      "t.yaml");
+  EXPECT_EQ(c.run.gnss_reacquire_after_s, 12.0);
+  EXPECT_EQ(c.run.gnss_reacquire_fixes, 8);
+  EXPECT_EQ(c.run.gnss_reacquire_spread_m, 2.0);
+  EXPECT_EQ(c.run.gnss_pos_adapt.time_constant_s, 30.0);
+  EXPECT_EQ(c.run.gnss_vel_adapt.time_constant_s, 30.0);
+  EXPECT_EQ(c.run.gnss_pos_adapt.sigma_max, 4.0);
+  EXPECT_EQ(c.run.gnss_vel_adapt.sigma_max, 0.5);
+  ASSERT_EQ(c.data.gnss_faults.size(), 2u);
+  EXPECT_EQ(c.data.gnss_faults[1].kind, eval::GnssFault::Kind::kRamp);
+  EXPECT_EQ(c.data.gnss_faults[1].duration_s, 30.0);
+  EXPECT_EQ(c.data.gnss_faults[0].offset_ned_m.x(), 20.0);
+}
+
+TEST(ConfigBadInput, GnssFaults) {
+  expect_input_error(
+      [] {
+        io::parse_run_config("gnss_faults:\n  - {kind: spike, start_s: 1, offset_m: [1, 0, 0]}\n",
+                             "c.yaml");
+      },
+      {"c.yaml:2", "gnss_faults.kind", "'spike'"});
+  expect_input_error(
+      [] {
+        io::parse_run_config("gnss_faults:\n  - {kind: step, start_s: 1, offset_m: [1, 0, 0]}\n",
+                             "c.yaml");
+      },
+      {"c.yaml:2", "positive duration_s"});
+  expect_input_error([] { io::parse_run_config("gnss_faults: {kind: jump}\n", "c.yaml"); },
+                     {"c.yaml:1", "gnss_faults", "expected a list"});
+  expect_input_error(
+      [] {
+        io::parse_run_config("gnss_faults:\n  - {kind: jump, start: 1, offset_m: [1, 0, 0]}\n",
+                             "c.yaml");
+      },
+      {"c.yaml:2", "unknown key", "start_s"});
+  expect_input_error([] { io::parse_run_config("filter: {gnss_reacquire_fixes: 40}\n", "c.yaml"); },
+                     {"filter.gnss_reacquire_fixes", "1 to 16"});
+}
+
 TEST(ConfigBadInput, SyntaxErrorAndMissingFile) {
   expect_input_error([] { io::parse_run_config("imu: {arw: [1, 2\n", "c.yaml"); },
                      {"c.yaml:", "YAML syntax error"});

@@ -283,7 +283,7 @@ class DeepTest(unittest.TestCase):
             cfg_path = pathlib.Path(d) / "tiny.yaml"
             cfg_path.write_text(f"""
 data: {{format: kitti_oxts, path: "{KITTI_DATA}", gnss_sigma_m: [0.05, 0.05, 0.1]}}
-filter: {{gnss_velocity: false, drop_interpolated_imu: true}}
+filter: {{gnss_velocity: false, drop_interpolated_imu: true, innovation_gate_chi2: 0}}  # as config/experiments/: measured without the gate
 deep:
   preset: fast
   variants:
