@@ -1,13 +1,15 @@
-// Speed of the navigation core. Targets (issue 2): one IMU epoch of mechanization plus covariance
-// prediction under 2 us; the whole 100 Hz KITTI drive 2011_10_03_drive_0034 under 0.3 s without
-// writing outputs. Run: build/bench/bench_nav --benchmark_repetitions=5
-// --benchmark_report_aggregates_only=true
+// Speed of the navigation core. Targets: one IMU epoch of mechanization plus covariance prediction
+// (BM_EkfPredict_MechanizationPlusCovariance) at most 1 us (issue 14; issue 2 asked for 2 us); the
+// whole 100 Hz KITTI drive 2011_10_03_drive_0034 under 0.3 s without writing outputs. BM_Part_*
+// time the pieces of an epoch, BM_Reference_* the dense forms the structured ones replace. Run:
+// build/bench/bench_nav --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include "common/units.hpp"
 #include "eval/ekf_job.hpp"
 #include "filter/ekf.hpp"
 #include "filter/system_model.hpp"
+#include "geodesy/wgs84.hpp"
 #include "ins/strapdown.hpp"
 #include "io/kitti.hpp"
 
@@ -63,11 +65,63 @@ static void BM_ErrorDynamicsAndDiscretize(benchmark::State& state) {
   const NavState s = start();
   const auto o = options();
   for (auto _ : state) {
-    const auto F = filter::error_dynamics(s, Vector3d(0.1, 0.2, -9.8), o.imu);
+    const auto F = filter::error_dynamics_blocks(s, Vector3d(0.1, 0.2, -9.8), o.imu);
     benchmark::DoNotOptimize(filter::discretize(F, o.imu, 0.01));
   }
 }
 BENCHMARK(BM_ErrorDynamicsAndDiscretize);
+
+// The parts of one epoch, to see where the time goes.
+static void BM_Part_ErrorDynamics(benchmark::State& state) {
+  const NavState s = start();
+  const auto o = options();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(filter::error_dynamics_blocks(s, Vector3d(0.1, 0.2, -9.8), o.imu));
+}
+BENCHMARK(BM_Part_ErrorDynamics);
+
+static void BM_Part_Discretize(benchmark::State& state) {
+  const auto o = options();
+  const auto F = filter::error_dynamics_blocks(start(), Vector3d(0.1, 0.2, -9.8), o.imu);
+  for (auto _ : state) benchmark::DoNotOptimize(filter::discretize(F, o.imu, 0.01));
+}
+BENCHMARK(BM_Part_Discretize);
+
+static void BM_Part_CovariancePropagation(benchmark::State& state) {
+  const auto o = options();
+  const auto t = filter::discretize(
+      filter::error_dynamics_blocks(start(), Vector3d(0.1, 0.2, -9.8), o.imu), o.imu, 0.01);
+  filter::Ekf ekf(start(), o);
+  filter::Mat15 P = ekf.covariance();
+  for (auto _ : state) {
+    filter::propagate_covariance(P, t);
+    benchmark::DoNotOptimize(P);
+  }
+}
+BENCHMARK(BM_Part_CovariancePropagation);
+
+// The dense forms the structured ones replace (the tests' reference), for comparison.
+static void BM_Reference_DenseDiscretizeAndPropagate(benchmark::State& state) {
+  const auto o = options();
+  const auto F = filter::error_dynamics(start(), Vector3d(0.1, 0.2, -9.8), o.imu);
+  filter::Ekf ekf(start(), o);
+  filter::Mat15 P = ekf.covariance();
+  for (auto _ : state) {
+    const auto d = filter::discretize(F, o.imu, 0.01);
+    P = d.Phi * P * d.Phi.transpose() + d.Qd;
+    benchmark::DoNotOptimize(P);
+  }
+}
+BENCHMARK(BM_Reference_DenseDiscretizeAndPropagate);
+
+static void BM_Part_Gravity(benchmark::State& state) {
+  double lat = 0.85;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(geodesy::gravity_n(lat, 120.0));
+    lat += 1e-9;
+  }
+}
+BENCHMARK(BM_Part_Gravity);
 
 static void BM_GnssPositionUpdateAndFeedback(benchmark::State& state) {
   filter::Ekf ekf(start(), options());

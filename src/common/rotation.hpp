@@ -32,9 +32,8 @@ inline Quaterniond quat_from_rotvec(const Vector3d& phi) {
     return q.normalized();
   }
   const double half = 0.5 * angle;
-  const Vector3d axis = phi / angle;
-  return Quaterniond(std::cos(half), std::sin(half) * axis.x(), std::sin(half) * axis.y(),
-                     std::sin(half) * axis.z());
+  const double s = std::sin(half) / angle;
+  return Quaterniond(std::cos(half), s * phi.x(), s * phi.y(), s * phi.z());
 }
 
 /// Rotation vector of a unit quaternion (inverse of quat_from_rotvec), angle in [0, pi].

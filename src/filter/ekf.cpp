@@ -31,12 +31,13 @@ void Ekf::predict(const ImuIncrement& raw) {
   omega_b_ = inc.dtheta_b / raw.dt_s;
   omega_raw_b_ = raw.dtheta_b / raw.dt_s;
   // F at the start of the interval (the state the errors refer to), as in a first-order-hold EKF.
-  const Mat15 F = error_dynamics(ins_.state(), f_b_, opt_.imu);
-  const DiscreteModel d = discretize(F, opt_.imu, raw.dt_s);
+  // F and Phi by blocks (system_model.hpp): the dense 15 x 15 forms are the tests' reference.
+  if (interval_.dt_s != raw.dt_s) interval_ = interval_terms(opt_.imu, raw.dt_s);
+  const Transition Phi = discretize(error_dynamics_blocks(ins_.state(), f_b_, opt_.imu), interval_);
   ins_.propagate(inc);
-  dx_ = d.Phi * dx_;
-  if (track_transition_) Phi_acc_ = d.Phi * Phi_acc_;
-  propagate_covariance(P_, d);  // Eq. 14
+  Phi.apply(dx_);
+  if (track_transition_) Phi_acc_ = Phi.phi() * Phi_acc_;
+  propagate_covariance(P_, Phi);  // Eq. 14
 }
 
 template <int M>

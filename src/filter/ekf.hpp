@@ -12,6 +12,7 @@
 #include "filter/error_state.hpp"
 #include "filter/imu_error_model.hpp"
 #include "filter/motion_source.hpp"
+#include "filter/system_model.hpp"
 #include "ins/strapdown.hpp"
 
 namespace dkf::filter {
@@ -137,6 +138,7 @@ class Ekf {
   Eigen::Vector3d f_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_raw_b_ = Eigen::Vector3d::Zero();
+  IntervalTerms interval_;  ///< for the last interval dt (dt 0: none yet)
 };
 
 }  // namespace dkf::filter

@@ -8,71 +8,93 @@ namespace dkf::filter {
 
 namespace g = dkf::geodesy;
 using Eigen::Vector3d;
+using Mat9 = Eigen::Matrix<double, 9, 9>;
 
-Mat15 error_dynamics(const NavState& nav, const Vector3d& f_b, const ImuErrorModel& model) {
-  const double lat = nav.lat_rad, h = nav.h_m;
+ErrorDynamics error_dynamics_blocks(const NavState& nav, const Vector3d& f_b,
+                                    const ImuErrorModel& model) {
+  const double h = nav.h_m;
+  // One sine and cosine of the latitude serve every term below (geodesy::LatitudeTrig).
+  const g::LatitudeTrig lat(nav.lat_rad);
   const g::Radii R = g::radii(lat);
   const double rm = R.R_M_m + h, rn = R.R_N_m + h;
   const double vn = nav.v_n.x(), ve = nav.v_n.y(), vd = nav.v_n.z();
-  const double s = std::sin(lat), c = std::cos(lat), t = std::tan(lat);
+  const double s = lat.sin_lat, c = lat.cos_lat, t = lat.tan_lat();
+  // Reciprocals once: written with divisions the terms below cost some thirty of them.
+  const double irm = 1.0 / rm, irn = 1.0 / rn, irm2 = irm * irm, irn2 = irn * irn;
+  const double irmrn_c2 = irm * irn / (c * c);
   const double we = g::kOmegaIe_radps;
-  const Matrix3d C_bn = nav.C_bn();
-  const Vector3d f_n = C_bn * f_b;
+  ErrorDynamics E;
+  E.C_bn = nav.C_bn();
+  const Vector3d f_n = E.C_bn * f_b;
   const Vector3d w_ie = g::omega_ie_n(lat);
   const Vector3d w_en = g::omega_en_n(lat, h, nav.v_n, R);
   const g::GravityGradient gg = g::gravity_gradient(lat, h);
 
-  Mat15 F = Mat15::Zero();
+  Mat9& F = E.F_nav;
+  F.setZero();
   // Position rows: d(dp)/dt = F_rr dp + dv.
-  F.block<3, 3>(kPos, kPos) << -vd / rm, 0.0, vn / rm,  //
-      ve * t / rn, -(vd + vn * t) / rn, ve / rn,        //
+  F.block<3, 3>(kPos, kPos) << -vd * irm, 0.0, vn * irm,  //
+      ve * t * irn, -(vd + vn * t) * irn, ve * irn,       //
       0.0, 0.0, 0.0;
   F.block<3, 3>(kPos, kVel).setIdentity();
 
   // Velocity rows: d(dv)/dt = F_vr dp + F_vv dv + [f_n x] dtheta - C_bn db_acc.
   Matrix3d F_vr;
-  F_vr << -2.0 * ve * we * c / rm - ve * ve / (rm * rn * c * c), 0.0,
-      vn * vd / (rm * rm) - ve * ve * t / (rn * rn),
-      2.0 * we * (vn * c - vd * s) / rm + vn * ve / (rm * rn * c * c), 0.0,
-      (ve * vd + vn * ve * t) / (rn * rn), 2.0 * we * ve * s / rm + gg.dgd_dlat / rm, 0.0,
-      -ve * ve / (rn * rn) - vn * vn / (rm * rm) - gg.dgd_dh;
+  F_vr << -2.0 * ve * we * c * irm - ve * ve * irmrn_c2, 0.0,
+      vn * vd * irm2 - ve * ve * t * irn2,  //
+      2.0 * we * (vn * c - vd * s) * irm + vn * ve * irmrn_c2, 0.0,
+      (ve * vd + vn * ve * t) * irn2,  //
+      2.0 * we * ve * s * irm + gg.dgd_dlat * irm, 0.0,
+      -ve * ve * irn2 - vn * vn * irm2 - gg.dgd_dh;
   // North gravity off the ellipsoid (Shin drops it too): dg_N = dgn_dlat dlat + dgn_dh dh.
-  F_vr(0, 0) += gg.dgn_dlat / rm;
+  F_vr(0, 0) += gg.dgn_dlat * irm;
   F_vr(0, 2) -= gg.dgn_dh;
   // The transport rate also changes with latitude through the radii of curvature (Shin drops these
   // terms, of order v R' / R^3, about 3e-15 s^-1 per metre at car speeds).
   const g::Radii dR = g::radii_derivative(lat);
-  const Vector3d dwen_dpn(-ve * dR.R_N_m / (rn * rn * rm), vn * dR.R_M_m / (rm * rm * rm),
-                          ve * t * dR.R_N_m / (rn * rn * rm));
+  const Vector3d dwen_dpn(-ve * dR.R_N_m * irn2 * irm, vn * dR.R_M_m * irm2 * irm,
+                          ve * t * dR.R_N_m * irn2 * irm);
   F_vr.col(0) -= dwen_dpn.cross(nav.v_n);
   F.block<3, 3>(kVel, kPos) = F_vr;
   Matrix3d F_vv;
-  F_vv << vd / rm, -2.0 * (we * s + ve * t / rn), vn / rm,                     //
-      2.0 * we * s + ve * t / rn, (vd + vn * t) / rn, 2.0 * we * c + ve / rn,  //
-      -2.0 * vn / rm, -2.0 * (we * c + ve / rn), 0.0;
+  F_vv << vd * irm, -2.0 * (we * s + ve * t * irn), vn * irm,                     //
+      2.0 * we * s + ve * t * irn, (vd + vn * t) * irn, 2.0 * we * c + ve * irn,  //
+      -2.0 * vn * irm, -2.0 * (we * c + ve * irn), 0.0;
   F.block<3, 3>(kVel, kVel) = F_vv;
   F.block<3, 3>(kVel, kAtt) = skew(f_n);
-  F.block<3, 3>(kVel, kBa) = -C_bn;
 
   // Attitude rows: d(dtheta)/dt = F_pr dp + F_pv dv - [omega_in x] dtheta + C_bn db_gyro.
   Matrix3d F_pr;
-  F_pr << -we * s / rm, 0.0, ve / (rn * rn),  //
-      0.0, 0.0, -vn / (rm * rm),              //
-      -we * c / rm - ve / (rm * rn * c * c), 0.0, -ve * t / (rn * rn);
+  F_pr << -we * s * irm, 0.0, ve * irn2,  //
+      0.0, 0.0, -vn * irm2,               //
+      -we * c * irm - ve * irmrn_c2, 0.0, -ve * t * irn2;
   F_pr.col(0) += dwen_dpn;
   F.block<3, 3>(kAtt, kPos) = F_pr;
   Matrix3d F_pv;
-  F_pv << 0.0, 1.0 / rn, 0.0,  //
-      -1.0 / rm, 0.0, 0.0,     //
-      0.0, -t / rn, 0.0;
+  F_pv << 0.0, irn, 0.0,  //
+      -irm, 0.0, 0.0,     //
+      0.0, -t * irn, 0.0;
   F.block<3, 3>(kAtt, kVel) = F_pv;
   F.block<3, 3>(kAtt, kAtt) = -skew(w_ie + w_en);
-  F.block<3, 3>(kAtt, kBg) = C_bn;
 
   // First-order Gauss-Markov biases: db/dt = -beta db + w.
-  F.block<3, 3>(kBa, kBa) = -Matrix3d::Identity() / model.acc_bias_tau_s;
-  F.block<3, 3>(kBg, kBg) = -Matrix3d::Identity() / model.gyro_bias_tau_s;
+  E.beta_acc_per_s = 1.0 / model.acc_bias_tau_s;
+  E.beta_gyro_per_s = 1.0 / model.gyro_bias_tau_s;
+  return E;
+}
+
+Mat15 ErrorDynamics::dense() const {
+  Mat15 F = Mat15::Zero();
+  F.topLeftCorner<9, 9>() = F_nav;
+  F.block<3, 3>(kVel, kBa) = -C_bn;
+  F.block<3, 3>(kAtt, kBg) = C_bn;
+  F.block<3, 3>(kBa, kBa) = -beta_acc_per_s * Matrix3d::Identity();
+  F.block<3, 3>(kBg, kBg) = -beta_gyro_per_s * Matrix3d::Identity();
   return F;
+}
+
+Mat15 error_dynamics(const NavState& nav, const Vector3d& f_b, const ImuErrorModel& model) {
+  return error_dynamics_blocks(nav, f_b, model).dense();
 }
 
 DiscreteModel discretize(const Mat15& F, const ImuErrorModel& model, double dt_s) {
@@ -110,23 +132,125 @@ DiscreteModel discretize(const Mat15& F, const ImuErrorModel& model, double dt_s
   return d;
 }
 
-void propagate_covariance(Mat15& P, const DiscreteModel& d) {
-  // Phi = [A B; 0 D], D diagonal; P = [P11 P12; P12' P22].
-  const Eigen::Matrix<double, 9, 9> A = d.Phi.topLeftCorner<9, 9>();
-  const Eigen::Matrix<double, 9, 6> B = d.Phi.topRightCorner<9, 6>();
-  const Eigen::Matrix<double, 6, 1> D = d.Phi.bottomRightCorner<6, 6>().diagonal();
-  const Eigen::Matrix<double, 9, 9> P11 = P.topLeftCorner<9, 9>();
-  const Eigen::Matrix<double, 9, 6> P12 = P.topRightCorner<9, 6>();
-  const Eigen::Matrix<double, 6, 6> P22 = P.bottomRightCorner<6, 6>();
-  const Eigen::Matrix<double, 9, 9> M = A * P11 + B * P12.transpose();
-  const Eigen::Matrix<double, 9, 6> N = A * P12 + B * P22;
-  const Eigen::Matrix<double, 9, 9> TL = M * A.transpose() + N * B.transpose();
-  const Eigen::Matrix<double, 9, 6> TR = N * D.asDiagonal();
-  P.topLeftCorner<9, 9>() = 0.5 * (TL + TL.transpose());
-  P.topRightCorner<9, 6>() = TR;
-  P.bottomLeftCorner<6, 9>() = TR.transpose();
-  P.bottomRightCorner<6, 6>() = D.asDiagonal() * P22 * D.asDiagonal();
-  P += d.Qd;
+namespace {
+
+// The kernels below work on columns of 12 doubles (9 rows and 3 of zero padding), which the
+// compiler turns into three 4-wide vector operations. Column-major, as Eigen stores its matrices.
+constexpr int kRows = 12;
+
+// J output columns at once: out[:, jj] = sum_k cols[:, k] w(k, jj), w(k, jj) = w[k * k_stride +
+// jj * j_stride], over the rows from First on (a multiple of 4; the lower triangle of a symmetric
+// product needs only those). Several columns at once because one column is a chain of dependent
+// multiply-adds, K long, that waits on the FPU's latency; 3 columns x 3 vectors keep 9 independent
+// accumulators in registers.
+template <int First, int K, int J>
+inline void combine(double* __restrict out, const double* __restrict cols,
+                    const double* __restrict w, int k_stride, int j_stride) {
+  constexpr int n = kRows - First;
+  double acc[J][n] = {};
+  for (int k = 0; k < K; ++k) {
+    const double* c = cols + k * kRows + First;
+#pragma GCC unroll 4
+    for (int jj = 0; jj < J; ++jj) {
+      const double wk = w[k * k_stride + jj * j_stride];
+#pragma GCC unroll 12
+      for (int i = 0; i < n; ++i) acc[jj][i] += c[i] * wk;
+    }
+  }
+  for (int jj = 0; jj < J; ++jj)
+    for (int i = 0; i < n; ++i) out[jj * kRows + First + i] = acc[jj][i];
+}
+
+}  // namespace
+
+IntervalTerms interval_terms(const ImuErrorModel& model, double dt_s) {
+  IntervalTerms t;
+  t.dt_s = dt_s;
+  t.decay_acc = std::exp(-dt_s / model.acc_bias_tau_s);
+  t.decay_gyro = std::exp(-dt_s / model.gyro_bias_tau_s);
+  t.half_q_vel = 0.5 * dt_s * model.vrw_mps_per_sqrt_s * model.vrw_mps_per_sqrt_s;
+  t.half_q_att = 0.5 * dt_s * model.arw_rad_per_sqrt_s * model.arw_rad_per_sqrt_s;
+  t.q_acc_bias =
+      model.acc_bias_sigma_mps2 * model.acc_bias_sigma_mps2 * (1.0 - t.decay_acc * t.decay_acc);
+  t.q_gyro_bias = model.gyro_bias_sigma_radps * model.gyro_bias_sigma_radps *
+                  (1.0 - t.decay_gyro * t.decay_gyro);
+  return t;
+}
+
+Transition discretize(const ErrorDynamics& F, const IntervalTerms& terms) {
+  const double dt_s = terms.dt_s;
+  // The same second-order Phi as the dense discretize(): with E = F_nav dt and Fb dt = [0 0; -C 0;
+  // 0 C] dt, A = I + E + E^2 / 2 and B = Fb dt + (E Fb dt + Fb dt Fd dt) / 2. E Fb dt needs only
+  // E's velocity and attitude columns times C_bn.
+  Transition t;
+  Eigen::Matrix<double, kRows, 9> E = Eigen::Matrix<double, kRows, 9>::Zero();
+  E.topRows<9>() = F.F_nav * dt_s;
+  Eigen::Matrix<double, kRows, 9> E2;
+  for (int j = 0; j < 9; j += 3) combine<0, 9, 3>(&E2(0, j), E.data(), &E(0, j), 1, kRows);
+  t.top.setZero();
+  t.top.leftCols<9>() = E + 0.5 * E2;
+  t.top.leftCols<9>().topRows<9>().diagonal().array() += 1.0;
+  const Matrix3d C_dt = F.C_bn * dt_s;
+  Eigen::Matrix<double, kRows, 3> EC;
+  const double fa = -F.beta_acc_per_s * dt_s, fg = -F.beta_gyro_per_s * dt_s;
+  // Accelerometer-bias columns: Fb dt = -C dt in the velocity rows.
+  combine<0, 3, 3>(EC.data(), &E(0, kVel), C_dt.data(), 1, 3);
+  t.top.middleCols<3>(kBa) = -0.5 * EC;
+  t.top.block<3, 3>(kVel, kBa) -= (1.0 + 0.5 * fa) * C_dt;
+  // Gyro-bias columns: Fb dt = +C dt in the attitude rows.
+  combine<0, 3, 3>(EC.data(), &E(0, kAtt), C_dt.data(), 1, 3);
+  t.top.middleCols<3>(kBg) = 0.5 * EC;
+  t.top.block<3, 3>(kAtt, kBg) += (1.0 + 0.5 * fg) * C_dt;
+
+  t.terms = terms;
+  return t;
+}
+
+Mat15 Transition::phi() const {
+  Mat15 Phi = Mat15::Zero();
+  Phi.topRows<9>() = top.topRows<9>();
+  Phi.block<3, 3>(kBa, kBa).diagonal().setConstant(terms.decay_acc);
+  Phi.block<3, 3>(kBg, kBg).diagonal().setConstant(terms.decay_gyro);
+  return Phi;
+}
+
+void Transition::apply(Vec15& x) const {
+  double nav[kRows];
+  combine<0, kStates, 1>(nav, top.data(), x.data(), 1, 0);
+  x.head<9>() = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(nav);
+  x.segment<3>(kBa) *= terms.decay_acc;
+  x.segment<3>(kBg) *= terms.decay_gyro;
+}
+
+void propagate_covariance(Mat15& P, const Transition& phi) {
+  const IntervalTerms& t = phi.terms;
+  // P + Q0 (the trapezoid's first half, see IntervalTerms).
+  P.diagonal().segment<3>(kVel).array() += t.half_q_vel;
+  P.diagonal().segment<3>(kAtt).array() += t.half_q_att;
+  // X = [A B] P: the navigation rows of Phi P (12 x 15, padded). The bias rows of Phi P are D P.
+  Eigen::Matrix<double, kRows, kStates> X;
+  for (int j = 0; j < kStates; j += 3)
+    combine<0, kStates, 3>(&X(0, j), phi.top.data(), &P(0, j), 1, kStates);
+  // Navigation block X [A B]' (symmetric: the lower triangle; columns 6-8 from row 4 on).
+  // Column j weights the columns of X by row j of [A B] (stride 12 in the padded storage).
+  Eigen::Matrix<double, kRows, 9> TL;
+  combine<0, kStates, 3>(&TL(0, 0), X.data(), &phi.top(0, 0), kRows, 1);
+  combine<0, kStates, 3>(&TL(0, 3), X.data(), &phi.top(3, 0), kRows, 1);
+  combine<4, kStates, 3>(&TL(0, 6), X.data(), &phi.top(6, 0), kRows, 1);
+  for (int j = 0; j < 9; ++j)
+    for (int i = j; i < 9; ++i) P(i, j) = P(j, i) = TL(i, j);
+  // Navigation-bias block (X's bias columns times D) and the bias block D P_bb D.
+  const double d[6] = {t.decay_acc,  t.decay_acc,  t.decay_acc,
+                       t.decay_gyro, t.decay_gyro, t.decay_gyro};
+  for (int j = 0; j < 6; ++j) {
+    for (int i = 0; i < 9; ++i) P(i, kBa + j) = P(kBa + j, i) = X(i, kBa + j) * d[j];
+    for (int i = 0; i < 6; ++i) P(kBa + i, kBa + j) *= d[i] * d[j];
+  }
+  // + Q0 again, and the biases' driving noise.
+  P.diagonal().segment<3>(kVel).array() += t.half_q_vel;
+  P.diagonal().segment<3>(kAtt).array() += t.half_q_att;
+  P.diagonal().segment<3>(kBa).array() += t.q_acc_bias;
+  P.diagonal().segment<3>(kBg).array() += t.q_gyro_bias;
 }
 
 }  // namespace dkf::filter

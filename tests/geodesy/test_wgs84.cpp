@@ -79,3 +79,19 @@ TEST(Wgs84, RadiiDerivativeMatchesNumerical) {
     EXPECT_NEAR(d.R_N_m, (radii(lat + e).R_N_m - radii(lat - e).R_N_m) / (2 * e), 1e-3);
   }
 }
+
+TEST(Wgs84, ClosedFormNormalGravityEqualsGeographicLib) {
+  // The mechanization's closed form against GeographicLib's general path, pole to pole, from below
+  // the ellipsoid to aircraft heights: equal to rounding (9.8 m/s^2 has an ulp of 1.8e-15).
+  int compared = 0;
+  for (double lat = -89.95; lat < 90.0; lat += 0.37) {
+    for (double h : {-400.0, 0.0, 35.0, 120.0, 1500.0, 9000.0}) {
+      const Eigen::Vector3d ref = gravity_n(lat * M_PI / 180.0, h);
+      const Eigen::Vector3d g = normal_gravity_n(LatitudeTrig(lat * M_PI / 180.0), h);
+      EXPECT_LT((g - ref).cwiseAbs().maxCoeff(), 2e-14) << lat << " " << h;
+      EXPECT_EQ(g.y(), 0.0);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 2800);
+}
