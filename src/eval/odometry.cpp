@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "common/units.hpp"
+#include "eval/odometry_stream.hpp"
 #include "eval/reference_track.hpp"
 #include "geodesy/wgs84.hpp"
 
@@ -21,36 +22,22 @@ double median_interval_s(const std::vector<NavState>& s) {
   return dt[dt.size() / 2];
 }
 
-// Rotation angle of R (rad). The devkit takes acos(clamp((trace - 1) / 2, -1, 1)); atan2 of the
-// sine and cosine parts is the same angle without the clamp and keeps its precision near zero,
-// where acos loses half the digits (the devkit computes in float).
-double rotation_angle_rad(const Matrix3d& R) {
-  const Vector3d s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
-  return std::atan2(0.5 * s.norm(), 0.5 * (R.trace() - 1.0));
-}
-
-// Relative pose inv(A) B of two poses, as (rotation, translation).
-Pose relative(const Pose& a, const Pose& b) {
-  Pose r;
-  r.R_bl = a.R_bl.transpose() * b.R_bl;
-  r.p_l_m = a.R_bl.transpose() * (b.p_l_m - a.p_l_m);
-  return r;
-}
-
 }  // namespace
+
+Pose pose_in_local_level(const NavState& s, const NavState& origin) {
+  const Matrix3d C_el = geodesy::C_ne(origin.lat_rad, origin.lon_rad).transpose();
+  Pose p;
+  p.p_l_m = geodesy::ned_offset_exact(origin.lat_rad, origin.lon_rad, origin.h_m, s.lat_rad,
+                                      s.lon_rad, s.h_m);
+  p.R_bl = C_el * geodesy::C_ne(s.lat_rad, s.lon_rad) * s.C_bn();
+  return p;
+}
 
 std::vector<Pose> poses_in_local_level(const std::vector<NavState>& states,
                                        const NavState& origin) {
-  const Matrix3d C_el = geodesy::C_ne(origin.lat_rad, origin.lon_rad).transpose();
   std::vector<Pose> out;
   out.reserve(states.size());
-  for (const auto& s : states) {
-    Pose p;
-    p.p_l_m = geodesy::ned_offset_exact(origin.lat_rad, origin.lon_rad, origin.h_m, s.lat_rad,
-                                        s.lon_rad, s.h_m);
-    p.R_bl = C_el * geodesy::C_ne(s.lat_rad, s.lon_rad) * s.C_bn();
-    out.push_back(p);
-  }
+  for (const auto& s : states) out.push_back(pose_in_local_level(s, origin));
   return out;
 }
 
@@ -98,76 +85,20 @@ OdometryResult relative_pose_error(const std::vector<Pose>& estimate,
                                    const OdometryOptions& options) {
   if (estimate.size() != reference.size())
     throw std::invalid_argument("relative_pose_error: estimate and reference differ in size");
-  if (options.frame_step == 0)
-    throw std::invalid_argument("relative_pose_error: frame_step must be at least 1");
-  for (double L : options.lengths_m)
-    if (!(L > 0.0)) throw std::invalid_argument("relative_pose_error: lengths must be positive");
-
-  OdometryResult res;
-  res.frames = reference.size();
-  // Path length along the reference (devkit trajectoryDistances).
-  std::vector<double> dist(reference.size(), 0.0);
-  for (std::size_t i = 1; i < reference.size(); ++i)
-    dist[i] = dist[i - 1] + (reference[i].p_l_m - reference[i - 1].p_l_m).norm();
-  res.path_length_m = dist.empty() ? 0.0 : dist.back();
-
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> t_sum(options.lengths_m.size(), 0.0), r_sum(options.lengths_m.size(), 0.0);
-  std::vector<std::size_t> n(options.lengths_m.size(), 0);
-  double t_all = 0.0, r_all = 0.0;
-  for (std::size_t f = 0; f < reference.size(); f += options.frame_step) {
-    for (std::size_t k = 0; k < options.lengths_m.size(); ++k) {
-      const double L = options.lengths_m[k];
-      // devkit lastFrameFromSegmentLength: the first frame strictly beyond dist[f] + L.
-      const auto it =
-          std::upper_bound(dist.begin() + static_cast<std::ptrdiff_t>(f), dist.end(), dist[f] + L);
-      if (it == dist.end()) continue;  // the devkit skips a length no frame reaches
-      const std::size_t l = static_cast<std::size_t>(it - dist.begin());
-      const Pose dP = relative(estimate[f], estimate[l]);
-      const Pose dG = relative(reference[f], reference[l]);
-      const Pose E = relative(dP, dG);  // inv(dP) * dG
-      const double t_err = E.p_l_m.norm() / L;
-      const double r_err = rotation_angle_rad(E.R_bl) / L;
-      t_sum[k] += t_err;
-      r_sum[k] += r_err;
-      ++n[k];
-      t_all += t_err;
-      r_all += r_err;
-      ++res.segments;
-    }
-  }
-  constexpr double kPerHundredMetres = units::kRadToDeg * 100.0;
-  res.t_rel_pct = res.segments ? 100.0 * t_all / static_cast<double>(res.segments) : nan;
-  res.r_rel_deg_per_100m =
-      res.segments ? kPerHundredMetres * r_all / static_cast<double>(res.segments) : nan;
-  for (std::size_t k = 0; k < options.lengths_m.size(); ++k) {
-    LengthError e;
-    e.length_m = options.lengths_m[k];
-    e.segments = n[k];
-    const double c = static_cast<double>(n[k]);
-    e.t_rel_pct = n[k] ? 100.0 * t_sum[k] / c : nan;
-    e.r_rel_deg_per_100m = n[k] ? kPerHundredMetres * r_sum[k] / c : nan;
-    res.per_length.push_back(e);
-  }
-  return res;
+  SegmentErrors seg(options);
+  for (std::size_t i = 0; i < reference.size(); ++i) seg.add(estimate[i], reference[i]);
+  return seg.finish();
 }
 
 OdometryEvaluation evaluate_odometry(const std::vector<NavState>& estimate,
                                      const std::vector<NavState>& reference, double rate_hz,
                                      const OdometryOptions& options) {
-  OdometryEvaluation ev;
-  const std::vector<NavState> frames = reference_frames(reference, rate_hz);
-  ev.reference_frames = frames.size();
-  const MatchedFrames m = match_frames(estimate, frames);
-  ev.unmatched_frames = m.unmatched;
-  if (m.reference.empty()) {
-    ev.result = relative_pose_error({}, {}, options);
-    return ev;
-  }
-  const NavState& origin = m.reference.front();
-  ev.result = relative_pose_error(poses_in_local_level(m.estimate, origin),
-                                  poses_in_local_level(m.reference, origin), options);
-  return ev;
+  // ReferenceTrack's default hole for the estimate (match_frames interpolates it so).
+  const double hole_s = std::max(0.25, 1.5 * median_interval_s(estimate));
+  OdometryStream s(median_interval_s(reference), reference.size(), hole_s, rate_hz, options);
+  for (const auto& r : reference) s.add_reference(r);
+  for (const auto& e : estimate) s.add_estimate(e);
+  return s.finish();
 }
 
 }  // namespace dkf::eval

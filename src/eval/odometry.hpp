@@ -20,6 +20,9 @@ struct Pose {
   Vector3d p_l_m = Vector3d::Zero();     ///< body origin in l, m from the origin
 };
 
+/// One state's pose in the NED tangent plane at `origin` (as poses_in_local_level).
+Pose pose_in_local_level(const NavState& state, const NavState& origin);
+
 /// Poses of `states` in the NED tangent plane at `origin` (its lat, lon, h). Exact: positions go
 /// through ECEF, and the attitude is turned from each state's own NED axes to the origin's
 /// (R_bl = C_ne(origin)^T C_ne(state) C_bn), so relative poses are those of the rigid ECEF motion.

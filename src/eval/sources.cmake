@@ -5,4 +5,9 @@ target_sources(dkf_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/allan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/prepare.cpp
   ${CMAKE_CURRENT_LIST_DIR}/odometry.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/odometry_stream.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dataset_source.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/record_preparation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/reference_window.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ekf_stream.cpp
 )

@@ -2,8 +2,11 @@
 // Screening of IMU time tags before integration. Real logs repeat records, step backwards and drop
 // out (KITTI 2011_10_03_drive_0034's 100 Hz stream has all three:
 // data/kitti/extract_100hz/README.md).
+#include <deque>
+#include <optional>
 #include <vector>
 
+#include "common/exact_median.hpp"
 #include "common/imu_sample.hpp"
 
 namespace dkf::filter {
@@ -36,5 +39,40 @@ struct TimeReport {
 /// They are dropped, which turns them back into the data gap they are; 0 disables the check.
 std::vector<ImuSample> screen_imu_times(const std::vector<ImuSample>& in, double max_gap_s,
                                         TimeReport& report, int min_synthetic_run = 4);
+
+/// screen_imu_times one record at a time (what it is a loop over): push() the records in file
+/// order, take the kept ones with pop() as they are decided, finish() after the last. A record is
+/// decided once the collinear run it may belong to is closed or long enough, so at most
+/// min_synthetic_run + 2 records are held; memory does not grow with the stream (the median
+/// interval is counted per distinct value: common/exact_median.hpp).
+class TimeScreener {
+ public:
+  TimeScreener(double max_gap_s, int min_synthetic_run);
+  void push(const ImuSample& s);
+  /// No more records: decides the ones still held and sets report().median_dt_s.
+  void finish();
+  /// The next kept record, in order; false when none is decided yet.
+  bool pop(ImuSample& out);
+  /// Complete after finish() (counts and events so far before).
+  const TimeReport& report() const { return report_; }
+
+ private:
+  void advance_runs();
+  void decide_until(std::size_t end, bool synthetic);
+  void screen(const ImuSample& s, std::size_t index, bool synthetic);
+  const ImuSample& raw(std::size_t index) const { return raw_[index - raw_base_]; }
+
+  double max_gap_s_;
+  int min_run_;
+  std::deque<ImuSample> raw_;  ///< input records from raw_base_ on (the undecided and the context)
+  std::size_t raw_base_ = 0;
+  std::size_t n_ = 0;                  ///< records pushed
+  std::size_t decided_ = 0;            ///< records decided
+  std::size_t run_i_ = 1, run_j_ = 1;  ///< the open collinear run (screen_imu_times's i and j)
+  std::deque<ImuSample> kept_;         ///< decided and kept, not yet popped
+  std::optional<ImuSample> last_kept_;
+  ExactMedian dt_;
+  TimeReport report_;
+};
 
 }  // namespace dkf::filter

@@ -1,0 +1,341 @@
+#include "eval/ekf_stream.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "common/error.hpp"
+#include "common/exact_median.hpp"
+#include "eval/odometry_stream.hpp"
+#include "eval/reference_window.hpp"
+#include "eval/statistics.hpp"
+
+namespace dkf::eval {
+
+namespace {
+
+/// rms() of a sequence as it comes: the same sum in the same order.
+struct RunningRms {
+  double sum_sq = 0.0;
+  std::size_t n = 0;
+  void add(double x) {
+    sum_sq += x * x;
+    ++n;
+  }
+  double value() const { return n ? std::sqrt(sum_sq / static_cast<double>(n)) : std::nan(""); }
+};
+
+/// Counts the IMU records as read on their way into the preparation stage.
+class CountingSource final : public RecordSource {
+ public:
+  explicit CountingSource(RecordSource& src) : src_(src) {}
+  const SourceInfo& info() const override { return src_.info(); }
+  bool next_imu(ImuSample& out) override {
+    if (!src_.next_imu(out)) return false;
+    if (n_ == 0) first_t_ = out.t_s;
+    last_t_ = out.t_s;
+    ++n_;
+    return true;
+  }
+  bool next_gnss(GnssFix& out) override { return src_.next_gnss(out); }
+  bool next_reference(NavState& out) override { return src_.next_reference(out); }
+  std::size_t n_ = 0;
+  double first_t_ = 0.0, last_t_ = 0.0;
+
+ private:
+  RecordSource& src_;
+};
+
+PreparationOptions preparation(const SourceInfo& info, const filter::RunOptions& opt) {
+  PreparationOptions p;
+  p.max_imu_gap_s = opt.max_imu_gap_s;
+  p.drop_interpolated_imu = opt.drop_interpolated_imu;
+  p.gyro_lag_s = opt.gyro_lag_s;
+  if (info.initial) p.start_t_s = info.initial->t_s;
+  return p;
+}
+
+/// The GNSS fixes in time order, read as far as the filter needs them.
+class FixQueue {
+ public:
+  explicit FixQueue(RecordPreparation& prep) : prep_(prep) {}
+  /// The next fix at or before t_s (+1e-9, the runner's rule), if any; consumed.
+  bool next_due(double t_s, GnssFix& out) {
+    if (!peeked_ && !done_) {
+      if (prep_.next_gnss(next_))
+        peeked_ = true;
+      else
+        done_ = true;
+    }
+    if (!peeked_ || next_.t_s > t_s + 1e-9) return false;
+    out = next_;
+    peeked_ = false;
+    return true;
+  }
+
+ private:
+  RecordPreparation& prep_;
+  GnssFix next_;
+  bool peeked_ = false, done_ = false;
+};
+
+/// One outage of the study: a copy of the GNSS-throughout run taken at the outage's start, fed the
+/// same records to its end.
+struct Branch {
+  filter::Filter filter;
+  std::size_t slot = 0;
+  OutageResult result;
+  std::optional<NavState> last_ref;
+  NavState last_est;
+};
+
+std::optional<OutageResult> close_branch(Branch& b) {
+  if (!b.last_ref) return std::nullopt;
+  const Eigen::Vector3d e = position_error_ned(b.last_est, *b.last_ref);
+  b.result.horiz_end_m = e.head<2>().norm();
+  b.result.err3d_end_m = e.norm();
+  b.result.rmse_horiz_m = rms(b.result.horiz_m);
+  return std::move(b.result);
+}
+
+}  // namespace
+
+SourcePlan scan_source(RecordSource& raw, const filter::RunOptions& opt) {
+  SourcePlan sp;
+  CountingSource src(raw);
+  RecordPreparation prep(src, preparation(src.info(), opt));
+  ExactMedian epoch_dt, ref_dt;
+  std::optional<double> last_ref_t;
+  // The three streams in time order, so that a source demultiplexing one file holds few records.
+  GnssFix fix;
+  NavState ref;
+  bool fix_pending = false, ref_pending = false, fixes_done = false, refs_done = false;
+  auto take_fixes = [&](double t_s) {
+    while (!fixes_done) {
+      if (!fix_pending) {
+        if (!raw.next_gnss(fix)) {
+          fixes_done = true;
+          break;
+        }
+        fix_pending = true;
+      }
+      if (fix.t_s > t_s) break;
+      ++sp.gnss_fixes;
+      fix_pending = false;
+    }
+  };
+  auto take_refs = [&](double t_s) {
+    while (!refs_done) {
+      if (!ref_pending) {
+        if (!prep.next_reference(ref)) {
+          refs_done = true;
+          break;
+        }
+        ref_pending = true;
+      }
+      if (ref.t_s > t_s) break;
+      if (last_ref_t) ref_dt.add(ref.t_s - *last_ref_t);
+      if (sp.reference_states == 0) sp.reference_first_t_s = ref.t_s;
+      sp.reference_last_t_s = ref.t_s;
+      last_ref_t = ref.t_s;
+      ++sp.reference_states;
+      ref_pending = false;
+    }
+  };
+  ImuSample s;
+  while (prep.next_imu(s)) {
+    if (sp.epochs == 0)
+      sp.first_epoch_t_s = s.t_s;
+    else
+      epoch_dt.add(s.t_s - sp.last_epoch_t_s);
+    sp.last_epoch_t_s = s.t_s;
+    ++sp.epochs;
+    take_fixes(src.last_t_);
+    take_refs(src.last_t_);
+  }
+  constexpr double kEnd = std::numeric_limits<double>::infinity();
+  take_fixes(kEnd);
+  take_refs(kEnd);
+  sp.time_report = prep.report();
+  sp.imu_records = src.n_;
+  sp.first_imu_t_s = src.first_t_;
+  sp.last_imu_t_s = src.last_t_;
+  sp.median_epoch_dt_s = epoch_dt.value();
+  sp.reference_median_dt_s = ref_dt.value();
+  return sp;
+}
+
+JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::RunOptions& opt,
+                         const StudyPlan& plan, const EpochOutput& out,
+                         const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step,
+                         const std::function<std::unique_ptr<filter::MotionSource>()>& make_motion,
+                         const GnssFixStage& gnss_stage) {
+  JobResult res;
+  res.time_report = sp.time_report;
+  const SourceInfo& info = src.info();
+  PreparationOptions po = preparation(info, opt);
+  po.gnss_stage = gnss_stage;
+  RecordPreparation prep(src, po);
+
+  // ReferenceTrack's default hole: 0.25 s, or 1.5 median intervals of a slower reference.
+  const double ref_hole_s =
+      sp.reference_states > 1 ? std::max(0.25, 1.5 * sp.reference_median_dt_s) : 0.25;
+  ReferenceWindow ref([&prep](NavState& s) { return prep.next_reference(s); }, ref_hole_s);
+  std::optional<OdometryStream> odometry;
+  if (info.reference_has_attitude && sp.reference_states > 1) {
+    odometry.emplace(sp.reference_median_dt_s, sp.reference_states,
+                     std::max(0.25, 1.5 * sp.median_epoch_dt_s));
+    ref.set_observer([&odometry](const NavState& s) { odometry->add_reference(s); });
+  }
+
+  ImuSample s;
+  if (!prep.next_imu(s)) throw InputError("the data set has fewer than two IMU records");
+  NavState initial;
+  if (info.initial) {
+    initial = *info.initial;
+  } else {
+    if (!info.reference_has_attitude)
+      throw InputError(info.name +
+                       ": the reference has no attitude to start the filter from: align on the "
+                       "GNSS track (align.mode: track)");
+    if (sp.reference_states == 0)
+      throw InputError(info.name + ": no reference solution to initialise the filter from");
+    const auto r0 = ref.at(s.t_s);
+    if (!r0) throw InputError(info.name + ": the reference does not cover the first IMU record");
+    initial = *r0;
+  }
+  if (sp.epochs < 2) throw InputError("the data set has fewer than two IMU records");
+  filter::RunOptions o = opt;
+  o.ekf.initial_bias = info.initial_bias;
+  if (sp.time_report.median_dt_s > 0.0) o.gap_substep_s = sp.time_report.median_dt_s;
+  filter::Filter main(initial, o);
+  if (make_step) main.set_modelling_step(make_step());
+  if (make_motion) main.set_motion_source(make_motion());
+
+  // The outage study: its own run with GNSS throughout, branched at each outage's start.
+  std::optional<filter::Filter> base;
+  std::vector<filter::Outage> study_windows;
+  if (plan.enabled && sp.reference_states > 0 && !opt.imu_only) {
+    base = main;
+    base->set_outages(filter::OutageSchedule{});
+    const double t_ref_end = sp.reference_last_t_s - 1.0;
+    const double t_end = plan.last_end_s > 0.0 ? std::min(plan.last_end_s, t_ref_end) : t_ref_end;
+    study_windows =
+        plan_outages(plan.lengths_s, plan.per_length, plan.first_start_s, t_end, sp.time_report);
+    std::sort(
+        study_windows.begin(), study_windows.end(),
+        [](const filter::Outage& a, const filter::Outage& b) { return a.start_s < b.start_s; });
+  }
+  std::vector<std::optional<OutageResult>> study(study_windows.size());
+  std::vector<Branch> branches;
+  std::size_t next_window = 0;
+
+  const auto windows = opt.outages.windows(sp.last_epoch_t_s);
+  std::vector<RunningRms> win_h(windows.size());
+  std::vector<EpochError> win_last(windows.size());
+  RunningRms hz, d3;
+  FixQueue fixes(prep);
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  std::chrono::steady_clock::duration filter_time{};
+
+  do {
+    // Branches start before the record at or after their outage's start, and end after the last
+    // record within it.
+    while (base && next_window < study_windows.size() &&
+           s.t_s >= study_windows[next_window].start_s) {
+      filter::OutageSchedule sched;
+      sched.list = {study_windows[next_window]};
+      Branch b{*base, next_window, {}, std::nullopt, {}};
+      b.filter.set_outages(sched);
+      b.result.window = study_windows[next_window];
+      branches.push_back(std::move(b));
+      ++next_window;
+    }
+    if (base && next_window >= study_windows.size()) base.reset();  // every branch taken
+    for (auto it = branches.begin(); it != branches.end();) {
+      if (s.t_s <= it->result.window.end_s() + 1e-9) {
+        ++it;
+        continue;
+      }
+      study[it->slot] = close_branch(*it);
+      it = branches.erase(it);
+    }
+
+    GnssFix fix;
+    while (fixes.next_due(s.t_s, fix)) {
+      if (opt.imu_only) continue;  // read (the streams advance together) but not used
+      main.feed(fix);
+      if (base) base->feed(fix);
+      for (Branch& b : branches) b.filter.feed(fix);
+    }
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const filter::EpochRecord& rec = main.feed(s);
+    filter_time += std::chrono::steady_clock::now() - t0;
+    if (base) base->feed(s);
+
+    EpochError e;
+    if (const auto rs = ref.at(rec.t_s)) {
+      e.valid = true;
+      e.pos_ned_m = position_error_ned(rec.nav, *rs);
+      // What the reference does not hold is not an error of zero: NaN in the reports.
+      e.vel_ned_mps = info.reference_has_velocity ? Eigen::Vector3d(rec.nav.v_n - rs->v_n)
+                                                  : Vector3d::Constant(kNan);
+      e.att_rad =
+          info.reference_has_attitude ? attitude_error(rec.nav, *rs) : Vector3d::Constant(kNan);
+      bool in_window = false;
+      for (std::size_t w = 0; w < windows.size(); ++w) {
+        if (rec.t_s >= windows[w].start_s && rec.t_s <= windows[w].end_s()) {
+          in_window = true;
+          win_h[w].add(e.pos_ned_m.head<2>().norm());
+          win_last[w] = e;
+        }
+      }
+      if (!in_window) {
+        hz.add(e.pos_ned_m.head<2>().norm());
+        d3.add(e.pos_ned_m.norm());
+      }
+    }
+    if (out) out(rec, e);
+    if (odometry) odometry->add_estimate(rec.nav);
+
+    for (Branch& b : branches) {
+      const filter::EpochRecord& br = b.filter.feed(s);
+      if (auto rs = ref.at(br.t_s)) {
+        const Eigen::Vector3d pe = position_error_ned(br.nav, *rs);
+        b.result.t_since_start_s.push_back(br.t_s - b.result.window.start_s);
+        b.result.horiz_m.push_back(pe.head<2>().norm());
+        b.last_ref = rs;
+        b.last_est = br.nav;
+      }
+    }
+  } while (prep.next_imu(s));
+
+  for (Branch& b : branches) study[b.slot] = close_branch(b);
+  branches.clear();
+  res.run_seconds = std::chrono::duration<double>(filter_time).count();
+  res.stats = main.stats();
+  res.rmse_horiz_with_gnss_m = hz.value();
+  res.rmse_3d_with_gnss_m = d3.value();
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    if (win_h[w].n == 0) continue;
+    res.configured_outages.push_back({windows[w], win_last[w].pos_ned_m.head<2>().norm(),
+                                      win_last[w].pos_ned_m.norm(), win_h[w].value()});
+  }
+  for (auto& r : study)
+    if (r) res.study.push_back(std::move(*r));
+  if (plan.enabled && sp.reference_states > 0 && !opt.imu_only)
+    res.study_summary = summarize_outages(res.study);
+  if (odometry) {
+    ref.drain();
+    try {
+      res.odometry = odometry->finish();
+    } catch (const std::exception&) {
+      // A track too short or too sparse for the metric: the summary leaves it out.
+    }
+  }
+  return res;
+}
+
+}  // namespace dkf::eval

@@ -1,0 +1,54 @@
+#pragma once
+// The EKF evaluation in one streaming pass (what eval::run_ekf_job and `dkf ekf` run): the records
+// pulled from a RecordSource through the preparation stage (eval/record_preparation.hpp) into the
+// filter; each epoch's error against the reference computed as it closes and handed, with the
+// epoch, to an output (the results writer) and then forgotten; the summary statistics kept as
+// running sums; the outage study's branches copies of the filter taken at each outage's start and
+// fed the same records alongside the main run until their window ends. Memory: the filters (the
+// main run, the study's GNSS-throughout run and the branches whose windows are open), the few
+// records around the current time, the study's error curves and the odometry metric's open
+// segments (eval/odometry_stream.hpp) -- none of it grows with the drive's length.
+//
+// What the run must know before its first epoch (the screening's median interval for the gap
+// substep, the data gaps and the reference's span for the study plan, the epoch count for the GIS
+// track's thinning) comes from a planning pass over the time tags alone (scan_source).
+#include <functional>
+
+#include "eval/ekf_job.hpp"
+#include "eval/record_preparation.hpp"
+#include "eval/record_source.hpp"
+
+namespace dkf::eval {
+
+/// What the planning pass finds.
+struct SourcePlan {
+  filter::TimeReport time_report;                  ///< the screening of the whole IMU stream
+  std::size_t imu_records = 0;                     ///< as read
+  double first_imu_t_s = 0.0, last_imu_t_s = 0.0;  ///< the first and last as read
+  std::size_t gnss_fixes = 0;                      ///< as read (before the per-fix stage)
+  std::size_t epochs = 0;                          ///< the prepared records (filter epochs)
+  double first_epoch_t_s = 0.0, last_epoch_t_s = 0.0;
+  double median_epoch_dt_s = 0.0;
+  std::size_t reference_states = 0;
+  double reference_first_t_s = 0.0, reference_last_t_s = 0.0;
+  double reference_median_dt_s = 0.0;
+};
+
+/// The planning pass: reads src to its end (a times-only source is enough).
+SourcePlan scan_source(RecordSource& src, const filter::RunOptions& opt);
+
+/// Each closed epoch of the main run with its error against the reference (err.valid false where
+/// the reference does not cover it); both are valid only during the call.
+using EpochOutput = std::function<void(const filter::EpochRecord&, const EpochError&)>;
+
+/// The run: src (opened afresh, not the planning pass's) is read once. The JobResult holds the
+/// totals; its records and errors stay empty (out sees each epoch). gnss_stage: applied to every
+/// fix before the filter (eval/record_preparation.hpp), e.g. simulated GNSS faults.
+JobResult run_ekf_stream(
+    RecordSource& src, const SourcePlan& sp, const filter::RunOptions& opt, const StudyPlan& plan,
+    const EpochOutput& out,
+    const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step = {},
+    const std::function<std::unique_ptr<filter::MotionSource>()>& make_motion = {},
+    const GnssFixStage& gnss_stage = {});
+
+}  // namespace dkf::eval

@@ -1,0 +1,58 @@
+#pragma once
+// The one preparation stage between the records as read and Filter::feed, streamed: the IMU
+// records time-screened (backward and duplicate tags dropped, gaps reported, optionally the
+// interpolated runs of a resampler dropped: filter/time_screen.hpp), the gyro re-timed by its lag
+// (ins/time_alignment.hpp), the records before an alignment's start trimmed; the GNSS fixes through
+// the per-fix stage (where simulated GNSS faults are applied). Memory: the screener's few held
+// records and the records within one gyro lag.
+#include <deque>
+#include <functional>
+#include <optional>
+
+#include "eval/record_source.hpp"
+#include "filter/time_screen.hpp"
+
+namespace dkf::eval {
+
+/// Applied to every GNSS fix in time order before the filter sees it; false drops the fix. A pure
+/// per-fix function (fault injection, quality screening).
+using GnssFixStage = std::function<bool(GnssFix&)>;
+
+struct PreparationOptions {
+  double max_imu_gap_s = 0.25;
+  /// Drop runs of collinear records (filter::RunOptions::drop_interpolated_imu): 4 or more.
+  bool drop_interpolated_imu = false;
+  double gyro_lag_s = 0.0;
+  /// Records before this time are not used (an alignment's start).
+  std::optional<double> start_t_s;
+  GnssFixStage gnss_stage;
+};
+
+class RecordPreparation {
+ public:
+  /// src must outlive this.
+  RecordPreparation(RecordSource& src, const PreparationOptions& opt);
+  /// The next prepared IMU record (strictly increasing in time); false after the last.
+  bool next_imu(ImuSample& out);
+  /// The next GNSS fix that passes the per-fix stage; false after the last.
+  bool next_gnss(GnssFix& out);
+  bool next_reference(NavState& out) { return src_.next_reference(out); }
+  /// The screening's report: complete once next_imu has returned false.
+  const filter::TimeReport& report() const { return screener_.report(); }
+
+ private:
+  bool next_screened(ImuSample& out);
+  bool next_lagged(ImuSample& out);
+
+  RecordSource& src_;
+  PreparationOptions opt_;
+  filter::TimeScreener screener_;
+  bool src_done_ = false, trimmed_ = false;
+  // Gyro lag: the screened records from the last one before the current target time on.
+  std::deque<ImuSample> win_;
+  std::size_t out_pos_ = 0;
+  std::optional<double> first_t_;
+  bool screened_done_ = false;
+};
+
+}  // namespace dkf::eval
