@@ -5,10 +5,13 @@
 #include "cli/commands.hpp"
 #include "cli/motion_plugin.hpp"
 #include "common/error.hpp"
+#include "eval/dataset_source.hpp"
 #include "eval/ekf_job.hpp"
+#include "eval/ekf_stream.hpp"
 #include "io/config.hpp"
 #include "io/motion_model_file.hpp"
 #include "io/results_writer.hpp"
+#include "io/stream_sources.hpp"
 
 namespace {
 
@@ -76,12 +79,25 @@ void run(const EkfArgs& a) {
     parse_motion_use(a.motion_use, cfg.motion->use);
   }
 
-  const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
-  fmt::print("dkf ekf: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", ds.name, ds.imu.size(),
-             ds.gnss.size(), ds.imu.empty() ? 0.0 : ds.imu.back().t_s - ds.imu.front().t_s);
-  dkf::cli::print_notes(ds);
+  // The records are streamed from the files when the format allows and nothing needs the whole
+  // data set (an align: estimate, a learned motion model's rate check); otherwise it is read first.
+  dkf::eval::SourceOpener open =
+      cfg.motion ? dkf::eval::SourceOpener{} : dkf::io::stream_opener(cfg.data);
+  std::optional<dkf::Dataset> whole;
+  if (!open) {
+    whole = dkf::io::load_dataset(cfg.data);
+    open = dkf::eval::dataset_opener(*whole);
+  }
+  // The planning pass (time tags only): the screening report, the reference's span, the epochs.
+  const dkf::eval::SourcePlan sp = dkf::eval::scan_source(*open(true), cfg.run);
+  const std::unique_ptr<dkf::eval::RecordSource> src = open(false);
+  const dkf::eval::SourceInfo& info = src->info();
+  fmt::print("dkf ekf: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", info.name, sp.imu_records,
+             sp.gnss_fixes, sp.imu_records == 0 ? 0.0 : sp.last_imu_t_s - sp.first_imu_t_s);
+  dkf::cli::print_notes(info);
   const dkf::eval::StudyPlan plan = dkf::io::study_plan(cfg.study);
-  dkf::cli::MotionFactory make_motion = dkf::cli::learned_motion(cfg, ds);
+  dkf::cli::MotionFactory make_motion;
+  if (whole) make_motion = dkf::cli::learned_motion(cfg, *whole);
   if (make_motion)
     fmt::print("dkf ekf: learned motion measurements from {}\n", cfg.motion->model.string());
   if (!a.nhc_frame.empty()) {
@@ -96,15 +112,14 @@ void run(const EkfArgs& a) {
     make_motion = [vf, s]() { return std::make_unique<dkf::filter::FixedNhc>(s, s, vf); };
   }
   if (cfg.run.imu_only) fmt::print("dkf ekf: IMU only (no GNSS fix is used)\n");
-  const dkf::eval::JobResult res = dkf::eval::run_ekf_job(ds, cfg.run, plan, {}, make_motion);
   dkf::io::RunDescription desc;
-  desc.dataset = ds.name;
+  desc.dataset = info.name;
   desc.kfgins = cfg.output_kfgins;
-  desc.notes = ds.notes;
-  desc.gps_origin_s = dkf::io::gps_time_origin(cfg.data, ds);
+  desc.notes = info.notes;
+  if (whole) desc.gps_origin_s = dkf::io::gps_time_origin(cfg.data, *whole);
   desc.config_file = a.config;
   desc.command_line = dkf::cli::command_line();
-  desc.outage_windows = cfg.run.outages.windows(res.records.empty() ? 0.0 : res.records.back().t_s);
+  desc.outage_windows = cfg.run.outages.windows(sp.last_epoch_t_s);
   desc.motion_csv = cfg.motion || cfg.run.nhc_sigma_mps > 0.0;
   desc.motion_source =
       cfg.motion ? "learned " + cfg.motion->model.string()
@@ -113,7 +128,19 @@ void run(const EkfArgs& a) {
                         a.nhc_frame.empty() ? "" : " in the vehicle frame of " + a.nhc_frame)
           : "none";
   if (cfg.run.imu_only) desc.filter_name = "EKF, IMU only";
-  dkf::io::write_results(cfg.output_dir, res, desc);
+  // Each epoch goes to the results folder as it closes (nothing per epoch is kept).
+  dkf::io::TrackLayout layout;
+  layout.point_step = sp.epochs > 20000 ? 10 : 1;  // as write_results: a viewer needs no more
+  layout.outages = desc.outage_windows;
+  dkf::io::ResultsWriter writer(cfg.output_dir, desc, layout);
+  // The GNSS fault stage (a per-fix function, eval::GnssFixStage) is the last argument.
+  const dkf::eval::JobResult res = dkf::eval::run_ekf_stream(
+      *src, sp, cfg.run, plan,
+      [&writer](const dkf::filter::EpochRecord& rec, const dkf::eval::EpochError& err) {
+        writer.append(rec, err);
+      },
+      {}, make_motion);
+  writer.finish(res);
   fmt::print("\n{}\n", dkf::io::summary_text(res, desc));
   fmt::print(
       "Results in {}/ (solution.csv, biases.csv, errors.csv, outage_study.csv, summary.json, "

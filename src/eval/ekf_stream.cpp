@@ -15,17 +15,6 @@ namespace dkf::eval {
 
 namespace {
 
-/// rms() of a sequence as it comes: the same sum in the same order.
-struct RunningRms {
-  double sum_sq = 0.0;
-  std::size_t n = 0;
-  void add(double x) {
-    sum_sq += x * x;
-    ++n;
-  }
-  double value() const { return n ? std::sqrt(sum_sq / static_cast<double>(n)) : std::nan(""); }
-};
-
 /// Counts the IMU records as read on their way into the preparation stage.
 class CountingSource final : public RecordSource {
  public:

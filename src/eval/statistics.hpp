@@ -23,11 +23,24 @@ inline double mean(const std::vector<double>& v) {
   for (double x : v) s += x;
   return s / static_cast<double>(v.size());
 }
+/// The sum of squares with one rounding per term (std::fma): the same number whether the values
+/// come as a vector or one at a time (RunningRms), whatever the compiler contracts or vectorises.
 inline double rms(const std::vector<double>& v) {
   if (v.empty()) return std::nan("");
   double s = 0.0;
-  for (double x : v) s += x * x;
+  for (double x : v) s = std::fma(x, x, s);
   return std::sqrt(s / static_cast<double>(v.size()));
 }
+
+/// rms() of a sequence as it comes.
+struct RunningRms {
+  double sum_sq = 0.0;
+  std::size_t n = 0;
+  void add(double x) {
+    sum_sq = std::fma(x, x, sum_sq);
+    ++n;
+  }
+  double value() const { return n ? std::sqrt(sum_sq / static_cast<double>(n)) : std::nan(""); }
+};
 
 }  // namespace dkf::eval

@@ -133,10 +133,27 @@ bool CsvRecordSource::read_record() {
     const std::string_view line = trim(raw);
     if (line.empty() || line.front() == '#') continue;
     line_ = lines_.line_number();
+    if (only_ < columns_.size()) {
+      parse_column(line, only_);
+      return true;
+    }
     parse_numbers_into(line, ',', columns_.size(), loc(), values_);
     return true;
   }
   return false;
+}
+
+void CsvRecordSource::parse_column(std::string_view line, std::size_t column) {
+  values_.assign(columns_.size(), 0.0);
+  std::size_t i = 0;
+  for (std::size_t c = 0; c < column; ++c) {
+    i = line.find(',', i);
+    if (i == std::string_view::npos)
+      fail(loc(), fmt::format("expected {} values", columns_.size()));
+    ++i;
+  }
+  const std::size_t j = std::min(line.find(',', i), line.size());
+  values_[column] = parse_double(line.substr(i, j - i), loc(), columns_[column]);
 }
 
 bool CsvRecordSource::next() {

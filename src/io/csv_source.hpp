@@ -53,6 +53,10 @@ class CsvRecordSource {
   std::size_t col(const std::string& name) const;
   bool has(const std::string& name) const;
 
+  /// From the next record on, parse only this column (the others read as 0 and are not checked):
+  /// a planning pass that needs only the time tags.
+  void parse_only(std::size_t column) { only_ = column; }
+
   /// Moves to the next record; false after the last. The first call gives the first record.
   bool next();
   /// The current record's numbers, one per column (valid until the next call).
@@ -64,11 +68,13 @@ class CsvRecordSource {
  private:
   void start();
   bool read_record();
+  void parse_column(std::string_view line, std::size_t column);
   LineSource lines_;
   std::vector<std::string> columns_;
   std::vector<double> values_;
   std::size_t line_ = 0;
   bool first_pending_ = false;
+  std::size_t only_ = static_cast<std::size_t>(-1);
 };
 
 /// Parses exactly `expected` numbers separated by `delimiter` into out (reused: no allocation per

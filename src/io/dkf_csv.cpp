@@ -100,62 +100,81 @@ std::vector<ImuSample> read_imu_csv(const fs::path& file) {
   return out;
 }
 
-std::vector<GnssFix> read_gnss_csv(const fs::path& file) {
-  CsvRecordSource t(file);
-  const std::size_t ct = t.col("t_s"), cla = t.col("lat_deg"), clo = t.col("lon_deg"),
-                    ch = t.col("h_m");
-  const std::size_t sn = t.col("sigma_n_m"), se = t.col("sigma_e_m"), sd = t.col("sigma_d_m");
-  const bool with_velocity = t.has("vn_mps");
-  std::array<std::size_t, 6> cv{};
-  if (with_velocity)
-    cv = {t.col("vn_mps"),       t.col("ve_mps"),       t.col("vd_mps"),
-          t.col("sigma_vn_mps"), t.col("sigma_ve_mps"), t.col("sigma_vd_mps")};
-  std::vector<GnssFix> out;
-  while (t.next()) {
-    const Location loc = t.loc();
-    GnssFix f;
-    f.t_s = t[ct];
-    f.lat_rad = check_latitude(t[cla], loc) * kDegToRad;
-    f.lon_rad = check_longitude(t[clo], loc) * kDegToRad;
-    f.h_m = check_height(t[ch], loc);
-    f.sigma_ned_m =
-        Vector3d(check_sigma(t[sn], loc, "sigma_n_m"), check_sigma(t[se], loc, "sigma_e_m"),
-                 check_sigma(t[sd], loc, "sigma_d_m"));
-    if (with_velocity) {
-      f.v_n = Vector3d(t[cv[0]], t[cv[1]], t[cv[2]]);
-      f.sigma_v_mps = Vector3d(check_sigma(t[cv[3]], loc, "sigma_vn_mps"),
-                               check_sigma(t[cv[4]], loc, "sigma_ve_mps"),
-                               check_sigma(t[cv[5]], loc, "sigma_vd_mps"));
-    }
-    if (!out.empty() && f.t_s <= out.back().t_s)
-      fail(loc,
-           fmt::format("time {} s is not after the previous fix ({} s)", f.t_s, out.back().t_s));
-    out.push_back(f);
+GnssCsvSource::GnssCsvSource(const fs::path& file) : src_(std::make_unique<CsvRecordSource>(file)) {
+  const CsvRecordSource& t = *src_;
+  c_ = {t.col("t_s"),       t.col("lat_deg"),   t.col("lon_deg"),  t.col("h_m"),
+        t.col("sigma_n_m"), t.col("sigma_e_m"), t.col("sigma_d_m")};
+  with_velocity_ = t.has("vn_mps");
+  if (with_velocity_)
+    cv_ = {t.col("vn_mps"),       t.col("ve_mps"),       t.col("vd_mps"),
+           t.col("sigma_vn_mps"), t.col("sigma_ve_mps"), t.col("sigma_vd_mps")};
+}
+
+GnssCsvSource::~GnssCsvSource() = default;
+
+bool GnssCsvSource::next(GnssFix& f) {
+  CsvRecordSource& t = *src_;
+  if (!t.next()) return false;
+  const Location loc = t.loc();
+  f = GnssFix{};
+  f.t_s = t[c_[0]];
+  f.lat_rad = check_latitude(t[c_[1]], loc) * kDegToRad;
+  f.lon_rad = check_longitude(t[c_[2]], loc) * kDegToRad;
+  f.h_m = check_height(t[c_[3]], loc);
+  f.sigma_ned_m =
+      Vector3d(check_sigma(t[c_[4]], loc, "sigma_n_m"), check_sigma(t[c_[5]], loc, "sigma_e_m"),
+               check_sigma(t[c_[6]], loc, "sigma_d_m"));
+  if (with_velocity_) {
+    f.v_n = Vector3d(t[cv_[0]], t[cv_[1]], t[cv_[2]]);
+    f.sigma_v_mps = Vector3d(check_sigma(t[cv_[3]], loc, "sigma_vn_mps"),
+                             check_sigma(t[cv_[4]], loc, "sigma_ve_mps"),
+                             check_sigma(t[cv_[5]], loc, "sigma_vd_mps"));
   }
+  if (last_t_ && f.t_s <= *last_t_)
+    fail(loc, fmt::format("time {} s is not after the previous fix ({} s)", f.t_s, *last_t_));
+  last_t_ = f.t_s;
+  return true;
+}
+
+std::vector<GnssFix> read_gnss_csv(const fs::path& file) {
+  GnssCsvSource src(file);
+  std::vector<GnssFix> out;
+  GnssFix f;
+  while (src.next(f)) out.push_back(f);
   return out;
 }
 
+TruthCsvSource::TruthCsvSource(const fs::path& file)
+    : src_(std::make_unique<CsvRecordSource>(file)) {
+  const CsvRecordSource& t = *src_;
+  c_ = {t.col("t_s"),    t.col("lat_deg"), t.col("lon_deg"),  t.col("h_m"),       t.col("vn_mps"),
+        t.col("ve_mps"), t.col("vd_mps"),  t.col("roll_deg"), t.col("pitch_deg"), t.col("yaw_deg")};
+}
+
+TruthCsvSource::~TruthCsvSource() = default;
+
+bool TruthCsvSource::next(NavState& s) {
+  CsvRecordSource& t = *src_;
+  if (!t.next()) return false;
+  const Location loc = t.loc();
+  s = NavState{};
+  s.t_s = t[c_[0]];
+  s.lat_rad = check_latitude(t[c_[1]], loc) * kDegToRad;
+  s.lon_rad = check_longitude(t[c_[2]], loc) * kDegToRad;
+  s.h_m = check_height(t[c_[3]], loc);
+  s.v_n = Vector3d(t[c_[4]], t[c_[5]], t[c_[6]]);
+  s.q_bn = Quaterniond(dcm_from_euler(Vector3d(t[c_[7]], t[c_[8]], t[c_[9]]) * kDegToRad));
+  if (last_t_ && s.t_s <= *last_t_)
+    fail(loc, fmt::format("time {} s is not after the previous record ({} s)", s.t_s, *last_t_));
+  last_t_ = s.t_s;
+  return true;
+}
+
 std::vector<NavState> read_truth_csv(const fs::path& file) {
-  CsvRecordSource t(file);
-  const std::size_t ct = t.col("t_s"), cla = t.col("lat_deg"), clo = t.col("lon_deg"),
-                    ch = t.col("h_m");
-  const std::size_t cvn = t.col("vn_mps"), cve = t.col("ve_mps"), cvd = t.col("vd_mps");
-  const std::size_t cr = t.col("roll_deg"), cp = t.col("pitch_deg"), cy = t.col("yaw_deg");
+  TruthCsvSource src(file);
   std::vector<NavState> out;
-  while (t.next()) {
-    const Location loc = t.loc();
-    NavState s;
-    s.t_s = t[ct];
-    s.lat_rad = check_latitude(t[cla], loc) * kDegToRad;
-    s.lon_rad = check_longitude(t[clo], loc) * kDegToRad;
-    s.h_m = check_height(t[ch], loc);
-    s.v_n = Vector3d(t[cvn], t[cve], t[cvd]);
-    s.q_bn = Quaterniond(dcm_from_euler(Vector3d(t[cr], t[cp], t[cy]) * kDegToRad));
-    if (!out.empty() && s.t_s <= out.back().t_s)
-      fail(loc,
-           fmt::format("time {} s is not after the previous record ({} s)", s.t_s, out.back().t_s));
-    out.push_back(s);
-  }
+  NavState s;
+  while (src.next(s)) out.push_back(s);
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "common/dataset.hpp"
 
@@ -40,7 +41,35 @@ class ImuCsvSource {
   std::size_t ct_ = 0;
 };
 
-/// The whole file: a loop over ImuCsvSource.
+/// gnss.csv one fix at a time (as ImuCsvSource); a fix not after the previous one is an error.
+class GnssCsvSource {
+ public:
+  explicit GnssCsvSource(const std::filesystem::path& file);
+  ~GnssCsvSource();
+  bool next(GnssFix& out);
+
+ private:
+  std::unique_ptr<CsvRecordSource> src_;
+  std::array<std::size_t, 7> c_{};
+  std::array<std::size_t, 6> cv_{};
+  bool with_velocity_ = false;
+  std::optional<double> last_t_;
+};
+
+/// truth.csv one state at a time (as ImuCsvSource); a state not after the previous one is an error.
+class TruthCsvSource {
+ public:
+  explicit TruthCsvSource(const std::filesystem::path& file);
+  ~TruthCsvSource();
+  bool next(NavState& out);
+
+ private:
+  std::unique_ptr<CsvRecordSource> src_;
+  std::array<std::size_t, 10> c_{};
+  std::optional<double> last_t_;
+};
+
+/// The whole files: loops over the sources.
 std::vector<ImuSample> read_imu_csv(const std::filesystem::path& file);
 std::vector<GnssFix> read_gnss_csv(const std::filesystem::path& file);
 std::vector<NavState> read_truth_csv(const std::filesystem::path& file);

@@ -237,6 +237,10 @@ bool KittiCsvSource::next(KittiCsvRecord& out) {
   if (!r.next()) return false;
   const Location loc = r.loc();
   const double time = r[c_[0]];
+  if (times_only_) {
+    out.imu.t_s = out.reference.t_s = time;
+    return true;
+  }
   out.time_of_day_s = r[c_[1]];
   ImuSample& s = out.imu;
   s = ImuSample{};
@@ -259,32 +263,53 @@ bool KittiCsvSource::next(KittiCsvRecord& out) {
   return true;
 }
 
+void KittiCsvSource::times_only() {
+  src_->parse_only(c_[0]);
+  times_only_ = true;
+}
+
+KittiCsvSplit::Parts KittiCsvSplit::next(double time) {
+  Parts p;
+  // The stream holds out-of-order duplicate records (README.md): the IMU record stays, for the
+  // filter's time screening to report and drop; the reference and GNSS keep time order by leaving
+  // it out. The same rule as read_kitti_oxts.
+  if (have_ref_ && !(time > last_ref_t_)) return p;
+  have_ref_ = true;
+  last_ref_t_ = time;
+  p.reference = true;
+  // Take a fix when the next GNSS epoch is due (with 1 ms slack for the 10 ms jitter).
+  if (time >= next_gnss_t_ - 1e-3) {
+    p.gnss = true;
+    next_gnss_t_ = (next_gnss_t_ < -1e299 ? time : next_gnss_t_) + gnss_dt_s_;
+    if (next_gnss_t_ < time - 1e-3) next_gnss_t_ = time + gnss_dt_s_;  // after a gap, restart
+  }
+  return p;
+}
+
 Dataset read_kitti_csv(const fs::path& file, const KittiOptions& opt) {
   KittiCsvSource src(file);
   Dataset ds;
-  ds.name = file.stem().string() + " (KITTI OXTS 100 Hz extract)";
-  const double gnss_dt = opt.gnss_rate_hz > 0.0 ? 1.0 / opt.gnss_rate_hz : 0.0;
-  double next_gnss_t = -1e300;
+  ds.name = kitti_csv_name(file);
+  KittiCsvSplit split(opt.gnss_rate_hz);
   KittiCsvRecord rec;
   bool first = true;
   while (src.next(rec)) {
     if (first) ds.t0_source_s = rec.time_of_day_s;
     first = false;
     ds.imu.push_back(rec.imu);
-    const double time = rec.imu.t_s;
-    // The stream holds out-of-order duplicate records (README.md): the IMU record stays, for the
-    // filter's time screening to report and drop; the reference and GNSS keep time order by leaving
-    // it out. The same rule as read_kitti_oxts.
-    if (!ds.reference.empty() && !(time > ds.reference.back().t_s)) continue;
-    ds.reference.push_back(rec.reference);
-    // Take a fix when the next GNSS epoch is due (with 1 ms slack for the 10 ms jitter).
-    if (time >= next_gnss_t - 1e-3) {
-      ds.gnss.push_back(fix_from_reference(rec.reference, opt));
-      next_gnss_t = (next_gnss_t < -1e299 ? time : next_gnss_t) + gnss_dt;
-      if (next_gnss_t < time - 1e-3) next_gnss_t = time + gnss_dt;  // after a gap, restart the grid
-    }
+    const KittiCsvSplit::Parts p = split.next(rec.imu.t_s);
+    if (p.reference) ds.reference.push_back(rec.reference);
+    if (p.gnss) ds.gnss.push_back(fix_from_reference(rec.reference, opt));
   }
   return ds;
+}
+
+std::string kitti_csv_name(const fs::path& file) {
+  return file.stem().string() + " (KITTI OXTS 100 Hz extract)";
+}
+
+GnssFix kitti_fix_from_reference(const NavState& ref, const KittiOptions& opt) {
+  return fix_from_reference(ref, opt);
 }
 
 }  // namespace dkf::io

@@ -12,6 +12,7 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "common/dataset.hpp"
 #include "io/text_reader.hpp"
@@ -53,16 +54,44 @@ class KittiCsvSource {
   explicit KittiCsvSource(const std::filesystem::path& file);
   ~KittiCsvSource();
   bool next(KittiCsvRecord& out);
+  /// From the next record on, only the time tag t_s is read (out.imu.t_s and out.reference.t_s;
+  /// nothing else is parsed or checked): a planning pass.
+  void times_only();
 
  private:
   std::unique_ptr<CsvRecordSource> src_;
   std::array<std::size_t, 17> c_{};
+  bool times_only_ = false;
+};
+
+/// Which records of the 100 Hz stream are also reference states and GNSS fixes: a record whose time
+/// tag is not after the last reference state's stays an IMU record only (the filter's time
+/// screening reports and drops it); a fix is taken every 1 / gnss_rate_hz on the records' grid.
+class KittiCsvSplit {
+ public:
+  explicit KittiCsvSplit(double gnss_rate_hz)
+      : gnss_dt_s_(gnss_rate_hz > 0.0 ? 1.0 / gnss_rate_hz : 0.0) {}
+  struct Parts {
+    bool reference = false, gnss = false;
+  };
+  Parts next(double t_s);
+
+ private:
+  double gnss_dt_s_;
+  double next_gnss_t_ = -1e300;
+  bool have_ref_ = false;
+  double last_ref_t_ = 0.0;
 };
 
 /// 100 Hz extract CSV, the whole file (a loop over KittiCsvSource). Records with backward or
 /// duplicate time tags stay in Dataset::imu (the filter's time screening reports and drops them)
 /// and are left out of the reference and the GNSS; the same for the sync folders.
 Dataset read_kitti_csv(const std::filesystem::path& file, const KittiOptions& opt);
+
+/// The data set's name (Dataset::name) for the 100 Hz CSV.
+std::string kitti_csv_name(const std::filesystem::path& file);
+/// The GNSS fix the 100 Hz CSV readers take from a record's OXTS solution.
+GnssFix kitti_fix_from_reference(const NavState& ref, const KittiOptions& opt);
 
 /// KITTI attitude and velocity to dkf frames (exposed for tests).
 Quaterniond kitti_attitude_to_q_bn(double roll, double pitch, double yaw);
