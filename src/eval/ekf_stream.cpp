@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <list>
 
 #include "common/error.hpp"
 #include "common/exact_median.hpp"
@@ -217,7 +218,7 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
         [](const filter::Outage& a, const filter::Outage& b) { return a.start_s < b.start_s; });
   }
   std::vector<std::optional<OutageResult>> study(study_windows.size());
-  std::vector<Branch> branches;
+  std::list<Branch> branches;  // no moves of a filter once branched
   std::size_t next_window = 0;
 
   const auto windows = opt.outages.windows(sp.last_epoch_t_s);

@@ -43,7 +43,7 @@ void TimeScreener::push(const ImuSample& s) {
     advance_runs();
   }
   // Context the runs still need: record run_j_ - 1 and everything undecided.
-  const std::size_t keep_from = std::min(decided_, run_j_ > 0 ? run_j_ - 1 : 0);
+  const std::size_t keep_from = min_run_ <= 0 ? decided_ : std::min(decided_, run_j_ - 1);
   while (raw_base_ < keep_from) {
     raw_.pop_front();
     ++raw_base_;

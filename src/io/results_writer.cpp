@@ -25,13 +25,19 @@ std::string study_csv(const eval::JobResult& r) {
   return s;
 }
 
-std::string curves_csv(const eval::JobResult& r) {
-  std::string s = "start_s,length_s,t_since_start_s,err_horiz_m\n";
+// Row by row into the file (the study's curves are 16 bytes an epoch in memory, their text twice
+// that).
+void write_curves_csv(const std::filesystem::path& file, const eval::JobResult& r) {
+  AtomicFileWriter out(file);
+  std::string& s = out.buffer();
+  s += "start_s,length_s,t_since_start_s,err_horiz_m\n";
   for (const auto& o : r.study)
-    for (std::size_t i = 0; i < o.horiz_m.size(); ++i)
-      s += fmt::format("{:.3f},{:.1f},{:.3f},{:.4f}\n", o.window.start_s, o.window.length_s,
-                       o.t_since_start_s[i], o.horiz_m[i]);
-  return s;
+    for (std::size_t i = 0; i < o.horiz_m.size(); ++i) {
+      fmt::format_to(std::back_inserter(s), "{:.3f},{:.1f},{:.3f},{:.4f}\n", o.window.start_s,
+                     o.window.length_s, o.t_since_start_s[i], o.horiz_m[i]);
+      out.maybe_flush();
+    }
+  out.commit();
 }
 
 nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
@@ -261,7 +267,7 @@ void ResultsWriter::finish(const eval::JobResult& r) {
   f.kml.commit();
   if (!r.study.empty()) {
     write_file_atomic(f.dir / "outage_study.csv", study_csv(r));
-    write_file_atomic(f.dir / "outage_curves.csv", curves_csv(r));
+    write_curves_csv(f.dir / "outage_curves.csv", r);
   }
   nlohmann::json j = summary_json(r, f.desc);
   write_file_atomic(f.dir / "summary.json", j.dump(2) + "\n");

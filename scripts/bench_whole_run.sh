@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Whole-process timing and peak memory of `dkf ekf` (issue 14's goals: <= 0.28 s and <= 20 MB on
+# KITTI 0034 at 100 Hz with every output written, memory independent of the drive's length).
+#
+#   scripts/bench_whole_run.sh [N]                 median of N (default 5) runs of the shipped config
+#   BASELINE=/path/to/dkf scripts/bench_whole_run.sh [N]
+#                                                  the same, alternating with another build (same load)
+#   LENGTHS="600 7200" scripts/bench_whole_run.sh  peak RSS on simulated drives of these lengths (s),
+#                                                  made with `dkf simulate` (config/sim/city_industrial)
+# Wall time and peak RSS from /usr/bin/time; the load average is printed with each block, as timings on
+# a shared machine are only comparable at the same load. DKF (default build/dkf) is the build measured.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+n="${1:-5}"
+dkf="${DKF:-build/dkf}"
+config="${CONFIG:-config/kitti_0034_100hz.yaml}"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+
+# One run: "<wall s> <peak RSS KiB>".
+one() {
+  /usr/bin/time -f "%e %M" -o "$tmp/time" "$@" >/dev/null
+  cat "$tmp/time"
+}
+
+report() {  # label file
+  printf '%-10s wall median %s s (min %s), peak RSS median %s KiB over %s runs\n' "$1" \
+    "$(cut -d' ' -f1 "$2" | median)" "$(cut -d' ' -f1 "$2" | sort -g | head -1)" \
+    "$(cut -d' ' -f2 "$2" | median)" "$(wc -l <"$2")"
+}
+
+if [[ -z "${LENGTHS:-}" ]]; then
+  echo "dkf ekf -c $config (every output written, study as configured); load: $(cut -d' ' -f1-3 /proc/loadavg)"
+  : >"$tmp/new"
+  : >"$tmp/base"
+  for ((i = 0; i < n; i++)); do
+    one "$dkf" ekf -c "$config" -o "$tmp/out" >>"$tmp/new"
+    if [[ -n "${BASELINE:-}" ]]; then one "$BASELINE" ekf -c "$config" -o "$tmp/out_base" >>"$tmp/base"; fi
+  done
+  report "$dkf" "$tmp/new"
+  if [[ -n "${BASELINE:-}" ]]; then report baseline "$tmp/base"; fi
+  echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+else
+  for len in $LENGTHS; do
+    sim="$tmp/sim_$len"
+    "$dkf" simulate -c config/sim/city_industrial.yaml --duration "$len" -o "$sim" >/dev/null
+    : >"$tmp/len_$len"
+    for ((i = 0; i < n; i++)); do
+      one "$dkf" ekf -d "$sim" --format dkf_csv -o "$tmp/out_$len" >>"$tmp/len_$len"
+    done
+    report "${len}s" "$tmp/len_$len"
+    rm -rf "$sim" "$tmp/out_$len"
+  done
+  echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
+fi

@@ -1,0 +1,165 @@
+// The streaming job (eval/ekf_stream.hpp): its outage-study branches equal separate runs with only
+// that outage, with the non-holonomic constraint on (the branch is a copy of the filter); the
+// preparation stage equals the whole-vector steps it replaced; the odometry metric does not depend
+// on how the two tracks interleave.
+#include <gtest/gtest.h>
+
+#include "eval/dataset_source.hpp"
+#include "eval/ekf_job.hpp"
+#include "eval/ekf_stream.hpp"
+#include "eval/odometry_stream.hpp"
+#include "eval/record_preparation.hpp"
+#include "eval/statistics.hpp"
+#include "ins/time_alignment.hpp"
+#include "sim/scenarios.hpp"
+
+using namespace dkf;
+
+namespace {
+
+Dataset sim_drive() {
+  auto tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 90.0, 50.0);
+  Dataset ds;
+  ds.name = "sim";
+  for (auto& s : tr.rates) {
+    s.gyro_b += Eigen::Vector3d(2e-5, -1e-5, 3e-5);
+    s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
+  }
+  ds.imu = tr.rates;
+  for (std::size_t i = 0; i < tr.truth.size(); i += 10) {
+    GnssFix f;
+    f.t_s = tr.truth[i].t_s;
+    f.lat_rad = tr.truth[i].lat_rad;
+    f.lon_rad = tr.truth[i].lon_rad;
+    f.h_m = tr.truth[i].h_m;
+    f.sigma_ned_m = Eigen::Vector3d::Constant(0.1);
+    ds.gnss.push_back(f);
+  }
+  ds.reference = tr.truth;
+  return ds;
+}
+
+filter::RunOptions nhc_options() {
+  filter::RunOptions o;
+  o.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
+  o.nhc_sigma_mps = 0.1;
+  o.motion_interval_s = 0.25;
+  return o;
+}
+
+}  // namespace
+
+TEST(EkfStream, StudyBranchesEqualSeparateRunsWithTheConstraintOn) {
+  const Dataset ds = sim_drive();
+  const filter::RunOptions o = nhc_options();
+  const eval::StudyPlan plan{true, {10.0, 20.0}, 2, 20.0, 0.0};
+  const eval::JobResult res = eval::run_ekf_job(ds, o, plan);
+  ASSERT_EQ(res.study.size(), 4u);
+  for (const auto& r : res.study) {
+    filter::RunOptions single = o;
+    single.outages.list = {r.window};
+    const eval::JobResult s = eval::run_ekf_job(ds, single, {false, {}, 0, 0.0});
+    // The separate run's epochs up to the window's end (the study's rule: t <= end + 1e-9, so an
+    // epoch a rounding after the end, where the next fix is used again, is the branch's last).
+    std::vector<double> horiz;
+    Eigen::Vector3d last = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < s.records.size(); ++i) {
+      const double t = s.records[i].t_s;
+      if (t < r.window.start_s || t > r.window.end_s() + 1e-9 || !s.errors[i].valid) continue;
+      horiz.push_back(s.errors[i].pos_ned_m.head<2>().norm());
+      last = s.errors[i].pos_ned_m;
+    }
+    ASSERT_EQ(horiz, r.horiz_m) << r.window.start_s << "+" << r.window.length_s;
+    EXPECT_EQ(last.head<2>().norm(), r.horiz_end_m);
+    EXPECT_EQ(last.norm(), r.err3d_end_m);
+    EXPECT_EQ(eval::rms(horiz), r.rmse_horiz_m);
+    EXPECT_GT(r.horiz_end_m, 1e-3);  // the outage did drift (not a trivially zero comparison)
+  }
+  EXPECT_GT(res.stats.motion_updates, 300u);
+}
+
+TEST(EkfStream, RecordsAndTotalsDoNotDependOnTheStudy) {
+  // The main run is fed alongside the study's runs: they must not disturb it.
+  const Dataset ds = sim_drive();
+  filter::RunOptions o = nhc_options();
+  o.outages.list = {{40.0, 15.0}};
+  const auto with = eval::run_ekf_job(ds, o, {true, {10.0}, 3, 20.0, 0.0});
+  const auto without = eval::run_ekf_job(ds, o, {false, {}, 0, 0.0});
+  ASSERT_EQ(with.records.size(), without.records.size());
+  ASSERT_FALSE(with.study.empty());
+  for (std::size_t i = 0; i < with.records.size(); ++i)
+    ASSERT_EQ(with.records[i].nav.lat_rad, without.records[i].nav.lat_rad) << i;
+  EXPECT_EQ(with.rmse_horiz_with_gnss_m, without.rmse_horiz_with_gnss_m);
+  EXPECT_EQ(with.configured_outages[0].horiz_end_m, without.configured_outages[0].horiz_end_m);
+}
+
+TEST(RecordPreparation, EqualsScreeningThenGyroShiftThenTrimming) {
+  Dataset ds = sim_drive();
+  ds.imu.resize(3000);
+  // A duplicate, a backward record and a gap, for the screening to act on.
+  ds.imu.insert(ds.imu.begin() + 500, ds.imu[499]);
+  ds.imu.insert(ds.imu.begin() + 900, ds.imu[700]);
+  ds.imu.erase(ds.imu.begin() + 1500, ds.imu.begin() + 1560);
+  for (const double lag : {0.037, -0.052}) {
+    filter::TimeReport want_report;
+    std::vector<ImuSample> want =
+        ins::shift_gyro(filter::screen_imu_times(ds.imu, 0.25, want_report, 4), lag);
+    const double t0 = 3.333;
+    want.erase(want.begin(), std::find_if(want.begin(), want.end(),
+                                          [t0](const ImuSample& s) { return s.t_s >= t0 - 1e-9; }));
+    eval::DatasetSource src(ds);
+    eval::PreparationOptions po;
+    po.drop_interpolated_imu = true;
+    po.gyro_lag_s = lag;
+    po.start_t_s = t0;
+    eval::RecordPreparation prep(src, po);
+    std::vector<ImuSample> got;
+    ImuSample s;
+    while (prep.next_imu(s)) got.push_back(s);
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      ASSERT_EQ(got[i].t_s, want[i].t_s) << i;
+      ASSERT_EQ(got[i].gyro_b, want[i].gyro_b) << i << " lag " << lag;
+      ASSERT_EQ(got[i].accel_b, want[i].accel_b) << i;
+    }
+    EXPECT_EQ(prep.report().duplicate, 1u);
+    EXPECT_EQ(prep.report().backward, 1u);
+    EXPECT_EQ(prep.report().gaps, 1u);
+    EXPECT_EQ(prep.report().median_dt_s, want_report.median_dt_s);
+    // The lag did move the gyro (not a trivially equal comparison).
+    std::vector<ImuSample> plain = filter::screen_imu_times(ds.imu, 0.25, want_report, 4);
+    plain.erase(plain.begin(), std::find_if(plain.begin(), plain.end(), [t0](const ImuSample& x) {
+                  return x.t_s >= t0 - 1e-9;
+                }));
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < got.size(); ++i) differ += got[i].gyro_b != plain[i].gyro_b;
+    EXPECT_GT(differ, got.size() / 2);
+  }
+}
+
+TEST(OdometryStream, InterleavingDoesNotChangeTheResult) {
+  const Dataset ds = sim_drive();
+  std::vector<NavState> est;
+  for (const auto& r : ds.reference) {
+    NavState e = r;
+    e.lat_rad += 1e-9 * r.t_s;  // a slow drift for nonzero errors
+    est.push_back(e);
+  }
+  eval::OdometryOptions opt;
+  opt.lengths_m = {50, 100, 200};
+  const auto whole = eval::evaluate_odometry(est, ds.reference, 10.0, opt);
+  ASSERT_GT(whole.result.segments, 10u);
+  // As the job feeds them: each estimate epoch after the reference states up to its time.
+  eval::OdometryStream s(0.01, ds.reference.size(), 0.25, 10.0, opt);
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    s.add_reference(ds.reference[i]);
+    s.add_estimate(est[i]);
+  }
+  const auto streamed = s.finish();
+  EXPECT_EQ(streamed.reference_frames, whole.reference_frames);
+  EXPECT_EQ(streamed.result.segments, whole.result.segments);
+  EXPECT_EQ(streamed.result.t_rel_pct, whole.result.t_rel_pct);
+  EXPECT_EQ(streamed.result.r_rel_deg_per_100m, whole.result.r_rel_deg_per_100m);
+  for (std::size_t k = 0; k < opt.lengths_m.size(); ++k)
+    EXPECT_EQ(streamed.result.per_length[k].t_rel_pct, whole.result.per_length[k].t_rel_pct);
+}

@@ -1,0 +1,116 @@
+// The file formats as record streams (io/stream_sources.hpp) give the job exactly what the
+// whole-file readers give it: the same epochs, the same totals.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "eval/dataset_source.hpp"
+#include "eval/ekf_job.hpp"
+#include "eval/ekf_stream.hpp"
+#include "io/config.hpp"
+#include "io/dkf_csv.hpp"
+#include "io/kitti.hpp"
+#include "io/stream_sources.hpp"
+#include "io/text_reader.hpp"
+#include "test_util.hpp"
+
+using namespace dkf;
+
+namespace {
+
+struct Streamed {
+  eval::SourcePlan plan;
+  eval::JobResult res;
+  std::vector<filter::EpochRecord> records;
+  std::vector<eval::EpochError> errors;
+};
+
+Streamed stream(const eval::SourceOpener& open, const filter::RunOptions& o,
+                const eval::StudyPlan& study) {
+  Streamed s;
+  s.plan = eval::scan_source(*open(true), o);
+  auto src = open(false);
+  s.res = eval::run_ekf_stream(*src, s.plan, o, study,
+                               [&s](const filter::EpochRecord& r, const eval::EpochError& e) {
+                                 s.records.push_back(r);
+                                 s.errors.push_back(e);
+                               });
+  return s;
+}
+
+void expect_same(const Streamed& s, const eval::JobResult& whole) {
+  ASSERT_EQ(s.records.size(), whole.records.size());
+  for (std::size_t i = 0; i < s.records.size(); ++i) {
+    ASSERT_EQ(s.records[i].t_s, whole.records[i].t_s) << i;
+    ASSERT_EQ(s.records[i].nav.lat_rad, whole.records[i].nav.lat_rad) << i;
+    ASSERT_EQ(s.records[i].nav.h_m, whole.records[i].nav.h_m) << i;
+    ASSERT_EQ(s.errors[i].valid, whole.errors[i].valid) << i;
+    ASSERT_EQ(s.errors[i].pos_ned_m, whole.errors[i].pos_ned_m) << i;
+  }
+  EXPECT_EQ(s.res.stats.gnss_used, whole.stats.gnss_used);
+  EXPECT_EQ(s.res.rmse_horiz_with_gnss_m, whole.rmse_horiz_with_gnss_m);
+  ASSERT_EQ(s.res.study.size(), whole.study.size());
+  for (std::size_t i = 0; i < s.res.study.size(); ++i)
+    EXPECT_EQ(s.res.study[i].horiz_end_m, whole.study[i].horiz_end_m);
+  EXPECT_EQ(s.res.odometry.has_value(), whole.odometry.has_value());
+  if (s.res.odometry && whole.odometry)
+    EXPECT_EQ(s.res.odometry->result.t_rel_pct, whole.odometry->result.t_rel_pct);
+}
+
+}  // namespace
+
+TEST(StreamSources, KittiCsvStreamedEqualsTheWholeFile) {
+  // The first 90 s of drive 0034's 100 Hz stream (its first backward time tags included).
+  const std::string root = dkf::test::source_dir();
+  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_100hz.yaml");
+  const std::string text = io::read_file(root + "/" + cfg.data.path.string());
+  std::size_t pos = 0;
+  for (int i = 0; i < 9000 && pos != std::string::npos; ++i) pos = text.find('\n', pos + 1);
+  dkf::test::TempDir d;
+  const auto file = d.path() / "short.csv";
+  std::ofstream(file) << text.substr(0, pos + 1);
+  cfg.data.path = file;
+  const Dataset ds = io::load_dataset(cfg.data);
+  const eval::StudyPlan study{true, {10.0}, 3, 20.0, 0.0};
+  const eval::JobResult whole = eval::run_ekf_job(ds, cfg.run, study);
+  const eval::SourceOpener open = io::stream_opener(cfg.data);
+  ASSERT_TRUE(open);
+  const Streamed s = stream(open, cfg.run, study);
+  EXPECT_EQ(s.plan.imu_records, ds.imu.size());
+  EXPECT_EQ(s.plan.gnss_fixes, ds.gnss.size());
+  EXPECT_EQ(s.plan.reference_states, ds.reference.size());
+  EXPECT_EQ(s.plan.time_report.kept_records, whole.time_report.kept_records);
+  EXPECT_EQ(open(false)->info().t0_source_s, ds.t0_source_s);
+  EXPECT_EQ(s.res.study.size(), 3u);
+  expect_same(s, whole);
+}
+
+TEST(StreamSources, DkfCsvStreamedEqualsTheWholeFolder) {
+  const std::string root = dkf::test::source_dir();
+  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_10hz.yaml");
+  cfg.data.path = root + "/" + cfg.data.path.string();
+  Dataset ds = io::load_dataset(cfg.data);
+  dkf::test::TempDir d;
+  io::write_dataset_csv(ds, d.path());
+  io::DataConfig dc;
+  dc.format = "dkf_csv";
+  dc.path = d.path();
+  const Dataset back = io::load_dataset(dc);
+  const eval::StudyPlan study{true, {10.0, 20.0}, 2, 30.0, 0.0};
+  const eval::JobResult whole = eval::run_ekf_job(back, cfg.run, study);
+  const eval::SourceOpener open = io::stream_opener(dc);
+  ASSERT_TRUE(open);
+  expect_same(stream(open, cfg.run, study), whole);
+  EXPECT_FALSE(whole.study.empty());
+}
+
+TEST(StreamSources, FormatsThatNeedTheWholeDataSetAreNotStreamed) {
+  io::DataConfig dc;
+  dc.format = "kitti_csv";
+  dc.path = "x.csv";
+  dc.align.mounting = eval::PrepareOptions::Mounting::kEstimate;
+  EXPECT_FALSE(io::stream_opener(dc));
+  dc.align = {};
+  dc.format = "kitti_oxts";
+  EXPECT_FALSE(io::stream_opener(dc));
+}
