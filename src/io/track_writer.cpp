@@ -4,6 +4,7 @@
 
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "common/units.hpp"
 
@@ -146,8 +147,20 @@ void KmlTrackWriter::begin(bool, const TrackPoint& first) {
   append_kml_point(coords_, first);
 }
 
+KmlTrackWriter::~KmlTrackWriter() {
+  if (spill_) std::fclose(spill_);
+}
+
 void KmlTrackWriter::point(const TrackPoint& p) {
   append_kml_point(coords_, p);
+  if (coords_.size() >= kSpillBytes) spill();
+}
+
+void KmlTrackWriter::spill() {
+  if (!spill_) spill_ = std::tmpfile();
+  if (!spill_ || std::fwrite(coords_.data(), 1, coords_.size(), spill_) != coords_.size())
+    throw std::runtime_error("solution.kml: cannot write the temporary file of a long feature");
+  coords_.clear();
 }
 
 void KmlTrackWriter::end(bool outage, const TrackPoint& first, const TrackPoint& last, std::size_t,
@@ -157,6 +170,17 @@ void KmlTrackWriter::end(bool outage, const TrackPoint& first, const TrackPoint&
                  "<Placemark><name>{} {:.1f}-{:.1f} s</name><styleUrl>#{}</styleUrl><LineString>"
                  "<altitudeMode>absolute</altitudeMode><coordinates>\n",
                  outage ? "GNSS outage" : "GNSS", first.t_s, last.t_s, outage ? "outage" : "gnss");
+  if (spill_) {
+    std::rewind(spill_);
+    char chunk[1 << 16];
+    std::size_t n;
+    while ((n = std::fread(chunk, 1, sizeof chunk, spill_)) > 0) {
+      out_.buffer().append(chunk, n);
+      out_.maybe_flush();
+    }
+    std::fclose(spill_);
+    spill_ = nullptr;
+  }
   s += coords_;
   s += "</coordinates></LineString></Placemark>\n";
   coords_.clear();

@@ -2,6 +2,7 @@
 // The track as GIS features, streamed: solution.geojson (RFC 7946 FeatureCollection of LineStrings)
 // and solution.kml (KML 2.2 Placemarks), one feature per run of epochs with the same GNSS state.
 // A run starts at the last epoch of the one before, so the drawn line is continuous.
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -62,6 +63,9 @@ class KmlTrackWriter final : public TrackFeatures {
  public:
   KmlTrackWriter(const std::filesystem::path& file, const std::string& filter_name,
                  const std::string& dataset, std::size_t point_step);
+  ~KmlTrackWriter() override;
+  KmlTrackWriter(const KmlTrackWriter&) = delete;
+  KmlTrackWriter& operator=(const KmlTrackWriter&) = delete;
   void commit();
 
  private:
@@ -71,8 +75,12 @@ class KmlTrackWriter final : public TrackFeatures {
            std::size_t n_written) override;
   AtomicFileWriter out_;
   // A Placemark's name (with its end time) comes before its coordinates: the feature's points are
-  // held here until it closes (memory grows with the longest feature, thinned by point_step).
+  // held until it closes: in memory up to kSpillBytes, beyond that in an anonymous temporary file
+  // (so a drive of hours without outages, one feature, does not hold its track in memory).
+  void spill();
+  static constexpr std::size_t kSpillBytes = 1 << 20;
   std::string coords_;
+  std::FILE* spill_ = nullptr;
 };
 
 /// Text with &, <, >, " escaped for XML.

@@ -9,6 +9,7 @@
 #include "io/config.hpp"
 #include "io/results_writer.hpp"
 #include "io/text_reader.hpp"
+#include "io/track_writer.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;
@@ -80,4 +81,46 @@ TEST(TrackOutages, ShippedHundredHertzKittiRunHasOneFeatureEachWay) {
   EXPECT_NEAR(f[3]["properties"]["start_s"].get<double>(), 250.0, 0.02);
   EXPECT_NEAR(f[3]["properties"]["end_s"].get<double>(), 280.0, 0.02);
   EXPECT_EQ(count_of(io::read_file(d.path() / "solution.kml"), "<Placemark>"), 5u);
+}
+
+TEST(TrackOutages, KmlFeatureLongerThanItsMemoryBufferKeepsEveryPointInOrder) {
+  // 40000 points in one feature: about 1.8 MB of coordinates, beyond the writer's 1 MiB in memory
+  // (the rest goes through a temporary file). The GeoJSON track holds the same points.
+  dkf::test::TempDir d;
+  io::KmlTrackWriter kml(d.path() / "t.kml", "EKF", "drive", 1);
+  io::GeoJsonTrackWriter gj(d.path() / "t.geojson", "EKF", 1);
+  const int n = 40000;
+  for (int i = 0; i < n; ++i) {
+    filter::EpochRecord e;
+    e.t_s = 0.01 * i;
+    e.nav.lat_rad = 0.85 + 1e-8 * i;
+    e.nav.lon_rad = 0.15 + 1e-8 * i;
+    kml.add(e, false);
+    gj.add(e, false);
+  }
+  kml.commit();
+  gj.commit();
+  const std::string text = io::read_file(d.path() / "t.kml");
+  const std::size_t begin = text.find("<coordinates>\n");
+  const std::size_t end = text.find("</coordinates>");
+  ASSERT_NE(begin, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  const std::string coords = text.substr(begin + 14, end - begin - 14);
+  EXPECT_GT(coords.size(), std::size_t{1} << 20);
+  EXPECT_EQ(count_of(coords, "\n"), static_cast<std::size_t>(n));
+  EXPECT_NE(text.find("<name>GNSS 0.0-400.0 s</name>"), std::string::npos);
+  // In order: every 9999th point as the GeoJSON writer (which never spills) has it.
+  const auto f = nlohmann::json::parse(io::read_file(d.path() / "t.geojson"))["features"];
+  ASSERT_EQ(f.size(), 1u);
+  std::vector<std::string> lines;
+  for (std::size_t at = 0; at < coords.size();) {
+    const std::size_t nl = coords.find('\n', at);
+    lines.push_back(coords.substr(at, nl - at));
+    at = nl + 1;
+  }
+  ASSERT_EQ(lines.size(), static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < lines.size(); i += 9999) {
+    const double lon = f[0]["geometry"]["coordinates"][i][0].get<double>();
+    EXPECT_NEAR(std::stod(lines[i].substr(0, lines[i].find(','))), lon, 1e-9) << i;
+  }
 }
