@@ -6,7 +6,10 @@
 #   BASELINE=/path/to/dkf scripts/bench_whole_run.sh [N]
 #                                                  the same, alternating with another build (same load)
 #   LENGTHS="600 7200" scripts/bench_whole_run.sh  peak RSS on simulated drives of these lengths (s),
-#                                                  made with `dkf simulate` (config/sim/city_industrial)
+#                                                  made with `dkf simulate` (config/sim/city_industrial
+#                                                  with the city profile repeated to fill the length,
+#                                                  so that the car keeps driving; PARKED=1: the profile
+#                                                  once, then the car stands for the rest)
 # Wall time and peak RSS from /usr/bin/time; the load average is printed with each block, as timings on
 # a shared machine are only comparable at the same load. DKF (default build/dkf) is the build measured.
 set -euo pipefail
@@ -44,9 +47,15 @@ if [[ -z "${LENGTHS:-}" ]]; then
   if [[ -n "${BASELINE:-}" ]]; then report baseline "$tmp/base"; fi
   echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 else
+  # The city profile (about 10 minutes) repeated 20 times: a drive of up to 3 hours that keeps moving.
+  awk 'BEGIN {seg = 0} seg {body = body $0 "\n"; next} {print} /^segments:/ {seg = 1}
+       END {for (i = 0; i < 20; i++) printf "%s", body}' config/profiles/city.yaml >"$tmp/city_long.yaml"
+  sed "s|^profile:.*|profile: $tmp/city_long.yaml|" config/sim/city_industrial.yaml >"$tmp/sim.yaml"
+  sim_config="$tmp/sim.yaml"
+  [[ -n "${PARKED:-}" ]] && sim_config=config/sim/city_industrial.yaml
   for len in $LENGTHS; do
     sim="$tmp/sim_$len"
-    "$dkf" simulate -c config/sim/city_industrial.yaml --duration "$len" -o "$sim" >/dev/null
+    "$dkf" simulate -c "$sim_config" --duration "$len" -o "$sim" >/dev/null
     : >"$tmp/len_$len"
     for ((i = 0; i < n; i++)); do
       one "$dkf" ekf -d "$sim" --format dkf_csv -o "$tmp/out_$len" >>"$tmp/len_$len"

@@ -37,6 +37,7 @@ SegmentErrors::SegmentErrors(const OdometryOptions& options) : opt_(options) {
   t_sum_.assign(opt_.lengths_m.size(), 0.0);
   r_sum_.assign(opt_.lengths_m.size(), 0.0);
   n_.assign(opt_.lengths_m.size(), 0);
+  next_.assign(opt_.lengths_m.size(), 0);
 }
 
 void SegmentErrors::add(const Pose& est, const Pose& ref) {
@@ -46,22 +47,27 @@ void SegmentErrors::add(const Pose& est, const Pose& ref) {
   last_ref_ = ref;
   // devkit lastFrameFromSegmentLength: a segment ends at the first frame strictly beyond
   // dist[f] + L.
-  for (FirstFrame& f : open_) {
-    for (std::size_t k = 0; k < opt_.lengths_m.size(); ++k) {
-      const double L = opt_.lengths_m[k];
-      if (f.err[k] || !(dist_m_ > f.dist_m + L)) continue;
+  // For each length the first frames resolve in order (their path lengths do not decrease), so
+  // the scan starts at the first open one and stops at the first that the path has not passed.
+  for (std::size_t k = 0; k < opt_.lengths_m.size(); ++k) {
+    const double L = opt_.lengths_m[k];
+    std::size_t j = next_[k];
+    for (; j < open_.size() && dist_m_ > open_[j].dist_m + L; ++j) {
+      FirstFrame& f = open_[j];
       const Pose dP = relative(f.est, est);
       const Pose dG = relative(f.ref, ref);
       const Pose E = relative(dP, dG);  // inv(dP) * dG
       f.err[k] = std::make_pair(E.p_l_m.norm() / L, rotation_angle_rad(E.R_bl) / L);
       --f.open;
     }
+    next_[k] = j;
   }
   // A first frame's segments close in order of their last frames, which do not decrease with the
   // first frame: the sums below run in the devkit's order.
   while (!open_.empty() && open_.front().open == 0) {
     close(open_.front());
     open_.pop_front();
+    for (auto& j : next_) --j;  // every length has passed the front one
   }
   if (i % opt_.frame_step == 0 && !opt_.lengths_m.empty()) {
     FirstFrame f;

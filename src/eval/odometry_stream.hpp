@@ -32,6 +32,7 @@ class SegmentErrors {
   void close(const FirstFrame& f);
   OdometryOptions opt_;
   std::deque<FirstFrame> open_;
+  std::vector<std::size_t> next_;  ///< per length: the first open first frame not yet resolved
   std::size_t n_frames_ = 0;
   double dist_m_ = 0.0;
   Pose last_ref_;
