@@ -53,8 +53,9 @@ void expect_same(const Streamed& s, const eval::JobResult& whole) {
   for (std::size_t i = 0; i < s.res.study.size(); ++i)
     EXPECT_EQ(s.res.study[i].horiz_end_m, whole.study[i].horiz_end_m);
   EXPECT_EQ(s.res.odometry.has_value(), whole.odometry.has_value());
-  if (s.res.odometry && whole.odometry)
+  if (s.res.odometry && whole.odometry) {
     EXPECT_EQ(s.res.odometry->result.t_rel_pct, whole.odometry->result.t_rel_pct);
+  }
 }
 
 }  // namespace
