@@ -32,7 +32,6 @@ class GnssFaultInjector {
   /// The fix as the faults leave it; counts the fixes moved.
   GnssFix apply(const GnssFix& fix);
   std::size_t fixes_moved() const { return moved_; }
-  bool empty() const { return faults_.empty(); }
 
  private:
   std::vector<GnssFault> faults_;

@@ -6,6 +6,18 @@
 
 namespace dkf::eval {
 
+NavState interpolate_reference(const NavState& a, const NavState& b, double t) {
+  const double w = (t - a.t_s) / (b.t_s - a.t_s);
+  NavState r;
+  r.t_s = t;
+  r.lat_rad = a.lat_rad + w * (b.lat_rad - a.lat_rad);
+  r.lon_rad = a.lon_rad + w * (b.lon_rad - a.lon_rad);
+  r.h_m = a.h_m + w * (b.h_m - a.h_m);
+  r.v_n = a.v_n + w * (b.v_n - a.v_n);
+  r.q_bn = a.q_bn.slerp(w, b.q_bn);
+  return r;
+}
+
 ReferenceTrack::ReferenceTrack(std::vector<NavState> states) : s_(std::move(states)) {
   // A slower reference (an RTK track at 4 Hz) is interpolated across its own interval too.
   std::vector<double> dt;
@@ -25,15 +37,7 @@ std::optional<NavState> ReferenceTrack::at(double t, double max_hole_s) const {
   const NavState& b = *it;
   const NavState& a = *(it - 1);
   if (b.t_s - a.t_s > (max_hole_s > 0.0 ? max_hole_s : default_hole_s_)) return std::nullopt;
-  const double w = (t - a.t_s) / (b.t_s - a.t_s);
-  NavState r;
-  r.t_s = t;
-  r.lat_rad = a.lat_rad + w * (b.lat_rad - a.lat_rad);
-  r.lon_rad = a.lon_rad + w * (b.lon_rad - a.lon_rad);
-  r.h_m = a.h_m + w * (b.h_m - a.h_m);
-  r.v_n = a.v_n + w * (b.v_n - a.v_n);
-  r.q_bn = a.q_bn.slerp(w, b.q_bn);
-  return r;
+  return interpolate_reference(a, b, t);
 }
 
 Eigen::Vector3d position_error_ned(const NavState& est, const NavState& ref) {

@@ -8,6 +8,10 @@
 
 namespace dkf::eval {
 
+/// The state at t between two reference states a (before) and b (after): positions and velocity
+/// linear, attitude by slerp. Shared by ReferenceTrack and the streaming ReferenceWindow.
+NavState interpolate_reference(const NavState& a, const NavState& b, double t);
+
 class ReferenceTrack {
  public:
   explicit ReferenceTrack(std::vector<NavState> states);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "eval/reference_track.hpp"
+
 namespace dkf::eval {
 
 bool ReferenceWindow::pull_one() {
@@ -38,15 +40,7 @@ std::optional<NavState> ReferenceWindow::at(double t) {
   const NavState& b = *it;
   const NavState& a = *(it - 1);
   if (b.t_s - a.t_s > hole_s_) return std::nullopt;
-  const double w = (t - a.t_s) / (b.t_s - a.t_s);
-  NavState r;
-  r.t_s = t;
-  r.lat_rad = a.lat_rad + w * (b.lat_rad - a.lat_rad);
-  r.lon_rad = a.lon_rad + w * (b.lon_rad - a.lon_rad);
-  r.h_m = a.h_m + w * (b.h_m - a.h_m);
-  r.v_n = a.v_n + w * (b.v_n - a.v_n);
-  r.q_bn = a.q_bn.slerp(w, b.q_bn);
-  return r;
+  return interpolate_reference(a, b, t);
 }
 
 }  // namespace dkf::eval

@@ -80,6 +80,13 @@ DriveRun run(const Drive& d, const FilterOptions& o,
   return r;
 }
 
+/// The time of the first epoch whose fix was re-acquired (0 if none).
+double first_reacquired_t_s(const DriveRun& r) {
+  for (const auto& e : r.recs)
+    if (e.gnss_reacquired) return e.t_s;
+  return 0.0;
+}
+
 double horiz_m(const NavState& a, const NavState& b) {
   return std::hypot((a.lat_rad - b.lat_rad) * 6.37e6,
                     (a.lon_rad - b.lon_rad) * 6.37e6 * std::cos(a.lat_rad));
@@ -148,12 +155,7 @@ TEST(GnssGate, ReacquiresAfterALockOutAndNotBefore) {
   o.gnss_reacquire_after_s = 3.0;
   const DriveRun re = run(d, o);
   EXPECT_GE(re.stats.gnss_reacquired, 1u);
-  double first_reacq = 0.0;
-  for (const auto& e : re.recs)
-    if (e.gnss_reacquired) {
-      first_reacq = e.t_s;
-      break;
-    }
+  const double first_reacq = first_reacquired_t_s(re);
   EXPECT_GE(first_reacq, 83.0 - 1e-6) << "not before gnss_reacquire_after_s of rejections";
   EXPECT_LT(first_reacq, 84.0);
   // Once back, the solution follows GNSS again.
@@ -237,12 +239,7 @@ TEST(GnssGate, DriftRuleTellsAStepFromADriftingIns) {
   od.outages.list = {{40.0, 40.0}};
   const DriveRun re = run(drifting, od);
   ASSERT_GE(re.stats.gnss_reacquired, 1u);
-  double first = 0.0;
-  for (const auto& e : re.recs)
-    if (e.gnss_reacquired) {
-      first = e.t_s;
-      break;
-    }
+  const double first = first_reacquired_t_s(re);
   EXPECT_LT(first, 80.7);  // the third fix after the outage
   // This filter's IMU model is 50 times too optimistic: after re-acquisition its velocity error
   // soon outruns the drift budget again. With the lock-out fallback as well (the defaults) it
