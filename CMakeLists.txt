@@ -55,6 +55,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+# Derivative-free search for the few numbers tuned through the filter (eval/motion_tuning.hpp); the
+# C library with the header-only C++ wrapper nlopt.hpp (Debian: libnlopt-dev, libnlopt-cxx-dev).
+find_package(NLopt REQUIRED)
 
 # Library layers, innermost first: learn (pure sequence models) and the navigation core know nothing of files;
 # io reads and writes; cli is the terminal.

@@ -6,8 +6,11 @@
 #      validation drive; the candidate with the lowest validation loss is kept;
 #   2. on the validation drive (IMU-only t_rel): the fixed non-holonomic sigma (grid below) and the
 #      learned speed's sigma scale (grid below);
-#   3. on the test drive: IMU-only dead reckoning (fixed NHC; learned, and its ablations) and the
-#      outage study with GNSS (EKF without constraint, fixed NHC, learned).
+#   3. through the filter, on the seven training drives' IMU-only t_rel (dkf motion tune): the
+#      learned sigmas' calibration, and as its baseline the fixed constraint's two sigmas in the same
+#      vehicle frame (started from the validation choice);
+#   4. on the test drive: IMU-only dead reckoning (fixed NHC; learned, and its ablations; both
+#      tuned) and the outage study with GNSS (EKF without constraint, fixed NHC, learned, both tuned).
 # Nothing is chosen on the test drive. Folds are independent processes: run through GNU parallel
 # when it is installed, serially otherwise. Then tools/motion_loo_merge.py merges the folds.
 # Usage: scripts/motion_loo.sh [--rates "100 10"] [--jobs N] [--out results/motion_loo]
@@ -23,6 +26,7 @@ nhc_grid=(0.03 0.1 0.3 1.0)
 nets=("32:5:1,32:5:3" "32:5:1,32:5:3,32:5:9")   # AI-IMU's (receptive field 17) and one more dilated layer (53)
 speed_scales=(1 3)
 epochs="${MOTION_EPOCHS:-30}"
+tune_evals="${MOTION_TUNE_EVALUATIONS:-60}"
 
 path_of() {  # rate drive
   if [[ $1 == 100 ]]; then echo "data/kitti/extract_100hz/$2_extract.csv"; else echo "data/kitti/raw_sync/$2_oxts"; fi
@@ -76,7 +80,15 @@ run_fold() {
     local t; t=$(t_rel_of "$dir/val_learned/summary.json")
     if [[ -z $choice_t ]] || less "$t" "$choice_t"; then choice_t=$t use_chosen=$u scale=$k; fi
   done
-  echo "{\"test\": \"$test\", \"val\": \"$val\", \"rate_hz\": $rate, \"nhc_sigma_mps\": $best, \"nhc_vframe_sigma_mps\": $bestv, \"val_t_rel_pct\": $best_t, \"net\": \"${nets[$best_net]}\", \"learned_use\": \"$use_chosen\", \"speed_sigma_scale\": $scale, \"val_learned_t_rel_pct\": $choice_t, \"train_wall_s\": $train_s}" >"$dir/fold.json"
+  # Through the filter on the training drives (the validation drive is only reported).
+  local t1=$SECONDS
+  "$dkf" motion tune -c "$cfg" --model "$dir/motion.dkfm" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
+    --evaluations "$tune_evals" -o "$dir/motion_tuned.dkfm" --report "$dir/tune_learned.json" >"$dir/tune_learned.log"
+  "$dkf" motion tune -c "$cfg" --model "$dir/motion.dkfm" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
+    --evaluations "$tune_evals" --fixed --fixed-start "$bestv" -o "$dir/fixed_tuned.dkfm" \
+    --report "$dir/tune_fixed.json" >"$dir/tune_fixed.log"
+  local tune_s=$((SECONDS - t1))
+  echo "{\"test\": \"$test\", \"val\": \"$val\", \"rate_hz\": $rate, \"nhc_sigma_mps\": $best, \"nhc_vframe_sigma_mps\": $bestv, \"val_t_rel_pct\": $best_t, \"net\": \"${nets[$best_net]}\", \"learned_use\": \"$use_chosen\", \"speed_sigma_scale\": $scale, \"val_learned_t_rel_pct\": $choice_t, \"train_wall_s\": $train_s, \"tune_wall_s\": $tune_s}" >"$dir/fold.json"
   local data; data=$(path_of "$rate" "$test")
   # IMU only (dead reckoning from the reference's first state).
   "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc "$best" -o "$dir/imu_fixed_nhc" >/dev/null
@@ -87,6 +99,10 @@ run_fold() {
     "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/motion.dkfm" --motion-use "$use" \
       --motion-speed-scale "$scale" -o "$dir/imu_learned_${use//,/_}" >/dev/null
   done
+  for tuned in motion_tuned fixed_tuned; do
+    "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/$tuned.dkfm" --motion-use nhc \
+      -o "$dir/imu_$tuned" >/dev/null
+  done
   # The outage study with GNSS.
   "$dkf" ekf -c "$cfg" -d "$data" --nhc 0 -o "$dir/study_ekf" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --nhc "$best" -o "$dir/study_fixed_nhc" >/dev/null
@@ -96,6 +112,9 @@ run_fold() {
     --motion-speed-scale "$scale" -o "$dir/imu_learned_chosen" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/motion.dkfm" --motion-use "$use_chosen" \
     --motion-speed-scale "$scale" -o "$dir/study_learned" >/dev/null
+  for tuned in motion_tuned fixed_tuned; do
+    "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/$tuned.dkfm" --motion-use nhc -o "$dir/study_$tuned" >/dev/null
+  done
   rm -rf "$dir"/val_*  # keep the fold's folder small: fold.json holds what was chosen
   echo "fold ${rate} Hz $test done (training ${train_s} s, net ${nets[$best_net]}, fixed sigma $best m/s, learned $use_chosen x$scale)"
 }

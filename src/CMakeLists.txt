@@ -1,7 +1,7 @@
 # The navigation core: pure computation, no files, no terminal.
 add_library(dkf_core STATIC)
 target_include_directories(dkf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dkf_core PUBLIC Eigen3::Eigen dkf_learn fmt::fmt PRIVATE dkf_warnings ${GeographicLib_LIBRARIES})
+target_link_libraries(dkf_core PUBLIC Eigen3::Eigen dkf_learn fmt::fmt PRIVATE dkf_warnings NLopt::nlopt ${GeographicLib_LIBRARIES})
 target_include_directories(dkf_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 foreach(layer geodesy ins filter eval sim dkf motion)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/sources.cmake)

@@ -17,6 +17,10 @@ from pathlib import Path
 IMU_RUNS = ["imu_free", "imu_fixed_nhc", "imu_fixed_nhc_vframe", "imu_learned_chosen", "imu_learned_nhc", "imu_learned_speed",
             "imu_learned_nhc_speed", "imu_learned_nhc_speed_stops"]
 STUDY_RUNS = ["study_ekf", "study_fixed_nhc", "study_fixed_nhc_vframe", "study_learned"]
+# Tuned through the filter on the training drives (dkf motion tune): the fixed constraint's two
+# sigmas in the vehicle frame, and the learned sigmas' calibration.
+TUNED_IMU = ["imu_fixed_tuned", "imu_motion_tuned"]
+TUNED_STUDY = ["study_fixed_tuned", "study_motion_tuned"]
 
 
 def load(p):
@@ -30,6 +34,62 @@ def fmt(x, nd=2):
     return "–" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{nd}f}"
 
 
+def ratio(a, b):
+    return a / b if a is not None and b else None
+
+
+def tuned_tables(rate, rows):
+    """The runs tuned through the filter against each other and against the validation-grid ones."""
+    lines = [f"## {rate}: tuned through the filter on the training drives (IMU-only t_rel %, r_rel in brackets)", "",
+             "| test drive | fixed NHC, vehicle frame (grid on val) | fixed, tuned [sigma lat/up m/s] | learned nhc (as trained) "
+             "| learned, tuned [log scale, exponent lat; up] | tuned learned / tuned fixed | training t_rel fixed → tuned, learned → tuned | tuning s |",
+             "|---|---:|---:|---:|---:|---:|---|---:|"]
+    cols = {k: [] for k in ("imu_fixed_nhc_vframe", "imu_fixed_tuned", "imu_learned_nhc", "imu_motion_tuned")}
+    rats = []
+    for row in rows:
+        cells = []
+        for r in cols:
+            t, rr = row[r]["t_rel_pct"], row[r]["r_rel_deg_per_100m"]
+            cells.append(f"{fmt(t)} ({fmt(rr)})")
+            if t is not None and not math.isnan(t):
+                cols[r].append(t)
+        tf, tl = row["tune_fixed"], row["tune_learned"]
+        if tf.get("fixed_sigma_mps"):
+            cells[1] += " [" + "/".join(fmt(x, 3) for x in tf["fixed_sigma_mps"]) + "]"
+        if tl.get("best"):
+            b = tl["best"]
+            cells[3] += (f" [{fmt(b['log_scale_lat'])}, {fmt(b['exponent_lat'])}; "
+                         f"{fmt(b['log_scale_up'])}, {fmt(b['exponent_up'])}]")
+        q = ratio(row["imu_motion_tuned"]["t_rel_pct"], row["imu_fixed_tuned"]["t_rel_pct"])
+        if q is not None:
+            rats.append(q)
+        train = (f"{fmt(tf.get('train_mean_t_rel_pct_start'))} → {fmt(tf.get('train_mean_t_rel_pct_best'))}, "
+                 f"{fmt(tl.get('train_mean_t_rel_pct_start'))} → {fmt(tl.get('train_mean_t_rel_pct_best'))}")
+        secs = (tf.get("seconds") or 0) + (tl.get("seconds") or 0)
+        lines.append(f"| {row['drive']} | " + " | ".join(cells) + f" | {fmt(q)} | {train} | {fmt(secs, 0)} |")
+    lines.append("| **mean** | " + " | ".join(fmt(statistics.mean(v)) if v else "–" for v in cols.values()) +
+                 f" | median {fmt(statistics.median(rats)) if rats else '–'} | | |")
+    lines += ["", f"## {rate}: outage study with GNSS, tuned through the filter (median horizontal error at the outage end, m)", "",
+              "| test drive | fixed, tuned 10/20/30/60 s | learned, tuned | learned tuned / fixed tuned at 30 s | at 60 s | learned tuned / fixed NHC (IMU axes, grid) at 30 s | at 60 s |",
+              "|---|---|---|---:|---:|---:|---:|"]
+    rs = {k: [] for k in ("t30", "t60", "f30", "f60")}
+    for row in rows:
+        def series(r):
+            return "/".join(fmt(row[r].get(L, {}).get("median")) for L in ("10", "20", "30", "60"))
+        cells = []
+        for base, key in (("study_fixed_tuned", "t"), ("study_fixed_nhc", "f")):
+            for L in ("30", "60"):
+                q = ratio(row["study_motion_tuned"].get(L, {}).get("median"), row[base].get(L, {}).get("median"))
+                if q is not None:
+                    rs[key + L].append(q)
+                cells.append(fmt(q))
+        lines.append(f"| {row['drive']} | {series('study_fixed_tuned')} | {series('study_motion_tuned')} | " +
+                     " | ".join(cells) + " |")
+    lines.append("| **median ratio** | | | " + " | ".join(fmt(statistics.median(v)) if v else "–" for v in rs.values()) + " |")
+    lines.append("")
+    return lines
+
+
 def main(out):
     out = Path(out)
     merged = {}
@@ -41,19 +101,24 @@ def main(out):
             if info is None:
                 continue
             row = {"drive": fold.name, **info}
-            for r in IMU_RUNS:
+            for r in IMU_RUNS + TUNED_IMU:
                 s = load(fold / r / "summary.json")
                 od = (s or {}).get("odometry") or {}
                 row[r] = {"t_rel_pct": od.get("t_rel_pct"), "r_rel_deg_per_100m": od.get("r_rel_deg_per_100m"),
                           "path_m": od.get("path_length_m"),
                           "motion": (s or {}).get("motion")}
-            for r in STUDY_RUNS:
+            for r in STUDY_RUNS + TUNED_STUDY:
                 s = load(fold / r / "summary.json")
                 row[r] = {str(int(x["length_s"])): {"median": x["median_horiz_end_m"], "p95": x["p95_horiz_end_m"]}
                           for x in (s or {}).get("outage_study", [])}
             tr = load(fold / "train.json") or {}
             row["train"] = {k: tr.get(k) for k in ("seconds", "best_epoch", "best_val_loss", "parameters",
                                                     "train_records", "vehicle_frame_rpy_deg")}
+            for k in ("learned", "fixed"):
+                tj = load(fold / f"tune_{k}.json") or {}
+                row[f"tune_{k}"] = {x: tj.get(x) for x in ("best", "evaluations", "seconds", "fixed_sigma_mps",
+                                                          "train_mean_t_rel_pct_start", "train_mean_t_rel_pct_best",
+                                                          "val_mean_t_rel_pct_start", "val_mean_t_rel_pct_best")}
             rows.append(row)
         merged[rate] = rows
     sweep = load(out / "sweep.json")
@@ -106,6 +171,7 @@ def main(out):
         lines.append("| **median ratio** | | | | | " + " | ".join(
             fmt(statistics.median(r[L])) if r[L] else "–" for r in (ratios, ratios_v) for L in ("30", "60")) + " |")
         lines.append("")
+        lines += tuned_tables(rate, rows)
     if sweep:
         lines.append(f"Sweep wall time {sweep.get('wall_s')} s with {sweep.get('jobs')} parallel jobs.")
     (out / "loo.md").write_text("\n".join(lines) + "\n")

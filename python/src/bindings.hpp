@@ -53,13 +53,16 @@ std::vector<filter::Outage> to_outages(const std::vector<std::pair<double, doubl
 
 using OutageList = std::optional<std::vector<std::pair<double, double>>>;
 using StepFactory = std::function<std::unique_ptr<filter::ModellingStep>()>;
+using MotionFactory = std::function<std::unique_ptr<filter::MotionSource>()>;
 
 /// eval::run_ekf_job (what `dkf ekf` and `dkf run` call) with the GIL released, its result
 /// converted to a dkf.EkfResult. outages / study (when given) override the configuration's, as the
-/// CLI's --outages / --no-study do. make_step empty: the EKF; else the deep EKF.
+/// CLI's --outages / --no-study do. make_step empty: the EKF; else the deep EKF. make_motion (may
+/// be empty): the learned motion measurements; imu_only: no GNSS fix used (dead reckoning).
 py::object run_filter(const std::shared_ptr<const Dataset>& ds, const Config& cfg,
                       const OutageList& outages, std::optional<bool> study,
-                      const StepFactory& make_step, const std::string& filter_name);
+                      const StepFactory& make_step, const std::string& filter_name,
+                      const MotionFactory& make_motion = {}, bool imu_only = false);
 
 void init_data(py::module_& m);
 void init_ekf(py::module_& m);

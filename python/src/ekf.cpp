@@ -10,7 +10,9 @@
 #include "bindings.hpp"
 #include "common/units.hpp"
 #include "eval/ekf_job.hpp"
+#include "io/motion_model_file.hpp"
 #include "io/results_writer.hpp"
+#include "motion/learned_source.hpp"
 
 namespace dkf::python {
 
@@ -29,6 +31,7 @@ struct EkfResult {
   double rmse_horiz_with_gnss_m = 0.0, rmse_3d_with_gnss_m = 0.0, run_seconds = 0.0;
   py::list outages, study, study_summary;
   py::dict stats;
+  py::object odometry = py::none();
 
   io::RunDescription description() const {
     io::RunDescription d;
@@ -151,6 +154,17 @@ EkfResult convert(const eval::JobResult& r) {
   imu["median_dt_s"] = tr.median_dt_s;
   out.stats["imu_screening"] = imu;
   out.stats["run_seconds"] = r.run_seconds;
+  out.stats["motion_updates"] = st.motion_updates;
+  out.stats["motion_silent"] = st.motion_silent;
+  if (r.odometry) {
+    const eval::OdometryResult& o = r.odometry->result;
+    py::dict d;
+    d["t_rel_pct"] = o.t_rel_pct;
+    d["r_rel_deg_per_100m"] = o.r_rel_deg_per_100m;
+    d["path_length_m"] = o.path_length_m;
+    d["segments"] = o.segments;
+    out.odometry = d;
+  }
   return out;
 }
 
@@ -158,8 +172,10 @@ EkfResult convert(const eval::JobResult& r) {
 
 py::object run_filter(const std::shared_ptr<const Dataset>& ds, const Config& cfg,
                       const OutageList& outages, std::optional<bool> study,
-                      const StepFactory& make_step, const std::string& filter_name) {
+                      const StepFactory& make_step, const std::string& filter_name,
+                      const MotionFactory& make_motion, bool imu_only) {
   filter::RunOptions opt = cfg.run.run;
+  if (imu_only) opt.imu_only = true;
   if (outages) opt.outages.list = to_outages(*outages, "outages");
   const io::StudyConfig& sc = cfg.run.study;
   eval::StudyPlan plan = io::study_plan(sc);
@@ -167,7 +183,7 @@ py::object run_filter(const std::shared_ptr<const Dataset>& ds, const Config& cf
   auto job = std::make_shared<eval::JobResult>();
   {
     py::gil_scoped_release nogil;
-    *job = eval::run_ekf_job(*ds, opt, plan, make_step);
+    *job = eval::run_ekf_job(*ds, opt, plan, make_step, make_motion);
   }
   EkfResult out = convert(*job);
   out.dataset = ds->name;
@@ -225,6 +241,10 @@ void init_ekf(py::module_& m) {
       .def_readonly("study_summary", &EkfResult::study_summary,
                     "per outage length: [{length_s, count, median_m, mean_m, p95_m, max_m}, ...] "
                     "of the horizontal error at the outage end")
+      .def_readonly("odometry", &EkfResult::odometry,
+                    "the KITTI odometry relative error against the reference (docs/odometry.md): "
+                    "{t_rel_pct, r_rel_deg_per_100m, path_length_m, segments}; None when the "
+                    "reference has no attitude")
       .def_readonly("stats", &EkfResult::stats,
                     "counts of the run (epochs, GNSS due/used/rejected/hidden/stale, gaps) and "
                     "the IMU time screening")
@@ -250,16 +270,34 @@ void init_ekf(py::module_& m) {
   m.def(
       "run_ekf",
       [](const std::shared_ptr<const Dataset>& ds, const std::optional<Config>& cfg,
-         const OutageList& outages, std::optional<bool> study) {
-        return run_filter(ds, cfg ? *cfg : default_config(), outages, study, {}, "EKF");
+         const OutageList& outages, std::optional<bool> study,
+         const std::optional<std::filesystem::path>& motion_model, bool imu_only) {
+        const Config& c = cfg ? *cfg : default_config();
+        MotionFactory make_motion;
+        if (motion_model) {
+          auto model =
+              std::make_shared<const motion::MotionModel>(io::read_motion_model(*motion_model));
+          model->check_rate(eval::imu_rate_hz(*ds), motion_model->string(), ds->name);
+          motion::MotionUse use = c.run.motion ? c.run.motion->use : motion::MotionUse{};
+          if (!c.run.motion) use.max_gap_s = c.run.run.max_imu_gap_s;
+          make_motion = [model, use]() {
+            return std::make_unique<motion::LearnedMotion>(*model, use);
+          };
+        }
+        return run_filter(ds, c, outages, study, {}, "EKF", make_motion, imu_only);
       },
       py::arg("dataset"), py::arg("config") = py::none(), py::kw_only(),
       py::arg("outages") = py::none(), py::arg("study") = py::none(),
+      py::arg("motion_model") = py::none(), py::arg("imu_only") = false,
       "Runs the 15-state error-state EKF over a data set (as `dkf ekf`), starting from the "
       "reference at the first IMU record.\n"
       "config: a RunConfig (default: RunConfig()). outages: [(start_s, length_s), ...] replaces "
       "the configuration's. study: run the outage study (default: the configuration's "
-      "study_enabled). Returns an EkfResult. Raises dkf.InputError (ValueError) on bad input and "
+      "study_enabled). motion_model: a motion model file (dkf motion train / tune) whose learned "
+      "measurements replace the fixed non-holonomic constraint, used as the configuration's "
+      "motion: section says (all of them without one). imu_only: use no GNSS fix (dead "
+      "reckoning from the reference's first state; result.odometry holds t_rel). Returns an "
+      "EkfResult. Raises dkf.InputError (ValueError) on bad input and "
       "dkf.NumericalError (RuntimeError) naming the epoch if the solution stops being finite.");
 }
 

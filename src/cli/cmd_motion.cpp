@@ -144,8 +144,9 @@ void run(const Args& a) {
 }
 
 dkf::cli::RegisterCommand reg([](CLI::App& app) {
-  CLI::App* motion = app.add_subcommand(
-      "motion", "Learned vehicle-motion measurements (docs/motion.md): train a model");
+  CLI::App* motion = app.add_subcommand("motion",
+                                        "Learned vehicle-motion measurements (docs/motion.md): "
+                                        "train a model, tune it through the filter");
   motion->require_subcommand(1);
   auto args = std::make_shared<Args>();
   CLI::App* cmd = motion->add_subcommand(
@@ -176,6 +177,7 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_flag("!--no-vehicle-frame", args->estimate_frame,
                 "take the IMU's axes as the vehicle's instead of estimating the rotation");
   cmd->callback([args]() { run(*args); });
+  dkf::cli::add_motion_tune(motion);
 });
 
 }  // namespace

@@ -22,6 +22,9 @@ void print_notes(const DatasetT& ds) {
   for (const auto& n : ds.notes) std::printf("  %s\n", n.c_str());
 }
 
+/// `dkf motion tune` (cmd_motion_tune.cpp), added under `dkf motion`.
+void add_motion_tune(CLI::App* motion);
+
 struct RegisterCommand {
   explicit RegisterCommand(CommandSetup setup) { command_registry().push_back(std::move(setup)); }
 };

@@ -53,7 +53,9 @@ std::optional<filter::MotionMeasurement> LearnedMotion::measure(const filter::Mo
     return m;
   }
   if (use_.nhc)
-    m.sigma_lat_up_mps = Eigen::Vector2d(o.sigma_lat_mps, o.sigma_up_mps) * use_.nhc_sigma_scale;
+    m.sigma_lat_up_mps =
+        model_.nhc_calibration.apply(Eigen::Vector2d(o.sigma_lat_mps, o.sigma_up_mps)) *
+        use_.nhc_sigma_scale;
   if (use_.speed) {
     m.forward_speed_mps = o.forward_speed_mps;
     m.sigma_forward_mps = o.sigma_forward_mps * use_.speed_sigma_scale;

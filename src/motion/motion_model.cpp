@@ -59,6 +59,13 @@ void MotionModel::store_metadata() {
   const double h[6] = {head.sigma_lat_min_mps, head.sigma_lat_max_mps, head.sigma_fwd_min_mps,
                        head.sigma_fwd_max_mps, head.speed_mean_mps,    head.speed_std_mps};
   m["motion.head"] = join(h, 6);
+  if (nhc_calibration.identity()) {
+    m.erase("motion.nhc_calibration");
+  } else {
+    const double c[4] = {nhc_calibration.log_scale(0), nhc_calibration.exponent(0),
+                         nhc_calibration.log_scale(1), nhc_calibration.exponent(1)};
+    m["motion.nhc_calibration"] = join(c, 4);
+  }
 }
 
 MotionModel MotionModel::from_network(learn::ConvNet<float> net, const std::string& source) {
@@ -96,6 +103,19 @@ MotionModel MotionModel::from_network(learn::ConvNet<float> net, const std::stri
                     "a positive speed spread",
                     source));
   mm.head = {h[0], h[1], h[2], h[3], h[4], h[5]};
+  if (const auto it = net.metadata.find("motion.nhc_calibration"); it != net.metadata.end()) {
+    const auto c = split_numbers(it->second, source, "motion.nhc_calibration");
+    using SC = SigmaCalibration;
+    if (c.size() != 4 || std::abs(c[0]) > SC::kMaxAbsLogScale ||
+        std::abs(c[2]) > SC::kMaxAbsLogScale || c[1] < 0.0 || c[1] > SC::kMaxExponent ||
+        c[3] < 0.0 || c[3] > SC::kMaxExponent)
+      throw InputError(
+          fmt::format("{}: metadata motion.nhc_calibration must hold log_scale_lat, exponent_lat, "
+                      "log_scale_up, exponent_up with |log_scale| <= {} and 0 <= exponent <= {}",
+                      source, SC::kMaxAbsLogScale, SC::kMaxExponent));
+    mm.nhc_calibration.log_scale = Eigen::Vector2d(c[0], c[2]);
+    mm.nhc_calibration.exponent = Eigen::Vector2d(c[1], c[3]);
+  }
   mm.net = std::move(net);
   return mm;
 }

@@ -8,6 +8,7 @@
 
 #include "learn/conv_net.hpp"
 #include "motion/motion_head.hpp"
+#include "motion/sigma_calibration.hpp"
 
 namespace dkf::motion {
 
@@ -22,6 +23,9 @@ struct MotionModel {
   HeadSpec head;
   Eigen::Matrix3d C_bv = Eigen::Matrix3d::Identity();  ///< IMU to vehicle axes
   double imu_rate_hz = 100.0;
+  /// How the filter reads the lateral/vertical sigmas (identity unless `dkf motion tune` set it;
+  /// metadata "motion.nhc_calibration", optional).
+  SigmaCalibration nhc_calibration;
 
   /// Writes head, C_bv, rate and layouts into net.metadata (before saving).
   void store_metadata();

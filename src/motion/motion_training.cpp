@@ -103,7 +103,7 @@ MotionModel train_motion_model(const std::vector<MotionData>& train,
   spec.input_channels = kChannels;
   spec.head_size = kHeadSize;
   spec.validate();
-  MotionModel mm{learn::ConvNet<float>(spec, opt.seed), opt.head, C_bv, imu_rate_hz};
+  MotionModel mm{learn::ConvNet<float>(spec, opt.seed), opt.head, C_bv, imu_rate_hz, {}};
   const int rf = spec.receptive_field();
   const int L = opt.chunk_outputs, W = L + rf - 1, B = opt.batch;
   const std::vector<Chunk> tr = make_chunks(train, W, L), va = make_chunks(val, W, L);

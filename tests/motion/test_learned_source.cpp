@@ -19,7 +19,7 @@ MotionModel constant_model(const Head& out) {
   spec.input_channels = 6;
   spec.head_size = kHeadSize;
   spec.layers = {{4, 3, 1}, {4, 3, 2}};
-  MotionModel m{learn::ConvNet<float>(spec, 3), HeadSpec{}, Eigen::Matrix3d::Identity(), 100.0};
+  MotionModel m{learn::ConvNet<float>(spec, 3), HeadSpec{}, Eigen::Matrix3d::Identity(), 100.0, {}};
   m.net.parameters().setZero();
   auto b = m.net.parameter("head.bias");
   for (int k = 0; k < kHeadSize; ++k) b(k, 0) = static_cast<float>(out[k]);
@@ -152,4 +152,22 @@ TEST(LearnedMotion, OutageStudyWithTheLearnedSourceEqualsSeparateRuns) {
                      r.horiz_end_m);
     EXPECT_GT(single.stats().motion_updates, 100u);
   }
+}
+
+TEST(LearnedMotion, TheModelsSigmaCalibrationIsApplied) {
+  const Head z{0.3, -0.2, 0.0, 0.0, -6.0};
+  MotionModel m = constant_model(z);
+  const HeadOutput o = decode(m.head, z);
+  m.nhc_calibration.log_scale = Eigen::Vector2d(0.7, std::log(0.25));
+  m.nhc_calibration.exponent = Eigen::Vector2d(0.5, 0.0);
+  MotionUse use;
+  use.speed = use.stops = false;
+  use.nhc_sigma_scale = 2.0;
+  LearnedMotion src(m, use);
+  for (int i = 0; i < m.net.receptive_field(); ++i) src.observe(sample(0.01 * i));
+  const auto meas = src.measure({});
+  ASSERT_TRUE(meas && meas->sigma_lat_up_mps);
+  // log s' = a + b log s per axis, then the run's scale; exponent 0 is a fixed sigma.
+  EXPECT_NEAR(meas->sigma_lat_up_mps->x(), 2.0 * std::exp(0.7) * std::sqrt(o.sigma_lat_mps), 1e-6);
+  EXPECT_NEAR(meas->sigma_lat_up_mps->y(), 2.0 * 0.25, 1e-6);
 }

@@ -24,8 +24,11 @@ motion::MotionModel small_model() {
   spec.input_channels = 6;
   spec.head_size = motion::kHeadSize;
   spec.layers = {{8, 5, 1}, {8, 5, 3}};
-  motion::MotionModel m{learn::ConvNet<float>(spec, 7), motion::HeadSpec{},
-                        dcm_from_euler(Eigen::Vector3d(0.0, 0.01, -0.02)).transpose(), 100.0};
+  motion::MotionModel m{learn::ConvNet<float>(spec, 7),
+                        motion::HeadSpec{},
+                        dcm_from_euler(Eigen::Vector3d(0.0, 0.01, -0.02)).transpose(),
+                        100.0,
+                        {}};
   m.head.speed_mean_mps = 9.5;
   m.head.speed_std_mps = 3.25;
   m.net.input_normalizer.mean = learn::Vec<float>::Constant(6, 0.5f);
@@ -84,4 +87,30 @@ TEST(MotionModelFile, RefusesOtherKindsLayoutsAndRates) {
   EXPECT_NE(error_of([&] { ok.check_rate(10.0, "m.dkfm", "drive"); }).find("100 Hz"),
             std::string::npos);
   EXPECT_TRUE(error_of([&] { ok.check_rate(100.4, "m.dkfm", "drive"); }).empty());
+}
+
+TEST(MotionModelFile, SigmaCalibrationTravelsAndBadOnesAreRefused) {
+  const auto path = temp("calibrated.dkfm");
+  motion::MotionModel m = small_model();
+  m.nhc_calibration.log_scale = Eigen::Vector2d(1.25, -0.5);
+  m.nhc_calibration.exponent = Eigen::Vector2d(0.375, 0.0);
+  io::write_motion_model(path, m);
+  const motion::MotionModel r = io::read_motion_model(path);
+  EXPECT_EQ(r.nhc_calibration.log_scale, m.nhc_calibration.log_scale);
+  EXPECT_EQ(r.nhc_calibration.exponent, m.nhc_calibration.exponent);
+  // A model without one reads as the identity (files written before calibrations existed).
+  const auto plain = temp("uncalibrated.dkfm");
+  io::write_motion_model(plain, small_model());
+  EXPECT_TRUE(io::read_motion_model(plain).nhc_calibration.identity());
+  // Out of range or malformed: refused naming the file and the key.
+  for (const std::string bad : {"1,1,1", "9,1,0,1", "0,-0.5,0,1", "0,1,0,4", "0,1,0,nan"}) {
+    motion::MotionModel b = small_model();
+    b.store_metadata();
+    b.net.metadata["motion.nhc_calibration"] = bad;
+    const auto f = temp("bad_calibration.dkfm");
+    io::write_model_file(f, b.net);
+    const std::string e = error_of([&] { io::read_motion_model(f); });
+    EXPECT_NE(e.find(f.string()), std::string::npos) << bad;
+    EXPECT_NE(e.find("motion.nhc_calibration"), std::string::npos) << bad;
+  }
 }

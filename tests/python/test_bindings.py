@@ -142,6 +142,31 @@ class KittiTest(unittest.TestCase):
         self.assertEqual(summary["rmse_with_gnss_m"]["horizontal"], r.rmse_horiz_with_gnss_m)
         self.assertEqual(summary["outages"][0]["horiz_end_m"], r.outages[0]["horiz_end_m"])
 
+    def test_motion_model_imu_only_same_as_cli(self):
+        # A motion model (one epoch of training on the drive itself: only the plumbing is tested),
+        # dead reckoning with its learned measurements from Python and from `dkf ekf --imu-only`.
+        with tempfile.TemporaryDirectory() as d:
+            model = pathlib.Path(d) / "m.dkfm"
+            subprocess.run([os.environ["DKF_CLI"], "motion", "train", "-c", str(KITTI_10HZ), "--train",
+                            str(KITTI_DATA), "--epochs", "1", "-o", str(model)], check=True, capture_output=True)
+            r = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False, motion_model=model, imu_only=True)
+            subprocess.run([os.environ["DKF_CLI"], "ekf", "-c", str(KITTI_10HZ), "--imu-only", "--motion-model",
+                            str(model), "--no-study", "-o", str(pathlib.Path(d) / "out")], check=True,
+                           capture_output=True)
+            summary = json.loads((pathlib.Path(d) / "out" / "summary.json").read_text())
+            self.assertEqual(summary["odometry"]["t_rel_pct"], r.odometry["t_rel_pct"])
+            self.assertEqual(summary["odometry"]["r_rel_deg_per_100m"], r.odometry["r_rel_deg_per_100m"])
+            self.assertGreater(r.stats["motion_updates"], 1000)
+            self.assertEqual(r.stats["gnss_used"], 0)
+            # Without a motion model the IMU-only run is another solution.
+            free = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False, imu_only=True)
+            self.assertNotEqual(free.odometry["t_rel_pct"], r.odometry["t_rel_pct"])
+            # A model for another rate is refused naming the file.
+            ds100 = dkf.load_dataset(ROOT / "data" / "kitti" / "extract_100hz" / "2011_10_03_drive_0034_extract.csv",
+                                     format="kitti_csv")
+            with self.assertRaisesRegex(ValueError, "m.dkfm"):
+                dkf.run_ekf(ds100, self.cfg, study=False, motion_model=model, imu_only=True)
+
     def test_gil_released(self):
         # While one thread is inside run_ekf, a pure-Python thread keeps running. If the run held
         # the GIL, that thread would wait for it until the run returned, and no tick would fall in

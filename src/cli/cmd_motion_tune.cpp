@@ -1,0 +1,206 @@
+// dkf motion tune: set a motion model's sigma calibration (motion/sigma_calibration.hpp) through
+// the filter, on the training drives' IMU-only dead-reckoning error (eval/motion_tuning.hpp); or,
+// with --fixed, the fixed constraint's two sigmas in the model's vehicle frame, tuned the same way,
+// the baseline that isolates what the network's sigmas add.
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "common/error.hpp"
+#include "eval/ekf_job.hpp"
+#include "eval/motion_tuning.hpp"
+#include "io/atomic_file.hpp"
+#include "io/config.hpp"
+#include "io/motion_model_file.hpp"
+#include "motion/learned_source.hpp"
+
+namespace {
+
+struct Args {
+  std::string config, model, out, report;
+  std::vector<std::string> train, val;
+  bool fixed = false;
+  double fixed_start_mps = 0.3;
+  int evaluations = 60;
+  double step = 0.5;
+};
+
+struct Loaded {
+  dkf::Dataset ds;
+  dkf::eval::TuningDrive drive;
+};
+
+std::vector<std::unique_ptr<Loaded>> load(const dkf::io::RunConfig& cfg,
+                                          const std::vector<std::string>& paths,
+                                          const dkf::motion::MotionModel& model,
+                                          const std::string& model_name) {
+  std::vector<std::unique_ptr<Loaded>> out;
+  for (const std::string& p : paths) {
+    dkf::io::DataConfig dc = cfg.data;
+    dc.path = p;
+    auto l = std::make_unique<Loaded>();
+    l->ds = dkf::io::load_dataset(dc);
+    model.check_rate(dkf::eval::imu_rate_hz(l->ds), model_name, l->ds.name);
+    l->drive = dkf::eval::make_tuning_drive(l->ds, cfg.run);
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+/// The model with calibration x: (log_scale_lat, exponent_lat, log_scale_up, exponent_up), or
+/// with --fixed (log_sigma_lat, log_sigma_up) and both exponents 0.
+dkf::motion::SigmaCalibration calibration(const std::vector<double>& x, bool fixed) {
+  dkf::motion::SigmaCalibration c;
+  if (fixed) {
+    c.log_scale = Eigen::Vector2d(x[0], x[1]);
+    c.exponent = Eigen::Vector2d::Zero();
+  } else {
+    c.log_scale = Eigen::Vector2d(x[0], x[2]);
+    c.exponent = Eigen::Vector2d(x[1], x[3]);
+  }
+  return c;
+}
+
+nlohmann::json calibration_json(const dkf::motion::SigmaCalibration& c) {
+  return {{"log_scale_lat", c.log_scale(0)},
+          {"exponent_lat", c.exponent(0)},
+          {"log_scale_up", c.log_scale(1)},
+          {"exponent_up", c.exponent(1)}};
+}
+
+void run(const Args& a) {
+  const dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
+  if (a.train.empty()) throw dkf::InputError("dkf motion tune: give at least one --train drive");
+  dkf::motion::MotionModel base = dkf::io::read_motion_model(a.model);
+  const auto tr = load(cfg, a.train, base, a.model);
+  const auto va = load(cfg, a.val, base, a.model);
+
+  dkf::motion::MotionUse use;
+  use.nhc = true;
+  use.speed = use.stops = false;  // only the constraint's sigmas are tuned
+  use.max_gap_s = cfg.run.max_imu_gap_s;
+  if (cfg.motion) use.lever_b_m = cfg.motion->use.lever_b_m;
+
+  const auto t_rel_of = [&](const std::vector<std::unique_ptr<Loaded>>& drives,
+                            const dkf::motion::SigmaCalibration& c) {
+    dkf::motion::MotionModel m = base;
+    m.nhc_calibration = c;
+    const dkf::eval::MotionFactory make = [&m, &use]() {
+      return std::make_unique<dkf::motion::LearnedMotion>(m, use);
+    };
+    std::vector<double> t;
+    for (const auto& d : drives)
+      t.push_back(dkf::eval::imu_only_odometry(d->drive, cfg.run, make).t_rel_pct);
+    return t;
+  };
+  const auto mean = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (double x : v) s += x;
+    return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+  };
+
+  std::vector<double> x0, lo, hi;
+  using SC = dkf::motion::SigmaCalibration;
+  if (a.fixed) {
+    if (!(a.fixed_start_mps > 0.0))
+      throw dkf::InputError("--fixed-start: the starting sigma must be positive");
+    const double l = std::log(a.fixed_start_mps);
+    x0 = {l, l};
+    lo = {std::log(1e-3), std::log(1e-3)};
+    hi = {std::log(10.0), std::log(10.0)};
+  } else {
+    const SC& c = base.nhc_calibration;
+    x0 = {c.log_scale(0), c.exponent(0), c.log_scale(1), c.exponent(1)};
+    lo = {-6.0, 0.0, -6.0, 0.0};
+    hi = {6.0, 2.0, 6.0, 2.0};
+    for (std::size_t i = 0; i < 4; ++i) x0[i] = std::clamp(x0[i], lo[i], hi[i]);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  int n = 0;
+  const auto objective = [&](const std::vector<double>& x) {
+    const double f = mean(t_rel_of(tr, calibration(x, a.fixed)));
+    fmt::print("  evaluation {:3d}: mean t_rel {:.4f} % at", ++n, f);
+    for (double v : x) fmt::print(" {:.4f}", v);
+    fmt::print("\n");
+    std::fflush(stdout);
+    return f;
+  };
+  dkf::eval::SearchOptions so;
+  so.max_evaluations = a.evaluations;
+  so.initial_step = a.step;
+  const dkf::eval::SearchResult r = dkf::eval::minimise(objective, x0, lo, hi, so);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const SC start = calibration(r.start.x, a.fixed), best = calibration(r.best.x, a.fixed);
+  const std::vector<double> tr_start = t_rel_of(tr, start), tr_best = t_rel_of(tr, best);
+  const std::vector<double> va_start = t_rel_of(va, start), va_best = t_rel_of(va, best);
+  fmt::print(
+      "dkf motion tune: {} evaluations, {:.1f} s; training mean t_rel {:.3f} % -> {:.3f} %; "
+      "validation {:.3f} % -> {:.3f} %\n",
+      r.trace.size(), seconds, mean(tr_start), mean(tr_best), mean(va_start), mean(va_best));
+  dkf::motion::MotionModel m = base;
+  m.nhc_calibration = best;
+  m.net.metadata["motion.tuned_on"] = fmt::format("{} drives, mean IMU-only t_rel", a.train.size());
+  dkf::io::write_motion_model(a.out, m);
+  fmt::print("dkf motion tune: model written to {}\n", a.out);
+  if (!a.report.empty()) {
+    nlohmann::json trace = nlohmann::json::array();
+    for (const auto& p : r.trace) trace.push_back({{"x", p.x}, {"mean_t_rel_pct", p.objective}});
+    nlohmann::json j = {{"mode", a.fixed ? "fixed" : "learned"},
+                        {"train", a.train},
+                        {"val", a.val},
+                        {"evaluations", r.trace.size()},
+                        {"seconds", seconds},
+                        {"start", calibration_json(start)},
+                        {"best", calibration_json(best)},
+                        {"train_t_rel_pct_start", tr_start},
+                        {"train_t_rel_pct_best", tr_best},
+                        {"train_mean_t_rel_pct_start", mean(tr_start)},
+                        {"train_mean_t_rel_pct_best", mean(tr_best)},
+                        {"val_t_rel_pct_start", va_start},
+                        {"val_t_rel_pct_best", va_best},
+                        {"val_mean_t_rel_pct_start", mean(va_start)},
+                        {"val_mean_t_rel_pct_best", mean(va_best)},
+                        {"trace", trace}};
+    if (a.fixed) j["fixed_sigma_mps"] = {std::exp(best.log_scale(0)), std::exp(best.log_scale(1))};
+    dkf::io::write_file_atomic(a.report, j.dump(2) + "\n");
+  }
+}
+
+}  // namespace
+
+namespace dkf::cli {
+
+void add_motion_tune(CLI::App* motion) {
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = motion->add_subcommand(
+      "tune",
+      "Fit a motion model's lateral/vertical sigma calibration through the filter (mean IMU-only "
+      "t_rel over the training drives); --fixed: the fixed constraint's sigmas instead");
+  cmd->add_option("-c,--config", args->config, "run configuration (data format, filter options)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--model", args->model, "motion model to calibrate (dkf motion train)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--train", args->train, "drive to tune on (data path); repeat")->required();
+  cmd->add_option("--val", args->val, "drive only reported (data path); repeat");
+  cmd->add_option("-o,--out", args->out, "motion model file to write, with the calibration")
+      ->required();
+  cmd->add_option("--report", args->report, "also write the search as JSON");
+  cmd->add_flag("--fixed", args->fixed,
+                "tune two fixed sigmas (lateral, vertical) in the model's vehicle frame; the "
+                "network's sigmas are then ignored");
+  cmd->add_option("--fixed-start", args->fixed_start_mps, "--fixed: the starting sigma, m/s");
+  cmd->add_option("--evaluations", args->evaluations, "filter runs over the drives at most")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--step", args->step, "initial search step per parameter")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([args]() { run(*args); });
+}
+
+}  // namespace dkf::cli

@@ -1,0 +1,91 @@
+#include "eval/motion_tuning.hpp"
+
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <stdexcept>
+
+#include "common/error.hpp"
+#include "eval/dataset_source.hpp"
+
+namespace dkf::eval {
+
+TuningDrive make_tuning_drive(const Dataset& ds, const filter::RunOptions& opt) {
+  if (!ds.reference_has_attitude || ds.reference.empty())
+    throw InputError(ds.name +
+                     ": the reference has no attitude: the dead-reckoning error (t_rel) cannot "
+                     "be measured on it");
+  DatasetSource scan(ds);
+  return {&ds, scan_source(scan, opt)};
+}
+
+OdometryResult imu_only_odometry(const TuningDrive& drive, const filter::RunOptions& opt,
+                                 const MotionFactory& make_motion) {
+  filter::RunOptions o = opt;
+  o.imu_only = true;
+  StudyPlan none;
+  none.enabled = false;
+  DatasetSource src(*drive.ds);
+  const JobResult r = run_ekf_stream(
+      src, drive.plan, o, none, [](const filter::EpochRecord&, const EpochError&) {}, {},
+      make_motion);
+  if (!r.odometry)
+    throw InputError(drive.ds->name + ": no odometry metric (the reference has no attitude)");
+  return r.odometry->result;
+}
+
+namespace {
+
+struct Context {
+  const std::function<double(const std::vector<double>&)>* objective;
+  std::vector<SearchPoint>* trace;
+};
+
+double call(unsigned n, const double* x, double*, void* data) {
+  auto* c = static_cast<Context*>(data);
+  std::vector<double> v(x, x + n);
+  double f = (*c->objective)(v);
+  c->trace->push_back({v, f});
+  // NLopt compares numbers: a run that failed must lose to every run that did not.
+  if (!std::isfinite(f)) f = std::numeric_limits<double>::max();
+  return f;
+}
+
+}  // namespace
+
+SearchResult minimise(const std::function<double(const std::vector<double>&)>& objective,
+                      const std::vector<double>& x0, const std::vector<double>& lower,
+                      const std::vector<double>& upper, const SearchOptions& options) {
+  const std::size_t n = x0.size();
+  if (n == 0 || lower.size() != n || upper.size() != n)
+    throw std::invalid_argument("minimise: x0, lower and upper must have one equal, non-zero size");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(lower[i] <= x0[i] && x0[i] <= upper[i]))
+      throw std::invalid_argument("minimise: x0 is outside the bounds");
+  SearchResult res;
+  Context ctx{&objective, &res.trace};
+  nlopt::opt opt(nlopt::LN_NELDERMEAD, static_cast<unsigned>(n));
+  opt.set_lower_bounds(lower);
+  opt.set_upper_bounds(upper);
+  opt.set_min_objective(call, &ctx);
+  opt.set_maxeval(options.max_evaluations);
+  opt.set_xtol_abs(options.x_tolerance);
+  opt.set_initial_step(options.initial_step);
+  std::vector<double> x = x0;
+  double f = 0.0;
+  try {
+    opt.optimize(x, f);
+  } catch (const nlopt::roundoff_limited&) {
+    // The best point so far stands: the trace holds it.
+  }
+  if (res.trace.empty()) throw std::logic_error("minimise: the objective was never evaluated");
+  res.start = res.trace.front();
+  res.best = res.trace.front();
+  for (const SearchPoint& p : res.trace)
+    if (std::isfinite(p.objective) &&
+        (!std::isfinite(res.best.objective) || p.objective < res.best.objective))
+      res.best = p;
+  return res;
+}
+
+}  // namespace dkf::eval

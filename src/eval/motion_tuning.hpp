@@ -1,0 +1,62 @@
+#pragma once
+// A motion source's few free numbers set through the filter: the objective is what the filter
+// delivers with them, the mean IMU-only KITTI relative translation error (t_rel, eval/odometry.hpp)
+// over the training drives, not a per-record fit. AI-IMU sets its measurement covariances this way,
+// by back-propagating the relative-displacement error through its filter (Brossard, Barrau,
+// Bonnabel 2020); here the network stays as trained (motion/motion_training.hpp) and only a
+// calibration of its sigmas is fitted (motion/sigma_calibration.hpp): four numbers, which a
+// derivative-free search handles without a differentiable filter.
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "common/dataset.hpp"
+#include "eval/ekf_stream.hpp"
+#include "eval/odometry.hpp"
+#include "filter/motion_source.hpp"
+#include "filter/runner.hpp"
+
+namespace dkf::eval {
+
+using MotionFactory = std::function<std::unique_ptr<filter::MotionSource>()>;
+
+/// One drive ready for repeated runs: its planning pass is done once.
+struct TuningDrive {
+  const Dataset* ds = nullptr;
+  SourcePlan plan;
+};
+TuningDrive make_tuning_drive(const Dataset& ds, const filter::RunOptions& opt);
+
+/// Dead reckoning over the whole drive from the reference's first state (opt with imu_only set)
+/// with the motion source; the odometry metric against the reference. Throws InputError when the
+/// drive's reference has no attitude (the metric needs poses).
+OdometryResult imu_only_odometry(const TuningDrive& drive, const filter::RunOptions& opt,
+                                 const MotionFactory& make_motion);
+
+struct SearchOptions {
+  int max_evaluations = 60;
+  double initial_step = 0.5;  ///< per coordinate, in the parameters' units
+  double x_tolerance = 1e-3;  ///< stop when a step changes every coordinate by less
+};
+
+struct SearchPoint {
+  std::vector<double> x;
+  double objective = 0.0;
+};
+
+struct SearchResult {
+  SearchPoint best;
+  SearchPoint start;
+  std::vector<SearchPoint> trace;  ///< every evaluation, in order
+};
+
+/// Minimises objective within [lower, upper] from x0, derivative-free (NLopt's bounded
+/// Nelder-Mead: the objective is a filter run, with no gradient and with kinks where a gate starts
+/// or stops rejecting). A non-finite objective counts as worse than any finite one. Returns the
+/// best point evaluated. Throws std::invalid_argument when the sizes differ or x0 is outside the
+/// bounds.
+SearchResult minimise(const std::function<double(const std::vector<double>&)>& objective,
+                      const std::vector<double>& x0, const std::vector<double>& lower,
+                      const std::vector<double>& upper, const SearchOptions& options = {});
+
+}  // namespace dkf::eval

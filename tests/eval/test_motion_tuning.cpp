@@ -1,0 +1,116 @@
+// Tuning through the filter (eval/motion_tuning.hpp): the bounded search finds a known minimum and
+// treats a failed evaluation as worst; the IMU-only metric is the one `dkf ekf --imu-only` reports;
+// and on a simulated car drive whose vertical body velocity is not zero, tuning the two fixed
+// constraint sigmas from a weak start lowers the dead-reckoning error, tightening the lateral
+// constraint and relaxing the vertical one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "common/error.hpp"
+#include "eval/ekf_job.hpp"
+#include "eval/motion_tuning.hpp"
+#include "sim/scenarios.hpp"
+
+using namespace dkf;
+
+namespace {
+
+Dataset sim_car() {
+  auto tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 120.0, 50.0);
+  Dataset ds;
+  ds.name = "sim car";
+  for (auto& s : tr.rates) {
+    s.gyro_b += Eigen::Vector3d(2e-5, -1e-5, 3e-5);
+    s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
+  }
+  ds.imu = tr.rates;
+  ds.reference = tr.truth;
+  ds.reference_has_attitude = true;
+  return ds;
+}
+
+filter::RunOptions options() {
+  filter::RunOptions o;
+  o.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
+  o.motion_interval_s = 0.1;
+  return o;
+}
+
+eval::MotionFactory fixed(double lat, double up) {
+  return [lat, up]() { return std::make_unique<filter::FixedNhc>(lat, up); };
+}
+
+}  // namespace
+
+TEST(Minimise, FindsABoundedMinimumAndRanksFailuresLast) {
+  int calls = 0;
+  const auto f = [&](const std::vector<double>& x) {
+    ++calls;
+    if (x[0] > 2.5) return std::nan("");  // a run that failed
+    return (x[0] - 1.0) * (x[0] - 1.0) + 3.0 * (x[1] + 0.5) * (x[1] + 0.5) + 0.25;
+  };
+  eval::SearchOptions so;
+  so.max_evaluations = 200;
+  so.initial_step = 1.0;
+  const eval::SearchResult r = eval::minimise(f, {2.0, 1.0}, {-3.0, -3.0}, {3.0, 3.0}, so);
+  EXPECT_NEAR(r.best.x[0], 1.0, 1e-2);
+  EXPECT_NEAR(r.best.x[1], -0.5, 1e-2);
+  EXPECT_NEAR(r.best.objective, 0.25, 1e-3);
+  EXPECT_EQ(r.start.x, (std::vector<double>{2.0, 1.0}));
+  EXPECT_EQ(static_cast<int>(r.trace.size()), calls);
+  EXPECT_LE(calls, 200);
+  // The minimum on a bound.
+  const eval::SearchResult b = eval::minimise(f, {2.0, 0.0}, {1.5, -3.0}, {3.0, 3.0}, so);
+  EXPECT_NEAR(b.best.x[0], 1.5, 1e-2);
+  EXPECT_THROW(eval::minimise(f, {4.0, 0.0}, {-3.0, -3.0}, {3.0, 3.0}), std::invalid_argument);
+  EXPECT_THROW(eval::minimise(f, {0.0}, {-3.0, -3.0}, {3.0, 3.0}), std::invalid_argument);
+}
+
+TEST(MotionTuning, ImuOnlyMetricIsTheJobsAndTheTunedConstraintBeatsAWeakOne) {
+  const Dataset ds = sim_car();
+  const filter::RunOptions o = options();
+  const eval::TuningDrive drive = eval::make_tuning_drive(ds, o);
+
+  // The same figure as the job `dkf ekf --imu-only` runs.
+  filter::RunOptions io = o;
+  io.imu_only = true;
+  eval::StudyPlan none;
+  none.enabled = false;
+  const eval::JobResult job = eval::run_ekf_job(ds, io, none, {}, fixed(0.3, 0.3));
+  ASSERT_TRUE(job.odometry.has_value());
+  const eval::OdometryResult direct = eval::imu_only_odometry(drive, o, fixed(0.3, 0.3));
+  ASSERT_GT(direct.segments, 0u);
+  EXPECT_EQ(direct.t_rel_pct, job.odometry->result.t_rel_pct);
+
+  // From a constraint too weak to matter (5 m/s on both axes).
+  const auto objective = [&](const std::vector<double>& x) {
+    return eval::imu_only_odometry(drive, o, fixed(std::exp(x[0]), std::exp(x[1]))).t_rel_pct;
+  };
+  eval::SearchOptions so;
+  so.max_evaluations = 40;
+  so.initial_step = 1.5;
+  const double l0 = std::log(5.0);
+  const eval::SearchResult r = eval::minimise(objective, {l0, l0}, {std::log(1e-3), std::log(1e-3)},
+                                              {std::log(10.0), std::log(10.0)}, so);
+  ASSERT_TRUE(std::isfinite(r.start.objective));
+  EXPECT_LT(r.best.objective, 0.8 * r.start.objective)
+      << "start " << r.start.objective << " %, best " << r.best.objective << " % at "
+      << std::exp(r.best.x[0]) << ", " << std::exp(r.best.x[1]) << " m/s";
+  // The truth's lateral body velocity is zero, its vertical one is not (up to 0.7 m/s): the search
+  // tightens the lateral constraint and relaxes the vertical one.
+  EXPECT_LT(std::exp(r.best.x[0]), 1.0);
+  EXPECT_GT(std::exp(r.best.x[1]), 2.0);
+}
+
+TEST(MotionTuning, ADriveWithoutReferenceAttitudeIsRefusedByName) {
+  Dataset ds = sim_car();
+  ds.reference_has_attitude = false;
+  try {
+    eval::make_tuning_drive(ds, options());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim car"), std::string::npos);
+  }
+}
