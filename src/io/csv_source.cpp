@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 
 #include "common/error.hpp"
@@ -64,8 +66,12 @@ bool LineSource::next(std::string_view& line) {
   return true;
 }
 
-void parse_numbers_into(std::string_view line, char delimiter, std::size_t expected,
-                        const Location& loc, std::vector<double>& out) {
+namespace {
+
+// Field by field with the messages of parse_numbers (a column name formatted per field): only
+// for a line the fast path refused, to say what is wrong with it.
+void parse_numbers_checked(std::string_view line, char delimiter, std::size_t expected,
+                           const Location& loc, std::vector<double>& out) {
   out.clear();
   line = trim(line);
   std::size_t found = 0;
@@ -99,12 +105,52 @@ void parse_numbers_into(std::string_view line, char delimiter, std::size_t expec
                           count() < expected ? " (truncated line?)" : ""));
 }
 
-CsvRecordSource::CsvRecordSource(const std::filesystem::path& path) : lines_(path) {
+bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r';
+}
+
+// One field as parse_double reads it (blanks around it, a leading '+'), if it is a finite number.
+bool parse_field(const char* b, const char* e, double& v) {
+  while (b < e && is_blank(*b)) ++b;
+  while (e > b && is_blank(e[-1])) --e;
+  if (b < e && *b == '+') ++b;
+  if (b == e) return false;
+  const auto [ptr, ec] = std::from_chars(b, e, v);
+  return ec == std::errc() && ptr == e && std::isfinite(v);
+}
+
+// The common case, a comma-separated line of exactly `expected` numbers, in one pass without
+// formatting anything; false for anything else.
+bool parse_comma_line(std::string_view line, std::size_t expected, std::vector<double>& out) {
+  out.resize(expected);
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  for (std::size_t k = 0; k < expected; ++k) {
+    const char* q =
+        static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
+    if ((q == nullptr) != (k + 1 == expected)) return false;
+    if (!q) q = end;
+    if (!parse_field(p, q, out[k])) return false;
+    p = q + 1;
+  }
+  return true;
+}
+
+}  // namespace
+
+void parse_numbers_into(std::string_view line, char delimiter, std::size_t expected,
+                        const Location& loc, std::vector<double>& out) {
+  if (delimiter == ',' && expected > 0 && parse_comma_line(trim(line), expected, out)) return;
+  parse_numbers_checked(line, delimiter, expected, loc, out);
+}
+
+CsvRecordSource::CsvRecordSource(const std::filesystem::path& path)
+    : lines_(path), loc_{lines_.name(), 0} {
   start();
 }
 
 CsvRecordSource::CsvRecordSource(std::string_view text, std::string source_name)
-    : lines_(text, std::move(source_name)) {
+    : lines_(text, std::move(source_name)), loc_{lines_.name(), 0} {
   start();
 }
 
@@ -132,7 +178,7 @@ bool CsvRecordSource::read_record() {
   while (lines_.next(raw)) {
     const std::string_view line = trim(raw);
     if (line.empty() || line.front() == '#') continue;
-    line_ = lines_.line_number();
+    loc_.line = lines_.line_number();
     if (only_ < columns_.size()) {
       parse_column(line, only_);
       return true;

@@ -62,8 +62,9 @@ class CsvRecordSource {
   /// The current record's numbers, one per column (valid until the next call).
   const std::vector<double>& values() const { return values_; }
   double operator[](std::size_t column) const { return values_[column]; }
-  std::size_t line() const { return line_; }
-  Location loc() const { return {lines_.name(), line_}; }
+  std::size_t line() const { return loc_.line; }
+  /// The current record's file and line (valid until the next call).
+  const Location& loc() const { return loc_; }
 
  private:
   void start();
@@ -72,7 +73,7 @@ class CsvRecordSource {
   LineSource lines_;
   std::vector<std::string> columns_;
   std::vector<double> values_;
-  std::size_t line_ = 0;
+  Location loc_;
   bool first_pending_ = false;
   std::size_t only_ = static_cast<std::size_t>(-1);
 };

@@ -115,7 +115,7 @@ GnssCsvSource::~GnssCsvSource() = default;
 bool GnssCsvSource::next(GnssFix& f) {
   CsvRecordSource& t = *src_;
   if (!t.next()) return false;
-  const Location loc = t.loc();
+  const Location& loc = t.loc();
   f = GnssFix{};
   f.t_s = t[c_[0]];
   f.lat_rad = check_latitude(t[c_[1]], loc) * kDegToRad;
@@ -156,7 +156,7 @@ TruthCsvSource::~TruthCsvSource() = default;
 bool TruthCsvSource::next(NavState& s) {
   CsvRecordSource& t = *src_;
   if (!t.next()) return false;
-  const Location loc = t.loc();
+  const Location& loc = t.loc();
   s = NavState{};
   s.t_s = t[c_[0]];
   s.lat_rad = check_latitude(t[c_[1]], loc) * kDegToRad;

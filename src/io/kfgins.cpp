@@ -7,6 +7,7 @@
 
 #include "common/error.hpp"
 #include "common/units.hpp"
+#include "io/number_format.hpp"
 #include "io/text_reader.hpp"
 #include "io/validate.hpp"
 
@@ -163,10 +164,12 @@ void append_kfgins_nav_row(std::string& s, const NavState& x, std::optional<doub
   double sow = x.t_s;
   if (gps_origin_s) gps_week_sow(*gps_origin_s + x.t_s, week, sow);
   const Vector3d rpy = x.rpy() * units::kRadToDeg;
-  fmt::format_to(std::back_inserter(s),
-                 "{:d} {:.6f} {:.9f} {:.9f} {:.4f} {:.4f} {:.4f} {:.4f} {:.5f} {:.5f} {:.5f}\n",
-                 week, sow, x.lat_rad * units::kRadToDeg, x.lon_rad * units::kRadToDeg, x.h_m,
-                 x.v_n.x(), x.v_n.y(), x.v_n.z(), rpy.x(), rpy.y(), rpy.z());
+  RowWriter w(s);
+  w.integer(week).ch(' ').fixed(sow, 6).ch(' ').fixed(x.lat_rad * units::kRadToDeg, 9).ch(' ');
+  w.fixed(x.lon_rad * units::kRadToDeg, 9).ch(' ').fixed(x.h_m, 4);
+  for (int i = 0; i < 3; ++i) w.ch(' ').fixed(x.v_n(i), 4);
+  for (int i = 0; i < 3; ++i) w.ch(' ').fixed(rpy(i), 5);
+  w.ch('\n');
 }
 
 std::string kfgins_nav_text(const std::vector<NavState>& states,

@@ -235,7 +235,7 @@ KittiCsvSource::~KittiCsvSource() = default;
 bool KittiCsvSource::next(KittiCsvRecord& out) {
   CsvRecordSource& r = *src_;
   if (!r.next()) return false;
-  const Location loc = r.loc();
+  const Location& loc = r.loc();
   const double time = r[c_[0]];
   if (times_only_) {
     out.imu.t_s = out.reference.t_s = time;

@@ -2,10 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <iterator>
-
 #include "common/units.hpp"
 #include "io/kfgins.hpp"
+#include "io/number_format.hpp"
 
 namespace dkf::io {
 
@@ -25,38 +24,41 @@ const char* const kErrorsCsvHeader =
 void append_solution_row(std::string& out, const filter::EpochRecord& e) {
   const Eigen::Vector3d rpy = e.nav.rpy() * kRadToDeg;
   const auto& q = e.sigma;
-  fmt::format_to(
-      std::back_inserter(out),
-      "{:.6f},{:.10f},{:.10f},{:.4f},{:.4f},{:.4f},{:.4f},{:.5f},{:.5f},{:.5f},{:.4g},{:."
-      "4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:d},{:d},{:d}\n",
-      e.t_s, e.nav.lat_rad * kRadToDeg, e.nav.lon_rad * kRadToDeg, e.nav.h_m, e.nav.v_n.x(),
-      e.nav.v_n.y(), e.nav.v_n.z(), rpy.x(), rpy.y(), rpy.z(), q(0), q(1), q(2), q(3), q(4), q(5),
-      q(6) * kRadToDeg, q(7) * kRadToDeg, q(8) * kRadToDeg, e.gnss_used ? 1 : 0,
-      e.in_outage ? 1 : 0, e.model_prior ? 1 : 0);
+  RowWriter w(out);
+  w.fixed(e.t_s, 6).ch(',').fixed(e.nav.lat_rad * kRadToDeg, 10).ch(',');
+  w.fixed(e.nav.lon_rad * kRadToDeg, 10).ch(',').fixed(e.nav.h_m, 4).ch(',');
+  for (int i = 0; i < 3; ++i) w.fixed(e.nav.v_n(i), 4).ch(',');
+  for (int i = 0; i < 3; ++i) w.fixed(rpy(i), 5).ch(',');
+  for (int i = 0; i < 6; ++i) w.general(q(i), 4).ch(',');
+  for (int i = 6; i < 9; ++i) w.general(q(i) * kRadToDeg, 4).ch(',');
+  w.integer(e.gnss_used ? 1 : 0).ch(',').integer(e.in_outage ? 1 : 0).ch(',');
+  w.integer(e.model_prior ? 1 : 0).ch('\n');
 }
 
 void append_biases_row(std::string& out, const filter::EpochRecord& e) {
   const double dph = kRadToDeg * 3600.0;
   const auto& b = e.bias;
   const auto& q = e.sigma;
-  fmt::format_to(std::back_inserter(out),
-                 "{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4g},{:.4g},{:.4g},{:.4g},{:."
-                 "4g},{:.4g}\n",
-                 e.t_s, b.b_acc_b.x(), b.b_acc_b.y(), b.b_acc_b.z(), b.b_gyro_b.x() * dph,
-                 b.b_gyro_b.y() * dph, b.b_gyro_b.z() * dph, q(9), q(10), q(11), q(12) * dph,
-                 q(13) * dph, q(14) * dph);
+  RowWriter w(out);
+  w.fixed(e.t_s, 6).ch(',');
+  for (int i = 0; i < 3; ++i) w.general(b.b_acc_b(i), 6).ch(',');
+  for (int i = 0; i < 3; ++i) w.general(b.b_gyro_b(i) * dph, 6).ch(',');
+  for (int i = 9; i < 12; ++i) w.general(q(i), 4).ch(',');
+  w.general(q(12) * dph, 4).ch(',').general(q(13) * dph, 4).ch(',');
+  w.general(q(14) * dph, 4).ch('\n');
 }
 
 void append_errors_row(std::string& out, const filter::EpochRecord& rec,
                        const eval::EpochError& e) {
   if (!e.valid) return;
   const Eigen::Vector3d a = e.att_rad * kRadToDeg;
-  fmt::format_to(std::back_inserter(out),
-                 "{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.5f},{:.5f},{:."
-                 "5f},{:d}\n",
-                 rec.t_s, e.pos_ned_m.x(), e.pos_ned_m.y(), e.pos_ned_m.z(),
-                 e.pos_ned_m.head<2>().norm(), e.pos_ned_m.norm(), e.vel_ned_mps.x(),
-                 e.vel_ned_mps.y(), e.vel_ned_mps.z(), a.x(), a.y(), a.z(), rec.in_outage ? 1 : 0);
+  RowWriter w(out);
+  w.fixed(rec.t_s, 6).ch(',');
+  for (int i = 0; i < 3; ++i) w.fixed(e.pos_ned_m(i), 4).ch(',');
+  w.fixed(e.pos_ned_m.head<2>().norm(), 4).ch(',').fixed(e.pos_ned_m.norm(), 4).ch(',');
+  for (int i = 0; i < 3; ++i) w.fixed(e.vel_ned_mps(i), 4).ch(',');
+  for (int i = 0; i < 3; ++i) w.fixed(a(i), 5).ch(',');
+  w.integer(rec.in_outage ? 1 : 0).ch('\n');
 }
 
 void append_kfgins_imu_err_row(std::string& out, const filter::EpochRecord& e,
@@ -66,10 +68,11 @@ void append_kfgins_imu_err_row(std::string& out, const filter::EpochRecord& e,
   double sow = e.t_s;
   if (gps_origin_s) gps_week_sow(*gps_origin_s + e.t_s, week, sow);
   const auto& b = e.bias;
-  fmt::format_to(std::back_inserter(out), "{:.6f} {:.6f} {:.6f} {:.6f} {:.4f} {:.4f} {:.4f}\n", sow,
-                 b.b_gyro_b.x() * dph, b.b_gyro_b.y() * dph, b.b_gyro_b.z() * dph,
-                 b.b_acc_b.x() / units::kMilliGalToMps2, b.b_acc_b.y() / units::kMilliGalToMps2,
-                 b.b_acc_b.z() / units::kMilliGalToMps2);
+  RowWriter w(out);
+  w.fixed(sow, 6);
+  for (int i = 0; i < 3; ++i) w.ch(' ').fixed(b.b_gyro_b(i) * dph, 6);
+  for (int i = 0; i < 3; ++i) w.ch(' ').fixed(b.b_acc_b(i) / units::kMilliGalToMps2, 4);
+  w.ch('\n');
 }
 
 }  // namespace dkf::io

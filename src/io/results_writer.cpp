@@ -7,6 +7,7 @@
 #include "common/units.hpp"
 #include "io/atomic_file.hpp"
 #include "io/kfgins.hpp"
+#include "io/number_format.hpp"
 #include "io/results_rows.hpp"
 #include "io/staged_folder.hpp"
 #include "io/track_writer.hpp"
@@ -33,8 +34,10 @@ void write_curves_csv(const std::filesystem::path& file, const eval::JobResult& 
   s += "start_s,length_s,t_since_start_s,err_horiz_m\n";
   for (const auto& o : r.study)
     for (std::size_t i = 0; i < o.horiz_m.size(); ++i) {
-      fmt::format_to(std::back_inserter(s), "{:.3f},{:.1f},{:.3f},{:.4f}\n", o.window.start_s,
-                     o.window.length_s, o.t_since_start_s[i], o.horiz_m[i]);
+      RowWriter w(s, 64);
+      w.fixed(o.window.start_s, 3).ch(',').fixed(o.window.length_s, 1).ch(',');
+      w.fixed(o.t_since_start_s[i], 3).ch(',').fixed(o.horiz_m[i], 4).ch('\n');
+      w.done();
       out.maybe_flush();
     }
   out.commit();
@@ -198,10 +201,12 @@ constexpr const char* kInnovationsCsvHeader =
 void append_innovation_rows(std::string& out, const filter::EpochRecord& e) {
   const auto row = [&](const char* kind, const Eigen::Vector3d& y, const Eigen::Vector3d& s,
                        double nis, const char* result) {
-    fmt::format_to(std::back_inserter(out),
-                   "{:.3f},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{}\n",
-                   e.t_s, kind, y.x(), y.y(), y.z(), s.x(), s.y(), s.z(), nis, e.gnss_gate_chi2,
-                   result, e.gnss_quality);
+    RowWriter w(out);
+    w.fixed(e.t_s, 3).ch(',').text(kind).ch(',');
+    for (int i = 0; i < 3; ++i) w.fixed(y(i), 4).ch(',');
+    for (int i = 0; i < 3; ++i) w.fixed(s(i), 4).ch(',');
+    w.fixed(nis, 3).ch(',').fixed(e.gnss_gate_chi2, 3).ch(',').text(result).ch(',');
+    w.integer(e.gnss_quality).ch('\n');
   };
   if (e.gnss_used || e.gnss_rejected)
     row("position", e.gnss_innovation_m, e.gnss_innovation_sigma_m, e.nis,
@@ -223,10 +228,12 @@ void append_motion_row(std::string& out, const filter::EpochRecord& rec,
   const double ref_speed = err.valid && err.vel_ned_mps.allFinite()
                                ? (C_nb * (rec.nav.v_n - err.vel_ned_mps)).x()
                                : std::numeric_limits<double>::quiet_NaN();
-  fmt::format_to(std::back_inserter(out),
-                 "{:.3f},{},{:.4g},{:.4g},{:.4g},{:.4f},{:.4g},{:.4f},{:.4f}\n", rec.t_s,
-                 m.stationary ? 1 : 0, m.p_stationary, m.sigma_lat_mps, m.sigma_up_mps,
-                 m.forward_speed_mps, m.sigma_forward_mps, ins_speed, ref_speed);
+  RowWriter w(out);
+  w.fixed(rec.t_s, 3).ch(',').integer(m.stationary ? 1 : 0).ch(',');
+  w.general(m.p_stationary, 4).ch(',').general(m.sigma_lat_mps, 4).ch(',');
+  w.general(m.sigma_up_mps, 4).ch(',').fixed(m.forward_speed_mps, 4).ch(',');
+  w.general(m.sigma_forward_mps, 4).ch(',').fixed(ins_speed, 4).ch(',').fixed(ref_speed, 4);
+  w.ch('\n');
 }
 
 // The files a results folder holds that the writer owns: never carried over from an earlier run.
