@@ -3,12 +3,15 @@
 // solution row (solution.csv's layout) goes to standard output at once. The per-epoch latency
 // (reading the line to the row written) is reported on standard error at the end.
 #include <fmt/core.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <iostream>
+#include <cstring>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -21,6 +24,64 @@
 #include "io/stream_records.hpp"
 
 namespace {
+
+/// Standard input line by line through read(2): a line is handed out as soon as its newline has
+/// arrived (a pipe from a logger delivers records one by one; stdio or iostreams would wait for a
+/// full buffer or copy every character).
+class StdinLines {
+ public:
+  /// The next line without its newline (and \r); false at the end of the input.
+  bool next(std::string_view& line) {
+    for (;;) {
+      const char* nl = static_cast<const char*>(std::memchr(buf_.data() + pos_, '\n', end_ - pos_));
+      if (nl) {
+        line =
+            std::string_view(buf_.data() + pos_, static_cast<std::size_t>(nl - buf_.data()) - pos_);
+        pos_ = static_cast<std::size_t>(nl - buf_.data()) + 1;
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        return true;
+      }
+      if (eof_) {
+        if (pos_ == end_) return false;
+        line = std::string_view(buf_.data() + pos_, end_ - pos_);  // a last line without newline
+        pos_ = end_;
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        return true;
+      }
+      fill();
+    }
+  }
+
+ private:
+  void fill() {
+    // Keep the unread tail at the front; grow only for a line longer than the buffer.
+    std::memmove(buf_.data(), buf_.data() + pos_, end_ - pos_);
+    end_ -= pos_;
+    pos_ = 0;
+    if (end_ == buf_.size()) buf_.resize(2 * buf_.size());
+    ssize_t n;
+    do n = ::read(0, buf_.data() + end_, buf_.size() - end_);
+    while (n < 0 && errno == EINTR);
+    if (n < 0) throw dkf::InputError(fmt::format("stdin: read error ({})", std::strerror(errno)));
+    if (n == 0) eof_ = true;
+    end_ += static_cast<std::size_t>(n);
+  }
+  std::vector<char> buf_ = std::vector<char>(1 << 16);
+  std::size_t pos_ = 0, end_ = 0;
+  bool eof_ = false;
+};
+
+/// All of out to standard output in as few write(2) calls as the pipe takes (one, normally).
+void write_stdout(const std::string& out) {
+  std::size_t done = 0;
+  while (done < out.size()) {
+    const ssize_t n = ::write(1, out.data() + done, out.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw std::runtime_error(fmt::format("stdout: write failed ({})", std::strerror(errno)));
+    done += static_cast<std::size_t>(n);
+  }
+}
 
 struct Args {
   std::string config, motion_model;
@@ -39,8 +100,7 @@ void run(const Args& a) {
 
   std::optional<dkf::filter::Filter> filter;
   std::string out = dkf::io::kSolutionCsvHeader;
-  std::fwrite(out.data(), 1, out.size(), stdout);
-  std::fflush(stdout);
+  write_stdout(out);
   out.clear();
   // Latency quantiles from a fixed histogram (0.05 us bins up to 200 us): memory must not grow
   // with the stream.
@@ -50,13 +110,16 @@ void run(const Args& a) {
   double max_us = 0.0;
   std::vector<double> dts;
   std::optional<double> last_t;
-  std::string line;
-  std::size_t n = 0, epochs = 0, pending_rows = 0;
+  StdinLines lines;
+  std::string_view line;
+  dkf::io::Location loc{"stdin", 0};
+  std::size_t& n = loc.line;
+  std::size_t epochs = 0, pending_rows = 0;
   using clock = std::chrono::steady_clock;
-  while (std::getline(std::cin, line)) {
+  while (lines.next(line)) {
     ++n;
     const auto t0 = clock::now();
-    const auto rec = dkf::io::parse_stream_line(line, {"stdin", n});
+    const auto rec = dkf::io::parse_stream_line(line, loc);
     if (!rec) continue;
     using K = dkf::io::StreamRecord::Kind;
     if (rec->kind == K::kInit) {
@@ -92,8 +155,7 @@ void run(const Args& a) {
       }
     }
     if (++pending_rows >= static_cast<std::size_t>(a.flush_every)) {
-      std::fwrite(out.data(), 1, out.size(), stdout);
-      std::fflush(stdout);
+      write_stdout(out);
       out.clear();
       pending_rows = 0;
     }
@@ -102,8 +164,7 @@ void run(const Args& a) {
     ++timed;
     max_us = std::max(max_us, us);
   }
-  std::fwrite(out.data(), 1, out.size(), stdout);
-  std::fflush(stdout);
+  write_stdout(out);
   if (!a.quiet && timed > 0) {
     auto q = [&](double p) {
       const auto want = static_cast<std::size_t>(p * static_cast<double>(timed));

@@ -203,12 +203,14 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
   if (make_step) main.set_modelling_step(make_step());
   if (make_motion) main.set_motion_source(make_motion());
 
-  // The outage study: its own run with GNSS throughout, branched at each outage's start.
+  // The outage study: its own run with GNSS throughout, branched at each outage's start. Until
+  // the main run hides its first fix the two are the same filter, so that run starts only then, as
+  // a copy of the main one (before it, branches are copies of the main run).
   std::optional<filter::Filter> base;
+  bool base_is_main = false;
   std::vector<filter::Outage> study_windows;
   if (plan.enabled && sp.reference_states > 0 && !opt.imu_only) {
-    base = main;
-    base->set_outages(filter::OutageSchedule{});
+    base_is_main = true;
     const double t_ref_end = sp.reference_last_t_s - 1.0;
     const double t_end = plan.last_end_s > 0.0 ? std::min(plan.last_end_s, t_ref_end) : t_ref_end;
     study_windows =
@@ -232,17 +234,20 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
   do {
     // Branches start before the record at or after their outage's start, and end after the last
     // record within it.
-    while (base && next_window < study_windows.size() &&
+    while ((base || base_is_main) && next_window < study_windows.size() &&
            s.t_s >= study_windows[next_window].start_s) {
       filter::OutageSchedule sched;
       sched.list = {study_windows[next_window]};
-      Branch b{*base, next_window, {}, std::nullopt, {}};
+      Branch b{base ? *base : main, next_window, {}, std::nullopt, {}};
       b.filter.set_outages(sched);
       b.result.window = study_windows[next_window];
       branches.push_back(std::move(b));
       ++next_window;
     }
-    if (base && next_window >= study_windows.size()) base.reset();  // every branch taken
+    if (next_window >= study_windows.size()) {  // every branch taken
+      base.reset();
+      base_is_main = false;
+    }
     for (auto it = branches.begin(); it != branches.end();) {
       if (s.t_s <= it->result.window.end_s() + 1e-9) {
         ++it;
@@ -255,6 +260,12 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
     GnssFix fix;
     while (fixes.next_due(s.t_s, fix)) {
       if (opt.imu_only) continue;  // read (the streams advance together) but not used
+      if (base_is_main && opt.outages.in_outage(fix.t_s)) {
+        // The main run hides this fix (when its epoch comes): the runs part here.
+        base = main;
+        base->set_outages(filter::OutageSchedule{});
+        base_is_main = false;
+      }
       main.feed(fix);
       if (base) base->feed(fix);
       for (Branch& b : branches) b.filter.feed(fix);
@@ -266,7 +277,8 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
     if (base) base->feed(s);
 
     EpochError e;
-    if (const auto rs = ref.at(rec.t_s)) {
+    const std::optional<NavState> rs = ref.at(rec.t_s);
+    if (rs) {
       e.valid = true;
       e.pos_ned_m = position_error_ned(rec.nav, *rs);
       // What the reference does not hold is not an error of zero: NaN in the reports.
@@ -292,7 +304,8 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
 
     for (Branch& b : branches) {
       const filter::EpochRecord& br = b.filter.feed(s);
-      if (auto rs = ref.at(br.t_s)) {
+      // The same epoch as the main run's: its reference state.
+      if (rs) {
         const Eigen::Vector3d pe = position_error_ned(br.nav, *rs);
         b.result.t_since_start_s.push_back(br.t_s - b.result.window.start_s);
         b.result.horiz_m.push_back(pe.head<2>().norm());
