@@ -3,8 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <limits>
 #include <list>
+#include <memory>
+#include <mutex>
+#include <thread>
 
 #include "common/error.hpp"
 #include "common/exact_median.hpp"
@@ -88,6 +94,182 @@ std::optional<OutageResult> close_branch(Branch& b) {
   b.result.rmse_horiz_m = rms(b.result.horiz_m);
   return std::move(b.result);
 }
+
+/// What the study needs of one epoch of the main run: the record, the fixes fed before it, its
+/// reference state, and the copies of the main run taken there (the branches that start while the
+/// study's run is still the main run; the study's run itself where the main run hides its first
+/// fix, taken after base_after_fixes of the epoch's fixes).
+struct StudyEpoch {
+  ImuSample s;
+  std::vector<GnssFix> fixes;
+  std::optional<NavState> ref;
+  std::vector<std::pair<std::size_t, std::unique_ptr<filter::Filter>>> branches_from_main;
+  std::unique_ptr<filter::Filter> base_start;
+  std::size_t base_after_fixes = 0;
+};
+
+/// The study's run with GNSS throughout and its branches, epoch by epoch, in the order the single
+/// loop of the main run used to feed them.
+class StudyRun {
+ public:
+  explicit StudyRun(std::vector<filter::Outage> windows)
+      : windows_(std::move(windows)), results_(windows_.size()) {}
+
+  void epoch(StudyEpoch& e) {
+    for (auto& [slot, f] : e.branches_from_main) start_branch(std::move(*f), slot);
+    // Branches start before the record at or after their outage's start, and end after the last
+    // record within it.
+    while (base_ && next_ < windows_.size() && e.s.t_s >= windows_[next_].start_s)
+      start_branch(filter::Filter(*base_), next_);
+    if (next_ >= windows_.size()) base_.reset();  // every branch taken
+    for (auto it = branches_.begin(); it != branches_.end();) {
+      if (e.s.t_s <= it->result.window.end_s() + 1e-9) {
+        ++it;
+        continue;
+      }
+      results_[it->slot] = close_branch(*it);
+      it = branches_.erase(it);
+    }
+    for (std::size_t k = 0; k < e.fixes.size(); ++k) {
+      if (e.base_start && k == e.base_after_fixes) {
+        base_.emplace(std::move(*e.base_start));
+        base_->set_outages(filter::OutageSchedule{});
+      }
+      if (base_) base_->feed(e.fixes[k]);
+      for (Branch& b : branches_) b.filter.feed(e.fixes[k]);
+    }
+    if (base_) base_->feed(e.s);
+    for (Branch& b : branches_) {
+      const filter::EpochRecord& br = b.filter.feed(e.s);
+      // The same epoch as the main run's: its reference state.
+      if (e.ref) {
+        const Eigen::Vector3d pe = position_error_ned(br.nav, *e.ref);
+        b.result.t_since_start_s.push_back(br.t_s - b.result.window.start_s);
+        b.result.horiz_m.push_back(pe.head<2>().norm());
+        b.last_ref = e.ref;
+        b.last_est = br.nav;
+      }
+    }
+  }
+
+  /// The results in the windows' order (those with a reference epoch).
+  std::vector<OutageResult> finish() {
+    for (Branch& b : branches_) results_[b.slot] = close_branch(b);
+    branches_.clear();
+    std::vector<OutageResult> out;
+    for (auto& r : results_)
+      if (r) out.push_back(std::move(*r));
+    return out;
+  }
+
+ private:
+  void start_branch(filter::Filter f, std::size_t slot) {
+    filter::OutageSchedule sched;
+    sched.list = {windows_[slot]};
+    f.set_outages(sched);
+    Branch b{std::move(f), slot, {}, std::nullopt, {}};
+    b.result.window = windows_[slot];
+    branches_.push_back(std::move(b));
+    next_ = slot + 1;
+  }
+
+  std::vector<filter::Outage> windows_;
+  std::vector<std::optional<OutageResult>> results_;
+  std::optional<filter::Filter> base_;
+  std::list<Branch> branches_;  // no moves of a filter once branched
+  std::size_t next_ = 0;
+};
+
+/// The study on a second thread: the main run hands it its epochs in batches through a bounded
+/// queue (memory: at most kMaxBatches of kBatch epochs), so on two cores the study's filters run
+/// beside the main run, reading and writing instead of after them. The results do not depend on
+/// the thread: each filter sees the same records in the same order.
+class StudyThread {
+ public:
+  explicit StudyThread(StudyRun& run) : run_(run), thread_([this] { loop(); }) {
+    batch_.reserve(kBatch);
+  }
+  StudyThread(const StudyThread&) = delete;
+  StudyThread& operator=(const StudyThread&) = delete;
+  /// Without finish() (the main run threw): stops the thread, dropping what it had not done.
+  ~StudyThread() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> l(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+
+  void push(StudyEpoch&& e) {
+    batch_.push_back(std::move(e));
+    if (batch_.size() >= kBatch) flush();
+  }
+  /// Waits for the study's last epoch; rethrows what the study threw.
+  void finish() {
+    flush();
+    {
+      std::lock_guard<std::mutex> l(m_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  static constexpr std::size_t kBatch = 256, kMaxBatches = 4;
+
+  void flush() {
+    if (batch_.empty()) return;
+    std::unique_lock<std::mutex> l(m_);
+    cv_.wait(l, [&] { return queue_.size() < kMaxBatches || failed_; });
+    if (failed_) {
+      l.unlock();
+      thread_.join();
+      std::rethrow_exception(error_);
+    }
+    queue_.push_back(std::move(batch_));
+    l.unlock();
+    cv_.notify_all();
+    batch_ = std::vector<StudyEpoch>();
+    batch_.reserve(kBatch);
+  }
+
+  void loop() {
+    try {
+      for (;;) {
+        std::vector<StudyEpoch> b;
+        {
+          std::unique_lock<std::mutex> l(m_);
+          cv_.wait(l, [&] { return !queue_.empty() || done_ || stop_; });
+          if (stop_ || queue_.empty()) return;
+          b = std::move(queue_.front());
+          queue_.pop_front();
+        }
+        cv_.notify_all();
+        for (StudyEpoch& e : b) run_.epoch(e);
+      }
+    } catch (...) {
+      {
+        std::lock_guard<std::mutex> l(m_);
+        error_ = std::current_exception();
+        failed_ = true;
+      }
+      cv_.notify_all();
+    }
+  }
+
+  StudyRun& run_;
+  std::vector<StudyEpoch> batch_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::deque<std::vector<StudyEpoch>> queue_;
+  bool done_ = false, stop_ = false, failed_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: started after everything it uses
+};
 
 }  // namespace
 
@@ -206,11 +388,9 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
   // The outage study: its own run with GNSS throughout, branched at each outage's start. Until
   // the main run hides its first fix the two are the same filter, so that run starts only then, as
   // a copy of the main one (before it, branches are copies of the main run).
-  std::optional<filter::Filter> base;
-  bool base_is_main = false;
+  const bool study_on = plan.enabled && sp.reference_states > 0 && !opt.imu_only;
   std::vector<filter::Outage> study_windows;
-  if (plan.enabled && sp.reference_states > 0 && !opt.imu_only) {
-    base_is_main = true;
+  if (study_on) {
     const double t_ref_end = sp.reference_last_t_s - 1.0;
     const double t_end = plan.last_end_s > 0.0 ? std::min(plan.last_end_s, t_ref_end) : t_ref_end;
     study_windows =
@@ -219,9 +399,14 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
         study_windows.begin(), study_windows.end(),
         [](const filter::Outage& a, const filter::Outage& b) { return a.start_s < b.start_s; });
   }
-  std::vector<std::optional<OutageResult>> study(study_windows.size());
-  std::list<Branch> branches;  // no moves of a filter once branched
-  std::size_t next_window = 0;
+  bool base_is_main = study_on && !study_windows.empty();
+  std::size_t next_window = 0;  // the next window to branch while the study's run is the main run
+  std::optional<StudyRun> study_run;
+  std::optional<StudyThread> study_thread;
+  if (base_is_main) {
+    study_run.emplace(study_windows);
+    study_thread.emplace(*study_run);
+  }
 
   const auto windows = opt.outages.windows(sp.last_epoch_t_s);
   std::vector<RunningRms> win_h(windows.size());
@@ -232,29 +417,15 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
   std::chrono::steady_clock::duration filter_time{};
 
   do {
-    // Branches start before the record at or after their outage's start, and end after the last
-    // record within it.
-    while ((base || base_is_main) && next_window < study_windows.size() &&
-           s.t_s >= study_windows[next_window].start_s) {
-      filter::OutageSchedule sched;
-      sched.list = {study_windows[next_window]};
-      Branch b{base ? *base : main, next_window, {}, std::nullopt, {}};
-      b.filter.set_outages(sched);
-      b.result.window = study_windows[next_window];
-      branches.push_back(std::move(b));
-      ++next_window;
-    }
-    if (next_window >= study_windows.size()) {  // every branch taken
-      base.reset();
-      base_is_main = false;
-    }
-    for (auto it = branches.begin(); it != branches.end();) {
-      if (s.t_s <= it->result.window.end_s() + 1e-9) {
-        ++it;
-        continue;
+    StudyEpoch se;
+    if (study_thread) {
+      se.s = s;
+      while (base_is_main && next_window < study_windows.size() &&
+             s.t_s >= study_windows[next_window].start_s) {
+        se.branches_from_main.emplace_back(next_window, std::make_unique<filter::Filter>(main));
+        ++next_window;
       }
-      study[it->slot] = close_branch(*it);
-      it = branches.erase(it);
+      if (next_window >= study_windows.size()) base_is_main = false;  // every branch taken
     }
 
     GnssFix fix;
@@ -262,19 +433,17 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
       if (opt.imu_only) continue;  // read (the streams advance together) but not used
       if (base_is_main && opt.outages.in_outage(fix.t_s)) {
         // The main run hides this fix (when its epoch comes): the runs part here.
-        base = main;
-        base->set_outages(filter::OutageSchedule{});
+        se.base_start = std::make_unique<filter::Filter>(main);
+        se.base_after_fixes = se.fixes.size();
         base_is_main = false;
       }
       main.feed(fix);
-      if (base) base->feed(fix);
-      for (Branch& b : branches) b.filter.feed(fix);
+      if (study_thread) se.fixes.push_back(fix);
     }
 
     const auto t0 = std::chrono::steady_clock::now();
     const filter::EpochRecord& rec = main.feed(s);
     filter_time += std::chrono::steady_clock::now() - t0;
-    if (base) base->feed(s);
 
     EpochError e;
     const std::optional<NavState> rs = ref.at(rec.t_s);
@@ -302,21 +471,16 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
     if (out) out(rec, e);
     if (odometry) odometry->add_estimate(rec.nav);
 
-    for (Branch& b : branches) {
-      const filter::EpochRecord& br = b.filter.feed(s);
-      // The same epoch as the main run's: its reference state.
-      if (rs) {
-        const Eigen::Vector3d pe = position_error_ned(br.nav, *rs);
-        b.result.t_since_start_s.push_back(br.t_s - b.result.window.start_s);
-        b.result.horiz_m.push_back(pe.head<2>().norm());
-        b.last_ref = rs;
-        b.last_est = br.nav;
-      }
+    if (study_thread) {
+      se.ref = rs;
+      study_thread->push(std::move(se));
     }
   } while (prep.next_imu(s));
 
-  for (Branch& b : branches) study[b.slot] = close_branch(b);
-  branches.clear();
+  if (study_thread) {
+    study_thread->finish();
+    res.study = study_run->finish();
+  }
   res.run_seconds = std::chrono::duration<double>(filter_time).count();
   res.stats = main.stats();
   res.rmse_horiz_with_gnss_m = hz.value();
@@ -326,10 +490,7 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
     res.configured_outages.push_back({windows[w], win_last[w].pos_ned_m.head<2>().norm(),
                                       win_last[w].pos_ned_m.norm(), win_h[w].value()});
   }
-  for (auto& r : study)
-    if (r) res.study.push_back(std::move(*r));
-  if (plan.enabled && sp.reference_states > 0 && !opt.imu_only)
-    res.study_summary = summarize_outages(res.study);
+  if (study_on) res.study_summary = summarize_outages(res.study);
   if (odometry) {
     ref.drain();
     try {
