@@ -5,6 +5,12 @@
 #   scripts/bench_whole_run.sh [N]                 median of N (default 5) runs of the shipped config
 #   BASELINE=/path/to/dkf scripts/bench_whole_run.sh [N]
 #                                                  the same, alternating with another build (same load)
+#   ARGS=--no-study scripts/bench_whole_run.sh [N]  the same with extra arguments to dkf ekf
+#   STREAM=1 [BASELINE=...] scripts/bench_whole_run.sh [N]
+#                                                  dkf stream's own median latency per epoch (line
+#                                                  read to row written) on the simulated 100 Hz
+#                                                  hidden_variable_drive1 (180k epochs): the median
+#                                                  over N runs of each run's median, and its p99
 #   LENGTHS="600 7200" scripts/bench_whole_run.sh  peak RSS on simulated drives of these lengths (s),
 #                                                  made with `dkf simulate` (config/sim/city_industrial
 #                                                  with the city profile repeated to fill the length,
@@ -23,25 +29,50 @@ trap 'rm -rf "$tmp"' EXIT
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 
-# One run: "<wall s> <peak RSS KiB>".
+# One run: "<wall s> <peak RSS KiB> <CPU s, user + system>" (the outage study runs on a second
+# thread: CPU time can exceed wall time).
 one() {
-  /usr/bin/time -f "%e %M" -o "$tmp/time" "$@" >/dev/null
-  cat "$tmp/time"
+  /usr/bin/time -f "%e %M %U %S" -o "$tmp/time" "$@" >/dev/null
+  awk '{print $1, $2, $3 + $4}' "$tmp/time"
 }
 
 report() {  # label file
-  printf '%-10s wall median %s s (min %s), peak RSS median %s KiB over %s runs\n' "$1" \
-    "$(cut -d' ' -f1 "$2" | median)" "$(cut -d' ' -f1 "$2" | sort -g | head -1)" \
-    "$(cut -d' ' -f2 "$2" | median)" "$(wc -l <"$2")"
+  printf '%-10s wall median %s s (min %s), CPU median %s s, peak RSS median %s KiB over %s runs\n' \
+    "$1" "$(cut -d' ' -f1 "$2" | median)" "$(cut -d' ' -f1 "$2" | sort -g | head -1)" \
+    "$(cut -d' ' -f3 "$2" | median)" "$(cut -d' ' -f2 "$2" | median)" "$(wc -l <"$2")"
 }
 
-if [[ -z "${LENGTHS:-}" ]]; then
-  echo "dkf ekf -c $config (every output written, study as configured); load: $(cut -d' ' -f1-3 /proc/loadavg)"
+# One dkf stream run: "<median us> <p99 us>" from its report on standard error.
+stream_one() {
+  "$1" stream -c config/sim/ekf/hidden_variable_drive1.yaml <"$tmp/hv1.stream" 2>&1 >/dev/null |
+    sed -n 's/.* median \([0-9.]*\) us, p99 \([0-9.]*\) us.*/\1 \2/p'
+}
+
+if [[ -n "${STREAM:-}" ]]; then
+  "$dkf" simulate --config config/sim/hidden_variable_drive1.yaml --out "$tmp/hv1" >/dev/null
+  /usr/bin/python3 tools/dkf_csv_to_stream.py "$tmp/hv1" >"$tmp/hv1.stream"
+  echo "dkf stream on hidden_variable_drive1 (100 Hz, $(grep -c '^imu' "$tmp/hv1.stream") epochs); load: $(cut -d' ' -f1-3 /proc/loadavg)"
   : >"$tmp/new"
   : >"$tmp/base"
   for ((i = 0; i < n; i++)); do
-    one "$dkf" ekf -c "$config" -o "$tmp/out" >>"$tmp/new"
-    if [[ -n "${BASELINE:-}" ]]; then one "$BASELINE" ekf -c "$config" -o "$tmp/out_base" >>"$tmp/base"; fi
+    stream_one "$dkf" >>"$tmp/new"
+    if [[ -n "${BASELINE:-}" ]]; then stream_one "$BASELINE" >>"$tmp/base"; fi
+  done
+  for f in new base; do
+    [[ -s "$tmp/$f" ]] || continue
+    printf '%-10s latency per epoch: median of medians %s us, median p99 %s us over %s runs\n' \
+      "$([[ $f == new ]] && echo "$dkf" || echo baseline)" "$(cut -d' ' -f1 "$tmp/$f" | median)" \
+      "$(cut -d' ' -f2 "$tmp/$f" | median)" "$(wc -l <"$tmp/$f")"
+  done
+  echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+elif [[ -z "${LENGTHS:-}" ]]; then
+  read -r -a extra <<<"${ARGS:-}"
+  echo "dkf ekf -c $config ${ARGS:-} (every output written); load: $(cut -d' ' -f1-3 /proc/loadavg)"
+  : >"$tmp/new"
+  : >"$tmp/base"
+  for ((i = 0; i < n; i++)); do
+    one "$dkf" ekf -c "$config" "${extra[@]}" -o "$tmp/out" >>"$tmp/new"
+    if [[ -n "${BASELINE:-}" ]]; then one "$BASELINE" ekf -c "$config" "${extra[@]}" -o "$tmp/out_base" >>"$tmp/base"; fi
   done
   report "$dkf" "$tmp/new"
   if [[ -n "${BASELINE:-}" ]]; then report baseline "$tmp/base"; fi
