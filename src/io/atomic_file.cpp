@@ -5,6 +5,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <exception>
+#include <stdexcept>
+#include <thread>
 
 #include "common/error.hpp"
 
@@ -39,16 +42,30 @@ void AtomicFileWriter::flush() {
   buf_.clear();
 }
 
-void AtomicFileWriter::commit() {
-  if (!f_) throw std::logic_error("AtomicFileWriter::commit called twice");
+void AtomicFileWriter::sync() {
+  if (!f_) throw std::logic_error("AtomicFileWriter::sync after commit");
+  if (synced_) return;
   flush();
   // fsync before the rename, so that after a crash the new name never points at unwritten blocks.
-  const bool ok = std::fflush(f_) == 0 && ::fsync(::fileno(f_)) == 0;
-  const int err = errno;
+  if (std::fflush(f_) != 0 || ::fsync(::fileno(f_)) != 0) {
+    const int err = errno;
+    std::fclose(f_);
+    f_ = nullptr;
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+    throw InputError(fmt::format("{}: write failed ({})", tmp_.string(), std::strerror(err)));
+  }
+  synced_ = true;
+}
+
+void AtomicFileWriter::commit() {
+  if (!f_) throw std::logic_error("AtomicFileWriter::commit called twice");
+  sync();
   const bool closed = std::fclose(f_) == 0;
+  const int err = errno;
   f_ = nullptr;
   std::error_code ec;
-  if (!ok || !closed) {
+  if (!closed) {
     std::filesystem::remove(tmp_, ec);
     throw InputError(fmt::format("{}: write failed ({})", tmp_.string(), std::strerror(err)));
   }
@@ -58,6 +75,23 @@ void AtomicFileWriter::commit() {
     throw InputError(
         fmt::format("{}: cannot rename the temporary file into place", path_.string()));
   }
+}
+
+void sync_all(const std::vector<AtomicFileWriter*>& files) {
+  std::vector<std::exception_ptr> errors(files.size());
+  std::vector<std::thread> threads;
+  threads.reserve(files.size());
+  for (std::size_t i = 0; i < files.size(); ++i)
+    threads.emplace_back([&files, &errors, i] {
+      try {
+        files[i]->sync();
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {

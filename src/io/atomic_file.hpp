@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace dkf::io {
 
@@ -31,6 +32,10 @@ class AtomicFileWriter {
     if (buf_.size() >= kChunkBytes) flush();
   }
   void commit();
+  /// The slow part of commit() on its own: writes out the buffer and syncs the file to disk
+  /// (several files may sync at once on their own threads: sync_all); commit() then only renames.
+  /// Nothing may be appended after it.
+  void sync();
   const std::filesystem::path& path() const { return path_; }
 
  private:
@@ -38,6 +43,12 @@ class AtomicFileWriter {
   std::filesystem::path path_, tmp_;
   std::FILE* f_ = nullptr;
   std::string buf_;
+  bool synced_ = false;
 };
+
+/// sync() of each file, all at once (one thread each): the file system commits concurrent syncs
+/// together, where one after the other each waits for its own (about 10 ms each here). Rethrows
+/// the first failure after all have finished.
+void sync_all(const std::vector<AtomicFileWriter*>& files);
 
 }  // namespace dkf::io

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -202,7 +203,9 @@ void RowWriter::done() {
 
 void RowWriter::grow(std::size_t n) {
   const std::size_t used = static_cast<std::size_t>(p_ - s_->data());
-  s_->resize(std::max(2 * s_->size(), used + n + 256));
+  // resize() itself grows the capacity geometrically; only what this row may still need is
+  // zero-filled.
+  s_->resize(used + std::max<std::size_t>(n, 256));
   p_ = s_->data() + used;
   end_ = s_->data() + s_->size();
 }

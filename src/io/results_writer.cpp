@@ -28,19 +28,17 @@ std::string study_csv(const eval::JobResult& r) {
 
 // Row by row into the file (the study's curves are 16 bytes an epoch in memory, their text twice
 // that).
-void write_curves_csv(const std::filesystem::path& file, const eval::JobResult& r) {
-  AtomicFileWriter out(file);
+void write_curves_csv(AtomicFileWriter& out, const eval::JobResult& r) {
   std::string& s = out.buffer();
   s += "start_s,length_s,t_since_start_s,err_horiz_m\n";
   for (const auto& o : r.study)
     for (std::size_t i = 0; i < o.horiz_m.size(); ++i) {
-      RowWriter w(s, 64);
+      RowWriter w(s);
       w.fixed(o.window.start_s, 3).ch(',').fixed(o.window.length_s, 1).ch(',');
       w.fixed(o.t_since_start_s[i], 3).ch(',').fixed(o.horiz_m[i], 4).ch('\n');
       w.done();
       out.maybe_flush();
     }
-  out.commit();
 }
 
 nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
@@ -322,24 +320,33 @@ void ResultsWriter::append(const filter::EpochRecord& e, const eval::EpochError&
 
 void ResultsWriter::finish(const eval::JobResult& r) {
   Files& f = *files_;
+  std::vector<AtomicFileWriter*> all;
+  all.reserve(16);
   if (f.nav) {
-    f.nav->commit();
-    f.imu_err->commit();
+    all.push_back(&*f.nav);
+    all.push_back(&*f.imu_err);
   }
-  if (f.motion) f.motion->commit();
-  f.solution.commit();
-  f.biases.commit();
-  f.errors.commit();
-  f.innovations.commit();
-  f.geojson.commit();
-  f.kml.commit();
+  if (f.motion) all.push_back(&*f.motion);
+  for (AtomicFileWriter* w : {&f.solution, &f.biases, &f.errors, &f.innovations}) all.push_back(w);
+  all.push_back(&f.geojson.finish());
+  all.push_back(&f.kml.finish());
+  std::optional<AtomicFileWriter> study, curves;
   if (!r.study.empty()) {
-    write_file_atomic(f.dir / "outage_study.csv", study_csv(r));
-    write_curves_csv(f.dir / "outage_curves.csv", r);
+    study.emplace(f.dir / "outage_study.csv");
+    study->buffer() = study_csv(r);
+    curves.emplace(f.dir / "outage_curves.csv");
+    write_curves_csv(*curves, r);
+    all.push_back(&*study);
+    all.push_back(&*curves);
   }
-  nlohmann::json j = summary_json(r, f.desc);
-  write_file_atomic(f.dir / "summary.json", j.dump(2) + "\n");
-  write_file_atomic(f.dir / "summary.md", summary_text(r, f.desc));
+  AtomicFileWriter json(f.dir / "summary.json"), md(f.dir / "summary.md");
+  json.buffer() = summary_json(r, f.desc).dump(2) + "\n";
+  md.buffer() = summary_text(r, f.desc);
+  all.push_back(&json);
+  all.push_back(&md);
+  // Every file synced at once, then renamed (each still synced before its rename).
+  sync_all(all);
+  for (AtomicFileWriter* w : all) w->commit();
   f.staged.commit();
 }
 

@@ -92,10 +92,17 @@ void GeoJsonTrackWriter::end(bool outage, const TrackPoint& first, const TrackPo
   s += ",\"type\":\"Feature\"}";
 }
 
+AtomicFileWriter& GeoJsonTrackWriter::finish() {
+  if (!finished_) {
+    close();
+    out_.buffer() += "],\"type\":\"FeatureCollection\"}\n";
+    finished_ = true;
+  }
+  return out_;
+}
+
 void GeoJsonTrackWriter::commit() {
-  close();
-  out_.buffer() += "],\"type\":\"FeatureCollection\"}\n";
-  out_.commit();
+  finish().commit();
 }
 
 // --- KML
@@ -187,10 +194,17 @@ void KmlTrackWriter::end(bool outage, const TrackPoint& first, const TrackPoint&
   out_.maybe_flush();
 }
 
+AtomicFileWriter& KmlTrackWriter::finish() {
+  if (!finished_) {
+    close();
+    out_.buffer() += "</Document></kml>\n";
+    finished_ = true;
+  }
+  return out_;
+}
+
 void KmlTrackWriter::commit() {
-  close();
-  out_.buffer() += "</Document></kml>\n";
-  out_.commit();
+  finish().commit();
 }
 
 }  // namespace dkf::io

@@ -48,6 +48,8 @@ class GeoJsonTrackWriter final : public TrackFeatures {
                      std::size_t point_step);
   /// Closes the track and renames the file into place.
   void commit();
+  /// Closes the track (commit() then only renames): the file, to sync with others (sync_all).
+  AtomicFileWriter& finish();
 
  private:
   void begin(bool outage, const TrackPoint& first) override;
@@ -57,6 +59,7 @@ class GeoJsonTrackWriter final : public TrackFeatures {
   AtomicFileWriter out_;
   std::string filter_name_;
   std::size_t features_ = 0;
+  bool finished_ = false;
 };
 
 class KmlTrackWriter final : public TrackFeatures {
@@ -67,6 +70,7 @@ class KmlTrackWriter final : public TrackFeatures {
   KmlTrackWriter(const KmlTrackWriter&) = delete;
   KmlTrackWriter& operator=(const KmlTrackWriter&) = delete;
   void commit();
+  AtomicFileWriter& finish();
 
  private:
   void begin(bool outage, const TrackPoint& first) override;
@@ -81,6 +85,7 @@ class KmlTrackWriter final : public TrackFeatures {
   static constexpr std::size_t kSpillBytes = 1 << 20;
   std::string coords_;
   std::FILE* spill_ = nullptr;
+  bool finished_ = false;
 };
 
 /// Text with &, <, >, " escaped for XML.
