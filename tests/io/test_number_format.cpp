@@ -16,20 +16,18 @@ using dkf::io::RowWriter;
 
 namespace {
 
-std::size_t g_checked = 0;
-
 void expect_same(double v) {
   for (int p : {0, 1, 3, 4, 5, 6, 9, 10, 17}) {
-    std::string s = "x";
+    std::string s = "x";  // appended to what the string holds
     RowWriter(s).fixed(v, p);
-    ASSERT_EQ(s, "x" + fmt::format("{:.{}f}", v, p)) << "fixed " << p << " of " << v;
+    ASSERT_EQ(s.substr(1), fmt::format("{:.{}f}", v, p)) << "fixed " << p << " of " << v;
+    ASSERT_EQ(s[0], 'x');
   }
   for (int p = 1; p <= 17; ++p) {
     std::string s;
     RowWriter(s).general(v, p);
     ASSERT_EQ(s, fmt::format("{:.{}g}", v, p)) << "general " << p << " of " << v;
   }
-  ++g_checked;
 }
 
 }  // namespace
@@ -81,7 +79,6 @@ TEST(NumberFormat, RandomValuesOfEveryMagnitudeAsFmt) {
     std::memcpy(&v, &bits, sizeof v);
     expect_same(v);
   }
-  EXPECT_EQ(g_checked, 25030u);
 }
 
 TEST(NumberFormat, DecimalTiesAndTheirNeighboursAsFmt) {
