@@ -181,9 +181,9 @@ class StudyRun {
 };
 
 /// The study on a second thread: the main run hands it its epochs in batches through a bounded
-/// queue (memory: kMaxBatches + 2 batches of kBatch epochs at most), so on two cores the study's filters run
-/// beside the main run, reading and writing instead of after them. The results do not depend on
-/// the thread: each filter sees the same records in the same order.
+/// queue (memory: kMaxBatches + 2 batches of kBatch epochs at most), so on two cores the study's
+/// filters run beside the main run, reading and writing instead of after them. The results do not
+/// depend on the thread: each filter sees the same records in the same order.
 class StudyThread {
  public:
   explicit StudyThread(StudyRun& run) : run_(run), thread_([this] { loop(); }) {
