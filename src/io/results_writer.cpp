@@ -7,6 +7,7 @@
 #include "common/units.hpp"
 #include "io/atomic_file.hpp"
 #include "io/kfgins.hpp"
+#include "io/number_format.hpp"
 #include "io/results_rows.hpp"
 #include "io/staged_folder.hpp"
 #include "io/track_writer.hpp"
@@ -27,17 +28,17 @@ std::string study_csv(const eval::JobResult& r) {
 
 // Row by row into the file (the study's curves are 16 bytes an epoch in memory, their text twice
 // that).
-void write_curves_csv(const std::filesystem::path& file, const eval::JobResult& r) {
-  AtomicFileWriter out(file);
+void write_curves_csv(AtomicFileWriter& out, const eval::JobResult& r) {
   std::string& s = out.buffer();
   s += "start_s,length_s,t_since_start_s,err_horiz_m\n";
   for (const auto& o : r.study)
     for (std::size_t i = 0; i < o.horiz_m.size(); ++i) {
-      fmt::format_to(std::back_inserter(s), "{:.3f},{:.1f},{:.3f},{:.4f}\n", o.window.start_s,
-                     o.window.length_s, o.t_since_start_s[i], o.horiz_m[i]);
+      RowWriter w(s);
+      w.fixed(o.window.start_s, 3).ch(',').fixed(o.window.length_s, 1).ch(',');
+      w.fixed(o.t_since_start_s[i], 3).ch(',').fixed(o.horiz_m[i], 4).ch('\n');
+      w.done();
       out.maybe_flush();
     }
-  out.commit();
 }
 
 nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
@@ -198,10 +199,12 @@ constexpr const char* kInnovationsCsvHeader =
 void append_innovation_rows(std::string& out, const filter::EpochRecord& e) {
   const auto row = [&](const char* kind, const Eigen::Vector3d& y, const Eigen::Vector3d& s,
                        double nis, const char* result) {
-    fmt::format_to(std::back_inserter(out),
-                   "{:.3f},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{}\n",
-                   e.t_s, kind, y.x(), y.y(), y.z(), s.x(), s.y(), s.z(), nis, e.gnss_gate_chi2,
-                   result, e.gnss_quality);
+    RowWriter w(out);
+    w.fixed(e.t_s, 3).ch(',').text(kind).ch(',');
+    for (int i = 0; i < 3; ++i) w.fixed(y(i), 4).ch(',');
+    for (int i = 0; i < 3; ++i) w.fixed(s(i), 4).ch(',');
+    w.fixed(nis, 3).ch(',').fixed(e.gnss_gate_chi2, 3).ch(',').text(result).ch(',');
+    w.integer(e.gnss_quality).ch('\n');
   };
   if (e.gnss_used || e.gnss_rejected)
     row("position", e.gnss_innovation_m, e.gnss_innovation_sigma_m, e.nis,
@@ -223,10 +226,12 @@ void append_motion_row(std::string& out, const filter::EpochRecord& rec,
   const double ref_speed = err.valid && err.vel_ned_mps.allFinite()
                                ? (C_nb * (rec.nav.v_n - err.vel_ned_mps)).x()
                                : std::numeric_limits<double>::quiet_NaN();
-  fmt::format_to(std::back_inserter(out),
-                 "{:.3f},{},{:.4g},{:.4g},{:.4g},{:.4f},{:.4g},{:.4f},{:.4f}\n", rec.t_s,
-                 m.stationary ? 1 : 0, m.p_stationary, m.sigma_lat_mps, m.sigma_up_mps,
-                 m.forward_speed_mps, m.sigma_forward_mps, ins_speed, ref_speed);
+  RowWriter w(out);
+  w.fixed(rec.t_s, 3).ch(',').integer(m.stationary ? 1 : 0).ch(',');
+  w.general(m.p_stationary, 4).ch(',').general(m.sigma_lat_mps, 4).ch(',');
+  w.general(m.sigma_up_mps, 4).ch(',').fixed(m.forward_speed_mps, 4).ch(',');
+  w.general(m.sigma_forward_mps, 4).ch(',').fixed(ins_speed, 4).ch(',').fixed(ref_speed, 4);
+  w.ch('\n');
 }
 
 // The files a results folder holds that the writer owns: never carried over from an earlier run.
@@ -315,24 +320,33 @@ void ResultsWriter::append(const filter::EpochRecord& e, const eval::EpochError&
 
 void ResultsWriter::finish(const eval::JobResult& r) {
   Files& f = *files_;
+  std::vector<AtomicFileWriter*> all;
+  all.reserve(16);
   if (f.nav) {
-    f.nav->commit();
-    f.imu_err->commit();
+    all.push_back(&*f.nav);
+    all.push_back(&*f.imu_err);
   }
-  if (f.motion) f.motion->commit();
-  f.solution.commit();
-  f.biases.commit();
-  f.errors.commit();
-  f.innovations.commit();
-  f.geojson.commit();
-  f.kml.commit();
+  if (f.motion) all.push_back(&*f.motion);
+  for (AtomicFileWriter* w : {&f.solution, &f.biases, &f.errors, &f.innovations}) all.push_back(w);
+  all.push_back(&f.geojson.finish());
+  all.push_back(&f.kml.finish());
+  std::optional<AtomicFileWriter> study, curves;
   if (!r.study.empty()) {
-    write_file_atomic(f.dir / "outage_study.csv", study_csv(r));
-    write_curves_csv(f.dir / "outage_curves.csv", r);
+    study.emplace(f.dir / "outage_study.csv");
+    study->buffer() = study_csv(r);
+    curves.emplace(f.dir / "outage_curves.csv");
+    write_curves_csv(*curves, r);
+    all.push_back(&*study);
+    all.push_back(&*curves);
   }
-  nlohmann::json j = summary_json(r, f.desc);
-  write_file_atomic(f.dir / "summary.json", j.dump(2) + "\n");
-  write_file_atomic(f.dir / "summary.md", summary_text(r, f.desc));
+  AtomicFileWriter json(f.dir / "summary.json"), md(f.dir / "summary.md");
+  json.buffer() = summary_json(r, f.desc).dump(2) + "\n";
+  md.buffer() = summary_text(r, f.desc);
+  all.push_back(&json);
+  all.push_back(&md);
+  // Every file synced at once, then renamed (each still synced before its rename).
+  sync_all(all);
+  for (AtomicFileWriter* w : all) w->commit();
   f.staged.commit();
 }
 
