@@ -138,10 +138,10 @@ void run(const Args& a) {
   const SC start = calibration(r.start.x, a.fixed), best = calibration(r.best.x, a.fixed);
   const std::vector<double> tr_start = t_rel_of(tr, start), tr_best = t_rel_of(tr, best);
   const std::vector<double> va_start = t_rel_of(va, start), va_best = t_rel_of(va, best);
-  fmt::print(
-      "dkf motion tune: {} evaluations, {:.1f} s; training mean t_rel {:.3f} % -> {:.3f} %; "
-      "validation {:.3f} % -> {:.3f} %\n",
-      r.trace.size(), seconds, mean(tr_start), mean(tr_best), mean(va_start), mean(va_best));
+  fmt::print("dkf motion tune: {} evaluations, {:.1f} s; training mean t_rel {:.3f} % -> {:.3f} %",
+             r.trace.size(), seconds, mean(tr_start), mean(tr_best));
+  if (!va.empty()) fmt::print("; validation {:.3f} % -> {:.3f} %", mean(va_start), mean(va_best));
+  fmt::print("\n");
   dkf::motion::MotionModel m = base;
   m.nhc_calibration = best;
   m.net.metadata["motion.tuned_on"] = fmt::format("{} drives, mean IMU-only t_rel", a.train.size());
