@@ -11,6 +11,7 @@
 #include "common/dataset.hpp"
 #include "common/error.hpp"
 #include "common/units.hpp"
+#include "eval/dataset_window.hpp"
 
 namespace dkf::python {
 
@@ -223,30 +224,9 @@ std::string imu_kind(const Dataset& ds) {
   return k == ImuSample::Kind::kRate ? "rate" : "increment";
 }
 
-/// The records with t in [t_begin_s, t_end_s), on the same time axis.
+/// The records with t in [t_begin_s, t_end_s), on the same time axis (eval::slice_dataset).
 std::shared_ptr<Dataset> slice(const Dataset& ds, double t_begin_s, double t_end_s) {
-  if (!(t_end_s > t_begin_s))
-    throw InputError(
-        fmt::format("Dataset.slice: t_end_s {} must be after t_begin_s {}", t_end_s, t_begin_s));
-  auto out = std::make_shared<Dataset>(ds);
-  const auto inside = [&](double t) { return t >= t_begin_s && t < t_end_s; };
-  std::erase_if(out->imu, [&](const ImuSample& s) { return !inside(s.t_s); });
-  std::erase_if(out->gnss, [&](const GnssFix& f) { return !inside(f.t_s); });
-  // The reference keeps one state either side so that it still covers the first and last IMU
-  // records (the filter starts from the reference interpolated at the first one).
-  std::vector<NavState> ref;
-  for (std::size_t i = 0; i < ds.reference.size(); ++i) {
-    const bool next_inside = i + 1 < ds.reference.size() && ds.reference[i + 1].t_s >= t_begin_s;
-    const bool prev_inside = i > 0 && ds.reference[i - 1].t_s < t_end_s;
-    if (inside(ds.reference[i].t_s) || (ds.reference[i].t_s < t_begin_s && next_inside) ||
-        (ds.reference[i].t_s >= t_end_s && prev_inside))
-      ref.push_back(ds.reference[i]);
-  }
-  out->reference = std::move(ref);
-  if (out->imu.size() < 2)
-    throw InputError(
-        fmt::format("Dataset.slice: fewer than 2 IMU records in [{}, {}) s", t_begin_s, t_end_s));
-  return out;
+  return std::make_shared<Dataset>(eval::slice_dataset(ds, t_begin_s, t_end_s, "Dataset.slice"));
 }
 
 Dataset load_from_path(const std::filesystem::path& path,

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/motion_drives.hpp"
 #include "common/error.hpp"
 #include "eval/ekf_job.hpp"
 #include "io/atomic_file.hpp"
@@ -17,7 +18,7 @@
 namespace {
 
 struct Args {
-  std::string config, model, report;
+  std::string config, model, report, reference_solution;
   std::vector<std::string> train, val;
   std::string layers = "32:5:1,32:5:3";
   int epochs = 30, patience = 6, chunk = 500, batch = 16;
@@ -52,11 +53,10 @@ struct Drive {
   double rate_hz = 0.0;
 };
 
-Drive load_drive(const dkf::io::RunConfig& cfg, const std::string& path) {
-  dkf::io::DataConfig dc = cfg.data;
-  dc.path = path;
+Drive load_drive(const dkf::io::RunConfig& cfg, const std::string& spec,
+                 const std::string& reference_solution, const std::string& option) {
   Drive d;
-  d.ds = dkf::io::load_dataset(dc);
+  d.ds = dkf::cli::load_motion_drive(cfg, spec, reference_solution, option).ds;
   dkf::filter::TimeReport rep;
   d.imu = dkf::eval::prepare_imu(d.ds, cfg.run, rep);
   d.rate_hz = rep.median_dt_s > 0.0 ? 1.0 / rep.median_dt_s : 0.0;
@@ -67,8 +67,8 @@ void run(const Args& a) {
   const dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
   if (a.train.empty()) throw dkf::InputError("dkf motion train: give at least one --train drive");
   std::vector<Drive> tr, va;
-  for (const auto& p : a.train) tr.push_back(load_drive(cfg, p));
-  for (const auto& p : a.val) va.push_back(load_drive(cfg, p));
+  for (const auto& p : a.train) tr.push_back(load_drive(cfg, p, a.reference_solution, "--train"));
+  for (const auto& p : a.val) va.push_back(load_drive(cfg, p, a.reference_solution, "--val"));
   const double rate = tr.front().rate_hz;
   for (const auto* set : {&tr, &va})
     for (const Drive& d : *set)
@@ -157,9 +157,16 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
                   "run configuration giving the data format and filter options of the drives")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--train", args->train, "training drive (data path); repeat for several")
+  cmd->add_option("--train", args->train,
+                  "training drive: data path, PATH@T0:T1 (a time window, s) or @T0:T1 (a window of "
+                  "the configuration's data); repeat for several")
       ->required();
-  cmd->add_option("--val", args->val, "validation drive (data path) for early stopping; repeat");
+  cmd->add_option("--val", args->val, "validation drive for early stopping (as --train); repeat");
+  cmd->add_option("--reference-solution", args->reference_solution,
+                  "a solution.csv over the same data and configuration (e.g. dkf ekf with GNSS "
+                  "throughout) taken as the reference of every drive: for data whose reference "
+                  "has no attitude")
+      ->check(CLI::ExistingFile);
   cmd->add_option("-o,--model", args->model, "motion model file to write")->required();
   cmd->add_option("--report", args->report, "also write the training log as JSON");
   cmd->add_option("--layers", args->layers,

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/motion_drives.hpp"
 #include "common/error.hpp"
 #include "eval/ekf_job.hpp"
 #include "eval/motion_tuning.hpp"
@@ -20,7 +21,7 @@
 namespace {
 
 struct Args {
-  std::string config, model, out, report;
+  std::string config, model, out, report, reference_solution;
   std::vector<std::string> train, val;
   bool fixed = false;
   double fixed_start_mps = 0.3;
@@ -36,13 +37,13 @@ struct Loaded {
 std::vector<std::unique_ptr<Loaded>> load(const dkf::io::RunConfig& cfg,
                                           const std::vector<std::string>& paths,
                                           const dkf::motion::MotionModel& model,
-                                          const std::string& model_name) {
+                                          const std::string& model_name,
+                                          const std::string& reference_solution,
+                                          const std::string& option) {
   std::vector<std::unique_ptr<Loaded>> out;
   for (const std::string& p : paths) {
-    dkf::io::DataConfig dc = cfg.data;
-    dc.path = p;
     auto l = std::make_unique<Loaded>();
-    l->ds = dkf::io::load_dataset(dc);
+    l->ds = dkf::cli::load_motion_drive(cfg, p, reference_solution, option).ds;
     model.check_rate(dkf::eval::imu_rate_hz(l->ds), model_name, l->ds.name);
     l->drive = dkf::eval::make_tuning_drive(l->ds, cfg.run);
     out.push_back(std::move(l));
@@ -75,8 +76,8 @@ void run(const Args& a) {
   const dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
   if (a.train.empty()) throw dkf::InputError("dkf motion tune: give at least one --train drive");
   dkf::motion::MotionModel base = dkf::io::read_motion_model(a.model);
-  const auto tr = load(cfg, a.train, base, a.model);
-  const auto va = load(cfg, a.val, base, a.model);
+  const auto tr = load(cfg, a.train, base, a.model, a.reference_solution, "--train");
+  const auto va = load(cfg, a.val, base, a.model, a.reference_solution, "--val");
 
   dkf::motion::MotionUse use;
   use.nhc = true;
@@ -187,8 +188,14 @@ void add_motion_tune(CLI::App* motion) {
   cmd->add_option("--model", args->model, "motion model to calibrate (dkf motion train)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--train", args->train, "drive to tune on (data path); repeat")->required();
-  cmd->add_option("--val", args->val, "drive only reported (data path); repeat");
+  cmd->add_option("--train", args->train,
+                  "drive to tune on: data path, PATH@T0:T1 or @T0:T1 (as dkf motion train); repeat")
+      ->required();
+  cmd->add_option("--val", args->val, "drive only reported (as --train); repeat");
+  cmd->add_option("--reference-solution", args->reference_solution,
+                  "a solution.csv over the same data taken as every drive's reference (as dkf "
+                  "motion train)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("-o,--out", args->out, "motion model file to write, with the calibration")
       ->required();
   cmd->add_option("--report", args->report, "also write the search as JSON");

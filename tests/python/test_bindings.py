@@ -167,6 +167,24 @@ class KittiTest(unittest.TestCase):
             with self.assertRaisesRegex(ValueError, "m.dkfm"):
                 dkf.run_ekf(ds100, self.cfg, study=False, motion_model=model, imu_only=True)
 
+    def test_motion_drive_windows_and_bad_specs(self):
+        # A window of the configuration's own data ("@T0:T1") trains; a malformed or empty window is
+        # refused naming the option and the drive as given.
+        cli = os.environ["DKF_CLI"]
+        with tempfile.TemporaryDirectory() as d:
+            model = str(pathlib.Path(d) / "w.dkfm")
+            ok = subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--val",
+                                 "@200:300", "--epochs", "1", "-o", model], capture_output=True, text=True)
+            self.assertEqual(ok.returncode, 0, ok.stderr)
+            self.assertTrue(pathlib.Path(model).exists())
+            for spec, words in (("@abc", "T0:T1"), ("@10:5", "after its start"), ("@9000:9100", "fewer than 2")):
+                bad = subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", spec, "--epochs", "1",
+                                      "-o", model], capture_output=True, text=True)
+                self.assertNotEqual(bad.returncode, 0, spec)
+                self.assertIn("--train", bad.stderr, spec)
+                self.assertIn(spec, bad.stderr)
+                self.assertIn(words, bad.stderr, spec)
+
     def test_gil_released(self):
         # While one thread is inside run_ekf, a pure-Python thread keeps running. If the run held
         # the GIL, that thread would wait for it until the run returned, and no tick would fall in

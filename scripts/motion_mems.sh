@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The learned motion measurements on the MEMS drive (data/rtklibexplorer/drive_0708; docs/motion.md):
+# trained on the drive's first part, tested on its last, as the deep filter's experiment splits it.
+#   1. dkf ekf with GNSS throughout: a reference with attitude (the drive's RTK track has none); a
+#      forward filter, so its states before the split depend on no data after it;
+#   2. dkf motion train on [40, 290) s, early stopping on [290, 344) s, targets from that solution;
+#   3. dkf motion tune on [40, 290) s (the learned calibration, and the fixed constraint's two sigmas
+#      in the same vehicle frame), reported on [290, 344) s;
+#   4. the outage study on the test part (outages from 350 s, config/mems_0708_nhc.yaml's study)
+#      against the RTK reference: the fixed NHC of the shipped configuration (0.1 m/s, chosen on the
+#      training part), the tuned fixed sigmas, the learned sigmas as trained and tuned.
+# Nothing is chosen on the test part. Usage: scripts/motion_mems.sh [OUT] (default results/motion_mems)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+dkf="${DKF:-$root/build/dkf}"
+out="${1:-results/motion_mems}"
+cfg=config/mems_0708_nhc.yaml
+train="@40:290" val="@290:344"
+evals="${MOTION_TUNE_EVALUATIONS:-100}"
+mkdir -p "$out"
+"$dkf" ekf -c "$cfg" --outages none --no-study -o "$out/gnss_reference" >/dev/null
+ref="$out/gnss_reference/solution.csv"
+"$dkf" motion train -c "$cfg" --train "$train" --val "$val" --reference-solution "$ref" \
+  -o "$out/motion.dkfm" --report "$out/train.json" >"$out/train.log"
+"$dkf" motion tune -c "$cfg" --model "$out/motion.dkfm" --train "$train" --val "$val" \
+  --reference-solution "$ref" --evaluations "$evals" -o "$out/motion_tuned.dkfm" \
+  --report "$out/tune_learned.json" >"$out/tune_learned.log"
+"$dkf" motion tune -c "$cfg" --model "$out/motion.dkfm" --train "$train" --val "$val" \
+  --reference-solution "$ref" --evaluations "$evals" --fixed --fixed-start 0.1 \
+  -o "$out/fixed_tuned.dkfm" --report "$out/tune_fixed.json" >"$out/tune_fixed.log"
+"$dkf" ekf -c "$cfg" -o "$out/study_fixed_nhc" >/dev/null
+"$dkf" ekf -c "$cfg" --nhc 0 -o "$out/study_ekf" >/dev/null
+for m in motion fixed_tuned motion_tuned; do
+  "$dkf" ekf -c "$cfg" --motion-model "$out/$m.dkfm" --motion-use nhc -o "$out/study_$m" >/dev/null
+done
+/usr/bin/python3 - "$out" <<'PY'
+import json, sys
+from pathlib import Path
+out = Path(sys.argv[1])
+rows = [("EKF, no constraint", "study_ekf"), ("fixed NHC 0.1 m/s (shipped, chosen on the training part)", "study_fixed_nhc"),
+        ("fixed NHC, two sigmas tuned through the filter", "study_fixed_tuned"),
+        ("learned sigmas as trained", "study_motion"), ("learned sigmas, tuned through the filter", "study_motion_tuned")]
+res = {}
+print("| MEMS drive, test part | 10 s median / p95 | 20 s | 30 s |")
+print("|---|---|---|---|")
+for label, d in rows:
+    s = json.loads((out / d / "summary.json").read_text())
+    by = {int(x["length_s"]): x for x in s.get("outage_study", [])}
+    res[d] = {L: {"median": by[L]["median_horiz_end_m"], "p95": by[L]["p95_horiz_end_m"]} for L in by}
+    print(f"| {label} | " + " | ".join(f"{by[L]['median_horiz_end_m']:.2f} / {by[L]['p95_horiz_end_m']:.2f}" if L in by else "–"
+                                          for L in (10, 20, 30)) + " |")
+for k in ("learned", "fixed"):
+    t = json.loads((out / f"tune_{k}.json").read_text())
+    res[f"tune_{k}"] = {x: t[x] for x in ("best", "train_mean_t_rel_pct_start", "train_mean_t_rel_pct_best",
+                                         "val_mean_t_rel_pct_start", "val_mean_t_rel_pct_best", "seconds")}
+    print(f"tune {k}: training t_rel {t['train_mean_t_rel_pct_start']:.2f} -> {t['train_mean_t_rel_pct_best']:.2f} %, "
+          f"validation {t['val_mean_t_rel_pct_start']:.2f} -> {t['val_mean_t_rel_pct_best']:.2f} %, best {t['best']}")
+(out / "mems.json").write_text(json.dumps(res, indent=2) + "\n")
+PY
