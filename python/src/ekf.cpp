@@ -177,9 +177,8 @@ py::object run_filter(const std::shared_ptr<const Dataset>& ds, const Config& cf
   filter::RunOptions opt = cfg.run.run;
   if (imu_only) opt.imu_only = true;
   if (outages) opt.outages.list = to_outages(*outages, "outages");
-  const io::StudyConfig& sc = cfg.run.study;
-  eval::StudyPlan plan = io::study_plan(sc);
-  plan.enabled = study.value_or(sc.enabled);
+  eval::StudyPlan plan = cfg.run.study;
+  plan.enabled = study.value_or(plan.enabled);
   auto job = std::make_shared<eval::JobResult>();
   {
     py::gil_scoped_release nogil;

@@ -109,7 +109,7 @@ void run(const EkfArgs& a) {
   fmt::print("dkf ekf: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", info.name, sp.imu_records,
              sp.gnss_fixes, sp.imu_records == 0 ? 0.0 : sp.last_imu_t_s - sp.first_imu_t_s);
   dkf::cli::print_notes(info);
-  const dkf::eval::StudyPlan plan = dkf::io::study_plan(cfg.study);
+  const dkf::eval::StudyPlan& plan = cfg.study;
   dkf::cli::MotionFactory make_motion;
   if (whole) make_motion = dkf::cli::learned_motion(cfg, *whole);
   if (make_motion)

@@ -34,7 +34,7 @@ void run(const Args& a) {
   fmt::print("dkf run: {} with model {} ({}, T = {}, trained on: {})\n", ds.name, a.model,
              dkf::learn::to_string(model->spec().cell), T,
              model->metadata.count("training_data") ? model->metadata.at("training_data") : "?");
-  const dkf::eval::StudyPlan plan = dkf::io::study_plan(cfg.study);
+  const dkf::eval::StudyPlan& plan = cfg.study;
   // The learned motion measurements beside the modelling step (motion: section or option).
   dkf::cli::set_motion_model(cfg, a.motion_model);
   const dkf::cli::MotionFactory make_motion = dkf::cli::learned_motion(cfg, ds);

@@ -8,18 +8,11 @@
 #include "common/dataset.hpp"
 #include "eval/odometry.hpp"
 #include "eval/outage_study.hpp"
+#include "eval/study_plan.hpp"
 #include "filter/runner.hpp"
 #include "filter/time_screen.hpp"
 
 namespace dkf::eval {
-
-struct StudyPlan {
-  bool enabled = true;
-  std::vector<double> lengths_s{10.0, 20.0, 30.0, 60.0};
-  int per_length = 10;
-  double first_start_s = 30.0;
-  double last_end_s = 0.0;  ///< no outage ends after this (0: the end of the reference)
-};
 
 struct EpochError {
   bool valid = false;

@@ -371,16 +371,6 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   return c;
 }
 
-eval::StudyPlan study_plan(const StudyConfig& c) {
-  eval::StudyPlan p;
-  p.enabled = c.enabled;
-  p.lengths_s = c.lengths_s;
-  p.per_length = c.per_length;
-  p.first_start_s = c.first_start_s;
-  p.last_end_s = c.last_end_s;
-  return p;
-}
-
 RunConfig load_run_config(const std::filesystem::path& file) {
   return parse_run_config(read_file(file), file.string());
 }

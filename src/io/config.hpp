@@ -59,15 +59,6 @@ struct FilesReport {
   bool seconds_of_week = false;  ///< the common base is seconds of the GPS week (no week known)
 };
 
-struct StudyConfig {
-  bool enabled = true;
-  std::vector<double> lengths_s{10.0, 20.0, 30.0, 60.0};
-  int per_length = 10;
-  double first_start_s =
-      30.0;                 ///< no outage starts before the filter has had this long to converge
-  double last_end_s = 0.0;  ///< no outage ends after this (0: the end of the reference)
-};
-
 /// The motion: section: learned vehicle-motion measurements replacing the fixed constraint.
 struct MotionConfig {
   std::filesystem::path model;  ///< relative paths: to the current directory, as data.path
@@ -78,15 +69,12 @@ struct RunConfig {
   std::filesystem::path source;  ///< the YAML file (empty: defaults)
   DataConfig data;
   filter::RunOptions run;
-  StudyConfig study;
+  eval::StudyPlan study;
   std::optional<MotionConfig> motion;
   std::filesystem::path output_dir = "results/ekf";
   /// output.kfgins: also write NavResult.nav and ImuErr.txt in KF-GINS's layout.
   bool output_kfgins = false;
 };
-
-/// The outage study a configuration asks for (one conversion for every caller).
-eval::StudyPlan study_plan(const StudyConfig& c);
 
 /// Defaults: OXTS RT3003-class noise (data/kitti/extract_100hz/NOTES-consistency.md).
 RunConfig default_run_config();

@@ -25,7 +25,7 @@ DriveRun run(const std::string& config) {
   const io::RunConfig cfg = io::load_run_config(root + "/" + config);
   DriveRun r;
   const Dataset ds = eval::prepare_dataset(io::read_dataset(cfg.data), cfg.data.align, &r.prep);
-  const eval::StudyPlan plan = io::study_plan(cfg.study);
+  const eval::StudyPlan& plan = cfg.study;
   r.job = eval::run_ekf_job(ds, cfg.run, plan);
   return r;
 }

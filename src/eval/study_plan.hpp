@@ -1,0 +1,17 @@
+#pragma once
+// The outage study's plan (eval/outage_study.hpp): which outages are simulated on top of a run. The
+// configuration's study: section reads straight into it (io/config.hpp).
+#include <vector>
+
+namespace dkf::eval {
+
+struct StudyPlan {
+  bool enabled = true;
+  std::vector<double> lengths_s{10.0, 20.0, 30.0, 60.0};
+  int per_length = 10;
+  double first_start_s =
+      30.0;                 ///< no outage starts before the filter has had this long to converge
+  double last_end_s = 0.0;  ///< no outage ends after this (0: the end of the reference)
+};
+
+}  // namespace dkf::eval
