@@ -14,6 +14,11 @@ option(DKF_BUILD_BENCH "Build the Google Benchmark binaries" ON)
 option(DKF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DKF_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 option(DKF_BUILD_PYTHON "Build the Python module dkf (python/, docs/python.md) if pybind11 and Python are found" ON)
+# Each test executable compiled as a few large translation units (CMake's unity build): the GoogleTest
+# and Eigen headers are parsed, and their templates instantiated, once per batch instead of once per
+# file. Used by the sanitizer suite (scripts/test-sanitizers.sh), where it saves most; off by default
+# so that an ordinary build still compiles every test file on its own (missing includes show).
+option(DKF_UNITY_TESTS "Build each test executable as a unity build (batches of test files)" OFF)
 
 # The Python module (python/, docs/python.md). Decided before the libraries are defined: the module
 # links the static libraries into a shared object, so they must be position-independent code.

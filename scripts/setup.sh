@@ -27,8 +27,14 @@ install_missing() {
 }
 
 install_missing "$root/deps/debian-packages.txt"
+# Ninja for a new build folder (an existing one keeps its generator: CMake cannot change it in place).
+# Ninja starts a test's objects while the libraries it links are still compiling; Make waits for them.
+generator=()
+if [[ ! -f "$build_dir/CMakeCache.txt" ]] && command -v ninja >/dev/null; then
+  generator=(-G Ninja)
+fi
 # shellcheck disable=SC2086  # DKF_CMAKE_ARGS is a list of options
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" ${DKF_CMAKE_ARGS:-} >/dev/null
+cmake -S "$root" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE="$build_type" ${DKF_CMAKE_ARGS:-} >/dev/null
 if ((${#targets[@]})); then
   cmake --build "$build_dir" -j"$(nproc)" --target "${targets[@]}"
 else

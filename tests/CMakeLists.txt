@@ -1,10 +1,16 @@
 include(GoogleTest)
+# Every executable made by dkf_add_test (not the long run): what scripts/test-sanitizers.sh builds.
+add_custom_target(dkf_tests)
 # dkf_add_test(<name> SOURCES ... LIBS ...): one GoogleTest binary, its cases registered with CTest.
 function(dkf_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  add_dependencies(dkf_tests ${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dkf_warnings)
   target_compile_definitions(${name} PRIVATE DKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(DKF_UNITY_TESTS)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 

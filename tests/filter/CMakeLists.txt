@@ -6,3 +6,6 @@ add_executable(test_long_run test_long_run.cpp)
 target_link_libraries(test_long_run PRIVATE dkf_core GTest::gtest GTest::gtest_main dkf_warnings)
 add_test(NAME long_run_24h COMMAND test_long_run)
 set_tests_properties(long_run_24h PROPERTIES LABELS long TIMEOUT 600)
+# Compiled on its own in unity builds (DKF_UNITY_TESTS): its file-local Drive and options() have the
+# names of other files' helpers in test_runner.
+set_source_files_properties(test_gnss_gate.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
