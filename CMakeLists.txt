@@ -48,6 +48,13 @@ endif()
 # Warnings for our own targets only (dependencies are included as SYSTEM by their imported targets).
 add_library(dkf_warnings INTERFACE)
 target_compile_options(dkf_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# No fused multiply-adds the source does not ask for: GCC in ISO mode (-std=c++20) contracts none,
+# clang contracts a*b+c by default, so on an FMA instruction set (native, x86-64-v3) clang's results
+# differed from GCC's at rounding level and the golden hashes of the output files (tests/io/golden)
+# failed in the clang sanitizer tree.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-ffp-contract=off)
+endif()
 if(DKF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
