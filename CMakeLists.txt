@@ -49,9 +49,9 @@ endif()
 add_library(dkf_warnings INTERFACE)
 target_compile_options(dkf_warnings INTERFACE -Wall -Wextra -Wpedantic)
 # No fused multiply-adds the source does not ask for: GCC in ISO mode (-std=c++20) contracts none,
-# clang contracts a*b+c by default, so on an FMA instruction set (native, x86-64-v3) clang's results
-# differed from GCC's at rounding level and the golden hashes of the output files (tests/io/golden)
-# failed in the clang sanitizer tree.
+# clang contracts a*b+c within an expression by default (on an FMA instruction set: native,
+# x86-64-v3). Off, clang rounds as GCC does. (No output of the shipped configurations was seen to
+# change with it: the clang sanitizer tree wrote the same bytes with and without it.)
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_compile_options(-ffp-contract=off)
 endif()

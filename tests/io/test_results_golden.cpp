@@ -99,7 +99,15 @@ void check(const std::map<std::string, std::string>& got) {
 // The hashes are of the Release build (scripts/test.sh): the sanitizer build's -O1 and its
 // instruction set (DKF_ARCH=x86-64-v3 in CI) move the last printed digits of some numbers, so
 // byte identity is only defined for the build the hashes were taken with.
+// GCC defines __SANITIZE_ADDRESS__ under -fsanitize=address; clang 14 only answers __has_feature.
 #if defined(__SANITIZE_ADDRESS__)
+#define DKF_SANITIZED_BUILD 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DKF_SANITIZED_BUILD 1
+#endif
+#endif
+#if defined(DKF_SANITIZED_BUILD)
 #define DKF_SKIP_OUTSIDE_RELEASE() \
   GTEST_SKIP() << "golden hashes are of the Release build; this is the sanitizer build"
 #else
