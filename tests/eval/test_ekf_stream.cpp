@@ -4,6 +4,7 @@
 // on how the two tracks interleave.
 #include <gtest/gtest.h>
 
+#include "common/error.hpp"
 #include "eval/dataset_source.hpp"
 #include "eval/ekf_job.hpp"
 #include "eval/ekf_stream.hpp"
@@ -91,6 +92,45 @@ TEST(EkfStream, RecordsAndTotalsDoNotDependOnTheStudy) {
     ASSERT_EQ(with.records[i].nav.lat_rad, without.records[i].nav.lat_rad) << i;
   EXPECT_EQ(with.rmse_horiz_with_gnss_m, without.rmse_horiz_with_gnss_m);
   EXPECT_EQ(with.configured_outages[0].horiz_end_m, without.configured_outages[0].horiz_end_m);
+}
+
+namespace {
+
+/// A constraint whose copies fail: the main run's source works, the study's branches (copies of the
+/// main filter, run on the study's thread) throw once they are past 45 s.
+class CopiesFail final : public filter::MotionSource {
+ public:
+  explicit CopiesFail(bool copy) : copy_(copy) {}
+  void observe(const ImuSample& s) override {
+    if (copy_ && s.t_s > 45.0) throw InputError("study branch failed at 45 s");
+  }
+  std::optional<filter::MotionMeasurement> measure(const filter::MotionContext&) override {
+    return std::nullopt;
+  }
+  const filter::VehicleFrame& vehicle_frame() const override { return vf_; }
+  std::unique_ptr<filter::MotionSource> clone() const override {
+    return std::make_unique<CopiesFail>(true);
+  }
+
+ private:
+  bool copy_;
+  filter::VehicleFrame vf_;
+};
+
+}  // namespace
+
+TEST(EkfStream, AnErrorOnTheStudysThreadReachesTheCaller) {
+  const Dataset ds = sim_drive();
+  const filter::RunOptions o = nhc_options();
+  const auto make = []() { return std::make_unique<CopiesFail>(false); };
+  // Without the study nothing is copied and the run completes.
+  EXPECT_NO_THROW(eval::run_ekf_job(ds, o, {false, {}, 0, 0.0}, {}, make));
+  try {
+    eval::run_ekf_job(ds, o, {true, {10.0}, 3, 20.0, 0.0}, {}, make);
+    FAIL() << "the study's error was lost";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("study branch failed"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RecordPreparation, EqualsScreeningThenGyroShiftThenTrimming) {
