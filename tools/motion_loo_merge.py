@@ -34,6 +34,17 @@ def fmt(x, nd=2):
     return "–" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{nd}f}"
 
 
+def imu_cells(row, acc):
+    """'t_rel (r_rel)' for each run named by acc's keys, in order; each finite t_rel appended to acc[run]."""
+    cells = []
+    for r in acc:
+        t, rr = row[r]["t_rel_pct"], row[r]["r_rel_deg_per_100m"]
+        cells.append(f"{fmt(t)} ({fmt(rr)})")
+        if t is not None and not math.isnan(t):
+            acc[r].append(t)
+    return cells
+
+
 def ratio(a, b):
     return a / b if a is not None and b else None
 
@@ -47,12 +58,7 @@ def tuned_tables(rate, rows):
     cols = {k: [] for k in ("imu_fixed_nhc_vframe", "imu_fixed_tuned", "imu_learned_nhc", "imu_motion_tuned")}
     rats = []
     for row in rows:
-        cells = []
-        for r in cols:
-            t, rr = row[r]["t_rel_pct"], row[r]["r_rel_deg_per_100m"]
-            cells.append(f"{fmt(t)} ({fmt(rr)})")
-            if t is not None and not math.isnan(t):
-                cols[r].append(t)
+        cells = imu_cells(row, cols)
         tf, tl = row["tune_fixed"], row["tune_learned"]
         if tf.get("fixed_sigma_mps"):
             cells[1] += " [" + "/".join(fmt(x, 3) for x in tf["fixed_sigma_mps"]) + "]"
@@ -131,12 +137,7 @@ def main(out):
                   "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         means = {r: [] for r in IMU_RUNS}
         for row in rows:
-            cells = []
-            for r in IMU_RUNS:
-                t, rr = row[r]["t_rel_pct"], row[r]["r_rel_deg_per_100m"]
-                cells.append(f"{fmt(t)} ({fmt(rr)})")
-                if t is not None and not math.isnan(t):
-                    means[r].append(t)
+            cells = imu_cells(row, means)
             cells[1] = f"{cells[1]} [{row['nhc_sigma_mps']}]"
             cells[2] = f"{cells[2]} [{row.get('nhc_vframe_sigma_mps')}]"
             cells[3] = f"{cells[3]} [{row.get('learned_use')} x{row.get('speed_sigma_scale')}]"
