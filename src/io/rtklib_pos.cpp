@@ -163,9 +163,10 @@ RtklibPosData read_rtklib_pos(const std::filesystem::path& file, const RtklibPos
     }
     RtklibEpochInfo info;
     info.quality = parse_quality(f[5], loc);
-    info.num_sats = static_cast<int>(v[4]);
-    if (v[4] != std::floor(v[4]) || v[4] < 0.0 || v[4] > 1000.0)
+    // Checked before the cast: a double outside int's range makes the cast undefined.
+    if (!(v[4] == std::floor(v[4]) && v[4] >= 0.0 && v[4] <= 1000.0))
       fail(loc, fmt::format("number of satellites {} is not a whole number in [0, 1000]", f[6]));
+    info.num_sats = static_cast<int>(v[4]);
     info.age_s = v[11];
     info.ratio = v[12];
     info.line = i + 1;

@@ -176,6 +176,19 @@ TEST(RtklibPosBadInput, EveryKindOfBadFile) {
             {});
       },
       {"date.pos:2"});
+  // Found by fuzzing (CI, session 5): a count past int's range was cast before it was checked.
+  for (const char* ns : {"2.16e9", "1e300", "-3", "10.5"}) {
+    const std::string name = fmt::format("ns{}.pos", ns);
+    expect_input_error(
+        [&] {
+          io::read_rtklib_pos(
+              d.write(name, kPosHeader + fmt::format("2025/07/08 19:34:18.499 40.1 -105 1600 1 {} "
+                                                     "0.5 0.5 1 0 0 0 0 0\n",
+                                                     ns)),
+              {});
+        },
+        {name + ":2", "number of satellites"});
+  }
   expect_input_error([&] { io::read_rtklib_pos(d.write("dup.pos", kPosHeader + good + good), {}); },
                      {"dup.pos:3", "not after"});
   std::string utc = kPosHeader;
