@@ -2,7 +2,7 @@
 // a millisecond tick, axes turned) and as increments in seconds; the tag-timed form is covered by
 // the time-tag target and the tests.
 #include "fuzz_common.hpp"
-#include "io/csv_imu.hpp"
+#include "io/formats/csv_imu.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = dkf::fuzz::write_temp("imu.csv", dkf::fuzz::as_text(data, size));

@@ -1,6 +1,6 @@
 // The generic CSV table under every CSV reader: header, comments, field splitting, number parsing.
 #include "fuzz_common.hpp"
-#include "io/csv_table.hpp"
+#include "io/common/csv_table.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   dkf::fuzz::expect_input_error_only([&] {

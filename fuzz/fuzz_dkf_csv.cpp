@@ -1,6 +1,6 @@
 // dkf's own data-set tables: imu.csv, gnss.csv, truth.csv (each reader gets the same input).
 #include "fuzz_common.hpp"
-#include "io/dkf_csv.hpp"
+#include "io/formats/dkf_csv.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = dkf::fuzz::write_temp("table.csv", dkf::fuzz::as_text(data, size));

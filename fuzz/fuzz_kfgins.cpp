@@ -1,7 +1,7 @@
 // KF-GINS text files: IMU increments, GNSS positions, navigation results (each reader gets the same
 // input).
 #include "fuzz_common.hpp"
-#include "io/kfgins.hpp"
+#include "io/formats/kfgins.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = dkf::fuzz::write_temp("kfgins.txt", dkf::fuzz::as_text(data, size));

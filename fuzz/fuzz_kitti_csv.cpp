@@ -1,7 +1,7 @@
 // The KITTI 100 Hz extract reader (read_kitti_csv), column mapping, range checks and GNSS
 // decimation.
 #include "fuzz_common.hpp"
-#include "io/kitti.hpp"
+#include "io/formats/kitti.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = dkf::fuzz::write_temp("kitti.csv", dkf::fuzz::as_text(data, size));

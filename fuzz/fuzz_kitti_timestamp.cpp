@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "fuzz_common.hpp"
-#include "io/kitti.hpp"
+#include "io/formats/kitti.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   dkf::fuzz::expect_input_error_only([&] {

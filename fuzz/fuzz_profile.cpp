@@ -1,6 +1,6 @@
 // The simulator's YAML: motion profiles (compiled into a trajectory) and simulation configurations.
 #include "fuzz_common.hpp"
-#include "io/profile_reader.hpp"
+#include "io/config/profile_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(dkf::fuzz::as_text(data, size));

@@ -1,6 +1,6 @@
 // RTKLIB position solutions (.pos): with and without velocity columns, either time form.
 #include "fuzz_common.hpp"
-#include "io/rtklib_pos.hpp"
+#include "io/formats/rtklib_pos.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = dkf::fuzz::write_temp("sol.pos", dkf::fuzz::as_text(data, size));

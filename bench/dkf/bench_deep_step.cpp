@@ -5,7 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "dkf/learned_step.hpp"
-#include "io/deep_config.hpp"
+#include "io/config/deep_config.hpp"
 
 using namespace dkf;
 

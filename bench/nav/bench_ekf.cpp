@@ -11,7 +11,7 @@
 #include "filter/system_model.hpp"
 #include "geodesy/wgs84.hpp"
 #include "ins/strapdown.hpp"
-#include "io/kitti.hpp"
+#include "io/formats/kitti.hpp"
 
 using namespace dkf;
 

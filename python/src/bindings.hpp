@@ -14,8 +14,8 @@
 
 #include "common/dataset.hpp"
 #include "filter/modelling_step.hpp"
-#include "io/config.hpp"
-#include "io/deep_config.hpp"
+#include "io/config/config.hpp"
+#include "io/config/deep_config.hpp"
 
 namespace dkf::python {
 

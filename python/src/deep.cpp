@@ -14,7 +14,7 @@
 #include "dkf/training.hpp"
 #include "dkf/training_data.hpp"
 #include "eval/ekf_job.hpp"
-#include "io/model_file.hpp"
+#include "io/model/model_file.hpp"
 
 namespace dkf::python {
 

@@ -10,8 +10,8 @@
 #include "bindings.hpp"
 #include "common/units.hpp"
 #include "eval/ekf_job.hpp"
-#include "io/motion_model_file.hpp"
-#include "io/results_writer.hpp"
+#include "io/model/motion_model_file.hpp"
+#include "io/results/results_writer.hpp"
 #include "motion/learned_source.hpp"
 
 namespace dkf::python {

@@ -5,7 +5,7 @@
 
 #include "bindings.hpp"
 #include "common/error.hpp"
-#include "io/profile_reader.hpp"
+#include "io/config/profile_reader.hpp"
 #include "sim/simulate.hpp"
 
 namespace dkf::python {

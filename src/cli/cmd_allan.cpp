@@ -7,8 +7,8 @@
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "eval/allan.hpp"
-#include "io/atomic_file.hpp"
-#include "io/dkf_csv.hpp"
+#include "io/common/atomic_file.hpp"
+#include "io/formats/dkf_csv.hpp"
 #include "sim/imu_errors.hpp"
 
 namespace {

@@ -8,10 +8,10 @@
 #include "eval/dataset_source.hpp"
 #include "eval/ekf_job.hpp"
 #include "eval/ekf_stream.hpp"
-#include "io/config.hpp"
-#include "io/motion_model_file.hpp"
-#include "io/results_writer.hpp"
-#include "io/stream_sources.hpp"
+#include "io/config/config.hpp"
+#include "io/formats/stream_sources.hpp"
+#include "io/model/motion_model_file.hpp"
+#include "io/results/results_writer.hpp"
 
 namespace {
 

@@ -11,9 +11,9 @@
 #include "common/error.hpp"
 #include "common/units.hpp"
 #include "eval/odometry.hpp"
-#include "io/atomic_file.hpp"
-#include "io/config.hpp"
-#include "io/solution_reader.hpp"
+#include "io/common/atomic_file.hpp"
+#include "io/config/config.hpp"
+#include "io/results/solution_reader.hpp"
 
 namespace {
 

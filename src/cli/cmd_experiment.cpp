@@ -4,8 +4,8 @@
 #include <fmt/core.h>
 
 #include "cli/commands.hpp"
-#include "io/deep_config.hpp"
-#include "io/deep_report.hpp"
+#include "io/config/deep_config.hpp"
+#include "io/results/deep_report.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include "cli/commands.hpp"
 #include "filter/time_screen.hpp"
 #include "ins/time_alignment.hpp"
-#include "io/config.hpp"
+#include "io/config/config.hpp"
 
 namespace {
 

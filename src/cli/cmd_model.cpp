@@ -8,8 +8,8 @@
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
-#include "io/matrix_csv.hpp"
-#include "io/model_file.hpp"
+#include "io/formats/matrix_csv.hpp"
+#include "io/model/model_file.hpp"
 
 namespace {
 

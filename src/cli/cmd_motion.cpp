@@ -10,9 +10,9 @@
 #include "cli/motion_drives.hpp"
 #include "common/error.hpp"
 #include "eval/ekf_job.hpp"
-#include "io/atomic_file.hpp"
-#include "io/config.hpp"
-#include "io/motion_model_file.hpp"
+#include "io/common/atomic_file.hpp"
+#include "io/config/config.hpp"
+#include "io/model/motion_model_file.hpp"
 #include "motion/motion_training.hpp"
 
 namespace {

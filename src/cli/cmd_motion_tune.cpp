@@ -13,9 +13,9 @@
 #include "common/error.hpp"
 #include "eval/ekf_job.hpp"
 #include "eval/motion_tuning.hpp"
-#include "io/atomic_file.hpp"
-#include "io/config.hpp"
-#include "io/motion_model_file.hpp"
+#include "io/common/atomic_file.hpp"
+#include "io/config/config.hpp"
+#include "io/model/motion_model_file.hpp"
 #include "motion/learned_source.hpp"
 
 namespace {

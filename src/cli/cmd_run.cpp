@@ -7,9 +7,9 @@
 #include "dkf/learned_step.hpp"
 #include "dkf/training.hpp"
 #include "eval/ekf_job.hpp"
-#include "io/config.hpp"
-#include "io/model_file.hpp"
-#include "io/results_writer.hpp"
+#include "io/config/config.hpp"
+#include "io/model/model_file.hpp"
+#include "io/results/results_writer.hpp"
 
 namespace {
 

@@ -7,9 +7,9 @@
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
-#include "io/dkf_csv.hpp"
-#include "io/profile_reader.hpp"
-#include "io/sim_writer.hpp"
+#include "io/config/profile_reader.hpp"
+#include "io/formats/dkf_csv.hpp"
+#include "io/formats/sim_writer.hpp"
 #include "sim/filter_check.hpp"
 #include "sim/simulate.hpp"
 

@@ -1,6 +1,6 @@
-// dkf stream: the filter behind a logger or a ROS bridge. Records (io/stream_records.hpp) come in
-// on standard input, one per line, as they are produced; each IMU record closes an epoch whose
-// solution row (solution.csv's layout) goes to standard output at once. The per-epoch latency
+// dkf stream: the filter behind a logger or a ROS bridge. Records (io/formats/stream_records.hpp)
+// come in on standard input, one per line, as they are produced; each IMU record closes an epoch
+// whose solution row (solution.csv's layout) goes to standard output at once. The per-epoch latency
 // (reading the line to the row written) is reported on standard error at the end.
 #include <fmt/core.h>
 #include <unistd.h>
@@ -18,10 +18,10 @@
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "filter/filter.hpp"
-#include "io/config.hpp"
-#include "io/motion_model_file.hpp"
-#include "io/results_rows.hpp"
-#include "io/stream_records.hpp"
+#include "io/config/config.hpp"
+#include "io/formats/stream_records.hpp"
+#include "io/model/motion_model_file.hpp"
+#include "io/results/results_rows.hpp"
 
 namespace {
 

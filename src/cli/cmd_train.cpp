@@ -9,8 +9,8 @@
 #include "dkf/training.hpp"
 #include "dkf/training_data.hpp"
 #include "eval/ekf_job.hpp"
-#include "io/deep_config.hpp"
-#include "io/model_file.hpp"
+#include "io/config/deep_config.hpp"
+#include "io/model/model_file.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 
 #include "common/error.hpp"
 #include "eval/dataset_window.hpp"
-#include "io/solution_reader.hpp"
+#include "io/results/solution_reader.hpp"
 
 namespace dkf::cli {
 

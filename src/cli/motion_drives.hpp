@@ -7,7 +7,7 @@
 #include <string>
 
 #include "common/dataset.hpp"
-#include "io/config.hpp"
+#include "io/config/config.hpp"
 
 namespace dkf::cli {
 

@@ -1,7 +1,7 @@
 #include "cli/motion_plugin.hpp"
 
 #include "eval/ekf_job.hpp"
-#include "io/motion_model_file.hpp"
+#include "io/model/motion_model_file.hpp"
 
 namespace dkf::cli {
 

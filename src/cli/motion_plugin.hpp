@@ -9,7 +9,7 @@
 
 #include "common/dataset.hpp"
 #include "filter/motion_source.hpp"
-#include "io/config.hpp"
+#include "io/config/config.hpp"
 
 namespace dkf::cli {
 

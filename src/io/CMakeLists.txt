@@ -1,6 +1,12 @@
-# Readers and writers around the core: data files, configuration, results.
+# Readers and writers around the core, one subfolder per kind (a format's reader sits beside its
+# writer):
+#   common/   text, CSV and YAML primitives, number formatting, atomic files and folders
+#   formats/  sensor data sets: KITTI, RTKLIB, KF-GINS, dkf CSV, generic CSV IMU, the record stream
+#   config/   the YAML configurations: run, deep, files section, simulation profiles
+#   results/  the results folder: per-epoch rows, the writer and its reader, GIS tracks, reports
+#   model/    model files (sequence models, motion models)
 add_library(dkf_io STATIC)
 target_include_directories(dkf_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dkf_io PUBLIC dkf_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt PRIVATE dkf_warnings)
-file(GLOB DKF_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB DKF_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
 target_sources(dkf_io PRIVATE ${DKF_IO_SOURCES})

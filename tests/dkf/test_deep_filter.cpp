@@ -6,9 +6,9 @@
 #include "dkf/learned_step.hpp"
 #include "dkf/training.hpp"
 #include "dkf/training_data.hpp"
-#include "io/config.hpp"
-#include "io/deep_config.hpp"
-#include "io/model_file.hpp"
+#include "io/config/config.hpp"
+#include "io/config/deep_config.hpp"
+#include "io/model/model_file.hpp"
 #include "sim/scenarios.hpp"
 #include "sim/simulate.hpp"
 

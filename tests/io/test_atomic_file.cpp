@@ -9,8 +9,8 @@
 #include <chrono>
 #include <thread>
 
-#include "io/atomic_file.hpp"
-#include "io/text_reader.hpp"
+#include "io/common/atomic_file.hpp"
+#include "io/common/text_reader.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

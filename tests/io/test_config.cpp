@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "common/units.hpp"
-#include "io/config.hpp"
+#include "io/config/config.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "common/units.hpp"
-#include "io/dkf_csv.hpp"
+#include "io/formats/dkf_csv.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

@@ -1,12 +1,12 @@
-// Records read in chunks (io/csv_source.hpp) give what the whole-file table gave: across chunk
-// boundaries, with \r\n endings, comments, blank lines and a last line without a newline, and with
-// errors that name the right line far into the file.
+// Records read in chunks (io/common/csv_source.hpp) give what the whole-file table gave: across
+// chunk boundaries, with \r\n endings, comments, blank lines and a last line without a newline, and
+// with errors that name the right line far into the file.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "io/csv_source.hpp"
-#include "io/csv_table.hpp"
-#include "io/dkf_csv.hpp"
+#include "io/common/csv_source.hpp"
+#include "io/common/csv_table.hpp"
+#include "io/formats/dkf_csv.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <string>
 
-#include "io/config.hpp"
-#include "io/deep_config.hpp"
-#include "io/profile_reader.hpp"
+#include "io/config/config.hpp"
+#include "io/config/deep_config.hpp"
+#include "io/config/profile_reader.hpp"
 #include "learn/serialize.hpp"
 #include "test_util.hpp"
 

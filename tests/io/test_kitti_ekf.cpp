@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "eval/ekf_job.hpp"
-#include "io/config.hpp"
+#include "io/config/config.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

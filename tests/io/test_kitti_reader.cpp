@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "common/units.hpp"
-#include "io/kitti.hpp"
-#include "io/text_reader.hpp"
+#include "io/common/text_reader.hpp"
+#include "io/formats/kitti.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

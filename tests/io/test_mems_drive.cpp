@@ -8,7 +8,7 @@
 
 #include "common/units.hpp"
 #include "eval/ekf_job.hpp"
-#include "io/config.hpp"
+#include "io/config/config.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

@@ -10,7 +10,7 @@
 #include <limits>
 #include <random>
 
-#include "io/number_format.hpp"
+#include "io/common/number_format.hpp"
 
 using dkf::io::RowWriter;
 

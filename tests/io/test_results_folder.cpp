@@ -1,15 +1,16 @@
-// A results folder is replaced as a whole (io/staged_folder.hpp): a run that fails or is killed
-// while writing leaves the earlier run's folder byte for byte; files the writer does not own stay.
+// A results folder is replaced as a whole (io/common/staged_folder.hpp): a run that fails or is
+// killed while writing leaves the earlier run's folder byte for byte; files the writer does not own
+// stay.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <map>
 
-#include "io/atomic_file.hpp"
-#include "io/results_writer.hpp"
-#include "io/staged_folder.hpp"
-#include "io/text_reader.hpp"
+#include "io/common/atomic_file.hpp"
+#include "io/common/staged_folder.hpp"
+#include "io/common/text_reader.hpp"
+#include "io/results/results_writer.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

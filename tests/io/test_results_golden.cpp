@@ -12,9 +12,9 @@
 #include <sstream>
 
 #include "eval/ekf_job.hpp"
-#include "io/config.hpp"
-#include "io/results_writer.hpp"
-#include "io/text_reader.hpp"
+#include "io/common/text_reader.hpp"
+#include "io/config/config.hpp"
+#include "io/results/results_writer.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

@@ -2,8 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/results_writer.hpp"
-#include "io/text_reader.hpp"
+#include "io/common/text_reader.hpp"
+#include "io/results/results_writer.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;
@@ -51,8 +51,8 @@ TEST(ResultsWriter, WritesEveryFileWithOutagesAsSeparateGisFeatures) {
 }
 
 #include "common/units.hpp"
-#include "io/config.hpp"
-#include "io/kfgins.hpp"
+#include "io/config/config.hpp"
+#include "io/formats/kfgins.hpp"
 
 TEST(ResultsWriter, KfginsLayoutOnRequestReadsBack) {
   eval::JobResult r;

@@ -8,12 +8,12 @@
 
 #include "common/units.hpp"
 #include "formats_util.hpp"
-#include "io/config.hpp"
-#include "io/csv_imu.hpp"
-#include "io/kfgins.hpp"
-#include "io/rtklib_pos.hpp"
-#include "io/rtklib_timetag.hpp"
-#include "io/text_reader.hpp"
+#include "io/common/text_reader.hpp"
+#include "io/config/config.hpp"
+#include "io/formats/csv_imu.hpp"
+#include "io/formats/kfgins.hpp"
+#include "io/formats/rtklib_pos.hpp"
+#include "io/formats/rtklib_timetag.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

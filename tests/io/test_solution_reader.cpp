@@ -1,10 +1,10 @@
-// solution.csv read back (io/solution_reader.hpp): what results_writer.cpp writes, and bad input
-// named by file and line.
+// solution.csv read back (io/results/solution_reader.hpp): what results_writer.cpp writes, and bad
+// input named by file and line.
 #include <gtest/gtest.h>
 
 #include "common/units.hpp"
-#include "io/results_writer.hpp"
-#include "io/solution_reader.hpp"
+#include "io/results/results_writer.hpp"
+#include "io/results/solution_reader.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

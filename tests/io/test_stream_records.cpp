@@ -4,7 +4,7 @@
 
 #include "common/error.hpp"
 #include "common/units.hpp"
-#include "io/stream_records.hpp"
+#include "io/formats/stream_records.hpp"
 
 using namespace dkf;
 using io::parse_stream_line;

@@ -1,4 +1,4 @@
-// The file formats as record streams (io/stream_sources.hpp) give the job exactly what the
+// The file formats as record streams (io/formats/stream_sources.hpp) give the job exactly what the
 // whole-file readers give it: the same epochs, the same totals.
 #include <gtest/gtest.h>
 
@@ -7,11 +7,11 @@
 #include "eval/dataset_source.hpp"
 #include "eval/ekf_job.hpp"
 #include "eval/ekf_stream.hpp"
-#include "io/config.hpp"
-#include "io/dkf_csv.hpp"
-#include "io/kitti.hpp"
-#include "io/stream_sources.hpp"
-#include "io/text_reader.hpp"
+#include "io/common/text_reader.hpp"
+#include "io/config/config.hpp"
+#include "io/formats/dkf_csv.hpp"
+#include "io/formats/kitti.hpp"
+#include "io/formats/stream_sources.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

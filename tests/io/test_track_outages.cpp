@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/ekf_job.hpp"
-#include "io/config.hpp"
-#include "io/results_writer.hpp"
-#include "io/text_reader.hpp"
-#include "io/track_writer.hpp"
+#include "io/common/text_reader.hpp"
+#include "io/config/config.hpp"
+#include "io/results/results_writer.hpp"
+#include "io/results/track_writer.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;

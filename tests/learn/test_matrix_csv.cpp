@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "common/error.hpp"
-#include "io/matrix_csv.hpp"
+#include "io/formats/matrix_csv.hpp"
 
 using namespace dkf;
 

@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "common/error.hpp"
-#include "io/model_file.hpp"
+#include "io/model/model_file.hpp"
 
 using namespace dkf;
 

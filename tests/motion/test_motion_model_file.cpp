@@ -6,8 +6,8 @@
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
-#include "io/model_file.hpp"
-#include "io/motion_model_file.hpp"
+#include "io/model/model_file.hpp"
+#include "io/model/motion_model_file.hpp"
 
 using namespace dkf;
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "common/error.hpp"
-#include "io/dkf_csv.hpp"
-#include "io/profile_reader.hpp"
+#include "io/config/profile_reader.hpp"
+#include "io/formats/dkf_csv.hpp"
 #include "sim/filter_check.hpp"
 #include "sim/scenarios.hpp"
 

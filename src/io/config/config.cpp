@@ -1,0 +1,444 @@
+#include "io/config/config.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "common/error.hpp"
+#include "common/units.hpp"
+#include "io/common/text_reader.hpp"
+#include "io/common/yaml_reader.hpp"
+#include "io/config/files_config.hpp"
+#include "io/formats/dkf_csv.hpp"
+#include "io/formats/kfgins.hpp"
+
+namespace dkf::io {
+
+namespace fs = std::filesystem;
+
+RunConfig default_run_config() {
+  RunConfig c;
+  c.run.ekf.imu = filter::ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600.0, 3600.0);
+  // The GNSS gate is on by default, with re-acquisition (docs/gnss-integrity.md: chosen on the
+  // validation drives 2011_10_03_drive_0027 and 2011_09_30_drive_0018).
+  c.run.ekf.innovation_gate_chi2 = 16.27;
+  c.run.gnss_reacquire_drift_mps = 0.5;
+  c.run.gnss_reacquire_after_s = 10.0;
+  return c;
+}
+
+RunConfig parse_run_config(const std::string& yaml_text, const std::string& source_name) {
+  RunConfig c = default_run_config();
+  c.source = source_name;
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(
+        fmt::format("{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1, e.msg));
+  }
+  if (root.IsNull()) return c;
+  const YamlReader r(source_name);
+  r.require_map(root, "(top level)");
+  r.check_keys(root, "",
+               {"data", "imu", "filter", "outages", "study", "output", "deep", "align", "motion",
+                "gnss_faults"});
+
+  if (const auto d = root["data"]) {
+    r.require_map(d, "data");
+    r.check_keys(d, "data.",
+                 {"format", "path", "gnss_rate_hz", "gnss_sigma_m", "gnss_sigma_v_mps",
+                  "use_data_sigma", "vertical_factor", "imu", "gnss", "reference", "gps_week"});
+    if (d["format"]) {
+      c.data.format = r.text(d["format"], "data.format");
+      if (c.data.format != "kitti_oxts" && c.data.format != "kitti_csv" &&
+          c.data.format != "dkf_csv" && c.data.format != "files")
+        r.fail_at(
+            d["format"], "data.format",
+            fmt::format("'{}' is not one of kitti_oxts, kitti_csv, dkf_csv, files", c.data.format));
+    }
+    // The per-stream maps belong to files, the single path and the KITTI options to the others: a
+    // key of the other kind would be silently ignored.
+    for (const char* k : {"imu", "gnss", "reference", "gps_week"})
+      if (d[k] && c.data.format != "files")
+        r.fail_at(d[k], std::string("data.") + k, "only with data.format files");
+    for (const char* k : {"path", "gnss_rate_hz", "gnss_sigma_m", "gnss_sigma_v_mps",
+                          "use_data_sigma", "vertical_factor"})
+      if (d[k] && c.data.format == "files")
+        r.fail_at(d[k], std::string("data.") + k,
+                  "not used with data.format files (give data.imu, data.gnss, data.reference)");
+    if (c.data.format == "files")
+      parse_files_section(r, d, c.data.files, fs::path(source_name).parent_path());
+    if (d["path"]) c.data.path = r.text(d["path"], "data.path");
+    if (d["gnss_rate_hz"])
+      c.data.kitti.gnss_rate_hz = r.non_negative(d["gnss_rate_hz"], "data.gnss_rate_hz");
+    if (d["gnss_sigma_m"])
+      c.data.kitti.gnss_sigma_m =
+          r.vec3(d["gnss_sigma_m"], "data.gnss_sigma_m", YamlReader::Sign::kPositive);
+    if (d["gnss_sigma_v_mps"])
+      c.data.kitti.gnss_sigma_v_mps =
+          r.vec3(d["gnss_sigma_v_mps"], "data.gnss_sigma_v_mps", YamlReader::Sign::kPositive);
+    if (d["use_data_sigma"])
+      c.data.kitti.use_pos_accuracy = r.boolean(d["use_data_sigma"], "data.use_data_sigma");
+    if (d["vertical_factor"])
+      c.data.kitti.vertical_factor = r.positive(d["vertical_factor"], "data.vertical_factor");
+  }
+  if (const auto m = root["imu"]) {
+    r.require_map(m, "imu");
+    r.check_keys(m, "imu.",
+                 {"arw_deg_sqrt_h", "vrw_mps_sqrt_h", "gyro_bias_deg_h", "acc_bias_mgal",
+                  "gyro_bias_tau_s", "acc_bias_tau_s", "gyro_lag_s"});
+    auto& im = c.run.ekf.imu;
+    if (m["arw_deg_sqrt_h"])
+      im.arw_rad_per_sqrt_s =
+          units::deg_per_sqrt_h(r.positive(m["arw_deg_sqrt_h"], "imu.arw_deg_sqrt_h"));
+    if (m["vrw_mps_sqrt_h"])
+      im.vrw_mps_per_sqrt_s =
+          units::mps_per_sqrt_h(r.positive(m["vrw_mps_sqrt_h"], "imu.vrw_mps_sqrt_h"));
+    if (m["gyro_bias_deg_h"])
+      im.gyro_bias_sigma_radps =
+          units::deg_per_h(r.positive(m["gyro_bias_deg_h"], "imu.gyro_bias_deg_h"));
+    if (m["acc_bias_mgal"])
+      im.acc_bias_sigma_mps2 = units::mgal(r.positive(m["acc_bias_mgal"], "imu.acc_bias_mgal"));
+    if (m["gyro_bias_tau_s"])
+      im.gyro_bias_tau_s = r.positive(m["gyro_bias_tau_s"], "imu.gyro_bias_tau_s");
+    if (m["acc_bias_tau_s"])
+      im.acc_bias_tau_s = r.positive(m["acc_bias_tau_s"], "imu.acc_bias_tau_s");
+    if (m["gyro_lag_s"]) {
+      c.run.gyro_lag_s = r.number(m["gyro_lag_s"], "imu.gyro_lag_s");
+      if (std::abs(c.run.gyro_lag_s) > 1.0)
+        r.fail_at(m["gyro_lag_s"], "imu.gyro_lag_s", "must be within +-1 s");
+    }
+  }
+  if (const auto f = root["filter"]) {
+    r.require_map(f, "filter");
+    r.check_keys(f, "filter.",
+                 {"lever_arm_m",
+                  "init_sigma_pos_m",
+                  "init_sigma_vel_mps",
+                  "init_sigma_att_deg",
+                  "innovation_gate_chi2",
+                  "max_imu_gap_s",
+                  "gap_accel_sigma_mps2",
+                  "gap_rate_sigma_dps",
+                  "gnss_time_tolerance_s",
+                  "gnss_velocity",
+                  "drop_interpolated_imu",
+                  "nhc_sigma_mps",
+                  "nhc_interval_s",
+                  "imu_only",
+                  "gnss_reacquire_after_s",
+                  "gnss_reacquire_drift_mps",
+                  "gnss_reacquire_fixes",
+                  "gnss_reacquire_spread_m",
+                  "gnss_adapt_tau_s",
+                  "gnss_adapt_sigma_max_m",
+                  "gnss_adapt_sigma_max_mps",
+                  "gnss_adapt_min_fraction"});
+    auto& e = c.run.ekf;
+    if (f["lever_arm_m"])
+      e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", YamlReader::Sign::kAny);
+    if (f["init_sigma_pos_m"])
+      e.initial.pos_m =
+          r.vec3(f["init_sigma_pos_m"], "filter.init_sigma_pos_m", YamlReader::Sign::kPositive);
+    if (f["init_sigma_vel_mps"])
+      e.initial.vel_mps =
+          r.vec3(f["init_sigma_vel_mps"], "filter.init_sigma_vel_mps", YamlReader::Sign::kPositive);
+    if (f["init_sigma_att_deg"])
+      e.initial.att_rad = r.vec3(f["init_sigma_att_deg"], "filter.init_sigma_att_deg",
+                                 YamlReader::Sign::kPositive) *
+                          units::kDegToRad;
+    if (f["innovation_gate_chi2"])
+      e.innovation_gate_chi2 =
+          r.non_negative(f["innovation_gate_chi2"], "filter.innovation_gate_chi2");
+    if (f["max_imu_gap_s"])
+      c.run.max_imu_gap_s = r.positive(f["max_imu_gap_s"], "filter.max_imu_gap_s");
+    if (f["gap_accel_sigma_mps2"])
+      c.run.gap_accel_sigma_mps2 =
+          r.positive(f["gap_accel_sigma_mps2"], "filter.gap_accel_sigma_mps2");
+    if (f["nhc_sigma_mps"])
+      c.run.nhc_sigma_mps = r.non_negative(f["nhc_sigma_mps"], "filter.nhc_sigma_mps");
+    if (f["nhc_interval_s"])
+      c.run.motion_interval_s = r.positive(f["nhc_interval_s"], "filter.nhc_interval_s");
+    if (f["drop_interpolated_imu"])
+      c.run.drop_interpolated_imu =
+          r.boolean(f["drop_interpolated_imu"], "filter.drop_interpolated_imu");
+    if (f["imu_only"]) c.run.imu_only = r.boolean(f["imu_only"], "filter.imu_only");
+    if (f["gnss_velocity"])
+      c.run.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");
+    if (f["gap_rate_sigma_dps"])
+      c.run.gap_rate_sigma_radps =
+          r.positive(f["gap_rate_sigma_dps"], "filter.gap_rate_sigma_dps") * units::kDegToRad;
+    if (f["gnss_time_tolerance_s"])
+      c.run.gnss_time_tolerance_s =
+          r.positive(f["gnss_time_tolerance_s"], "filter.gnss_time_tolerance_s");
+    if (f["gnss_reacquire_after_s"])
+      c.run.gnss_reacquire_after_s =
+          r.non_negative(f["gnss_reacquire_after_s"], "filter.gnss_reacquire_after_s");
+    if (f["gnss_reacquire_drift_mps"])
+      c.run.gnss_reacquire_drift_mps =
+          r.non_negative(f["gnss_reacquire_drift_mps"], "filter.gnss_reacquire_drift_mps");
+    if (f["gnss_reacquire_fixes"]) {
+      const double n = r.positive(f["gnss_reacquire_fixes"], "filter.gnss_reacquire_fixes");
+      if (n != std::floor(n) || n > 16)
+        r.fail_at(f["gnss_reacquire_fixes"], "filter.gnss_reacquire_fixes",
+                  "must be a whole number from 1 to 16");
+      c.run.gnss_reacquire_fixes = static_cast<int>(n);
+    }
+    if (f["gnss_reacquire_spread_m"])
+      c.run.gnss_reacquire_spread_m =
+          r.positive(f["gnss_reacquire_spread_m"], "filter.gnss_reacquire_spread_m");
+    if (f["gnss_adapt_tau_s"]) {
+      const double tau = r.non_negative(f["gnss_adapt_tau_s"], "filter.gnss_adapt_tau_s");
+      c.run.gnss_pos_adapt.time_constant_s = tau;
+      c.run.gnss_vel_adapt.time_constant_s = tau;
+    }
+    if (f["gnss_adapt_min_fraction"]) {
+      const double m = r.positive(f["gnss_adapt_min_fraction"], "filter.gnss_adapt_min_fraction");
+      if (m > 1.0)
+        r.fail_at(f["gnss_adapt_min_fraction"], "filter.gnss_adapt_min_fraction",
+                  "must be in (0, 1]: a fraction of the fix's sigma");
+      c.run.gnss_pos_adapt.min_fraction = c.run.gnss_vel_adapt.min_fraction = m;
+    }
+    if (f["gnss_adapt_sigma_max_m"])
+      c.run.gnss_pos_adapt.sigma_max =
+          r.positive(f["gnss_adapt_sigma_max_m"], "filter.gnss_adapt_sigma_max_m");
+    if (f["gnss_adapt_sigma_max_mps"])
+      c.run.gnss_vel_adapt.sigma_max =
+          r.positive(f["gnss_adapt_sigma_max_mps"], "filter.gnss_adapt_sigma_max_mps");
+  }
+  if (const auto o = root["outages"]) {
+    r.require_map(o, "outages");
+    r.check_keys(o, "outages.", {"list", "periodic"});
+    if (const auto l = o["list"]) {
+      if (!l.IsSequence())
+        r.fail_at(l, "outages.list", "expected a list of [start_s, length_s] pairs");
+      for (const auto& p : l) {
+        if (!p.IsSequence() || p.size() != 2)
+          r.fail_at(p, "outages.list", "each entry must be [start_s, length_s]");
+        c.run.outages.list.push_back({r.non_negative(p[0], "outages.list start_s"),
+                                      r.positive(p[1], "outages.list length_s")});
+      }
+    }
+    if (const auto p = o["periodic"]) {
+      r.require_map(p, "outages.periodic");
+      r.check_keys(p, "outages.periodic.", {"start_s", "period_s", "length_s"});
+      if (!p["period_s"] || !p["length_s"])
+        r.fail_at(p, "outages.periodic", "needs period_s and length_s");
+      c.run.outages.periodic_start_s =
+          p["start_s"] ? r.non_negative(p["start_s"], "outages.periodic.start_s") : 0.0;
+      c.run.outages.periodic_period_s = r.positive(p["period_s"], "outages.periodic.period_s");
+      c.run.outages.periodic_length_s = r.positive(p["length_s"], "outages.periodic.length_s");
+      if (c.run.outages.periodic_length_s >= c.run.outages.periodic_period_s)
+        r.fail_at(p["length_s"], "outages.periodic.length_s", "must be shorter than period_s");
+    }
+  }
+  if (const auto s = root["study"]) {
+    r.require_map(s, "study");
+    r.check_keys(s, "study.",
+                 {"enabled", "lengths_s", "per_length", "first_start_s", "last_end_s"});
+    if (s["enabled"]) c.study.enabled = r.boolean(s["enabled"], "study.enabled");
+    if (s["lengths_s"]) c.study.lengths_s = r.list(s["lengths_s"], "study.lengths_s");
+    if (s["per_length"]) {
+      const double n = r.positive(s["per_length"], "study.per_length");
+      // The bound keeps the cast to int defined (per_length: 1e300 was undefined behaviour;
+      // fuzzing).
+      if (n != std::floor(n) || n > 1e6)
+        r.fail_at(s["per_length"], "study.per_length", "must be a whole number up to 1e6");
+      c.study.per_length = static_cast<int>(n);
+    }
+    if (s["first_start_s"])
+      c.study.first_start_s = r.non_negative(s["first_start_s"], "study.first_start_s");
+    if (s["last_end_s"]) c.study.last_end_s = r.non_negative(s["last_end_s"], "study.last_end_s");
+  }
+  if (const auto a = root["align"]) {
+    r.require_map(a, "align");
+    r.check_keys(a, "align.",
+                 {"mode", "mounting", "mounting_rpy_deg", "imu_time_offset_s", "max_time_offset_s",
+                  "min_speed_mps"});
+    eval::PrepareOptions& p = c.data.align;
+    // The enums in the order of their names.
+    if (a["mode"])
+      p.align = static_cast<eval::PrepareOptions::Align>(
+          r.index_of(a["mode"], "align.mode", {"auto", "reference", "track"}));
+    if (a["mounting"])
+      p.mounting = static_cast<eval::PrepareOptions::Mounting>(
+          r.index_of(a["mounting"], "align.mounting", {"none", "given", "estimate"}));
+    if (a["mounting_rpy_deg"]) {
+      if (p.mounting != eval::PrepareOptions::Mounting::kGiven)
+        r.fail_at(a["mounting_rpy_deg"], "align.mounting_rpy_deg",
+                  "only with align.mounting: given");
+      p.mounting_rpy_rad =
+          r.vec3(a["mounting_rpy_deg"], "align.mounting_rpy_deg", YamlReader::Sign::kAny) *
+          units::kDegToRad;
+    } else if (p.mounting == eval::PrepareOptions::Mounting::kGiven) {
+      r.fail_at(a["mounting"], "align.mounting", "given needs align.mounting_rpy_deg");
+    }
+    if (a["imu_time_offset_s"]) {
+      const YAML::Node o = a["imu_time_offset_s"];
+      if (o.IsScalar() && o.Scalar() == "estimate") {
+        p.estimate_time_offset = true;
+      } else {
+        p.imu_time_offset_s = r.number(o, "align.imu_time_offset_s");
+        if (std::abs(p.imu_time_offset_s) > 10.0)
+          r.fail_at(o, "align.imu_time_offset_s", "must be 'estimate' or within +-10 s");
+      }
+    }
+    if (a["max_time_offset_s"]) {
+      p.max_time_offset_s = r.positive(a["max_time_offset_s"], "align.max_time_offset_s");
+      if (p.max_time_offset_s > 10.0)
+        r.fail_at(a["max_time_offset_s"], "align.max_time_offset_s", "must be at most 10 s");
+    }
+    if (a["min_speed_mps"]) p.min_speed_mps = r.positive(a["min_speed_mps"], "align.min_speed_mps");
+  }
+  c.data.align.lever_arm_b_m = c.run.ekf.lever_arm_b_m;
+  if (const auto g = root["gnss_faults"]) {
+    if (!g.IsSequence())
+      r.fail_at(
+          g, "gnss_faults",
+          "expected a list of {kind: jump|step|ramp, start_s, duration_s, offset_m: [n, e, d]}");
+    for (const auto& item : g) {
+      r.require_map(item, "gnss_faults entry");
+      r.check_keys(item, "gnss_faults.", {"kind", "start_s", "duration_s", "offset_m"});
+      eval::GnssFault f;
+      if (!item["kind"] || !item["start_s"] || !item["offset_m"])
+        r.fail_at(item, "gnss_faults entry", "needs kind, start_s and offset_m");
+      const int k = r.index_of(item["kind"], "gnss_faults.kind", {"jump", "step", "ramp"});
+      f.kind = k == 0   ? eval::GnssFault::Kind::kJump
+               : k == 1 ? eval::GnssFault::Kind::kStep
+                        : eval::GnssFault::Kind::kRamp;
+      f.start_s = r.non_negative(item["start_s"], "gnss_faults.start_s");
+      if (item["duration_s"])
+        f.duration_s = r.non_negative(item["duration_s"], "gnss_faults.duration_s");
+      if (k != 0 && !(f.duration_s > 0.0))
+        r.fail_at(item, "gnss_faults entry", "a step or ramp needs a positive duration_s");
+      f.offset_ned_m = r.vec3(item["offset_m"], "gnss_faults.offset_m", YamlReader::Sign::kAny);
+      c.data.gnss_faults.push_back(f);
+    }
+  }
+  if (const auto m = root["motion"]) {
+    r.require_map(m, "motion");
+    r.check_keys(
+        m, "motion.",
+        {"model", "use", "interval_s", "stationary_threshold", "sigma_zupt_mps", "sigma_zaru_dps",
+         "nhc_sigma_scale", "speed_sigma_scale", "speed_gate_chi2", "lever_arm_m"});
+    MotionConfig mc;
+    if (!m["model"]) r.fail_at(m, "motion", "needs motion.model (a file from 'dkf motion train')");
+    mc.model = r.text(m["model"], "motion.model");
+    motion::MotionUse& u = mc.use;
+    if (const auto use = m["use"]) {
+      if (!use.IsSequence() || use.size() == 0)
+        r.fail_at(use, "motion.use", "expected a list of nhc, speed, stops");
+      u.nhc = u.speed = u.stops = false;
+      for (const auto& item : use) {
+        const int k = r.index_of(item, "motion.use", {"nhc", "speed", "stops"});
+        (k == 0 ? u.nhc : k == 1 ? u.speed : u.stops) = true;
+      }
+    }
+    if (m["interval_s"]) c.run.motion_interval_s = r.positive(m["interval_s"], "motion.interval_s");
+    if (m["stationary_threshold"]) {
+      u.stationary_threshold = r.positive(m["stationary_threshold"], "motion.stationary_threshold");
+      if (u.stationary_threshold >= 1.0)
+        r.fail_at(m["stationary_threshold"], "motion.stationary_threshold",
+                  "is a probability: give a value in (0, 1)");
+    }
+    if (m["sigma_zupt_mps"])
+      u.sigma_zupt_mps = r.positive(m["sigma_zupt_mps"], "motion.sigma_zupt_mps");
+    if (m["sigma_zaru_dps"])
+      u.sigma_zaru_radps =
+          r.positive(m["sigma_zaru_dps"], "motion.sigma_zaru_dps") * units::kDegToRad;
+    if (m["nhc_sigma_scale"])
+      u.nhc_sigma_scale = r.positive(m["nhc_sigma_scale"], "motion.nhc_sigma_scale");
+    if (m["speed_sigma_scale"])
+      u.speed_sigma_scale = r.positive(m["speed_sigma_scale"], "motion.speed_sigma_scale");
+    if (m["speed_gate_chi2"])
+      u.speed_gate_chi2 = r.non_negative(m["speed_gate_chi2"], "motion.speed_gate_chi2");
+    if (m["lever_arm_m"])
+      u.lever_b_m = r.vec3(m["lever_arm_m"], "motion.lever_arm_m", YamlReader::Sign::kAny);
+    u.max_gap_s = c.run.max_imu_gap_s;
+    c.motion = mc;
+  }
+  if (const auto out = root["output"]) {
+    r.require_map(out, "output");
+    r.check_keys(out, "output.", {"dir", "kfgins"});
+    if (out["dir"]) c.output_dir = r.text(out["dir"], "output.dir");
+    if (out["kfgins"]) c.output_kfgins = r.boolean(out["kfgins"], "output.kfgins");
+  }
+  return c;
+}
+
+RunConfig load_run_config(const std::filesystem::path& file) {
+  return parse_run_config(read_file(file), file.string());
+}
+
+std::vector<filter::Outage> parse_outage_list(const std::string& text,
+                                              const std::string& option_name) {
+  std::vector<filter::Outage> out;
+  for (auto item : split_fields(text, ',')) {
+    const auto colon = item.find(':');
+    if (colon == std::string_view::npos)
+      throw InputError(fmt::format("{}: '{}' is not start_s:length_s", option_name, item));
+    const Location loc{option_name, 0};
+    const double s = parse_double(item.substr(0, colon), loc, "start_s");
+    const double l = parse_double(item.substr(colon + 1), loc, "length_s");
+    if (s < 0.0 || !(l > 0.0))
+      throw InputError(
+          fmt::format("{}: '{}': start must be >= 0 and length > 0", option_name, item));
+    out.push_back({s, l});
+  }
+  if (out.empty()) throw InputError(fmt::format("{}: empty outage list", option_name));
+  return out;
+}
+
+Dataset load_dataset(const DataConfig& cfg) {
+  Dataset ds = eval::prepare_dataset(read_dataset(cfg), cfg.align);
+  if (!cfg.gnss_faults.empty()) {
+    ds.gnss = eval::inject_gnss_faults(ds.gnss, cfg.gnss_faults);
+    ds.notes.push_back(eval::describe_gnss_faults(cfg.gnss_faults));
+  }
+  return ds;
+}
+
+Dataset read_dataset(const DataConfig& cfg) {
+  if (cfg.format == "files") {
+    // Only --data can set it here (the YAML rejects data.path with files); ignoring it would run
+    // on other files than the user named.
+    if (!cfg.path.empty())
+      throw InputError(fmt::format(
+          "data path '{}' (--data) is not used with data.format files: the files are named in "
+          "data.imu.path, data.gnss.path and data.reference.path",
+          cfg.path.string()));
+    FilesReport rep;
+    Dataset ds = load_files_dataset(cfg.files, &rep);
+    const TagFitReport& tag = rep.imu.tag;
+    if (tag.used)
+      ds.notes.push_back(fmt::format(
+          "IMU times from the RTKLIB time tags {}: {} of {} pairs, sensor clock rate {:.9f}, fit "
+          "residual rms {:.2f} ms, max {:.2f} ms{}",
+          tag.tag_file.filename().string(), tag.pairs_used, tag.pairs, tag.rate,
+          1e3 * tag.rms_residual_s, 1e3 * tag.max_residual_s,
+          tag.crlf_assumed ? " (byte positions matched as CR LF lines)" : ""));
+    if (rep.imu.skipped_lines > 0)
+      ds.notes.push_back(fmt::format("{} malformed IMU lines skipped", rep.imu.skipped_lines));
+    if (rep.gnss_dropped_by_quality > 0)
+      ds.notes.push_back(
+          fmt::format("{} GNSS epochs dropped by their quality flag", rep.gnss_dropped_by_quality));
+    if (rep.reference_dropped_by_quality > 0)
+      ds.notes.push_back(fmt::format("{} reference epochs dropped by their quality flag",
+                                     rep.reference_dropped_by_quality));
+    return ds;
+  }
+  if (cfg.path.empty())
+    throw InputError("data.path is not set (give it in the configuration or with --data)");
+  if (cfg.format == "kitti_oxts") return read_kitti_oxts(cfg.path, cfg.kitti);
+  if (cfg.format == "kitti_csv") return read_kitti_csv(cfg.path, cfg.kitti);
+  if (cfg.format == "dkf_csv") return read_dataset_csv(cfg.path);
+  throw InputError(fmt::format(
+      "data.format '{}' is not one of kitti_oxts, kitti_csv, dkf_csv, files", cfg.format));
+}
+
+}  // namespace dkf::io

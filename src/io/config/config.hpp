@@ -1,0 +1,107 @@
+#pragma once
+// The YAML configuration of a filter run (docs/configuration.md lists every key, its unit and
+// default). Unknown keys and values of the wrong type are errors that name the file, the line and
+// the key.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/ekf_job.hpp"
+#include "eval/gnss_faults.hpp"
+#include "eval/prepare.hpp"
+#include "filter/runner.hpp"
+#include "io/formats/csv_imu.hpp"
+#include "io/formats/kitti.hpp"
+#include "io/formats/rtklib_pos.hpp"
+#include "motion/learned_source.hpp"
+
+namespace dkf::io {
+
+/// data.format files: one file per stream, each in its own format (docs/configuration.md).
+struct FilesConfig {
+  struct Imu {
+    std::filesystem::path path;
+    std::string format = "csv";  ///< csv | kfgins | dkf
+    CsvImuFormat csv;
+  } imu;
+  struct Gnss {
+    std::filesystem::path path;
+    std::string format = "rtklib_pos";  ///< rtklib_pos | kfgins | dkf
+    RtklibPosOptions rtklib;
+  } gnss;
+  struct Reference {
+    std::filesystem::path path;         ///< empty: no reference
+    std::string format = "rtklib_pos";  ///< rtklib_pos | kfgins_nav | dkf
+    RtklibPosOptions rtklib;
+  } reference;
+  /// GPS week of the seconds-of-week files, needed when they are mixed with dated ones; -1: none.
+  int gps_week = -1;
+};
+
+struct DataConfig {
+  std::string format = "kitti_oxts";  ///< kitti_oxts | kitti_csv | dkf_csv | files
+  std::filesystem::path path;         ///< not used by files
+  KittiOptions kitti;
+  FilesConfig files;
+  /// The align: section: mounting, IMU time offset and alignment, applied after reading.
+  eval::PrepareOptions align;
+  /// The gnss_faults: section (and --gnss-fault): faults injected into the fixes after reading.
+  std::vector<eval::GnssFault> gnss_faults;
+};
+
+/// What loading a data.format files data set found out (the tag fit, skipped lines, time bases).
+struct FilesReport {
+  CsvImuReport imu;  ///< csv IMU only
+  std::size_t gnss_dropped_by_quality = 0;
+  std::size_t reference_dropped_by_quality = 0;
+  double t0_gps_s = 0.0;         ///< the first IMU time on the common base
+  bool seconds_of_week = false;  ///< the common base is seconds of the GPS week (no week known)
+};
+
+/// The motion: section: learned vehicle-motion measurements replacing the fixed constraint.
+struct MotionConfig {
+  std::filesystem::path model;  ///< relative paths: to the current directory, as data.path
+  motion::MotionUse use;
+};
+
+struct RunConfig {
+  std::filesystem::path source;  ///< the YAML file (empty: defaults)
+  DataConfig data;
+  filter::RunOptions run;
+  eval::StudyPlan study;
+  std::optional<MotionConfig> motion;
+  std::filesystem::path output_dir = "results/ekf";
+  /// output.kfgins: also write NavResult.nav and ImuErr.txt in KF-GINS's layout.
+  bool output_kfgins = false;
+};
+
+/// Defaults: OXTS RT3003-class noise (data/kitti/extract_100hz/NOTES-consistency.md).
+RunConfig default_run_config();
+
+/// Loads a YAML file over the defaults. data.path, when relative, is taken relative to the current
+/// directory (the --data option's rule); the paths in data.imu / data.gnss / data.reference
+/// (data.format files) relative to the YAML file's folder, so a configuration and its files can
+/// move together.
+RunConfig load_run_config(const std::filesystem::path& file);
+RunConfig parse_run_config(const std::string& yaml_text, const std::string& source_name);
+
+/// "100:30,250:30" (start_s:length_s, comma-separated) -> outages; throws InputError naming the
+/// option.
+std::vector<filter::Outage> parse_outage_list(const std::string& text,
+                                              const std::string& option_name);
+
+/// Loads the data set a configuration names and prepares it (cfg.align: eval/prepare.hpp).
+Dataset load_dataset(const DataConfig& cfg);
+/// Reads it only, as the files hold it.
+Dataset read_dataset(const DataConfig& cfg);
+
+/// GPS seconds (since 1980-01-06; seconds of week for a week-less KF-GINS set) of t_s = 0 when the
+/// data set's times are on GPST (data.format files), for RunDescription::gps_origin_s; else none.
+std::optional<double> gps_time_origin(const DataConfig& cfg, const Dataset& ds);
+
+/// data.format files: reads each stream, puts them on one GPS-seconds time base and makes t_s of
+/// every stream relative to the first IMU time (Dataset::t0_source_s). `report` may be null.
+Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report = nullptr);
+
+}  // namespace dkf::io

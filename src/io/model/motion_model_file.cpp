@@ -1,0 +1,17 @@
+#include "io/model/motion_model_file.hpp"
+
+#include "io/model/model_file.hpp"
+
+namespace dkf::io {
+
+void write_motion_model(const std::filesystem::path& path, motion::MotionModel model) {
+  model.store_metadata();
+  write_model_file(path, model.net);
+}
+
+motion::MotionModel read_motion_model(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  return motion::MotionModel::from_network(read_conv_net_file(path), name);
+}
+
+}  // namespace dkf::io
