@@ -7,10 +7,10 @@
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "eval/filter_check.hpp"
 #include "io/config/profile_reader.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/sim_writer.hpp"
-#include "sim/filter_check.hpp"
 #include "sim/simulate.hpp"
 
 namespace {
@@ -61,7 +61,7 @@ struct Row {
 Row outage_row(const dkf::sim::SimConfig& cfg, const dkf::sim::SimResult& r, double len,
                const Options& o) {
   dkf::filter::EkfOptions ekf;
-  ekf.imu = dkf::sim::matching_filter_model(cfg.imu);
+  ekf.imu = dkf::eval::matching_filter_model(cfg.imu);
   ekf.lever_arm_b_m = cfg.gnss.lever_arm_b_m;
   std::vector<dkf::sim::Outage> outages;
   const double end = r.data.reference.back().t_s;
@@ -69,7 +69,7 @@ Row outage_row(const dkf::sim::SimConfig& cfg, const dkf::sim::SimResult& r, dou
     outages.push_back({t, len});
   Row row{len, outages.size(), 0.0, 0.0, Eigen::Vector2d::Zero(), 0.0, 0.0};
   if (outages.empty()) return row;
-  const auto res = dkf::sim::run_outage_check(r.data, r.data.reference.front(), ekf, outages);
+  const auto res = dkf::eval::run_outage_check(r.data, r.data.reference.front(), ekf, outages);
   for (const auto& x : res) {
     const double h = x.dp_end_m.head<2>().norm();
     row.rms_h_m += h * h;

@@ -13,4 +13,5 @@ target_sources(dkf_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/ekf_stream.cpp
   ${CMAKE_CURRENT_LIST_DIR}/motion_tuning.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dataset_window.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/filter_check.cpp
 )

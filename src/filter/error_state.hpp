@@ -3,10 +3,11 @@
 //   dp (NED position error, m), dv (NED velocity error, m/s), dtheta (attitude error, rad),
 //   b_acc (accelerometer bias error, m/s^2), b_gyro (gyroscope bias error, rad/s).
 // Every error is "estimate minus truth":
-//   dp     = D (p_hat - p), with D the curvilinear-to-metres map of Eq. A2 (R_M + h, (R_N + h)
-//   cos(lat), -1) dv     = v_hat_n - v_n dtheta : C_hat_bn = (I - [dtheta x]) C_bn (the phi-angle
-//   error of Shin 2001, resolved in n) db     = b_hat - b, where the IMU outputs f~ = f + b_acc +
-//   w_a and w~ = w + b_gyro + w_g.
+//   dp      D (p_hat - p), with D the curvilinear-to-metres map of Eq. A2
+//           (R_M + h, (R_N + h) cos(lat), -1)
+//   dv      v_hat_n - v_n
+//   dtheta  C_hat_bn = (I - [dtheta x]) C_bn (the phi-angle error of Shin 2001, resolved in n)
+//   db      b_hat - b, where the IMU outputs f~ = f + b_acc + w_a and w~ = w + b_gyro + w_g
 #include <Eigen/Core>
 
 namespace dkf::filter {

@@ -106,17 +106,6 @@ bool imu_grade_preset(const std::string& name, ImuErrorSpec& out) {
   return true;
 }
 
-filter::ImuErrorModel matching_filter_model(const ImuErrorSpec& spec) {
-  filter::ImuErrorModel m;
-  m.arw_rad_per_sqrt_s = spec.gyro.white_density;
-  m.vrw_mps_per_sqrt_s = spec.accel.white_density;
-  m.gyro_bias_sigma_radps = spec.gyro.gm_sigma;
-  m.acc_bias_sigma_mps2 = spec.accel.gm_sigma;
-  m.gyro_bias_tau_s = spec.gyro.gm_tau_s;
-  m.acc_bias_tau_s = spec.accel.gm_tau_s;
-  return m;
-}
-
 double gauss_markov_allan_variance(double sigma, double T_s, double tau_s) {
   const double x = tau_s / T_s;
   if (x < 1e-4) return sigma * sigma * x / 3.0;  // series limit, avoids cancellation

@@ -5,31 +5,28 @@
 //
 //   y~ = (I + M) y + b_c + b_gm(t) + b_rrw(t) + b_bi(t) + b_T(t) + w(t)
 //
-//   M       scale factors (diagonal) and axis misalignments (off-diagonal), drawn once per run
-//   b_c     constant (turn-on) bias, drawn once per run
-//   b_gm    first-order Gauss-Markov bias, steady-state sigma, correlation time tau; discretised
-//   exactly
-//           (b_k+1 = e^(-dt/tau) b_k + sigma sqrt(1 - e^(-2 dt/tau)) n_k, Groves Eq. 14.84 / Gelb
-//           1974 Table 3.8-1), so its statistics do not depend on the sample rate
-//   b_rrw   rate random walk (accelerometer: acceleration random walk), db/dt = white noise of
-//   density K b_bi    bias instability (flicker, 1/f): IEEE Std 952-1997 Annex C; a 1/f spectrum
-//   has no finite-state
-//           generator, so it is approximated by a bank of Gauss-Markov processes with correlation
-//           times spaced evenly in log between tau_min and tau_max, scaled so the Allan deviation's
-//           flat part is 0.664 B (IEEE 952 Table C.2: sigma(tau) = sqrt(2 ln 2 / pi) B)
-//   b_T     temperature-driven bias (thermal_model.hpp), the hidden variable
-//   w       white noise of density N (angle / velocity random walk): per increment over dt its
-//   standard
-//           deviation is N sqrt(dt); per sampled rate N / sqrt(dt)
+//   M      scale factors (diagonal) and axis misalignments (off-diagonal), drawn once per run
+//   b_c    constant (turn-on) bias, drawn once per run
+//   b_gm   first-order Gauss-Markov bias: steady-state sigma, correlation time tau, discretised
+//          exactly (b_k+1 = e^(-dt/tau) b_k + sigma sqrt(1 - e^(-2 dt/tau)) n_k; Groves Eq. 14.84,
+//          Gelb 1974 Table 3.8-1), so its statistics do not depend on the sample rate
+//   b_rrw  rate random walk (accelerometer: acceleration random walk), db/dt = white noise of
+//          density K
+//   b_bi   bias instability (flicker, 1/f; IEEE Std 952-1997 Annex C). A 1/f spectrum has no
+//          finite-state generator: it is approximated by a bank of Gauss-Markov processes with
+//          correlation times spaced evenly in log between tau_min and tau_max, scaled so the Allan
+//          deviation's flat part is 0.664 B (IEEE 952 Table C.2: sigma(tau) = sqrt(2 ln 2 / pi) B)
+//   b_T    temperature-driven bias (thermal_model.hpp), the hidden variable
+//   w      white noise of density N (angle / velocity random walk): per increment over dt its
+//          standard deviation is N sqrt(dt); per sampled rate N / sqrt(dt)
 //
 // The error-state filter models exactly b_gm + w (filter/imu_error_model.hpp), so a simulation with
-// only those two terms on is one the filter's model matches.
+// only those two terms on is one the filter's model matches (eval::matching_filter_model).
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "common/imu_sample.hpp"
-#include "filter/imu_error_model.hpp"
 
 namespace dkf::sim {
 
@@ -89,9 +86,6 @@ AccelDatasheet accel_to_datasheet(const TriadErrors& e);
 /// Grade presets (values and sources in docs/simulator.md). Returns false for an unknown name.
 bool imu_grade_preset(const std::string& name, ImuErrorSpec& out);
 const std::vector<std::string>& imu_grade_names();
-
-/// The filter model that matches the simulator's white noise and Gauss-Markov terms exactly.
-filter::ImuErrorModel matching_filter_model(const ImuErrorSpec& spec);
 
 /// Bank of Gauss-Markov processes whose Allan deviation is 0.664 B (within 3 %) for tau in
 /// [tau_min, tau_max].

@@ -5,5 +5,4 @@ target_sources(dkf_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/thermal_model.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gnss_sim.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulate.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/filter_check.cpp
 )

@@ -10,9 +10,9 @@
 #include <Eigen/Cholesky>
 #include <random>
 
+#include "eval/filter_check.hpp"
 #include "filter/rts_smoother.hpp"
 #include "filter/runner.hpp"
-#include "sim/filter_check.hpp"
 #include "sim/scenarios.hpp"
 #include "sim/simulate.hpp"
 
@@ -152,7 +152,7 @@ TEST(RtsSmoother, BeatsFilterAndIsConsistentOnSimulatedDrive) {
   cfg.gnss.sigma_ned_m = Eigen::Vector3d(0.5, 0.5, 1.0);
   const sim::TruthRun truth = sim::simulate_truth(cfg);
   filter::RunOptions opt;
-  opt.ekf.imu = sim::matching_filter_model(cfg.imu);
+  opt.ekf.imu = eval::matching_filter_model(cfg.imu);
   opt.record_smoother_nodes = true;
   opt.gap_substep_s = 1.0 / cfg.imu_rate_hz;
   Eigen::Array3d sse_f = Eigen::Array3d::Zero(), sse_s = Eigen::Array3d::Zero();
@@ -174,7 +174,7 @@ TEST(RtsSmoother, BeatsFilterAndIsConsistentOnSimulatedDrive) {
       if (nodes[k].t_s < 60.0 || nodes[k].t_s > cfg.duration_s - 10.0) continue;
       const filter::EpochRecord& rec = recs[nodes[k].record_index];
       // The true error of the INS after the correction; before it, add x+ back.
-      const sim::NavError e = sim::nav_error(rec.nav, sr.data.reference[nodes[k].record_index]);
+      const eval::NavError e = eval::nav_error(rec.nav, sr.data.reference[nodes[k].record_index]);
       Vec15 e_after = Vec15::Zero();
       e_after << e.dp_m, e.dv_mps, e.dtheta_rad, Eigen::Matrix<double, 6, 1>::Zero();
       const Vec15 e_before = e_after + nodes[k].dx_post;

@@ -10,8 +10,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "eval/filter_check.hpp"
 #include "filter/filter.hpp"
-#include "sim/filter_check.hpp"
 #include "sim/rng.hpp"
 #include "sim/scenarios.hpp"
 #include "sim/simulate.hpp"
@@ -77,14 +77,14 @@ Eigen::Vector2d monte_carlo(double claim_scale) {
   sim::SimConfig cfg = config();
   const sim::TruthRun truth = sim::simulate_truth(cfg);
   filter::FilterOptions fo;
-  fo.ekf.imu = sim::matching_filter_model(cfg.imu);
+  fo.ekf.imu = eval::matching_filter_model(cfg.imu);
   fo.motion_interval_s = 0.5;
   std::vector<Eigen::Vector2d> mean;
   for (int run = 0; run < kRuns; ++run) {
     cfg.seed = 300 + static_cast<std::uint64_t>(run);
     const sim::SimResult sr = sim::simulate(cfg, truth);
     sim::Rng rng(cfg.seed, sim::Stream::kInitialError);
-    const NavState x0 = sim::perturbed_initial_state(truth.truth.front(), fo.ekf.initial, rng);
+    const NavState x0 = eval::perturbed_initial_state(truth.truth.front(), fo.ekf.initial, rng);
     filter::Filter f(x0, fo);
     f.set_motion_source(
         std::make_unique<NoisySpeed>(&sr.data.reference, cfg.imu_rate_hz, claim_scale, cfg.seed));
@@ -95,7 +95,7 @@ Eigen::Vector2d monte_carlo(double claim_scale) {
         f.feed(sr.data.gnss[j++]);
       f.feed(s);
       if (k % static_cast<std::size_t>(cfg.imu_rate_hz) != 0 || s.t_s < 1.0) continue;
-      const sim::NavError e = sim::nav_error(f.ekf().nav(), sr.data.reference[k]);
+      const eval::NavError e = eval::nav_error(f.ekf().nav(), sr.data.reference[k]);
       const filter::Mat15& P = f.ekf().covariance();
       const Eigen::Vector2d nees(
           e.dp_m.dot(P.block<3, 3>(filter::kPos, filter::kPos).ldlt().solve(e.dp_m)),
@@ -106,7 +106,7 @@ Eigen::Vector2d monte_carlo(double claim_scale) {
     EXPECT_EQ(scored, mean.size()) << "run " << run;
     EXPECT_GT(f.stats().motion_updates, 300u);
   }
-  const sim::Band band = sim::averaged_nees_band(3, kRuns, 0.95);
+  const eval::Band band = eval::averaged_nees_band(3, kRuns, 0.95);
   Eigen::Vector2d inside = Eigen::Vector2d::Zero();
   for (const auto& v : mean)
     for (int i = 0; i < 2; ++i) inside[i] += (v[i] >= band.lo && v[i] <= band.hi);

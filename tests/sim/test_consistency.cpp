@@ -14,7 +14,7 @@
 #include <cstdio>
 
 #include "common/units.hpp"
-#include "sim/filter_check.hpp"
+#include "eval/filter_check.hpp"
 #include "sim/scenarios.hpp"
 #include "sim/simulate.hpp"
 
@@ -55,8 +55,8 @@ sim::SimConfig config() {
 McResult monte_carlo(double filter_noise_scale) {
   sim::SimConfig cfg = config();
   const sim::TruthRun truth = sim::simulate_truth(cfg);
-  sim::FilterCheckOptions opt;
-  filter::ImuErrorModel m = sim::matching_filter_model(cfg.imu);
+  eval::FilterCheckOptions opt;
+  filter::ImuErrorModel m = eval::matching_filter_model(cfg.imu);
   m.arw_rad_per_sqrt_s *= filter_noise_scale;
   m.vrw_mps_per_sqrt_s *= filter_noise_scale;
   m.gyro_bias_sigma_radps *= filter_noise_scale;
@@ -71,14 +71,14 @@ McResult monte_carlo(double filter_noise_scale) {
     // The initial error is drawn from the filter's initial covariance with the true (unscaled)
     // biases' statistics, so the initialisation itself is consistent; only the noise model is wrong
     // in the control.
-    const NavState x0 = sim::perturbed_initial_state(truth.truth.front(), opt.ekf.initial, rng);
-    const sim::FilterScore s = sim::run_filter_check(sr.data, x0, opt);
+    const NavState x0 = eval::perturbed_initial_state(truth.truth.front(), opt.ekf.initial, rng);
+    const eval::FilterScore s = eval::run_filter_check(sr.data, x0, opt);
     if (r.mean_nees.empty()) r.mean_nees.assign(s.nees.size(), Eigen::Vector3d::Zero());
     // Every run must score the same epochs; a run that scores fewer would be averaged as zeros.
     EXPECT_EQ(s.nees.size(), r.mean_nees.size()) << "run " << run;
     for (std::size_t i = 0; i < s.nees.size(); ++i) r.mean_nees[i] += s.nees[i] / kRuns;
   }
-  const sim::Band band = sim::averaged_nees_band(3, kRuns, 0.95);
+  const eval::Band band = eval::averaged_nees_band(3, kRuns, 0.95);
   for (const Eigen::Vector3d& v : r.mean_nees) {
     for (int j = 0; j < 3; ++j) r.fraction_inside[j] += (v[j] >= band.lo && v[j] <= band.hi);
     r.time_average += v;
@@ -107,7 +107,7 @@ bool consistent(const McResult& r) {
 TEST(Consistency, NeesBandCoversChiSquareQuantiles) {
   // chi2(150) 2.5 % and 97.5 % quantiles are 117.98 and 185.80 (tables): the band for 50 runs of 3
   // dof.
-  const sim::Band b = sim::averaged_nees_band(3, 50, 0.95);
+  const eval::Band b = eval::averaged_nees_band(3, 50, 0.95);
   EXPECT_NEAR(b.lo * 50, 117.98, 0.3);
   EXPECT_NEAR(b.hi * 50, 185.80, 0.3);
 }

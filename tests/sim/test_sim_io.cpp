@@ -6,9 +6,9 @@
 #include <filesystem>
 
 #include "common/error.hpp"
+#include "eval/filter_check.hpp"
 #include "io/config/profile_reader.hpp"
 #include "io/formats/dkf_csv.hpp"
-#include "sim/filter_check.hpp"
 #include "sim/scenarios.hpp"
 
 using namespace dkf;
@@ -153,13 +153,13 @@ TEST(SimIo, HiddenVariableErrorIsWhatTheEkfCannotModel) {
   c.imu_rate_hz = 20.0;
   ASSERT_TRUE(c.thermal.enabled);
   filter::EkfOptions ekf;
-  ekf.imu = sim::matching_filter_model(c.imu);
+  ekf.imu = eval::matching_filter_model(c.imu);
   ekf.lever_arm_b_m = c.gnss.lever_arm_b_m;
   std::vector<sim::Outage> outages;
   for (double t = 180.0; t + 30.0 < 900.0; t += 90.0) outages.push_back({t, 30.0});
   auto mean_nees_h = [&](const sim::SimConfig& cfg) {
     const sim::SimResult r = sim::simulate(cfg);
-    const auto res = sim::run_outage_check(r.data, r.data.reference.front(), ekf, outages);
+    const auto res = eval::run_outage_check(r.data, r.data.reference.front(), ekf, outages);
     double s = 0.0;
     for (const auto& x : res) {
       const Eigen::Matrix2d P = x.P_pos_m2.topLeftCorner<2, 2>();

@@ -1,4 +1,4 @@
-#include "sim/filter_check.hpp"
+#include "eval/filter_check.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,10 +6,21 @@
 #include "geodesy/wgs84.hpp"
 #include "ins/increments.hpp"
 
-namespace dkf::sim {
+namespace dkf::eval {
 
 using Eigen::Vector3d;
 namespace fi = dkf::filter;
+
+fi::ImuErrorModel matching_filter_model(const sim::ImuErrorSpec& spec) {
+  fi::ImuErrorModel m;
+  m.arw_rad_per_sqrt_s = spec.gyro.white_density;
+  m.vrw_mps_per_sqrt_s = spec.accel.white_density;
+  m.gyro_bias_sigma_radps = spec.gyro.gm_sigma;
+  m.acc_bias_sigma_mps2 = spec.accel.gm_sigma;
+  m.gyro_bias_tau_s = spec.gyro.gm_tau_s;
+  m.acc_bias_tau_s = spec.accel.gm_tau_s;
+  return m;
+}
 
 NavError nav_error(const NavState& est, const NavState& truth) {
   NavError e;
@@ -22,7 +33,7 @@ NavError nav_error(const NavState& est, const NavState& truth) {
   return e;
 }
 
-NavState perturbed_initial_state(const NavState& truth, const fi::InitialSigmas& s, Rng& rng) {
+NavState perturbed_initial_state(const NavState& truth, const fi::InitialSigmas& s, sim::Rng& rng) {
   NavState x = truth;
   const Vector3d dp = s.pos_m.cwiseProduct(rng.normal3());
   const Vector3d dv = s.vel_mps.cwiseProduct(rng.normal3());
@@ -41,7 +52,7 @@ namespace {
 /// The EKF pass shared by both checks: calls visit(k, ekf) after the IMU epoch k of the reference.
 template <class Visit>
 void run_ekf(const Dataset& data, const NavState& initial, const fi::EkfOptions& opt,
-             const std::vector<Outage>& withheld, Visit&& visit) {
+             const std::vector<sim::Outage>& withheld, Visit&& visit) {
   if (data.reference.empty())
     throw std::invalid_argument("filter check: the data set has no reference");
   fi::Ekf ekf(initial, opt);
@@ -90,9 +101,9 @@ FilterScore run_filter_check(const Dataset& data, const NavState& initial,
 
 std::vector<OutageResult> run_outage_check(const Dataset& data, const NavState& initial,
                                            const fi::EkfOptions& ekf_opt,
-                                           const std::vector<Outage>& outages) {
+                                           const std::vector<sim::Outage>& outages) {
   std::vector<OutageResult> out;
-  for (const Outage& o : outages)
+  for (const sim::Outage& o : outages)
     out.push_back({o.start_s, o.duration_s, Vector3d::Zero(), Eigen::Matrix3d::Zero()});
   run_ekf(data, initial, ekf_opt, outages, [&](std::size_t k, const fi::Ekf& ekf) {
     const double t = data.reference[k].t_s;
@@ -125,4 +136,4 @@ Band averaged_nees_band(int dof, int n_runs, double confidence) {
   return {wh(-z) / n_runs, wh(z) / n_runs};
 }
 
-}  // namespace dkf::sim
+}  // namespace dkf::eval

@@ -2,15 +2,19 @@
 // Runs the project's error-state EKF on a simulated data set and scores it against the exact truth:
 // estimation errors, their normalised squares (NEES) against the filter's own covariance, and
 // position errors at the end of GNSS outages. This is what the simulator is for: real data have no
-// exact truth.
+// exact truth. It lives in eval/, not sim/: the simulator makes data and knows no filter.
 #include <vector>
 
 #include "common/dataset.hpp"
 #include "filter/ekf.hpp"
 #include "sim/gnss_sim.hpp"
+#include "sim/imu_errors.hpp"
 #include "sim/rng.hpp"
 
-namespace dkf::sim {
+namespace dkf::eval {
+
+/// The filter model that matches the simulator's white noise and Gauss-Markov terms exactly.
+filter::ImuErrorModel matching_filter_model(const sim::ImuErrorSpec& spec);
 
 /// Estimate minus truth, in the filter's error convention (filter/error_state.hpp):
 /// dp in NED metres, dv in m/s, dtheta with C_hat = (I - [dtheta x]) C.
@@ -28,7 +32,7 @@ struct FilterScore {
 struct FilterCheckOptions {
   filter::EkfOptions ekf;
   double score_every_s = 1.0;
-  std::vector<Outage>
+  std::vector<sim::Outage>
       withheld;  ///< GNSS fixes in these intervals are not used (on top of the data's own gaps)
 };
 
@@ -41,7 +45,7 @@ FilterScore run_filter_check(const Dataset& data, const NavState& initial,
 /// The truth perturbed by a draw from the filter's initial covariance (what a consistent
 /// initialisation is).
 NavState perturbed_initial_state(const NavState& truth, const filter::InitialSigmas& sigmas,
-                                 Rng& rng);
+                                 sim::Rng& rng);
 
 /// Two-sided chi-square bounds for the average of n_runs NEES values of dof degrees of freedom at a
 /// confidence (e.g. 0.95): chi2_inv((1 -+ c) / 2, n dof) / n, Wilson-Hilferty approximation
@@ -59,6 +63,6 @@ struct OutageResult {
 };
 std::vector<OutageResult> run_outage_check(const Dataset& data, const NavState& initial,
                                            const filter::EkfOptions& ekf,
-                                           const std::vector<Outage>& outages);
+                                           const std::vector<sim::Outage>& outages);
 
-}  // namespace dkf::sim
+}  // namespace dkf::eval
