@@ -4,14 +4,12 @@
 
 #include "cli/commands.hpp"
 #include "cli/motion_plugin.hpp"
+#include "cli/results_run.hpp"
 #include "common/error.hpp"
-#include "eval/dataset_source.hpp"
-#include "eval/ekf_job.hpp"
-#include "eval/ekf_stream.hpp"
+#include "eval/gnss_faults.hpp"
+#include "filter/motion_source.hpp"
 #include "io/config/config.hpp"
-#include "io/formats/stream_sources.hpp"
 #include "io/model/motion_model_file.hpp"
-#include "io/results/results_writer.hpp"
 
 namespace {
 
@@ -93,86 +91,27 @@ void run(const EkfArgs& a) {
     parse_motion_use(a.motion_use, cfg.motion->use);
   }
 
-  // The records are streamed from the files when the format allows and nothing needs the whole
-  // data set (an align: estimate, a learned motion model's rate check); otherwise it is read first.
-  dkf::eval::SourceOpener open =
-      cfg.motion ? dkf::eval::SourceOpener{} : dkf::io::stream_opener(cfg.data);
-  std::optional<dkf::Dataset> whole;
-  if (!open) {
-    whole = dkf::io::load_dataset(cfg.data);
-    open = dkf::eval::dataset_opener(*whole);
-  }
-  // The planning pass (time tags only): the screening report, the reference's span, the epochs.
-  const dkf::eval::SourcePlan sp = dkf::eval::scan_source(*open(true), cfg.run);
-  const std::unique_ptr<dkf::eval::RecordSource> src = open(false);
-  const dkf::eval::SourceInfo& info = src->info();
-  fmt::print("dkf ekf: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", info.name, sp.imu_records,
-             sp.gnss_fixes, sp.imu_records == 0 ? 0.0 : sp.last_imu_t_s - sp.first_imu_t_s);
-  dkf::cli::print_notes(info);
-  const dkf::eval::StudyPlan& plan = cfg.study;
-  dkf::cli::MotionFactory make_motion;
-  if (whole) make_motion = dkf::cli::learned_motion(cfg, *whole);
-  if (make_motion)
-    fmt::print("dkf ekf: learned motion measurements from {}\n", cfg.motion->model.string());
+  dkf::cli::FolderRun run;
+  run.command = "dkf ekf";
+  run.config_file = a.config;
   if (!a.nhc_frame.empty()) {
     // The classical constraint with a fixed sigma, but in the vehicle frame a motion model was
     // trained in: the baseline that separates the learned sigmas from the estimated mounting.
     if (cfg.motion) throw dkf::InputError("--nhc-frame and a motion model exclude each other");
     if (!(cfg.run.nhc_sigma_mps > 0.0))
       throw dkf::InputError("--nhc-frame needs the fixed constraint on (--nhc SIGMA > 0)");
+    // The model's frame and constrained point (its lever arm, zero in files from before it).
+    const dkf::motion::MotionModel frame_of = dkf::io::read_motion_model(a.nhc_frame);
     dkf::filter::VehicleFrame vf;
-    vf.C_bv = dkf::io::read_motion_model(a.nhc_frame).C_bv;
+    vf.C_bv = frame_of.C_bv;
+    vf.lever_b_m = frame_of.lever_b_m;
     const double s = cfg.run.nhc_sigma_mps;
-    make_motion = [vf, s]() { return std::make_unique<dkf::filter::FixedNhc>(s, s, vf); };
+    run.motion_override = [vf, s]() { return std::make_unique<dkf::filter::FixedNhc>(s, s, vf); };
+    run.motion_override_source =
+        fmt::format("fixed NHC sigma {} m/s in the vehicle frame of {}", s, a.nhc_frame);
   }
-  if (cfg.run.imu_only) fmt::print("dkf ekf: IMU only (no GNSS fix is used)\n");
-  dkf::io::RunDescription desc;
-  desc.dataset = info.name;
-  desc.kfgins = cfg.output_kfgins;
-  desc.notes = info.notes;
-  if (!whole && !cfg.data.gnss_faults.empty()) {
-    desc.notes.push_back(dkf::eval::describe_gnss_faults(cfg.data.gnss_faults));
-    fmt::print("dkf ekf: {}\n", desc.notes.back());
-  }
-  if (whole) desc.gps_origin_s = dkf::io::gps_time_origin(cfg.data, *whole);
-  desc.config_file = a.config;
-  desc.command_line = dkf::cli::command_line();
-  desc.outage_windows = cfg.run.outages.windows(sp.last_epoch_t_s);
-  desc.motion_csv = cfg.motion || cfg.run.nhc_sigma_mps > 0.0;
-  desc.motion_source =
-      cfg.motion ? "learned " + cfg.motion->model.string()
-      : cfg.run.nhc_sigma_mps > 0.0
-          ? fmt::format("fixed NHC sigma {} m/s{}", cfg.run.nhc_sigma_mps,
-                        a.nhc_frame.empty() ? "" : " in the vehicle frame of " + a.nhc_frame)
-          : "none";
-  if (cfg.run.imu_only) desc.filter_name = "EKF, IMU only";
-  // Each epoch goes to the results folder as it closes (nothing per epoch is kept).
-  dkf::io::TrackLayout layout;
-  layout.point_step = sp.epochs > 20000 ? 10 : 1;  // as write_results: a viewer needs no more
-  layout.outages = desc.outage_windows;
-  dkf::io::ResultsWriter writer(cfg.output_dir, desc, layout);
-  // Injected GNSS faults: io::load_dataset has applied them to a data set read whole; streamed
-  // records get them here, fix by fix.
-  dkf::eval::GnssFixStage faults;
-  if (!whole && !cfg.data.gnss_faults.empty()) {
-    auto inj = std::make_shared<dkf::eval::GnssFaultInjector>(cfg.data.gnss_faults);
-    faults = [inj](dkf::GnssFix& f) {
-      f = inj->apply(f);
-      return true;
-    };
-  }
-  const dkf::eval::JobResult res = dkf::eval::run_ekf_stream(
-      *src, sp, cfg.run, plan,
-      [&writer](const dkf::filter::EpochRecord& rec, const dkf::eval::EpochError& err) {
-        writer.append(rec, err);
-      },
-      {}, make_motion, faults);
-  writer.finish(res);
-  fmt::print("\n{}\n", dkf::io::summary_text(res, desc));
-  fmt::print(
-      "Results in {}/ (solution.csv, biases.csv, errors.csv, outage_study.csv, summary.json, "
-      "summary.md)\n",
-      cfg.output_dir.string());
+  if (cfg.run.imu_only) run.filter_name = "EKF, IMU only";
+  dkf::cli::run_to_results_folder(cfg, run);
   fmt::print("Plots: /usr/bin/python3 tools/plot_results.py {}\n", cfg.output_dir.string());
 }
 
@@ -238,7 +177,8 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--nhc-frame", args->nhc_frame,
                   "apply the fixed constraint (--nhc) in the vehicle frame stored in this motion "
-                  "model file (the IMU-to-vehicle rotation estimated from its training drives)")
+                  "model file (the IMU-to-vehicle rotation and the constrained point estimated "
+                  "from its training drives)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--imu-only", args->imu_only,
                 "dead reckoning: use no GNSS fix (the filter starts from the reference)");

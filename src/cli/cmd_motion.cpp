@@ -25,6 +25,7 @@ struct Args {
   double lr = 1e-3, dropout = 0.0;
   std::uint64_t seed = 1;
   bool estimate_frame = true;
+  bool estimate_lever = true;
 };
 
 std::vector<dkf::learn::ConvLayerSpec> parse_layers(const std::string& text) {
@@ -88,6 +89,21 @@ void run(const Args& a) {
       "dkf motion train: vehicle frame from the training drives: IMU roll {:.3f}, pitch "
       "{:.3f}, yaw {:.3f} deg in the vehicle\n",
       rpy.x(), rpy.y(), rpy.z());
+  // The constrained point: the configuration's motion.lever_arm_m when it gives one, else the
+  // forward offset the training drives' turns show (motion/motion_data.hpp).
+  if (cfg.motion && cfg.motion->use.lever_b_m) {
+    vf.lever_b_m = *cfg.motion->use.lever_b_m;
+    fmt::print("dkf motion train: constrained point from motion.lever_arm_m\n");
+  } else if (a.estimate_lever) {
+    std::vector<dkf::motion::LeverDrive> ld;
+    for (const Drive& d : tr) ld.push_back({&d.ds, &d.imu});
+    const double d_m = dkf::motion::estimate_forward_lever_m(ld, vf.C_bv);
+    vf.lever_b_m = vf.C_bv.transpose() * Eigen::Vector3d(d_m, 0.0, 0.0);
+    fmt::print(
+        "dkf motion train: constrained point {:.3f} m ahead of the IMU (the training drives' "
+        "turns)\n",
+        d_m);
+  }
 
   dkf::motion::MotionDataOptions mdo;
   mdo.max_gap_s = cfg.run.max_imu_gap_s;
@@ -105,7 +121,7 @@ void run(const Args& a) {
   o.learning_rate = a.lr;
   o.seed = a.seed;
   dkf::motion::MotionTrainReport rep;
-  dkf::motion::MotionModel m = dkf::motion::train_motion_model(mtr, mva, vf.C_bv, rate, o, &rep);
+  dkf::motion::MotionModel m = dkf::motion::train_motion_model(mtr, mva, vf, rate, o, &rep);
   std::string names;
   for (const Drive& d : tr) names += (names.empty() ? "" : ",") + d.ds.name;
   for (char& c : names)
@@ -128,6 +144,7 @@ void run(const Args& a) {
     nlohmann::json j = {{"train", a.train},
                         {"val", a.val},
                         {"imu_rate_hz", rate},
+                        {"lever_b_m", {vf.lever_b_m.x(), vf.lever_b_m.y(), vf.lever_b_m.z()}},
                         {"layers", a.layers},
                         {"parameters", rep.parameters},
                         {"receptive_field", m.net.receptive_field()},
@@ -183,6 +200,10 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_option("--seed", args->seed, "initialisation and shuffling seed");
   cmd->add_flag("!--no-vehicle-frame", args->estimate_frame,
                 "take the IMU's axes as the vehicle's instead of estimating the rotation");
+  cmd->add_flag(
+      "!--no-lever", args->estimate_lever,
+      "constrain the IMU's own velocity instead of estimating the point ahead of it whose "
+      "lateral velocity is zero (the rear axle)");
   cmd->callback([args]() { run(*args); });
   dkf::cli::add_motion_tune(motion);
 });

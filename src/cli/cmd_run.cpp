@@ -1,15 +1,14 @@
 // dkf run: the deep EKF as a streaming filter on new data, with a trained model bridging GNSS
-// outages.
+// outages: the same streaming pass into a results folder as dkf ekf (cli/results_run.hpp).
 #include <fmt/core.h>
 
 #include "cli/commands.hpp"
 #include "cli/motion_plugin.hpp"
+#include "cli/results_run.hpp"
 #include "dkf/learned_step.hpp"
 #include "dkf/training.hpp"
-#include "eval/ekf_job.hpp"
 #include "io/config/config.hpp"
 #include "io/model/model_file.hpp"
-#include "io/results/results_writer.hpp"
 
 namespace {
 
@@ -29,34 +28,17 @@ void run(const Args& a) {
       std::make_shared<const dkf::learn::SequenceModel<float>>(dkf::io::read_model_file(a.model));
   int T = 0;
   const dkf::deep::FeatureOptions f = dkf::deep::features_from_metadata(*model, T);
-  const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
-  dkf::cli::print_notes(ds);
-  fmt::print("dkf run: {} with model {} ({}, T = {}, trained on: {})\n", ds.name, a.model,
+  fmt::print("dkf run: model {} ({}, T = {}, trained on: {})\n", a.model,
              dkf::learn::to_string(model->spec().cell), T,
              model->metadata.count("training_data") ? model->metadata.at("training_data") : "?");
-  const dkf::eval::StudyPlan& plan = cfg.study;
   // The learned motion measurements beside the modelling step (motion: section or option).
   dkf::cli::set_motion_model(cfg, a.motion_model);
-  const dkf::cli::MotionFactory make_motion = dkf::cli::learned_motion(cfg, ds);
-  const auto res = dkf::eval::run_ekf_job(
-      ds, cfg.run, plan, [&]() { return std::make_unique<dkf::deep::LearnedStep>(model, f, T); },
-      make_motion);
-  dkf::io::RunDescription desc;
-  desc.dataset = ds.name;
-  desc.kfgins = cfg.output_kfgins;
-  desc.notes = ds.notes;
-  desc.gps_origin_s = dkf::io::gps_time_origin(cfg.data, ds);
-  desc.config_file = a.config;
-  desc.command_line = dkf::cli::command_line();
-  desc.outage_windows = cfg.run.outages.windows(res.records.empty() ? 0.0 : res.records.back().t_s);
-  desc.filter_name = "deep EKF";
-  desc.motion_csv = cfg.motion || cfg.run.nhc_sigma_mps > 0.0;
-  if (cfg.motion)
-    desc.motion_source = "learned " + cfg.motion->model.string();
-  else if (cfg.run.nhc_sigma_mps > 0.0)
-    desc.motion_source = fmt::format("fixed NHC sigma {} m/s", cfg.run.nhc_sigma_mps);
-  dkf::io::write_results(cfg.output_dir, res, desc);
-  fmt::print("\n{}\nResults in {}/\n", dkf::io::summary_text(res, desc), cfg.output_dir.string());
+  dkf::cli::FolderRun run;
+  run.command = "dkf run";
+  run.config_file = a.config;
+  run.filter_name = "deep EKF";
+  run.make_step = [model, f, T]() { return std::make_unique<dkf::deep::LearnedStep>(model, f, T); };
+  dkf::cli::run_to_results_folder(cfg, run);
 }
 
 dkf::cli::RegisterCommand reg([](CLI::App& app) {

@@ -1,6 +1,5 @@
 #include "cli/motion_plugin.hpp"
 
-#include "eval/ekf_job.hpp"
 #include "io/model/motion_model_file.hpp"
 
 namespace dkf::cli {
@@ -14,11 +13,12 @@ void set_motion_model(io::RunConfig& cfg, const std::string& path) {
   cfg.motion->model = path;
 }
 
-MotionFactory learned_motion(const io::RunConfig& cfg, const Dataset& ds) {
+MotionFactory learned_motion(const io::RunConfig& cfg, double imu_rate_hz,
+                             const std::string& data_name) {
   if (!cfg.motion) return {};
   auto model =
       std::make_shared<const motion::MotionModel>(io::read_motion_model(cfg.motion->model));
-  model->check_rate(eval::imu_rate_hz(ds), cfg.motion->model.string(), ds.name);
+  model->check_rate(imu_rate_hz, cfg.motion->model.string(), data_name);
   const motion::MotionUse use = cfg.motion->use;
   return [model, use]() { return std::make_unique<motion::LearnedMotion>(*model, use); };
 }

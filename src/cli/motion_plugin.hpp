@@ -7,7 +7,6 @@
 #include <memory>
 #include <string>
 
-#include "common/dataset.hpp"
 #include "filter/motion_source.hpp"
 #include "io/config/config.hpp"
 
@@ -19,8 +18,10 @@ using MotionFactory = std::function<std::unique_ptr<filter::MotionSource>()>;
 /// empty path.
 void set_motion_model(io::RunConfig& cfg, const std::string& path);
 
-/// With a motion section: reads the model (InputError naming the file for a wrong kind, layout or
-/// rate) and returns the factory; an empty factory without one.
-MotionFactory learned_motion(const io::RunConfig& cfg, const Dataset& ds);
+/// With a motion section: reads the model (InputError naming the file for a wrong kind, layout, or
+/// a rate other than the data's imu_rate_hz, named data_name) and returns the factory; an empty
+/// factory without one.
+MotionFactory learned_motion(const io::RunConfig& cfg, double imu_rate_hz,
+                             const std::string& data_name);
 
 }  // namespace dkf::cli

@@ -9,7 +9,7 @@ namespace dkf::motion {
 LearnedMotion::LearnedMotion(MotionModel model, const MotionUse& use)
     : model_(std::move(model)), use_(use) {
   vf_.C_bv = model_.C_bv;
-  vf_.lever_b_m = use_.lever_b_m;
+  vf_.lever_b_m = use_.lever_b_m.value_or(model_.lever_b_m);
   model_.net.reset_stream();
 }
 

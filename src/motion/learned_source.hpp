@@ -4,6 +4,7 @@
 // zero lateral/vertical velocity with learned sigmas, a forward speed with a learned mean and
 // sigma, or a stop (zero velocity and zero rate), as `MotionUse` selects.
 #include <memory>
+#include <optional>
 
 #include "filter/motion_source.hpp"
 #include "motion/motion_model.hpp"
@@ -26,8 +27,9 @@ struct MotionUse {
   /// A longer step between records resets the network's window (it is silent until refilled).
   double max_gap_s = 0.25;
   /// The vehicle frame's lever arm: from the IMU to the point whose lateral and vertical velocity
-  /// is zero, IMU body frame, m.
-  Eigen::Vector3d lever_b_m = Eigen::Vector3d::Zero();
+  /// is zero, IMU body frame, m. Unset: the model's (MotionModel::lever_b_m, estimated in
+  /// training, where its targets were taken).
+  std::optional<Eigen::Vector3d> lever_b_m;
 };
 
 class LearnedMotion final : public filter::MotionSource {

@@ -68,7 +68,9 @@ MotionData build_motion_data(const Dataset& ds, const std::vector<ImuSample>& im
     HeadTarget t;
     bool ok = c.allFinite();
     if (const auto r = ref.at(imu[i].t_s); r && ok) {
-      const Eigen::Vector3d v_v = vf.C_bv * (r->C_bn().transpose() * r->v_n);
+      const Eigen::Vector3d omega_b = c.head<3>();
+      const Eigen::Vector3d v_v =
+          vf.C_bv * (r->C_bn().transpose() * r->v_n + omega_b.cross(vf.lever_b_m));
       t.v_fwd_mps = v_v.x();
       t.v_lat_mps = v_v.y();
       t.v_up_mps = v_v.z();
@@ -107,6 +109,37 @@ Eigen::Matrix3d estimate_C_bv(const std::vector<const Dataset*>& sets, double mi
   const double s = axis.norm(), c = u.dot(ex);
   if (s < 1e-12) return Eigen::Matrix3d::Identity();
   return Eigen::AngleAxisd(std::atan2(s, c), axis / s).toRotationMatrix();
+}
+
+double estimate_forward_lever_m(const std::vector<LeverDrive>& drives, const Eigen::Matrix3d& C_bv,
+                                double min_speed_mps) {
+  // Normal equation of the one unknown: d = -sum(v_y w_z - v_z w_y) / sum(w_z^2 + w_y^2).
+  double num = 0.0, den = 0.0;
+  std::size_t n = 0;
+  for (const LeverDrive& d : drives) {
+    if (!d.ds->reference_has_velocity || !d.ds->reference_has_attitude || d.imu->size() < 2)
+      continue;
+    const eval::ReferenceTrack ref(d.ds->reference);
+    const std::vector<ImuSample>& imu = *d.imu;
+    for (std::size_t i = 1; i < imu.size(); ++i) {
+      const double dt = imu[i].t_s - imu[i - 1].t_s;
+      if (!(dt > 0.0)) continue;
+      const auto r = ref.at(imu[i].t_s);
+      if (!r) continue;
+      const Eigen::Vector3d v_v = C_bv * (r->C_bn().transpose() * r->v_n);
+      const Eigen::Vector3d w_v = C_bv * imu_channels(imu[i], dt).head<3>();
+      if (!(v_v.x() > min_speed_mps) || !v_v.allFinite() || !w_v.allFinite()) continue;
+      num += v_v.y() * w_v.z() - v_v.z() * w_v.y();
+      den += w_v.z() * w_v.z() + w_v.y() * w_v.y();
+      ++n;
+    }
+  }
+  if (n == 0 || !(den > 0.0))
+    throw InputError(fmt::format(
+        "no reference record faster than {} m/s forward with a turn rate: the lever arm of the "
+        "vehicle frame cannot be estimated",
+        min_speed_mps));
+  return -num / den;
 }
 
 }  // namespace dkf::motion

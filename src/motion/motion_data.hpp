@@ -1,7 +1,8 @@
 #pragma once
 // What the motion network learns from: the raw IMU as channels, and the vehicle's motion from the
-// reference solution at every IMU epoch (body-frame velocity v_b = C_bn^T v_n, turned into the
-// vehicle frame, and whether the vehicle stands still).
+// reference solution at every IMU epoch (body-frame velocity v_b = C_bn^T v_n moved to the
+// vehicle frame's constrained point and turned into its axes, and whether the vehicle stands
+// still).
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -38,8 +39,10 @@ struct MotionDataOptions {
   double max_gap_s = 0.25;            ///< a longer step between records starts a new segment
 };
 
-/// screened_imu: the records the filter is fed (eval::prepare_imu). The reference must have
-/// velocity and attitude (InputError naming the data set otherwise).
+/// screened_imu: the records the filter is fed (eval::prepare_imu). The targets are the velocity of
+/// vf's point, v_v = C_bv (v_b + omega_b x lever_b), omega_b the record's gyro rate: what the
+/// filter's vehicle-velocity measurement (filter/vehicle_measurement.hpp) compares with zero. The
+/// reference must have velocity and attitude (InputError naming the data set otherwise).
 MotionData build_motion_data(const Dataset& ds, const std::vector<ImuSample>& screened_imu,
                              const filter::VehicleFrame& vf, const MotionDataOptions& opt);
 
@@ -48,5 +51,22 @@ MotionData build_motion_data(const Dataset& ds, const std::vector<ImuSample>& sc
 /// forward axis, by the smallest rotation (roll about the forward axis is not observable from
 /// velocity and is left at zero). Throws InputError when no record is fast enough.
 Eigen::Matrix3d estimate_C_bv(const std::vector<const Dataset*>& sets, double min_speed_mps = 5.0);
+
+/// A training drive for estimate_forward_lever_m: its reference and the records the filter is fed.
+struct LeverDrive {
+  const Dataset* ds = nullptr;
+  const std::vector<ImuSample>* imu = nullptr;
+};
+
+/// The distance d (m) along the vehicle's forward axis from the IMU to the point whose lateral and
+/// vertical velocity is zero (on a car, near the rear axle's centre). A car turning at yaw rate
+/// omega_z moves an IMU d behind that point sideways at -omega_z d; with omega_v = C_bv omega_b the
+/// point's velocity is v_v + omega_v x (d, 0, 0), so its lateral and vertical rows are
+/// v_y + omega_z d = 0 and v_z - omega_y d = 0, solved for d by least squares over the records
+/// moving forward faster than min_speed_mps (the reference's velocity, the record's gyro rate).
+/// Only the forward offset: the lateral and vertical offsets act through the roll rate, which a
+/// car barely has, and cannot be told from noise. Throws InputError when no record turns.
+double estimate_forward_lever_m(const std::vector<LeverDrive>& drives, const Eigen::Matrix3d& C_bv,
+                                double min_speed_mps = 2.0);
 
 }  // namespace dkf::motion

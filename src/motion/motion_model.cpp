@@ -56,6 +56,7 @@ void MotionModel::store_metadata() {
   m["motion.imu_rate_hz"] = fmt::format("{:.17g}", imu_rate_hz);
   Eigen::Matrix<double, 3, 3, Eigen::RowMajor> C = C_bv;
   m["motion.C_bv"] = join(C.data(), 9);
+  m["motion.lever_b_m"] = join(lever_b_m.data(), 3);
   const double h[6] = {head.sigma_lat_min_mps, head.sigma_lat_max_mps, head.sigma_fwd_min_mps,
                        head.sigma_fwd_max_mps, head.speed_mean_mps,    head.speed_std_mps};
   m["motion.head"] = join(h, 6);
@@ -95,6 +96,15 @@ MotionModel MotionModel::from_network(learn::ConvNet<float> net, const std::stri
   mm.C_bv = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(C.data());
   if (!(mm.C_bv * mm.C_bv.transpose()).isIdentity(1e-6))
     throw InputError(fmt::format("{}: metadata motion.C_bv is not a rotation", source));
+  if (const auto it = net.metadata.find("motion.lever_b_m"); it != net.metadata.end()) {
+    const auto l = split_numbers(it->second, source, "motion.lever_b_m");
+    if (l.size() != 3 || std::abs(l[0]) > kMaxLeverM || std::abs(l[1]) > kMaxLeverM ||
+        std::abs(l[2]) > kMaxLeverM)
+      throw InputError(
+          fmt::format("{}: metadata motion.lever_b_m must hold 3 numbers (m) within +-{} m", source,
+                      kMaxLeverM));
+    mm.lever_b_m = Eigen::Vector3d(l[0], l[1], l[2]);
+  }
   const auto h = split_numbers(need(net, "motion.head", source), source, "motion.head");
   if (h.size() != 6 || !(h[0] > 0 && h[1] > h[0] && h[2] > 0 && h[3] > h[2] && h[5] > 0))
     throw InputError(

@@ -22,12 +22,16 @@ struct MotionModel {
   learn::ConvNet<float> net;
   HeadSpec head;
   Eigen::Matrix3d C_bv = Eigen::Matrix3d::Identity();  ///< IMU to vehicle axes
+  /// From the IMU to the point whose lateral and vertical velocity the targets were taken at, IMU
+  /// body frame, m (metadata "motion.lever_b_m"; optional, zero in files written before it).
+  Eigen::Vector3d lever_b_m = Eigen::Vector3d::Zero();
+  static constexpr double kMaxLeverM = 10.0;  ///< |each component| on reading
   double imu_rate_hz = 100.0;
   /// How the filter reads the lateral/vertical sigmas (identity unless `dkf motion tune` set it;
   /// metadata "motion.nhc_calibration", optional).
   SigmaCalibration nhc_calibration;
 
-  /// Writes head, C_bv, rate and layouts into net.metadata (before saving).
+  /// Writes head, C_bv, lever, rate and layouts into net.metadata (before saving).
   void store_metadata();
   /// Reads them back from a loaded network; throws InputError naming source_name and the key when
   /// the file is not a motion model or holds another layout.

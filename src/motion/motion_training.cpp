@@ -95,7 +95,7 @@ double evaluate_motion_loss(MotionModel& model, const std::vector<MotionData>& d
 }
 
 MotionModel train_motion_model(const std::vector<MotionData>& train,
-                               const std::vector<MotionData>& val, const Eigen::Matrix3d& C_bv,
+                               const std::vector<MotionData>& val, const filter::VehicleFrame& vf,
                                double imu_rate_hz, const MotionTrainOptions& opt,
                                MotionTrainReport* report) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -103,7 +103,8 @@ MotionModel train_motion_model(const std::vector<MotionData>& train,
   spec.input_channels = kChannels;
   spec.head_size = kHeadSize;
   spec.validate();
-  MotionModel mm{learn::ConvNet<float>(spec, opt.seed), opt.head, C_bv, imu_rate_hz, {}};
+  MotionModel mm{
+      learn::ConvNet<float>(spec, opt.seed), opt.head, vf.C_bv, vf.lever_b_m, imu_rate_hz, {}};
   const int rf = spec.receptive_field();
   const int L = opt.chunk_outputs, W = L + rf - 1, B = opt.batch;
   const std::vector<Chunk> tr = make_chunks(train, W, L), va = make_chunks(val, W, L);

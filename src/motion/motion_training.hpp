@@ -35,10 +35,11 @@ struct MotionTrainReport {
   double seconds = 0.0;
 };
 
-/// imu_rate_hz: the data's rate (stored in the model). train must hold scored records; val may
-/// be empty (then the last epoch is kept).
+/// vf: the vehicle frame the data's targets were built in, imu_rate_hz the data's rate (both
+/// stored in the model). train must hold scored records; val may be empty (then the last epoch is
+/// kept).
 MotionModel train_motion_model(const std::vector<MotionData>& train,
-                               const std::vector<MotionData>& val, const Eigen::Matrix3d& C_bv,
+                               const std::vector<MotionData>& val, const filter::VehicleFrame& vf,
                                double imu_rate_hz, const MotionTrainOptions& opt,
                                MotionTrainReport* report = nullptr);
 

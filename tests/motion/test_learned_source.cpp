@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/rotation.hpp"
 #include "motion/learned_source.hpp"
 
 using namespace dkf;
@@ -19,7 +20,8 @@ MotionModel constant_model(const Head& out) {
   spec.input_channels = 6;
   spec.head_size = kHeadSize;
   spec.layers = {{4, 3, 1}, {4, 3, 2}};
-  MotionModel m{learn::ConvNet<float>(spec, 3), HeadSpec{}, Eigen::Matrix3d::Identity(), 100.0, {}};
+  MotionModel m{learn::ConvNet<float>(spec, 3), HeadSpec{}, Eigen::Matrix3d::Identity(),
+                Eigen::Vector3d::Zero(),        100.0,      {}};
   m.net.parameters().setZero();
   auto b = m.net.parameter("head.bias");
   for (int k = 0; k < kHeadSize; ++k) b(k, 0) = static_cast<float>(out[k]);
@@ -170,4 +172,16 @@ TEST(LearnedMotion, TheModelsSigmaCalibrationIsApplied) {
   // log s' = a + b log s per axis, then the run's scale; exponent 0 is a fixed sigma.
   EXPECT_NEAR(meas->sigma_lat_up_mps->x(), 2.0 * std::exp(0.7) * std::sqrt(o.sigma_lat_mps), 1e-6);
   EXPECT_NEAR(meas->sigma_lat_up_mps->y(), 2.0 * 0.25, 1e-6);
+}
+
+TEST(LearnedMotion, ConstrainsTheModelsPointUnlessTheConfigurationNamesOne) {
+  MotionModel m = constant_model({0.0, 0.0, 0.0, 0.0, -6.0});
+  m.C_bv = dcm_from_euler(Eigen::Vector3d(0.0, 0.01, 0.02));
+  m.lever_b_m = Eigen::Vector3d(0.7, 0.0, -0.1);
+  const LearnedMotion from_model(m, MotionUse{});
+  EXPECT_EQ(from_model.vehicle_frame().lever_b_m, m.lever_b_m);
+  EXPECT_EQ(from_model.vehicle_frame().C_bv, m.C_bv);
+  MotionUse u;
+  u.lever_b_m = Eigen::Vector3d(1.5, 0.0, 0.0);  // motion.lever_arm_m
+  EXPECT_EQ(LearnedMotion(m, u).vehicle_frame().lever_b_m, *u.lever_b_m);
 }

@@ -1,5 +1,6 @@
 // Training targets of the motion model: the vehicle frame recovered from a reference whose IMU is
-// turned in the car, targets in that frame, stops, and segments split at data gaps.
+// turned in the car, the constrained point recovered from an IMU behind it, targets in that frame
+// and at that point, stops, and segments split at data gaps.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,8 +14,11 @@ using namespace dkf::motion;
 namespace {
 
 /// A car driving a slow S-curve at 8 m/s with the IMU yawed by 2 deg and pitched by -1.5 deg
-/// in it, stopping for 3 s in the middle; 100 Hz, no errors.
-Dataset turned_imu_drive(const Eigen::Matrix3d& C_vb /* vehicle -> IMU body */) {
+/// in it, stopping for 3 s in the middle; 100 Hz, no errors. The IMU sits behind_m behind the
+/// point of the car that does not slip (its lateral velocity is zero), so in the turns the IMU
+/// itself moves sideways.
+Dataset turned_imu_drive(const Eigen::Matrix3d& C_vb /* vehicle -> IMU body */,
+                         double behind_m = 0.0) {
   Dataset ds;
   ds.name = "synthetic";
   for (int i = 0; i < 3000; ++i) {
@@ -22,16 +26,18 @@ Dataset turned_imu_drive(const Eigen::Matrix3d& C_vb /* vehicle -> IMU body */) 
     const bool stopped = t > 12.0 && t < 15.0;
     const double speed = stopped ? 0.0 : 8.0;
     const double heading = 0.3 * std::sin(0.2 * t);
+    const double yaw_rate = 0.06 * std::cos(0.2 * t);
     const Eigen::Matrix3d C_vn = dcm_from_euler(Eigen::Vector3d(0.0, 0.02, heading));
     NavState s;
     s.t_s = t;
     s.lat_rad = 0.8;
-    s.v_n = C_vn * Eigen::Vector3d(speed, 0.0, 0.0);
+    // v_imu = v_point - omega x r, r = (behind_m, 0, 0) from the IMU to the point (vehicle axes).
+    s.v_n = C_vn * Eigen::Vector3d(speed, -yaw_rate * behind_m, 0.0);
     s.q_bn = Quaterniond(C_vn * C_vb.transpose());
     ds.reference.push_back(s);
     ImuSample m;
     m.t_s = t;
-    m.gyro_b = Eigen::Vector3d(0.0, 0.0, 0.06 * std::cos(0.2 * t));
+    m.gyro_b = C_vb * Eigen::Vector3d(0.0, 0.0, yaw_rate);
     m.accel_b = Eigen::Vector3d(0.0, 0.0, -9.81);
     ds.imu.push_back(m);
   }
@@ -73,6 +79,29 @@ TEST(MotionData, RecoversTheImuRotationInTheVehicle) {
   EXPECT_NEAR(std::abs(raw.segments[0].y[0].v_lat_mps), 8.0 * std::sin(2.0 * M_PI / 180.0), 0.01);
 }
 
+TEST(MotionData, RecoversThePointThatDoesNotSlipAndTakesTheTargetsThere) {
+  const Eigen::Matrix3d C_vb = dcm_from_euler(Eigen::Vector3d(0.0, -1.5, 2.0) * M_PI / 180.0);
+  const Dataset ds = turned_imu_drive(C_vb, 0.7);
+  const Eigen::Matrix3d C_bv = C_vb.transpose();
+  EXPECT_NEAR(estimate_forward_lever_m({{&ds, &ds.imu}}, C_bv), 0.7, 1e-9);
+  // At the IMU, the turns show as lateral velocity (yaw rate x 0.7 m, up to 0.042 m/s) ...
+  filter::VehicleFrame vf;
+  vf.C_bv = C_bv;
+  const auto max_lateral = [](const MotionData& md) {
+    double m = 0.0;
+    for (const HeadTarget& t : md.segments.at(0).y)
+      m = std::max({m, std::abs(t.v_lat_mps), std::abs(t.v_up_mps)});
+    return m;
+  };
+  EXPECT_NEAR(max_lateral(build_motion_data(ds, ds.imu, vf, {})), 0.06 * 0.7, 1e-4);
+  // ... and at the point, none.
+  vf.lever_b_m = C_vb * Eigen::Vector3d(0.7, 0.0, 0.0);
+  EXPECT_LT(max_lateral(build_motion_data(ds, ds.imu, vf, {})), 1e-9);
+  // An IMU at the point: no offset.
+  const Dataset at_point = turned_imu_drive(C_vb);
+  EXPECT_NEAR(estimate_forward_lever_m({{&at_point, &at_point.imu}}, C_bv), 0.0, 1e-9);
+}
+
 TEST(MotionData, SplitsAtGapsAndMarksRecordsWithoutReference) {
   Dataset ds = turned_imu_drive(Eigen::Matrix3d::Identity());
   // A 1 s hole in the IMU and a reference that ends early.
@@ -95,4 +124,11 @@ TEST(MotionData, RefusesAReferenceWithoutAttitude) {
   Dataset still;
   still.reference.resize(10);
   EXPECT_THROW(estimate_C_bv({&still}), InputError);
+  // Without a turn (or without motion) the offset of the point cannot be told.
+  Dataset straight = turned_imu_drive(Eigen::Matrix3d::Identity());
+  for (ImuSample& m : straight.imu) m.gyro_b.setZero();
+  EXPECT_THROW(estimate_forward_lever_m({{&straight, &straight.imu}}, Eigen::Matrix3d::Identity()),
+               InputError);
+  EXPECT_THROW(estimate_forward_lever_m({{&still, &still.imu}}, Eigen::Matrix3d::Identity()),
+               InputError);
 }

@@ -1,4 +1,5 @@
-// Motion model files: a round trip keeps the network, its head and vehicle frame; a file of
+// Motion model files: a round trip keeps the network, its head and vehicle frame (axes and
+// constrained point); a file of
 // another kind, another layout or another IMU rate is refused naming the file and the mismatch.
 #include <gtest/gtest.h>
 
@@ -27,6 +28,7 @@ motion::MotionModel small_model() {
   motion::MotionModel m{learn::ConvNet<float>(spec, 7),
                         motion::HeadSpec{},
                         dcm_from_euler(Eigen::Vector3d(0.0, 0.01, -0.02)).transpose(),
+                        Eigen::Vector3d(0.6875, -0.03125, 0.25),
                         100.0,
                         {}};
   m.head.speed_mean_mps = 9.5;
@@ -56,6 +58,7 @@ TEST(MotionModelFile, RoundTripKeepsEverything) {
   EXPECT_EQ(r.net.parameters(), m.net.parameters());
   EXPECT_EQ(r.net.input_normalizer.std, m.net.input_normalizer.std);
   EXPECT_LT((r.C_bv - m.C_bv).norm(), 1e-15);
+  EXPECT_EQ(r.lever_b_m, m.lever_b_m);
   EXPECT_EQ(r.head.speed_std_mps, 3.25);
   EXPECT_EQ(r.imu_rate_hz, 100.0);
   EXPECT_EQ(r.net.receptive_field(), 17);
@@ -112,5 +115,25 @@ TEST(MotionModelFile, SigmaCalibrationTravelsAndBadOnesAreRefused) {
     const std::string e = error_of([&] { io::read_motion_model(f); });
     EXPECT_NE(e.find(f.string()), std::string::npos) << bad;
     EXPECT_NE(e.find("motion.nhc_calibration"), std::string::npos) << bad;
+  }
+}
+
+TEST(MotionModelFile, LeverArmIsOptionalAndBadOnesAreRefused) {
+  // Files written before the constrained point was estimated read with the IMU as that point.
+  motion::MotionModel old = small_model();
+  old.store_metadata();
+  old.net.metadata.erase("motion.lever_b_m");
+  const auto path = temp("no_lever.dkfm");
+  io::write_model_file(path, old.net);
+  EXPECT_EQ(io::read_motion_model(path).lever_b_m, Eigen::Vector3d::Zero());
+  for (const std::string bad : {"1,2", "0.5,0,0,1", "12,0,0", "0,inf,0", "0,x,0"}) {
+    motion::MotionModel b = small_model();
+    b.store_metadata();
+    b.net.metadata["motion.lever_b_m"] = bad;
+    const auto f = temp("bad_lever.dkfm");
+    io::write_model_file(f, b.net);
+    const std::string e = error_of([&] { io::read_motion_model(f); });
+    EXPECT_NE(e.find(f.string()), std::string::npos) << bad;
+    EXPECT_NE(e.find("motion.lever_b_m"), std::string::npos) << bad;
   }
 }

@@ -1,0 +1,96 @@
+#include "cli/results_run.hpp"
+
+#include <fmt/core.h>
+
+#include <optional>
+
+#include "cli/commands.hpp"
+#include "common/error.hpp"
+#include "eval/dataset_source.hpp"
+#include "eval/ekf_stream.hpp"
+#include "eval/gnss_faults.hpp"
+#include "io/formats/stream_sources.hpp"
+#include "io/results/results_writer.hpp"
+
+namespace dkf::cli {
+
+eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun& run) {
+  if (run.motion_override && cfg.motion)
+    throw InputError(fmt::format("{}: a motion model and {} exclude each other", run.command,
+                                 run.motion_override_source));
+  // Streamed from the files when the format allows and nothing needs the whole data set (an
+  // align: estimate); otherwise read first.
+  eval::SourceOpener open = io::stream_opener(cfg.data);
+  std::optional<Dataset> whole;
+  if (!open) {
+    whole = io::load_dataset(cfg.data);
+    open = eval::dataset_opener(*whole);
+  }
+  // The planning pass (time tags only): the screening report, the reference's span, the epochs.
+  const eval::SourcePlan sp = eval::scan_source(*open(true), cfg.run);
+  const std::unique_ptr<eval::RecordSource> src = open(false);
+  const eval::SourceInfo& info = src->info();
+  fmt::print("{}: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", run.command, info.name,
+             sp.imu_records, sp.gnss_fixes,
+             sp.imu_records == 0 ? 0.0 : sp.last_imu_t_s - sp.first_imu_t_s);
+  print_notes(info);
+  // The model's rate is checked against the prepared epochs' median interval: the planning pass
+  // knows it, so a learned motion model needs no whole data set.
+  MotionFactory make_motion = run.motion_override;
+  if (cfg.motion) {
+    const double rate_hz = sp.median_epoch_dt_s > 0.0 ? 1.0 / sp.median_epoch_dt_s : 0.0;
+    make_motion = learned_motion(cfg, rate_hz, info.name);
+    fmt::print("{}: learned motion measurements from {}\n", run.command,
+               cfg.motion->model.string());
+  }
+  if (cfg.run.imu_only) fmt::print("{}: IMU only (no GNSS fix is used)\n", run.command);
+  io::RunDescription desc;
+  desc.dataset = info.name;
+  if (!run.filter_name.empty()) desc.filter_name = run.filter_name;
+  desc.kfgins = cfg.output_kfgins;
+  desc.notes = info.notes;
+  if (!whole && !cfg.data.gnss_faults.empty()) {
+    desc.notes.push_back(eval::describe_gnss_faults(cfg.data.gnss_faults));
+    fmt::print("{}: {}\n", run.command, desc.notes.back());
+  }
+  if (whole) desc.gps_origin_s = io::gps_time_origin(cfg.data, *whole);
+  desc.config_file = run.config_file;
+  desc.command_line = command_line();
+  desc.outage_windows = cfg.run.outages.windows(sp.last_epoch_t_s);
+  desc.motion_csv = cfg.motion || run.motion_override || cfg.run.nhc_sigma_mps > 0.0;
+  desc.motion_source = cfg.motion            ? "learned " + cfg.motion->model.string()
+                       : run.motion_override ? run.motion_override_source
+                       : cfg.run.nhc_sigma_mps > 0.0
+                           ? fmt::format("fixed NHC sigma {} m/s", cfg.run.nhc_sigma_mps)
+                           : "none";
+  // Each epoch goes to the results folder as it closes (nothing per epoch is kept).
+  io::TrackLayout layout;
+  layout.point_step = sp.epochs > 20000 ? 10 : 1;  // as write_results: a viewer needs no more
+  layout.outages = desc.outage_windows;
+  io::ResultsWriter writer(cfg.output_dir, desc, layout);
+  // Injected GNSS faults: io::load_dataset has applied them to a data set read whole; streamed
+  // records get them here, fix by fix.
+  eval::GnssFixStage faults;
+  if (!whole && !cfg.data.gnss_faults.empty()) {
+    auto inj = std::make_shared<eval::GnssFaultInjector>(cfg.data.gnss_faults);
+    faults = [inj](GnssFix& f) {
+      f = inj->apply(f);
+      return true;
+    };
+  }
+  const eval::JobResult res = eval::run_ekf_stream(
+      *src, sp, cfg.run, cfg.study,
+      [&writer](const filter::EpochRecord& rec, const eval::EpochError& err) {
+        writer.append(rec, err);
+      },
+      run.make_step, make_motion, faults);
+  writer.finish(res);
+  fmt::print("\n{}\n", io::summary_text(res, desc));
+  fmt::print(
+      "Results in {}/ (solution.csv, biases.csv, errors.csv, outage_study.csv, summary.json, "
+      "summary.md)\n",
+      cfg.output_dir.string());
+  return res;
+}
+
+}  // namespace dkf::cli
