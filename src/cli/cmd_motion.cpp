@@ -25,7 +25,7 @@ struct Args {
   double lr = 1e-3, dropout = 0.0;
   std::uint64_t seed = 1;
   bool estimate_frame = true;
-  bool estimate_lever = true;
+  bool estimate_lever = false;
 };
 
 std::vector<dkf::learn::ConvLayerSpec> parse_layers(const std::string& text) {
@@ -89,8 +89,8 @@ void run(const Args& a) {
       "dkf motion train: vehicle frame from the training drives: IMU roll {:.3f}, pitch "
       "{:.3f}, yaw {:.3f} deg in the vehicle\n",
       rpy.x(), rpy.y(), rpy.z());
-  // The constrained point: the configuration's motion.lever_arm_m when it gives one, else the
-  // forward offset the training drives' turns show (motion/motion_data.hpp).
+  // The constrained point: the configuration's motion.lever_arm_m when it gives one, else (asked
+  // for) the forward offset the training drives' turns show (motion/motion_data.hpp), else the IMU.
   if (cfg.motion && cfg.motion->use.lever_b_m) {
     vf.lever_b_m = *cfg.motion->use.lever_b_m;
     fmt::print("dkf motion train: constrained point from motion.lever_arm_m\n");
@@ -201,9 +201,10 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_flag("!--no-vehicle-frame", args->estimate_frame,
                 "take the IMU's axes as the vehicle's instead of estimating the rotation");
   cmd->add_flag(
-      "!--no-lever", args->estimate_lever,
-      "constrain the IMU's own velocity instead of estimating the point ahead of it whose "
-      "lateral velocity is zero (the rear axle)");
+      "--estimate-lever", args->estimate_lever,
+      "constrain the point ahead of the IMU whose lateral velocity the training drives' "
+      "turns say is zero, instead of the IMU's own velocity (off by default: on KITTI the "
+      "offset is a timing artefact of the reference and hurts, docs/motion.md)");
   cmd->callback([args]() { run(*args); });
   dkf::cli::add_motion_tune(motion);
 });
