@@ -14,6 +14,7 @@
 # Nothing is chosen on the test drive. Folds are independent processes: run through GNU parallel
 # when it is installed, serially otherwise. Then tools/motion_loo_merge.py merges the folds.
 # Usage: scripts/motion_loo.sh [--rates "100 10"] [--jobs N] [--out results/motion_loo]
+#        (MOTION_TRAIN_ARGS: more options for dkf motion train, e.g. --estimate-lever)
 #        scripts/motion_loo.sh --fold RATE INDEX OUT   (one fold; what the driver runs)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -27,6 +28,7 @@ nets=("32:5:1,32:5:3" "32:5:1,32:5:3,32:5:9")   # AI-IMU's (receptive field 17) 
 speed_scales=(1 3)
 epochs="${MOTION_EPOCHS:-30}"
 tune_evals="${MOTION_TUNE_EVALUATIONS:-60}"
+read -r -a train_extra <<<"${MOTION_TRAIN_ARGS:-}"  # e.g. --estimate-attitude-lead (an ablation)
 
 path_of() {  # rate drive
   if [[ $1 == 100 ]]; then echo "data/kitti/extract_100hz/$2_extract.csv"; else echo "data/kitti/raw_sync/$2_oxts"; fi
@@ -49,7 +51,7 @@ run_fold() {
   for ((c = 0; c < ${#nets[@]}; ++c)); do
     "$dkf" motion train -c "$cfg" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
       --layers "${nets[$c]}" -o "$dir/motion_$c.dkfm" --report "$dir/train_$c.json" \
-      --epochs "$epochs" >"$dir/train_$c.log"
+      --epochs "$epochs" "${train_extra[@]}" >"$dir/train_$c.log"
     local l; l=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['best_val_loss'])" "$dir/train_$c.json")
     if [[ -z $best_loss ]] || less "$l" "$best_loss"; then best_net=$c best_loss=$l; fi
   done

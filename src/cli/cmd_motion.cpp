@@ -26,6 +26,7 @@ struct Args {
   std::uint64_t seed = 1;
   bool estimate_frame = true;
   bool estimate_lever = false;
+  bool estimate_attitude_lead = false;
 };
 
 std::vector<dkf::learn::ConvLayerSpec> parse_layers(const std::string& text) {
@@ -107,6 +108,13 @@ void run(const Args& a) {
 
   dkf::motion::MotionDataOptions mdo;
   mdo.max_gap_s = cfg.run.max_imu_gap_s;
+  if (a.estimate_attitude_lead) {
+    mdo.attitude_lead_s = dkf::motion::estimate_attitude_lead_s(sets, vf.C_bv);
+    fmt::print(
+        "dkf motion train: the reference's attitude leads its velocity by {:.0f} ms (the training "
+        "drives); the targets take the attitude that much earlier\n",
+        mdo.attitude_lead_s * 1000.0);
+  }
   std::vector<dkf::motion::MotionData> mtr, mva;
   for (const Drive& d : tr) mtr.push_back(dkf::motion::build_motion_data(d.ds, d.imu, vf, mdo));
   for (const Drive& d : va) mva.push_back(dkf::motion::build_motion_data(d.ds, d.imu, vf, mdo));
@@ -145,6 +153,7 @@ void run(const Args& a) {
                         {"val", a.val},
                         {"imu_rate_hz", rate},
                         {"lever_b_m", {vf.lever_b_m.x(), vf.lever_b_m.y(), vf.lever_b_m.z()}},
+                        {"attitude_lead_s", mdo.attitude_lead_s},
                         {"layers", a.layers},
                         {"parameters", rep.parameters},
                         {"receptive_field", m.net.receptive_field()},
@@ -200,6 +209,9 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
   cmd->add_option("--seed", args->seed, "initialisation and shuffling seed");
   cmd->add_flag("!--no-vehicle-frame", args->estimate_frame,
                 "take the IMU's axes as the vehicle's instead of estimating the rotation");
+  cmd->add_flag("--estimate-attitude-lead", args->estimate_attitude_lead,
+                "take the targets' attitude earlier than their velocity by the lag the training "
+                "drives' reference shows (KITTI's OXTS velocity lags its attitude by about 0.1 s)");
   cmd->add_flag(
       "--estimate-lever", args->estimate_lever,
       "constrain the point ahead of the IMU whose lateral velocity the training drives' "

@@ -67,10 +67,12 @@ MotionData build_motion_data(const Dataset& ds, const std::vector<ImuSample>& im
     const Channels c = imu_channels(imu[i], dt > 0.0 ? dt : out.median_dt_s);
     HeadTarget t;
     bool ok = c.allFinite();
-    if (const auto r = ref.at(imu[i].t_s); r && ok) {
+    const auto r = ref.at(imu[i].t_s);
+    const auto att = opt.attitude_lead_s == 0.0 ? r : ref.at(imu[i].t_s - opt.attitude_lead_s);
+    if (r && att && ok) {
       const Eigen::Vector3d omega_b = c.head<3>();
       const Eigen::Vector3d v_v =
-          vf.C_bv * (r->C_bn().transpose() * r->v_n + omega_b.cross(vf.lever_b_m));
+          vf.C_bv * (att->C_bn().transpose() * r->v_n + omega_b.cross(vf.lever_b_m));
       t.v_fwd_mps = v_v.x();
       t.v_lat_mps = v_v.y();
       t.v_up_mps = v_v.z();
@@ -140,6 +142,43 @@ double estimate_forward_lever_m(const std::vector<LeverDrive>& drives, const Eig
         "vehicle frame cannot be estimated",
         min_speed_mps));
   return -num / den;
+}
+
+double estimate_attitude_lead_s(const std::vector<const Dataset*>& sets,
+                                const Eigen::Matrix3d& C_bv, double max_s, double step_s,
+                                double min_speed_mps) {
+  const int n_steps = static_cast<int>(std::lround(max_s / step_s));
+  std::vector<double> sum_sq(static_cast<std::size_t>(2 * n_steps + 1), 0.0);
+  std::size_t n = 0;
+  for (const Dataset* ds : sets) {
+    if (!ds->reference_has_velocity || !ds->reference_has_attitude) continue;
+    const eval::ReferenceTrack ref(ds->reference);
+    const double t0 = ds->reference.front().t_s + max_s, t1 = ds->reference.back().t_s - max_s;
+    for (const NavState& s : ds->reference) {
+      if (s.t_s < t0 || s.t_s > t1) continue;  // every shift sees the same epochs
+      if (!((C_bv * (s.C_bn().transpose() * s.v_n)).x() > min_speed_mps)) continue;
+      std::vector<double> lat(sum_sq.size());
+      bool all = true;
+      for (int k = -n_steps; k <= n_steps && all; ++k) {
+        const auto a = ref.at(s.t_s - k * step_s);
+        if (!a) {
+          all = false;
+          break;
+        }
+        lat[static_cast<std::size_t>(k + n_steps)] = (C_bv * (a->C_bn().transpose() * s.v_n)).y();
+      }
+      if (!all) continue;
+      for (std::size_t j = 0; j < lat.size(); ++j) sum_sq[j] += lat[j] * lat[j];
+      ++n;
+    }
+  }
+  if (n == 0)
+    throw InputError(fmt::format(
+        "no reference epoch faster than {} m/s forward: the reference's attitude lead cannot be "
+        "estimated",
+        min_speed_mps));
+  const auto best = std::min_element(sum_sq.begin(), sum_sq.end()) - sum_sq.begin();
+  return static_cast<double>(best - n_steps) * step_s;
 }
 
 }  // namespace dkf::motion

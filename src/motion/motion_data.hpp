@@ -37,6 +37,10 @@ struct MotionData {
 struct MotionDataOptions {
   double stationary_speed_mps = 0.1;  ///< a reference speed below this is a stop
   double max_gap_s = 0.25;            ///< a longer step between records starts a new segment
+  /// The reference's attitude is taken this long before its velocity (s): for a reference whose
+  /// velocity lags its own attitude (KITTI's OXTS, by about 0.1 s: docs/motion.md), so that the
+  /// targets do not carry the lag's false lateral velocity (speed x yaw rate x lag).
+  double attitude_lead_s = 0.0;
 };
 
 /// screened_imu: the records the filter is fed (eval::prepare_imu). The targets are the velocity of
@@ -68,5 +72,14 @@ struct LeverDrive {
 /// car barely has, and cannot be told from noise. Throws InputError when no record turns.
 double estimate_forward_lever_m(const std::vector<LeverDrive>& drives, const Eigen::Matrix3d& C_bv,
                                 double min_speed_mps = 2.0);
+
+/// How long the reference's velocity lags its attitude: the shift (a multiple of step_s within
+/// +-max_s) that makes the reference's lateral velocity in the vehicle frame, C_bv C_bn(t - lead)^T
+/// v_n(t), smallest in the mean square over the reference epochs faster than min_speed_mps. A
+/// consistent reference gives 0; the lag shows in turns, as speed x yaw rate x lag. Throws
+/// InputError when no epoch is fast enough.
+double estimate_attitude_lead_s(const std::vector<const Dataset*>& sets,
+                                const Eigen::Matrix3d& C_bv, double max_s = 0.2,
+                                double step_s = 0.01, double min_speed_mps = 2.0);
 
 }  // namespace dkf::motion

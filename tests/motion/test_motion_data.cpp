@@ -18,7 +18,7 @@ namespace {
 /// point of the car that does not slip (its lateral velocity is zero), so in the turns the IMU
 /// itself moves sideways.
 Dataset turned_imu_drive(const Eigen::Matrix3d& C_vb /* vehicle -> IMU body */,
-                         double behind_m = 0.0) {
+                         double behind_m = 0.0, double velocity_lag_s = 0.0) {
   Dataset ds;
   ds.name = "synthetic";
   for (int i = 0; i < 3000; ++i) {
@@ -32,7 +32,10 @@ Dataset turned_imu_drive(const Eigen::Matrix3d& C_vb /* vehicle -> IMU body */,
     s.t_s = t;
     s.lat_rad = 0.8;
     // v_imu = v_point - omega x r, r = (behind_m, 0, 0) from the IMU to the point (vehicle axes).
-    s.v_n = C_vn * Eigen::Vector3d(speed, -yaw_rate * behind_m, 0.0);
+    // A reference whose velocity lags its attitude: the velocity of velocity_lag_s before.
+    const Eigen::Matrix3d C_vn_late =
+        dcm_from_euler(Eigen::Vector3d(0.0, 0.02, 0.3 * std::sin(0.2 * (t - velocity_lag_s))));
+    s.v_n = C_vn_late * Eigen::Vector3d(speed, -yaw_rate * behind_m, 0.0);
     s.q_bn = Quaterniond(C_vn * C_vb.transpose());
     ds.reference.push_back(s);
     ImuSample m;
@@ -100,6 +103,29 @@ TEST(MotionData, RecoversThePointThatDoesNotSlipAndTakesTheTargetsThere) {
   // An IMU at the point: no offset.
   const Dataset at_point = turned_imu_drive(C_vb);
   EXPECT_NEAR(estimate_forward_lever_m({{&at_point, &at_point.imu}}, C_bv), 0.0, 1e-9);
+}
+
+TEST(MotionData, FindsAReferenceWhoseVelocityLagsItsAttitudeAndTakesTheTargetsWithout) {
+  const Dataset ds = turned_imu_drive(Eigen::Matrix3d::Identity(), 0.0, 0.1);
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  EXPECT_NEAR(estimate_attitude_lead_s({&ds}, I), 0.1, 1e-9);
+  const Dataset consistent = turned_imu_drive(I);
+  EXPECT_NEAR(estimate_attitude_lead_s({&consistent}, I), 0.0, 1e-9);
+  const auto max_lateral = [](const MotionData& md) {
+    double m = 0.0;
+    for (std::size_t i = 0; i < md.segments.at(0).y.size(); ++i)
+      if (md.segments[0].valid[i]) m = std::max(m, std::abs(md.segments[0].y[i].v_lat_mps));
+    return m;
+  };
+  // The lag shows as lateral velocity (8 m/s x 0.06 rad/s x 0.1 s, up to 0.048 m/s) ...
+  EXPECT_NEAR(max_lateral(build_motion_data(ds, ds.imu, filter::VehicleFrame{}, {})), 0.048, 2e-3);
+  // ... and with the attitude taken 0.1 s earlier it is gone (records before the reference's
+  // first 0.1 s have no attitude and are not scored).
+  MotionDataOptions o;
+  o.attitude_lead_s = 0.1;
+  const MotionData md = build_motion_data(ds, ds.imu, filter::VehicleFrame{}, o);
+  EXPECT_LT(max_lateral(md), 1e-6);
+  EXPECT_EQ(md.valid_records(), md.records() - 10);
 }
 
 TEST(MotionData, SplitsAtGapsAndMarksRecordsWithoutReference) {
