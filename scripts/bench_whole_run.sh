@@ -15,7 +15,8 @@
 #                                                  made with `dkf simulate` (config/sim/city_industrial
 #                                                  with the city profile repeated to fill the length,
 #                                                  so that the car keeps driving; PARKED=1: the profile
-#                                                  once, then the car stands for the rest)
+#                                                  once, then the car stands for the rest; RATE=200:
+#                                                  the IMU at 200 Hz instead of the config's 100)
 # Wall time and peak RSS from /usr/bin/time; the load average is printed with each block, as timings on
 # a shared machine are only comparable at the same load. DKF (default build/dkf) is the build measured.
 set -euo pipefail
@@ -78,10 +79,13 @@ elif [[ -z "${LENGTHS:-}" ]]; then
   if [[ -n "${BASELINE:-}" ]]; then report baseline "$tmp/base"; fi
   echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 else
-  # The city profile (about 10 minutes) repeated 20 times: a drive of up to 3 hours that keeps moving.
-  awk 'BEGIN {seg = 0} seg {body = body $0 "\n"; next} {print} /^segments:/ {seg = 1}
-       END {for (i = 0; i < 20; i++) printf "%s", body}' config/profiles/city.yaml >"$tmp/city_long.yaml"
-  sed "s|^profile:.*|profile: $tmp/city_long.yaml|" config/sim/city_industrial.yaml >"$tmp/sim.yaml"
+  # The city profile (about 10 minutes) repeated to cover the longest length: a drive that keeps moving.
+  longest=$(printf '%s\n' $LENGTHS | sort -g | tail -1)
+  reps=$(awk -v l="$longest" 'BEGIN {print int(l / 500) + 1}')
+  awk -v reps="$reps" 'BEGIN {seg = 0} seg {body = body $0 "\n"; next} {print} /^segments:/ {seg = 1}
+       END {for (i = 0; i < reps; i++) printf "%s", body}' config/profiles/city.yaml >"$tmp/city_long.yaml"
+  sed "s|^profile:.*|profile: $tmp/city_long.yaml|; s|^  rate_hz: 100$|  rate_hz: ${RATE:-100}|" \
+    config/sim/city_industrial.yaml >"$tmp/sim.yaml"
   sim_config="$tmp/sim.yaml"
   [[ -n "${PARKED:-}" ]] && sim_config=config/sim/city_industrial.yaml
   for len in $LENGTHS; do
