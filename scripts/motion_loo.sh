@@ -14,7 +14,8 @@
 # Nothing is chosen on the test drive. Folds are independent processes: run through GNU parallel
 # when it is installed, serially otherwise. Then tools/motion_loo_merge.py merges the folds.
 # Usage: scripts/motion_loo.sh [--rates "100 10"] [--jobs N] [--out results/motion_loo]
-#        (MOTION_TRAIN_ARGS: more options for dkf motion train, e.g. --estimate-lever)
+#        (MOTION_TRAIN_ARGS: more options for dkf motion train, e.g. --estimate-lever;
+#         MOTION_TARGETS=filter: targets from the GNSS-aided EKF's solution of each drive)
 #        scripts/motion_loo.sh --fold RATE INDEX OUT   (one fold; what the driver runs)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -47,11 +48,26 @@ run_fold() {
     [[ $k == "$i" || $k == $(((i + 1) % n)) ]] && continue
     train_args+=(--train "$(path_of "$rate" "${drives[$k]}")")
   done
+  # MOTION_TARGETS=filter: each training and validation drive's targets from the GNSS-aided EKF's own
+  # solution of it (GNSS throughout, no constraint) instead of its reference (an ablation).
+  local target_args=()
+  if [[ ${MOTION_TARGETS:-reference} == filter ]]; then
+    for ((k = 0; k < n; ++k)); do
+      [[ $k == "$i" ]] && continue
+      "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "${drives[$k]}")" --nhc 0 --outages none --no-study \
+        -o "$dir/target_${drives[$k]}" >/dev/null
+    done
+    for ((k = 0; k < n; ++k)); do
+      [[ $k == "$i" || $k == $(((i + 1) % n)) ]] && continue
+      target_args+=(--train-target "$dir/target_${drives[$k]}/solution.csv")
+    done
+    target_args+=(--val-target "$dir/target_$val/solution.csv")
+  fi
   local t0=$SECONDS best_net="" best_loss=""
   for ((c = 0; c < ${#nets[@]}; ++c)); do
     "$dkf" motion train -c "$cfg" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
       --layers "${nets[$c]}" -o "$dir/motion_$c.dkfm" --report "$dir/train_$c.json" \
-      --epochs "$epochs" "${train_extra[@]}" >"$dir/train_$c.log"
+      --epochs "$epochs" "${train_extra[@]}" "${target_args[@]}" >"$dir/train_$c.log"
     local l; l=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['best_val_loss'])" "$dir/train_$c.json")
     if [[ -z $best_loss ]] || less "$l" "$best_loss"; then best_net=$c best_loss=$l; fi
   done
@@ -117,7 +133,7 @@ run_fold() {
   for tuned in motion_tuned fixed_tuned; do
     "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/$tuned.dkfm" --motion-use nhc -o "$dir/study_$tuned" >/dev/null
   done
-  rm -rf "$dir"/val_*  # keep the fold's folder small: fold.json holds what was chosen
+  rm -rf "$dir"/val_* "$dir"/target_*  # keep the fold's folder small: fold.json holds what was chosen
   echo "fold ${rate} Hz $test done (training ${train_s} s, net ${nets[$best_net]}, fixed sigma $best m/s, learned $use_chosen x$scale)"
 }
 

@@ -13,12 +13,14 @@
 #include "io/common/atomic_file.hpp"
 #include "io/config/config.hpp"
 #include "io/model/motion_model_file.hpp"
+#include "io/results/solution_reader.hpp"
 #include "motion/motion_training.hpp"
 
 namespace {
 
 struct Args {
   std::string config, model, report, reference_solution;
+  std::vector<std::string> train_targets, val_targets;
   std::vector<std::string> train, val;
   std::string layers = "32:5:1,32:5:3";
   int epochs = 30, patience = 6, chunk = 500, batch = 16;
@@ -71,6 +73,21 @@ void run(const Args& a) {
   std::vector<Drive> tr, va;
   for (const auto& p : a.train) tr.push_back(load_drive(cfg, p, a.reference_solution, "--train"));
   for (const auto& p : a.val) va.push_back(load_drive(cfg, p, a.reference_solution, "--val"));
+  // Targets from another solution of each drive (e.g. the GNSS-aided filter's own): what the
+  // network then learns is the constraint's misfit in that solution, not in the reference.
+  const auto retarget = [](std::vector<Drive>& drives, const std::vector<std::string>& files,
+                           const char* option, const char* drive_option) {
+    if (files.empty()) return;
+    if (files.size() != drives.size())
+      throw dkf::InputError(fmt::format("{}: give one per {} drive, in their order ({} for {})",
+                                        option, drive_option, files.size(), drives.size()));
+    for (std::size_t i = 0; i < drives.size(); ++i) {
+      drives[i].ds.reference = dkf::io::read_solution_csv(files[i]);
+      drives[i].ds.reference_has_attitude = drives[i].ds.reference_has_velocity = true;
+    }
+  };
+  retarget(tr, a.train_targets, "--train-target", "--train");
+  retarget(va, a.val_targets, "--val-target", "--val");
   const double rate = tr.front().rate_hz;
   for (const auto* set : {&tr, &va})
     for (const Drive& d : *set)
@@ -192,6 +209,15 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
                   "a solution.csv over the same data and configuration (e.g. dkf ekf with GNSS "
                   "throughout) taken as the reference of every drive: for data whose reference "
                   "has no attitude")
+      ->check(CLI::ExistingFile);
+  cmd->add_option(
+         "--train-target", args->train_targets,
+         "a solution.csv of the --train drive in the same place (repeat, in order) whose "
+         "velocity and attitude give that drive's targets instead of its reference (e.g. "
+         "dkf ekf with GNSS throughout: the network then learns the constraint's misfit in "
+         "the filter)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--val-target", args->val_targets, "as --train-target, for the --val drives")
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--model", args->model, "motion model file to write")->required();
   cmd->add_option("--report", args->report, "also write the training log as JSON");

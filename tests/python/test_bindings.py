@@ -185,6 +185,27 @@ class KittiTest(unittest.TestCase):
                 self.assertIn(spec, bad.stderr)
                 self.assertIn(words, bad.stderr, spec)
 
+    def test_motion_targets_from_a_solution(self):
+        # --train-target replaces a drive's targets by a solution of it (here the GNSS-aided EKF's);
+        # one per --train drive, else refused naming the option; the trained model differs.
+        cli = os.environ["DKF_CLI"]
+        with tempfile.TemporaryDirectory() as d:
+            d = pathlib.Path(d)
+            run = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--nhc", "0", "--outages", "none", "--no-study",
+                                  "-o", str(d / "gnss")], capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            sol = str(d / "gnss" / "solution.csv")
+            base = [cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:300", "--epochs", "1"]
+            for name, extra in (("ref", []), ("sol", ["--train-target", sol])):
+                ok = subprocess.run(base + extra + ["-o", str(d / f"{name}.dkfm")], capture_output=True, text=True)
+                self.assertEqual(ok.returncode, 0, ok.stderr)
+            self.assertNotEqual((d / "ref.dkfm").read_bytes(), (d / "sol.dkfm").read_bytes())
+            bad = subprocess.run(base + ["--train-target", sol, "--train-target", sol, "-o", str(d / "x.dkfm")],
+                                 capture_output=True, text=True)
+            self.assertNotEqual(bad.returncode, 0)
+            self.assertIn("--train-target", bad.stderr)
+            self.assertIn("2 for 1", bad.stderr)
+
     def test_gil_released(self):
         # While one thread is inside run_ekf, a pure-Python thread keeps running. If the run held
         # the GIL, that thread would wait for it until the run returned, and no tick would fall in
