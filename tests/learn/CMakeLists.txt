@@ -6,15 +6,15 @@ dkf_add_test(test_learn
 dkf_add_test(test_learn_io
   SOURCES test_model_file.cpp test_matrix_csv.cpp
   LIBS dkf_io)
-# The learn layer compiled again with Eigen's run-time allocation check armed (assertions on).
-file(GLOB DKF_LEARN_SOURCES_FOR_TEST CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/learn/*.cpp)
+# The learn layer as every target links it (compiled once), with the heap allocations of the checked
+# windows counted (test_no_malloc.cpp): operator new is replaced there, and the linker sends the calls
+# of the C allocation functions from the statically linked code (Eigen's, inlined into dkf_learn) to
+# the file's counting __wrap_ functions.
 dkf_add_test(test_learn_no_malloc
-  SOURCES test_no_malloc.cpp ${DKF_LEARN_SOURCES_FOR_TEST}
+  SOURCES test_no_malloc.cpp
   LIBS dkf_learn)
-target_compile_definitions(test_learn_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_compile_options(test_learn_no_malloc PRIVATE -UNDEBUG)
-# Never a unity build: the learn sources' file-local helpers (uniform01, splitmix64) share names.
-set_target_properties(test_learn_no_malloc PROPERTIES UNITY_BUILD OFF)
+target_link_options(test_learn_no_malloc PRIVATE
+  LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=aligned_alloc,--wrap=posix_memalign)
 # Compiled on their own in unity builds (DKF_UNITY_TESTS): their file-local helpers (random_matrix,
 # message_of, reseal, rel_err, the fixtures) have the names of the other files' helpers.
 set_source_files_properties(test_conv_net.cpp test_conv_serialize.cpp test_conv_golden.cpp

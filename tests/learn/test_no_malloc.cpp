@@ -1,12 +1,17 @@
-// "No allocation inside the time loop": this binary compiles the learn layer itself with
-// EIGEN_RUNTIME_NO_MALLOC and assertions on, so that any heap allocation by Eigen while allocation
-// is forbidden aborts the test, and it counts every operator new of the process (std::vector,
-// std::string), which Eigen's check does not see. Shapes are small: Eigen's matrix-product packing
-// buffers live on the stack up to EIGEN_STACK_ALLOCATION_LIMIT (128 KiB) and on the heap beyond,
-// which is Eigen's choice, not ours.
+// "No allocation inside the time loop": this binary links the learn layer as every other target
+// does (dkf_learn, compiled once) and counts the heap allocations of the process inside the checked
+// windows: every operator new (std::vector, std::string), replaced below, and every call of the C
+// allocation functions (malloc, calloc, realloc, aligned_alloc, posix_memalign) from the statically
+// linked code -- the learn library, where all of Eigen's allocations are inlined (Eigen allocates
+// with std::malloc / std::realloc), and this file. The linker redirects those calls to the counting
+// __wrap_ functions below (GNU ld's and lld's --wrap, tests/learn/CMakeLists.txt); under the
+// sanitizers __real_malloc is AddressSanitizer's malloc, so its checks stay. Shapes are small:
+// Eigen's matrix-product packing buffers live on the stack up to EIGEN_STACK_ALLOCATION_LIMIT
+// (128 KiB) and on the heap beyond, which is Eigen's choice, not ours.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 #include <vector>
@@ -18,6 +23,11 @@
 
 namespace {
 std::atomic<long> g_news{0};
+std::atomic<long> g_mallocs{0};
+// Allocations of both kinds so far.
+long allocations() {
+  return g_news + g_mallocs;
+}
 }  // namespace
 
 // Counting replacements of the global allocation functions ([new.delete.single]); the array
@@ -35,6 +45,38 @@ std::atomic<long> g_news{0};
   std::free(p);
 }
 
+// The C allocation functions as the linker's --wrap=<name> sees them: a call of malloc in the
+// statically linked objects reaches __wrap_malloc, __real_malloc is the C library's (or the
+// sanitizer runtime's) malloc. (The operator new above calls malloc too, so it counts twice: only
+// differences over a window where both must stay zero are compared.)
+extern "C" {
+void* __real_malloc(std::size_t n);
+void* __real_calloc(std::size_t count, std::size_t n);
+void* __real_realloc(void* p, std::size_t n);
+void* __real_aligned_alloc(std::size_t alignment, std::size_t n);
+int __real_posix_memalign(void** p, std::size_t alignment, std::size_t n);
+void* __wrap_malloc(std::size_t n) {
+  ++g_mallocs;
+  return __real_malloc(n);
+}
+void* __wrap_calloc(std::size_t count, std::size_t n) {
+  ++g_mallocs;
+  return __real_calloc(count, n);
+}
+void* __wrap_realloc(void* p, std::size_t n) {
+  ++g_mallocs;
+  return __real_realloc(p, n);
+}
+void* __wrap_aligned_alloc(std::size_t alignment, std::size_t n) {
+  ++g_mallocs;
+  return __real_aligned_alloc(alignment, n);
+}
+int __wrap_posix_memalign(void** p, std::size_t alignment, std::size_t n) {
+  ++g_mallocs;
+  return __real_posix_memalign(p, alignment, n);
+}
+}
+
 using namespace dkf::learn;
 
 // The instrument itself: a container's allocation is counted (otherwise the tests below pass
@@ -44,6 +86,25 @@ TEST(NoMallocCounter, SeesOperatorNew) {
   auto* v = new std::vector<int>(100);
   EXPECT_GE(g_news - before, 2);
   delete v;
+}
+
+// And Eigen's allocations, which go to malloc: one made here, and those the library's own code makes
+// (the model's parameters and workspaces are sized in src/learn/sequence_model.cpp).
+TEST(NoMallocCounter, SeesEigensMalloc) {
+  long before = g_mallocs;
+  {
+    Mat<float> a(100, 100);
+    a.setZero();
+    EXPECT_EQ(a.sum(), 0.0f);
+  }
+  EXPECT_GE(g_mallocs - before, 1);
+  ModelSpec s;
+  s.input_size = 3;
+  s.hidden_sizes = {8};
+  s.output_size = 2;
+  before = g_mallocs;
+  SequenceModel<float> m(s, 1);
+  EXPECT_GE(g_mallocs - before, 1);
 }
 
 class NoMalloc : public ::testing::TestWithParam<CellType> {
@@ -74,8 +135,7 @@ TEST_P(NoMalloc, StepAndTrainingPassAllocateNothingOnceWarm) {
   m.forward(X, T, B);
   m.backward(Y);
   opt.step(m.parameters(), m.gradients());
-  const long news = g_news;
-  Eigen::internal::set_is_malloc_allowed(false);
+  const long before = allocations();
   for (int k = 0; k < 10; ++k) m.step(x);
   // A whole training step: gradients zeroed, forward, backward through time, the update.
   float L = 0;
@@ -85,8 +145,7 @@ TEST_P(NoMalloc, StepAndTrainingPassAllocateNothingOnceWarm) {
     L = m.backward(Y);
     opt.step(m.parameters(), m.gradients());
   }
-  Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_news - news, 0) << "operator new called inside the step or the training step";
+  EXPECT_EQ(allocations() - before, 0) << "heap allocation inside the step or the training step";
   EXPECT_TRUE(std::isfinite(L));
 }
 
@@ -104,8 +163,7 @@ TEST_P(NoMalloc, DataParallelTrainingStepAllocatesNothingOnceWarm) {
     par.backward(Y);
     opt.step(m.parameters(), m.gradients());
   }
-  const long news = g_news;
-  Eigen::internal::set_is_malloc_allowed(false);
+  const long before = allocations();
   float L = 0;
   for (int k = 0; k < 3; ++k) {
     m.zero_grad();
@@ -113,8 +171,7 @@ TEST_P(NoMalloc, DataParallelTrainingStepAllocatesNothingOnceWarm) {
     L = par.backward(Y);
     opt.step(m.parameters(), m.gradients());
   }
-  Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_news - news, 0) << "operator new called inside the data-parallel training step";
+  EXPECT_EQ(allocations() - before, 0) << "heap allocation inside the data-parallel training step";
   EXPECT_TRUE(std::isfinite(L));
 }
 
@@ -133,14 +190,14 @@ TEST(NoMallocConv, PushAndWarmTrainingPassAllocateNothing) {
   net.forward(X, W, B, true);
   net.backward(dY);
   int outputs = 0;
-  Eigen::internal::set_is_malloc_allowed(false);
+  const long before = allocations();
   for (int n = 0; n < 40; ++n) outputs += net.push(raw.col(n).data()) != nullptr;
   net.reset_stream();
   for (int n = 0; n < 40; ++n) outputs += net.push(raw.col(n).data()) != nullptr;
   net.zero_grad();
   net.forward(X, W, B, true);
   net.backward(dY);
-  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(allocations() - before, 0) << "heap allocation inside the streaming or the training pass";
   EXPECT_EQ(outputs, 2 * (40 - net.receptive_field() + 1));
   EXPECT_TRUE(net.gradients().allFinite());
 }
