@@ -1,6 +1,19 @@
 include(GoogleTest)
 # Every executable made by dkf_add_test (not the long run): what scripts/test-sanitizers.sh builds.
 add_custom_target(dkf_tests)
+# The precompiled header of the test executables (DKF_PCH): built once, in a small executable of its
+# own that has the flags of a test linking dkf_core (dkf_core or dkf_io: their tests compile with
+# the same definitions and options), and reused by each of those tests (REUSE_FROM). The tests that
+# link only dkf_learn compile without fmt's FMT_SHARED, which a precompiled header must match; they
+# are a few translation units and go without. The headers: what nearly every test file includes, and
+# the library headers' Eigen.
+if(DKF_PCH)
+  add_executable(dkf_test_pch pch_host.cpp)
+  target_link_libraries(dkf_test_pch PRIVATE dkf_core GTest::gtest dkf_warnings)
+  target_compile_definitions(dkf_test_pch PRIVATE DKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_precompile_headers(dkf_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Cholesky> <cmath>
+                            <string> <vector>)
+endif()
 # dkf_add_test(<name> SOURCES ... LIBS ...): one GoogleTest binary, its cases registered with CTest.
 function(dkf_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
@@ -8,6 +21,9 @@ function(dkf_add_test name)
   add_dependencies(dkf_tests ${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dkf_warnings)
   target_compile_definitions(${name} PRIVATE DKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(DKF_PCH AND T_LIBS MATCHES "dkf_core|dkf_io")
+    target_precompile_headers(${name} REUSE_FROM dkf_test_pch)
+  endif()
   if(DKF_UNITY_TESTS)
     set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
