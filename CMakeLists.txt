@@ -20,10 +20,11 @@ option(DKF_BUILD_PYTHON "Build the Python module dkf (python/, docs/python.md) i
 # so that an ordinary build still compiles every test file on its own (missing includes show).
 option(DKF_UNITY_TESTS "Build each test executable as a unity build (batches of test files)" OFF)
 # Precompiled headers: Eigen (and fmt, GoogleTest, the common standard headers) parsed once per
-# target instead of once per translation unit, for dkf_learn, dkf_core (src/learn, src/CMakeLists.txt)
-# and the test executables (one shared by most of them, tests/CMakeLists.txt). With ccache, set
+# target instead of once per translation unit, for dkf_core (src/CMakeLists.txt) and the test
+# executables (one shared by most of them, tests/CMakeLists.txt). Not for dkf_learn: its nine files
+# are dominated by code generation, and clang compiled them slower with one. With ccache, set
 # CCACHE_SLOPPINESS=pch_defines,time_macros: without it ccache caches none of these compiles.
-option(DKF_PCH "Precompiled headers for dkf_learn, dkf_core and the tests" ON)
+option(DKF_PCH "Precompiled headers for dkf_core and the tests" ON)
 
 # The Python module (python/, docs/python.md). Decided before the libraries are defined: the module
 # links the static libraries into a shared object, so they must be position-independent code.
