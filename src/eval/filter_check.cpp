@@ -99,15 +99,15 @@ FilterScore run_filter_check(const Dataset& data, const NavState& initial,
   return out;
 }
 
-std::vector<OutageResult> run_outage_check(const Dataset& data, const NavState& initial,
-                                           const fi::EkfOptions& ekf_opt,
-                                           const std::vector<sim::Outage>& outages) {
-  std::vector<OutageResult> out;
+std::vector<OutageCheck> run_outage_check(const Dataset& data, const NavState& initial,
+                                          const fi::EkfOptions& ekf_opt,
+                                          const std::vector<sim::Outage>& outages) {
+  std::vector<OutageCheck> out;
   for (const sim::Outage& o : outages)
     out.push_back({o.start_s, o.duration_s, Vector3d::Zero(), Eigen::Matrix3d::Zero()});
   run_ekf(data, initial, ekf_opt, outages, [&](std::size_t k, const fi::Ekf& ekf) {
     const double t = data.reference[k].t_s;
-    for (OutageResult& r : out) {
+    for (OutageCheck& r : out) {
       // The last epoch without a fix: the one just before the first fix after the outage.
       const double end = r.start_s + r.duration_s;
       if (t >= r.start_s && t < end) {

@@ -56,13 +56,13 @@ struct Band {
 Band averaged_nees_band(int dof, int n_runs, double confidence);
 
 /// Horizontal and 3-D position error at the end of each outage of a list, for one data set.
-struct OutageResult {
+struct OutageCheck {
   double start_s, duration_s;
   Eigen::Vector3d dp_end_m;  ///< NED, estimate minus truth, at the last epoch of the outage
   Eigen::Matrix3d P_pos_m2;  ///< the filter's position covariance at that epoch
 };
-std::vector<OutageResult> run_outage_check(const Dataset& data, const NavState& initial,
-                                           const filter::EkfOptions& ekf,
-                                           const std::vector<sim::Outage>& outages);
+std::vector<OutageCheck> run_outage_check(const Dataset& data, const NavState& initial,
+                                          const filter::EkfOptions& ekf,
+                                          const std::vector<sim::Outage>& outages);
 
 }  // namespace dkf::eval
