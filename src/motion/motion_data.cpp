@@ -149,17 +149,18 @@ double estimate_attitude_lead_s(const std::vector<const Dataset*>& sets,
                                 double min_speed_mps) {
   const int n_steps = static_cast<int>(std::lround(max_s / step_s));
   std::vector<double> sum_sq(static_cast<std::size_t>(2 * n_steps + 1), 0.0);
+  std::vector<double> lat(sum_sq.size());  // one epoch's lateral velocity at every shift
   std::size_t n = 0;
   for (const Dataset* ds : sets) {
-    if (!ds->reference_has_velocity || !ds->reference_has_attitude) continue;
+    if (!ds->reference_has_velocity || !ds->reference_has_attitude || ds->reference.empty())
+      continue;
     const eval::ReferenceTrack ref(ds->reference);
     const double t0 = ds->reference.front().t_s + max_s, t1 = ds->reference.back().t_s - max_s;
     for (const NavState& s : ds->reference) {
       if (s.t_s < t0 || s.t_s > t1) continue;  // every shift sees the same epochs
       if (!((C_bv * (s.C_bn().transpose() * s.v_n)).x() > min_speed_mps)) continue;
-      std::vector<double> lat(sum_sq.size());
       bool all = true;
-      for (int k = -n_steps; k <= n_steps && all; ++k) {
+      for (int k = -n_steps; k <= n_steps; ++k) {
         const auto a = ref.at(s.t_s - k * step_s);
         if (!a) {
           all = false;

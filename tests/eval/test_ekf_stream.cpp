@@ -12,31 +12,23 @@
 #include "eval/record_preparation.hpp"
 #include "eval/statistics.hpp"
 #include "ins/time_alignment.hpp"
-#include "sim/scenarios.hpp"
+#include "sim_drive.hpp"
 
 using namespace dkf;
 
 namespace {
 
 Dataset sim_drive() {
-  auto tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 90.0, 50.0);
-  Dataset ds;
-  ds.name = "sim";
-  for (auto& s : tr.rates) {
-    s.gyro_b += Eigen::Vector3d(2e-5, -1e-5, 3e-5);
-    s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
-  }
-  ds.imu = tr.rates;
-  for (std::size_t i = 0; i < tr.truth.size(); i += 10) {
+  Dataset ds = test::biased_weaving_drive(90.0, "sim");
+  for (std::size_t i = 0; i < ds.reference.size(); i += 10) {
     GnssFix f;
-    f.t_s = tr.truth[i].t_s;
-    f.lat_rad = tr.truth[i].lat_rad;
-    f.lon_rad = tr.truth[i].lon_rad;
-    f.h_m = tr.truth[i].h_m;
+    f.t_s = ds.reference[i].t_s;
+    f.lat_rad = ds.reference[i].lat_rad;
+    f.lon_rad = ds.reference[i].lon_rad;
+    f.h_m = ds.reference[i].h_m;
     f.sigma_ned_m = Eigen::Vector3d::Constant(0.1);
     ds.gnss.push_back(f);
   }
-  ds.reference = tr.truth;
   return ds;
 }
 

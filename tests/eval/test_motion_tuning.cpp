@@ -11,24 +11,14 @@
 #include "common/error.hpp"
 #include "eval/ekf_job.hpp"
 #include "eval/motion_tuning.hpp"
-#include "sim/scenarios.hpp"
+#include "sim_drive.hpp"
 
 using namespace dkf;
 
 namespace {
 
 Dataset sim_car() {
-  auto tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 120.0, 50.0);
-  Dataset ds;
-  ds.name = "sim car";
-  for (auto& s : tr.rates) {
-    s.gyro_b += Eigen::Vector3d(2e-5, -1e-5, 3e-5);
-    s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
-  }
-  ds.imu = tr.rates;
-  ds.reference = tr.truth;
-  ds.reference_has_attitude = true;
-  return ds;
+  return test::biased_weaving_drive(120.0, "sim car");
 }
 
 filter::RunOptions options() {

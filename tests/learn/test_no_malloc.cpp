@@ -88,8 +88,8 @@ TEST(NoMallocCounter, SeesOperatorNew) {
   delete v;
 }
 
-// And Eigen's allocations, which go to malloc: one made here, and those the library's own code makes
-// (the model's parameters and workspaces are sized in src/learn/sequence_model.cpp).
+// And Eigen's allocations, which go to malloc: one made here, and those the library's own code
+// makes (the model's parameters and workspaces are sized in src/learn/sequence_model.cpp).
 TEST(NoMallocCounter, SeesEigensMalloc) {
   long before = g_mallocs;
   {
@@ -197,7 +197,8 @@ TEST(NoMallocConv, PushAndWarmTrainingPassAllocateNothing) {
   net.zero_grad();
   net.forward(X, W, B, true);
   net.backward(dY);
-  EXPECT_EQ(allocations() - before, 0) << "heap allocation inside the streaming or the training pass";
+  EXPECT_EQ(allocations() - before, 0)
+      << "heap allocation inside the streaming or the training pass";
   EXPECT_EQ(outputs, 2 * (40 - net.receptive_field() + 1));
   EXPECT_TRUE(net.gradients().allFinite());
 }

@@ -157,4 +157,8 @@ TEST(MotionData, RefusesAReferenceWithoutAttitude) {
                InputError);
   EXPECT_THROW(estimate_forward_lever_m({{&still, &still.imu}}, Eigen::Matrix3d::Identity()),
                InputError);
+  // Nor the reference's attitude lead without a moving reference (an empty one included).
+  const Dataset empty;
+  EXPECT_THROW(estimate_attitude_lead_s({&still}, Eigen::Matrix3d::Identity()), InputError);
+  EXPECT_THROW(estimate_attitude_lead_s({&empty}, Eigen::Matrix3d::Identity()), InputError);
 }
