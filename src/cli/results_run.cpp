@@ -5,7 +5,6 @@
 #include <optional>
 
 #include "cli/commands.hpp"
-#include "common/error.hpp"
 #include "eval/dataset_source.hpp"
 #include "eval/ekf_stream.hpp"
 #include "eval/gnss_faults.hpp"
@@ -15,9 +14,6 @@
 namespace dkf::cli {
 
 eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun& run) {
-  if (run.motion_override && cfg.motion)
-    throw InputError(fmt::format("{}: a motion model and {} exclude each other", run.command,
-                                 run.motion_override_source));
   // Streamed from the files when the format allows and nothing needs the whole data set (an
   // align: estimate); otherwise read first.
   eval::SourceOpener open = io::stream_opener(cfg.data);

@@ -22,7 +22,8 @@ struct FolderRun {
   /// The modelling step of every filter (the deep EKF's learned step); empty: none.
   std::function<std::unique_ptr<filter::ModellingStep>()> make_step;
   /// A motion source that replaces the configuration's fixed constraint (e.g. the fixed NHC in a
-  /// motion model's vehicle frame), and its description for summary.json. Excludes cfg.motion.
+  /// motion model's vehicle frame), and its description for summary.json. The caller refuses it
+  /// beside cfg.motion (with the option's name).
   MotionFactory motion_override;
   std::string motion_override_source;
 };
