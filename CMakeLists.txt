@@ -19,6 +19,7 @@ option(DKF_BUILD_PYTHON "Build the Python module dkf (python/, docs/python.md) i
 # file. Used by the sanitizer suite (scripts/test-sanitizers.sh), where it saves most; off by default
 # so that an ordinary build still compiles every test file on its own (missing includes show).
 option(DKF_UNITY_TESTS "Build each test executable as a unity build (batches of test files)" OFF)
+option(DKF_UNITY_FRONTENDS "Build the command-line program and the Python module as unity builds (src/cli, python)" ON)
 # Precompiled headers: Eigen (and fmt, GoogleTest, the common standard headers) parsed once per
 # target instead of once per translation unit, for dkf_core (src/CMakeLists.txt) and the test
 # executables (one shared by most of them, tests/CMakeLists.txt). Not for dkf_learn: its nine files

@@ -11,6 +11,7 @@
 #include "io/formats/dkf_csv.hpp"
 #include "sim/imu_errors.hpp"
 
+namespace cmd_allan {
 namespace {
 
 struct Options {
@@ -21,7 +22,7 @@ struct Options {
   double min_clusters = 10.0;
 };
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("allan", [](CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "allan",
@@ -114,3 +115,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_allan

@@ -11,6 +11,7 @@
 #include "io/config/config.hpp"
 #include "io/model/motion_model_file.hpp"
 
+namespace cmd_ekf {
 namespace {
 
 struct EkfArgs {
@@ -115,7 +116,7 @@ void run(const EkfArgs& a) {
   fmt::print("Plots: /usr/bin/python3 tools/plot_results.py {}\n", cfg.output_dir.string());
 }
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
   auto args = std::make_shared<EkfArgs>();
   CLI::App* cmd = app.add_subcommand("ekf",
                                      "Run the 15-state error-state EKF (paper Appendix A) over a "
@@ -186,3 +187,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_ekf

@@ -15,6 +15,7 @@
 #include "io/config/config.hpp"
 #include "io/results/solution_reader.hpp"
 
+namespace cmd_eval {
 namespace {
 
 struct OdometryArgs {
@@ -110,7 +111,7 @@ void run_odometry(const OdometryArgs& a) {
   }
 }
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("eval", [](CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "Evaluate a results folder after the run.");
   eval->require_subcommand(1);
   auto args = std::make_shared<OdometryArgs>();
@@ -142,3 +143,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_eval

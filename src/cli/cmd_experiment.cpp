@@ -7,6 +7,7 @@
 #include "io/config/deep_config.hpp"
 #include "io/results/deep_report.hpp"
 
+namespace cmd_experiment {
 namespace {
 
 struct Args {
@@ -43,7 +44,7 @@ void run(const Args& a) {
       cfg.output_dir.string(), cfg.output_dir.string());
 }
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("experiment", [](CLI::App& app) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("experiment",
                                      "Deep EKF against EKF on one drive: train the modelling step "
@@ -64,3 +65,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_experiment

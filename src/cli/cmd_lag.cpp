@@ -6,9 +6,10 @@
 #include "ins/time_alignment.hpp"
 #include "io/config/config.hpp"
 
+namespace cmd_lag {
 namespace {
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("lag", [](CLI::App& app) {
   auto cfg = std::make_shared<dkf::io::DataConfig>();
   auto max_lag = std::make_shared<double>(0.2);
   CLI::App* cmd = app.add_subcommand(
@@ -35,3 +36,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_lag

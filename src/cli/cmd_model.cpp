@@ -11,6 +11,7 @@
 #include "io/formats/matrix_csv.hpp"
 #include "io/model/model_file.hpp"
 
+namespace cmd_model {
 namespace {
 
 struct EvalArgs {
@@ -99,7 +100,7 @@ void info(const std::string& path) {
   for (const auto& [k, v] : m.metadata) fmt::print("meta {}: {}\n", k, v);
 }
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("model", [](CLI::App& app) {
   auto* model = app.add_subcommand("model", "Sequence-model files (RNN/LSTM/GRU): inspect, run");
   model->require_subcommand(1);
 
@@ -122,3 +123,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_model

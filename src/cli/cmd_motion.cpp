@@ -16,6 +16,7 @@
 #include "io/results/solution_reader.hpp"
 #include "motion/motion_training.hpp"
 
+namespace cmd_motion {
 namespace {
 
 struct Args {
@@ -186,7 +187,7 @@ void run(const Args& a) {
   }
 }
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("motion", [](CLI::App& app) {
   CLI::App* motion = app.add_subcommand("motion",
                                         "Learned vehicle-motion measurements (docs/motion.md): "
                                         "train a model, tune it through the filter");
@@ -248,3 +249,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_motion

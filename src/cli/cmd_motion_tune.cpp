@@ -18,6 +18,7 @@
 #include "io/model/motion_model_file.hpp"
 #include "motion/learned_source.hpp"
 
+namespace cmd_motion_tune {
 namespace {
 
 struct Args {
@@ -173,11 +174,12 @@ void run(const Args& a) {
 }
 
 }  // namespace
+}  // namespace cmd_motion_tune
 
 namespace dkf::cli {
 
 void add_motion_tune(CLI::App* motion) {
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<cmd_motion_tune::Args>();
   CLI::App* cmd = motion->add_subcommand(
       "tune",
       "Fit a motion model's lateral/vertical sigma calibration through the filter (mean IMU-only "
@@ -207,7 +209,7 @@ void add_motion_tune(CLI::App* motion) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--step", args->step, "initial search step per parameter")
       ->check(CLI::PositiveNumber);
-  cmd->callback([args]() { run(*args); });
+  cmd->callback([args]() { cmd_motion_tune::run(*args); });
 }
 
 }  // namespace dkf::cli

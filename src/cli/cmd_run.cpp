@@ -10,6 +10,7 @@
 #include "io/config/config.hpp"
 #include "io/model/model_file.hpp"
 
+namespace cmd_run {
 namespace {
 
 struct Args {
@@ -41,7 +42,7 @@ void run(const Args& a) {
   dkf::cli::run_to_results_folder(cfg, run);
 }
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("run", [](CLI::App& app) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd =
       app.add_subcommand("run",
@@ -66,3 +67,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_run

@@ -13,6 +13,7 @@
 #include "io/formats/sim_writer.hpp"
 #include "sim/simulate.hpp"
 
+namespace cmd_simulate {
 namespace {
 
 struct Options {
@@ -114,7 +115,7 @@ void print_outage_table(const dkf::sim::SimConfig& cfg, const dkf::sim::SimResul
   }
 }
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("simulate", [](CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "simulate",
@@ -161,3 +162,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_simulate

@@ -23,6 +23,7 @@
 #include "io/model/motion_model_file.hpp"
 #include "io/results/results_rows.hpp"
 
+namespace cmd_stream {
 namespace {
 
 /// Standard input line by line through read(2): a line is handed out as soon as its newline has
@@ -181,7 +182,7 @@ void run(const Args& a) {
   }
 }
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("stream", [](CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "stream",
@@ -201,3 +202,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_stream

@@ -12,6 +12,7 @@
 #include "io/config/deep_config.hpp"
 #include "io/model/model_file.hpp"
 
+namespace cmd_train {
 namespace {
 
 struct Args {
@@ -91,7 +92,7 @@ void run(const Args& a) {
              out.train_windows, out.seconds, out.history.best_val_loss, a.model);
 }
 
-dkf::cli::RegisterCommand reg([](CLI::App& app) {
+dkf::cli::RegisterCommand reg("train", [](CLI::App& app) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "train",
@@ -115,3 +116,4 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
 });
 
 }  // namespace
+}  // namespace cmd_train

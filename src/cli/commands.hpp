@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <functional>
+#include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -11,7 +13,9 @@ namespace dkf::cli {
 
 using CommandSetup = std::function<void(CLI::App& root)>;
 
-std::vector<CommandSetup>& command_registry();
+/// By command name, so that `dkf --help` lists them in that order whatever order the files'
+/// static initialisers run in (it differs between unity and ordinary builds).
+std::map<std::string, CommandSetup>& command_registry();
 
 /// The command line as typed (recorded in result files so a run can be repeated).
 std::string& command_line();
@@ -26,7 +30,10 @@ void print_notes(const DatasetT& ds) {
 void add_motion_tune(CLI::App* motion);
 
 struct RegisterCommand {
-  explicit RegisterCommand(CommandSetup setup) { command_registry().push_back(std::move(setup)); }
+  RegisterCommand(const std::string& name, CommandSetup setup) {
+    if (!command_registry().emplace(name, std::move(setup)).second)
+      throw std::logic_error("dkf: command '" + name + "' registered twice");
+  }
 };
 
 }  // namespace dkf::cli

@@ -7,8 +7,8 @@
 #include "common/error.hpp"
 
 namespace dkf::cli {
-std::vector<CommandSetup>& command_registry() {
-  static std::vector<CommandSetup> registry;
+std::map<std::string, CommandSetup>& command_registry() {
+  static std::map<std::string, CommandSetup> registry;
   return registry;
 }
 std::string& command_line() {
@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   for (int i = 0; i < argc; ++i) dkf::cli::command_line() += (i ? " " : "") + std::string(argv[i]);
   app.set_version_flag("--version", "dkf 0.1.0");
-  for (const auto& setup : dkf::cli::command_registry()) setup(app);
+  for (const auto& [name, setup] : dkf::cli::command_registry()) setup(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
