@@ -19,6 +19,10 @@ option(DKF_BUILD_PYTHON "Build the Python module dkf (python/, docs/python.md) i
 # file. Used by the sanitizer suite (scripts/test-sanitizers.sh), where it saves most; off by default
 # so that an ordinary build still compiles every test file on its own (missing includes show).
 option(DKF_UNITY_TESTS "Build each test executable as a unity build (batches of test files)" OFF)
+# dkf_io's files are small and dominated by the yaml-cpp, nlohmann-json and fmt headers: compiled in
+# batches of 8 they cost half the CPU time. Off by default, so that an ordinary build compiles each
+# on its own; CI turns it on (.ci/run).
+option(DKF_UNITY_IO "Build dkf_io as a unity build (batches of 8 files)" OFF)
 option(DKF_UNITY_FRONTENDS "Build the command-line program and the Python module as unity builds (src/cli, python)" ON)
 # Precompiled headers: Eigen (and fmt, GoogleTest, the common standard headers) parsed once per
 # target instead of once per translation unit, for dkf_core (src/CMakeLists.txt) and the test
@@ -61,6 +65,15 @@ target_compile_options(dkf_warnings INTERFACE -Wall -Wextra -Wpedantic)
 # change with it: the clang sanitizer tree wrote the same bytes with and without it.)
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_compile_options(-ffp-contract=off)
+endif()
+# LLVM's linker when it is installed (Debian package lld): the test executables link the static
+# libraries with debug information, and GNU ld spent minutes of CI time on that.
+option(DKF_LLD "Link with lld when ld.lld is found" ON)
+if(DKF_LLD)
+  find_program(DKF_LD_LLD ld.lld)
+  if(DKF_LD_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
 endif()
 if(DKF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
