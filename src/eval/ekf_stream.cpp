@@ -181,9 +181,10 @@ class StudyRun {
 };
 
 /// The study on a second thread: the main run hands it its epochs in batches through a bounded
-/// queue (memory: kMaxBatches + 2 batches of kBatch epochs at most), so on two cores the study's
-/// filters run beside the main run, reading and writing instead of after them. The results do not
-/// depend on the thread: each filter sees the same records in the same order.
+/// queue (memory: kMaxBatches + 2 batches of kBatch epochs at most, about 240 bytes each), so on
+/// two cores the study's filters run beside the main run, reading and writing instead of after
+/// them. The results do not depend on the thread: each filter sees the same records in the same
+/// order.
 class StudyThread {
  public:
   explicit StudyThread(StudyRun& run) : run_(run), thread_([this] { loop(); }) {
@@ -219,7 +220,12 @@ class StudyThread {
   }
 
  private:
-  static constexpr std::size_t kBatch = 256, kMaxBatches = 4;
+  // The study's work comes in bursts: inside an outage window several branches run per epoch,
+  // between windows none. A queue of 4 batches (10 s at 100 Hz) filled in every burst and held the
+  // main run back (blocked 126-195 ms of a 2 s run on drive 0034 at 100 Hz at load 9, measured
+  // with a temporary timer) while the study idled between bursts; 64 batches (164 s at 100 Hz,
+  // about 4 MB of epochs) absorb them. The bound stays independent of the drive's length.
+  static constexpr std::size_t kBatch = 256, kMaxBatches = 64;
 
   void flush() {
     if (batch_.empty()) return;

@@ -1,5 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "common/exact_median.hpp"
+
 #include "filter/time_screen.hpp"
 
 using namespace dkf;
@@ -54,4 +60,34 @@ TEST(TimeScreen, InterpolatedRunsAreRecognisedAsAGap) {
   EXPECT_EQ(out.size(), in.size() - 10);
   TimeReport off;
   EXPECT_EQ(screen_imu_times(in, 0.25, off, 0).size(), in.size());
+}
+
+// The screening's and the planning pass's median time step: what std::nth_element gives on the
+// whole stream, for streams with many repeated values (a logger's jittered time steps).
+TEST(ExactMedian, EqualsNthElementOnTheWholeStream) {
+  std::mt19937_64 rng(7);
+  for (int n : {1, 2, 3, 10, 1001, 20000}) {
+    std::uniform_int_distribution<int> tick(-40, 40);
+    std::vector<double> all;
+    ExactMedian m;
+    for (int i = 0; i < n; ++i) {
+      const double x = 0.01 + 1e-6 * tick(rng);
+      all.push_back(x);
+      m.add(x);
+    }
+    std::nth_element(all.begin(), all.begin() + n / 2, all.end());
+    EXPECT_EQ(m.value(), all[n / 2]) << n;
+    EXPECT_EQ(m.size(), static_cast<std::size_t>(n));
+    EXPECT_LE(m.distinct(), 81u);
+  }
+}
+
+TEST(ExactMedian, EmptyIsZeroAndSignedZerosAreOneValue) {
+  ExactMedian m;
+  EXPECT_EQ(m.value(), 0.0);
+  m.add(-0.0);
+  m.add(0.0);
+  m.add(1.0);
+  EXPECT_EQ(m.distinct(), 2u);
+  EXPECT_EQ(m.value(), 0.0);
 }
