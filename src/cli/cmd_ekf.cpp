@@ -24,6 +24,7 @@ struct EkfArgs {
   double gate = -1.0;
   double adapt_tau = -1.0, reacquire_after = -1.0, adapt_min_fraction = -1.0, drift = -1.0;
   std::vector<std::string> faults;
+  std::vector<double> gm_sigma_m, gm_tau_s;
   double nhc = -1.0;
   std::string motion_model, motion_use, nhc_frame;
   double motion_speed_scale = -1.0, motion_nhc_scale = -1.0;
@@ -75,6 +76,16 @@ void run(const EkfArgs& a) {
   if (a.adapt_min_fraction > 0.0)
     cfg.run.gnss_pos_adapt.min_fraction = cfg.run.gnss_vel_adapt.min_fraction =
         a.adapt_min_fraction;
+  // One value: every axis; three: north, east, down (as the YAML keys).
+  const auto per_axis = [](const std::vector<double>& v, const char* option) {
+    if (v.size() != 1 && v.size() != 3)
+      throw dkf::InputError(
+          fmt::format("{}: give one value or three (north,east,down), got {}", option, v.size()));
+    return v.size() == 1 ? Eigen::Vector3d::Constant(v[0]) : Eigen::Vector3d(v[0], v[1], v[2]);
+  };
+  if (!a.gm_sigma_m.empty())
+    cfg.run.ekf.gnss_gm.sigma_gm_pos_m = per_axis(a.gm_sigma_m, "--gnss-gm-sigma");
+  if (!a.gm_tau_s.empty()) cfg.run.ekf.gnss_gm.tau_gm_s = per_axis(a.gm_tau_s, "--gnss-gm-tau");
   for (const std::string& f : a.faults)
     cfg.data.gnss_faults.push_back(dkf::eval::parse_gnss_fault(f, "--gnss-fault"));
   if (a.nhc >= 0.0) cfg.run.nhc_sigma_mps = a.nhc;
@@ -148,6 +159,18 @@ dkf::cli::RegisterCommand reg([](CLI::App& app) {
                   "the adapted GNSS sigma is at least this fraction of the fix's (0-1]; overrides "
                   "filter.gnss_adapt_min_fraction")
       ->check(CLI::Range(1e-6, 1.0));
+  cmd->add_option("--gnss-gm-sigma", args->gm_sigma_m,
+                  "steady-state sigma (m) of the correlated GNSS position error, one value or "
+                  "north,east,down (0 off); overrides filter.gnss_gm_sigma_m")
+      ->delimiter(',')
+      ->expected(1, 3)
+      ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--gnss-gm-tau", args->gm_tau_s,
+                  "time constant (s) of the correlated GNSS position error, one value or "
+                  "north,east,down; overrides filter.gnss_gm_tau_s")
+      ->delimiter(',')
+      ->expected(1, 3)
+      ->check(CLI::Range(1e-3, 1e5));
   cmd->add_option("--gnss-reacquire-drift", args->drift,
                   "re-acquire a rejected fix whose innovation stayed within 1 m + this rate (m/s) "
                   "times the time since the last accepted fix of that fix's (0 off); overrides "

@@ -52,7 +52,8 @@ namespace {
 /// The EKF pass shared by both checks: calls visit(k, ekf) after the IMU epoch k of the reference.
 template <class Visit>
 void run_ekf(const Dataset& data, const NavState& initial, const fi::EkfOptions& opt,
-             const std::vector<sim::Outage>& withheld, Visit&& visit) {
+             const std::vector<sim::Outage>& withheld, Visit&& visit,
+             std::vector<double>* nis = nullptr) {
   if (data.reference.empty())
     throw std::invalid_argument("filter check: the data set has no reference");
   fi::Ekf ekf(initial, opt);
@@ -62,7 +63,8 @@ void run_ekf(const Dataset& data, const NavState& initial, const fi::EkfOptions&
   auto gnss_at = [&](double t) {
     while (g < data.gnss.size() && data.gnss[g].t_s < t - 1e-6) ++g;
     if (g < data.gnss.size() && std::abs(data.gnss[g].t_s - t) <= 1e-6 && !in_outage(withheld, t)) {
-      ekf.update_position(data.gnss[g]);
+      const fi::UpdateResult r = ekf.update_position(data.gnss[g]);
+      if (nis) nis->push_back(r.nis);
       ekf.feedback();
     }
   };
@@ -84,18 +86,21 @@ FilterScore run_filter_check(const Dataset& data, const NavState& initial,
       1, std::lround(o.score_every_s / (data.reference.size() > 1
                                             ? data.reference[1].t_s - data.reference[0].t_s
                                             : 1.0)));
-  run_ekf(data, initial, o.ekf, o.withheld, [&](std::size_t k, const fi::Ekf& ekf) {
-    if (k % static_cast<std::size_t>(every) != 0) return;
-    const NavError e = nav_error(ekf.nav(), data.reference[k]);
-    const fi::Mat15& P = ekf.covariance();
-    auto nees = [&](const Vector3d& x, int i) {
-      return x.dot(P.block<3, 3>(i, i).ldlt().solve(x));
-    };
-    out.t_s.push_back(data.reference[k].t_s);
-    out.error.push_back(e);
-    out.nees.emplace_back(nees(e.dp_m, fi::kPos), nees(e.dv_mps, fi::kVel),
-                          nees(e.dtheta_rad, fi::kAtt));
-  });
+  run_ekf(
+      data, initial, o.ekf, o.withheld,
+      [&](std::size_t k, const fi::Ekf& ekf) {
+        if (k % static_cast<std::size_t>(every) != 0) return;
+        const NavError e = nav_error(ekf.nav(), data.reference[k]);
+        const fi::Mat15& P = ekf.covariance();
+        auto nees = [&](const Vector3d& x, int i) {
+          return x.dot(P.block<3, 3>(i, i).ldlt().solve(x));
+        };
+        out.t_s.push_back(data.reference[k].t_s);
+        out.error.push_back(e);
+        out.nees.emplace_back(nees(e.dp_m, fi::kPos), nees(e.dv_mps, fi::kVel),
+                              nees(e.dtheta_rad, fi::kAtt));
+      },
+      &out.nis_gnss);
   return out;
 }
 

@@ -27,6 +27,7 @@ struct FilterScore {
   std::vector<double> t_s;
   std::vector<NavError> error;
   std::vector<Eigen::Vector3d> nees;  ///< (position, velocity, attitude), 3 degrees of freedom each
+  std::vector<double> nis_gnss;       ///< of every GNSS position update, 3 degrees of freedom
 };
 
 struct FilterCheckOptions {

@@ -21,6 +21,35 @@ Ekf::Ekf(const NavState& initial, const EkfOptions& options)
   var << s.pos_m.cwiseAbs2(), s.vel_mps.cwiseAbs2(), s.att_rad.cwiseAbs2(),
       Vector3d::Constant(sa * sa), Vector3d::Constant(sg * sg);
   P_ = var.asDiagonal();
+  gm_on_ = opt_.gnss_gm.enabled();
+  // The process is stationary: it starts at its steady-state variance.
+  if (gm_on_) P_gg_ = opt_.gnss_gm.sigma_gm_pos_m.cwiseAbs2().asDiagonal();
+}
+
+void Ekf::propagate_gnss_error(double dt_s) {
+  if (gm_on_) propagate_gnss_error(nullptr, dt_s);
+}
+
+void Ekf::propagate_gnss_error(const Transition* Phi, double dt_s) {
+  if (dt_s != gm_dt_s_) {
+    gm_dt_s_ = dt_s;
+    for (int i = 0; i < 3; ++i) {
+      // Exact discretisation of a first-order Gauss-Markov process (as for the IMU biases,
+      // system_model.hpp): phi = exp(-dt / tau), q = sigma^2 (1 - phi^2).
+      const double tau = opt_.gnss_gm.tau_gm_s(i), sigma = opt_.gnss_gm.sigma_gm_pos_m(i);
+      gm_decay_(i) = std::exp(-dt_s / tau);
+      gm_q_m2_(i) = sigma * sigma * (1.0 - gm_decay_(i) * gm_decay_(i));
+    }
+  }
+  // Augmented Phi_a = diag(Phi, D): P_xg <- Phi P_xg D, P_gg <- D P_gg D + Q_g, g <- D g.
+  for (int c = 0; c < 3; ++c) {
+    Vec15 col = P_xg_.col(c);
+    if (Phi) Phi->apply(col);
+    P_xg_.col(c) = col * gm_decay_(c);
+  }
+  P_gg_ = gm_decay_.asDiagonal() * P_gg_ * gm_decay_.asDiagonal();
+  P_gg_.diagonal() += gm_q_m2_;
+  g_n_m_ = g_n_m_.cwiseProduct(gm_decay_);
 }
 
 void Ekf::predict(const ImuIncrement& raw) {
@@ -38,12 +67,53 @@ void Ekf::predict(const ImuIncrement& raw) {
   Phi.apply(dx_);
   if (track_transition_) Phi_acc_ = Phi.phi() * Phi_acc_;
   propagate_covariance(P_, Phi);  // Eq. 14
+  if (gm_on_) propagate_gnss_error(&Phi, raw.dt_s);
+}
+
+template <int M>
+UpdateResult Ekf::update_augmented(const Eigen::Matrix<double, M, kStates>& H,
+                                   const Eigen::Matrix<double, M, 3>& H_g,
+                                   const Eigen::Matrix<double, M, 1>& z,
+                                   const Eigen::Matrix<double, M, M>& R, double gate_chi2) {
+  // The same update as update() on the augmented state [dx; g] (18 states), formed only at
+  // updates: Eqs. 15-17 with the Joseph form.
+  constexpr int N = kStates + 3;
+  using MatN = Eigen::Matrix<double, N, N>;
+  UpdateResult res;
+  Eigen::Matrix<double, M, N> Ha;
+  Ha << H, H_g;
+  Eigen::Matrix<double, N, 1> xa;
+  xa << dx_, g_n_m_;
+  MatN Pa;
+  Pa << P_, P_xg_, P_xg_.transpose(), P_gg_;
+  const Eigen::Matrix<double, M, 1> y = z - Ha * xa;
+  res.innovation.template head<M>() = y;
+  const Eigen::Matrix<double, N, M> PHt = Pa * Ha.transpose();
+  const Eigen::Matrix<double, M, M> S = Ha * PHt + R;
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
+  if (llt.info() != Eigen::Success) return res;
+  res.nis = y.dot(llt.solve(y));
+  res.innovation_var.template head<M>() = S.diagonal();
+  if (gate_chi2 > 0.0 && res.nis > gate_chi2) return res;
+  const Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
+  xa += K * y;
+  const MatN IKH = MatN::Identity() - K * Ha;
+  Pa = IKH * Pa * IKH.transpose() + K * R * K.transpose();
+  Pa = 0.5 * (Pa + Pa.transpose());
+  dx_ = xa.template head<kStates>();
+  g_n_m_ = xa.template tail<3>();
+  P_ = Pa.template topLeftCorner<kStates, kStates>();
+  P_xg_ = Pa.template topRightCorner<kStates, 3>();
+  P_gg_ = Pa.template bottomRightCorner<3, 3>();
+  res.accepted = true;
+  return res;
 }
 
 template <int M>
 UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
                          const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, M>& R,
                          double gate_chi2) {
+  if (gm_on_) return update_augmented<M>(H, Eigen::Matrix<double, M, 3>::Zero(), z, R, gate_chi2);
   UpdateResult res;
   const Eigen::Matrix<double, M, 1> y = z - H * dx_;
   const Eigen::Matrix<double, kStates, M> PHt = P_ * H.transpose();
@@ -80,8 +150,12 @@ UpdateResult Ekf::update_position(const GnssFix& fix, double dt_since_fix_s,
   H.block<3, 3>(0, kPos).setIdentity();
   H.block<3, 3>(0, kAtt) = skew(lever_n);
   const Eigen::Matrix3d Rm = fix.sigma_ned_m.cwiseAbs2().asDiagonal();
-  UpdateResult r = update<3>(H, z, Rm, gate_chi2.value_or(opt_.innovation_gate_chi2));
-  r.innovation = z;
+  const double gate = gate_chi2.value_or(opt_.innovation_gate_chi2);
+  // The fix is truth + g + white noise, so z = dp + [lever x] dtheta - g - v.
+  UpdateResult r = gm_on_ ? update_augmented<3>(H, -Eigen::Matrix3d::Identity(), z, Rm, gate)
+                          : update<3>(H, z, Rm, gate);
+  // With the block on, the innovation is z + g (the fix corrected by the estimated error).
+  if (!gm_on_) r.innovation = z;
   return r;
 }
 

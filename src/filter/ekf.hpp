@@ -26,6 +26,21 @@ struct InitialSigmas {
   double gyro_bias_radps = 0.0;  ///< 0: the model's steady-state sigma
 };
 
+/// The slowly varying part of the GNSS position error (fix minus truth, NED, m) as a first-order
+/// Gauss-Markov process per axis: dg/dt = -g / tau + w, steady-state sigma. KITTI's OXTS positions
+/// wander over seconds (docs/gnss-integrity.md, lag-1 autocorrelation of the innovations
+/// 0.93-1.00), which a white R cannot describe. The filter estimates g alongside the 15 error
+/// states (state augmentation for coloured measurement noise: Brown & Hwang (2012), Introduction to
+/// Random Signals and Applied Kalman Filtering, 4th ed.), so that S = H P H^T + R includes its
+/// variance. The block is kept apart from the 15-state covariance (P_xg, P_gg): the 15-state
+/// propagation is unchanged and costs three extra Phi-times-column products per epoch only when
+/// this is on.
+struct GnssCorrelatedError {
+  Eigen::Vector3d sigma_gm_pos_m = Eigen::Vector3d::Zero();  ///< per NED axis; all 0: off
+  Eigen::Vector3d tau_gm_s = Eigen::Vector3d::Constant(10.0);
+  bool enabled() const { return (sigma_gm_pos_m.array() > 0.0).any(); }
+};
+
 struct EkfOptions {
   ImuErrorModel imu;
   InitialSigmas initial;
@@ -36,6 +51,8 @@ struct EkfOptions {
   double innovation_gate_chi2 = 0.0;
   /// Bias estimates the filter starts from (e.g. a MEMS gyro's mean at rest).
   ImuBias initial_bias;
+  /// Off by default: the GNSS errors are white with the fix's sigmas.
+  GnssCorrelatedError gnss_gm;
 };
 
 struct UpdateResult {
@@ -97,6 +114,10 @@ class Ekf {
   /// it.
   void feedback();
 
+  /// The GNSS correlated-error block over dt_s without an IMU transition (a gap bridged without IMU
+  /// data): only its own decay.
+  void propagate_gnss_error(double dt_s);
+
   /// Grows the covariance by a diagonal (m^2, (m/s)^2, rad^2) after a data gap.
   void inflate(const Vec15& variance_add) { P_.diagonal() += variance_add; }
 
@@ -107,6 +128,11 @@ class Ekf {
   const Mat15& covariance() const { return P_; }
   void set_covariance(const Mat15& P) { P_ = P; }
   const EkfOptions& options() const { return opt_; }
+  /// The GNSS correlated-error estimate (NED, m), its covariance and its cross-covariance with the
+  /// 15 error states (all zero when GnssCorrelatedError is off).
+  const Eigen::Vector3d& gnss_error_n_m() const { return g_n_m_; }
+  const Eigen::Matrix3d& gnss_error_covariance() const { return P_gg_; }
+  const Eigen::Matrix<double, kStates, 3>& gnss_error_cross_covariance() const { return P_xg_; }
   /// Keep the product of the transition matrices since the last take_transition() (for the RTS
   /// smoother; off by default: one 15x15 product per IMU epoch).
   void set_track_transition(bool on) {
@@ -144,6 +170,23 @@ class Ekf {
   Eigen::Vector3d omega_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_raw_b_ = Eigen::Vector3d::Zero();
   IntervalTerms interval_;  ///< for the last interval dt (dt 0: none yet)
+
+  /// The update with the GNSS correlated-error block: H_g is its measurement matrix (-I for a
+  /// position fix, zero for every other measurement, which still changes P_xg and P_gg).
+  template <int M>
+  UpdateResult update_augmented(const Eigen::Matrix<double, M, kStates>& H,
+                                const Eigen::Matrix<double, M, 3>& H_g,
+                                const Eigen::Matrix<double, M, 1>& z,
+                                const Eigen::Matrix<double, M, M>& R, double gate_chi2);
+  void propagate_gnss_error(const Transition* Phi, double dt_s);
+
+  bool gm_on_ = false;
+  Eigen::Vector3d g_n_m_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, kStates, 3> P_xg_ = Eigen::Matrix<double, kStates, 3>::Zero();
+  Eigen::Matrix3d P_gg_ = Eigen::Matrix3d::Zero();
+  double gm_dt_s_ = 0.0;  ///< the interval gm_decay_ and gm_q_m2_ are for
+  Eigen::Vector3d gm_decay_ = Eigen::Vector3d::Ones();
+  Eigen::Vector3d gm_q_m2_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace dkf::filter

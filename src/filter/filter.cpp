@@ -70,6 +70,7 @@ void Filter::bridge_gap(const ImuSample& prev, const ImuSample& s, double dt) {
     nav.h_m -= nav.v_n.z() * dt;
     nav.t_s = s.t_s;
     ekf_.set_nav(nav);
+    ekf_.propagate_gnss_error(dt);
     builder_.reset();
     builder_.push(s);
   }

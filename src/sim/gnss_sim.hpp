@@ -23,6 +23,11 @@ struct GnssSpec {
   Eigen::Vector3d sigma_ned_m = Eigen::Vector3d(0.5, 0.5, 1.0);
   Eigen::Vector3d lever_arm_b_m = Eigen::Vector3d::Zero();
   std::vector<Outage> outages;  ///< no fix in [start, start + duration)
+  /// A correlated error added to the white noise: a first-order Gauss-Markov process per NED axis
+  /// with this steady-state sigma and time constant (what filter::GnssCorrelatedError models);
+  /// sigma 0: none. It starts from its steady state and runs through outages.
+  Eigen::Vector3d gm_sigma_ned_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gm_tau_s = Eigen::Vector3d::Constant(10.0);
 };
 
 /// True if t lies in one of the outages.

@@ -39,6 +39,7 @@ enum class Stream : std::uint64_t {
   kThermal,
   kGnss,
   kInitialError,
+  kGnssCorrelated,
   kUser = 1000,  ///< tests and tools derive their own streams from here
 };
 

@@ -84,6 +84,32 @@ gnss_faults:
   EXPECT_EQ(c.data.gnss_faults[0].offset_ned_m.x(), 20.0);
 }
 
+TEST(Config, GnssCorrelatedErrorKeys) {
+  const auto off = io::parse_run_config("filter: {}\n", "t.yaml");
+  EXPECT_FALSE(off.run.ekf.gnss_gm.enabled());
+  const auto c = io::parse_run_config(
+      "filter: {gnss_gm_sigma_m: [0.2, 0.3, 0.5], gnss_gm_tau_s: 20}\n", "t.yaml");
+  EXPECT_TRUE(c.run.ekf.gnss_gm.enabled());
+  EXPECT_EQ(c.run.ekf.gnss_gm.sigma_gm_pos_m, Eigen::Vector3d(0.2, 0.3, 0.5));
+  EXPECT_EQ(c.run.ekf.gnss_gm.tau_gm_s, Eigen::Vector3d::Constant(20.0));
+}
+
+TEST(ConfigBadInput, GnssCorrelatedError) {
+  expect_input_error(
+      [] { io::parse_run_config("filter: {gnss_gm_sigma_m: [0.2, -0.1, 0.5]}\n", "c.yaml"); },
+      {"c.yaml:1", "filter.gnss_gm_sigma_m", "negative"});
+  expect_input_error([] { io::parse_run_config("filter: {gnss_gm_sigma_m: 500}\n", "c.yaml"); },
+                     {"filter.gnss_gm_sigma_m", "at most 100 m"});
+  expect_input_error([] { io::parse_run_config("filter: {gnss_gm_sigma_m: [1, 2]}\n", "c.yaml"); },
+                     {"filter.gnss_gm_sigma_m", "list of three"});
+  expect_input_error([] { io::parse_run_config("filter: {gnss_gm_tau_s: 0}\n", "c.yaml"); },
+                     {"filter.gnss_gm_tau_s", "positive"});
+  expect_input_error([] { io::parse_run_config("filter: {gnss_gm_tau_s: 1e-5}\n", "c.yaml"); },
+                     {"filter.gnss_gm_tau_s", "[0.001, 100000]"});
+  expect_input_error([] { io::parse_run_config("filter: {gnss_gm_tau_s: .nan}\n", "c.yaml"); },
+                     {"filter.gnss_gm_tau_s"});
+}
+
 TEST(ConfigBadInput, GnssFaults) {
   expect_input_error(
       [] {

@@ -138,7 +138,9 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                   "gnss_adapt_tau_s",
                   "gnss_adapt_sigma_max_m",
                   "gnss_adapt_sigma_max_mps",
-                  "gnss_adapt_min_fraction"});
+                  "gnss_adapt_min_fraction",
+                  "gnss_gm_sigma_m",
+                  "gnss_gm_tau_s"});
     auto& e = c.run.ekf;
     if (f["lever_arm_m"])
       e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", YamlReader::Sign::kAny);
@@ -207,6 +209,23 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (f["gnss_adapt_sigma_max_m"])
       c.run.gnss_pos_adapt.sigma_max =
           r.positive(f["gnss_adapt_sigma_max_m"], "filter.gnss_adapt_sigma_max_m");
+    // The GNSS correlated-error model (filter::GnssCorrelatedError): a sigma of 0 turns an axis
+    // off. The bounds keep the discretisation meaningful: a tau under 1 ms is white noise at any
+    // IMU rate, and a sigma beyond 100 m is no GNSS position error model.
+    if (f["gnss_gm_sigma_m"]) {
+      const Eigen::Vector3d s_m =
+          r.vec3(f["gnss_gm_sigma_m"], "filter.gnss_gm_sigma_m", YamlReader::Sign::kNonNegative);
+      if (s_m.maxCoeff() > 100.0)
+        r.fail_at(f["gnss_gm_sigma_m"], "filter.gnss_gm_sigma_m", "must be at most 100 m");
+      e.gnss_gm.sigma_gm_pos_m = s_m;
+    }
+    if (f["gnss_gm_tau_s"]) {
+      const Eigen::Vector3d t_s =
+          r.vec3(f["gnss_gm_tau_s"], "filter.gnss_gm_tau_s", YamlReader::Sign::kPositive);
+      if (t_s.minCoeff() < 1e-3 || t_s.maxCoeff() > 1e5)
+        r.fail_at(f["gnss_gm_tau_s"], "filter.gnss_gm_tau_s", "must be within [0.001, 100000] s");
+      e.gnss_gm.tau_gm_s = t_s;
+    }
     if (f["gnss_adapt_sigma_max_mps"])
       c.run.gnss_vel_adapt.sigma_max =
           r.positive(f["gnss_adapt_sigma_max_mps"], "filter.gnss_adapt_sigma_max_mps");
