@@ -61,6 +61,25 @@ static void BM_EkfPredict_MechanizationPlusCovariance(benchmark::State& state) {
 }
 BENCHMARK(BM_EkfPredict_MechanizationPlusCovariance);
 
+// The same epoch with the GNSS correlated-error block on (filter::GnssCorrelatedError): its cost is
+// what the option adds to every epoch.
+static filter::EkfOptions options_gnss_gm() {
+  filter::EkfOptions o = options();
+  o.gnss_gm.sigma_gm_pos_m = Vector3d(0.1, 0.1, 0.2);
+  o.gnss_gm.tau_gm_s = Vector3d::Constant(5.0);
+  return o;
+}
+
+static void BM_EkfPredict_WithGnssGaussMarkov(benchmark::State& state) {
+  filter::Ekf ekf(start(), options_gnss_gm());
+  int i = 0;
+  for (auto _ : state) {
+    ekf.predict(increment(++i));
+    benchmark::DoNotOptimize(ekf.gnss_error_cross_covariance());
+  }
+}
+BENCHMARK(BM_EkfPredict_WithGnssGaussMarkov);
+
 static void BM_ErrorDynamicsAndDiscretize(benchmark::State& state) {
   const NavState s = start();
   const auto o = options();
@@ -138,6 +157,23 @@ static void BM_GnssPositionUpdateAndFeedback(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GnssPositionUpdateAndFeedback);
+
+// With the block on the update is formed on the 18-state form.
+static void BM_GnssPositionUpdateAndFeedback_WithGnssGaussMarkov(benchmark::State& state) {
+  filter::Ekf ekf(start(), options_gnss_gm());
+  GnssFix f;
+  f.lat_rad = ekf.nav().lat_rad + 1e-8;
+  f.lon_rad = ekf.nav().lon_rad;
+  f.h_m = ekf.nav().h_m;
+  f.sigma_ned_m = Vector3d(0.3, 0.3, 0.6);
+  const filter::Mat15 P0 = ekf.covariance();
+  for (auto _ : state) {
+    ekf.set_covariance(P0);
+    benchmark::DoNotOptimize(ekf.update_position(f));
+    ekf.feedback();
+  }
+}
+BENCHMARK(BM_GnssPositionUpdateAndFeedback_WithGnssGaussMarkov);
 
 static void BM_WholeDrive_0034_100Hz(benchmark::State& state) {
   io::KittiOptions ko;
