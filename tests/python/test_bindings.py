@@ -269,6 +269,18 @@ class BadInputTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "no such file"):
             dkf.load_model("no_such.model")
 
+    @unittest.skipUnless(os.environ.get("DKF_CLI"), "DKF_CLI (the dkf program) not given")
+    def test_gnss_gauss_markov_options_checked(self):
+        # One value or three (north,east,down); out of range refused naming the option.
+        cli = os.environ["DKF_CLI"]
+        for opt, value, words in (("--gnss-gm-sigma", "0.1,0.2", "one value or three"),
+                                  ("--gnss-gm-sigma", "-0.1", "--gnss-gm-sigma"),
+                                  ("--gnss-gm-tau", "0", "--gnss-gm-tau")):
+            bad = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--no-study", opt, value],
+                                 capture_output=True, text=True)
+            self.assertNotEqual(bad.returncode, 0, (opt, value))
+            self.assertIn(words, bad.stderr + bad.stdout, (opt, value))
+
     def test_arrays_validated(self):
         imu = np.zeros((10, 7))
         imu[:, 0] = np.arange(10) * 0.01
