@@ -26,6 +26,12 @@ Filter::Filter(const NavState& initial, const FilterOptions& options)
           "the filter's initial {} variance is {} (state {}): give positive initial sigmas and "
           "IMU bias sigmas (imu.gyro_bias_deg_h, imu.acc_bias_mgal, filter.init_sigma_*)",
           kBlock[i / 3], P0(i, i), i));
+  // The smoother's nodes hold the 15-state covariance only: with the GNSS correlated-error block
+  // they would leave out P_xg, and the smoothed errors would ignore what the block explains.
+  if (opt_.record_smoother_nodes && opt_.ekf.gnss_gm.enabled())
+    throw InputError(
+        "the RTS smoother (smoothed training targets) does not support the GNSS correlated-error "
+        "state: leave filter.gnss_gm_sigma_m at 0 for it");
   ekf_.set_track_transition(opt_.record_smoother_nodes);
   set_motion_source(nullptr);
 }

@@ -5,8 +5,10 @@
 
 #include <random>
 
+#include "common/error.hpp"
 #include "common/units.hpp"
 #include "filter/ekf.hpp"
+#include "filter/filter.hpp"
 #include "filter/system_model.hpp"
 #include "geodesy/wgs84.hpp"
 
@@ -206,4 +208,19 @@ TEST(GnssGaussMarkov, FastProcessIsWhiteNoise) {
   }
   EXPECT_LT((a.covariance() - b.covariance()).cwiseAbs().maxCoeff(),
             1e-6 * b.covariance().cwiseAbs().maxCoeff());
+}
+
+// The RTS smoother's nodes are 15-state: the combination is refused, naming the key.
+TEST(GnssGaussMarkov, SmootherWithTheBlockIsRefused) {
+  FilterOptions o;
+  o.ekf = options(true);
+  o.record_smoother_nodes = true;
+  try {
+    Filter f(start(), o);
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("filter.gnss_gm_sigma_m"), std::string::npos) << e.what();
+  }
+  o.record_smoother_nodes = false;
+  EXPECT_NO_THROW(Filter(start(), o));
 }
