@@ -48,7 +48,10 @@ void train_step(benchmark::State& state, CellType cell, int B, int T, int H, int
   const Mat<float> Y = noise(kFeatures, Eigen::Index(T) * B, 3);
   OptimizerOptions o;  // the paper's SGD: lr 0.05, decay 5e-3
   Optimizer<float> opt(o, m.parameter_count());
-  for (auto _ : state) {
+  // One untimed step first, as tools/learn/compare_pytorch_speed.py gives PyTorch: the first one
+  // sizes the workspaces and touches their pages for the first time (about 3x a warm step's time at
+  // B=256 H=128), which a training run pays once, not per step.
+  const auto step = [&] {
     m.zero_grad();
     if (parallel) {
       parallel->forward(X, T, B);
@@ -59,7 +62,9 @@ void train_step(benchmark::State& state, CellType cell, int B, int T, int H, int
     }
     opt.step(m.parameters(), m.gradients());
     benchmark::ClobberMemory();
-  }
+  };
+  step();
+  for (auto _ : state) step();
   state.counters["sequences_per_s"] =
       benchmark::Counter(double(B) * double(state.iterations()), benchmark::Counter::kIsRate);
 }

@@ -1,5 +1,7 @@
 #include "learn/recurrent.hpp"
 
+#include "learn/gemm.hpp"
+
 namespace dkf::learn {
 
 namespace {
@@ -66,7 +68,7 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
   else
     w.bias = bih + bhh;
   for (Eigen::Index j = 0; j < TB; ++j) w.gates.col(j) = w.bias;
-  w.gates.noalias() += Wih * X;
+  add_product<S>(w.gates, Wih, X);
 
   switch (cell_) {
     case CellType::Rnn:
@@ -74,7 +76,7 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
       for (int t = 0; t < T; ++t) {
         const Eigen::Index s = Eigen::Index(t) * B;
         auto g = w.gates.middleCols(s, B);
-        if (t > 0 || !w.zero_h0) g.noalias() += Whh * w.h.middleCols(s, B);
+        if (t > 0 || !w.zero_h0) add_product<S>(g, Whh, w.h.middleCols(s, B));
         w.h.middleCols(s + B, B) = g.array().tanh();
       }
       break;
@@ -85,7 +87,7 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
       for (int t = 0; t < T; ++t) {
         const Eigen::Index s = Eigen::Index(t) * B;
         auto g = w.gates.middleCols(s, B);
-        if (t > 0 || !w.zero_h0) g.noalias() += Whh * w.h.middleCols(s, B);
+        if (t > 0 || !w.zero_h0) add_product<S>(g, Whh, w.h.middleCols(s, B));
         // One pass per sequence over its 4H pre-activations, while they are in cache: the
         // activations replace them (the backward pass needs them), then the cell and the output.
         for (Eigen::Index b = 0; b < B; ++b) {
@@ -111,7 +113,7 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
         const Eigen::Index s = Eigen::Index(t) * B;
         auto g = w.gates.middleCols(s, B);
         const auto hp = w.h.middleCols(s, B);
-        w.gh.noalias() = Whh * hp;
+        set_product<S>(w.gh, Whh, hp);
         w.gh.colwise() += bhh;
         g.topRows(2 * H) = (g.topRows(2 * H) + w.gh.topRows(2 * H)).array().logistic();
         w.ghn.middleCols(s, B) = w.gh.bottomRows(H);
@@ -145,7 +147,7 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
         auto d = w.dgx.middleCols(s, B);
         d = dH.middleCols(s, B).array() * (one - a.square());
         for (Eigen::Index b = 0; b < B; ++b) w.dbias += d.col(b);
-        if (t > 0) dH.middleCols(s - B, B).noalias() += Whh.transpose() * d;
+        if (t > 0) add_product<S>(dH.middleCols(s - B, B), Whh.transpose(), d);
       }
       break;
     case CellType::Lstm:
@@ -169,7 +171,7 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
           dc *= f;
           w.dbias += w.dgx.col(s + b);
         }
-        if (t > 0) dH.middleCols(s - B, B).noalias() += Whh.transpose() * w.dgx.middleCols(s, B);
+        if (t > 0) add_product<S>(dH.middleCols(s - B, B), Whh.transpose(), w.dgx.middleCols(s, B));
       }
       break;
     case CellType::Gru:
@@ -191,7 +193,7 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
         if (t > 0) {
           auto prev = dH.middleCols(s - B, B);
           prev.array() += dh * z;
-          prev.noalias() += Whh.transpose() * dr;
+          add_product<S>(prev, Whh.transpose(), dr);
         }
       }
       break;
@@ -202,17 +204,17 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
   // term is left out when the initial state was zero.
   const Eigen::Index skip = w.zero_h0 ? B : 0;
   const auto hprev = w.h.middleCols(skip, TB - skip);
-  gWih.noalias() += w.dgx * X.transpose();
+  add_product<S>(gWih, w.dgx, X.transpose());
   if (cell_ == CellType::Gru) {
     gbih += w.dgx.rowwise().sum();
-    gWhh.noalias() += w.dgh.rightCols(TB - skip) * hprev.transpose();
+    add_product<S>(gWhh, w.dgh.rightCols(TB - skip), hprev.transpose());
     gbhh += w.dgh.rowwise().sum();
   } else {
     gbih += w.dbias;
-    gWhh.noalias() += w.dgx.rightCols(TB - skip) * hprev.transpose();
+    add_product<S>(gWhh, w.dgx.rightCols(TB - skip), hprev.transpose());
     gbhh += w.dbias;
   }
-  if (dX) dX->noalias() = Wih.transpose() * w.dgx;
+  if (dX) set_product<S>(*dX, Wih.transpose(), w.dgx);
 }
 
 template class RecurrentLayer<float>;

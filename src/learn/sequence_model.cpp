@@ -5,6 +5,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "learn/gemm.hpp"
+
 namespace dkf::learn {
 
 namespace {
@@ -117,7 +119,7 @@ const Mat<S>& SequenceModel<S>::forward(const Eigen::Ref<const Mat<S>>& X, int T
   const Eigen::Map<const RowMat<S>> W(p + off_wout_, spec_.head_size(), top.rows());
   const Eigen::Map<const Vec<S>> b(p + off_bout_, spec_.head_size());
   y_.resize(spec_.head_size(), n);
-  y_.noalias() = W * top.rightCols(n);  // Eq. 21, linear: the targets are not bounded
+  set_product<S>(y_, W, top.rightCols(n));  // Eq. 21, linear: the targets are not bounded
   y_.colwise() += b;
   return y_;
 }
@@ -167,17 +169,17 @@ S SequenceModel<S>::backward(const Eigen::Ref<const Mat<S>>& t) {
   const Eigen::Map<const RowMat<S>> W(p + off_wout_, spec_.head_size(), top.rows());
   RowMatMap<S> gW(g + off_wout_, spec_.head_size(), top.rows());
   VecMap<S> gb(g + off_bout_, spec_.head_size());
-  gW.noalias() += dy_ * top.rightCols(n).transpose();
+  add_product<S>(gW, dy_, top.rightCols(n).transpose());
   gb += dy_.rowwise().sum();
   // One gradient buffer per layer, so that every buffer keeps its shape from batch to batch.
   dh_.resize(layers_.size());
   auto& dtop = dh_.back();
   dtop.resize(top.rows(), TB);
   if (n == TB) {
-    dtop.noalias() = W.transpose() * dy_;
+    set_product<S>(dtop, W.transpose(), dy_);
   } else {
     dtop.leftCols(TB - n).setZero();
-    dtop.rightCols(n).noalias() = W.transpose() * dy_;
+    set_product<S>(dtop.rightCols(n), W.transpose(), dy_);
   }
   for (std::size_t l = layers_.size(); l-- > 0;) {
     if (l == 0) {

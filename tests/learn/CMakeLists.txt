@@ -1,6 +1,6 @@
 dkf_add_test(test_learn
   SOURCES test_gradients.cpp test_trainer.cpp test_serialize.cpp test_pytorch_golden.cpp test_learning.cpp
-          test_conv_net.cpp test_conv_serialize.cpp test_conv_golden.cpp
+          test_conv_net.cpp test_conv_serialize.cpp test_conv_golden.cpp test_gemm.cpp
   LIBS dkf_learn)
 # Separate binary: it needs the io layer, which links the navigation core.
 dkf_add_test(test_learn_io
@@ -17,5 +17,5 @@ target_link_options(test_learn_no_malloc PRIVATE
   LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=aligned_alloc,--wrap=posix_memalign)
 # Compiled on their own in unity builds (DKF_UNITY_TESTS): their file-local helpers (random_matrix,
 # message_of, reseal, rel_err, the fixtures) have the names of the other files' helpers.
-set_source_files_properties(test_conv_net.cpp test_conv_serialize.cpp test_conv_golden.cpp
+set_source_files_properties(test_conv_net.cpp test_conv_serialize.cpp test_conv_golden.cpp test_gemm.cpp
                             PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

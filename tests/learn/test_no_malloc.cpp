@@ -18,6 +18,7 @@
 
 #include "learn/conv_net.hpp"
 #include "learn/data_parallel.hpp"
+#include "learn/gemm.hpp"
 #include "learn/optimizer.hpp"
 #include "learn/sequence_model.hpp"
 
@@ -172,6 +173,41 @@ TEST_P(NoMalloc, DataParallelTrainingStepAllocatesNothingOnceWarm) {
     opt.step(m.parameters(), m.gradients());
   }
   EXPECT_EQ(allocations() - before, 0) << "heap allocation inside the data-parallel training step";
+  EXPECT_TRUE(std::isfinite(L));
+}
+
+// At the benchmark's size the products' packing buffers exceed Eigen's stack limit, so Eigen's
+// products would allocate; the layer's own float product (learn/gemm.hpp) keeps its buffers. Only
+// where that product runs (AVX-512): elsewhere Eigen's allocation is expected.
+TEST_P(NoMalloc, LargeFloatTrainingStepAllocatesNothingOnceWarm) {
+  {
+    Mat<float> a = Mat<float>::Random(64, 64), c = Mat<float>::Zero(64, 64);
+    if (!fast_gemm(64, 64, 64, a.data(), 1, 64, a.data(), 1, 64, c.data(), 1, 64, true))
+      GTEST_SKIP() << "the layer's float product does not run on this machine";
+  }
+  ModelSpec s;
+  s.cell = GetParam();
+  s.input_size = 15;
+  s.hidden_sizes = {128};
+  s.output_size = 15;
+  SequenceModel<float> m(s, 1);
+  const int T = 6, B = 64;
+  const Mat<float> X = Mat<float>::Random(15, T * B), Y = Mat<float>::Random(15, T * B);
+  OptimizerOptions o;
+  Optimizer<float> opt(o, m.parameter_count());
+  m.zero_grad();
+  m.forward(X, T, B);
+  m.backward(Y);
+  opt.step(m.parameters(), m.gradients());
+  const long before = allocations();
+  float L = 0;
+  for (int k = 0; k < 2; ++k) {
+    m.zero_grad();
+    m.forward(X, T, B);
+    L = m.backward(Y);
+    opt.step(m.parameters(), m.gradients());
+  }
+  EXPECT_EQ(allocations() - before, 0) << "heap allocation inside a large training step";
   EXPECT_TRUE(std::isfinite(L));
 }
 
