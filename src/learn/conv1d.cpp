@@ -1,5 +1,7 @@
 #include "learn/conv1d.hpp"
 
+#include "learn/gemm.hpp"
+
 namespace dkf::learn {
 
 template <class S>
@@ -37,8 +39,7 @@ void Conv1dLayer<S>::forward(const S* params, const Eigen::Ref<const Mat<S>>& X,
       for (int t = 0; t < k_; ++t)
         w.wperm(o, Eigen::Index(t) * in_ + i) = wt[(Eigen::Index(o) * in_ + i) * k_ + t];
   w.out.resize(out_, n);
-  w.out.noalias() = w.wperm * w.col;
-  w.out.colwise() += Eigen::Map<const Vec<S>>(params + off_b_, out_);
+  set_product_plus_bias<S>(w.out, w.wperm, w.col, Eigen::Map<const Vec<S>>(params + off_b_, out_));
 }
 
 template <class S>
@@ -47,7 +48,7 @@ void Conv1dLayer<S>::backward(S* grads, const Eigen::Ref<const Mat<S>>& dZ, int 
   const int L = W - span();
   // dL/dw: one product over every position of every sequence.
   w.dwperm.resize(out_, Eigen::Index(k_) * in_);
-  w.dwperm.noalias() = dZ * w.col.transpose();
+  set_product<S>(w.dwperm, dZ, w.col.transpose());
   S* gw = grads + off_w_;
   for (int o = 0; o < out_; ++o)
     for (int i = 0; i < in_; ++i)
@@ -56,7 +57,7 @@ void Conv1dLayer<S>::backward(S* grads, const Eigen::Ref<const Mat<S>>& dZ, int 
   Eigen::Map<Vec<S>>(grads + off_b_, out_) += dZ.rowwise().sum();
   if (!dX) return;
   w.dcol.resize(Eigen::Index(k_) * in_, Eigen::Index(B) * L);
-  w.dcol.noalias() = w.wperm.transpose() * dZ;
+  set_product<S>(w.dcol, w.wperm.transpose(), dZ);
   // col2im: tap 0 covers the first L columns of each sequence, so it assigns (no separate
   // zeroing pass over dX) and only the last span() columns start from zero.
   dX->resize(in_, Eigen::Index(B) * W);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "common/error.hpp"
+#include "learn/gemm.hpp"
 
 namespace dkf::learn {
 
@@ -203,8 +204,7 @@ void ConvNet<S>::forward_chunk(const Eigen::Ref<const Mat<S>>& X, int W, Chunk& 
   const auto& top = ch.work.back().out;
   const Eigen::Map<const RowMat<S>> Wh(p + off_wh_, spec_.head_size, top.rows());
   auto y = y_.middleCols(Eigen::Index(ch.b0) * output_length(widths_[0]), top.cols());
-  y.noalias() = Wh * top;
-  y.colwise() += Eigen::Map<const Vec<S>>(p + off_bh_, spec_.head_size);
+  set_product_plus_bias<S>(y, Wh, top, Eigen::Map<const Vec<S>>(p + off_bh_, spec_.head_size));
 }
 
 template <class S>
@@ -231,12 +231,12 @@ void ConvNet<S>::backward_chunk(const Eigen::Ref<const Mat<S>>& dY, Chunk& ch, S
   const auto& top = ch.work.back().out;
   const auto dYc = dY.middleCols(Eigen::Index(ch.b0) * output_length(widths_[0]), top.cols());
   const Eigen::Map<const RowMat<S>> Wh(p + off_wh_, spec_.head_size, top.rows());
-  Eigen::Map<RowMat<S>>(g + off_wh_, spec_.head_size, top.rows()).noalias() +=
-      dYc * top.transpose();
+  add_product<S>(Eigen::Map<RowMat<S>>(g + off_wh_, spec_.head_size, top.rows()), dYc,
+                 top.transpose());
   Eigen::Map<Vec<S>>(g + off_bh_, spec_.head_size) += dYc.rowwise().sum();
   const std::size_t n = layers_.size();
   ch.dact[n - 1].resize(top.rows(), top.cols());
-  ch.dact[n - 1].noalias() = Wh.transpose() * dYc;
+  set_product<S>(ch.dact[n - 1], Wh.transpose(), dYc);
   for (std::size_t l = n; l-- > 0;) {
     // Through dropout and ReLU: an activation is positive exactly where the unit was kept and its
     // input positive, and there its derivative is the dropout scale (0 at 0, as PyTorch's ReLU).

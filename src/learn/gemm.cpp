@@ -31,13 +31,10 @@ Index round_up(Index x, Index to) {
 
 // Packing buffers of this thread, grown to the largest shape seen and then reused: the data-
 // parallel replicas run on their own threads, and a warm training step allocates nothing.
+float* aligned(std::vector<float>& v, Index n);  // n floats at a 64-byte boundary
 struct Buffer {
   std::vector<float> v;
-  float* get(Index n) {
-    if (Index(v.size()) < n + 16) v.resize(std::size_t(n + 16));
-    const auto p = reinterpret_cast<std::uintptr_t>(v.data());
-    return reinterpret_cast<float*>((p + 63) & ~std::uintptr_t(63));  // 64-byte aligned loads
-  }
+  float* get(Index n) { return aligned(v, n); }
 };
 thread_local Buffer pack_a, pack_b;
 
@@ -141,14 +138,26 @@ __attribute__((target("avx512f"))) void pack_b_block(Index kc, Index nc, const f
   }
 }
 
-// C(mr x nr tile) (+)= A panel * B panel. Every accumulator index is a constant after unrolling,
-// so the 16 accumulators stay in registers; the edge tile's rows are masked, its columns skipped.
+// C(mr x nr tile) (+)= A panel * B panel, or C = bias + A B with `bias` (the tile's rows of a
+// vector added to every column; C's columns contiguous). Every accumulator index is a constant
+// after unrolling, so the 16 accumulators stay in registers; the edge tile's rows are masked, its
+// columns skipped.
 __attribute__((target("avx512f"))) void kernel(Index kc, const float* a, const float* b, float* c,
                                                Index crs, Index ccs, Index mr, Index nr,
-                                               bool overwrite) {
+                                               bool overwrite, const float* bias) {
   __m512 c0[NR], c1[NR];
+  if (bias) {
+    const __mmask16 m0 = mr >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << mr) - 1);
+    const __mmask16 m1 = mr >= 32   ? __mmask16(0xFFFF)
+                         : mr <= 16 ? __mmask16(0)
+                                    : __mmask16((1u << (mr - 16)) - 1);
+    const __m512 b0 = _mm512_maskz_loadu_ps(m0, bias), b1 = _mm512_maskz_loadu_ps(m1, bias + 16);
 #pragma GCC unroll 8
-  for (int j = 0; j < NR; ++j) c0[j] = c1[j] = _mm512_setzero_ps();
+    for (int j = 0; j < NR; ++j) c0[j] = b0, c1[j] = b1;
+  } else {
+#pragma GCC unroll 8
+    for (int j = 0; j < NR; ++j) c0[j] = c1[j] = _mm512_setzero_ps();
+  }
 #pragma GCC unroll 2
   for (Index p = 0; p < kc; ++p) {
     const __m512 a0 = _mm512_load_ps(a + p * MR), a1 = _mm512_load_ps(a + p * MR + 16);
@@ -192,10 +201,13 @@ __attribute__((target("avx512f"))) void kernel(Index kc, const float* a, const f
   }
 }
 
+// With `packed` (pack_lhs's layout: block (pc, ic) at pc * round_up(m, MR) + ic * kc), A is not
+// packed again.
 void gemm(Index m, Index n, Index k, const float* a, Index ars, Index acs, const float* b,
-          Index brs, Index bcs, float* c, Index crs, Index ccs, bool accumulate) {
+          Index brs, Index bcs, float* c, Index crs, Index ccs, bool accumulate,
+          const float* packed = nullptr, const float* row_bias = nullptr) {
   float* pb = pack_b.get(round_up(std::min(n, NC), NR) * std::min(k, KC));
-  float* pa = pack_a.get(round_up(std::min(m, MC), MR) * std::min(k, KC));
+  float* pa = packed ? nullptr : pack_a.get(round_up(std::min(m, MC), MR) * std::min(k, KC));
   for (Index jc = 0; jc < n; jc += NC) {
     const Index nc = std::min(NC, n - jc);
     for (Index pc = 0; pc < k; pc += KC) {
@@ -204,14 +216,25 @@ void gemm(Index m, Index n, Index k, const float* a, Index ars, Index acs, const
       const bool overwrite = !accumulate && pc == 0;
       for (Index ic = 0; ic < m; ic += MC) {
         const Index mc = std::min(MC, m - ic);
-        pack_a_block(mc, kc, a + ic * ars + pc * acs, ars, acs, pa);
+        const float* ap = pa;
+        if (packed)
+          ap = packed + pc * round_up(m, MR) + ic * kc;
+        else
+          pack_a_block(mc, kc, a + ic * ars + pc * acs, ars, acs, pa);
         for (Index jr = 0; jr < nc; jr += NR)
           for (Index ir = 0; ir < mc; ir += MR)
-            kernel(kc, pa + ir * kc, pb + jr * kc, c + (ic + ir) * crs + (jc + jr) * ccs, crs, ccs,
-                   std::min(MR, mc - ir), std::min(NR, nc - jr), overwrite);
+            kernel(kc, ap + ir * kc, pb + jr * kc, c + (ic + ir) * crs + (jc + jr) * ccs, crs, ccs,
+                   std::min(MR, mc - ir), std::min(NR, nc - jr), overwrite,
+                   overwrite && row_bias ? row_bias + ic + ir : nullptr);
       }
     }
   }
+}
+
+float* aligned(std::vector<float>& v, Index n) {
+  if (Index(v.size()) < n + 16) v.resize(std::size_t(n + 16));
+  const auto p = reinterpret_cast<std::uintptr_t>(v.data());
+  return reinterpret_cast<float*>((p + 63) & ~std::uintptr_t(63));
 }
 
 bool has_avx512() {
@@ -221,17 +244,28 @@ bool has_avx512() {
 }  // namespace
 #endif
 
+namespace {
+// Matrix-vector products (the streaming step) and tiny ones stay with Eigen, whose kernels for
+// them carry no packing. Eigen splits a product over its threads when it is allowed more than one
+// and is not already inside a parallel region (the data-parallel replicas); this kernel has one
+// thread.
+bool worth_it(Eigen::Index m, Eigen::Index n, Eigen::Index k) {
+#ifdef DKF_GEMM_AVX512
+  if (m < 8 || n < 8 || k < 1 || double(m) * double(n) * double(k) < 32768.0) return false;
+  if (!has_avx512()) return false;
+  return Eigen::nbThreads() == 1 || omp_in_parallel();
+#else
+  (void)m, (void)n, (void)k;
+  return false;
+#endif
+}
+}  // namespace
+
 bool fast_gemm(Eigen::Index m, Eigen::Index n, Eigen::Index k, const float* a, Eigen::Index ars,
                Eigen::Index acs, const float* b, Eigen::Index brs, Eigen::Index bcs, float* c,
                Eigen::Index crs, Eigen::Index ccs, bool accumulate) {
+  if (!worth_it(m, n, k)) return false;
 #ifdef DKF_GEMM_AVX512
-  // Matrix-vector products (the streaming step) and tiny ones stay with Eigen, whose kernels
-  // for them carry no packing.
-  if (m < 8 || n < 8 || k < 1 || double(m) * double(n) * double(k) < 32768.0) return false;
-  if (!has_avx512()) return false;
-  // Eigen splits a product over its threads when it is allowed more than one and is not already
-  // inside a parallel region (the data-parallel replicas); this kernel has one thread.
-  if (Eigen::nbThreads() > 1 && !omp_in_parallel()) return false;
   // C = A B or C' = B' A': the orientation with less zero padding in the edge tiles, and with
   // C's columns contiguous (a vector write-back) where that costs no more.
   const auto cost = [](Index rows, Index cols, bool contiguous) {
@@ -243,8 +277,55 @@ bool fast_gemm(Eigen::Index m, Eigen::Index n, Eigen::Index k, const float* a, E
     gemm(m, n, k, a, ars, acs, b, brs, bcs, c, crs, ccs, accumulate);
   return true;
 #else
-  (void)m, (void)n, (void)k, (void)a, (void)ars, (void)acs, (void)b, (void)brs, (void)bcs;
-  (void)c, (void)crs, (void)ccs, (void)accumulate;
+  (void)a, (void)ars, (void)acs, (void)b, (void)brs, (void)bcs, (void)c, (void)crs, (void)ccs;
+  (void)accumulate;
+  return false;
+#endif
+}
+
+bool fast_gemm_bias(Eigen::Index m, Eigen::Index n, Eigen::Index k, const float* a,
+                    Eigen::Index ars, Eigen::Index acs, const float* b, Eigen::Index brs,
+                    Eigen::Index bcs, float* c, Eigen::Index ccs, const float* bias) {
+  if (!worth_it(m, n, k)) return false;
+#ifdef DKF_GEMM_AVX512
+  gemm(m, n, k, a, ars, acs, b, brs, bcs, c, 1, ccs, false, nullptr, bias);
+  return true;
+#else
+  (void)a, (void)ars, (void)acs, (void)b, (void)brs, (void)bcs, (void)c, (void)ccs, (void)bias;
+  return false;
+#endif
+}
+
+bool PackedLhs::pack(Eigen::Index m, Eigen::Index k, Eigen::Index n, const float* a,
+                     Eigen::Index ars, Eigen::Index acs) {
+  m_ = k_ = 0;
+  if (!worth_it(m, n, k)) return false;
+#ifdef DKF_GEMM_AVX512
+  float* d = aligned(buf_, round_up(m, MR) * k);
+  for (Index pc = 0; pc < k; pc += KC) {
+    const Index kc = std::min(KC, k - pc);
+    for (Index ic = 0; ic < m; ic += MC)
+      pack_a_block(std::min(MC, m - ic), kc, a + ic * ars + pc * acs, ars, acs,
+                   d + pc * round_up(m, MR) + ic * kc);
+  }
+  m_ = m, k_ = k;
+  return true;
+#else
+  (void)a, (void)ars, (void)acs;
+  return false;
+#endif
+}
+
+bool PackedLhs::multiply(Eigen::Index n, const float* b, Eigen::Index brs, Eigen::Index bcs,
+                         float* c, Eigen::Index crs, Eigen::Index ccs, bool accumulate) const {
+  if (m_ == 0 || crs != 1 || !worth_it(m_, n, k_)) return false;
+#ifdef DKF_GEMM_AVX512
+  const auto p = reinterpret_cast<std::uintptr_t>(buf_.data());
+  const float* d = reinterpret_cast<const float*>((p + 63) & ~std::uintptr_t(63));
+  gemm(m_, n, k_, nullptr, 0, 0, b, brs, bcs, c, crs, ccs, accumulate, d);
+  return true;
+#else
+  (void)b, (void)brs, (void)bcs, (void)c, (void)ccs, (void)accumulate;
   return false;
 #endif
 }

@@ -1,7 +1,5 @@
 #include "learn/recurrent.hpp"
 
-#include "learn/gemm.hpp"
-
 namespace dkf::learn {
 
 namespace {
@@ -55,20 +53,20 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
   w.gates.resize(G, TB);
   w.h.resize(H, TB + B);
   w.h.leftCols(B) = h0;
-  // A zero initial state (the default) contributes nothing to the first recurrent product nor to
-  // the recurrent weight gradient of the first step: both are skipped.
+  // A zero initial state (the default) contributes nothing to the first recurrent product, which is
+  // skipped (and, for the GRU, to the recurrent weight gradient of the first step).
   w.zero_h0 = h0.isZero(0);
-  // The gates start at their bias, then the input side of every gate at every step is added as one
-  // matrix product outside the time loop (one pass over the buffer instead of three).
-  // Both bias vectors for the RNN and the LSTM, as PyTorch keeps them (torch.nn.LSTM docs); the GRU
-  // adds b_hn inside the reset gate's product. Column by column: Eigen's replicate() is a scalar
-  // loop.
+  // The gates start at their bias plus the input side of every gate at every step, one matrix
+  // product outside the time loop (the kernel starts its accumulators at the bias: one pass over
+  // the buffer). Both bias vectors for the RNN and the LSTM, as PyTorch keeps them (torch.nn.LSTM
+  // docs); the GRU adds b_hn inside the reset gate's product.
   if (cell_ == CellType::Gru)
     w.bias = bih;
   else
     w.bias = bih + bhh;
-  for (Eigen::Index j = 0; j < TB; ++j) w.gates.col(j) = w.bias;
-  add_product<S>(w.gates, Wih, X);
+  set_product_plus_bias<S>(w.gates, Wih, X, w.bias);
+  // W_hh multiplies the state at every step: packed once for the sequence, not once per step.
+  pack_lhs<S>(w.whh, Whh, B);
 
   switch (cell_) {
     case CellType::Rnn:
@@ -76,7 +74,7 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
       for (int t = 0; t < T; ++t) {
         const Eigen::Index s = Eigen::Index(t) * B;
         auto g = w.gates.middleCols(s, B);
-        if (t > 0 || !w.zero_h0) add_product<S>(g, Whh, w.h.middleCols(s, B));
+        if (t > 0 || !w.zero_h0) add_product<S>(g, w.whh, Whh, w.h.middleCols(s, B));
         w.h.middleCols(s + B, B) = g.array().tanh();
       }
       break;
@@ -87,7 +85,7 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
       for (int t = 0; t < T; ++t) {
         const Eigen::Index s = Eigen::Index(t) * B;
         auto g = w.gates.middleCols(s, B);
-        if (t > 0 || !w.zero_h0) add_product<S>(g, Whh, w.h.middleCols(s, B));
+        if (t > 0 || !w.zero_h0) add_product<S>(g, w.whh, Whh, w.h.middleCols(s, B));
         // One pass per sequence over its 4H pre-activations, while they are in cache: the
         // activations replace them (the backward pass needs them), then the cell and the output.
         for (Eigen::Index b = 0; b < B; ++b) {
@@ -113,7 +111,7 @@ void RecurrentLayer<S>::forward(const S* p, const Eigen::Ref<const Mat<S>>& X, i
         const Eigen::Index s = Eigen::Index(t) * B;
         auto g = w.gates.middleCols(s, B);
         const auto hp = w.h.middleCols(s, B);
-        set_product<S>(w.gh, Whh, hp);
+        set_product<S>(w.gh, w.whh, Whh, hp);
         w.gh.colwise() += bhh;
         g.topRows(2 * H) = (g.topRows(2 * H) + w.gh.topRows(2 * H)).array().logistic();
         w.ghn.middleCols(s, B) = w.gh.bottomRows(H);
@@ -137,6 +135,7 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
   w.dgx.resize(G, TB);
   const S one(1);
 
+  pack_lhs<S>(w.whh, Whh.transpose(), B);
   // Bias gradient, summed over the batch and the steps while each column of dgx is in cache.
   w.dbias.setZero(G);
   switch (cell_) {
@@ -147,7 +146,7 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
         auto d = w.dgx.middleCols(s, B);
         d = dH.middleCols(s, B).array() * (one - a.square());
         for (Eigen::Index b = 0; b < B; ++b) w.dbias += d.col(b);
-        if (t > 0) add_product<S>(dH.middleCols(s - B, B), Whh.transpose(), d);
+        if (t > 0) add_product<S>(dH.middleCols(s - B, B), w.whh, Whh.transpose(), d);
       }
       break;
     case CellType::Lstm:
@@ -171,7 +170,8 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
           dc *= f;
           w.dbias += w.dgx.col(s + b);
         }
-        if (t > 0) add_product<S>(dH.middleCols(s - B, B), Whh.transpose(), w.dgx.middleCols(s, B));
+        if (t > 0)
+          add_product<S>(dH.middleCols(s - B, B), w.whh, Whh.transpose(), w.dgx.middleCols(s, B));
       }
       break;
     case CellType::Gru:
@@ -193,25 +193,33 @@ void RecurrentLayer<S>::backward(const S* p, S* gr, const Eigen::Ref<const Mat<S
         if (t > 0) {
           auto prev = dH.middleCols(s - B, B);
           prev.array() += dh * z;
-          add_product<S>(prev, Whh.transpose(), dr);
+          add_product<S>(prev, w.whh, Whh.transpose(), dr);
         }
       }
       break;
   }
 
   // Parameter gradients summed over all steps and the batch: one product each, outside the time
-  // loop, with the long dimension T*B as the depth of the product. The first step's recurrent
-  // term is left out when the initial state was zero.
-  const Eigen::Index skip = w.zero_h0 ? B : 0;
-  const auto hprev = w.h.middleCols(skip, TB - skip);
-  add_product<S>(gWih, w.dgx, X.transpose());
+  // loop, with the long dimension T*B as the depth of the product.
   if (cell_ == CellType::Gru) {
+    // The first step's recurrent term is left out when the initial state was zero.
+    const Eigen::Index skip = w.zero_h0 ? B : 0;
+    add_product<S>(gWih, w.dgx, X.transpose());
     gbih += w.dgx.rowwise().sum();
-    add_product<S>(gWhh, w.dgh.rightCols(TB - skip), hprev.transpose());
+    add_product<S>(gWhh, w.dgh.rightCols(TB - skip), w.h.middleCols(skip, TB - skip).transpose());
     gbhh += w.dgh.rowwise().sum();
   } else {
+    // Both weights see the same dgx: d[W_ih W_hh] = dgx [x; h_prev]' is one product, in which dgx
+    // is read and packed once, and whose width in + H fills the kernel's tiles better than in
+    // alone.
+    w.xh.resize(in_ + H, TB);
+    w.xh.topRows(in_) = X;
+    w.xh.bottomRows(H) = w.h.leftCols(TB);
+    w.dw.resize(G, in_ + H);
+    set_product<S>(w.dw, w.dgx, w.xh.transpose());
+    gWih += w.dw.leftCols(in_);
+    gWhh += w.dw.rightCols(H);
     gbih += w.dbias;
-    add_product<S>(gWhh, w.dgx.rightCols(TB - skip), hprev.transpose());
     gbhh += w.dbias;
   }
   if (dX) set_product<S>(*dX, Wih.transpose(), w.dgx);

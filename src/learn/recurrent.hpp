@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "learn/gemm.hpp"
 #include "learn/types.hpp"
 
 namespace dkf::learn {
@@ -34,6 +35,10 @@ struct LayerWork {
   Mat<S> dgh;     ///< GRU backward: gradient of the recurrent-side pre-activations
   Mat<S> dc;      ///< LSTM backward: H x B, gradient carried along the cell state
   Vec<S> dbias;   ///< RNN, LSTM backward: gradient of the summed bias, G
+  Mat<S> xh;      ///< RNN, LSTM backward: (in+H) x (T*B), each step's input over its previous state
+  RowMat<S>
+      dw;  ///< RNN, LSTM backward: G x (in+H), the gradient of [W_ih W_hh], row-major as they are
+  PackedLhs whh;  ///< float: W_hh (forward) or its transpose (backward), packed for every step
 };
 
 template <class S>
