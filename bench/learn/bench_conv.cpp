@@ -33,12 +33,16 @@ void train_step(benchmark::State& state, int B, int W, int dilation, int threads
   ConvNet<float> net(aiimu(dilation), 1);
   const Mat<float> X = noise(6, Eigen::Index(W) * B, 2);
   const Mat<float> dY = noise(2, Eigen::Index(net.output_length(W)) * B, 3);
-  for (auto _ : state) {
+  const auto step = [&] {
     net.zero_grad();
     benchmark::DoNotOptimize(net.forward(X, W, B, true).data());
     net.backward(dY);
     benchmark::ClobberMemory();
-  }
+  };
+  // One untimed step first, as tools/learn/compare_conv_speed.py gives PyTorch: the first one sizes
+  // the buffers and touches their pages for the first time.
+  step();
+  for (auto _ : state) step();
   set_num_threads(1);
   state.counters["windows_per_s"] =
       benchmark::Counter(double(B) * double(state.iterations()), benchmark::Counter::kIsRate);

@@ -2,7 +2,8 @@
 // after their configuration: BM_<Cell>TrainStep/B<batch>_T<length>_H<hidden>_threads<n> and
 // BM_<Cell>Step/H<hidden>; BM_GemmCeiling/M<m>_K<k>_N<n> is Eigen's float matrix product alone at
 // the shape of one step's recurrent product (W_hh h), the ceiling the training step can reach on
-// this machine under its present load (counter GFLOP_per_s, from CPU time). Inputs and outputs have
+// this machine under its present load (counter GFLOP_per_s, from CPU time), and BM_FastGemm/... the
+// same product through the layer's own float kernel (learn/gemm.hpp). Inputs and outputs have
 // 15 features, the size of a 15-state INS error vector. tools/learn/compare_pytorch_speed.py parses
 // these names and times PyTorch on each.
 #include <benchmark/benchmark.h>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "learn/data_parallel.hpp"
+#include "learn/gemm.hpp"
 #include "learn/optimizer.hpp"
 #include "learn/sequence_model.hpp"
 
@@ -98,6 +100,26 @@ void gemm_ceiling(benchmark::State& state, Eigen::Index m, Eigen::Index k, Eigen
                          benchmark::Counter::kIsRate);
 }
 
+// The same product through the layer's own float kernel (learn/gemm.hpp), where it runs.
+void fast_gemm_bench(benchmark::State& state, Eigen::Index m, Eigen::Index k, Eigen::Index n) {
+  set_num_threads(1);
+  const RowMat<float> A = noise(m, k, 5);
+  const Mat<float> Bm = noise(k, n, 6);
+  Mat<float> C = Mat<float>::Zero(m, n);
+  if (!fast_gemm(m, n, k, A.data(), k, 1, Bm.data(), 1, k, C.data(), 1, m, true)) {
+    state.SkipWithError("fast_gemm declines here (no AVX-512)");
+    return;
+  }
+  for (auto _ : state) {
+    add_product<float>(C, A, Bm);
+    benchmark::DoNotOptimize(C.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(2e-9 * double(m) * double(k) * double(n) * double(state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
+
 struct TrainConfig {
   int B, T, H;
 };
@@ -128,6 +150,10 @@ const bool registered = [] {
     const std::string name = "BM_GemmCeiling/M" + std::to_string(G) + "_K" + std::to_string(k.H) +
                              "_N" + std::to_string(k.B);
     benchmark::RegisterBenchmark(name.c_str(), gemm_ceiling, G, k.H, k.B)
+        ->Unit(benchmark::kMillisecond);
+    const std::string fast = "BM_FastGemm/M" + std::to_string(G) + "_K" + std::to_string(k.H) +
+                             "_N" + std::to_string(k.B);
+    benchmark::RegisterBenchmark(fast.c_str(), fast_gemm_bench, G, k.H, k.B)
         ->Unit(benchmark::kMillisecond);
   }
   return true;

@@ -38,8 +38,8 @@ struct Buffer {
 };
 thread_local Buffer pack_a, pack_b;
 
-// Eight rows of eight floats in, their columns out: o[q][i] = r[i][q] (the unpack / shuffle /
-// 128-bit permute sequence of Intel's optimization manual, section "Data gather and scatter").
+// Eight rows of eight floats in, their columns out: r'[q][i] = r[i][q]. Three rounds: interleave
+// pairs of rows (unpack), pairs of those pairs (shuffle), then swap 128-bit halves (permute).
 __attribute__((target("avx512f"))) inline void transpose8(__m256 r[8]) {
   const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
   const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
@@ -302,6 +302,10 @@ bool PackedLhs::pack(Eigen::Index m, Eigen::Index k, Eigen::Index n, const float
   if (!worth_it(m, n, k)) return false;
 #ifdef DKF_GEMM_AVX512
   float* d = aligned(buf_, round_up(m, MR) * k);
+  // Where the aligned panels start, in the buffer's last element (past them: aligned() keeps 16
+  // spare): a copy of this object finds them at the same offset, and declines when its storage has
+  // another alignment.
+  buf_.back() = float(d - buf_.data());
   for (Index pc = 0; pc < k; pc += KC) {
     const Index kc = std::min(KC, k - pc);
     for (Index ic = 0; ic < m; ic += MC)
@@ -320,8 +324,8 @@ bool PackedLhs::multiply(Eigen::Index n, const float* b, Eigen::Index brs, Eigen
                          float* c, Eigen::Index crs, Eigen::Index ccs, bool accumulate) const {
   if (m_ == 0 || crs != 1 || !worth_it(m_, n, k_)) return false;
 #ifdef DKF_GEMM_AVX512
-  const auto p = reinterpret_cast<std::uintptr_t>(buf_.data());
-  const float* d = reinterpret_cast<const float*>((p + 63) & ~std::uintptr_t(63));
+  const float* d = buf_.data() + Index(buf_.back());
+  if (reinterpret_cast<std::uintptr_t>(d) % 64 != 0) return false;
   gemm(m_, n, k_, nullptr, 0, 0, b, brs, bcs, c, crs, ccs, accumulate, d);
   return true;
 #else

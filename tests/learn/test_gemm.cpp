@@ -6,6 +6,7 @@
 
 #include <random>
 #include <tuple>
+#include <vector>
 
 #include "learn/gemm.hpp"
 #include "learn/sequence_model.hpp"
@@ -88,6 +89,26 @@ TEST(FastGemm, DeclinesMatrixVectorProducts) {
   Mat<float> y = Mat<float>::Zero(64, 1);
   EXPECT_FALSE(fast_gemm(64, 1, 64, A.data(), 1, 64, x.data(), 1, 64, y.data(), 1, 64, true));
   EXPECT_TRUE(y.isZero(0));
+}
+
+// A packed factor gives the product of the matrix it was packed from, and so does a copy (or the
+// copy declines, when its storage lands at another alignment, and Eigen's product is used).
+TEST(FastGemm, PackedLhsAndItsCopies) {
+  const RowMat<float> A = random_float(96, 40, 1);
+  const Mat<float> B = random_float(40, 24, 2);
+  const Mat<double> ref = A.cast<double>() * B.cast<double>();
+  PackedLhs p;
+  if (!p.pack(96, 40, 24, A.data(), 40, 1)) GTEST_SKIP() << "fast_gemm declines here";
+  std::vector<PackedLhs> copies(5, p);
+  copies.push_back(p);
+  for (const PackedLhs& q : copies) {
+    Mat<float> c = Mat<float>::Zero(96, 24);
+    add_product<float>(c, q, A, B);
+    EXPECT_LT(scaled_error(c, ref, A, B), 1e-6);
+    Mat<float> d = random_float(96, 24, 3);
+    set_product<float>(d, q, A, B);
+    EXPECT_LT(scaled_error(d, ref, A, B), 1e-6);
+  }
 }
 
 // A whole training pass at a shape where every product of the layer is large enough to take the
