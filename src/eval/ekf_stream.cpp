@@ -220,12 +220,13 @@ class StudyThread {
   }
 
  private:
-  // The study's work comes in bursts: inside an outage window several branches run per epoch,
-  // between windows none. A queue of 4 batches (10 s at 100 Hz) filled in every burst and held the
-  // main run back (blocked 126-195 ms of a 2 s run on drive 0034 at 100 Hz at load 9, measured
-  // with a temporary timer) while the study idled between bursts; 64 batches (164 s at 100 Hz,
-  // about 4 MB of epochs) absorb them. The bound stays independent of the drive's length.
-  static constexpr std::size_t kBatch = 256, kMaxBatches = 64;
+  // The study's work comes in bursts (inside an outage window several branches run per epoch,
+  // between windows none), and a full queue holds the main run back. Measured on drive 0034 at
+  // 100 Hz (kitti_0034_100hz.yaml, 15 interleaved runs, load about 1): 16 or 64 batches instead of
+  // 4 gained 0.01-0.02 s of the 0.28 s run, and raised the peak RSS from 10.6-11.1 MB to
+  // 11.8-18.5 MB (16) and 11.4-19.3 MB (64): the epochs queued while the main run runs ahead, and
+  // what each thread's malloc arena keeps. Not worth it against the 20 MB bound.
+  static constexpr std::size_t kBatch = 256, kMaxBatches = 4;
 
   void flush() {
     if (batch_.empty()) return;
