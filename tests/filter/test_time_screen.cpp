@@ -5,7 +5,6 @@
 #include <vector>
 
 #include "common/exact_median.hpp"
-
 #include "filter/time_screen.hpp"
 
 using namespace dkf;

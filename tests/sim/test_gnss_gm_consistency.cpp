@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "eval/filter_check.hpp"
+#include "modelled_error_drive.hpp"
 #include "sim/scenarios.hpp"
 #include "sim/simulate.hpp"
 
@@ -20,21 +21,7 @@ namespace {
 constexpr int kRuns = 30;
 
 sim::SimConfig config() {
-  sim::SimConfig c;
-  c.profile = sim::city_drive();
-  c.duration_s = 600.0;
-  c.imu_rate_hz = 20.0;
-  sim::GyroDatasheet g;
-  sim::AccelDatasheet a;
-  g.arw_deg_sqrt_h = 0.3;
-  g.gm_sigma_deg_h = 10.0;
-  g.gm_tau_s = 500.0;
-  a.vrw_mps_sqrt_h = 0.05;
-  a.gm_sigma_mg = 0.5;
-  a.gm_tau_s = 500.0;
-  c.imu.gyro = sim::gyro_from_datasheet(g);
-  c.imu.accel = sim::accel_from_datasheet(a);
-  c.gnss.rate_hz = 1.0;
+  sim::SimConfig c = dkf::test::modelled_error_drive(600.0);
   c.gnss.sigma_ned_m = Eigen::Vector3d(0.1, 0.1, 0.2);
   c.gnss.gm_sigma_ned_m = Eigen::Vector3d(0.8, 0.8, 1.5);
   c.gnss.gm_tau_s = Eigen::Vector3d(30.0, 30.0, 60.0);
