@@ -29,7 +29,7 @@ option(DKF_UNITY_FRONTENDS "Build the command-line program and the Python module
 # executables (one shared by most of them, tests/CMakeLists.txt). Not for dkf_learn: its nine files
 # are dominated by code generation, and clang compiled them slower with one. With ccache, set
 # CCACHE_SLOPPINESS=pch_defines,time_macros: without it ccache caches none of these compiles.
-option(DKF_PCH "Precompiled headers for dkf_core and the tests" ON)
+option(DKF_PCH "Precompiled headers for the libraries and the tests" ON)
 
 # The Python module (python/, docs/python.md). Decided before the libraries are defined: the module
 # links the static libraries into a shared object, so they must be position-independent code.

@@ -4,15 +4,21 @@ add_custom_target(dkf_tests)
 # The precompiled header of the test executables (DKF_PCH): built once, in a small executable of its
 # own that has the flags of a test linking dkf_core (dkf_core or dkf_io: their tests compile with
 # the same definitions and options), and reused by each of those tests (REUSE_FROM). The tests that
-# link only dkf_learn compile without fmt's FMT_SHARED, which a precompiled header must match; they
-# are a few translation units and go without. The headers: what nearly every test file includes, and
+# link only dkf_learn compile without fmt's FMT_SHARED, which a precompiled header must match: they
+# share a second one (dkf_test_learn_pch). The headers: what nearly every test file includes, and
 # the library headers' Eigen.
 if(DKF_PCH)
-  add_executable(dkf_test_pch pch_host.cpp)
-  target_link_libraries(dkf_test_pch PRIVATE dkf_core GTest::gtest dkf_warnings)
-  target_compile_definitions(dkf_test_pch PRIVATE DKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_precompile_headers(dkf_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Cholesky> <cmath>
-                            <string> <vector>)
+  foreach(host_lib dkf_core dkf_learn)
+    set(host dkf_test_pch)
+    if(host_lib STREQUAL "dkf_learn")
+      set(host dkf_test_learn_pch)
+    endif()
+    add_executable(${host} pch_host.cpp)
+    target_link_libraries(${host} PRIVATE ${host_lib} GTest::gtest dkf_warnings)
+    target_compile_definitions(${host} PRIVATE DKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_precompile_headers(${host} PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Cholesky> <cmath>
+                              <string> <vector>)
+  endforeach()
 endif()
 # dkf_add_test(<name> SOURCES ... LIBS ...): one GoogleTest binary, its cases registered with CTest.
 function(dkf_add_test name)
@@ -23,6 +29,8 @@ function(dkf_add_test name)
   target_compile_definitions(${name} PRIVATE DKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(DKF_PCH AND T_LIBS MATCHES "dkf_core|dkf_io")
     target_precompile_headers(${name} REUSE_FROM dkf_test_pch)
+  elseif(DKF_PCH AND T_LIBS STREQUAL "dkf_learn")
+    target_precompile_headers(${name} REUSE_FROM dkf_test_learn_pch)
   endif()
   if(DKF_UNITY_TESTS)
     set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)

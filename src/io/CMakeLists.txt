@@ -10,6 +10,12 @@ target_include_directories(dkf_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dkf_io PUBLIC dkf_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt PRIVATE dkf_warnings)
 file(GLOB DKF_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
 target_sources(dkf_io PRIVATE ${DKF_IO_SOURCES})
+# What nearly every reader and writer includes, parsed once (its own header: dkf_core's is built
+# with other definitions and, as every library here, -fPIC, so it cannot be shared).
+if(DKF_PCH)
+  target_precompile_headers(dkf_io PRIVATE <Eigen/Core> <Eigen/Geometry> <fmt/format.h> <algorithm>
+                            <cmath> <filesystem> <optional> <string> <string_view> <vector>)
+endif()
 if(DKF_UNITY_IO)
   set_target_properties(dkf_io PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()

@@ -19,6 +19,10 @@ target_include_directories(dkf_learn PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # OpenMP only inside the learn layer: Eigen's matrix products then honour set_num_threads().
 target_compile_options(dkf_learn PRIVATE ${OpenMP_CXX_FLAGS})
 target_link_libraries(dkf_learn PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE dkf_warnings)
+# Eigen/Core is parsed once instead of once per file (about 1.5 s each, in each build tree).
+if(DKF_PCH)
+  target_precompile_headers(dkf_learn PRIVATE <Eigen/Core> <algorithm> <cmath> <cstdint> <string> <vector>)
+endif()
 # Public: every translation unit that shares Eigen objects with this one must agree on the vector
 # width, or Eigen's alignment assumptions differ across the boundary.
 if(DKF_ARCH STREQUAL "native")
