@@ -18,6 +18,11 @@ interpolated to the solution's epochs:
                     the reference's own velocity integrated like the two above: the floor of the
                     construction (the OXTS velocity and position are not exactly consistent).
 
+With --gaps, two more: the estimate's own velocity integrated (to compare with the next), and the same
+after the heading change across each data gap (a step between epochs longer than --gap-s) is taken from
+the reference: what the gaps' heading errors cost (a gap is bridged by interpolating the rates, and
+nothing observes the heading across it without GNSS).
+
 The integrated tracks start at the reference's first position and use a flat-earth step per epoch
 (WGS-84 radii at the start), which over a few km adds far less than the errors measured here.
 """
@@ -126,6 +131,8 @@ def main():
     ap.add_argument("extract")
     ap.add_argument("--dkf", default="build/dkf")
     ap.add_argument("--json")
+    ap.add_argument("--gaps", action="store_true", help="also score the tracks with the gaps' headings")
+    ap.add_argument("--gap-s", type=float, default=0.25, help="a longer step between epochs is a gap (s)")
     a = ap.parse_args()
     if not os.access(a.dkf, os.X_OK):
         fail(f"{a.dkf}: no dkf program there (build it, or give --dkf)")
@@ -167,6 +174,21 @@ def main():
         "true speed": (speed_ref[:, None] * unit(v_est, speed_est), e_est),
         "reference, integrated": (v_ref, e_ref),
     }
+    if a.gaps:
+        # The yaw error's jump across each gap, summed from the start: turned back out of the
+        # estimate's velocity and yaw (a rotation about the local vertical changes only the yaw).
+        yaw_err = (e_est[:, 2] - e_ref[:, 2] + 180.0) % 360.0 - 180.0
+        gap = np.diff(t) > a.gap_s
+        jump = np.where(gap, (np.diff(yaw_err) + 180.0) % 360.0 - 180.0, 0.0)
+        c = np.radians(np.concatenate([[0.0], np.cumsum(jump)]))
+        v_fix = np.stack([np.cos(c) * v_est[:, 0] + np.sin(c) * v_est[:, 1],
+                          -np.sin(c) * v_est[:, 0] + np.cos(c) * v_est[:, 1], v_est[:, 2]], axis=1)
+        e_fix = e_est.copy()
+        e_fix[:, 2] -= np.degrees(c)
+        tracks["estimate, integrated"] = (v_est, e_est)
+        tracks["estimate, gap headings from the reference"] = (v_fix, e_fix)
+        print(f"{int(gap.sum())} gaps; yaw error jumps (deg): "
+              + ", ".join(f"{j:+.2f} at {t[i]:.1f} s" for i, j in enumerate(jump) if gap[i]))
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
         ref_csv = os.path.join(tmp, "reference.csv")
