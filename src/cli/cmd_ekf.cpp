@@ -6,6 +6,7 @@
 #include "cli/motion_plugin.hpp"
 #include "cli/results_run.hpp"
 #include "common/error.hpp"
+#include "common/units.hpp"
 #include "eval/gnss_faults.hpp"
 #include "filter/motion_source.hpp"
 #include "io/config/config.hpp"
@@ -26,6 +27,7 @@ struct EkfArgs {
   double adapt_tau = -1.0, reacquire_after = -1.0, adapt_min_fraction = -1.0, drift = -1.0;
   std::vector<std::string> faults;
   std::vector<double> gm_sigma_m, gm_tau_s;
+  double unaided_after_s = -1.0, unaided_arw = -1.0, unaided_vrw = -1.0;
   double nhc = -1.0;
   std::string motion_model, motion_use, nhc_frame;
   double motion_speed_scale = -1.0, motion_nhc_scale = -1.0;
@@ -87,6 +89,15 @@ void run(const EkfArgs& a) {
   if (!a.gm_sigma_m.empty())
     cfg.run.ekf.gnss_gm.sigma_gm_pos_m = per_axis(a.gm_sigma_m, "--gnss-gm-sigma");
   if (!a.gm_tau_s.empty()) cfg.run.ekf.gnss_gm.tau_gm_s = per_axis(a.gm_tau_s, "--gnss-gm-tau");
+  if (a.unaided_arw == 0.0 || a.unaided_vrw == 0.0)
+    throw dkf::InputError(fmt::format("{}: must be positive, got 0", a.unaided_arw == 0.0
+                                                                         ? "--imu-unaided-arw"
+                                                                         : "--imu-unaided-vrw"));
+  if (a.unaided_after_s >= 0.0) cfg.run.unaided_imu.after_s = a.unaided_after_s;
+  if (a.unaided_arw > 0.0)
+    cfg.run.unaided_imu.arw_rad_per_sqrt_s = dkf::units::deg_per_sqrt_h(a.unaided_arw);
+  if (a.unaided_vrw > 0.0)
+    cfg.run.unaided_imu.vrw_mps_per_sqrt_s = dkf::units::mps_per_sqrt_h(a.unaided_vrw);
   for (const std::string& f : a.faults)
     cfg.data.gnss_faults.push_back(dkf::eval::parse_gnss_fault(f, "--gnss-fault"));
   if (a.nhc >= 0.0) cfg.run.nhc_sigma_mps = a.nhc;
@@ -172,6 +183,18 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
       ->delimiter(',')
       ->expected(1, 3)
       ->check(CLI::Range(1e-3, 1e5));
+  cmd->add_option("--imu-unaided-after", args->unaided_after_s,
+                  "use the unaided IMU white noise once the last accepted GNSS fix is older than "
+                  "this, s (0 off); overrides imu.unaided_after_s")
+      ->check(CLI::Range(0.0, 3600.0));
+  cmd->add_option("--imu-unaided-arw", args->unaided_arw,
+                  "angle random walk without GNSS, deg/sqrt(h); overrides "
+                  "imu.unaided_arw_deg_sqrt_h")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--imu-unaided-vrw", args->unaided_vrw,
+                  "velocity random walk without GNSS, m/s/sqrt(h); overrides "
+                  "imu.unaided_vrw_mps_sqrt_h")
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--gnss-reacquire-drift", args->drift,
                   "re-acquire a rejected fix whose innovation stayed within 1 m + this rate (m/s) "
                   "times the time since the last accepted fix of that fix's (0 off); overrides "

@@ -52,6 +52,15 @@ void Ekf::propagate_gnss_error(const Transition* Phi, double dt_s) {
   g_n_m_ = g_n_m_.cwiseProduct(gm_decay_);
 }
 
+void Ekf::set_white_noise(double arw_rad_per_sqrt_s, double vrw_mps_per_sqrt_s) {
+  if (arw_rad_per_sqrt_s == opt_.imu.arw_rad_per_sqrt_s &&
+      vrw_mps_per_sqrt_s == opt_.imu.vrw_mps_per_sqrt_s)
+    return;
+  opt_.imu.arw_rad_per_sqrt_s = arw_rad_per_sqrt_s;
+  opt_.imu.vrw_mps_per_sqrt_s = vrw_mps_per_sqrt_s;
+  interval_ = IntervalTerms{};  // dt 0: recomputed from the new densities at the next predict
+}
+
 void Ekf::predict(const ImuIncrement& raw) {
   ImuIncrement inc = raw;
   inc.dtheta_b -= bias_.b_gyro_b * raw.dt_s;

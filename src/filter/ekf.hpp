@@ -118,6 +118,11 @@ class Ekf {
   /// data): only its own decay.
   void propagate_gnss_error(double dt_s);
 
+  /// Replaces the IMU error model's white-noise densities (angle random walk, rad/sqrt(s); velocity
+  /// random walk, m/s/sqrt(s)) from the next IMU interval on; the bias model is kept. The filter's
+  /// unaided noise (FilterOptions::unaided_imu) switches them this way.
+  void set_white_noise(double arw_rad_per_sqrt_s, double vrw_mps_per_sqrt_s);
+
   /// Grows the covariance by a diagonal (m^2, (m/s)^2, rad^2) after a data gap.
   void inflate(const Vec15& variance_add) { P_.diagonal() += variance_add; }
 

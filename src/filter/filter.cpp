@@ -323,6 +323,18 @@ void Filter::update_gnss_velocity(const GnssFix& fix) {
   }
 }
 
+void Filter::select_imu_noise(double t_s) {
+  const UnaidedImuNoise& u = opt_.unaided_imu;
+  const bool unaided = t_s - last_accepted_t_ > u.after_s;
+  if (unaided) ++stats_.unaided_imu_epochs;
+  if (unaided == unaided_) return;
+  unaided_ = unaided;
+  const ImuErrorModel& m = opt_.ekf.imu;
+  ekf_.set_white_noise(
+      unaided && u.arw_rad_per_sqrt_s > 0.0 ? u.arw_rad_per_sqrt_s : m.arw_rad_per_sqrt_s,
+      unaided && u.vrw_mps_per_sqrt_s > 0.0 ? u.vrw_mps_per_sqrt_s : m.vrw_mps_per_sqrt_s);
+}
+
 const EpochRecord& Filter::feed(const ImuSample& s) {
   rec_ = EpochRecord{};
   rec_.index = k_;
@@ -334,6 +346,8 @@ const EpochRecord& Filter::feed(const ImuSample& s) {
     if (!(dt > 0.0))
       throw InputError(fmt::format("IMU record {} (t = {} s) is not after the previous one ({} s)",
                                    k_, s.t_s, prev_->t_s));
+    // The noise of the interval is decided at its start (the last accepted fix by then).
+    if (opt_.unaided_imu.enabled()) select_imu_noise(prev_->t_s);
     if (dt > opt_.max_imu_gap_s) {
       bridge_gap(*prev_, s, dt);
     } else if (auto inc = builder_.push(s)) {

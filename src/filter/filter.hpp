@@ -28,8 +28,27 @@
 
 namespace dkf::filter {
 
+/// IMU white noise for navigation without GNSS: once the last accepted GNSS position fix is older
+/// than after_s, the covariance is propagated with these angle and velocity random walks instead of
+/// EkfOptions::imu's, and with those again from the first accepted fix on. The white noise of a
+/// data sheet describes the sensor over the fraction of a second between fixes; errors the 15
+/// states leave out (scale factor, misalignment, vibration, temperature: Groves 2013, Principles
+/// of GNSS, Inertial, and Multisensor Integrated Navigation Systems, 2nd ed., sections 4.4 and
+/// 14.2.6, where the system noise is inflated to cover unmodelled errors) show only over longer
+/// free-inertial horizons. Without measurements inside the outage the propagated state does not
+/// depend on Q: only the gains of in-outage updates (the non-holonomic constraint) and the
+/// covariance GNSS resumes with change (docs/gnss-integrity.md, section 6).
+struct UnaidedImuNoise {
+  double after_s = 0.0;             ///< 0: off
+  double arw_rad_per_sqrt_s = 0.0;  ///< 0: EkfOptions::imu's
+  double vrw_mps_per_sqrt_s = 0.0;  ///< 0: EkfOptions::imu's
+  bool enabled() const { return after_s > 0.0; }
+};
+
 struct FilterOptions {
   EkfOptions ekf;
+  /// Off by default.
+  UnaidedImuNoise unaided_imu;
   OutageSchedule outages;
   /// A step between IMU records longer than this is a data gap: it is not integrated.
   double max_imu_gap_s = 0.25;
@@ -99,6 +118,8 @@ struct RunStats {
   std::size_t motion_silent = 0;   ///< epochs at which the motion source had nothing (or NaN)
   std::size_t zero_velocity_updates = 0;
   std::size_t motion_speed_rejected = 0;  ///< learned speeds the gate rejected
+  /// IMU intervals propagated with the unaided noise (FilterOptions::unaided_imu).
+  std::size_t unaided_imu_epochs = 0;
   std::vector<GapEvent> gaps;
   /// NIS of every GNSS update tried (accepted or rejected), before the gate's decision.
   InnovationStats nis_pos, nis_vel;
@@ -156,6 +177,8 @@ class Filter {
   UpdateResult update_gnss_position(const GnssFix& fix, double dt_since_fix_s);
   void update_gnss_velocity(const GnssFix& fix);
   bool should_reacquire(double t_s) const;
+  /// The IMU white noise for the interval starting at t_s (FilterOptions::unaided_imu).
+  void select_imu_noise(double t_s);
   void check_health() const;
   /// Starts / completes a smoother node around one update event.
   void begin_node();
@@ -177,6 +200,7 @@ class Filter {
   double last_accepted_t_ = -1e300;    ///< the last accepted position fix, and its innovation
   Eigen::Vector3d last_accepted_innov_ = Eigen::Vector3d::Zero();
   std::size_t rejected_run_ = 0;  ///< length of that run
+  bool unaided_ = false;          ///< the unaided IMU noise is in use
   /// The last rejected position innovations (ring of kReacquireMax), for the consistency test.
   static constexpr int kReacquireMax = 16;
   std::array<Eigen::Vector3d, kReacquireMax> rejected_innov_{};

@@ -110,6 +110,39 @@ TEST(ConfigBadInput, GnssCorrelatedError) {
                      {"filter.gnss_gm_tau_s"});
 }
 
+TEST(Config, UnaidedImuNoiseKeys) {
+  const auto off = io::parse_run_config("imu: {arw_deg_sqrt_h: 0.2}\n", "t.yaml");
+  EXPECT_FALSE(off.run.unaided_imu.enabled());
+  const auto c = io::parse_run_config(
+      "imu: {unaided_after_s: 2.5, unaided_arw_deg_sqrt_h: 1.0, unaided_vrw_mps_sqrt_h: 0.5}\n",
+      "t.yaml");
+  EXPECT_TRUE(c.run.unaided_imu.enabled());
+  EXPECT_EQ(c.run.unaided_imu.after_s, 2.5);
+  EXPECT_DOUBLE_EQ(c.run.unaided_imu.arw_rad_per_sqrt_s, units::deg_per_sqrt_h(1.0));
+  EXPECT_DOUBLE_EQ(c.run.unaided_imu.vrw_mps_per_sqrt_s, units::mps_per_sqrt_h(0.5));
+}
+
+TEST(ConfigBadInput, UnaidedImuNoise) {
+  expect_input_error([] { io::parse_run_config("imu: {unaided_after_s: -1}\n", "c.yaml"); },
+                     {"c.yaml:1", "imu.unaided_after_s", "negative"});
+  expect_input_error([] { io::parse_run_config("imu: {unaided_after_s: 4000}\n", "c.yaml"); },
+                     {"imu.unaided_after_s", "[0, 3600] s"});
+  expect_input_error([] { io::parse_run_config("imu: {unaided_after_s: .nan}\n", "c.yaml"); },
+                     {"imu.unaided_after_s"});
+  expect_input_error([] { io::parse_run_config("imu: {unaided_arw_deg_sqrt_h: 0}\n", "c.yaml"); },
+                     {"imu.unaided_arw_deg_sqrt_h", "positive"});
+  expect_input_error([] { io::parse_run_config("imu: {unaided_arw_deg_sqrt_h: 200}\n", "c.yaml"); },
+                     {"imu.unaided_arw_deg_sqrt_h", "at most 100"});
+  expect_input_error(
+      [] { io::parse_run_config("imu: {unaided_vrw_mps_sqrt_h: -0.5}\n", "c.yaml"); },
+      {"imu.unaided_vrw_mps_sqrt_h", "positive"});
+  expect_input_error([] { io::parse_run_config("imu: {unaided_vrw_mps_sqrt_h: 1e3}\n", "c.yaml"); },
+                     {"imu.unaided_vrw_mps_sqrt_h", "at most 100"});
+  expect_input_error(
+      [] { io::parse_run_config("imu: {unaided_vrw_mps_sqrt_h: [1, 2, 3]}\n", "c.yaml"); },
+      {"imu.unaided_vrw_mps_sqrt_h"});
+}
+
 TEST(ConfigBadInput, GnssFaults) {
   expect_input_error(
       [] {

@@ -281,6 +281,18 @@ class BadInputTest(unittest.TestCase):
             self.assertNotEqual(bad.returncode, 0, (opt, value))
             self.assertIn(words, bad.stderr + bad.stdout, (opt, value))
 
+    @unittest.skipUnless(os.environ.get("DKF_CLI"), "DKF_CLI (the dkf program) not given")
+    def test_unaided_imu_noise_options_checked(self):
+        # Out of range refused naming the option; the YAML keys are checked by the config reader
+        # (tests/io/test_config.cpp), which the bindings share.
+        cli = os.environ["DKF_CLI"]
+        for opt, value in (("--imu-unaided-after", "-1"), ("--imu-unaided-after", "4000"),
+                           ("--imu-unaided-arw", "0"), ("--imu-unaided-vrw", "500")):
+            bad = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--no-study", opt, value],
+                                 capture_output=True, text=True)
+            self.assertNotEqual(bad.returncode, 0, (opt, value))
+            self.assertIn(opt, bad.stderr + bad.stdout, (opt, value))
+
     def test_arrays_validated(self):
         imu = np.zeros((10, 7))
         imu[:, 0] = np.arange(10) * 0.01

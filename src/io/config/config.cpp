@@ -91,7 +91,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     r.require_map(m, "imu");
     r.check_keys(m, "imu.",
                  {"arw_deg_sqrt_h", "vrw_mps_sqrt_h", "gyro_bias_deg_h", "acc_bias_mgal",
-                  "gyro_bias_tau_s", "acc_bias_tau_s", "gyro_lag_s"});
+                  "gyro_bias_tau_s", "acc_bias_tau_s", "gyro_lag_s", "unaided_after_s",
+                  "unaided_arw_deg_sqrt_h", "unaided_vrw_mps_sqrt_h"});
     auto& im = c.run.ekf.imu;
     if (m["arw_deg_sqrt_h"])
       im.arw_rad_per_sqrt_s =
@@ -108,6 +109,29 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       im.gyro_bias_tau_s = r.positive(m["gyro_bias_tau_s"], "imu.gyro_bias_tau_s");
     if (m["acc_bias_tau_s"])
       im.acc_bias_tau_s = r.positive(m["acc_bias_tau_s"], "imu.acc_bias_tau_s");
+    // The white noise without GNSS (filter::UnaidedImuNoise): after_s 0 is off. The bounds: an
+    // hour without a fix is no longer an outage, and 100 deg/sqrt(h) or m/s/sqrt(h) is far beyond
+    // any IMU (a MEMS gyro's ARW is about 0.1-1 deg/sqrt(h)).
+    auto& un = c.run.unaided_imu;
+    if (m["unaided_after_s"]) {
+      un.after_s = r.non_negative(m["unaided_after_s"], "imu.unaided_after_s");
+      if (un.after_s > 3600.0)
+        r.fail_at(m["unaided_after_s"], "imu.unaided_after_s", "must be within [0, 3600] s");
+    }
+    if (m["unaided_arw_deg_sqrt_h"]) {
+      const double v = r.positive(m["unaided_arw_deg_sqrt_h"], "imu.unaided_arw_deg_sqrt_h");
+      if (v > 100.0)
+        r.fail_at(m["unaided_arw_deg_sqrt_h"], "imu.unaided_arw_deg_sqrt_h",
+                  "must be at most 100 deg/sqrt(h)");
+      un.arw_rad_per_sqrt_s = units::deg_per_sqrt_h(v);
+    }
+    if (m["unaided_vrw_mps_sqrt_h"]) {
+      const double v = r.positive(m["unaided_vrw_mps_sqrt_h"], "imu.unaided_vrw_mps_sqrt_h");
+      if (v > 100.0)
+        r.fail_at(m["unaided_vrw_mps_sqrt_h"], "imu.unaided_vrw_mps_sqrt_h",
+                  "must be at most 100 m/s/sqrt(h)");
+      un.vrw_mps_per_sqrt_s = units::mps_per_sqrt_h(v);
+    }
     if (m["gyro_lag_s"]) {
       c.run.gyro_lag_s = r.number(m["gyro_lag_s"], "imu.gyro_lag_s");
       if (std::abs(c.run.gyro_lag_s) > 1.0)
