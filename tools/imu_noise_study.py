@@ -5,8 +5,9 @@ Runs `dkf ekf` (defaults: gate on, outage study included unless --no-study) with
 configurations whose `imu:` keys, white GNSS sigma (data.gnss_sigma_m, vertical twice the horizontal) and
 `filter:` keys may be replaced, on the validation drives (2011_09_30_drive_0018, 2011_10_03_drive_0027) or
 on all 9 KITTI drives, and prints per run the position NIS / 3, the share of fixes rejected, the RMSE with
-GNSS and the outage-study medians (m). Runs one at a time and waits while /work/QUIET exists (the machine
-is shared with wall-clock measurements). Writes results/imu_noise/<tag>/ and results/imu_noise/<tag>.json.
+GNSS and the outage-study medians (m). Runs one at a time; with DKF_WAIT_WHILE=FILE set it waits before each
+run while FILE exists (a shared machine whose other user takes timings). Writes results/imu_noise/<tag>/ and
+results/imu_noise/<tag>.json.
 
   tools/imu_noise_study.py TAG [--drives validation|test|all] [--configs kitti_0034_100hz,kitti_0034_10hz]
                            [--set section.key=value ...] [--gnss-sigma M] [--mems] [--no-study]
@@ -28,7 +29,8 @@ TEST = ["2011_09_30_drive_0016", "2011_09_30_drive_0020", "2011_09_30_drive_0027
 
 
 def wait_quiet():
-    while os.path.exists("/work/QUIET"):
+    flag = os.environ.get("DKF_WAIT_WHILE")
+    while flag and os.path.exists(flag):
         time.sleep(20)
 
 
