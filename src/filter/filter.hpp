@@ -33,10 +33,10 @@ namespace dkf::filter {
 /// EkfOptions::imu's, and with those again from the first accepted fix on. The white noise of a
 /// data sheet describes the sensor over the fraction of a second between fixes; errors the 15
 /// states leave out (scale factor, misalignment, vibration, temperature: Groves 2013, Principles
-/// of GNSS, Inertial, and Multisensor Integrated Navigation Systems, 2nd ed., sections 4.4 and
-/// 14.2.6, where the system noise is inflated to cover unmodelled errors) show only over longer
-/// free-inertial horizons. Without measurements inside the outage the propagated state does not
-/// depend on Q: only the gains of in-outage updates (the non-holonomic constraint) and the
+/// of GNSS, Inertial, and Multisensor Integrated Navigation Systems, 2nd ed.: section 4.4 for the
+/// sensor errors, chapter 14 for system noise increased to cover unmodelled states) show only over
+/// longer free-inertial horizons. Without measurements inside the outage the propagated state does
+/// not depend on Q: only the gains of in-outage updates (the non-holonomic constraint) and the
 /// covariance GNSS resumes with change (docs/gnss-integrity.md, section 6).
 struct UnaidedImuNoise {
   double after_s = 0.0;             ///< 0: off

@@ -147,7 +147,8 @@ TEST(UnaidedImuNoise, UsedExactlyWhileTheLastAcceptedFixIsOlderThanAfterS) {
   // The horizontal velocity variance at the end of the long outage exceeds the aided filter's by
   // the free-inertial growth of the extra white noise over the T s it was used: dq_v T from the
   // velocity random walk and g^2 dq_theta T^3 / 3 from the tilt's random walk through the specific
-  // force (Groves 2013, section 14.2.3; Titterton & Weston 2004, section 12.3.2), within 15 %. Back
+  // force (free-inertial error growth: Groves 2013, chapter 5; Titterton & Weston 2004, Strapdown
+  // Inertial Navigation Technology, 2nd ed., chapter 12), within 15 %. Back
   // near the aided filter's once GNSS has been used for a minute.
   FilterOptions plain = o;
   plain.unaided_imu = {};
