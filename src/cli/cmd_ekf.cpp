@@ -32,6 +32,7 @@ struct EkfArgs {
   std::string motion_model, motion_use, nhc_frame;
   double motion_speed_scale = -1.0, motion_nhc_scale = -1.0;
   bool imu_only = false;
+  bool motion_keeps_position = false;
 };
 
 /// "nhc,speed,stops" -> the parts of the learned measurements to use.
@@ -102,6 +103,7 @@ void run(const EkfArgs& a) {
     cfg.data.gnss_faults.push_back(dkf::eval::parse_gnss_fault(f, "--gnss-fault"));
   if (a.nhc >= 0.0) cfg.run.nhc_sigma_mps = a.nhc;
   if (a.imu_only) cfg.run.imu_only = true;
+  if (a.motion_keeps_position) cfg.run.motion_corrects_position = false;
   dkf::cli::set_motion_model(cfg, a.motion_model);
   if ((a.motion_speed_scale > 0.0 || a.motion_nhc_scale > 0.0) && !cfg.motion)
     throw dkf::InputError(
@@ -229,6 +231,10 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("--imu-only", args->imu_only,
                 "dead reckoning: use no GNSS fix (the filter starts from the reference)");
+  cmd->add_flag("--motion-keeps-position", args->motion_keeps_position,
+                "the motion pseudo-measurements (--nhc, --motion-model) correct velocity, attitude "
+                "and biases but not the position (a consider update); sets "
+                "filter.motion_corrects_position: false");
   cmd->callback([args]() { run(*args); });
 });
 

@@ -91,11 +91,15 @@ class Ekf {
   /// Velocity of a point of the vehicle in the vehicle frame (filter/vehicle_measurement.hpp):
   /// the components `axes` (0 forward, 1 lateral, 2 vertical) are measured as v_meas with sigma.
   /// The non-holonomic constraint is axes {1, 2} measured as 0; a forward speed is axis 0.
+  /// correct_position false: a "consider" update for the position (the Schmidt-Kalman filter:
+  /// S. F. Schmidt, Application of state-space methods to navigation problems, Advances in Control
+  /// Systems 3, 1966): the gain's position rows are zero, so the measurement corrects velocity,
+  /// attitude and biases but not the position, and the Joseph form keeps P exact for that gain.
   template <int M>
   UpdateResult update_vehicle_velocity(const VehicleFrame& vf, const std::array<int, M>& axes,
                                        const Eigen::Matrix<double, M, 1>& v_meas_mps,
                                        const Eigen::Matrix<double, M, 1>& sigma_mps,
-                                       double gate_chi2 = 0.0);
+                                       double gate_chi2 = 0.0, bool correct_position = true);
 
   /// Zero-velocity update (a stop): v_n = 0 with this sigma per axis.
   UpdateResult update_zero_velocity(double sigma_mps);
@@ -108,7 +112,7 @@ class Ekf {
   template <int M>
   UpdateResult update(const Eigen::Matrix<double, M, kStates>& H,
                       const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, M>& R,
-                      double gate_chi2);
+                      double gate_chi2, bool correct_position = true);
 
   /// Closed-loop feedback: corrects the INS and bias estimates with the error state, then zeroes
   /// it.
@@ -182,7 +186,8 @@ class Ekf {
   UpdateResult update_augmented(const Eigen::Matrix<double, M, kStates>& H,
                                 const Eigen::Matrix<double, M, 3>& H_g,
                                 const Eigen::Matrix<double, M, 1>& z,
-                                const Eigen::Matrix<double, M, M>& R, double gate_chi2);
+                                const Eigen::Matrix<double, M, M>& R, double gate_chi2,
+                                bool correct_position = true);
   void propagate_gnss_error(const Transition* Phi, double dt_s);
 
   bool gm_on_ = false;

@@ -158,11 +158,13 @@ void Filter::apply_motion(double t_s) {
     // The constraint and the speed are independent measurements (diagonal noise): one after the
     // other, so that the speed alone can be gated.
     if (m->sigma_lat_up_mps)
-      ekf_.update_vehicle_velocity<2>(vf, {1, 2}, Eigen::Vector2d::Zero(), *m->sigma_lat_up_mps);
+      ekf_.update_vehicle_velocity<2>(vf, {1, 2}, Eigen::Vector2d::Zero(), *m->sigma_lat_up_mps,
+                                      0.0, opt_.motion_corrects_position);
     if (m->forward_speed_mps) {
       const UpdateResult r = ekf_.update_vehicle_velocity<1>(
           vf, {0}, Eigen::Matrix<double, 1, 1>(*m->forward_speed_mps),
-          Eigen::Matrix<double, 1, 1>(m->sigma_forward_mps), m->speed_gate_chi2);
+          Eigen::Matrix<double, 1, 1>(m->sigma_forward_mps), m->speed_gate_chi2,
+          opt_.motion_corrects_position);
       d.speed_rejected = !r.accepted;
       if (!r.accepted) ++stats_.motion_speed_rejected;
     }

@@ -69,6 +69,12 @@ struct FilterOptions {
   /// also during outages, with this standard deviation (m/s); 0 turns it off. For road vehicles
   /// whose IMU axes are the vehicle's. A motion source set on the filter replaces it.
   double nhc_sigma_mps = 0.0;
+  /// false: the motion pseudo-measurements (the constraint, a learned speed; not a stop's zero
+  /// velocity) correct velocity, attitude and biases but not the position (a consider update,
+  /// Ekf::update_vehicle_velocity). Their errors are correlated over seconds, and the position
+  /// corrections they make through the velocity-position covariance can accumulate them
+  /// (docs/motion.md).
+  bool motion_corrects_position = true;
   /// Cadence of the motion pseudo-measurements (the fixed constraint or a motion source), s.
   double motion_interval_s = 0.1;
   /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.

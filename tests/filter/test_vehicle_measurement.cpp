@@ -129,3 +129,48 @@ TEST(VehicleMeasurement, ZeroRateUpdateEstimatesTheGyroBias) {
   EXPECT_NEAR(ekf.bias().b_gyro_b.z(), 0.01, 5e-4);
   EXPECT_LT(ekf.nav().v_n.norm(), 0.01);
 }
+
+// The consider update (correct_position false) against the dense formulas: the gain of the
+// ordinary update with its position rows zeroed, the Joseph form for that gain. With position and
+// velocity correlated, the ordinary update moves the position and the consider update does not,
+// and the consider update's covariance is larger (it uses less of the measurement) yet symmetric
+// and positive definite.
+TEST(VehicleMeasurement, ConsiderUpdateLeavesThePositionAndKeepsTheJosephCovariance) {
+  EkfOptions opt;
+  opt.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600, 3600);
+  const NavState s = moving_state();
+  Mat15 A = Mat15::Identity();
+  for (int i = 0; i < 3; ++i) A(kPos + i, kVel + i) = 0.8;  // position correlated with velocity
+  A(kVel + 1, kAtt + 2) = 0.3;
+  Vec15 d;
+  d << 1.0, 1.0, 1.5, 0.3, 0.3, 0.2, 0.01, 0.01, 0.03, 1e-3, 1e-3, 1e-3, 1e-5, 1e-5, 1e-5;
+  const Mat15 P0 = A * d.cwiseAbs2().asDiagonal() * A.transpose();
+  const VehicleFrame vf = tilted_frame();
+  const Eigen::Vector2d sigma(0.05, 0.1);
+  Ekf plain(s, opt), consider(s, opt);
+  plain.set_covariance(P0);
+  consider.set_covariance(P0);
+  const Eigen::Vector2d v_meas(0.4, -0.2);  // lateral and vertical velocity "measured"
+  ASSERT_TRUE(plain.update_vehicle_velocity<2>(vf, {1, 2}, v_meas, sigma).accepted);
+  ASSERT_TRUE(consider.update_vehicle_velocity<2>(vf, {1, 2}, v_meas, sigma, 0.0, false).accepted);
+
+  const VehicleVelocity pred = vehicle_velocity(s, Vector3d::Zero(), vf);
+  Eigen::Matrix<double, 2, kStates> H;
+  H << pred.H.row(1), pred.H.row(2);
+  const Eigen::Vector2d z(pred.v_v_mps(1) - v_meas(0), pred.v_v_mps(2) - v_meas(1));
+  const Eigen::Matrix2d R = sigma.cwiseAbs2().asDiagonal();
+  const Eigen::Matrix2d S = H * P0 * H.transpose() + R;
+  Eigen::Matrix<double, kStates, 2> K = P0 * H.transpose() * S.inverse();
+  ASSERT_GT(K.middleRows<3>(kPos).norm(), 1e-3);  // the ordinary update does move the position
+  EXPECT_GT(plain.error_state().segment<3>(kPos).norm(), 1e-3);
+  K.middleRows<3>(kPos).setZero();
+  const Mat15 IKH = Mat15::Identity() - K * H;
+  const Mat15 P1 = IKH * P0 * IKH.transpose() + K * R * K.transpose();
+  EXPECT_LT((consider.covariance() - P1).cwiseAbs().maxCoeff(), 1e-12 * P1.cwiseAbs().maxCoeff());
+  EXPECT_LT((consider.error_state() - K * z).norm(), 1e-12);
+  EXPECT_EQ(consider.error_state().segment<3>(kPos).norm(), 0.0);
+  EXPECT_LT((consider.covariance() - consider.covariance().transpose()).norm(), 1e-15);
+  EXPECT_EQ(Eigen::LLT<Mat15>(consider.covariance()).info(), Eigen::Success);
+  // It uses less of the measurement: every variance at least the ordinary update's.
+  EXPECT_TRUE(((consider.covariance() - plain.covariance()).diagonal().array() >= -1e-15).all());
+}

@@ -189,3 +189,13 @@ TEST(Config, ShippedConfigsLoad) {
     EXPECT_NO_THROW(io::load_run_config(dkf::test::source_dir() + "/" + f)) << f;
   }
 }
+
+TEST(Config, MotionCorrectsPositionIsABooleanDefaultingToTrue) {
+  EXPECT_TRUE(io::parse_run_config("filter: {nhc_sigma_mps: 0.1}\n", "t.yaml")
+                  .run.motion_corrects_position);
+  EXPECT_FALSE(io::parse_run_config("filter: {motion_corrects_position: false}\n", "t.yaml")
+                   .run.motion_corrects_position);
+  expect_input_error(
+      [] { io::parse_run_config("filter:\n  motion_corrects_position: sometimes\n", "c.yaml"); },
+      {"c.yaml:2", "filter.motion_corrects_position", "true or false"});
+}

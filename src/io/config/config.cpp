@@ -154,6 +154,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                   "drop_interpolated_imu",
                   "nhc_sigma_mps",
                   "nhc_interval_s",
+                  "motion_corrects_position",
                   "imu_only",
                   "gnss_reacquire_after_s",
                   "gnss_reacquire_drift_mps",
@@ -196,6 +197,9 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (f["imu_only"]) c.run.imu_only = r.boolean(f["imu_only"], "filter.imu_only");
     if (f["gnss_velocity"])
       c.run.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");
+    if (f["motion_corrects_position"])
+      c.run.motion_corrects_position =
+          r.boolean(f["motion_corrects_position"], "filter.motion_corrects_position");
     if (f["gap_rate_sigma_dps"])
       c.run.gap_rate_sigma_radps =
           r.positive(f["gap_rate_sigma_dps"], "filter.gap_rate_sigma_dps") * units::kDegToRad;
