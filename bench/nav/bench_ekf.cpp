@@ -142,8 +142,9 @@ static void BM_Part_Gravity(benchmark::State& state) {
 }
 BENCHMARK(BM_Part_Gravity);
 
-static void BM_GnssPositionUpdateAndFeedback(benchmark::State& state) {
-  filter::Ekf ekf(start(), options());
+// One position update and its feedback, from the same covariance every time.
+static void position_update_and_feedback(benchmark::State& state, const filter::EkfOptions& o) {
+  filter::Ekf ekf(start(), o);
   GnssFix f;
   f.lat_rad = ekf.nav().lat_rad + 1e-8;
   f.lon_rad = ekf.nav().lon_rad;
@@ -156,22 +157,15 @@ static void BM_GnssPositionUpdateAndFeedback(benchmark::State& state) {
     ekf.feedback();
   }
 }
+
+static void BM_GnssPositionUpdateAndFeedback(benchmark::State& state) {
+  position_update_and_feedback(state, options());
+}
 BENCHMARK(BM_GnssPositionUpdateAndFeedback);
 
 // With the block on the update is formed on the 18-state form.
 static void BM_GnssPositionUpdateAndFeedback_WithGnssGaussMarkov(benchmark::State& state) {
-  filter::Ekf ekf(start(), options_gnss_gm());
-  GnssFix f;
-  f.lat_rad = ekf.nav().lat_rad + 1e-8;
-  f.lon_rad = ekf.nav().lon_rad;
-  f.h_m = ekf.nav().h_m;
-  f.sigma_ned_m = Vector3d(0.3, 0.3, 0.6);
-  const filter::Mat15 P0 = ekf.covariance();
-  for (auto _ : state) {
-    ekf.set_covariance(P0);
-    benchmark::DoNotOptimize(ekf.update_position(f));
-    ekf.feedback();
-  }
+  position_update_and_feedback(state, options_gnss_gm());
 }
 BENCHMARK(BM_GnssPositionUpdateAndFeedback_WithGnssGaussMarkov);
 

@@ -11,34 +11,17 @@
 #include "filter/filter.hpp"
 #include "filter/runner.hpp"
 #include "sim/scenarios.hpp"
+#include "weaving_drive.hpp"
 
 using namespace dkf;
 using namespace dkf::filter;
 
 namespace {
 
-struct Drive {
-  sim::TruthRun tr;
-  std::vector<GnssFix> gnss;
-};
+using Drive = test::WeavingDrive;
 
 Drive make_drive() {
-  Drive d;
-  d.tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 90.0, 50.0);
-  for (auto& s : d.tr.rates) {
-    s.gyro_b += Eigen::Vector3d(2e-5, -1e-5, 3e-5);
-    s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
-  }
-  for (std::size_t i = 0; i < d.tr.truth.size(); i += 10) {
-    GnssFix f;
-    f.t_s = d.tr.truth[i].t_s;
-    f.lat_rad = d.tr.truth[i].lat_rad;
-    f.lon_rad = d.tr.truth[i].lon_rad;
-    f.h_m = d.tr.truth[i].h_m;
-    f.sigma_ned_m = Eigen::Vector3d::Constant(0.1);
-    d.gnss.push_back(f);
-  }
-  return d;
+  return test::weaving_drive({.duration_s = 90.0, .imu_biases = true, .fix_sigma_m = 0.1});
 }
 
 RunOptions nhc_options() {

@@ -10,40 +10,23 @@
 #include "filter/gnss_noise_adapter.hpp"
 #include "geodesy/wgs84.hpp"
 #include "sim/scenarios.hpp"
+#include "weaving_drive.hpp"
 
 using namespace dkf;
 using namespace dkf::filter;
 
 namespace {
 
-struct Drive {
-  sim::TruthRun tr;
-  std::vector<GnssFix> gnss;
-};
+using Drive = test::WeavingDrive;
 
 /// 120 s of weaving at 50 Hz with constant IMU biases, GNSS every 0.2 s with white noise of
 /// true_sigma_m per axis and sigma_ned_m = given_sigma_m.
 Drive make_drive(double true_sigma_m, double given_sigma_m, unsigned seed = 7) {
-  Drive d;
-  d.tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 120.0, 50.0);
-  for (auto& s : d.tr.rates) {
-    s.gyro_b += Eigen::Vector3d(2e-5, -1e-5, 3e-5);
-    s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
-  }
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, true_sigma_m);
-  for (std::size_t i = 0; i < d.tr.truth.size(); i += 10) {
-    const NavState& x = d.tr.truth[i];
-    const geodesy::Radii R = geodesy::radii(x.lat_rad);
-    GnssFix f;
-    f.t_s = x.t_s;
-    f.lat_rad = x.lat_rad + n(rng) / (R.R_M_m + x.h_m);
-    f.lon_rad = x.lon_rad + n(rng) / ((R.R_N_m + x.h_m) * std::cos(x.lat_rad));
-    f.h_m = x.h_m - n(rng);
-    f.sigma_ned_m = Eigen::Vector3d::Constant(given_sigma_m);
-    d.gnss.push_back(f);
-  }
-  return d;
+  return test::weaving_drive({.duration_s = 120.0,
+                              .imu_biases = true,
+                              .fix_noise_m = true_sigma_m,
+                              .fix_sigma_m = given_sigma_m,
+                              .seed = seed});
 }
 
 FilterOptions options() {

@@ -12,32 +12,18 @@
 #include "geodesy/wgs84.hpp"
 #include "ins/increments.hpp"
 #include "sim/scenarios.hpp"
+#include "weaving_drive.hpp"
 
 using namespace dkf;
 using namespace dkf::filter;
 
 namespace {
 
-struct Drive {
-  sim::TruthRun tr;
-  std::vector<GnssFix> gnss;
-};
+using Drive = test::WeavingDrive;
 
 /// 120 s of weaving at 50 Hz, error-free GNSS every 0.2 s (sigma 0.3 m).
 Drive make_drive() {
-  Drive d;
-  d.tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 120.0, 50.0);
-  for (std::size_t i = 0; i < d.tr.truth.size(); i += 10) {
-    const NavState& x = d.tr.truth[i];
-    GnssFix f;
-    f.t_s = x.t_s;
-    f.lat_rad = x.lat_rad;
-    f.lon_rad = x.lon_rad;
-    f.h_m = x.h_m;
-    f.sigma_ned_m = Eigen::Vector3d::Constant(0.3);
-    d.gnss.push_back(f);
-  }
-  return d;
+  return test::weaving_drive({});
 }
 
 FilterOptions options() {

@@ -113,25 +113,23 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     // hour without a fix is no longer an outage, and 100 deg/sqrt(h) or m/s/sqrt(h) is far beyond
     // any IMU (a MEMS gyro's ARW is about 0.1-1 deg/sqrt(h)).
     auto& un = c.run.unaided_imu;
+    const auto density = [&](const char* name, const char* unit) {  // positive, at most 100
+      const std::string key = std::string("imu.") + name;
+      const double v = r.positive(m[name], key);
+      if (v > 100.0) r.fail_at(m[name], key, fmt::format("must be at most 100 {}", unit));
+      return v;
+    };
     if (m["unaided_after_s"]) {
       un.after_s = r.non_negative(m["unaided_after_s"], "imu.unaided_after_s");
       if (un.after_s > 3600.0)
         r.fail_at(m["unaided_after_s"], "imu.unaided_after_s", "must be within [0, 3600] s");
     }
-    if (m["unaided_arw_deg_sqrt_h"]) {
-      const double v = r.positive(m["unaided_arw_deg_sqrt_h"], "imu.unaided_arw_deg_sqrt_h");
-      if (v > 100.0)
-        r.fail_at(m["unaided_arw_deg_sqrt_h"], "imu.unaided_arw_deg_sqrt_h",
-                  "must be at most 100 deg/sqrt(h)");
-      un.arw_rad_per_sqrt_s = units::deg_per_sqrt_h(v);
-    }
-    if (m["unaided_vrw_mps_sqrt_h"]) {
-      const double v = r.positive(m["unaided_vrw_mps_sqrt_h"], "imu.unaided_vrw_mps_sqrt_h");
-      if (v > 100.0)
-        r.fail_at(m["unaided_vrw_mps_sqrt_h"], "imu.unaided_vrw_mps_sqrt_h",
-                  "must be at most 100 m/s/sqrt(h)");
-      un.vrw_mps_per_sqrt_s = units::mps_per_sqrt_h(v);
-    }
+    if (m["unaided_arw_deg_sqrt_h"])
+      un.arw_rad_per_sqrt_s =
+          units::deg_per_sqrt_h(density("unaided_arw_deg_sqrt_h", "deg/sqrt(h)"));
+    if (m["unaided_vrw_mps_sqrt_h"])
+      un.vrw_mps_per_sqrt_s =
+          units::mps_per_sqrt_h(density("unaided_vrw_mps_sqrt_h", "m/s/sqrt(h)"));
     if (m["gyro_lag_s"]) {
       c.run.gyro_lag_s = r.number(m["gyro_lag_s"], "imu.gyro_lag_s");
       if (std::abs(c.run.gyro_lag_s) > 1.0)
