@@ -8,7 +8,9 @@
 #      learned speed's sigma scale (grid below);
 #   3. through the filter, on the seven training drives' IMU-only t_rel (dkf motion tune): the
 #      learned sigmas' calibration, and as its baseline the fixed constraint's two sigmas in the same
-#      vehicle frame (started from the validation choice);
+#      vehicle frame (started from the validation choice); then, each of the two kept, the four
+#      factors of the filter's IMU error model (--tune-filter-noise; MOTION_TUNE_NOISE=0 skips);
+#      and per tuned variant, the consider update for the study chosen on the validation drive;
 #   4. on the test drive: IMU-only dead reckoning (fixed NHC; learned, and its ablations; both
 #      tuned) and the outage study with GNSS (EKF without constraint, fixed NHC, learned, both tuned).
 # Nothing is chosen on the test drive. Folds are independent processes: run through GNU parallel
@@ -35,6 +37,14 @@ path_of() {  # rate drive
   if [[ $1 == 100 ]]; then echo "data/kitti/extract_100hz/$2_extract.csv"; else echo "data/kitti/raw_sync/$2_oxts"; fi
 }
 less() { /usr/bin/python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < float(sys.argv[2]) else 1)" "$1" "$2"; }
+# The mean of a run's 30 s and 60 s outage-study medians (only the 30 s one where the drive has no 60 s).
+study_score() {
+  /usr/bin/python3 -c "
+import json, sys
+m = {int(x['length_s']): x['median_horiz_end_m'] for x in json.load(open(sys.argv[1]))['outage_study']}
+v = [m[L] for L in (30, 60) if m.get(L) is not None]
+print(sum(v) / len(v) if v else 'nan')" "$1"
+}
 t_rel_of() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['odometry']['t_rel_pct'])" "$1"; }
 
 run_fold() {
@@ -105,8 +115,33 @@ run_fold() {
   "$dkf" motion tune -c "$cfg" --model "$dir/motion.dkfm" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
     --evaluations "$tune_evals" --fixed --fixed-start "$bestv" -o "$dir/fixed_tuned.dkfm" \
     --report "$dir/tune_fixed.json" >"$dir/tune_fixed.log"
+  # Then the IMU error model's four factors through the filter, with each tuned calibration kept (as
+  # AI-IMU learns global factors of its process and initial covariances); MOTION_TUNE_NOISE=0 skips.
+  local noise_variants=()
+  if [[ ${MOTION_TUNE_NOISE:-1} == 1 ]]; then
+    for tuned in motion_tuned fixed_tuned; do
+      "$dkf" motion tune -c "$cfg" --model "$dir/$tuned.dkfm" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
+        --evaluations "$tune_evals" --tune-filter-noise -o "$dir/${tuned}_noise.dkfm" \
+        --report "$dir/tune_${tuned}_noise.json" >"$dir/tune_${tuned}_noise.log"
+      noise_variants+=("${tuned}_noise")
+    done
+  fi
   local tune_s=$((SECONDS - t1))
-  echo "{\"test\": \"$test\", \"val\": \"$val\", \"rate_hz\": $rate, \"nhc_sigma_mps\": $best, \"nhc_vframe_sigma_mps\": $bestv, \"val_t_rel_pct\": $best_t, \"net\": \"${nets[$best_net]}\", \"learned_use\": \"$use_chosen\", \"speed_sigma_scale\": $scale, \"val_learned_t_rel_pct\": $choice_t, \"train_wall_s\": $train_s, \"tune_wall_s\": $tune_s}" >"$dir/fold.json"
+  # The consider update (the constraint leaves the position: --motion-keeps-position) in the outage
+  # study, chosen per tuned variant on the validation drive: on where it lowers the mean of the
+  # validation drive's 30 s and 60 s medians.
+  local consider=()
+  for tuned in motion_tuned fixed_tuned; do
+    "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "$val")" --motion-model "$dir/$tuned.dkfm" --motion-use nhc \
+      -o "$dir/val_study_${tuned}_0" >/dev/null
+    "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "$val")" --motion-model "$dir/$tuned.dkfm" --motion-use nhc \
+      --motion-keeps-position -o "$dir/val_study_${tuned}_1" >/dev/null
+    local c0 c1
+    c0=$(study_score "$dir/val_study_${tuned}_0/summary.json")
+    c1=$(study_score "$dir/val_study_${tuned}_1/summary.json")
+    if less "$c1" "$c0"; then consider+=("$tuned:1"); else consider+=("$tuned:0"); fi
+  done
+  echo "{\"test\": \"$test\", \"val\": \"$val\", \"rate_hz\": $rate, \"nhc_sigma_mps\": $best, \"nhc_vframe_sigma_mps\": $bestv, \"val_t_rel_pct\": $best_t, \"net\": \"${nets[$best_net]}\", \"learned_use\": \"$use_chosen\", \"speed_sigma_scale\": $scale, \"val_learned_t_rel_pct\": $choice_t, \"train_wall_s\": $train_s, \"tune_wall_s\": $tune_s, \"study_consider\": \"${consider[*]}\"}" >"$dir/fold.json"
   local data; data=$(path_of "$rate" "$test")
   # IMU only (dead reckoning from the reference's first state).
   "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc "$best" -o "$dir/imu_fixed_nhc" >/dev/null
@@ -117,7 +152,7 @@ run_fold() {
     "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/motion.dkfm" --motion-use "$use" \
       --motion-speed-scale "$scale" -o "$dir/imu_learned_${use//,/_}" >/dev/null
   done
-  for tuned in motion_tuned fixed_tuned; do
+  for tuned in motion_tuned fixed_tuned "${noise_variants[@]}"; do
     "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/$tuned.dkfm" --motion-use nhc \
       -o "$dir/imu_$tuned" >/dev/null
   done
@@ -130,8 +165,13 @@ run_fold() {
     --motion-speed-scale "$scale" -o "$dir/imu_learned_chosen" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/motion.dkfm" --motion-use "$use_chosen" \
     --motion-speed-scale "$scale" -o "$dir/study_learned" >/dev/null
-  for tuned in motion_tuned fixed_tuned; do
+  for tuned in motion_tuned fixed_tuned "${noise_variants[@]}"; do
     "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/$tuned.dkfm" --motion-use nhc -o "$dir/study_$tuned" >/dev/null
+  done
+  # With the consider update (fold.json's study_consider says where the validation drive chose it).
+  for tuned in motion_tuned fixed_tuned; do
+    "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/$tuned.dkfm" --motion-use nhc --motion-keeps-position \
+      -o "$dir/study_${tuned}_consider" >/dev/null
   done
   rm -rf "$dir"/val_* "$dir"/target_*  # keep the fold's folder small: fold.json holds what was chosen
   echo "fold ${rate} Hz $test done (training ${train_s} s, net ${nets[$best_net]}, fixed sigma $best m/s, learned $use_chosen x$scale)"

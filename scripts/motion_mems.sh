@@ -8,7 +8,8 @@
 #      in the same vehicle frame), reported on [290, 344) s;
 #   4. the outage study on the test part (outages from 350 s, config/mems_0708_nhc.yaml's study)
 #      against the RTK reference: the fixed NHC of the shipped configuration (0.1 m/s, chosen on the
-#      training part), the tuned fixed sigmas, the learned sigmas as trained and tuned.
+#      training part), the tuned fixed sigmas, the learned sigmas as trained and tuned, and both
+#      tuned ones with the IMU error model's factors then tuned on the training part too.
 # Nothing is chosen on the test part. Usage: scripts/motion_mems.sh [OUT] (default results/motion_mems)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -29,9 +30,15 @@ ref="$out/gnss_reference/solution.csv"
 "$dkf" motion tune -c "$cfg" --model "$out/motion.dkfm" --train "$train" --val "$val" \
   --reference-solution "$ref" --evaluations "$evals" --fixed --fixed-start 0.1 \
   -o "$out/fixed_tuned.dkfm" --report "$out/tune_fixed.json" >"$out/tune_fixed.log"
+# Then the IMU error model's four factors through the filter, each tuned calibration kept.
+for m in motion_tuned fixed_tuned; do
+  "$dkf" motion tune -c "$cfg" --model "$out/$m.dkfm" --train "$train" --val "$val" \
+    --reference-solution "$ref" --evaluations "$evals" --tune-filter-noise \
+    -o "$out/${m}_noise.dkfm" --report "$out/tune_${m}_noise.json" >"$out/tune_${m}_noise.log"
+done
 "$dkf" ekf -c "$cfg" -o "$out/study_fixed_nhc" >/dev/null
 "$dkf" ekf -c "$cfg" --nhc 0 -o "$out/study_ekf" >/dev/null
-for m in motion fixed_tuned motion_tuned; do
+for m in motion fixed_tuned motion_tuned fixed_tuned_noise motion_tuned_noise; do
   "$dkf" ekf -c "$cfg" --motion-model "$out/$m.dkfm" --motion-use nhc -o "$out/study_$m" >/dev/null
 done
 /usr/bin/python3 - "$out" <<'PY'
@@ -40,7 +47,9 @@ from pathlib import Path
 out = Path(sys.argv[1])
 rows = [("EKF, no constraint", "study_ekf"), ("fixed NHC 0.1 m/s (shipped, chosen on the training part)", "study_fixed_nhc"),
         ("fixed NHC, two sigmas tuned through the filter", "study_fixed_tuned"),
-        ("learned sigmas as trained", "study_motion"), ("learned sigmas, tuned through the filter", "study_motion_tuned")]
+        ("learned sigmas as trained", "study_motion"), ("learned sigmas, tuned through the filter", "study_motion_tuned"),
+        ("fixed sigmas tuned, then the IMU noise factors", "study_fixed_tuned_noise"),
+        ("learned sigmas tuned, then the IMU noise factors", "study_motion_tuned_noise")]
 res = {}
 print("| MEMS drive, test part | 10 s median / p95 | 20 s | 30 s |")
 print("|---|---|---|---|")
@@ -50,11 +59,12 @@ for label, d in rows:
     res[d] = {L: {"median": by[L]["median_horiz_end_m"], "p95": by[L]["p95_horiz_end_m"]} for L in by}
     print(f"| {label} | " + " | ".join(f"{by[L]['median_horiz_end_m']:.2f} / {by[L]['p95_horiz_end_m']:.2f}" if L in by else "–"
                                           for L in (10, 20, 30)) + " |")
-for k in ("learned", "fixed"):
+for k in ("learned", "fixed", "motion_tuned_noise", "fixed_tuned_noise"):
     t = json.loads((out / f"tune_{k}.json").read_text())
-    res[f"tune_{k}"] = {x: t[x] for x in ("best", "train_mean_t_rel_pct_start", "train_mean_t_rel_pct_best",
+    res[f"tune_{k}"] = {x: t[x] for x in ("best", "filter_noise_factors_best", "train_mean_t_rel_pct_start", "train_mean_t_rel_pct_best",
                                          "val_mean_t_rel_pct_start", "val_mean_t_rel_pct_best", "seconds")}
     print(f"tune {k}: training t_rel {t['train_mean_t_rel_pct_start']:.2f} -> {t['train_mean_t_rel_pct_best']:.2f} %, "
-          f"validation {t['val_mean_t_rel_pct_start']:.2f} -> {t['val_mean_t_rel_pct_best']:.2f} %, best {t['best']}")
+          f"validation {t['val_mean_t_rel_pct_start']:.2f} -> {t['val_mean_t_rel_pct_best']:.2f} %, best {t['best']}, "
+          f"noise factors {t['filter_noise_factors_best']}")
 (out / "mems.json").write_text(json.dumps(res, indent=2) + "\n")
 PY

@@ -21,6 +21,11 @@ STUDY_RUNS = ["study_ekf", "study_fixed_nhc", "study_fixed_nhc_vframe", "study_l
 # sigmas in the vehicle frame, and the learned sigmas' calibration.
 TUNED_IMU = ["imu_fixed_tuned", "imu_motion_tuned"]
 TUNED_STUDY = ["study_fixed_tuned", "study_motion_tuned"]
+# Then the IMU error model's factors tuned the same way, each calibration kept (`--tune-filter-noise`),
+# and the consider update in the outage study (chosen per fold on the validation drive).
+NOISE_IMU = ["imu_fixed_tuned_noise", "imu_motion_tuned_noise"]
+NOISE_STUDY = ["study_fixed_tuned_noise", "study_motion_tuned_noise", "study_fixed_tuned_consider",
+               "study_motion_tuned_consider"]
 
 
 def load(p):
@@ -96,6 +101,57 @@ def tuned_tables(rate, rows):
     return lines
 
 
+def chosen_study(row, tuned):
+    """The study run of a tuned variant with the consider update as the fold's validation drive chose."""
+    pick = dict(c.split(":") for c in (row.get("study_consider") or "").split() if ":" in c)
+    return f"study_{tuned}_consider" if pick.get(tuned) == "1" else f"study_{tuned}"
+
+
+def noise_tables(rate, rows):
+    """The IMU error model's factors tuned through the filter, and the consider update in the study."""
+    if not any(row.get("imu_motion_tuned_noise", {}).get("t_rel_pct") is not None for row in rows):
+        return []
+    lines = [f"## {rate}: the IMU error model's factors tuned through the filter (IMU-only t_rel %, r_rel in brackets)", "",
+             "| test drive | fixed, tuned | + noise factors | learned, tuned | + noise factors [ARW, VRW, gyro bias, acc bias] "
+             "| training t_rel learned tuned → + noise | validation | tuning s |",
+             "|---|---:|---:|---:|---:|---|---|---:|"]
+    cols = {k: [] for k in ("imu_fixed_tuned", "imu_fixed_tuned_noise", "imu_motion_tuned", "imu_motion_tuned_noise")}
+    for row in rows:
+        cells = imu_cells(row, cols)
+        tj = row.get("tune_motion_tuned_noise") or {}
+        f = tj.get("filter_noise_factors_best") or {}
+        cells[3] += " [" + ", ".join(fmt(f.get(k)) for k in ("arw", "vrw", "gyro_bias", "acc_bias")) + "]"
+        lines.append(f"| {row['drive']} | " + " | ".join(cells) +
+                     f" | {fmt(tj.get('train_mean_t_rel_pct_start'))} → {fmt(tj.get('train_mean_t_rel_pct_best'))}"
+                     f" | {fmt(tj.get('val_mean_t_rel_pct_start'))} → {fmt(tj.get('val_mean_t_rel_pct_best'))}"
+                     f" | {fmt(tj.get('seconds'), 0)} |")
+    lines.append("| **mean** | " + " | ".join(fmt(statistics.mean(v)) if v else "–" for v in cols.values()) + " | | | |")
+    lines += ["", f"## {rate}: outage study, tuned variants with the noise factors and with the consider update "
+              "(median horizontal error at 30 / 60 s, m; ratio to the fixed NHC in the IMU axes)", "",
+              "| test drive | fixed NHC (IMU axes) | learned tuned | + noise factors | consider | consider, chosen on val "
+              "| fixed tuned | + noise factors | consider | consider, chosen on val |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    runs = ["study_motion_tuned", "study_motion_tuned_noise", "study_motion_tuned_consider", "chosen:motion_tuned",
+            "study_fixed_tuned", "study_fixed_tuned_noise", "study_fixed_tuned_consider", "chosen:fixed_tuned"]
+    rats = {r: {"30": [], "60": []} for r in runs}
+    for row in rows:
+        base = row["study_fixed_nhc"]
+        cells = ["/".join(fmt(base.get(L, {}).get("median")) for L in ("30", "60"))]
+        for r in runs:
+            name = chosen_study(row, r.split(":")[1]) if r.startswith("chosen:") else r
+            st = row.get(name) or {}
+            cells.append("/".join(fmt(st.get(L, {}).get("median")) for L in ("30", "60")))
+            for L in ("30", "60"):
+                q = ratio(st.get(L, {}).get("median"), base.get(L, {}).get("median"))
+                if q is not None:
+                    rats[r][L].append(q)
+        lines.append(f"| {row['drive']} | " + " | ".join(cells) + " |")
+    lines.append("| **median ratio 30 / 60 s** | | " + " | ".join(
+        "/".join(fmt(statistics.median(rats[r][L])) if rats[r][L] else "–" for L in ("30", "60")) for r in runs) + " |")
+    lines.append("")
+    return lines
+
+
 def main(out):
     out = Path(out)
     merged = {}
@@ -107,13 +163,13 @@ def main(out):
             if info is None:
                 continue
             row = {"drive": fold.name, **info}
-            for r in IMU_RUNS + TUNED_IMU:
+            for r in IMU_RUNS + TUNED_IMU + NOISE_IMU:
                 s = load(fold / r / "summary.json")
                 od = (s or {}).get("odometry") or {}
                 row[r] = {"t_rel_pct": od.get("t_rel_pct"), "r_rel_deg_per_100m": od.get("r_rel_deg_per_100m"),
                           "path_m": od.get("path_length_m"),
                           "motion": (s or {}).get("motion")}
-            for r in STUDY_RUNS + TUNED_STUDY:
+            for r in STUDY_RUNS + TUNED_STUDY + NOISE_STUDY:
                 s = load(fold / r / "summary.json")
                 row[r] = {str(int(x["length_s"])): {"median": x["median_horiz_end_m"], "p95": x["p95_horiz_end_m"]}
                           for x in (s or {}).get("outage_study", [])}
@@ -123,6 +179,11 @@ def main(out):
             for k in ("learned", "fixed"):
                 tj = load(fold / f"tune_{k}.json") or {}
                 row[f"tune_{k}"] = {x: tj.get(x) for x in ("best", "evaluations", "seconds", "fixed_sigma_mps",
+                                                          "train_mean_t_rel_pct_start", "train_mean_t_rel_pct_best",
+                                                          "val_mean_t_rel_pct_start", "val_mean_t_rel_pct_best")}
+            for k in ("motion_tuned_noise", "fixed_tuned_noise"):
+                tj = load(fold / f"tune_{k}.json") or {}
+                row[f"tune_{k}"] = {x: tj.get(x) for x in ("filter_noise_factors_best", "evaluations", "seconds",
                                                           "train_mean_t_rel_pct_start", "train_mean_t_rel_pct_best",
                                                           "val_mean_t_rel_pct_start", "val_mean_t_rel_pct_best")}
             rows.append(row)
@@ -173,6 +234,7 @@ def main(out):
             fmt(statistics.median(r[L])) if r[L] else "–" for r in (ratios, ratios_v) for L in ("30", "60")) + " |")
         lines.append("")
         lines += tuned_tables(rate, rows)
+        lines += noise_tables(rate, rows)
     if sweep:
         lines.append(f"Sweep wall time {sweep.get('wall_s')} s with {sweep.get('jobs')} parallel jobs.")
     (out / "loo.md").write_text("\n".join(lines) + "\n")

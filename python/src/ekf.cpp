@@ -271,12 +271,14 @@ void init_ekf(py::module_& m) {
       [](const std::shared_ptr<const Dataset>& ds, const std::optional<Config>& cfg,
          const OutageList& outages, std::optional<bool> study,
          const std::optional<std::filesystem::path>& motion_model, bool imu_only) {
-        const Config& c = cfg ? *cfg : default_config();
+        Config c = cfg ? *cfg : default_config();
         MotionFactory make_motion;
         if (motion_model) {
           auto model =
               std::make_shared<const motion::MotionModel>(io::read_motion_model(*motion_model));
           model->check_rate(eval::imu_rate_hz(*ds), motion_model->string(), ds->name);
+          // As dkf ekf: the IMU error model's factors the model carries (identity unless tuned).
+          model->filter_noise.apply(c.run.run);
           motion::MotionUse use = c.run.motion ? c.run.motion->use : motion::MotionUse{};
           if (!c.run.motion) use.max_gap_s = c.run.run.max_imu_gap_s;
           make_motion = [model, use]() {
@@ -294,7 +296,8 @@ void init_ekf(py::module_& m) {
       "the configuration's. study: run the outage study (default: the configuration's "
       "study_enabled). motion_model: a motion model file (dkf motion train / tune) whose learned "
       "measurements replace the fixed non-holonomic constraint, used as the configuration's "
-      "motion: section says (all of them without one). imu_only: use no GNSS fix (dead "
+      "motion: section says (all of them without one), and whose IMU error-model factors (dkf "
+      "motion tune --tune-filter-noise) scale the configuration's. imu_only: use no GNSS fix (dead "
       "reckoning from the reference's first state; result.odometry holds t_rel). Returns an "
       "EkfResult. Raises dkf.InputError (ValueError) on bad input and "
       "dkf.NumericalError (RuntimeError) naming the epoch if the solution stops being finite.");

@@ -25,6 +25,7 @@ struct Args {
   std::string config, model, out, report, reference_solution;
   std::vector<std::string> train, val;
   bool fixed = false;
+  bool tune_filter_noise = false;
   double fixed_start_mps = 0.3;
   int evaluations = 60;
   double step = 0.5;
@@ -73,6 +74,11 @@ nlohmann::json calibration_json(const dkf::motion::SigmaCalibration& c) {
           {"exponent_up", c.exponent(1)}};
 }
 
+nlohmann::json noise_json(const dkf::motion::FilterNoiseCalibration& c) {
+  const Eigen::Vector4d f = c.log_scale.array().exp();
+  return {{"arw", f(0)}, {"vrw", f(1)}, {"gyro_bias", f(2)}, {"acc_bias", f(3)}};
+}
+
 void run(const Args& a) {
   const dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
   if (a.train.empty()) throw dkf::InputError("dkf motion tune: give at least one --train drive");
@@ -86,17 +92,34 @@ void run(const Args& a) {
   use.max_gap_s = cfg.run.max_imu_gap_s;
   if (cfg.motion) use.lever_b_m = cfg.motion->use.lever_b_m;
 
+  // A candidate: the constraint's calibration and the IMU error model's factors (the model's own
+  // unless they are what is tuned).
+  struct Candidate {
+    dkf::motion::SigmaCalibration nhc;
+    dkf::motion::FilterNoiseCalibration noise;
+  };
   const auto t_rel_of = [&](const std::vector<std::unique_ptr<Loaded>>& drives,
-                            const dkf::motion::SigmaCalibration& c) {
+                            const Candidate& c) {
     dkf::motion::MotionModel m = base;
-    m.nhc_calibration = c;
+    m.nhc_calibration = c.nhc;
+    m.filter_noise = c.noise;
     const dkf::eval::MotionFactory make = [&m, &use]() {
       return std::make_unique<dkf::motion::LearnedMotion>(m, use);
     };
+    dkf::filter::RunOptions opt = cfg.run;
+    c.noise.apply(opt);
     std::vector<double> t;
     for (const auto& d : drives)
-      t.push_back(dkf::eval::imu_only_odometry(d->drive, cfg.run, make).t_rel_pct);
+      t.push_back(dkf::eval::imu_only_odometry(d->drive, opt, make).t_rel_pct);
     return t;
+  };
+  const auto candidate = [&](const std::vector<double>& x) {
+    Candidate c{base.nhc_calibration, base.filter_noise};
+    if (a.tune_filter_noise)
+      c.noise.log_scale = Eigen::Vector4d(x[0], x[1], x[2], x[3]);
+    else
+      c.nhc = calibration(x, a.fixed);
+    return c;
   };
   const auto mean = [](const std::vector<double>& v) {
     double s = 0.0;
@@ -106,7 +129,19 @@ void run(const Args& a) {
 
   std::vector<double> x0, lo, hi;
   using SC = dkf::motion::SigmaCalibration;
-  if (a.fixed) {
+  if (a.tune_filter_noise) {
+    if (a.fixed)
+      throw dkf::InputError(
+          "--tune-filter-noise and --fixed exclude each other: tune the fixed sigmas first, then "
+          "the filter noise with the model that holds them");
+    // The model's calibration (learned, or fixed sigmas written by --fixed) is kept.
+    constexpr double kBound = 3.0;  // factors within e^±3 (1/20 to 20)
+    for (int i = 0; i < 4; ++i) {
+      x0.push_back(std::clamp(base.filter_noise.log_scale(i), -kBound, kBound));
+      lo.push_back(-kBound);
+      hi.push_back(kBound);
+    }
+  } else if (a.fixed) {
     if (!(a.fixed_start_mps > 0.0))
       throw dkf::InputError("--fixed-start: the starting sigma must be positive");
     const double l = std::log(a.fixed_start_mps);
@@ -123,7 +158,7 @@ void run(const Args& a) {
   const auto t0 = std::chrono::steady_clock::now();
   int n = 0;
   const auto objective = [&](const std::vector<double>& x) {
-    const double f = mean(t_rel_of(tr, calibration(x, a.fixed)));
+    const double f = mean(t_rel_of(tr, candidate(x)));
     fmt::print("  evaluation {:3d}: mean t_rel {:.4f} % at", ++n, f);
     for (double v : x) fmt::print(" {:.4f}", v);
     fmt::print("\n");
@@ -137,7 +172,7 @@ void run(const Args& a) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const SC start = calibration(r.start.x, a.fixed), best = calibration(r.best.x, a.fixed);
+  const Candidate start = candidate(r.start.x), best = candidate(r.best.x);
   const std::vector<double> tr_start = t_rel_of(tr, start), tr_best = t_rel_of(tr, best);
   const std::vector<double> va_start = t_rel_of(va, start), va_best = t_rel_of(va, best);
   fmt::print("dkf motion tune: {} evaluations, {:.1f} s; training mean t_rel {:.3f} % -> {:.3f} %",
@@ -145,20 +180,26 @@ void run(const Args& a) {
   if (!va.empty()) fmt::print("; validation {:.3f} % -> {:.3f} %", mean(va_start), mean(va_best));
   fmt::print("\n");
   dkf::motion::MotionModel m = base;
-  m.nhc_calibration = best;
-  m.net.metadata["motion.tuned_on"] = fmt::format("{} drives, mean IMU-only t_rel", a.train.size());
+  m.nhc_calibration = best.nhc;
+  m.filter_noise = best.noise;
+  m.net.metadata[a.tune_filter_noise ? "motion.filter_noise_tuned_on" : "motion.tuned_on"] =
+      fmt::format("{} drives, mean IMU-only t_rel", a.train.size());
   dkf::io::write_motion_model(a.out, m);
   fmt::print("dkf motion tune: model written to {}\n", a.out);
   if (!a.report.empty()) {
     nlohmann::json trace = nlohmann::json::array();
     for (const auto& p : r.trace) trace.push_back({{"x", p.x}, {"mean_t_rel_pct", p.objective}});
-    nlohmann::json j = {{"mode", a.fixed ? "fixed" : "learned"},
+    nlohmann::json j = {{"mode", a.tune_filter_noise ? "filter_noise"
+                                 : a.fixed           ? "fixed"
+                                                     : "learned"},
                         {"train", a.train},
                         {"val", a.val},
                         {"evaluations", r.trace.size()},
                         {"seconds", seconds},
-                        {"start", calibration_json(start)},
-                        {"best", calibration_json(best)},
+                        {"start", calibration_json(start.nhc)},
+                        {"best", calibration_json(best.nhc)},
+                        {"filter_noise_factors_start", noise_json(start.noise)},
+                        {"filter_noise_factors_best", noise_json(best.noise)},
                         {"train_t_rel_pct_start", tr_start},
                         {"train_t_rel_pct_best", tr_best},
                         {"train_mean_t_rel_pct_start", mean(tr_start)},
@@ -168,7 +209,8 @@ void run(const Args& a) {
                         {"val_mean_t_rel_pct_start", mean(va_start)},
                         {"val_mean_t_rel_pct_best", mean(va_best)},
                         {"trace", trace}};
-    if (a.fixed) j["fixed_sigma_mps"] = {std::exp(best.log_scale(0)), std::exp(best.log_scale(1))};
+    if (a.fixed)
+      j["fixed_sigma_mps"] = {std::exp(best.nhc.log_scale(0)), std::exp(best.nhc.log_scale(1))};
     dkf::io::write_file_atomic(a.report, j.dump(2) + "\n");
   }
 }
@@ -205,6 +247,10 @@ void add_motion_tune(CLI::App* motion) {
                 "tune two fixed sigmas (lateral, vertical) in the model's vehicle frame; the "
                 "network's sigmas are then ignored");
   cmd->add_option("--fixed-start", args->fixed_start_mps, "--fixed: the starting sigma, m/s");
+  cmd->add_flag("--tune-filter-noise", args->tune_filter_noise,
+                "tune four factors of the filter's IMU error model (ARW, VRW, gyro and "
+                "accelerometer bias sigmas) with the model's constraint calibration kept; the "
+                "model file carries them and dkf ekf applies them with the model");
   cmd->add_option("--evaluations", args->evaluations, "filter runs over the drives at most")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--step", args->step, "initial search step per parameter")

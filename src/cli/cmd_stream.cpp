@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/motion_plugin.hpp"
 #include "common/error.hpp"
 #include "filter/filter.hpp"
 #include "io/config/config.hpp"
@@ -91,12 +92,18 @@ struct Args {
 };
 
 void run(const Args& a) {
-  const dkf::io::RunConfig cfg =
+  dkf::io::RunConfig cfg =
       a.config.empty() ? dkf::io::default_run_config() : dkf::io::load_run_config(a.config);
   std::optional<dkf::motion::MotionModel> model;
   std::string model_path = a.motion_model;
   if (model_path.empty() && cfg.motion) model_path = cfg.motion->model.string();
-  if (!model_path.empty()) model = dkf::io::read_motion_model(model_path);
+  if (!model_path.empty()) {
+    model = dkf::io::read_motion_model(model_path);
+    // On stderr: stdout carries the solution.
+    if (!model->filter_noise.identity())
+      fmt::print(stderr, "dkf stream: {}\n", dkf::cli::describe_filter_noise(model->filter_noise));
+    model->filter_noise.apply(cfg.run);
+  }
   dkf::motion::MotionUse use = cfg.motion ? cfg.motion->use : dkf::motion::MotionUse{};
 
   std::optional<dkf::filter::Filter> filter;

@@ -1,5 +1,7 @@
 #include "cli/motion_plugin.hpp"
 
+#include <fmt/format.h>
+
 #include "io/model/motion_model_file.hpp"
 
 namespace dkf::cli {
@@ -14,13 +16,23 @@ void set_motion_model(io::RunConfig& cfg, const std::string& path) {
 }
 
 MotionFactory learned_motion(const io::RunConfig& cfg, double imu_rate_hz,
-                             const std::string& data_name) {
+                             const std::string& data_name,
+                             motion::FilterNoiseCalibration* filter_noise) {
   if (!cfg.motion) return {};
   auto model =
       std::make_shared<const motion::MotionModel>(io::read_motion_model(cfg.motion->model));
   model->check_rate(imu_rate_hz, cfg.motion->model.string(), data_name);
+  if (filter_noise) *filter_noise = model->filter_noise;
   const motion::MotionUse use = cfg.motion->use;
   return [model, use]() { return std::make_unique<motion::LearnedMotion>(*model, use); };
+}
+
+std::string describe_filter_noise(const motion::FilterNoiseCalibration& c) {
+  const Eigen::Vector4d f = c.log_scale.array().exp();
+  return fmt::format(
+      "IMU error model scaled by the motion model's factors: ARW x{:.3g}, VRW x{:.3g}, gyro bias "
+      "x{:.3g}, accelerometer bias x{:.3g}",
+      f(0), f(1), f(2), f(3));
 }
 
 }  // namespace dkf::cli

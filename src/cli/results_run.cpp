@@ -33,11 +33,14 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
   // The model's rate is checked against the prepared epochs' median interval: the planning pass
   // knows it, so a learned motion model needs no whole data set.
   MotionFactory make_motion = run.motion_override;
+  filter::RunOptions run_options = cfg.run;
+  motion::FilterNoiseCalibration filter_noise;
   if (cfg.motion) {
     const double rate_hz = sp.median_epoch_dt_s > 0.0 ? 1.0 / sp.median_epoch_dt_s : 0.0;
-    make_motion = learned_motion(cfg, rate_hz, info.name);
+    make_motion = learned_motion(cfg, rate_hz, info.name, &filter_noise);
     fmt::print("{}: learned motion measurements from {}\n", run.command,
                cfg.motion->model.string());
+    filter_noise.apply(run_options);
   }
   if (cfg.run.imu_only) fmt::print("{}: IMU only (no GNSS fix is used)\n", run.command);
   io::RunDescription desc;
@@ -45,6 +48,10 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
   if (!run.filter_name.empty()) desc.filter_name = run.filter_name;
   desc.kfgins = cfg.output_kfgins;
   desc.notes = info.notes;
+  if (!filter_noise.identity()) {
+    desc.notes.push_back(describe_filter_noise(filter_noise));
+    fmt::print("{}: {}\n", run.command, desc.notes.back());
+  }
   if (!whole && !cfg.data.gnss_faults.empty()) {
     desc.notes.push_back(eval::describe_gnss_faults(cfg.data.gnss_faults));
     fmt::print("{}: {}\n", run.command, desc.notes.back());
@@ -75,7 +82,7 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
     };
   }
   const eval::JobResult res = eval::run_ekf_stream(
-      *src, sp, cfg.run, cfg.study,
+      *src, sp, run_options, cfg.study,
       [&writer](const filter::EpochRecord& rec, const eval::EpochError& err) {
         writer.append(rec, err);
       },

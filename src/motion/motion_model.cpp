@@ -67,6 +67,10 @@ void MotionModel::store_metadata() {
                          nhc_calibration.log_scale(1), nhc_calibration.exponent(1)};
     m["motion.nhc_calibration"] = join(c, 4);
   }
+  if (filter_noise.identity())
+    m.erase("motion.filter_noise_calibration");
+  else
+    m["motion.filter_noise_calibration"] = join(filter_noise.log_scale.data(), 4);
 }
 
 MotionModel MotionModel::from_network(learn::ConvNet<float> net, const std::string& source) {
@@ -125,6 +129,18 @@ MotionModel MotionModel::from_network(learn::ConvNet<float> net, const std::stri
                       source, SC::kMaxAbsLogScale, SC::kMaxExponent));
     mm.nhc_calibration.log_scale = Eigen::Vector2d(c[0], c[2]);
     mm.nhc_calibration.exponent = Eigen::Vector2d(c[1], c[3]);
+  }
+  if (const auto it = net.metadata.find("motion.filter_noise_calibration");
+      it != net.metadata.end()) {
+    const auto c = split_numbers(it->second, source, "motion.filter_noise_calibration");
+    constexpr double kMax = FilterNoiseCalibration::kMaxAbsLogScale;
+    if (c.size() != 4 || std::abs(c[0]) > kMax || std::abs(c[1]) > kMax || std::abs(c[2]) > kMax ||
+        std::abs(c[3]) > kMax)
+      throw InputError(fmt::format(
+          "{}: metadata motion.filter_noise_calibration must hold the log scales of ARW, VRW, "
+          "gyro bias and accelerometer bias, each within +-{}",
+          source, kMax));
+    mm.filter_noise.log_scale = Eigen::Vector4d(c[0], c[1], c[2], c[3]);
   }
   mm.net = std::move(net);
   return mm;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "learn/conv_net.hpp"
+#include "motion/filter_noise_calibration.hpp"
 #include "motion/motion_head.hpp"
 #include "motion/sigma_calibration.hpp"
 
@@ -30,6 +31,10 @@ struct MotionModel {
   /// How the filter reads the lateral/vertical sigmas (identity unless `dkf motion tune` set it;
   /// metadata "motion.nhc_calibration", optional).
   SigmaCalibration nhc_calibration;
+  /// Scale factors of the filter's IMU error model that go with this model (identity unless
+  /// `dkf motion tune --tune-filter-noise` set them; metadata "motion.filter_noise_calibration",
+  /// optional). The commands that run a filter with the model apply them to the run's options.
+  FilterNoiseCalibration filter_noise;
 
   /// Writes head, C_bv, lever, rate and layouts into net.metadata (before saving).
   void store_metadata();

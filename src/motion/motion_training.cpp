@@ -104,7 +104,7 @@ MotionModel train_motion_model(const std::vector<MotionData>& train,
   spec.head_size = kHeadSize;
   spec.validate();
   MotionModel mm{
-      learn::ConvNet<float>(spec, opt.seed), opt.head, vf.C_bv, vf.lever_b_m, imu_rate_hz, {}};
+      learn::ConvNet<float>(spec, opt.seed), opt.head, vf.C_bv, vf.lever_b_m, imu_rate_hz, {}, {}};
   const int rf = spec.receptive_field();
   const int L = opt.chunk_outputs, W = L + rf - 1, B = opt.batch;
   const std::vector<Chunk> tr = make_chunks(train, W, L), va = make_chunks(val, W, L);

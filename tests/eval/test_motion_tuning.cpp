@@ -11,6 +11,7 @@
 #include "common/error.hpp"
 #include "eval/ekf_job.hpp"
 #include "eval/motion_tuning.hpp"
+#include "motion/filter_noise_calibration.hpp"
 #include "sim_drive.hpp"
 
 using namespace dkf;
@@ -92,6 +93,34 @@ TEST(MotionTuning, ImuOnlyMetricIsTheJobsAndTheTunedConstraintBeatsAWeakOne) {
   // tightens the lateral constraint and relaxes the vertical one.
   EXPECT_LT(std::exp(r.best.x[0]), 1.0);
   EXPECT_GT(std::exp(r.best.x[1]), 2.0);
+}
+
+TEST(MotionTuning, TheImuErrorModelsFactorsFindAnAccelerometerBiasTheConfigurationUnderstates) {
+  // The simulated car's accelerometers carry a 0.02 m/s^2 bias; the options claim a steady-state
+  // sigma of 100 mGal (0.001 m/s^2), so the constraint's updates cannot move the bias estimate
+  // far. The four factors, tuned through the filter with the constraint fixed, must raise the
+  // accelerometer bias's and lower the dead-reckoning error by a tenth at least (measured: 2.60 to
+  // 2.23 %, the factor 4.6; `dkf motion tune --tune-filter-noise` composes the same parts).
+  const Dataset ds = sim_car();
+  const filter::RunOptions o = options();
+  const eval::TuningDrive drive = eval::make_tuning_drive(ds, o);
+  const auto objective = [&](const std::vector<double>& x) {
+    motion::FilterNoiseCalibration c;
+    c.log_scale = Eigen::Vector4d(x[0], x[1], x[2], x[3]);
+    filter::RunOptions scaled = o;
+    c.apply(scaled);
+    return eval::imu_only_odometry(drive, scaled, fixed(0.3, 0.3)).t_rel_pct;
+  };
+  eval::SearchOptions so;
+  so.max_evaluations = 40;
+  so.initial_step = 1.0;
+  const eval::SearchResult r =
+      eval::minimise(objective, {0.0, 0.0, 0.0, 0.0}, {-3, -3, -3, -3}, {3, 3, 3, 3}, so);
+  ASSERT_TRUE(std::isfinite(r.start.objective));
+  EXPECT_LT(r.best.objective, 0.9 * r.start.objective)
+      << "start " << r.start.objective << " %, best " << r.best.objective << " % at " << r.best.x[0]
+      << ", " << r.best.x[1] << ", " << r.best.x[2] << ", " << r.best.x[3];
+  EXPECT_GT(std::exp(r.best.x[3]), 2.0) << "accelerometer bias factor";
 }
 
 TEST(MotionTuning, ADriveWithoutReferenceAttitudeIsRefusedByName) {

@@ -20,8 +20,13 @@ MotionModel constant_model(const Head& out) {
   spec.input_channels = 6;
   spec.head_size = kHeadSize;
   spec.layers = {{4, 3, 1}, {4, 3, 2}};
-  MotionModel m{learn::ConvNet<float>(spec, 3), HeadSpec{}, Eigen::Matrix3d::Identity(),
-                Eigen::Vector3d::Zero(),        100.0,      {}};
+  MotionModel m{learn::ConvNet<float>(spec, 3),
+                HeadSpec{},
+                Eigen::Matrix3d::Identity(),
+                Eigen::Vector3d::Zero(),
+                100.0,
+                {},
+                {}};
   m.net.parameters().setZero();
   auto b = m.net.parameter("head.bias");
   for (int k = 0; k < kHeadSize; ++k) b(k, 0) = static_cast<float>(out[k]);

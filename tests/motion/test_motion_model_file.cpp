@@ -30,6 +30,7 @@ motion::MotionModel small_model() {
                         dcm_from_euler(Eigen::Vector3d(0.0, 0.01, -0.02)).transpose(),
                         Eigen::Vector3d(0.6875, -0.03125, 0.25),
                         100.0,
+                        {},
                         {}};
   m.head.speed_mean_mps = 9.5;
   m.head.speed_std_mps = 3.25;
@@ -115,6 +116,27 @@ TEST(MotionModelFile, SigmaCalibrationTravelsAndBadOnesAreRefused) {
     const std::string e = error_of([&] { io::read_motion_model(f); });
     EXPECT_NE(e.find(f.string()), std::string::npos) << bad;
     EXPECT_NE(e.find("motion.nhc_calibration"), std::string::npos) << bad;
+  }
+}
+
+TEST(MotionModelFile, FilterNoiseFactorsTravelAndBadOnesAreRefused) {
+  const auto path = temp("noise_calibrated.dkfm");
+  motion::MotionModel m = small_model();
+  m.filter_noise.log_scale = Eigen::Vector4d(0.75, -1.5, 2.25, -0.125);
+  io::write_motion_model(path, m);
+  EXPECT_EQ(io::read_motion_model(path).filter_noise.log_scale, m.filter_noise.log_scale);
+  const auto plain = temp("noise_uncalibrated.dkfm");
+  io::write_motion_model(plain, small_model());
+  EXPECT_TRUE(io::read_motion_model(plain).filter_noise.identity());
+  for (const std::string bad : {"0,0,0", "0,0,0,0,0", "6,0,0,0", "0,0,-5.5,0", "0,x,0,0"}) {
+    motion::MotionModel b = small_model();
+    b.store_metadata();
+    b.net.metadata["motion.filter_noise_calibration"] = bad;
+    const auto f = temp("bad_noise.dkfm");
+    io::write_model_file(f, b.net);
+    const std::string e = error_of([&] { io::read_motion_model(f); });
+    EXPECT_NE(e.find(f.string()), std::string::npos) << bad;
+    EXPECT_NE(e.find("motion.filter_noise_calibration"), std::string::npos) << bad;
   }
 }
 
