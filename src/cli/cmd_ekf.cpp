@@ -25,6 +25,7 @@ struct EkfArgs {
   double gnss_rate_hz = -1.0;
   double gate = -1.0;
   double adapt_tau = -1.0, reacquire_after = -1.0, adapt_min_fraction = -1.0, drift = -1.0;
+  double adapt_vel_tau = -1.0, adapt_vel_min_fraction = -1.0;
   std::vector<std::string> faults;
   std::vector<double> gm_sigma_m, gm_tau_s;
   double unaided_after_s = -1.0, unaided_arw = -1.0, unaided_vrw = -1.0;
@@ -80,6 +81,10 @@ void run(const EkfArgs& a) {
   if (a.adapt_min_fraction > 0.0)
     cfg.run.gnss_pos_adapt.min_fraction = cfg.run.gnss_vel_adapt.min_fraction =
         a.adapt_min_fraction;
+  // The velocity adapter alone, after the options for both (which override the file's keys).
+  if (a.adapt_vel_tau >= 0.0) cfg.run.gnss_vel_adapt.time_constant_s = a.adapt_vel_tau;
+  if (a.adapt_vel_min_fraction > 0.0)
+    cfg.run.gnss_vel_adapt.min_fraction = a.adapt_vel_min_fraction;
   // One value: every axis; three: north, east, down (as the YAML keys).
   const auto per_axis = [](const std::vector<double>& v, const char* option) {
     if (v.size() != 1 && v.size() != 3)
@@ -172,6 +177,15 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
   cmd->add_option("--gnss-adapt-min-fraction", args->adapt_min_fraction,
                   "the adapted GNSS sigma is at least this fraction of the fix's (0-1]; overrides "
                   "filter.gnss_adapt_min_fraction")
+      ->check(CLI::Range(1e-6, 1.0));
+  cmd->add_option("--gnss-adapt-velocity-tau", args->adapt_vel_tau,
+                  "time constant (s) of the adapted GNSS velocity noise alone (0 off); overrides "
+                  "filter.gnss_adapt_velocity_tau_s and, for the velocity, --gnss-adapt-tau")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gnss-adapt-velocity-min-fraction", args->adapt_vel_min_fraction,
+                  "the adapted GNSS velocity sigma alone is at least this fraction of the fix's "
+                  "(0-1]; overrides filter.gnss_adapt_velocity_min_fraction and, for the "
+                  "velocity, --gnss-adapt-min-fraction")
       ->check(CLI::Range(1e-6, 1.0));
   cmd->add_option("--gnss-gm-sigma", args->gm_sigma_m,
                   "steady-state sigma (m) of the correlated GNSS position error, one value or "

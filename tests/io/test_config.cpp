@@ -84,6 +84,58 @@ gnss_faults:
   EXPECT_EQ(c.data.gnss_faults[0].offset_ned_m.x(), 20.0);
 }
 
+TEST(Config, GnssVelocityAdaptationOverridesBothKeysInAnyOrder) {
+  // Alone: the position adapter keeps its defaults (off, widening only).
+  const auto alone = io::parse_run_config(
+      "filter: {gnss_adapt_velocity_tau_s: 100, gnss_adapt_velocity_min_fraction: 0.2}\n",
+      "t.yaml");
+  EXPECT_EQ(alone.run.gnss_pos_adapt.time_constant_s, 0.0);
+  EXPECT_EQ(alone.run.gnss_pos_adapt.min_fraction, 1.0);
+  EXPECT_EQ(alone.run.gnss_vel_adapt.time_constant_s, 100.0);
+  EXPECT_EQ(alone.run.gnss_vel_adapt.min_fraction, 0.2);
+  // With the keys for both, before or after them: the override wins for the velocity only.
+  for (const char* text :
+       {"filter: {gnss_adapt_tau_s: 10, gnss_adapt_min_fraction: 1,\n"
+        "          gnss_adapt_velocity_tau_s: 300, gnss_adapt_velocity_min_fraction: 0.3}\n",
+        "filter: {gnss_adapt_velocity_min_fraction: 0.3, gnss_adapt_velocity_tau_s: 300, "
+        "gnss_adapt_min_fraction: 1, gnss_adapt_tau_s: 10}\n",
+        "filter:\n  gnss_adapt_velocity_tau_s: 300\n  gnss_adapt_velocity_min_fraction: 0.3\n"
+        "  gnss_adapt_tau_s: 10\n  gnss_adapt_min_fraction: 1\n"}) {
+    SCOPED_TRACE(text);
+    const auto c = io::parse_run_config(text, "t.yaml");
+    EXPECT_EQ(c.run.gnss_pos_adapt.time_constant_s, 10.0);
+    EXPECT_EQ(c.run.gnss_pos_adapt.min_fraction, 1.0);
+    EXPECT_EQ(c.run.gnss_vel_adapt.time_constant_s, 300.0);
+    EXPECT_EQ(c.run.gnss_vel_adapt.min_fraction, 0.3);
+  }
+  // Velocity tau 0 turns the velocity adapter off while positions adapt.
+  const auto off = io::parse_run_config(
+      "filter: {gnss_adapt_velocity_tau_s: 0, gnss_adapt_tau_s: 10}\n", "t.yaml");
+  EXPECT_EQ(off.run.gnss_pos_adapt.time_constant_s, 10.0);
+  EXPECT_EQ(off.run.gnss_vel_adapt.time_constant_s, 0.0);
+}
+
+TEST(ConfigBadInput, GnssAdaptation) {
+  expect_input_error(
+      [] { io::parse_run_config("filter: {gnss_adapt_min_fraction: 1.5}\n", "c.yaml"); },
+      {"c.yaml:1", "filter.gnss_adapt_min_fraction", "(0, 1]"});
+  expect_input_error(
+      [] { io::parse_run_config("filter: {gnss_adapt_velocity_tau_s: -1}\n", "c.yaml"); },
+      {"c.yaml:1", "filter.gnss_adapt_velocity_tau_s", "negative"});
+  expect_input_error(
+      [] { io::parse_run_config("filter: {gnss_adapt_velocity_tau_s: fast}\n", "c.yaml"); },
+      {"filter.gnss_adapt_velocity_tau_s", "expected a number"});
+  expect_input_error(
+      [] { io::parse_run_config("filter: {gnss_adapt_velocity_min_fraction: 0}\n", "c.yaml"); },
+      {"c.yaml:1", "filter.gnss_adapt_velocity_min_fraction", "positive"});
+  expect_input_error(
+      [] { io::parse_run_config("filter: {gnss_adapt_velocity_min_fraction: 2}\n", "c.yaml"); },
+      {"c.yaml:1", "filter.gnss_adapt_velocity_min_fraction", "(0, 1]"});
+  expect_input_error(
+      [] { io::parse_run_config("filter: {gnss_adapt_velocity_min_fraction: .nan}\n", "c.yaml"); },
+      {"filter.gnss_adapt_velocity_min_fraction", "finite"});
+}
+
 TEST(Config, GnssCorrelatedErrorKeys) {
   const auto off = io::parse_run_config("filter: {}\n", "t.yaml");
   EXPECT_FALSE(off.run.ekf.gnss_gm.enabled());

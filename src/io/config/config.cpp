@@ -162,6 +162,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                   "gnss_adapt_sigma_max_m",
                   "gnss_adapt_sigma_max_mps",
                   "gnss_adapt_min_fraction",
+                  "gnss_adapt_velocity_tau_s",
+                  "gnss_adapt_velocity_min_fraction",
                   "gnss_gm_sigma_m",
                   "gnss_gm_tau_s"});
     auto& e = c.run.ekf;
@@ -225,13 +227,22 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       c.run.gnss_pos_adapt.time_constant_s = tau;
       c.run.gnss_vel_adapt.time_constant_s = tau;
     }
-    if (f["gnss_adapt_min_fraction"]) {
-      const double m = r.positive(f["gnss_adapt_min_fraction"], "filter.gnss_adapt_min_fraction");
-      if (m > 1.0)
-        r.fail_at(f["gnss_adapt_min_fraction"], "filter.gnss_adapt_min_fraction",
-                  "must be in (0, 1]: a fraction of the fix's sigma");
-      c.run.gnss_pos_adapt.min_fraction = c.run.gnss_vel_adapt.min_fraction = m;
-    }
+    const auto min_fraction = [&](const char* key, const std::string& name) {
+      const double m = r.positive(f[key], name);
+      if (m > 1.0) r.fail_at(f[key], name, "must be in (0, 1]: a fraction of the fix's sigma");
+      return m;
+    };
+    if (f["gnss_adapt_min_fraction"])
+      c.run.gnss_pos_adapt.min_fraction = c.run.gnss_vel_adapt.min_fraction =
+          min_fraction("gnss_adapt_min_fraction", "filter.gnss_adapt_min_fraction");
+    // Overrides for the velocity adapter alone, read after the keys for both (so they win whatever
+    // the order in the file): e.g. a velocity sigma that may narrow while positions only widen.
+    if (f["gnss_adapt_velocity_tau_s"])
+      c.run.gnss_vel_adapt.time_constant_s =
+          r.non_negative(f["gnss_adapt_velocity_tau_s"], "filter.gnss_adapt_velocity_tau_s");
+    if (f["gnss_adapt_velocity_min_fraction"])
+      c.run.gnss_vel_adapt.min_fraction = min_fraction("gnss_adapt_velocity_min_fraction",
+                                                       "filter.gnss_adapt_velocity_min_fraction");
     if (f["gnss_adapt_sigma_max_m"])
       c.run.gnss_pos_adapt.sigma_max =
           r.positive(f["gnss_adapt_sigma_max_m"], "filter.gnss_adapt_sigma_max_m");
