@@ -18,6 +18,7 @@ filter:
   innovation_gate_chi2: 16.27         # GNSS gate (chi-square 3 dof, p = 0.001) with re-acquisition of a drifting
   gnss_reacquire_drift_mps: 0.5      # INS: the defaults, chosen on the validation drives (docs/gnss-integrity.md)
   gnss_reacquire_after_s: 10
+  gnss_downweight_below_chi2: 100    # beyond the gate but under this NIS: applied down-weighted (docs/gnss-integrity.md, section 9)
   gnss_velocity: true                # also the OXTS velocity (vel_accuracy): better on validation
   init_sigma_pos_m: 0.5
   init_sigma_vel_mps: 0.1

@@ -29,6 +29,7 @@ filter:
   innovation_gate_chi2: 16.27         # GNSS gate (chi-square 3 dof, p = 0.001) with re-acquisition of a drifting
   gnss_reacquire_drift_mps: 0.5      # INS: the defaults, chosen on the validation drives (docs/gnss-integrity.md)
   gnss_reacquire_after_s: 10
+  gnss_downweight_below_chi2: 100    # beyond the gate but under this NIS: applied down-weighted (docs/gnss-integrity.md, section 9)
   gnss_adapt_tau_s: 10               # GNSS noise adapted from the innovations: without it 18 % of the RTK fixes of the
                                      # training part (t < 325 s) are rejected, with it 1.2 % (docs/gnss-integrity.md)
   lever_arm_m: [0.0, -0.05, 0.0]

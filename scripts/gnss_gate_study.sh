@@ -8,9 +8,14 @@ cd "$root"
 out=results/gnss_gate_study
 mkdir -p "$out"
 off=(--gate 0 --gnss-reacquire-drift 0 --gnss-reacquire-after 0 --gnss-adapt-tau 0)
+# GATE_STUDY_ARGS: more dkf ekf options for the runs with the defaults (a candidate rule), e.g.
+# "--gnss-downweight-below 400"; GATE_STUDY_OUT: another results folder.
+read -r -a cand <<<"${GATE_STUDY_ARGS:-}"
+out=${GATE_STUDY_OUT:-$out}
+mkdir -p "$out"
 jobs=()
 for c in kitti_0034_100hz kitti_0034_10hz kitti_0034_100hz_nhc kitti_0034_10hz_nhc mems_0708 mems_0708_nhc; do
-  jobs+=("./build/dkf ekf -c config/$c.yaml -o $out/${c}_default >$out/${c}_default.log 2>&1")
+  jobs+=("./build/dkf ekf -c config/$c.yaml -o $out/${c}_default ${cand[*]} >$out/${c}_default.log 2>&1")
   jobs+=("./build/dkf ekf -c config/$c.yaml -o $out/${c}_gateoff ${off[*]} >$out/${c}_gateoff.log 2>&1")
 done
 if command -v parallel >/dev/null; then

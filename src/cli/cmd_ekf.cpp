@@ -25,7 +25,7 @@ struct EkfArgs {
   double gnss_rate_hz = -1.0;
   double gate = -1.0;
   double adapt_tau = -1.0, reacquire_after = -1.0, adapt_min_fraction = -1.0, drift = -1.0;
-  double adapt_vel_tau = -1.0, adapt_vel_min_fraction = -1.0;
+  double adapt_vel_tau = -1.0, adapt_vel_min_fraction = -1.0, downweight_below = -1.0;
   std::vector<std::string> faults;
   std::vector<double> gm_sigma_m, gm_tau_s;
   double unaided_after_s = -1.0, unaided_arw = -1.0, unaided_vrw = -1.0;
@@ -77,6 +77,7 @@ void run(const EkfArgs& a) {
   if (a.adapt_tau >= 0.0)
     cfg.run.gnss_pos_adapt.time_constant_s = cfg.run.gnss_vel_adapt.time_constant_s = a.adapt_tau;
   if (a.reacquire_after >= 0.0) cfg.run.gnss_reacquire_after_s = a.reacquire_after;
+  if (a.downweight_below >= 0.0) cfg.run.gnss_downweight_below_chi2 = a.downweight_below;
   if (a.drift >= 0.0) cfg.run.gnss_reacquire_drift_mps = a.drift;
   if (a.adapt_min_fraction > 0.0)
     cfg.run.gnss_pos_adapt.min_fraction = cfg.run.gnss_vel_adapt.min_fraction =
@@ -219,6 +220,11 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
   cmd->add_option("--gnss-reacquire-after", args->reacquire_after,
                   "re-acquire GNSS after every fix was rejected this long, s (0 never); overrides "
                   "filter.gnss_reacquire_after_s")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gnss-downweight-below", args->downweight_below,
+                  "a position fix beyond the gate but with a NIS below this is applied with its "
+                  "noise scaled to bring its NIS to the gate, not rejected (0 off); overrides "
+                  "filter.gnss_downweight_below_chi2")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--nhc", args->nhc,
                   "non-holonomic constraint sigma, m/s (0 off); overrides filter.nhc_sigma_mps")

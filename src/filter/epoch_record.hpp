@@ -28,6 +28,7 @@ struct EpochRecord {
   bool gnss_used = false;        ///< ... and it was accepted by the update
   bool gnss_rejected = false;    ///< ... and the innovation gate rejected it
   bool gnss_reacquired = false;  ///< ... and was applied by re-acquisition (Filter options)
+  bool gnss_downweighted = false;      ///< ... and was applied down-weighted (beyond the gate)
   bool gnss_vel_rejected = false;      ///< the fix's velocity was rejected by the gate
   bool in_outage = false;              ///< a simulated outage hid it
   bool model_prior = false;            ///< the modelling step replaced the prior at this epoch

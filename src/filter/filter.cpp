@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "filter/gnss_downweight.hpp"
 #include "geodesy/wgs84.hpp"
 
 namespace dkf::filter {
@@ -272,6 +273,19 @@ UpdateResult Filter::update_gnss_position(const GnssFix& given, double dt_since_
   rec_.gnss_innovation_m = r.innovation;
   rec_.gnss_innovation_sigma_m = r.innovation_var.cwiseSqrt();
   rec_.gnss_gate_chi2 = gate;
+  bool downweighted = false;
+  // Only from a fix that was used: a step or a jump starts with a fix far beyond the limit, and
+  // the fixes after it, in the run of rejections, are rejected as before even when the INS's
+  // growing covariance brings their NIS under the limit (a MEMS INS after a few rejected fixes).
+  if (!r.accepted && rejected_run_ == 0 && opt_.gnss_downweight_below_chi2 > gate && gate > 0.0 &&
+      r.nis <= opt_.gnss_downweight_below_chi2) {
+    GnssFix wide = fix;
+    wide.sigma_ned_m *=
+        std::sqrt(downweight_factor(r.innovation, r.innovation_var, fix.sigma_ned_m, gate));
+    r = ekf_.update_position(wide, dt_since_fix_s, 0.0);
+    downweighted = rec_.gnss_downweighted = r.accepted;
+    if (r.accepted) ++stats_.gnss_downweighted;
+  }
   if (!r.accepted) {
     if (rejected_run_ == 0) rejecting_since_t_ = fix.t_s;
     rejected_innov_[rejected_run_ % kReacquireMax] = r.innovation;
@@ -296,7 +310,9 @@ UpdateResult Filter::update_gnss_position(const GnssFix& given, double dt_since_
     rejected_run_ = 0;
     last_accepted_t_ = fix.t_s;
     last_accepted_innov_ = r.innovation;
-    pos_noise_.observe(fix.t_s, r.innovation, r.innovation_var - fix.sigma_ned_m.cwiseAbs2());
+    // A down-weighted fix is an outlier to the noise statistics: its innovation would widen R.
+    if (!downweighted)
+      pos_noise_.observe(fix.t_s, r.innovation, r.innovation_var - fix.sigma_ned_m.cwiseAbs2());
     ++stats_.gnss_used;
   } else {
     ++stats_.gnss_rejected;

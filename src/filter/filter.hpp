@@ -93,6 +93,17 @@ struct FilterOptions {
   /// model) locks GNSS out and the solution diverges. 0 / 0: the test is off.
   double gnss_reacquire_after_s = 0.0;
   double gnss_reacquire_drift_mps = 0.0;
+  /// Down-weighting between the gate and a hard limit (a robust, Huber-type update instead of a
+  /// hard cut: Chang 2014, "Robust Kalman filtering based on Mahalanobis distance as outlier
+  /// judging criterion", J. Geodesy 88): a position fix whose NIS exceeds the gate but not this is
+  /// applied with its R scaled by the factor that brings its NIS down to the gate, so it pulls the
+  /// solution by no more than a fix on the gate would; above this, or while a run of rejected fixes
+  /// lasts (a step, a jump's aftermath), it is rejected as before. Why:
+  /// KITTI's OXTS fixes wander in episodes of 0.3-1 m (docs/gnss-integrity.md, section 1), genuine
+  /// but beyond a white R; a hard gate drops them, the INS departs from what the following fixes
+  /// say, and the outages that start then begin further off. 0: off (every fix beyond the gate is
+  /// rejected).
+  double gnss_downweight_below_chi2 = 0.0;
   int gnss_reacquire_fixes = 3;
   double gnss_reacquire_spread_m = 1.0;
   /// GNSS noise adapted from the innovations (filter/gnss_noise_adapter.hpp), for positions (m)
@@ -114,7 +125,8 @@ struct RunStats {
   std::size_t gnss_due = 0;
   std::size_t gnss_used = 0;
   std::size_t gnss_rejected = 0;
-  std::size_t gnss_reacquired = 0;  ///< fixes applied by re-acquisition after a run of rejections
+  std::size_t gnss_reacquired = 0;    ///< fixes applied by re-acquisition after a run of rejections
+  std::size_t gnss_downweighted = 0;  ///< beyond the gate, applied with R scaled (counted as used)
   std::size_t gnss_vel_used = 0;
   std::size_t gnss_vel_rejected = 0;
   std::size_t gnss_hidden = 0;  ///< by simulated outages

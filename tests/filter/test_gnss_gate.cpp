@@ -7,6 +7,7 @@
 #include <random>
 
 #include "filter/filter.hpp"
+#include "filter/gnss_downweight.hpp"
 #include "filter/gnss_noise_adapter.hpp"
 #include "geodesy/wgs84.hpp"
 #include "sim/scenarios.hpp"
@@ -236,4 +237,69 @@ TEST(GnssGate, DriftRuleTellsAStepFromADriftingIns) {
   const double err_locked = horiz_m(locked.recs.back().nav, drifting.tr.truth.back());
   EXPECT_LT(horiz_m(re.recs.back().nav, drifting.tr.truth.back()), err_locked);
   EXPECT_LT(horiz_m(both.recs.back().nav, drifting.tr.truth.back()), 0.1 * err_locked);
+}
+
+TEST(GnssDownweight, FactorBringsTheDiagonalNisToTheGate) {
+  const Eigen::Vector3d y(0.9, -0.4, 0.3), sigma(0.1, 0.1, 0.2);
+  const Eigen::Vector3d s_diag = Eigen::Vector3d(0.05, 0.05, 0.08).cwiseAbs2() + sigma.cwiseAbs2();
+  const double gate = 16.27;
+  const double lambda = downweight_factor(y, s_diag, sigma, gate);
+  const Eigen::Vector3d hph = s_diag - sigma.cwiseAbs2();
+  const double nis = (y.cwiseAbs2().array() / (hph + lambda * sigma.cwiseAbs2()).array()).sum();
+  EXPECT_NEAR(nis, gate, 1e-9 * gate);
+  EXPECT_GT(lambda, 1.0);
+  // Within the gate already: R as given.
+  EXPECT_EQ(downweight_factor(0.01 * y, s_diag, sigma, gate), 1.0);
+}
+
+TEST(GnssGate, DownweightsAModerateExcursionAndStillRejectsJumpsAndSteps) {
+  const Drive d = make_drive(0.3, 0.3);
+  FilterOptions o = options();
+  o.ekf.innovation_gate_chi2 = 16.27;
+  o.gnss_reacquire_after_s = 10.0;
+  o.gnss_reacquire_drift_mps = 0.5;
+  o.gnss_downweight_below_chi2 = 100.0;
+  FilterOptions hard = o;
+  hard.gnss_downweight_below_chi2 = 0.0;
+  FilterOptions off = o;
+  off.ekf.innovation_gate_chi2 = 0.0;
+  const DriveRun clean = run(d, o);
+  // A 2 m excursion of one fix (about 6 sigma of S, a NIS near 40): applied down-weighted, so it
+  // moves the solution, by less than without the gate; the hard gate leaves it out.
+  const std::vector<std::pair<std::size_t, double>> moderate = {{300, 2.0}};
+  const DriveRun dw = run(d, o, moderate), rejected = run(d, hard, moderate);
+  EXPECT_EQ(dw.stats.gnss_downweighted, clean.stats.gnss_downweighted + 1);
+  EXPECT_EQ(dw.stats.gnss_rejected, clean.stats.gnss_rejected);
+  EXPECT_EQ(rejected.stats.gnss_rejected, run(d, hard).stats.gnss_rejected + 1);
+  const DriveRun base_off = run(d, off), pulled_off = run(d, off, moderate);
+  double pull_dw = 0.0, pull_off = 0.0;
+  for (std::size_t i = 0; i < clean.recs.size(); ++i) {
+    pull_dw = std::max(pull_dw, horiz_m(clean.recs[i].nav, dw.recs[i].nav));
+    pull_off = std::max(pull_off, horiz_m(base_off.recs[i].nav, pulled_off.recs[i].nav));
+  }
+  EXPECT_GT(pull_dw, 1e-3);
+  EXPECT_LT(pull_dw, 0.8 * pull_off) << "down-weighted " << pull_dw << " m, gate off " << pull_off;
+  // Jumps far beyond the limit: rejected, bit for bit as if they had not come.
+  const double kDrop = std::numeric_limits<double>::quiet_NaN();
+  const DriveRun jumped = run(d, o, {{150, 10.0}, {450, 50.0}});
+  const DriveRun dropped = run(d, o, {{150, kDrop}, {450, kDrop}});
+  EXPECT_EQ(jumped.stats.gnss_rejected, clean.stats.gnss_rejected + 2);
+  for (std::size_t i = 0; i < clean.recs.size(); ++i)
+    ASSERT_EQ(jumped.recs[i].nav.lat_rad, dropped.recs[i].nav.lat_rad) << i;
+  // A 10 s step of 10 m: its first fix is beyond the limit and the rest belong to the run of
+  // rejections, so none is down-weighted even where the covariance grown while they are rejected
+  // would bring a NIS under the limit (a MEMS INS).
+  std::vector<std::pair<std::size_t, double>> step, gap;
+  for (std::size_t k = 250; k < 300; ++k) {
+    step.push_back({k, 10.0});
+    gap.push_back({k, kDrop});
+  }
+  const DriveRun stepped = run(d, o, step), without = run(d, o, gap);
+  EXPECT_EQ(stepped.stats.gnss_downweighted, clean.stats.gnss_downweighted);
+  for (std::size_t i = 0; i < clean.recs.size(); ++i)
+    ASSERT_EQ(stepped.recs[i].nav.lat_rad, without.recs[i].nav.lat_rad) << i;
+  // The moderate excursion right after a rejected jump belongs to the run of rejections: rejected.
+  const DriveRun after_jump = run(d, o, {{299, 10.0}, {300, 2.0}});
+  EXPECT_EQ(after_jump.stats.gnss_rejected, clean.stats.gnss_rejected + 2);
+  EXPECT_EQ(after_jump.stats.gnss_downweighted, clean.stats.gnss_downweighted);
 }

@@ -115,6 +115,37 @@ TEST(Config, GnssVelocityAdaptationOverridesBothKeysInAnyOrder) {
   EXPECT_EQ(off.run.gnss_vel_adapt.time_constant_s, 0.0);
 }
 
+TEST(Config, GnssDownweightLimitIsReadAndOnByDefault) {
+  EXPECT_EQ(io::default_run_config().run.gnss_downweight_below_chi2, 100.0);
+  EXPECT_EQ(io::parse_run_config("filter: {gnss_downweight_below_chi2: 400}\n", "c.yaml")
+                .run.gnss_downweight_below_chi2,
+            400.0);
+  EXPECT_EQ(io::parse_run_config("filter: {gnss_downweight_below_chi2: 0}\n", "c.yaml")
+                .run.gnss_downweight_below_chi2,
+            0.0);
+  // With the gate off a limit is inert, so any value is accepted.
+  EXPECT_EQ(io::parse_run_config(
+                "filter: {innovation_gate_chi2: 0, gnss_downweight_below_chi2: 5}\n", "c.yaml")
+                .run.gnss_downweight_below_chi2,
+            5.0);
+}
+
+TEST(ConfigBadInput, GnssDownweightLimit) {
+  // At or under the gate it would do nothing: refused, naming the gate it must exceed.
+  expect_input_error(
+      [] { io::parse_run_config("filter: {gnss_downweight_below_chi2: 10}\n", "c.yaml"); },
+      {"c.yaml:1", "filter.gnss_downweight_below_chi2", "innovation_gate_chi2 (16.27)"});
+  expect_input_error(
+      [] {
+        io::parse_run_config("filter: {innovation_gate_chi2: 30, gnss_downweight_below_chi2: 20}\n",
+                             "c.yaml");
+      },
+      {"filter.gnss_downweight_below_chi2", "(30)"});
+  expect_input_error(
+      [] { io::parse_run_config("filter: {gnss_downweight_below_chi2: -1}\n", "c.yaml"); },
+      {"c.yaml:1", "filter.gnss_downweight_below_chi2", "negative"});
+}
+
 TEST(ConfigBadInput, GnssAdaptation) {
   expect_input_error(
       [] { io::parse_run_config("filter: {gnss_adapt_min_fraction: 1.5}\n", "c.yaml"); },

@@ -28,6 +28,10 @@ RunConfig default_run_config() {
   c.run.ekf.innovation_gate_chi2 = 16.27;
   c.run.gnss_reacquire_drift_mps = 0.5;
   c.run.gnss_reacquire_after_s = 10.0;
+  // Beyond the gate, a fix with a NIS under 100 (a 10-sigma innovation; KITTI's OXTS episodes reach
+  // 0.3-1 m against an S of about 0.1 m) is down-weighted, not rejected (docs/gnss-integrity.md,
+  // section 9).
+  c.run.gnss_downweight_below_chi2 = 100.0;
   return c;
 }
 
@@ -155,6 +159,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                   "motion_corrects_position",
                   "imu_only",
                   "gnss_reacquire_after_s",
+                  "gnss_downweight_below_chi2",
                   "gnss_reacquire_drift_mps",
                   "gnss_reacquire_fixes",
                   "gnss_reacquire_spread_m",
@@ -206,6 +211,16 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (f["gnss_time_tolerance_s"])
       c.run.gnss_time_tolerance_s =
           r.positive(f["gnss_time_tolerance_s"], "filter.gnss_time_tolerance_s");
+    if (f["gnss_downweight_below_chi2"]) {
+      // Read after the gate (above): a limit at or below it would do nothing, surely a mistake.
+      const double d =
+          r.non_negative(f["gnss_downweight_below_chi2"], "filter.gnss_downweight_below_chi2");
+      if (d > 0.0 && d <= e.innovation_gate_chi2)
+        r.fail_at(f["gnss_downweight_below_chi2"], "filter.gnss_downweight_below_chi2",
+                  fmt::format("must be 0 (off) or above filter.innovation_gate_chi2 ({})",
+                              e.innovation_gate_chi2));
+      c.run.gnss_downweight_below_chi2 = d;
+    }
     if (f["gnss_reacquire_after_s"])
       c.run.gnss_reacquire_after_s =
           r.non_negative(f["gnss_reacquire_after_s"], "filter.gnss_reacquire_after_s");

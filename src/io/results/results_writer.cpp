@@ -61,6 +61,7 @@ nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
                {"used", r.stats.gnss_used},
                {"rejected_by_gate", r.stats.gnss_rejected},
                {"reacquired", r.stats.gnss_reacquired},
+               {"downweighted_by_gate", r.stats.gnss_downweighted},
                {"velocity_used", r.stats.gnss_vel_used},
                {"velocity_rejected_by_gate", r.stats.gnss_vel_rejected},
                {"hidden_by_outages", r.stats.gnss_hidden},
@@ -159,9 +160,9 @@ std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
     s += fmt::format(
         "- GNSS position NIS: mean {:.2f} ({:.2f} x the expected 3), {:.1f} % outside the 95 % "
         "band (expected 5 %); within 10 s after GNSS resumed: mean {:.2f} over {} fixes; {} fixes "
-        "re-acquired after a run of rejections\n",
+        "re-acquired after a run of rejections; {} beyond the gate applied down-weighted\n",
         np.mean(), np.mean_ratio(), 100.0 * np.share_outside_95(), r.stats.nis_pos_resumed.mean(),
-        r.stats.nis_pos_resumed.count, r.stats.gnss_reacquired);
+        r.stats.nis_pos_resumed.count, r.stats.gnss_reacquired, r.stats.gnss_downweighted);
   s += fmt::format(
       "- Position RMSE against the reference with GNSS: {:.3f} m horizontal, {:.3f} m 3D\n",
       r.rmse_horiz_with_gnss_m, r.rmse_3d_with_gnss_m);
@@ -195,7 +196,8 @@ constexpr const char* kInnovationsCsvHeader =
 
 /// The GNSS updates tried at an epoch: position (m) and velocity (m/s) innovations, INS minus fix,
 /// their standard deviations from the filter's S, the NIS, the gate and what became of the fix
-/// (used, rejected, or reacquired: applied after a run of rejections, its innovation before).
+/// (used, rejected, reacquired: applied after a run of rejections, its innovation before; or
+/// downweighted: beyond the gate, applied with R scaled).
 void append_innovation_rows(std::string& out, const filter::EpochRecord& e) {
   const auto row = [&](const char* kind, const Eigen::Vector3d& y, const Eigen::Vector3d& s,
                        double nis, const char* result) {
@@ -208,9 +210,10 @@ void append_innovation_rows(std::string& out, const filter::EpochRecord& e) {
   };
   if (e.gnss_used || e.gnss_rejected)
     row("position", e.gnss_innovation_m, e.gnss_innovation_sigma_m, e.nis,
-        e.gnss_reacquired ? "reacquired"
-        : e.gnss_used     ? "used"
-                          : "rejected");
+        e.gnss_reacquired     ? "reacquired"
+        : e.gnss_downweighted ? "downweighted"
+        : e.gnss_used         ? "used"
+                              : "rejected");
   if (e.gnss_vel_tried)
     row("velocity", e.gnss_vel_innovation_mps, e.gnss_vel_innovation_sigma_mps, e.gnss_vel_nis,
         e.gnss_vel_rejected ? "rejected" : "used");
