@@ -171,7 +171,7 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
   cmd->add_option("--gnss-adapt-tau", args->adapt_tau,
                   "time constant (s) of the GNSS noise adapted from the innovations (0 off); "
                   "overrides filter.gnss_adapt_tau_s")
-      ->check(CLI::NonNegativeNumber);
+      ->check(dkf::cli::kNonNegative);
   cmd->add_option("--gnss-fault", args->faults,
                   "inject a GNSS fault: kind,start_s,duration_s,north_m,east_m,down_m with kind "
                   "jump (one fix), step or ramp; repeatable; adds to the gnss_faults: section");
@@ -182,7 +182,7 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
   cmd->add_option("--gnss-adapt-velocity-tau", args->adapt_vel_tau,
                   "time constant (s) of the adapted GNSS velocity noise alone (0 off); overrides "
                   "filter.gnss_adapt_velocity_tau_s and, for the velocity, --gnss-adapt-tau")
-      ->check(CLI::NonNegativeNumber);
+      ->check(dkf::cli::kNonNegative);
   cmd->add_option("--gnss-adapt-velocity-min-fraction", args->adapt_vel_min_fraction,
                   "the adapted GNSS velocity sigma alone is at least this fraction of the fix's "
                   "(0-1]; overrides filter.gnss_adapt_velocity_min_fraction and, for the "
@@ -216,19 +216,19 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
                   "re-acquire a rejected fix whose innovation stayed within 1 m + this rate (m/s) "
                   "times the time since the last accepted fix of that fix's (0 off); overrides "
                   "filter.gnss_reacquire_drift_mps")
-      ->check(CLI::NonNegativeNumber);
+      ->check(dkf::cli::kNonNegative);
   cmd->add_option("--gnss-reacquire-after", args->reacquire_after,
                   "re-acquire GNSS after every fix was rejected this long, s (0 never); overrides "
                   "filter.gnss_reacquire_after_s")
-      ->check(CLI::NonNegativeNumber);
+      ->check(dkf::cli::kNonNegative);
   cmd->add_option("--gnss-downweight-below", args->downweight_below,
                   "a position fix beyond the gate but with a NIS below this is applied with its "
                   "noise scaled to bring its NIS to the gate, not rejected (0 off); overrides "
                   "filter.gnss_downweight_below_chi2")
-      ->check(CLI::NonNegativeNumber);
+      ->check(dkf::cli::kNonNegative);
   cmd->add_option("--nhc", args->nhc,
                   "non-holonomic constraint sigma, m/s (0 off); overrides filter.nhc_sigma_mps")
-      ->check(CLI::NonNegativeNumber);
+      ->check(dkf::cli::kNonNegative);
   cmd->add_flag("--no-study", args->no_study, "skip the outage study (faster)");
   cmd->add_option("--motion-model", args->motion_model,
                   "learned motion measurements (a model from 'dkf motion train'); overrides "
@@ -239,11 +239,11 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
                   "motion.use");
   cmd->add_option("--motion-speed-scale", args->motion_speed_scale,
                   "multiplies the learned speed sigma; overrides motion.speed_sigma_scale")
-      ->check(CLI::PositiveNumber);
+      ->check(dkf::cli::kPositive);
   cmd->add_option(
          "--motion-nhc-scale", args->motion_nhc_scale,
          "multiplies the learned lateral/vertical sigmas; overrides motion.nhc_sigma_scale")
-      ->check(CLI::PositiveNumber);
+      ->check(dkf::cli::kPositive);
   cmd->add_option("--nhc-frame", args->nhc_frame,
                   "apply the fixed constraint (--nhc) in the vehicle frame stored in this motion "
                   "model file (the IMU-to-vehicle rotation and the constrained point estimated "

@@ -133,12 +133,12 @@ dkf::cli::RegisterCommand reg("eval", [](CLI::App& app) {
   cmd->add_option("--json", args->json, "also write the results to this JSON file");
   cmd->add_option("--rate", args->rate_hz, "frame rate the reference is taken at (Hz)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(dkf::cli::kPositive);
   cmd->add_option("--step", args->step, "frames between first frames")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(dkf::cli::kPositive);
   cmd->add_option("--lengths", args->lengths_m, "segment lengths in m (default 100 200 ... 800)")
-      ->check(CLI::PositiveNumber);
+      ->check(dkf::cli::kPositive);
   cmd->callback([args]() { run_odometry(*args); });
 });
 

@@ -224,13 +224,13 @@ dkf::cli::RegisterCommand reg("motion", [](CLI::App& app) {
   cmd->add_option("--report", args->report, "also write the training log as JSON");
   cmd->add_option("--layers", args->layers,
                   "convolutions as channels:kernel:dilation[,...] (AI-IMU's: 32:5:1,32:5:3)");
-  cmd->add_option("--epochs", args->epochs, "training epochs at most")->check(CLI::PositiveNumber);
+  cmd->add_option("--epochs", args->epochs, "training epochs at most")->check(dkf::cli::kPositive);
   cmd->add_option("--patience", args->patience, "epochs without a better validation loss")
-      ->check(CLI::PositiveNumber);
+      ->check(dkf::cli::kPositive);
   cmd->add_option("--chunk", args->chunk, "records scored per training sequence")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--batch", args->batch, "sequences per step")->check(CLI::PositiveNumber);
-  cmd->add_option("--lr", args->lr, "Adam learning rate")->check(CLI::PositiveNumber);
+      ->check(dkf::cli::kPositive);
+  cmd->add_option("--batch", args->batch, "sequences per step")->check(dkf::cli::kPositive);
+  cmd->add_option("--lr", args->lr, "Adam learning rate")->check(dkf::cli::kPositive);
   cmd->add_option("--dropout", args->dropout, "dropout after each convolution (training only)")
       ->check(CLI::Range(0.0, 0.9));
   cmd->add_option("--seed", args->seed, "initialisation and shuffling seed");

@@ -252,9 +252,9 @@ void add_motion_tune(CLI::App* motion) {
                 "accelerometer bias sigmas) with the model's constraint calibration kept; the "
                 "model file carries them and dkf ekf applies them with the model");
   cmd->add_option("--evaluations", args->evaluations, "filter runs over the drives at most")
-      ->check(CLI::PositiveNumber);
+      ->check(dkf::cli::kPositive);
   cmd->add_option("--step", args->step, "initial search step per parameter")
-      ->check(CLI::PositiveNumber);
+      ->check(dkf::cli::kPositive);
   cmd->callback([args]() { cmd_motion_tune::run(*args); });
 }
 

@@ -203,7 +203,7 @@ dkf::cli::RegisterCommand reg("stream", [](CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--flush-every", args->flush_every,
                   "write the output after this many epochs (1: every epoch, lowest latency)")
-      ->check(CLI::PositiveNumber);
+      ->check(dkf::cli::kPositive);
   cmd->add_flag("-q,--quiet", args->quiet, "no latency report on standard error");
   cmd->callback([args]() { run(*args); });
 });

@@ -2,7 +2,9 @@
 // Subcommand registry: each cmd_<name>.cpp registers itself, so adding a command touches no other
 // file.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -28,6 +30,24 @@ void print_notes(const DatasetT& ds) {
 
 /// `dkf motion tune` (cmd_motion_tune.cpp), added under `dkf motion`.
 void add_motion_tune(CLI::App* motion);
+
+/// Number checks for options. CLI11's NonNegativeNumber and PositiveNumber print the largest double
+/// as the range's end in their message; these say in words what the option needs.
+inline CLI::Validator number_check(bool zero_allowed) {
+  return CLI::Validator(
+      [zero_allowed](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
+          return "'" + s + "' is not a finite number";
+        if (zero_allowed ? v >= 0.0 : v > 0.0) return "";
+        return std::string(zero_allowed ? "must be 0 or more" : "must be more than 0") + ", got " +
+               s;
+      },
+      zero_allowed ? "NUMBER >= 0" : "NUMBER > 0");
+}
+inline const CLI::Validator kNonNegative = number_check(true);
+inline const CLI::Validator kPositive = number_check(false);
 
 struct RegisterCommand {
   RegisterCommand(const std::string& name, CommandSetup setup) {

@@ -167,6 +167,49 @@ class KittiTest(unittest.TestCase):
             with self.assertRaisesRegex(ValueError, "m.dkfm"):
                 dkf.run_ekf(ds100, self.cfg, study=False, motion_model=model, imu_only=True)
 
+    def test_filter_noise_factors_travel_from_tune_to_both_runs(self):
+        # `dkf motion tune --tune-filter-noise` (five evaluations: only the plumbing is tested) writes
+        # factors into the model; `dkf ekf` and run_ekf both apply them (the same t_rel, to the bit),
+        # the summary says so, and the run differs from the model without them.
+        cli = os.environ["DKF_CLI"]
+        with tempfile.TemporaryDirectory() as d:
+            d = pathlib.Path(d)
+            base = d / "m.dkfm"
+            subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--epochs", "1",
+                            "-o", str(base)], check=True, capture_output=True)
+            tuned = d / "n.dkfm"
+            run = subprocess.run([cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train",
+                                  "@0:200", "--evaluations", "5", "--step", "0.7", "--tune-filter-noise",
+                                  "-o", str(tuned), "--report", str(d / "t.json")], capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            factors = json.loads((d / "t.json").read_text())["filter_noise_factors_best"]
+            self.assertEqual(set(factors), {"arw", "vrw", "gyro_bias", "acc_bias"})
+            # On this window the search moves off the start (measured: t_rel 1.97 -> 1.89 %).
+            self.assertTrue(any(v != 1.0 for v in factors.values()), factors)
+            out = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--imu-only", "--motion-model", str(tuned),
+                                  "--no-study", "-o", str(d / "out")], capture_output=True, text=True)
+            self.assertEqual(out.returncode, 0, out.stderr)
+            self.assertIn("IMU error model scaled by the motion model's factors", out.stdout)
+            summary = json.loads((d / "out" / "summary.json").read_text())
+            self.assertTrue(any("IMU error model scaled" in n for n in summary["data_notes"]))
+            r = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False, motion_model=tuned, imu_only=True)
+            self.assertEqual(summary["odometry"]["t_rel_pct"], r.odometry["t_rel_pct"])
+            plain = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False, motion_model=base, imu_only=True)
+            self.assertNotEqual(plain.odometry["t_rel_pct"], r.odometry["t_rel_pct"])
+            # --fixed and --tune-filter-noise exclude each other, and bad numbers are refused in words.
+            bad = subprocess.run([cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train",
+                                  "@0:200", "--fixed", "--tune-filter-noise", "-o", str(d / "x.dkfm")],
+                                 capture_output=True, text=True)
+            self.assertNotEqual(bad.returncode, 0)
+            self.assertIn("exclude each other", bad.stderr)
+            for opt, val, words in (("--nhc", "-1", "must be 0 or more, got -1"),
+                                    ("--gnss-downweight-below", "abc", "'abc' is not a finite number")):
+                bad = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), opt, val, "-o", str(d / "y")],
+                                     capture_output=True, text=True)
+                self.assertNotEqual(bad.returncode, 0)
+                self.assertIn(opt, bad.stderr)
+                self.assertIn(words, bad.stderr)
+
     def test_motion_drive_windows_and_bad_specs(self):
         # A window of the configuration's own data ("@T0:T1") trains; a malformed or empty window is
         # refused naming the option and the drive as given.
