@@ -25,18 +25,12 @@ import os
 import re
 import subprocess
 import sys
-import time
 
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from study_common import ROOT, split_dkf_args, wait_quiet, with_study
+
 OFF = ["--gate", "0", "--gnss-reacquire-drift", "0", "--gnss-reacquire-after", "0", "--gnss-adapt-tau", "0"]
-
-
-def wait_quiet():
-    flag = os.environ.get("DKF_WAIT_WHILE")
-    while flag and os.path.exists(flag):
-        time.sleep(30)
 
 
 def study_of(text):
@@ -47,13 +41,6 @@ def study_of(text):
     per = int(re.search(r"per_length: (\d+)", s).group(1))
     fs = re.search(r"first_start_s: ([\d.]+)", s)
     return lengths, per, float(fs.group(1)) if fs else 30.0
-
-
-def with_study(text, lengths, per, first, last_end):
-    text = re.sub(r"^study:.*\n(?:  .*\n)*", "", text, flags=re.M)
-    last = f", last_end_s: {last_end}" if last_end else ""
-    return text + (f"study: {{lengths_s: [{', '.join(f'{v:g}' for v in lengths)}], per_length: {per}, "
-                   f"first_start_s: {first:g}{last}}}\n")
 
 
 def run(cfg, out, extra):
@@ -89,11 +76,7 @@ def block_bootstrap(a, b, block, n=4000, seed=1):
 
 
 def main():
-    argv = sys.argv[1:]
-    extra = []
-    if "--" in argv:
-        i = argv.index("--")
-        argv, extra = argv[:i], argv[i + 1:]
+    argv, extra = split_dkf_args()
     ap = argparse.ArgumentParser()
     ap.add_argument("--configs", default="kitti_0034_100hz_nhc,mems_0708,mems_0708_nhc")
     ap.add_argument("--per-length", type=int, default=100)

@@ -20,18 +20,12 @@ import os
 import re
 import subprocess
 import sys
-import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from study_common import ROOT, split_dkf_args, wait_quiet
+
 VALIDATION = ["2011_09_30_drive_0018", "2011_10_03_drive_0027"]
 TEST = ["2011_09_30_drive_0016", "2011_09_30_drive_0020", "2011_09_30_drive_0027", "2011_09_30_drive_0034",
         "2011_10_03_drive_0034", "2011_10_03_drive_0042", "2011_10_03_drive_0047"]
-
-
-def wait_quiet():
-    flag = os.environ.get("DKF_WAIT_WHILE")
-    while flag and os.path.exists(flag):
-        time.sleep(20)
 
 
 def replace_keys(text, pairs, src):
@@ -60,11 +54,7 @@ def replace_keys(text, pairs, src):
 
 
 def main():
-    argv = sys.argv[1:]
-    extra = []
-    if "--" in argv:
-        i = argv.index("--")
-        argv, extra = argv[:i], argv[i + 1:]
+    argv, extra = split_dkf_args()
     ap = argparse.ArgumentParser()
     ap.add_argument("tag")
     ap.add_argument("--drives", default="validation", choices=["validation", "test", "all"])

@@ -24,16 +24,10 @@ import os
 import re
 import subprocess
 import sys
-import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from study_common import ROOT, split_dkf_args, wait_quiet, with_study
+
 SPLIT_S = 325.0
-
-
-def wait_quiet():
-    flag = os.environ.get("DKF_WAIT_WHILE")
-    while flag and os.path.exists(flag):
-        time.sleep(30)
 
 
 def config_text(c, imu, per_length, first, last_end, lengths):
@@ -43,9 +37,7 @@ def config_text(c, imu, per_length, first, last_end, lengths):
                    flags=re.M)
     if n != 1:
         sys.exit(f"imu: not found once in config/{c}.yaml")
-    t = re.sub(r"^study:.*\n(?:  .*\n)*", "", t, flags=re.M)
-    last = f", last_end_s: {last_end:g}" if last_end else ""
-    return t + (f"study: {{lengths_s: [{lengths}], per_length: {per_length}, first_start_s: {first:g}{last}}}\n")
+    return with_study(t, [float(v) for v in lengths.split(",")], per_length, first, last_end)
 
 
 def training_counts(run_dir, split=SPLIT_S):
@@ -61,11 +53,7 @@ def training_counts(run_dir, split=SPLIT_S):
 
 
 def main():
-    argv = sys.argv[1:]
-    extra = []
-    if "--" in argv:
-        i = argv.index("--")
-        argv, extra = argv[:i], argv[i + 1:]
+    argv, extra = split_dkf_args()
     ap = argparse.ArgumentParser()
     ap.add_argument("--arw", default="3,6,12,25")
     ap.add_argument("--vrw", default="0.2,0.5,1,2,4")

@@ -75,7 +75,7 @@ nlohmann::json calibration_json(const dkf::motion::SigmaCalibration& c) {
 }
 
 nlohmann::json noise_json(const dkf::motion::FilterNoiseCalibration& c) {
-  const Eigen::Vector4d f = c.log_scale.array().exp();
+  const Eigen::Vector4d f = c.factors();
   return {{"arw", f(0)}, {"vrw", f(1)}, {"gyro_bias", f(2)}, {"acc_bias", f(3)}};
 }
 

@@ -28,7 +28,7 @@ MotionFactory learned_motion(const io::RunConfig& cfg, double imu_rate_hz,
 }
 
 std::string describe_filter_noise(const motion::FilterNoiseCalibration& c) {
-  const Eigen::Vector4d f = c.log_scale.array().exp();
+  const Eigen::Vector4d f = c.factors();
   return fmt::format(
       "IMU error model scaled by the motion model's factors: ARW x{:.3g}, VRW x{:.3g}, gyro bias "
       "x{:.3g}, accelerometer bias x{:.3g}",

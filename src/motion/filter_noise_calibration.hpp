@@ -20,11 +20,13 @@ struct FilterNoiseCalibration {
   Eigen::Vector4d log_scale = Eigen::Vector4d::Zero();
 
   bool identity() const { return log_scale.isZero(0.0); }
+  /// The factors themselves, in the same order.
+  Eigen::Vector4d factors() const { return log_scale.array().exp(); }
 
   /// The options with the factors applied (a configured initial bias sigma, when not 0, too, and
   /// the unaided white noise where it is set).
   void apply(filter::FilterOptions& o) const {
-    const Eigen::Vector4d f = log_scale.array().exp();
+    const Eigen::Vector4d f = factors();
     auto& imu = o.ekf.imu;
     imu.arw_rad_per_sqrt_s *= f(0);
     imu.vrw_mps_per_sqrt_s *= f(1);

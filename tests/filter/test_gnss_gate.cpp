@@ -36,13 +36,22 @@ FilterOptions options() {
   return o;
 }
 
-/// Runs the drive; each jump (k, north_m) moves fix k by north_m (NaN: fix k is not fed at all).
+/// Fix k moved north by the given metres (NaN: fix k is not fed at all).
+using Jumps = std::vector<std::pair<std::size_t, double>>;
+
+/// The fixes [first, last) moved north by north_m (NaN: a GNSS gap over them).
+Jumps fixes_moved(std::size_t first, std::size_t last, double north_m) {
+  Jumps j;
+  for (std::size_t k = first; k < last; ++k) j.push_back({k, north_m});
+  return j;
+}
+
+/// Runs the drive with the jumps applied.
 struct DriveRun {
   std::vector<EpochRecord> recs;
   RunStats stats;
 };
-DriveRun run(const Drive& d, const FilterOptions& o,
-             const std::vector<std::pair<std::size_t, double>>& jumps = {}) {
+DriveRun run(const Drive& d, const FilterOptions& o, const Jumps& jumps = {}) {
   Filter f(d.tr.truth.front(), o);
   DriveRun r;
   std::size_t g = 0;
@@ -200,17 +209,14 @@ TEST(GnssGate, DriftRuleTellsAStepFromADriftingIns) {
   o.gnss_reacquire_drift_mps = 0.5;
   o.gnss_reacquire_fixes = 3;
   // A 10 s step of 10 m north from 50 s: the innovation leaves the last accepted one at once.
-  std::vector<std::pair<std::size_t, double>> step;
-  for (std::size_t k = 250; k < 300; ++k) step.push_back({k, 10.0});
+  const Jumps step = fixes_moved(250, 300, 10.0);
   const DriveRun clean = run(d, o);
   const DriveRun stepped = run(d, o, step);
   EXPECT_EQ(stepped.stats.gnss_rejected, clean.stats.gnss_rejected + 50);
   EXPECT_EQ(stepped.stats.gnss_reacquired, 0u);
   // As if those 10 s had no GNSS: the step never reaches the solution.
-  std::vector<std::pair<std::size_t, double>> gap;
-  for (const auto& [k, north_m] : step)
-    gap.push_back({k, std::numeric_limits<double>::quiet_NaN()});
-  const DriveRun without = run(d, o, gap);
+  const DriveRun without =
+      run(d, o, fixes_moved(250, 300, std::numeric_limits<double>::quiet_NaN()));
   for (std::size_t i = 0; i < clean.recs.size(); ++i)
     ASSERT_EQ(stepped.recs[i].nav.lat_rad, without.recs[i].nav.lat_rad) << i;
   // The INS that drifted through a 40 s outage with too small a covariance: re-acquired within
@@ -266,7 +272,7 @@ TEST(GnssGate, DownweightsAModerateExcursionAndStillRejectsJumpsAndSteps) {
   const DriveRun clean = run(d, o);
   // A 2 m excursion of one fix (about 6 sigma of S, a NIS near 40): applied down-weighted, so it
   // moves the solution, by less than without the gate; the hard gate leaves it out.
-  const std::vector<std::pair<std::size_t, double>> moderate = {{300, 2.0}};
+  const Jumps moderate = {{300, 2.0}};
   const DriveRun dw = run(d, o, moderate), rejected = run(d, hard, moderate);
   EXPECT_EQ(dw.stats.gnss_downweighted, clean.stats.gnss_downweighted + 1);
   EXPECT_EQ(dw.stats.gnss_rejected, clean.stats.gnss_rejected);
@@ -289,12 +295,8 @@ TEST(GnssGate, DownweightsAModerateExcursionAndStillRejectsJumpsAndSteps) {
   // A 10 s step of 10 m: its first fix is beyond the limit and the rest belong to the run of
   // rejections, so none is down-weighted even where the covariance grown while they are rejected
   // would bring a NIS under the limit (a MEMS INS).
-  std::vector<std::pair<std::size_t, double>> step, gap;
-  for (std::size_t k = 250; k < 300; ++k) {
-    step.push_back({k, 10.0});
-    gap.push_back({k, kDrop});
-  }
-  const DriveRun stepped = run(d, o, step), without = run(d, o, gap);
+  const DriveRun stepped = run(d, o, fixes_moved(250, 300, 10.0));
+  const DriveRun without = run(d, o, fixes_moved(250, 300, kDrop));
   EXPECT_EQ(stepped.stats.gnss_downweighted, clean.stats.gnss_downweighted);
   for (std::size_t i = 0; i < clean.recs.size(); ++i)
     ASSERT_EQ(stepped.recs[i].nav.lat_rad, without.recs[i].nav.lat_rad) << i;

@@ -49,6 +49,21 @@ std::string error_of(F f) {
   return "";
 }
 
+/// A small model whose metadata key holds each of bad in turn: every one refused naming the file
+/// and the key.
+void expect_refused(const std::string& key, std::initializer_list<std::string> bad) {
+  for (const std::string& v : bad) {
+    motion::MotionModel b = small_model();
+    b.store_metadata();
+    b.net.metadata[key] = v;
+    const auto f = temp("bad_metadata.dkfm");
+    io::write_model_file(f, b.net);
+    const std::string e = error_of([&] { io::read_motion_model(f); });
+    EXPECT_NE(e.find(f.string()), std::string::npos) << key << " = " << v;
+    EXPECT_NE(e.find(key), std::string::npos) << key << " = " << v;
+  }
+}
+
 }  // namespace
 
 TEST(MotionModelFile, RoundTripKeepsEverything) {
@@ -107,16 +122,8 @@ TEST(MotionModelFile, SigmaCalibrationTravelsAndBadOnesAreRefused) {
   io::write_motion_model(plain, small_model());
   EXPECT_TRUE(io::read_motion_model(plain).nhc_calibration.identity());
   // Out of range or malformed: refused naming the file and the key.
-  for (const std::string bad : {"1,1,1", "9,1,0,1", "0,-0.5,0,1", "0,1,0,4", "0,1,0,nan"}) {
-    motion::MotionModel b = small_model();
-    b.store_metadata();
-    b.net.metadata["motion.nhc_calibration"] = bad;
-    const auto f = temp("bad_calibration.dkfm");
-    io::write_model_file(f, b.net);
-    const std::string e = error_of([&] { io::read_motion_model(f); });
-    EXPECT_NE(e.find(f.string()), std::string::npos) << bad;
-    EXPECT_NE(e.find("motion.nhc_calibration"), std::string::npos) << bad;
-  }
+  expect_refused("motion.nhc_calibration",
+                 {"1,1,1", "9,1,0,1", "0,-0.5,0,1", "0,1,0,4", "0,1,0,nan"});
 }
 
 TEST(MotionModelFile, FilterNoiseFactorsTravelAndBadOnesAreRefused) {
@@ -128,16 +135,8 @@ TEST(MotionModelFile, FilterNoiseFactorsTravelAndBadOnesAreRefused) {
   const auto plain = temp("noise_uncalibrated.dkfm");
   io::write_motion_model(plain, small_model());
   EXPECT_TRUE(io::read_motion_model(plain).filter_noise.identity());
-  for (const std::string bad : {"0,0,0", "0,0,0,0,0", "6,0,0,0", "0,0,-5.5,0", "0,x,0,0"}) {
-    motion::MotionModel b = small_model();
-    b.store_metadata();
-    b.net.metadata["motion.filter_noise_calibration"] = bad;
-    const auto f = temp("bad_noise.dkfm");
-    io::write_model_file(f, b.net);
-    const std::string e = error_of([&] { io::read_motion_model(f); });
-    EXPECT_NE(e.find(f.string()), std::string::npos) << bad;
-    EXPECT_NE(e.find("motion.filter_noise_calibration"), std::string::npos) << bad;
-  }
+  expect_refused("motion.filter_noise_calibration",
+                 {"0,0,0", "0,0,0,0,0", "6,0,0,0", "0,0,-5.5,0", "0,x,0,0"});
 }
 
 TEST(MotionModelFile, LeverArmIsOptionalAndBadOnesAreRefused) {
@@ -148,14 +147,5 @@ TEST(MotionModelFile, LeverArmIsOptionalAndBadOnesAreRefused) {
   const auto path = temp("no_lever.dkfm");
   io::write_model_file(path, old.net);
   EXPECT_EQ(io::read_motion_model(path).lever_b_m, Eigen::Vector3d::Zero());
-  for (const std::string bad : {"1,2", "0.5,0,0,1", "12,0,0", "0,inf,0", "0,x,0"}) {
-    motion::MotionModel b = small_model();
-    b.store_metadata();
-    b.net.metadata["motion.lever_b_m"] = bad;
-    const auto f = temp("bad_lever.dkfm");
-    io::write_model_file(f, b.net);
-    const std::string e = error_of([&] { io::read_motion_model(f); });
-    EXPECT_NE(e.find(f.string()), std::string::npos) << bad;
-    EXPECT_NE(e.find("motion.lever_b_m"), std::string::npos) << bad;
-  }
+  expect_refused("motion.lever_b_m", {"1,2", "0.5,0,0,1", "12,0,0", "0,inf,0", "0,x,0"});
 }
