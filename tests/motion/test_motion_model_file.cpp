@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "../io/test_util.hpp"
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "io/model/model_file.hpp"
@@ -14,10 +15,11 @@ using namespace dkf;
 
 namespace {
 
+// One folder per process: ctest runs each test as its own process, in parallel, and two tests
+// that wrote the same shared path raced (CI of session 9 read another test's file).
 std::filesystem::path temp(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "dkf_test_motion_io";
-  std::filesystem::create_directories(dir);
-  return dir / name;
+  static const test::TempDir dir;
+  return dir.path() / name;
 }
 
 motion::MotionModel small_model() {
