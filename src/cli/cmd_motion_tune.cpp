@@ -1,8 +1,11 @@
 // dkf motion tune: set a motion model's sigma calibration (motion/sigma_calibration.hpp) through
 // the filter, on the training drives' IMU-only dead-reckoning error (eval/motion_tuning.hpp); or,
 // with --fixed, the fixed constraint's two sigmas in the model's vehicle frame, tuned the same way,
-// the baseline that isolates what the network's sigmas add.
+// the baseline that isolates what the network's sigmas add. --objective outages: on the training
+// drives' outage study with GNSS instead (the regime the outage goal names: an outage starts from a
+// GNSS-aided state, which IMU-only dead reckoning never sees).
 #include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <chrono>
 #include <cmath>
@@ -29,6 +32,8 @@ struct Args {
   double fixed_start_mps = 0.3;
   int evaluations = 60;
   double step = 0.5;
+  std::string objective = "t_rel";
+  std::vector<double> objective_lengths_s{30.0, 60.0};
 };
 
 struct Loaded {
@@ -74,6 +79,16 @@ nlohmann::json calibration_json(const dkf::motion::SigmaCalibration& c) {
           {"exponent_up", c.exponent(1)}};
 }
 
+/// JSON has no NaN: a drive without a score is null.
+nlohmann::json finite_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+nlohmann::json finite_or_null(const std::vector<double>& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (double x : v) j.push_back(finite_or_null(x));
+  return j;
+}
+
 nlohmann::json noise_json(const dkf::motion::FilterNoiseCalibration& c) {
   const Eigen::Vector4d f = c.factors();
   return {{"arw", f(0)}, {"vrw", f(1)}, {"gyro_bias", f(2)}, {"acc_bias", f(3)}};
@@ -98,8 +113,14 @@ void run(const Args& a) {
     dkf::motion::SigmaCalibration nhc;
     dkf::motion::FilterNoiseCalibration noise;
   };
-  const auto t_rel_of = [&](const std::vector<std::unique_ptr<Loaded>>& drives,
-                            const Candidate& c) {
+  const bool outages = a.objective == "outages";
+  if (outages && cfg.run.imu_only)
+    throw dkf::InputError(a.config +
+                          ": --objective outages needs GNSS, and the configuration sets imu_only");
+  // Per drive: its IMU-only t_rel (%), or its outage score (m, eval::outage_score_m; NaN for a
+  // drive too short for the study's outages of those lengths).
+  const auto scores_of = [&](const std::vector<std::unique_ptr<Loaded>>& drives,
+                             const Candidate& c) {
     dkf::motion::MotionModel m = base;
     m.nhc_calibration = c.nhc;
     m.filter_noise = c.noise;
@@ -110,7 +131,10 @@ void run(const Args& a) {
     c.noise.apply(opt);
     std::vector<double> t;
     for (const auto& d : drives)
-      t.push_back(dkf::eval::imu_only_odometry(d->drive, opt, make).t_rel_pct);
+      t.push_back(outages ? dkf::eval::outage_score_m(
+                                dkf::eval::outage_study_summary(d->drive, opt, cfg.study, make),
+                                a.objective_lengths_s)
+                          : dkf::eval::imu_only_odometry(d->drive, opt, make).t_rel_pct);
     return t;
   };
   const auto candidate = [&](const std::vector<double>& x) {
@@ -121,10 +145,17 @@ void run(const Args& a) {
       c.nhc = calibration(x, a.fixed);
     return c;
   };
-  const auto mean = [](const std::vector<double>& v) {
+  // t_rel: the mean over the drives; outages: the geometric mean over the drives that have a score.
+  const auto mean = [outages](const std::vector<double>& v) {
     double s = 0.0;
-    for (double x : v) s += x;
-    return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+    int n = 0;
+    for (double x : v) {
+      if (outages && !std::isfinite(x)) continue;
+      s += outages ? std::log(x) : x;
+      ++n;
+    }
+    if (n == 0) return std::nan("");
+    return outages ? std::exp(s / n) : s / n;
   };
 
   std::vector<double> x0, lo, hi;
@@ -157,9 +188,11 @@ void run(const Args& a) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   int n = 0;
+  const char* what = outages ? "outage score" : "mean t_rel";
+  const char* unit = outages ? "m" : "%";
   const auto objective = [&](const std::vector<double>& x) {
-    const double f = mean(t_rel_of(tr, candidate(x)));
-    fmt::print("  evaluation {:3d}: mean t_rel {:.4f} % at", ++n, f);
+    const double f = mean(scores_of(tr, candidate(x)));
+    fmt::print("  evaluation {:3d}: {} {:.4f} {} at", ++n, what, f, unit);
     for (double v : x) fmt::print(" {:.4f}", v);
     fmt::print("\n");
     std::fflush(stdout);
@@ -168,27 +201,37 @@ void run(const Args& a) {
   dkf::eval::SearchOptions so;
   so.max_evaluations = a.evaluations;
   so.initial_step = a.step;
+  if (outages && !std::isfinite(mean(scores_of(tr, candidate(x0)))))
+    throw dkf::InputError(fmt::format(
+        "--objective outages: no training drive has outages of the lengths asked for ({} s; the "
+        "study: section of {} plans them)",
+        fmt::join(a.objective_lengths_s, ", "), a.config));
   const dkf::eval::SearchResult r = dkf::eval::minimise(objective, x0, lo, hi, so);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const Candidate start = candidate(r.start.x), best = candidate(r.best.x);
-  const std::vector<double> tr_start = t_rel_of(tr, start), tr_best = t_rel_of(tr, best);
-  const std::vector<double> va_start = t_rel_of(va, start), va_best = t_rel_of(va, best);
-  fmt::print("dkf motion tune: {} evaluations, {:.1f} s; training mean t_rel {:.3f} % -> {:.3f} %",
-             r.trace.size(), seconds, mean(tr_start), mean(tr_best));
-  if (!va.empty()) fmt::print("; validation {:.3f} % -> {:.3f} %", mean(va_start), mean(va_best));
+  const std::vector<double> tr_start = scores_of(tr, start), tr_best = scores_of(tr, best);
+  const std::vector<double> va_start = scores_of(va, start), va_best = scores_of(va, best);
+  fmt::print("dkf motion tune: {} evaluations, {:.1f} s; training {} {:.3f} {} -> {:.3f} {}",
+             r.trace.size(), seconds, what, mean(tr_start), unit, mean(tr_best), unit);
+  if (!va.empty())
+    fmt::print("; validation {:.3f} {} -> {:.3f} {}", mean(va_start), unit, mean(va_best), unit);
   fmt::print("\n");
   dkf::motion::MotionModel m = base;
   m.nhc_calibration = best.nhc;
   m.filter_noise = best.noise;
   m.net.metadata[a.tune_filter_noise ? "motion.filter_noise_tuned_on" : "motion.tuned_on"] =
-      fmt::format("{} drives, mean IMU-only t_rel", a.train.size());
+      outages ? fmt::format("{} drives, outage study medians ({} s)", a.train.size(),
+                            fmt::join(a.objective_lengths_s, ", "))
+              : fmt::format("{} drives, mean IMU-only t_rel", a.train.size());
   dkf::io::write_motion_model(a.out, m);
   fmt::print("dkf motion tune: model written to {}\n", a.out);
   if (!a.report.empty()) {
     nlohmann::json trace = nlohmann::json::array();
-    for (const auto& p : r.trace) trace.push_back({{"x", p.x}, {"mean_t_rel_pct", p.objective}});
+    // The t_rel keys keep their names (scripts read them); the outage objective has its own.
+    const std::string k = outages ? "outage_score_m" : "t_rel_pct";
+    for (const auto& p : r.trace) trace.push_back({{"x", p.x}, {"mean_" + k, p.objective}});
     nlohmann::json j = {{"mode", a.tune_filter_noise ? "filter_noise"
                                  : a.fixed           ? "fixed"
                                                      : "learned"},
@@ -200,15 +243,17 @@ void run(const Args& a) {
                         {"best", calibration_json(best.nhc)},
                         {"filter_noise_factors_start", noise_json(start.noise)},
                         {"filter_noise_factors_best", noise_json(best.noise)},
-                        {"train_t_rel_pct_start", tr_start},
-                        {"train_t_rel_pct_best", tr_best},
-                        {"train_mean_t_rel_pct_start", mean(tr_start)},
-                        {"train_mean_t_rel_pct_best", mean(tr_best)},
-                        {"val_t_rel_pct_start", va_start},
-                        {"val_t_rel_pct_best", va_best},
-                        {"val_mean_t_rel_pct_start", mean(va_start)},
-                        {"val_mean_t_rel_pct_best", mean(va_best)},
+                        {"objective", a.objective},
+                        {"train_" + k + "_start", finite_or_null(tr_start)},
+                        {"train_" + k + "_best", finite_or_null(tr_best)},
+                        {"train_mean_" + k + "_start", mean(tr_start)},
+                        {"train_mean_" + k + "_best", mean(tr_best)},
+                        {"val_" + k + "_start", finite_or_null(va_start)},
+                        {"val_" + k + "_best", finite_or_null(va_best)},
+                        {"val_mean_" + k + "_start", finite_or_null(mean(va_start))},
+                        {"val_mean_" + k + "_best", finite_or_null(mean(va_best))},
                         {"trace", trace}};
+    if (outages) j["objective_lengths_s"] = a.objective_lengths_s;
     if (a.fixed)
       j["fixed_sigma_mps"] = {std::exp(best.nhc.log_scale(0)), std::exp(best.nhc.log_scale(1))};
     dkf::io::write_file_atomic(a.report, j.dump(2) + "\n");
@@ -254,6 +299,14 @@ void add_motion_tune(CLI::App* motion) {
   cmd->add_option("--evaluations", args->evaluations, "filter runs over the drives at most")
       ->check(dkf::cli::kPositive);
   cmd->add_option("--step", args->step, "initial search step per parameter")
+      ->check(dkf::cli::kPositive);
+  cmd->add_option("--objective", args->objective,
+                  "what the search minimises over the training drives: t_rel (the mean IMU-only "
+                  "t_rel) or outages (the geometric mean of the outage study's medians, with GNSS, "
+                  "the study: section of the configuration)")
+      ->check(CLI::IsMember({"t_rel", "outages"}));
+  cmd->add_option("--objective-lengths", args->objective_lengths_s,
+                  "--objective outages: the outage lengths scored, s (default 30 60)")
       ->check(dkf::cli::kPositive);
   cmd->callback([args]() { cmd_motion_tune::run(*args); });
 }

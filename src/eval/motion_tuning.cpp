@@ -34,6 +34,34 @@ OdometryResult imu_only_odometry(const TuningDrive& drive, const filter::RunOpti
   return r.odometry->result;
 }
 
+std::vector<OutageSummary> outage_study_summary(const TuningDrive& drive,
+                                                const filter::RunOptions& opt,
+                                                const StudyPlan& plan,
+                                                const MotionFactory& make_motion) {
+  if (opt.imu_only)
+    throw std::invalid_argument("outage_study_summary: the study needs GNSS (imu_only is set)");
+  StudyPlan p = plan;
+  p.enabled = true;
+  DatasetSource src(*drive.ds);
+  return run_ekf_stream(
+             src, drive.plan, opt, p, [](const filter::EpochRecord&, const EpochError&) {}, {},
+             make_motion)
+      .study_summary;
+}
+
+double outage_score_m(const std::vector<OutageSummary>& study,
+                      const std::vector<double>& lengths_s) {
+  double sum_log = 0.0;
+  int n = 0;
+  for (const OutageSummary& s : study)
+    for (double L : lengths_s)
+      if (s.length_s == L && s.count > 0) {
+        sum_log += std::log(s.median_m);
+        ++n;
+      }
+  return n == 0 ? std::numeric_limits<double>::quiet_NaN() : std::exp(sum_log / n);
+}
+
 namespace {
 
 struct Context {

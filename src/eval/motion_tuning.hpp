@@ -5,7 +5,9 @@
 // by back-propagating the relative-displacement error through its filter (Brossard, Barrau,
 // Bonnabel 2020); here the network stays as trained (motion/motion_training.hpp) and only a
 // calibration of its sigmas is fitted (motion/sigma_calibration.hpp): four numbers, which a
-// derivative-free search handles without a differentiable filter.
+// derivative-free search handles without a differentiable filter. The outage study with GNSS is the
+// other objective offered (outage_study_summary, outage_score_m): an outage starts from a GNSS-aided
+// state, a regime the IMU-only run never sees.
 #include <functional>
 #include <memory>
 #include <vector>
@@ -32,6 +34,21 @@ TuningDrive make_tuning_drive(const Dataset& ds, const filter::RunOptions& opt);
 /// drive's reference has no attitude (the metric needs poses).
 OdometryResult imu_only_odometry(const TuningDrive& drive, const filter::RunOptions& opt,
                                  const MotionFactory& make_motion);
+
+/// The outage study with GNSS (plan as configured, plan.enabled taken as true) over the drive with
+/// the motion source: per outage length, the horizontal error at the outage end
+/// (eval/outage_study.hpp). opt.imu_only must be false.
+std::vector<OutageSummary> outage_study_summary(const TuningDrive& drive,
+                                                const filter::RunOptions& opt,
+                                                const StudyPlan& plan,
+                                                const MotionFactory& make_motion);
+
+/// A drive's outage score: the geometric mean of the study's medians at the given lengths (those
+/// the study has, with at least one outage); NaN when it has none of them. Geometric, so that a
+/// drive whose outages end ten times further off does not outweigh the others, as the goal
+/// (the median over the drives of per-drive ratios) does not.
+double outage_score_m(const std::vector<OutageSummary>& study,
+                      const std::vector<double>& lengths_s);
 
 struct SearchOptions {
   int max_evaluations = 60;

@@ -2,7 +2,8 @@
 // treats a failed evaluation as worst; the IMU-only metric is the one `dkf ekf --imu-only` reports;
 // and on a simulated car drive whose vertical body velocity is not zero, tuning the two fixed
 // constraint sigmas from a weak start lowers the dead-reckoning error, tightening the lateral
-// constraint and relaxing the vertical one.
+// constraint and relaxing the vertical one. The outage objective is the job's own study, scored as
+// a geometric mean of its medians.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -132,4 +133,56 @@ TEST(MotionTuning, ADriveWithoutReferenceAttitudeIsRefusedByName) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("sim car"), std::string::npos);
   }
+}
+
+TEST(MotionTuning, TheOutageObjectiveIsTheJobsStudyScoredAsAGeometricMean) {
+  Dataset ds = test::biased_weaving_drive(150.0, "sim car");
+  for (std::size_t i = 0; i < ds.reference.size(); i += 10) {
+    GnssFix f;
+    f.t_s = ds.reference[i].t_s;
+    f.lat_rad = ds.reference[i].lat_rad;
+    f.lon_rad = ds.reference[i].lon_rad;
+    f.h_m = ds.reference[i].h_m;
+    f.sigma_ned_m = Eigen::Vector3d::Constant(0.1);
+    ds.gnss.push_back(f);
+  }
+  const filter::RunOptions o = options();
+  const eval::TuningDrive drive = eval::make_tuning_drive(ds, o);
+  eval::StudyPlan plan;
+  plan.lengths_s = {30.0, 60.0};
+  plan.per_length = 2;
+  plan.first_start_s = 20.0;
+  const eval::JobResult job = eval::run_ekf_job(ds, o, plan, {}, fixed(0.3, 0.3));
+  plan.enabled = false;  // the tuning runs the study whatever the configuration says
+  const std::vector<eval::OutageSummary> s =
+      eval::outage_study_summary(drive, o, plan, fixed(0.3, 0.3));
+  ASSERT_EQ(s.size(), 2u);
+  ASSERT_EQ(job.study_summary.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(s[i].length_s, job.study_summary[i].length_s);
+    EXPECT_EQ(s[i].count, 2u);
+    EXPECT_EQ(s[i].median_m, job.study_summary[i].median_m);
+  }
+  EXPECT_NEAR(eval::outage_score_m(s, {30.0, 60.0}), std::sqrt(s[0].median_m * s[1].median_m),
+              1e-12);
+  EXPECT_DOUBLE_EQ(eval::outage_score_m(s, {60.0}), s[1].median_m);
+  EXPECT_TRUE(std::isnan(eval::outage_score_m(s, {10.0})));
+  // A length without outages does not count.
+  const std::vector<eval::OutageSummary> hand{{30.0, 4, 1.0, 0.0, 0.0, 0.0},
+                                              {60.0, 2, 4.0, 0.0, 0.0, 0.0},
+                                              {20.0, 0, 100.0, 0.0, 0.0, 0.0}};
+  EXPECT_DOUBLE_EQ(eval::outage_score_m(hand, {20.0, 30.0, 60.0}), 2.0);
+  // The score sees what the constraint does in the outages: the truth's vertical body velocity is
+  // not zero (up to 0.7 m/s), so a vertical constraint of 1 mm/s ends them further off than a
+  // loose one.
+  const auto score = [&](double lat, double up) {
+    return eval::outage_score_m(eval::outage_study_summary(drive, o, plan, fixed(lat, up)),
+                                {30.0, 60.0});
+  };
+  const double right = score(0.05, 5.0), wrong = score(0.05, 0.001);
+  EXPECT_GT(wrong, 2.0 * right) << "right " << right << " m, wrong " << wrong << " m";
+  filter::RunOptions imu_only = o;
+  imu_only.imu_only = true;
+  EXPECT_THROW(eval::outage_study_summary(drive, imu_only, plan, fixed(0.3, 0.3)),
+               std::invalid_argument);
 }

@@ -210,6 +210,46 @@ class KittiTest(unittest.TestCase):
                 self.assertIn(opt, bad.stderr)
                 self.assertIn(words, bad.stderr)
 
+    def test_motion_tune_on_the_outage_study(self):
+        # `dkf motion tune --objective outages` (three evaluations: the plumbing) scores the training
+        # drive's outage study: its report holds the outage score, and that score at the start is the
+        # geometric mean of the 30 s and 60 s medians that `dkf ekf` reports for the same model and
+        # data; the model says what it was tuned on. A drive too short for such outages, a bad
+        # objective and bad lengths are refused in words.
+        cli = os.environ["DKF_CLI"]
+        with tempfile.TemporaryDirectory() as d:
+            d = pathlib.Path(d)
+            base = d / "m.dkfm"
+            subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--epochs", "1",
+                            "-o", str(base)], check=True, capture_output=True)
+            tune = [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--evaluations", "3"]
+            run = subprocess.run(tune + ["--train", str(KITTI_DATA), "--objective", "outages", "-o", str(d / "o.dkfm"),
+                                         "--report", str(d / "o.json")], capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            self.assertIn("outage score", run.stdout)
+            rep = json.loads((d / "o.json").read_text())
+            self.assertEqual(rep["objective"], "outages")
+            self.assertEqual(rep["objective_lengths_s"], [30.0, 60.0])
+            self.assertNotIn("train_mean_t_rel_pct_start", rep)
+            ekf = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--motion-model", str(base), "--motion-use", "nhc",
+                                  "-o", str(d / "study")], capture_output=True, text=True)
+            self.assertEqual(ekf.returncode, 0, ekf.stderr)
+            med = {int(x["length_s"]): x["median_horiz_end_m"]
+                   for x in json.loads((d / "study" / "summary.json").read_text())["outage_study"]}
+            self.assertAlmostEqual(rep["train_mean_outage_score_m_start"], (med[30] * med[60]) ** 0.5, places=9)
+            meta = [l for l in (d / "o.dkfm").read_bytes().split(b"\n") if l.startswith(b"meta motion.tuned_on ")]
+            self.assertEqual(len(meta), 1)
+            self.assertIn(b"outage study medians (30, 60 s)", meta[0])
+            short = subprocess.run(tune + ["--train", "@0:40", "--objective", "outages", "-o", str(d / "x.dkfm")],
+                                   capture_output=True, text=True)
+            self.assertNotEqual(short.returncode, 0)
+            self.assertIn("no training drive has outages", short.stderr)
+            for opt, val in (("--objective", "speed"), ("--objective-lengths", "-30")):
+                bad = subprocess.run(tune + ["--train", "@0:40", opt, val, "-o", str(d / "x.dkfm")],
+                                     capture_output=True, text=True)
+                self.assertNotEqual(bad.returncode, 0)
+                self.assertIn(opt, bad.stderr)
+
     def test_motion_drive_windows_and_bad_specs(self):
         # A window of the configuration's own data ("@T0:T1") trains; a malformed or empty window is
         # refused naming the option and the drive as given.

@@ -1,0 +1,175 @@
+#!/usr/bin/python3
+"""Each leave-one-out fold of docs/motion.md tuned again through the filter, another way.
+
+  /usr/bin/python3 tools/motion_loo_retune.py --mode consider SWEEP/100hz OUT [--rate 100] [--jobs 2]
+  /usr/bin/python3 tools/motion_loo_retune.py --mode outages SWEEP/100hz OUT [--rate 100] [--jobs 2]
+
+SWEEP/100hz: one rate's folder of a scripts/motion_loo.sh sweep (one folder per test drive with its
+fold.json, motion.dkfm, the tuning reports tune_learned.json / tune_fixed.json and the runs
+imu_*/study_*). Each fold's network, as trained, is tuned again with `dkf motion tune` on the same
+training drives and with the same number of evaluations, for the learned sigmas and for the fixed
+constraint's two sigmas:
+
+--mode consider: with the consider update in place (`filter.motion_corrects_position: false` in a copy of
+  the configuration). The rule, fixed before running: per fold and variant the consider-tuned model
+  replaces the ordinary tuned one where its validation drive's IMU-only t_rel (each tuning's own
+  report) is lower.
+--mode outages: on the training drives' outage study with GNSS (`--objective outages`: the geometric
+  mean of the 30 s and 60 s medians) instead of their IMU-only t_rel. No choice is made: the outage
+  study uses the outage-tuned models, as fixed before running.
+
+Then every model runs IMU-only on the fold's test drive, and the outage study with GNSS. Prints the
+tables of docs/motion.md and writes OUT/results.json.
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+ap.add_argument("root")
+ap.add_argument("out")
+ap.add_argument("--mode", required=True, choices=["consider", "outages"])
+ap.add_argument("--rate", type=int, default=100, choices=[100, 10])
+ap.add_argument("--dkf", default="build/dkf")
+ap.add_argument("--jobs", type=int, default=2)
+ap.add_argument("--evaluations", type=int, default=60, help="as scripts/motion_loo.sh (MOTION_TUNE_EVALUATIONS)")
+cli = ap.parse_args()
+root, out = cli.root, cli.out
+if not os.path.isdir(root):
+    sys.exit(f"motion_loo_retune: {root}: no such folder")
+os.makedirs(out, exist_ok=True)
+consider = cli.mode == "consider"
+tag = "consider" if consider else "outage"
+
+base_cfg = f"config/motion/kitti_{cli.rate}hz.yaml"
+tune_cfg, run_flags, tune_flags = base_cfg, [], ["--objective", "outages"]
+if consider:
+    tune_cfg = os.path.join(out, f"kitti_{cli.rate}hz_consider.yaml")
+    with open(base_cfg) as f:
+        lines = f.read().splitlines()
+    i = lines.index("filter:")
+    lines.insert(i + 1, "  motion_corrects_position: false    # the consider update (tools/motion_loo_retune.py)")
+    with open(tune_cfg, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    run_flags, tune_flags = ["--motion-keeps-position"], []
+
+
+def data_of(drive):
+    if cli.rate == 100:
+        return f"data/kitti/extract_100hz/{drive}_extract.csv"
+    return f"data/kitti/raw_sync/{drive}_oxts"
+
+
+def run(args, log=None):
+    r = subprocess.run([cli.dkf] + args, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f"{' '.join(args)}\n{r.stderr}")
+    if log:
+        with open(log, "w") as f:
+            f.write(r.stdout)
+
+
+def summary(path):
+    return json.load(open(os.path.join(path, "summary.json")))
+
+
+def study(s):
+    return {int(x["length_s"]): x["median_horiz_end_m"] for x in s["outage_study"]}
+
+
+def fold(test):
+    src = os.path.join(root, test)
+    dst = os.path.join(out, test)
+    os.makedirs(dst, exist_ok=True)
+    fj = json.load(open(os.path.join(src, "fold.json")))
+    t0 = time.time()
+    res = {"val": fj["val"], "study_fixed_nhc": study(summary(os.path.join(src, "study_fixed_nhc")))}
+    for variant, rep, extra in [("motion_tuned", "tune_learned.json", []),
+                                ("fixed_tuned", "tune_fixed.json",
+                                 ["--fixed", "--fixed-start", str(fj["nhc_vframe_sigma_mps"])])]:
+        old = json.load(open(os.path.join(src, rep)))
+        train = [a for d in old["train"] for a in ("--train", d)]
+        model = os.path.join(dst, f"{variant}_{tag}.dkfm")
+        report = os.path.join(dst, f"tune_{variant}_{tag}.json")
+        run(["motion", "tune", "-c", tune_cfg, "--model", os.path.join(src, "motion.dkfm")] + train +
+            ["--val"] + old["val"] + ["--evaluations", str(cli.evaluations)] + extra + tune_flags +
+            ["-o", model, "--report", report], log=os.path.join(dst, f"tune_{variant}_{tag}.log"))
+        new = json.load(open(report))
+        key = "t_rel_pct" if consider else "outage_score_m"
+        v = {"val_ordinary_t_rel": old["val_mean_t_rel_pct_best"], f"val_{tag}": new[f"val_mean_{key}_best"],
+             f"train_{tag}_start": new[f"train_mean_{key}_start"], f"train_{tag}_best": new[f"train_mean_{key}_best"],
+             "best": new["best"]}
+        # Test drive: IMU only, and the outage study with GNSS; the ordinary runs come from the sweep.
+        od = summary(os.path.join(src, f"imu_{variant}"))["odometry"]
+        v["test_ordinary"], v["test_ordinary_r_rel"] = od["t_rel_pct"], od["r_rel_deg_per_100m"]
+        v["study_ordinary"] = study(summary(os.path.join(src, f"study_{variant}")))
+        imu = os.path.join(dst, f"imu_{variant}_{tag}")
+        run(["ekf", "-c", base_cfg, "-d", data_of(test), "--imu-only", "--motion-model", model,
+             "--motion-use", "nhc", "-o", imu] + run_flags)
+        od = summary(imu)["odometry"]
+        v["test_retuned"], v["test_retuned_r_rel"] = od["t_rel_pct"], od["r_rel_deg_per_100m"]
+        st = os.path.join(dst, f"study_{variant}_{tag}")
+        run(["ekf", "-c", base_cfg, "-d", data_of(test), "--motion-model", model, "--motion-use", "nhc",
+             "-o", st] + run_flags)
+        v["study_retuned"] = study(summary(st))
+        if consider:
+            v["chosen"] = "consider" if v["val_consider"] < v["val_ordinary_t_rel"] else "ordinary"
+        res[variant] = v
+    res["wall_s"] = time.time() - t0
+    print(f"{test}: done in {res['wall_s']:.0f} s", flush=True)
+    return test, res
+
+
+tests = sorted(d for d in os.listdir(root) if os.path.isfile(os.path.join(root, d, "fold.json")))
+t_start = time.time()
+with concurrent.futures.ThreadPoolExecutor(cli.jobs) as ex:
+    results = dict(ex.map(fold, tests))
+json.dump({"mode": cli.mode, "rate_hz": cli.rate, "wall_s": time.time() - t_start, "folds": results},
+          open(os.path.join(out, "results.json"), "w"), indent=1)
+
+for variant in ["motion_tuned", "fixed_tuned"]:
+    print(f"\n{variant}: IMU-only t_rel % (r_rel deg/100 m)")
+    if consider:
+        print("| test drive | val: ordinary / consider-tuned | test ordinary | test consider-tuned | chosen | test chosen |")
+        print("|---|---|---:|---:|---|---:|")
+    else:
+        print("| test drive | test ordinary tuned | test outage-tuned |")
+        print("|---|---:|---:|")
+    acc = []
+    for t in tests:
+        v = results[t][variant]
+        a, b = v["test_ordinary"], v["test_retuned"]
+        if consider:
+            ch = b if v["chosen"] == "consider" else a
+            acc.append([a, b, ch])
+            print(f"| {t} | {v['val_ordinary_t_rel']:.2f} / {v['val_consider']:.2f} | {a:.2f} ({v['test_ordinary_r_rel']:.2f}) "
+                  f"| {b:.2f} ({v['test_retuned_r_rel']:.2f}) | {v['chosen']} | {ch:.2f} |")
+        else:
+            acc.append([a, b])
+            print(f"| {t} | {a:.2f} ({v['test_ordinary_r_rel']:.2f}) | {b:.2f} ({v['test_retuned_r_rel']:.2f}) |")
+    m = np.mean(acc, axis=0)
+    print("| **mean** | " + ("| " if consider else "") + " | ".join(f"{x:.2f}" for x in m[:2]) +
+          (f" | | {m[2]:.2f} |" if consider else " |"))
+
+print(f"\nOutage study with GNSS: median over the drives of the per-drive ratios of the median at the outage end")
+for variant in ["motion_tuned", "fixed_tuned"]:
+    for L in (10, 20, 30, 60):
+        def ratios(num, den):
+            r = []
+            for t in tests:
+                a, b = num(results[t]).get(L), den(results[t]).get(L)
+                if a and b:
+                    r.append(a / b)
+            return r
+        r1 = ratios(lambda f: f[variant]["study_retuned"], lambda f: f[variant]["study_ordinary"])
+        r2 = ratios(lambda f: f[variant]["study_retuned"], lambda f: f["study_fixed_nhc"])
+        r3 = ratios(lambda f: f[variant]["study_ordinary"], lambda f: f["study_fixed_nhc"])
+        if r1:
+            print(f"{variant} {L} s over {len(r1)} drives: {tag}-tuned / ordinary tuned {np.median(r1):.2f}; "
+                  f"{tag}-tuned / fixed NHC (IMU axes, grid) {np.median(r2):.2f}; ordinary tuned / fixed NHC {np.median(r3):.2f}")
