@@ -9,7 +9,9 @@
 #   4. the outage study on the test part (outages from 350 s, config/mems_0708_nhc.yaml's study)
 #      against the RTK reference: the fixed NHC of the shipped configuration (0.1 m/s, chosen on the
 #      training part), the tuned fixed sigmas, the learned sigmas as trained and tuned, and both
-#      tuned ones with the IMU error model's factors then tuned on the training part too.
+#      tuned ones with the IMU error model's factors then tuned on the training part too; and both
+#      calibrations tuned instead on the training part's own outage study (dkf motion tune
+#      --objective outages, 20 per length inside [70, 290] s, scored on the 20 s and 30 s medians).
 # Nothing is chosen on the test part. Usage: scripts/motion_mems.sh [OUT] (default results/motion_mems)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -36,9 +38,21 @@ for m in motion_tuned fixed_tuned; do
     --reference-solution "$ref" --evaluations "$evals" --tune-filter-noise \
     -o "$out/${m}_noise.dkfm" --report "$out/tune_${m}_noise.json" >"$out/tune_${m}_noise.log"
 done
+# The outage objective needs outages inside the training part: a copy of the configuration with its
+# study: moved there (its data paths made absolute, since they are relative to the file's folder).
+sed -e "s#\.\./data/#$root/data/#" \
+  -e 's/^study: .*/study: {lengths_s: [10, 20, 30], per_length: 20, first_start_s: 70, last_end_s: 290}/' \
+  "$cfg" >"$out/tune_outages.yaml"
+"$dkf" motion tune -c "$out/tune_outages.yaml" --model "$out/motion.dkfm" --train "$train" \
+  --reference-solution "$ref" --evaluations "$evals" --objective outages --objective-lengths 20 30 \
+  -o "$out/motion_outage_tuned.dkfm" --report "$out/tune_learned_outages.json" >"$out/tune_learned_outages.log"
+"$dkf" motion tune -c "$out/tune_outages.yaml" --model "$out/motion.dkfm" --train "$train" \
+  --reference-solution "$ref" --evaluations "$evals" --objective outages --objective-lengths 20 30 \
+  --fixed --fixed-start 0.1 -o "$out/fixed_outage_tuned.dkfm" --report "$out/tune_fixed_outages.json" \
+  >"$out/tune_fixed_outages.log"
 "$dkf" ekf -c "$cfg" -o "$out/study_fixed_nhc" >/dev/null
 "$dkf" ekf -c "$cfg" --nhc 0 -o "$out/study_ekf" >/dev/null
-for m in motion fixed_tuned motion_tuned fixed_tuned_noise motion_tuned_noise; do
+for m in motion fixed_tuned motion_tuned fixed_tuned_noise motion_tuned_noise fixed_outage_tuned motion_outage_tuned; do
   "$dkf" ekf -c "$cfg" --motion-model "$out/$m.dkfm" --motion-use nhc -o "$out/study_$m" >/dev/null
 done
 /usr/bin/python3 - "$out" <<'PY'
@@ -49,7 +63,9 @@ rows = [("EKF, no constraint", "study_ekf"), ("fixed NHC 0.1 m/s (shipped, chose
         ("fixed NHC, two sigmas tuned through the filter", "study_fixed_tuned"),
         ("learned sigmas as trained", "study_motion"), ("learned sigmas, tuned through the filter", "study_motion_tuned"),
         ("fixed sigmas tuned, then the IMU noise factors", "study_fixed_tuned_noise"),
-        ("learned sigmas tuned, then the IMU noise factors", "study_motion_tuned_noise")]
+        ("learned sigmas tuned, then the IMU noise factors", "study_motion_tuned_noise"),
+        ("fixed sigmas tuned on the training part's outages", "study_fixed_outage_tuned"),
+        ("learned sigmas tuned on the training part's outages", "study_motion_outage_tuned")]
 res = {}
 print("| MEMS drive, test part | 10 s median / p95 | 20 s | 30 s |")
 print("|---|---|---|---|")
@@ -66,5 +82,10 @@ for k in ("learned", "fixed", "motion_tuned_noise", "fixed_tuned_noise"):
     print(f"tune {k}: training t_rel {t['train_mean_t_rel_pct_start']:.2f} -> {t['train_mean_t_rel_pct_best']:.2f} %, "
           f"validation {t['val_mean_t_rel_pct_start']:.2f} -> {t['val_mean_t_rel_pct_best']:.2f} %, best {t['best']}, "
           f"noise factors {t['filter_noise_factors_best']}")
+for k in ("learned_outages", "fixed_outages"):
+    t = json.loads((out / f"tune_{k}.json").read_text())
+    res[f"tune_{k}"] = {x: t[x] for x in ("best", "train_mean_outage_score_m_start", "train_mean_outage_score_m_best", "seconds")}
+    print(f"tune {k}: training outage score {t['train_mean_outage_score_m_start']:.2f} -> "
+          f"{t['train_mean_outage_score_m_best']:.2f} m, best {t['best']}")
 (out / "mems.json").write_text(json.dumps(res, indent=2) + "\n")
 PY
