@@ -244,6 +244,13 @@ class KittiTest(unittest.TestCase):
                                    capture_output=True, text=True)
             self.assertNotEqual(short.returncode, 0)
             self.assertIn("no training drive has outages", short.stderr)
+            imu_only_cfg = d / "imu_only.yaml"
+            imu_only_cfg.write_text(KITTI_10HZ.read_text().replace("\nfilter:\n", "\nfilter:\n  imu_only: true\n", 1))
+            no_gnss = subprocess.run([cli, "motion", "tune", "-c", str(imu_only_cfg), "--model", str(base), "--train",
+                                      "@0:200", "--objective", "outages", "-o", str(d / "x.dkfm")],
+                                     capture_output=True, text=True)
+            self.assertNotEqual(no_gnss.returncode, 0)
+            self.assertIn("imu_only.yaml: --objective outages needs GNSS", no_gnss.stderr)
             for opt, val in (("--objective", "speed"), ("--objective-lengths", "-30")):
                 bad = subprocess.run(tune + ["--train", "@0:40", opt, val, "-o", str(d / "x.dkfm")],
                                      capture_output=True, text=True)
