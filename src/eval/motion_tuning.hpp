@@ -6,8 +6,8 @@
 // Bonnabel 2020); here the network stays as trained (motion/motion_training.hpp) and only a
 // calibration of its sigmas is fitted (motion/sigma_calibration.hpp): four numbers, which a
 // derivative-free search handles without a differentiable filter. The outage study with GNSS is the
-// other objective offered (outage_study_summary, outage_score_m): an outage starts from a GNSS-aided
-// state, a regime the IMU-only run never sees.
+// other objective offered (outage_study_summary, outage_score_m): an outage starts from a
+// GNSS-aided state, a regime the IMU-only run never sees.
 #include <functional>
 #include <memory>
 #include <vector>
