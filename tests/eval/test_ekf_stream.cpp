@@ -19,17 +19,7 @@ using namespace dkf;
 namespace {
 
 Dataset sim_drive() {
-  Dataset ds = test::biased_weaving_drive(90.0, "sim");
-  for (std::size_t i = 0; i < ds.reference.size(); i += 10) {
-    GnssFix f;
-    f.t_s = ds.reference[i].t_s;
-    f.lat_rad = ds.reference[i].lat_rad;
-    f.lon_rad = ds.reference[i].lon_rad;
-    f.h_m = ds.reference[i].h_m;
-    f.sigma_ned_m = Eigen::Vector3d::Constant(0.1);
-    ds.gnss.push_back(f);
-  }
-  return ds;
+  return test::with_reference_fixes(test::biased_weaving_drive(90.0, "sim"), 10);
 }
 
 filter::RunOptions nhc_options() {

@@ -136,16 +136,7 @@ TEST(MotionTuning, ADriveWithoutReferenceAttitudeIsRefusedByName) {
 }
 
 TEST(MotionTuning, TheOutageObjectiveIsTheJobsStudyScoredAsAGeometricMean) {
-  Dataset ds = test::biased_weaving_drive(150.0, "sim car");
-  for (std::size_t i = 0; i < ds.reference.size(); i += 10) {
-    GnssFix f;
-    f.t_s = ds.reference[i].t_s;
-    f.lat_rad = ds.reference[i].lat_rad;
-    f.lon_rad = ds.reference[i].lon_rad;
-    f.h_m = ds.reference[i].h_m;
-    f.sigma_ned_m = Eigen::Vector3d::Constant(0.1);
-    ds.gnss.push_back(f);
-  }
+  const Dataset ds = test::with_reference_fixes(test::biased_weaving_drive(150.0, "sim car"), 10);
   const filter::RunOptions o = options();
   const eval::TuningDrive drive = eval::make_tuning_drive(ds, o);
   eval::StudyPlan plan;

@@ -41,6 +41,13 @@ def normal_gravity_mps2(lat_rad):
     return 9.7803253359 * (1 + 0.00193185265241 * s2) / math.sqrt(1 - 0.00669437999013 * s2)
 
 
+def small_motion_model(cli, path):
+    """A motion model trained for one epoch on the first 200 s of the 10 Hz drive (plumbing tests)."""
+    subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--epochs", "1",
+                    "-o", str(path)], check=True, capture_output=True)
+    return path
+
+
 class KittiTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -174,9 +181,7 @@ class KittiTest(unittest.TestCase):
         cli = os.environ["DKF_CLI"]
         with tempfile.TemporaryDirectory() as d:
             d = pathlib.Path(d)
-            base = d / "m.dkfm"
-            subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--epochs", "1",
-                            "-o", str(base)], check=True, capture_output=True)
+            base = small_motion_model(cli, d / "m.dkfm")
             tuned = d / "n.dkfm"
             run = subprocess.run([cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train",
                                   "@0:200", "--evaluations", "5", "--step", "0.7", "--tune-filter-noise",
@@ -219,9 +224,7 @@ class KittiTest(unittest.TestCase):
         cli = os.environ["DKF_CLI"]
         with tempfile.TemporaryDirectory() as d:
             d = pathlib.Path(d)
-            base = d / "m.dkfm"
-            subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--epochs", "1",
-                            "-o", str(base)], check=True, capture_output=True)
+            base = small_motion_model(cli, d / "m.dkfm")
             tune = [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--evaluations", "3"]
             run = subprocess.run(tune + ["--train", str(KITTI_DATA), "--objective", "outages", "-o", str(d / "o.dkfm"),
                                          "--report", str(d / "o.json")], capture_output=True, text=True)
