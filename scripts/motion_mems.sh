@@ -11,7 +11,10 @@
 #      training part), the tuned fixed sigmas, the learned sigmas as trained and tuned, and both
 #      tuned ones with the IMU error model's factors then tuned on the training part too; and both
 #      calibrations tuned instead on the training part's own outage study (dkf motion tune
-#      --objective outages, 20 per length inside [70, 290] s, scored on the 20 s and 30 s medians).
+#      --objective outages, 20 per length inside [70, 290] s, scored on the 20 s and 30 s medians);
+#   5. the network trained with AI-IMU's bias augmentation (dkf motion train --augment-*), at the
+#      configuration's bias sigmas (100 deg/h, 5000 mGal) and four times them, the level chosen by the
+#      validation part's loss (the training's own criterion), then tuned and studied as in 3-4.
 # Nothing is chosen on the test part. Usage: scripts/motion_mems.sh [OUT] (default results/motion_mems)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -50,9 +53,33 @@ sed -e "s#\.\./data/#$root/data/#" \
   --reference-solution "$ref" --evaluations "$evals" --objective outages --objective-lengths 20 30 \
   --fixed --fixed-start 0.1 -o "$out/fixed_outage_tuned.dkfm" --report "$out/tune_fixed_outages.json" \
   >"$out/tune_fixed_outages.log"
+# 5. Bias augmentation: level 0 is the network above.
+levels=("0.000484814 0.05" "0.001939255 0.2")   # gyro rad/s (100, 400 deg/h), accelerometer m/s^2
+for k in 1 2; do
+  read -r gb ab <<<"${levels[$((k - 1))]}"
+  "$dkf" motion train -c "$cfg" --train "$train" --val "$val" --reference-solution "$ref" \
+    --augment-gyro-bias "$gb" --augment-acc-bias "$ab" -o "$out/motion_aug$k.dkfm" \
+    --report "$out/train_aug$k.json" >"$out/train_aug$k.log"
+done
+best_aug=$(/usr/bin/python3 -c "
+import json, sys
+v = [json.load(open(f))['best_val_loss'] for f in sys.argv[1:]]
+print(min(range(len(v)), key=v.__getitem__))" "$out/train.json" "$out/train_aug1.json" "$out/train_aug2.json")
+aug_model="$out/motion.dkfm"
+[[ $best_aug != 0 ]] && aug_model="$out/motion_aug$best_aug.dkfm"
+echo "augmentation level chosen on the validation part: $best_aug" >"$out/augment_choice.txt"
+"$dkf" motion tune -c "$cfg" --model "$aug_model" --train "$train" --val "$val" \
+  --reference-solution "$ref" --evaluations "$evals" -o "$out/motion_aug_tuned.dkfm" \
+  --report "$out/tune_learned_aug.json" >"$out/tune_learned_aug.log"
+for k in 1 2; do
+  "$dkf" motion tune -c "$cfg" --model "$out/motion_aug$k.dkfm" --train "$train" --val "$val" \
+    --reference-solution "$ref" --evaluations "$evals" -o "$out/motion_aug${k}_tuned.dkfm" \
+    --report "$out/tune_learned_aug$k.json" >"$out/tune_learned_aug$k.log"
+done
 "$dkf" ekf -c "$cfg" -o "$out/study_fixed_nhc" >/dev/null
 "$dkf" ekf -c "$cfg" --nhc 0 -o "$out/study_ekf" >/dev/null
-for m in motion fixed_tuned motion_tuned fixed_tuned_noise motion_tuned_noise fixed_outage_tuned motion_outage_tuned; do
+for m in motion fixed_tuned motion_tuned fixed_tuned_noise motion_tuned_noise fixed_outage_tuned motion_outage_tuned \
+  motion_aug_tuned motion_aug1_tuned motion_aug2_tuned; do
   "$dkf" ekf -c "$cfg" --motion-model "$out/$m.dkfm" --motion-use nhc -o "$out/study_$m" >/dev/null
 done
 /usr/bin/python3 - "$out" <<'PY'
@@ -65,7 +92,10 @@ rows = [("EKF, no constraint", "study_ekf"), ("fixed NHC 0.1 m/s (shipped, chose
         ("fixed sigmas tuned, then the IMU noise factors", "study_fixed_tuned_noise"),
         ("learned sigmas tuned, then the IMU noise factors", "study_motion_tuned_noise"),
         ("fixed sigmas tuned on the training part's outages", "study_fixed_outage_tuned"),
-        ("learned sigmas tuned on the training part's outages", "study_motion_outage_tuned")]
+        ("learned sigmas tuned on the training part's outages", "study_motion_outage_tuned"),
+        ("learned sigmas trained with bias augmentation (level chosen on validation), tuned", "study_motion_aug_tuned"),
+        ("  augmentation at the configured bias sigmas, tuned (reported, not chosen)", "study_motion_aug1_tuned"),
+        ("  augmentation at four times them, tuned (reported, not chosen)", "study_motion_aug2_tuned")]
 res = {}
 print("| MEMS drive, test part | 10 s median / p95 | 20 s | 30 s |")
 print("|---|---|---|---|")
@@ -87,5 +117,10 @@ for k in ("learned_outages", "fixed_outages"):
     res[f"tune_{k}"] = {x: t[x] for x in ("best", "train_mean_outage_score_m_start", "train_mean_outage_score_m_best", "seconds")}
     print(f"tune {k}: training outage score {t['train_mean_outage_score_m_start']:.2f} -> "
           f"{t['train_mean_outage_score_m_best']:.2f} m, best {t['best']}")
+for k in ("", "_aug1", "_aug2"):
+    t = json.loads((out / f"train{k}.json").read_text())
+    res[f"train{k}"] = {x: t[x] for x in ("best_epoch", "best_val_loss", "augment") if x in t}
+    print(f"train{k}: best validation loss {t['best_val_loss']:.4f} at epoch {t['best_epoch']}")
+print((out / "augment_choice.txt").read_text().strip())
 (out / "mems.json").write_text(json.dumps(res, indent=2) + "\n")
 PY

@@ -26,6 +26,7 @@ struct Args {
   std::string layers = "32:5:1,32:5:3";
   int epochs = 30, patience = 6, chunk = 500, batch = 16;
   double lr = 1e-3, dropout = 0.0;
+  dkf::motion::InputAugmentation augment;
   std::uint64_t seed = 1;
   bool estimate_frame = true;
   bool estimate_lever = false;
@@ -140,6 +141,7 @@ void run(const Args& a) {
   dkf::motion::MotionTrainOptions o;
   o.net.layers = parse_layers(a.layers);
   o.net.dropout = a.dropout;
+  o.augment = a.augment;
   o.epochs = a.epochs;
   o.patience = a.patience;
   o.chunk_outputs = a.chunk;
@@ -172,6 +174,11 @@ void run(const Args& a) {
                         {"imu_rate_hz", rate},
                         {"lever_b_m", {vf.lever_b_m.x(), vf.lever_b_m.y(), vf.lever_b_m.z()}},
                         {"attitude_lead_s", mdo.attitude_lead_s},
+                        {"augment",
+                         {{"gyro_bias_radps", a.augment.gyro_bias_radps},
+                          {"acc_bias_mps2", a.augment.acc_bias_mps2},
+                          {"gyro_noise_radps", a.augment.gyro_noise_radps},
+                          {"acc_noise_mps2", a.augment.acc_noise_mps2}}},
                         {"layers", a.layers},
                         {"parameters", rep.parameters},
                         {"receptive_field", m.net.receptive_field()},
@@ -233,6 +240,19 @@ dkf::cli::RegisterCommand reg("motion", [](CLI::App& app) {
   cmd->add_option("--lr", args->lr, "Adam learning rate")->check(dkf::cli::kPositive);
   cmd->add_option("--dropout", args->dropout, "dropout after each convolution (training only)")
       ->check(CLI::Range(0.0, 0.9));
+  cmd->add_option("--augment-gyro-bias", args->augment.gyro_bias_radps,
+                  "training only: a constant gyro bias per sequence and axis, drawn with this "
+                  "sigma, rad/s (AI-IMU's bias augmentation; default 0, off)")
+      ->check(dkf::cli::kNonNegative);
+  cmd->add_option("--augment-acc-bias", args->augment.acc_bias_mps2,
+                  "training only: as --augment-gyro-bias for the accelerometers, m/s^2")
+      ->check(dkf::cli::kNonNegative);
+  cmd->add_option("--augment-gyro-noise", args->augment.gyro_noise_radps,
+                  "training only: white noise added to every gyro record, sigma in rad/s")
+      ->check(dkf::cli::kNonNegative);
+  cmd->add_option("--augment-acc-noise", args->augment.acc_noise_mps2,
+                  "training only: white noise added to every accelerometer record, m/s^2")
+      ->check(dkf::cli::kNonNegative);
   cmd->add_option("--seed", args->seed, "initialisation and shuffling seed");
   cmd->add_flag("!--no-vehicle-frame", args->estimate_frame,
                 "take the IMU's axes as the vehicle's instead of estimating the rotation");

@@ -57,13 +57,16 @@ double batch_loss(const HeadSpec& head, const Eigen::MatrixXf& Y, const std::vec
   return sum;
 }
 
+/// augment: the training batches' perturbation (null for validation), applied to the raw inputs.
 void fill_batch(const std::vector<Chunk>& chunks, std::size_t first, int B, int W,
-                const learn::Normalizer<float>& norm, Eigen::MatrixXf& X) {
+                const learn::Normalizer<float>& norm, Eigen::MatrixXf& X,
+                const InputAugmentation* augment = nullptr, PortableNormal* normal = nullptr) {
   X.resize(kChannels, static_cast<Eigen::Index>(B) * W);
   for (int b = 0; b < B; ++b) {
     const Chunk& c = chunks[first + static_cast<std::size_t>(b)];
     X.middleCols(static_cast<Eigen::Index>(b) * W, W) = c.seg->X.middleCols(c.start, W);
   }
+  if (augment && augment->active()) augment_inputs(X, B, W, *augment, *normal);
   norm.normalize(X);
 }
 
@@ -150,14 +153,8 @@ MotionModel train_motion_model(const std::vector<MotionData>& train,
   int since_best = 0;
   std::vector<std::size_t> order(tr.size());
   std::iota(order.begin(), order.end(), 0);
-  std::uint64_t rng = opt.seed * 0x9E3779B97F4A7C15ull + 1;
-  auto next = [&rng]() {  // splitmix64: portable, so a seed gives the same order everywhere
-    rng += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = rng;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  };
+  SplitMix64 next{opt.seed * 0x9E3779B97F4A7C15ull + 1};    // the shuffling order
+  PortableNormal normal(opt.seed ^ 0xA24BAED4963EE407ull);  // the augmentation's own stream
   Eigen::MatrixXf X, dY;
   std::vector<Chunk> shuffled(tr.size(), tr.front());
   for (int epoch = 0; epoch < opt.epochs; ++epoch) {
@@ -167,7 +164,7 @@ MotionModel train_motion_model(const std::vector<MotionData>& train,
     std::size_t scored = 0;
     for (std::size_t i = 0; i < shuffled.size(); i += static_cast<std::size_t>(B)) {
       const int b = static_cast<int>(std::min<std::size_t>(B, shuffled.size() - i));
-      fill_batch(shuffled, i, b, W, mm.net.input_normalizer, X);
+      fill_batch(shuffled, i, b, W, mm.net.input_normalizer, X, &opt.augment, &normal);
       const Eigen::MatrixXf& Y = mm.net.forward(X, W, b, true);
       dY.resize(kHeadSize, Y.cols());
       std::size_t sc = 0;
@@ -202,6 +199,37 @@ MotionModel train_motion_model(const std::vector<MotionData>& train,
   mm.store_metadata();
   if (report) *report = rep;
   return mm;
+}
+
+double PortableNormal::operator()() {
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
+  }
+  // Two uniforms in (0, 1] from the top 53 bits; Box-Muller gives two independent normals.
+  const double u1 = (static_cast<double>(bits_() >> 11) + 1.0) * 0x1.0p-53;
+  const double u2 = static_cast<double>(bits_() >> 11) * 0x1.0p-53;
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  constexpr double kTwoPi = 6.283185307179586;
+  spare_ = r * std::sin(kTwoPi * u2);
+  has_spare_ = true;
+  return r * std::cos(kTwoPi * u2);
+}
+
+void augment_inputs(Eigen::MatrixXf& X, int B, int W, const InputAugmentation& a,
+                    PortableNormal& normal) {
+  const double bias[kChannels] = {a.gyro_bias_radps, a.gyro_bias_radps, a.gyro_bias_radps,
+                                  a.acc_bias_mps2,   a.acc_bias_mps2,   a.acc_bias_mps2};
+  const double noise[kChannels] = {a.gyro_noise_radps, a.gyro_noise_radps, a.gyro_noise_radps,
+                                   a.acc_noise_mps2,   a.acc_noise_mps2,   a.acc_noise_mps2};
+  for (int b = 0; b < B; ++b) {
+    const Eigen::Index c0 = static_cast<Eigen::Index>(b) * W;
+    for (int ch = 0; ch < kChannels; ++ch) {
+      const float offset = static_cast<float>(bias[ch] * normal());
+      for (Eigen::Index k = 0; k < W; ++k)
+        X(ch, c0 + k) += offset + static_cast<float>(noise[ch] > 0.0 ? noise[ch] * normal() : 0.0);
+    }
+  }
 }
 
 }  // namespace dkf::motion

@@ -260,6 +260,28 @@ class KittiTest(unittest.TestCase):
                 self.assertNotEqual(bad.returncode, 0)
                 self.assertIn(opt, bad.stderr)
 
+    def test_motion_train_with_bias_augmentation(self):
+        # `dkf motion train --augment-*` perturbs the training inputs only: the report says what was
+        # asked, the network differs from the one trained without it, and a negative sigma is refused
+        # naming the option.
+        cli = os.environ["DKF_CLI"]
+        with tempfile.TemporaryDirectory() as d:
+            d = pathlib.Path(d)
+            plain = small_motion_model(cli, d / "plain.dkfm")
+            aug = d / "aug.dkfm"
+            run = subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--epochs", "1",
+                                  "--augment-gyro-bias", "0.001", "--augment-acc-bias", "0.05", "-o", str(aug),
+                                  "--report", str(d / "a.json")], capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            rep = json.loads((d / "a.json").read_text())["augment"]
+            self.assertEqual(rep, {"gyro_bias_radps": 0.001, "acc_bias_mps2": 0.05, "gyro_noise_radps": 0.0,
+                                   "acc_noise_mps2": 0.0})
+            self.assertNotEqual(plain.read_bytes(), aug.read_bytes())
+            bad = subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200",
+                                  "--augment-acc-noise", "-0.1", "-o", str(d / "x.dkfm")], capture_output=True, text=True)
+            self.assertNotEqual(bad.returncode, 0)
+            self.assertIn("--augment-acc-noise", bad.stderr)
+
     def test_motion_drive_windows_and_bad_specs(self):
         # A window of the configuration's own data ("@T0:T1") trains; a malformed or empty window is
         # refused naming the option and the drive as given.
