@@ -3,6 +3,7 @@
 
   /usr/bin/python3 tools/motion_loo_retune.py --mode consider SWEEP/100hz OUT [--rate 100] [--jobs 2]
   /usr/bin/python3 tools/motion_loo_retune.py --mode outages SWEEP/100hz OUT [--rate 100] [--jobs 2]
+  /usr/bin/python3 tools/motion_loo_retune.py --mode augment SWEEP/100hz OUT [--rate 100] [--jobs 2]
 
 SWEEP/100hz: one rate's folder of a scripts/motion_loo.sh sweep (one folder per test drive with its
 fold.json, motion.dkfm, the tuning reports tune_learned.json / tune_fixed.json and the runs
@@ -17,6 +18,12 @@ constraint's two sigmas:
 --mode outages: on the training drives' outage study with GNSS (`--objective outages`: the geometric
   mean of the 30 s and 60 s medians) instead of their IMU-only t_rel. No choice is made: the outage
   study uses the outage-tuned models, as fixed before running.
+
+--mode augment: the fold's network (its layers as the sweep chose them) trained again with AI-IMU's bias
+  augmentation at two levels fixed before running (100 deg/h and 5000 mGal, the MEMS configuration's
+  bias sigmas, and four times them); among the sweep's network and these two, the one with the lowest
+  validation loss (the training's own criterion) is tuned on t_rel as the sweep tunes. Only the learned
+  variant; the fixed constraint is not retrained.
 
 Then every model runs IMU-only on the fold's test drive, and the outage study with GNSS. Prints the
 tables of docs/motion.md and writes OUT/results.json.
@@ -34,7 +41,7 @@ import numpy as np
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("root")
 ap.add_argument("out")
-ap.add_argument("--mode", required=True, choices=["consider", "outages"])
+ap.add_argument("--mode", required=True, choices=["consider", "outages", "augment"])
 ap.add_argument("--rate", type=int, default=100, choices=[100, 10])
 ap.add_argument("--dkf", default="build/dkf")
 ap.add_argument("--jobs", type=int, default=2)
@@ -45,7 +52,9 @@ if not os.path.isdir(root):
     sys.exit(f"motion_loo_retune: {root}: no such folder")
 os.makedirs(out, exist_ok=True)
 consider = cli.mode == "consider"
-tag = "consider" if consider else "outage"
+augment = cli.mode == "augment"
+tag = {"consider": "consider", "outages": "outage", "augment": "augment"}[cli.mode]
+AUGMENT_LEVELS = [(0.000484814, 0.05), (0.001939255, 0.2)]  # gyro rad/s (100, 400 deg/h), accelerometer m/s^2
 
 base_cfg = f"config/motion/kitti_{cli.rate}hz.yaml"
 tune_cfg, run_flags, tune_flags = base_cfg, [], ["--objective", "outages"]
@@ -58,6 +67,8 @@ if consider:
     with open(tune_cfg, "w") as f:
         f.write("\n".join(lines) + "\n")
     run_flags, tune_flags = ["--motion-keeps-position"], []
+if augment:
+    tune_flags = []
 
 
 def data_of(drive):
@@ -90,18 +101,33 @@ def fold(test):
     fj = json.load(open(os.path.join(src, "fold.json")))
     t0 = time.time()
     res = {"val": fj["val"], "study_fixed_nhc": study(summary(os.path.join(src, "study_fixed_nhc")))}
-    for variant, rep, extra in [("motion_tuned", "tune_learned.json", []),
-                                ("fixed_tuned", "tune_fixed.json",
-                                 ["--fixed", "--fixed-start", str(fj["nhc_vframe_sigma_mps"])])]:
+    variants = [("motion_tuned", "tune_learned.json", [])]
+    if not augment:
+        variants.append(("fixed_tuned", "tune_fixed.json",
+                         ["--fixed", "--fixed-start", str(fj["nhc_vframe_sigma_mps"])]))
+    for variant, rep, extra in variants:
         old = json.load(open(os.path.join(src, rep)))
         train = [a for d in old["train"] for a in ("--train", d)]
         model = os.path.join(dst, f"{variant}_{tag}.dkfm")
         report = os.path.join(dst, f"tune_{variant}_{tag}.json")
-        run(["motion", "tune", "-c", tune_cfg, "--model", os.path.join(src, "motion.dkfm")] + train +
+        base_model = os.path.join(src, "motion.dkfm")
+        if augment:
+            losses = [json.load(open(os.path.join(src, "train.json")))["best_val_loss"]]
+            for k, (gb, ab) in enumerate(AUGMENT_LEVELS, 1):
+                run(["motion", "train", "-c", base_cfg] + train + ["--val"] + old["val"] +
+                    ["--layers", fj["net"], "--epochs", "30", "--augment-gyro-bias", str(gb), "--augment-acc-bias",
+                     str(ab), "-o", os.path.join(dst, f"motion_aug{k}.dkfm"), "--report",
+                     os.path.join(dst, f"train_aug{k}.json")])
+                losses.append(json.load(open(os.path.join(dst, f"train_aug{k}.json")))["best_val_loss"])
+            level = min(range(len(losses)), key=losses.__getitem__)
+            res["augment_val_losses"], res["augment_level"] = losses, level
+            if level > 0:
+                base_model = os.path.join(dst, f"motion_aug{level}.dkfm")
+        run(["motion", "tune", "-c", tune_cfg, "--model", base_model] + train +
             ["--val"] + old["val"] + ["--evaluations", str(cli.evaluations)] + extra + tune_flags +
             ["-o", model, "--report", report], log=os.path.join(dst, f"tune_{variant}_{tag}.log"))
         new = json.load(open(report))
-        key = "t_rel_pct" if consider else "outage_score_m"
+        key = "outage_score_m" if cli.mode == "outages" else "t_rel_pct"
         v = {"val_ordinary_t_rel": old["val_mean_t_rel_pct_best"], f"val_{tag}": new[f"val_mean_{key}_best"],
              f"train_{tag}_start": new[f"train_mean_{key}_start"], f"train_{tag}_best": new[f"train_mean_{key}_best"],
              "best": new["best"]}
@@ -133,13 +159,16 @@ with concurrent.futures.ThreadPoolExecutor(cli.jobs) as ex:
 json.dump({"mode": cli.mode, "rate_hz": cli.rate, "wall_s": time.time() - t_start, "folds": results},
           open(os.path.join(out, "results.json"), "w"), indent=1)
 
-for variant in ["motion_tuned", "fixed_tuned"]:
+VARIANTS = ["motion_tuned"] if augment else ["motion_tuned", "fixed_tuned"]
+if augment:
+    print("augmentation level chosen per fold (0: none):", {t: results[t]["augment_level"] for t in tests})
+for variant in VARIANTS:
     print(f"\n{variant}: IMU-only t_rel % (r_rel deg/100 m)")
     if consider:
         print("| test drive | val: ordinary / consider-tuned | test ordinary | test consider-tuned | chosen | test chosen |")
         print("|---|---|---:|---:|---|---:|")
     else:
-        print("| test drive | test ordinary tuned | test outage-tuned |")
+        print(f"| test drive | test ordinary tuned | test {tag}-tuned |")
         print("|---|---:|---:|")
     acc = []
     for t in tests:
@@ -158,7 +187,7 @@ for variant in ["motion_tuned", "fixed_tuned"]:
           (f" | | {m[2]:.2f} |" if consider else " |"))
 
 print(f"\nOutage study with GNSS: median over the drives of the per-drive ratios of the median at the outage end")
-for variant in ["motion_tuned", "fixed_tuned"]:
+for variant in VARIANTS:
     for L in (10, 20, 30, 60):
         def ratios(num, den):
             r = []
