@@ -41,6 +41,14 @@ def normal_gravity_mps2(lat_rad):
     return 9.7803253359 * (1 + 0.00193185265241 * s2) / math.sqrt(1 - 0.00669437999013 * s2)
 
 
+def refused(test, args, *fragments):
+    """Runs the CLI with args and expects a failure whose standard error contains every fragment."""
+    r = subprocess.run(args, capture_output=True, text=True)
+    test.assertNotEqual(r.returncode, 0, f"{args} succeeded")
+    for f in fragments:
+        test.assertIn(f, r.stderr)
+
+
 def small_motion_model(cli, path):
     """A motion model trained for one epoch on the first 200 s of the 10 Hz drive (plumbing tests)."""
     subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--epochs", "1",
@@ -202,18 +210,11 @@ class KittiTest(unittest.TestCase):
             plain = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False, motion_model=base, imu_only=True)
             self.assertNotEqual(plain.odometry["t_rel_pct"], r.odometry["t_rel_pct"])
             # --fixed and --tune-filter-noise exclude each other, and bad numbers are refused in words.
-            bad = subprocess.run([cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train",
-                                  "@0:200", "--fixed", "--tune-filter-noise", "-o", str(d / "x.dkfm")],
-                                 capture_output=True, text=True)
-            self.assertNotEqual(bad.returncode, 0)
-            self.assertIn("exclude each other", bad.stderr)
+            refused(self, [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train", "@0:200",
+                           "--fixed", "--tune-filter-noise", "-o", str(d / "x.dkfm")], "exclude each other")
             for opt, val, words in (("--nhc", "-1", "must be 0 or more, got -1"),
                                     ("--gnss-downweight-below", "abc", "'abc' is not a finite number")):
-                bad = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), opt, val, "-o", str(d / "y")],
-                                     capture_output=True, text=True)
-                self.assertNotEqual(bad.returncode, 0)
-                self.assertIn(opt, bad.stderr)
-                self.assertIn(words, bad.stderr)
+                refused(self, [cli, "ekf", "-c", str(KITTI_10HZ), opt, val, "-o", str(d / "y")], opt, words)
 
     def test_motion_tune_on_the_outage_study(self):
         # `dkf motion tune --objective outages` (three evaluations: the plumbing) scores the training
@@ -243,22 +244,15 @@ class KittiTest(unittest.TestCase):
             meta = [l for l in (d / "o.dkfm").read_bytes().split(b"\n") if l.startswith(b"meta motion.tuned_on ")]
             self.assertEqual(len(meta), 1)
             self.assertIn(b"outage study medians (30, 60 s)", meta[0])
-            short = subprocess.run(tune + ["--train", "@0:40", "--objective", "outages", "-o", str(d / "x.dkfm")],
-                                   capture_output=True, text=True)
-            self.assertNotEqual(short.returncode, 0)
-            self.assertIn("no training drive has outages", short.stderr)
+            refused(self, tune + ["--train", "@0:40", "--objective", "outages", "-o", str(d / "x.dkfm")],
+                    "no training drive has outages")
             imu_only_cfg = d / "imu_only.yaml"
             imu_only_cfg.write_text(KITTI_10HZ.read_text().replace("\nfilter:\n", "\nfilter:\n  imu_only: true\n", 1))
-            no_gnss = subprocess.run([cli, "motion", "tune", "-c", str(imu_only_cfg), "--model", str(base), "--train",
-                                      "@0:200", "--objective", "outages", "-o", str(d / "x.dkfm")],
-                                     capture_output=True, text=True)
-            self.assertNotEqual(no_gnss.returncode, 0)
-            self.assertIn("imu_only.yaml: --objective outages needs GNSS", no_gnss.stderr)
+            refused(self, [cli, "motion", "tune", "-c", str(imu_only_cfg), "--model", str(base), "--train", "@0:200",
+                           "--objective", "outages", "-o", str(d / "x.dkfm")],
+                    "imu_only.yaml: --objective outages needs GNSS")
             for opt, val in (("--objective", "speed"), ("--objective-lengths", "-30")):
-                bad = subprocess.run(tune + ["--train", "@0:40", opt, val, "-o", str(d / "x.dkfm")],
-                                     capture_output=True, text=True)
-                self.assertNotEqual(bad.returncode, 0)
-                self.assertIn(opt, bad.stderr)
+                refused(self, tune + ["--train", "@0:40", opt, val, "-o", str(d / "x.dkfm")], opt)
 
     def test_motion_train_with_bias_augmentation(self):
         # `dkf motion train --augment-*` perturbs the training inputs only: the report says what was
@@ -277,10 +271,8 @@ class KittiTest(unittest.TestCase):
             self.assertEqual(rep, {"gyro_bias_radps": 0.001, "acc_bias_mps2": 0.05, "gyro_noise_radps": 0.0,
                                    "acc_noise_mps2": 0.0})
             self.assertNotEqual(plain.read_bytes(), aug.read_bytes())
-            bad = subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200",
-                                  "--augment-acc-noise", "-0.1", "-o", str(d / "x.dkfm")], capture_output=True, text=True)
-            self.assertNotEqual(bad.returncode, 0)
-            self.assertIn("--augment-acc-noise", bad.stderr)
+            refused(self, [cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--augment-acc-noise",
+                           "-0.1", "-o", str(d / "x.dkfm")], "--augment-acc-noise")
 
     def test_motion_drive_windows_and_bad_specs(self):
         # A window of the configuration's own data ("@T0:T1") trains; a malformed or empty window is
