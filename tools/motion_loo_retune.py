@@ -4,6 +4,7 @@
   /usr/bin/python3 tools/motion_loo_retune.py --mode consider SWEEP/100hz OUT [--rate 100] [--jobs 2]
   /usr/bin/python3 tools/motion_loo_retune.py --mode outages SWEEP/100hz OUT [--rate 100] [--jobs 2]
   /usr/bin/python3 tools/motion_loo_retune.py --mode augment SWEEP/100hz OUT [--rate 100] [--jobs 2]
+  /usr/bin/python3 tools/motion_loo_retune.py --mode network SWEEP/100hz OUT [--rate 100] [--jobs 2]
 
 SWEEP/100hz: one rate's folder of a scripts/motion_loo.sh sweep (one folder per test drive with its
 fold.json, motion.dkfm, the tuning reports tune_learned.json / tune_fixed.json and the runs
@@ -25,6 +26,12 @@ constraint's two sigmas:
   validation loss (the training's own criterion) is tuned on t_rel as the sweep tunes. Only the learned
   variant; the fixed constraint is not retrained.
 
+--mode network: the fold's tuned model (motion_tuned.dkfm, its calibration kept) with the head's lateral
+  and vertical sigma rows trained through the filter (`dkf motion tune --network`, BOBYQA, on the same
+  training drives' IMU-only t_rel; --evaluations defaults to 400 here). The rule, fixed before running:
+  the network-tuned model replaces the tuned one where its validation drive's IMU-only t_rel is lower.
+  Only the learned variant.
+
 Then every model runs IMU-only on the fold's test drive, and the outage study with GNSS. Prints the
 tables of docs/motion.md and writes OUT/results.json.
 """
@@ -41,11 +48,12 @@ import numpy as np
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("root")
 ap.add_argument("out")
-ap.add_argument("--mode", required=True, choices=["consider", "outages", "augment"])
+ap.add_argument("--mode", required=True, choices=["consider", "outages", "augment", "network"])
 ap.add_argument("--rate", type=int, default=100, choices=[100, 10])
 ap.add_argument("--dkf", default="build/dkf")
 ap.add_argument("--jobs", type=int, default=2)
-ap.add_argument("--evaluations", type=int, default=60, help="as scripts/motion_loo.sh (MOTION_TUNE_EVALUATIONS)")
+ap.add_argument("--evaluations", type=int, default=None,
+                help="as scripts/motion_loo.sh (MOTION_TUNE_EVALUATIONS, 60); --mode network 400")
 cli = ap.parse_args()
 root, out = cli.root, cli.out
 if not os.path.isdir(root):
@@ -53,7 +61,11 @@ if not os.path.isdir(root):
 os.makedirs(out, exist_ok=True)
 consider = cli.mode == "consider"
 augment = cli.mode == "augment"
-tag = {"consider": "consider", "outages": "outage", "augment": "augment"}[cli.mode]
+network = cli.mode == "network"
+learned_only = augment or network
+if cli.evaluations is None:
+    cli.evaluations = 400 if network else 60
+tag = {"consider": "consider", "outages": "outage", "augment": "augment", "network": "network"}[cli.mode]
 AUGMENT_LEVELS = [(0.000484814, 0.05), (0.001939255, 0.2)]  # gyro rad/s (100, 400 deg/h), accelerometer m/s^2
 
 base_cfg = f"config/motion/kitti_{cli.rate}hz.yaml"
@@ -69,6 +81,8 @@ if consider:
     run_flags, tune_flags = ["--motion-keeps-position"], []
 if augment:
     tune_flags = []
+if network:
+    tune_flags = ["--network"]
 
 
 def data_of(drive):
@@ -102,7 +116,7 @@ def fold(test):
     t0 = time.time()
     res = {"val": fj["val"], "study_fixed_nhc": study(summary(os.path.join(src, "study_fixed_nhc")))}
     variants = [("motion_tuned", "tune_learned.json", [])]
-    if not augment:
+    if not learned_only:
         variants.append(("fixed_tuned", "tune_fixed.json",
                          ["--fixed", "--fixed-start", str(fj["nhc_vframe_sigma_mps"])]))
     for variant, rep, extra in variants:
@@ -110,7 +124,7 @@ def fold(test):
         train = [a for d in old["train"] for a in ("--train", d)]
         model = os.path.join(dst, f"{variant}_{tag}.dkfm")
         report = os.path.join(dst, f"tune_{variant}_{tag}.json")
-        base_model = os.path.join(src, "motion.dkfm")
+        base_model = os.path.join(src, "motion_tuned.dkfm" if network else "motion.dkfm")
         if augment:
             losses = [json.load(open(os.path.join(src, "train.json")))["best_val_loss"]]
             for k, (gb, ab) in enumerate(AUGMENT_LEVELS, 1):
@@ -146,6 +160,8 @@ def fold(test):
         v["study_retuned"] = study(summary(st))
         if consider:
             v["chosen"] = "consider" if v["val_consider"] < v["val_ordinary_t_rel"] else "ordinary"
+        if network:
+            v["chosen"] = "network" if v["val_network"] < v["val_ordinary_t_rel"] else "ordinary"
         res[variant] = v
     res["wall_s"] = time.time() - t0
     print(f"{test}: done in {res['wall_s']:.0f} s", flush=True)
@@ -159,13 +175,14 @@ with concurrent.futures.ThreadPoolExecutor(cli.jobs) as ex:
 json.dump({"mode": cli.mode, "rate_hz": cli.rate, "wall_s": time.time() - t_start, "folds": results},
           open(os.path.join(out, "results.json"), "w"), indent=1)
 
-VARIANTS = ["motion_tuned"] if augment else ["motion_tuned", "fixed_tuned"]
+VARIANTS = ["motion_tuned"] if learned_only else ["motion_tuned", "fixed_tuned"]
+choice = consider or network
 if augment:
     print("augmentation level chosen per fold (0: none):", {t: results[t]["augment_level"] for t in tests})
 for variant in VARIANTS:
     print(f"\n{variant}: IMU-only t_rel % (r_rel deg/100 m)")
-    if consider:
-        print("| test drive | val: ordinary / consider-tuned | test ordinary | test consider-tuned | chosen | test chosen |")
+    if choice:
+        print(f"| test drive | val: ordinary / {tag}-tuned | test ordinary | test {tag}-tuned | chosen | test chosen |")
         print("|---|---|---:|---:|---|---:|")
     else:
         print(f"| test drive | test ordinary tuned | test {tag}-tuned |")
@@ -174,17 +191,17 @@ for variant in VARIANTS:
     for t in tests:
         v = results[t][variant]
         a, b = v["test_ordinary"], v["test_retuned"]
-        if consider:
-            ch = b if v["chosen"] == "consider" else a
+        if choice:
+            ch = b if v["chosen"] == tag else a
             acc.append([a, b, ch])
-            print(f"| {t} | {v['val_ordinary_t_rel']:.2f} / {v['val_consider']:.2f} | {a:.2f} ({v['test_ordinary_r_rel']:.2f}) "
+            print(f"| {t} | {v['val_ordinary_t_rel']:.2f} / {v['val_' + tag]:.2f} | {a:.2f} ({v['test_ordinary_r_rel']:.2f}) "
                   f"| {b:.2f} ({v['test_retuned_r_rel']:.2f}) | {v['chosen']} | {ch:.2f} |")
         else:
             acc.append([a, b])
             print(f"| {t} | {a:.2f} ({v['test_ordinary_r_rel']:.2f}) | {b:.2f} ({v['test_retuned_r_rel']:.2f}) |")
     m = np.mean(acc, axis=0)
-    print("| **mean** | " + ("| " if consider else "") + " | ".join(f"{x:.2f}" for x in m[:2]) +
-          (f" | | {m[2]:.2f} |" if consider else " |"))
+    print("| **mean** | " + ("| " if choice else "") + " | ".join(f"{x:.2f}" for x in m[:2]) +
+          (f" | | {m[2]:.2f} |" if choice else " |"))
 
 print(f"\nOutage study with GNSS: median over the drives of the per-drive ratios of the median at the outage end")
 for variant in VARIANTS:

@@ -3,7 +3,8 @@
 // with --fixed, the fixed constraint's two sigmas in the model's vehicle frame, tuned the same way,
 // the baseline that isolates what the network's sigmas add. --objective outages: on the training
 // drives' outage study with GNSS instead (the regime the outage goal names: an outage starts from a
-// GNSS-aided state, which IMU-only dead reckoning never sees).
+// GNSS-aided state, which IMU-only dead reckoning never sees). --network: the head's lateral and
+// vertical sigma rows themselves (motion/sigma_rows.hpp), trained through the filter by BOBYQA.
 #include <fmt/core.h>
 #include <fmt/format.h>
 
@@ -20,6 +21,7 @@
 #include "io/config/config.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "motion/learned_source.hpp"
+#include "motion/sigma_rows.hpp"
 
 namespace cmd_motion_tune {
 namespace {
@@ -29,9 +31,11 @@ struct Args {
   std::vector<std::string> train, val;
   bool fixed = false;
   bool tune_filter_noise = false;
+  bool network = false;
+  double network_bound = 1.0;
   double fixed_start_mps = 0.3;
-  int evaluations = 60;
-  double step = 0.5;
+  int evaluations = 0;  ///< 0: the mode's default (60; --network 400)
+  double step = 0.0;    ///< 0: the mode's default (0.5; --network 0.1)
   std::string objective = "t_rel";
   std::vector<double> objective_lengths_s{30.0, 60.0};
 };
@@ -89,6 +93,12 @@ nlohmann::json finite_or_null(const std::vector<double>& v) {
   return j;
 }
 
+double norm(const std::vector<double>& x) {
+  double s = 0.0;
+  for (double v : x) s += v * v;
+  return std::sqrt(s);
+}
+
 nlohmann::json noise_json(const dkf::motion::FilterNoiseCalibration& c) {
   const Eigen::Vector4d f = c.factors();
   return {{"arw", f(0)}, {"vrw", f(1)}, {"gyro_bias", f(2)}, {"acc_bias", f(3)}};
@@ -112,7 +122,9 @@ void run(const Args& a) {
   struct Candidate {
     dkf::motion::SigmaCalibration nhc;
     dkf::motion::FilterNoiseCalibration noise;
+    std::vector<double> head;  ///< --network: added to the sigma rows; empty otherwise
   };
+  const std::vector<Eigen::Index> rows = dkf::motion::sigma_row_parameters(base.net);
   const bool outages = a.objective == "outages";
   if (outages && cfg.run.imu_only)
     throw dkf::InputError(a.config +
@@ -124,6 +136,7 @@ void run(const Args& a) {
     dkf::motion::MotionModel m = base;
     m.nhc_calibration = c.nhc;
     m.filter_noise = c.noise;
+    if (!c.head.empty()) m.net = dkf::motion::with_deltas(base.net, rows, c.head);
     const dkf::eval::MotionFactory make = [&m, &use]() {
       return std::make_unique<dkf::motion::LearnedMotion>(m, use);
     };
@@ -138,8 +151,10 @@ void run(const Args& a) {
     return t;
   };
   const auto candidate = [&](const std::vector<double>& x) {
-    Candidate c{base.nhc_calibration, base.filter_noise};
-    if (a.tune_filter_noise)
+    Candidate c{base.nhc_calibration, base.filter_noise, {}};
+    if (a.network)
+      c.head = x;
+    else if (a.tune_filter_noise)
       c.noise.log_scale = Eigen::Vector4d(x[0], x[1], x[2], x[3]);
     else
       c.nhc = calibration(x, a.fixed);
@@ -160,7 +175,18 @@ void run(const Args& a) {
 
   std::vector<double> x0, lo, hi;
   using SC = dkf::motion::SigmaCalibration;
-  if (a.tune_filter_noise) {
+  if (a.network && (a.fixed || a.tune_filter_noise))
+    throw dkf::InputError(
+        "--network trains the network's own sigma rows, with the model's calibration and IMU error "
+        "model kept: it excludes --fixed and --tune-filter-noise");
+  if (a.network) {
+    if (!(a.network_bound > 0.0))
+      throw dkf::InputError("--network-bound: the bound must be positive");
+    // Deltas from the trained values, each within +-bound.
+    x0.assign(rows.size(), 0.0);
+    lo.assign(rows.size(), -a.network_bound);
+    hi.assign(rows.size(), a.network_bound);
+  } else if (a.tune_filter_noise) {
     if (a.fixed)
       throw dkf::InputError(
           "--tune-filter-noise and --fixed exclude each other: tune the fixed sigmas first, then "
@@ -193,14 +219,28 @@ void run(const Args& a) {
   const auto objective = [&](const std::vector<double>& x) {
     const double f = mean(scores_of(tr, candidate(x)));
     fmt::print("  evaluation {:3d}: {} {:.4f} {} at", ++n, what, f, unit);
-    for (double v : x) fmt::print(" {:.4f}", v);
+    if (a.network)  // tens of parameters: their distance from the trained values
+      fmt::print(" |delta| {:.4f}", norm(x));
+    else
+      for (double v : x) fmt::print(" {:.4f}", v);
     fmt::print("\n");
     std::fflush(stdout);
     return f;
   };
   dkf::eval::SearchOptions so;
-  so.max_evaluations = a.evaluations;
-  so.initial_step = a.step;
+  so.max_evaluations = a.evaluations > 0 ? a.evaluations : a.network ? 400 : 60;
+  so.initial_step = a.step > 0.0 ? a.step : a.network ? 0.1 : 0.5;
+  if (a.network) {
+    so.method = dkf::eval::SearchMethod::bobyqa;
+    const int least = int(2 * x0.size() + 2);
+    if (so.max_evaluations < least)
+      throw dkf::InputError(fmt::format(
+          "--evaluations {}: --network searches {} parameters and needs at least {} evaluations",
+          so.max_evaluations, x0.size(), least));
+    if (so.initial_step >= a.network_bound)
+      throw dkf::InputError(fmt::format("--step {} must be smaller than --network-bound {}",
+                                        so.initial_step, a.network_bound));
+  }
   if (outages && !std::isfinite(mean(scores_of(tr, candidate(x0)))))
     throw dkf::InputError(fmt::format(
         "--objective outages: no training drive has outages of the lengths asked for ({} s; the "
@@ -221,7 +261,10 @@ void run(const Args& a) {
   dkf::motion::MotionModel m = base;
   m.nhc_calibration = best.nhc;
   m.filter_noise = best.noise;
-  m.net.metadata[a.tune_filter_noise ? "motion.filter_noise_tuned_on" : "motion.tuned_on"] =
+  if (!best.head.empty()) m.net = dkf::motion::with_deltas(base.net, rows, best.head);
+  m.net.metadata[a.network             ? "motion.network_tuned_on"
+                 : a.tune_filter_noise ? "motion.filter_noise_tuned_on"
+                                       : "motion.tuned_on"] =
       outages ? fmt::format("{} drives, outage study medians ({} s)", a.train.size(),
                             fmt::join(a.objective_lengths_s, ", "))
               : fmt::format("{} drives, mean IMU-only t_rel", a.train.size());
@@ -231,10 +274,14 @@ void run(const Args& a) {
     nlohmann::json trace = nlohmann::json::array();
     // The t_rel keys keep their names (scripts read them); the outage objective has its own.
     const std::string k = outages ? "outage_score_m" : "t_rel_pct";
-    for (const auto& p : r.trace) trace.push_back({{"x", p.x}, {"mean_" + k, p.objective}});
-    nlohmann::json j = {{"mode", a.tune_filter_noise ? "filter_noise"
-                                 : a.fixed           ? "fixed"
-                                                     : "learned"},
+    for (const auto& p : r.trace)
+      trace.push_back(a.network
+                          ? nlohmann::json{{"delta_norm", norm(p.x)}, {"mean_" + k, p.objective}}
+                          : nlohmann::json{{"x", p.x}, {"mean_" + k, p.objective}});
+    nlohmann::json j = {{"mode", a.network             ? "network"
+                                 : a.tune_filter_noise ? "filter_noise"
+                                 : a.fixed             ? "fixed"
+                                                       : "learned"},
                         {"train", a.train},
                         {"val", a.val},
                         {"evaluations", r.trace.size()},
@@ -254,6 +301,11 @@ void run(const Args& a) {
                         {"val_mean_" + k + "_best", finite_or_null(mean(va_best))},
                         {"trace", trace}};
     if (outages) j["objective_lengths_s"] = a.objective_lengths_s;
+    if (a.network) {
+      j["network_parameters"] = rows.size();
+      j["network_bound"] = a.network_bound;
+      j["head_delta_best"] = best.head;
+    }
     if (a.fixed)
       j["fixed_sigma_mps"] = {std::exp(best.nhc.log_scale(0)), std::exp(best.nhc.log_scale(1))};
     dkf::io::write_file_atomic(a.report, j.dump(2) + "\n");
@@ -296,9 +348,17 @@ void add_motion_tune(CLI::App* motion) {
                 "tune four factors of the filter's IMU error model (ARW, VRW, gyro and "
                 "accelerometer bias sigmas) with the model's constraint calibration kept; the "
                 "model file carries them and dkf ekf applies them with the model");
-  cmd->add_option("--evaluations", args->evaluations, "filter runs over the drives at most")
+  cmd->add_flag("--network", args->network,
+                "train the network's lateral and vertical sigma rows of its head (weights and "
+                "biases) through the filter (BOBYQA), the model's calibration kept");
+  cmd->add_option("--network-bound", args->network_bound,
+                  "--network: each parameter stays within this distance of its trained value")
       ->check(dkf::cli::kPositive);
-  cmd->add_option("--step", args->step, "initial search step per parameter")
+  cmd->add_option("--evaluations", args->evaluations,
+                  "filter runs over the drives at most (default 60; --network 400)")
+      ->check(dkf::cli::kPositive);
+  cmd->add_option("--step", args->step,
+                  "initial search step per parameter (default 0.5; --network 0.1)")
       ->check(dkf::cli::kPositive);
   cmd->add_option("--objective", args->objective,
                   "what the search minimises over the training drives: t_rel (the mean IMU-only "

@@ -1,5 +1,6 @@
 #include "eval/motion_tuning.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
@@ -67,6 +68,8 @@ namespace {
 struct Context {
   const std::function<double(const std::vector<double>&)>* objective;
   std::vector<SearchPoint>* trace;
+  bool model_based = false;
+  double worst_finite = -std::numeric_limits<double>::infinity();
 };
 
 double call(unsigned n, const double* x, double*, void* data) {
@@ -74,9 +77,16 @@ double call(unsigned n, const double* x, double*, void* data) {
   std::vector<double> v(x, x + n);
   double f = (*c->objective)(v);
   c->trace->push_back({v, f});
-  // NLopt compares numbers: a run that failed must lose to every run that did not.
-  if (!std::isfinite(f)) f = std::numeric_limits<double>::max();
-  return f;
+  // NLopt compares numbers: a run that failed must lose to every run that did not. BOBYQA also
+  // fits a quadratic through the values, which DBL_MAX would wreck: there a failure counts twice
+  // the worst run so far, finite.
+  if (std::isfinite(f)) {
+    c->worst_finite = std::max(c->worst_finite, f);
+    return f;
+  }
+  if (c->model_based && std::isfinite(c->worst_finite))
+    return c->worst_finite + std::max(std::abs(c->worst_finite), 1.0);
+  return std::numeric_limits<double>::max();
 }
 
 }  // namespace
@@ -90,9 +100,12 @@ SearchResult minimise(const std::function<double(const std::vector<double>&)>& o
   for (std::size_t i = 0; i < n; ++i)
     if (!(lower[i] <= x0[i] && x0[i] <= upper[i]))
       throw std::invalid_argument("minimise: x0 is outside the bounds");
+  const bool bobyqa = options.method == SearchMethod::bobyqa;
+  if (bobyqa && options.max_evaluations < int(2 * n + 2))
+    throw std::invalid_argument("minimise: BOBYQA needs at least 2n + 2 evaluations");
   SearchResult res;
-  Context ctx{&objective, &res.trace};
-  nlopt::opt opt(nlopt::LN_NELDERMEAD, static_cast<unsigned>(n));
+  Context ctx{&objective, &res.trace, bobyqa};
+  nlopt::opt opt(bobyqa ? nlopt::LN_BOBYQA : nlopt::LN_NELDERMEAD, static_cast<unsigned>(n));
   opt.set_lower_bounds(lower);
   opt.set_upper_bounds(upper);
   opt.set_min_objective(call, &ctx);

@@ -50,7 +50,17 @@ std::vector<OutageSummary> outage_study_summary(const TuningDrive& drive,
 double outage_score_m(const std::vector<OutageSummary>& study,
                       const std::vector<double>& lengths_s);
 
+enum class SearchMethod {
+  /// NLopt's bounded Nelder-Mead: robust to kinks; for a handful of parameters.
+  nelder_mead,
+  /// NLopt's BOBYQA (Powell 2009): a quadratic model of the objective in a trust region, built from
+  /// 2n + 1 evaluations and updated one evaluation at a time, so it reaches tens of parameters in a
+  /// few hundred filter runs where a simplex would need thousands. Needs max_evaluations >= 2n + 2.
+  bobyqa,
+};
+
 struct SearchOptions {
+  SearchMethod method = SearchMethod::nelder_mead;
   int max_evaluations = 60;
   double initial_step = 0.5;  ///< per coordinate, in the parameters' units
   double x_tolerance = 1e-3;  ///< stop when a step changes every coordinate by less
@@ -67,11 +77,11 @@ struct SearchResult {
   std::vector<SearchPoint> trace;  ///< every evaluation, in order
 };
 
-/// Minimises objective within [lower, upper] from x0, derivative-free (NLopt's bounded
-/// Nelder-Mead: the objective is a filter run, with no gradient and with kinks where a gate starts
-/// or stops rejecting). A non-finite objective counts as worse than any finite one. Returns the
-/// best point evaluated. Throws std::invalid_argument when the sizes differ or x0 is outside the
-/// bounds.
+/// Minimises objective within [lower, upper] from x0, derivative-free (the objective is a filter
+/// run, with no gradient and with kinks where a gate starts or stops rejecting; options.method
+/// picks the NLopt algorithm). A non-finite objective counts as worse than any finite one. Returns
+/// the best point evaluated. Throws std::invalid_argument when the sizes differ, x0 is outside the
+/// bounds or BOBYQA is given fewer than 2n + 2 evaluations.
 SearchResult minimise(const std::function<double(const std::vector<double>&)>& objective,
                       const std::vector<double>& x0, const std::vector<double>& lower,
                       const std::vector<double>& upper, const SearchOptions& options = {});

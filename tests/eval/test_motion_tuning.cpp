@@ -3,7 +3,8 @@
 // and on a simulated car drive whose vertical body velocity is not zero, tuning the two fixed
 // constraint sigmas from a weak start lowers the dead-reckoning error, tightening the lateral
 // constraint and relaxing the vertical one. The outage objective is the job's own study, scored as
-// a geometric mean of its medians.
+// a geometric mean of its medians. BOBYQA reaches tens of parameters, and trains a motion network's
+// sigma rows (motion/sigma_rows.hpp) through the filter on the same car.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,8 @@
 #include "eval/ekf_job.hpp"
 #include "eval/motion_tuning.hpp"
 #include "motion/filter_noise_calibration.hpp"
+#include "motion/learned_source.hpp"
+#include "motion/sigma_rows.hpp"
 #include "sim_drive.hpp"
 
 using namespace dkf;
@@ -58,6 +61,47 @@ TEST(Minimise, FindsABoundedMinimumAndRanksFailuresLast) {
   EXPECT_NEAR(b.best.x[0], 1.5, 1e-2);
   EXPECT_THROW(eval::minimise(f, {4.0, 0.0}, {-3.0, -3.0}, {3.0, 3.0}), std::invalid_argument);
   EXPECT_THROW(eval::minimise(f, {0.0}, {-3.0, -3.0}, {3.0, 3.0}), std::invalid_argument);
+}
+
+TEST(Minimise, BobyqaReachesTwentyParametersWhereTheSimplexStalls) {
+  // A coupled quadratic in 20 unknowns with its minimum at x_i = 0.1 i - 1 and a failed region.
+  constexpr int n = 20;
+  const auto f = [](const std::vector<double>& x) {
+    if (x[0] > 2.5) return std::nan("");
+    double s = 0.5;
+    for (int i = 0; i < n; ++i) {
+      const double d = x[i] - (0.1 * i - 1.0);
+      s += (1.0 + 0.2 * i) * d * d;
+      if (i > 0) s += 0.3 * d * (x[i - 1] - (0.1 * (i - 1) - 1.0));
+    }
+    return s;
+  };
+  const std::vector<double> x0(n, 1.0), lo(n, -3.0), hi(n, 3.0);
+  eval::SearchOptions so;
+  so.max_evaluations = 300;
+  so.initial_step = 0.5;
+  so.method = eval::SearchMethod::bobyqa;
+  const eval::SearchResult r = eval::minimise(f, x0, lo, hi, so);
+  EXPECT_LE(static_cast<int>(r.trace.size()), 300);
+  EXPECT_NEAR(r.best.objective, 0.5, 1e-4);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(r.best.x[i], 0.1 * i - 1.0, 1e-2) << i;
+  so.method = eval::SearchMethod::nelder_mead;
+  const eval::SearchResult nm = eval::minimise(f, x0, lo, hi, so);
+  EXPECT_GT(nm.best.objective - 0.5, 100.0 * (r.best.objective - 0.5));
+  // A quadratic model needs 2n + 1 points before its first step.
+  so.method = eval::SearchMethod::bobyqa;
+  so.max_evaluations = 2 * n + 1;
+  EXPECT_THROW(eval::minimise(f, x0, lo, hi, so), std::invalid_argument);
+  // A failure counts as worse than every finite run (a penalty, which bends the quadratic model
+  // there), and the search goes on past it.
+  std::vector<double> near_failure(n, 1.0);
+  near_failure[0] = 2.4;
+  so.max_evaluations = 300;
+  const eval::SearchResult b = eval::minimise(f, near_failure, lo, hi, so);
+  ASSERT_TRUE(std::isfinite(b.start.objective));
+  EXPECT_LT(b.best.objective - 0.5, 0.02 * (b.start.objective - 0.5))
+      << "start " << b.start.objective << ", best " << b.best.objective;
+  EXPECT_LT(b.best.x[0], 2.5);
 }
 
 TEST(MotionTuning, ImuOnlyMetricIsTheJobsAndTheTunedConstraintBeatsAWeakOne) {
@@ -122,6 +166,67 @@ TEST(MotionTuning, TheImuErrorModelsFactorsFindAnAccelerometerBiasTheConfigurati
       << "start " << r.start.objective << " %, best " << r.best.objective << " % at " << r.best.x[0]
       << ", " << r.best.x[1] << ", " << r.best.x[2] << ", " << r.best.x[3];
   EXPECT_GT(std::exp(r.best.x[3]), 2.0) << "accelerometer bias factor";
+}
+
+TEST(MotionTuning, TheNetworksSigmaRowsTrainedThroughTheFilterBeatAWeakStart) {
+  // A small network whose sigma rows say 5 m/s on both axes whatever it sees (weights zero): as for
+  // the fixed sigmas above, training the rows through the filter must lower the dead-reckoning
+  // error, tightening the lateral constraint and relaxing the vertical one.
+  learn::ConvNetSpec spec;
+  spec.layers = {{4, 3, 1}};
+  spec.head_size = motion::kHeadSize;
+  motion::MotionModel m{learn::ConvNet<float>(spec, 3),
+                        {},
+                        Eigen::Matrix3d::Identity(),
+                        Eigen::Vector3d::Zero(),
+                        100.0,
+                        {},
+                        {}};
+  m.head.sigma_lat_max_mps = 20.0;
+  const std::vector<Eigen::Index> rows = motion::sigma_row_parameters(m.net);
+  ASSERT_EQ(rows.size(), 2u * (4u + 1u));
+  const double a = std::log(m.head.sigma_lat_min_mps), b = std::log(m.head.sigma_lat_max_mps);
+  const double s5 = (std::log(5.0) - a) / (b - a);
+  for (std::size_t i = 0; i < rows.size(); ++i) m.net.parameters()(rows[i]) = 0.0f;
+  m.net.parameters()(rows[8]) = m.net.parameters()(rows[9]) =
+      static_cast<float>(std::log(s5 / (1.0 - s5)));
+  motion::MotionUse use;
+  use.speed = use.stops = false;
+
+  const Dataset ds = sim_car();
+  const filter::RunOptions o = options();
+  const eval::TuningDrive drive = eval::make_tuning_drive(ds, o);
+  const auto sigmas_of = [&](const std::vector<double>& x) {
+    motion::Head z{};
+    const learn::ConvNet<float> net = motion::with_deltas(m.net, rows, x);
+    const learn::Vec<float>& p = net.parameters();
+    z[0] = p(rows[8]);
+    z[1] = p(rows[9]);  // the biases: with features of zero weight, the sigmas themselves
+    const motion::HeadOutput h = motion::decode(m.head, z);
+    return std::make_pair(h.sigma_lat_mps, h.sigma_up_mps);
+  };
+  ASSERT_NEAR(sigmas_of(std::vector<double>(10, 0.0)).first, 5.0, 1e-5);
+  const auto objective = [&](const std::vector<double>& x) {
+    motion::MotionModel mx = m;
+    mx.net = motion::with_deltas(m.net, rows, x);
+    return eval::imu_only_odometry(
+               drive, o, [&mx, &use]() { return std::make_unique<motion::LearnedMotion>(mx, use); })
+        .t_rel_pct;
+  };
+  eval::SearchOptions so;
+  so.method = eval::SearchMethod::bobyqa;
+  so.max_evaluations = 60;
+  so.initial_step = 1.0;
+  const eval::SearchResult r =
+      eval::minimise(objective, std::vector<double>(10, 0.0), std::vector<double>(10, -4.0),
+                     std::vector<double>(10, 4.0), so);
+  ASSERT_TRUE(std::isfinite(r.start.objective));
+  EXPECT_LT(r.best.objective, 0.8 * r.start.objective)
+      << "start " << r.start.objective << " %, best " << r.best.objective << " %";
+  // The biases alone say which way each axis went (the weights multiply features of either sign).
+  const auto [lat, up] = sigmas_of(r.best.x);
+  EXPECT_LT(lat, 5.0);
+  EXPECT_LT(lat, up);
 }
 
 TEST(MotionTuning, ADriveWithoutReferenceAttitudeIsRefusedByName) {

@@ -254,6 +254,41 @@ class KittiTest(unittest.TestCase):
             for opt, val in (("--objective", "speed"), ("--objective-lengths", "-30")):
                 refused(self, tune + ["--train", "@0:40", opt, val, "-o", str(d / "x.dkfm")], opt)
 
+    def test_motion_tune_trains_the_networks_sigma_rows(self):
+        # `dkf motion tune --network` (the fewest evaluations BOBYQA takes) changes only the head's
+        # lateral and vertical rows; the training t_rel it reports for its best point is what
+        # `dkf ekf --imu-only` gives with the model it wrote; the model says what it was trained on.
+        # Too few evaluations, a step beyond the bound and --fixed with it are refused in words.
+        cli = os.environ["DKF_CLI"]
+        with tempfile.TemporaryDirectory() as d:
+            d = pathlib.Path(d)
+            base = small_motion_model(cli, d / "m.dkfm")
+            tune = [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train", str(KITTI_DATA),
+                    "--network"]
+            run = subprocess.run(tune + ["--evaluations", "134", "-o", str(d / "n.dkfm"), "--report", str(d / "n.json")],
+                                 capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            rep = json.loads((d / "n.json").read_text())
+            self.assertEqual(rep["mode"], "network")
+            self.assertEqual(rep["network_parameters"], 66)  # 2 rows of 32 weights and their biases
+            self.assertEqual(len(rep["head_delta_best"]), 66)
+            self.assertEqual(len(rep["trace"]), 134)
+            self.assertLessEqual(rep["train_mean_t_rel_pct_best"], rep["train_mean_t_rel_pct_start"])
+            self.assertTrue(any(v != 0.0 for v in rep["head_delta_best"]))
+            self.assertEqual(rep["best"], rep["start"])  # the calibration is kept
+            ekf = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--imu-only", "--motion-model",
+                                  str(d / "n.dkfm"), "--motion-use", "nhc", "--no-study", "-o", str(d / "out")],
+                                 capture_output=True, text=True)
+            self.assertEqual(ekf.returncode, 0, ekf.stderr)
+            t_rel = json.loads((d / "out" / "summary.json").read_text())["odometry"]["t_rel_pct"]
+            self.assertAlmostEqual(t_rel, rep["train_mean_t_rel_pct_best"], places=9)
+            meta = [l for l in (d / "n.dkfm").read_bytes().split(b"\n") if l.startswith(b"meta motion.network_tuned_on ")]
+            self.assertEqual(len(meta), 1)
+            refused(self, tune + ["--evaluations", "100", "-o", str(d / "x.dkfm")],
+                    "--evaluations 100", "needs at least 134 evaluations")
+            refused(self, tune + ["--step", "2", "-o", str(d / "x.dkfm")], "--step 2", "--network-bound 1")
+            refused(self, tune + ["--fixed", "-o", str(d / "x.dkfm")], "--network", "excludes --fixed")
+
     def test_motion_train_with_bias_augmentation(self):
         # `dkf motion train --augment-*` perturbs the training inputs only: the report says what was
         # asked, the network differs from the one trained without it, and a negative sigma is refused
