@@ -14,7 +14,10 @@
 #      --objective outages, 20 per length inside [70, 290] s, scored on the 20 s and 30 s medians);
 #   5. the network trained with AI-IMU's bias augmentation (dkf motion train --augment-*), at the
 #      configuration's bias sigmas (100 deg/h, 5000 mGal) and four times them, the level chosen by the
-#      validation part's loss (the training's own criterion), then tuned and studied as in 3-4.
+#      validation part's loss (the training's own criterion), then tuned and studied as in 3-4;
+#   6. the head's lateral and vertical sigma rows trained through the filter (dkf motion tune
+#      --network, BOBYQA, 400 evaluations) from each learned calibration of 3-4, on its own objective
+#      (the training part's IMU-only t_rel, or its outage study).
 # Nothing is chosen on the test part. Usage: scripts/motion_mems.sh [OUT] (default results/motion_mems)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -76,10 +79,18 @@ for k in 1 2; do
     --reference-solution "$ref" --evaluations "$evals" -o "$out/motion_aug${k}_tuned.dkfm" \
     --report "$out/tune_learned_aug$k.json" >"$out/tune_learned_aug$k.log"
 done
+# 6. The network's sigma rows through the filter.
+"$dkf" motion tune -c "$cfg" --model "$out/motion_tuned.dkfm" --train "$train" --val "$val" \
+  --reference-solution "$ref" --network -o "$out/motion_network_tuned.dkfm" \
+  --report "$out/tune_network.json" >"$out/tune_network.log"
+"$dkf" motion tune -c "$out/tune_outages.yaml" --model "$out/motion_outage_tuned.dkfm" --train "$train" \
+  --reference-solution "$ref" --network --objective outages --objective-lengths 20 30 \
+  -o "$out/motion_network_outage_tuned.dkfm" --report "$out/tune_network_outages.json" \
+  >"$out/tune_network_outages.log"
 "$dkf" ekf -c "$cfg" -o "$out/study_fixed_nhc" >/dev/null
 "$dkf" ekf -c "$cfg" --nhc 0 -o "$out/study_ekf" >/dev/null
 for m in motion fixed_tuned motion_tuned fixed_tuned_noise motion_tuned_noise fixed_outage_tuned motion_outage_tuned \
-  motion_aug_tuned motion_aug1_tuned motion_aug2_tuned; do
+  motion_aug_tuned motion_aug1_tuned motion_aug2_tuned motion_network_tuned motion_network_outage_tuned; do
   "$dkf" ekf -c "$cfg" --motion-model "$out/$m.dkfm" --motion-use nhc -o "$out/study_$m" >/dev/null
 done
 /usr/bin/python3 - "$out" <<'PY'
@@ -95,7 +106,9 @@ rows = [("EKF, no constraint", "study_ekf"), ("fixed NHC 0.1 m/s (shipped, chose
         ("learned sigmas tuned on the training part's outages", "study_motion_outage_tuned"),
         ("learned sigmas trained with bias augmentation (level chosen on validation), tuned", "study_motion_aug_tuned"),
         ("  augmentation at the configured bias sigmas, tuned (reported, not chosen)", "study_motion_aug1_tuned"),
-        ("  augmentation at four times them, tuned (reported, not chosen)", "study_motion_aug2_tuned")]
+        ("  augmentation at four times them, tuned (reported, not chosen)", "study_motion_aug2_tuned"),
+        ("learned sigmas tuned, then the network's sigma rows trained through the filter (t_rel)", "study_motion_network_tuned"),
+        ("learned sigmas tuned on the outages, then the sigma rows trained on them", "study_motion_network_outage_tuned")]
 res = {}
 print("| MEMS drive, test part | 10 s median / p95 | 20 s | 30 s |")
 print("|---|---|---|---|")
@@ -112,7 +125,12 @@ for k in ("learned", "fixed", "motion_tuned_noise", "fixed_tuned_noise"):
     print(f"tune {k}: training t_rel {t['train_mean_t_rel_pct_start']:.2f} -> {t['train_mean_t_rel_pct_best']:.2f} %, "
           f"validation {t['val_mean_t_rel_pct_start']:.2f} -> {t['val_mean_t_rel_pct_best']:.2f} %, best {t['best']}, "
           f"noise factors {t['filter_noise_factors_best']}")
-for k in ("learned_outages", "fixed_outages"):
+t = json.loads((out / "tune_network.json").read_text())
+res["tune_network"] = {x: t[x] for x in ("train_mean_t_rel_pct_start", "train_mean_t_rel_pct_best", "val_mean_t_rel_pct_start",
+                                        "val_mean_t_rel_pct_best", "seconds", "evaluations")}
+print(f"tune network: training t_rel {t['train_mean_t_rel_pct_start']:.2f} -> {t['train_mean_t_rel_pct_best']:.2f} %, "
+      f"validation {t['val_mean_t_rel_pct_start']:.2f} -> {t['val_mean_t_rel_pct_best']:.2f} %")
+for k in ("learned_outages", "fixed_outages", "network_outages"):
     t = json.loads((out / f"tune_{k}.json").read_text())
     res[f"tune_{k}"] = {x: t[x] for x in ("best", "train_mean_outage_score_m_start", "train_mean_outage_score_m_best", "seconds")}
     print(f"tune {k}: training outage score {t['train_mean_outage_score_m_start']:.2f} -> "
