@@ -322,7 +322,8 @@ void add_motion_tune(CLI::App* motion) {
   CLI::App* cmd = motion->add_subcommand(
       "tune",
       "Fit a motion model's lateral/vertical sigma calibration through the filter (mean IMU-only "
-      "t_rel over the training drives); --fixed: the fixed constraint's sigmas instead");
+      "t_rel over the training drives); --fixed: the fixed constraint's sigmas instead; --network: "
+      "the network's own sigma rows");
   cmd->add_option("-c,--config", args->config, "run configuration (data format, filter options)")
       ->required()
       ->check(CLI::ExistingFile);
