@@ -1,13 +1,14 @@
 #!/usr/bin/python3
 """The consider update (dkf ekf --motion-keeps-position) on the leave-one-out folds of docs/motion.md.
 
-  /usr/bin/python3 tools/motion_loo_consider.py SWEEP/100hz OUT [--dkf build/dkf]
+  /usr/bin/python3 tools/motion_loo_consider.py SWEEP/100hz OUT [--dkf build/dkf] [--keeps heading]
 
 SWEEP/100hz: a scripts/motion_loo.sh sweep's folder of one rate (one folder per test drive, with its
 fold.json and the IMU-only runs imu_motion_tuned and imu_fixed_nhc_vframe). Each of those runs' own
 command line is run again with and without the flag, on the fold's test drive and on its validation
 drive. The rule, fixed before running: per fold and variant, the flag is used where it lowers the
-validation drive's t_rel. Prints the tables of docs/motion.md and writes OUT/results.json.
+validation drive's t_rel. Prints the tables of docs/motion.md and writes OUT/results.json. --keeps: what the
+consider update leaves (position: --motion-keeps-position, the default; heading: --motion-keeps-heading).
 """
 import argparse
 import json
@@ -22,6 +23,7 @@ ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("root")
 ap.add_argument("out")
 ap.add_argument("--dkf", default="build/dkf")
+ap.add_argument("--keeps", default="position", choices=["position", "heading"])
 cli = ap.parse_args()
 root, out = cli.root, cli.out
 if not os.path.isdir(root):
@@ -38,7 +40,7 @@ for test in sorted(os.listdir(root)):
                 a = list(args)
                 i = a.index('-d'); a[i + 1] = f'data/kitti/extract_100hz/{drive}_extract.csv'
                 i = a.index('-o'); a[i + 1] = f'{out}/{test}/{variant}_{int(flag)}_{drive}'
-                if flag: a.append('--motion-keeps-position')
+                if flag: a.append(f'--motion-keeps-{cli.keeps}')
                 r = subprocess.run([cli.dkf] + a, capture_output=True, text=True)
                 if r.returncode != 0: sys.exit(r.stderr)
                 j = json.load(open(f'{out}/{test}/{variant}_{int(flag)}_{drive}/summary.json'))['odometry']

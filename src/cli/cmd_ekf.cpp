@@ -34,6 +34,7 @@ struct EkfArgs {
   double motion_speed_scale = -1.0, motion_nhc_scale = -1.0;
   bool imu_only = false;
   bool motion_keeps_position = false;
+  bool motion_keeps_heading = false;
 };
 
 /// "nhc,speed,stops" -> the parts of the learned measurements to use.
@@ -110,6 +111,7 @@ void run(const EkfArgs& a) {
   if (a.nhc >= 0.0) cfg.run.nhc_sigma_mps = a.nhc;
   if (a.imu_only) cfg.run.imu_only = true;
   if (a.motion_keeps_position) cfg.run.motion_corrects_position = false;
+  if (a.motion_keeps_heading) cfg.run.motion_corrects_heading = false;
   dkf::cli::set_motion_model(cfg, a.motion_model);
   if ((a.motion_speed_scale > 0.0 || a.motion_nhc_scale > 0.0) && !cfg.motion)
     throw dkf::InputError(
@@ -255,6 +257,9 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
                 "the motion pseudo-measurements (--nhc, --motion-model) correct velocity, attitude "
                 "and biases but not the position (a consider update); sets "
                 "filter.motion_corrects_position: false");
+  cmd->add_flag("--motion-keeps-heading", args->motion_keeps_heading,
+                "the motion pseudo-measurements do not correct the yaw and the z gyro bias (a "
+                "consider update for the heading); sets filter.motion_corrects_heading: false");
   cmd->callback([args]() { run(*args); });
 });
 

@@ -84,7 +84,7 @@ UpdateResult Ekf::update_augmented(const Eigen::Matrix<double, M, kStates>& H,
                                    const Eigen::Matrix<double, M, 3>& H_g,
                                    const Eigen::Matrix<double, M, 1>& z,
                                    const Eigen::Matrix<double, M, M>& R, double gate_chi2,
-                                   bool correct_position) {
+                                   ConsiderStates consider) {
   // The same update as update() on the augmented state [dx; g] (18 states), formed only at
   // updates: Eqs. 15-17 with the Joseph form.
   constexpr int N = kStates + 3;
@@ -106,7 +106,7 @@ UpdateResult Ekf::update_augmented(const Eigen::Matrix<double, M, kStates>& H,
   res.innovation_var.template head<M>() = S.diagonal();
   if (gate_chi2 > 0.0 && res.nis > gate_chi2) return res;
   Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
-  if (!correct_position) K.template middleRows<3>(kPos).setZero();  // consider update
+  consider.apply(K);
   xa += K * y;
   const MatN IKH = MatN::Identity() - K * Ha;
   Pa = IKH * Pa * IKH.transpose() + K * R * K.transpose();
@@ -123,10 +123,9 @@ UpdateResult Ekf::update_augmented(const Eigen::Matrix<double, M, kStates>& H,
 template <int M>
 UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
                          const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, M>& R,
-                         double gate_chi2, bool correct_position) {
+                         double gate_chi2, ConsiderStates consider) {
   if (gm_on_)
-    return update_augmented<M>(H, Eigen::Matrix<double, M, 3>::Zero(), z, R, gate_chi2,
-                               correct_position);
+    return update_augmented<M>(H, Eigen::Matrix<double, M, 3>::Zero(), z, R, gate_chi2, consider);
   UpdateResult res;
   const Eigen::Matrix<double, M, 1> y = z - H * dx_;
   const Eigen::Matrix<double, kStates, M> PHt = P_ * H.transpose();
@@ -138,7 +137,7 @@ UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
   if (gate_chi2 > 0.0 && res.nis > gate_chi2) return res;
   Eigen::Matrix<double, kStates, M> K = llt.solve(PHt.transpose()).transpose();  // Eq. 17
   // A consider update (update_vehicle_velocity): the Joseph form below is exact for any gain.
-  if (!correct_position) K.template middleRows<3>(kPos).setZero();
+  consider.apply(K);
   dx_ += K * y;  // Eq. 15
   const Mat15 IKH = Mat15::Identity() - K * H;
   P_ = IKH * P_ * IKH.transpose() +
@@ -194,7 +193,7 @@ template <int M>
 UpdateResult Ekf::update_vehicle_velocity(const VehicleFrame& vf, const std::array<int, M>& axes,
                                           const Eigen::Matrix<double, M, 1>& v_meas_mps,
                                           const Eigen::Matrix<double, M, 1>& sigma_mps,
-                                          double gate_chi2, bool correct_position) {
+                                          double gate_chi2, ConsiderStates consider) {
   const VehicleVelocity pred = vehicle_velocity(ins_.state(), corrected_omega_b(), vf);
   Eigen::Matrix<double, M, kStates> H;
   Eigen::Matrix<double, M, 1> z;
@@ -203,7 +202,7 @@ UpdateResult Ekf::update_vehicle_velocity(const VehicleFrame& vf, const std::arr
     z(i) = pred.v_v_mps(axes[i]) - v_meas_mps(i);
   }
   const Eigen::Matrix<double, M, M> R = sigma_mps.cwiseAbs2().asDiagonal();
-  UpdateResult r = update<M>(H, z, R, gate_chi2, correct_position);
+  UpdateResult r = update<M>(H, z, R, gate_chi2, consider);
   r.innovation.template head<M>() = z;
   return r;
 }
@@ -234,27 +233,27 @@ template UpdateResult Ekf::update_vehicle_velocity<1>(const VehicleFrame&,
                                                       const std::array<int, 1>&,
                                                       const Eigen::Matrix<double, 1, 1>&,
                                                       const Eigen::Matrix<double, 1, 1>&, double,
-                                                      bool);
+                                                      ConsiderStates);
 template UpdateResult Ekf::update_vehicle_velocity<2>(const VehicleFrame&,
                                                       const std::array<int, 2>&,
                                                       const Eigen::Matrix<double, 2, 1>&,
                                                       const Eigen::Matrix<double, 2, 1>&, double,
-                                                      bool);
+                                                      ConsiderStates);
 template UpdateResult Ekf::update_vehicle_velocity<3>(const VehicleFrame&,
                                                       const std::array<int, 3>&,
                                                       const Eigen::Matrix<double, 3, 1>&,
                                                       const Eigen::Matrix<double, 3, 1>&, double,
-                                                      bool);
+                                                      ConsiderStates);
 
 template UpdateResult Ekf::update<1>(const Eigen::Matrix<double, 1, kStates>&,
                                      const Eigen::Matrix<double, 1, 1>&,
-                                     const Eigen::Matrix<double, 1, 1>&, double, bool);
+                                     const Eigen::Matrix<double, 1, 1>&, double, ConsiderStates);
 template UpdateResult Ekf::update<2>(const Eigen::Matrix<double, 2, kStates>&,
                                      const Eigen::Matrix<double, 2, 1>&,
-                                     const Eigen::Matrix<double, 2, 2>&, double, bool);
+                                     const Eigen::Matrix<double, 2, 2>&, double, ConsiderStates);
 template UpdateResult Ekf::update<3>(const Eigen::Matrix<double, 3, kStates>&,
                                      const Eigen::Matrix<double, 3, 1>&,
-                                     const Eigen::Matrix<double, 3, 3>&, double, bool);
+                                     const Eigen::Matrix<double, 3, 3>&, double, ConsiderStates);
 
 void Ekf::feedback() {
   NavState s = ins_.state();

@@ -9,6 +9,7 @@
 
 #include "common/imu_sample.hpp"
 #include "common/nav_state.hpp"
+#include "filter/consider_states.hpp"
 #include "filter/error_state.hpp"
 #include "filter/imu_error_model.hpp"
 #include "filter/motion_source.hpp"
@@ -91,15 +92,14 @@ class Ekf {
   /// Velocity of a point of the vehicle in the vehicle frame (filter/vehicle_measurement.hpp):
   /// the components `axes` (0 forward, 1 lateral, 2 vertical) are measured as v_meas with sigma.
   /// The non-holonomic constraint is axes {1, 2} measured as 0; a forward speed is axis 0.
-  /// correct_position false: a "consider" update for the position (the Schmidt-Kalman filter:
-  /// S. F. Schmidt, Application of state-space methods to navigation problems, Advances in Control
-  /// Systems 3, 1966): the gain's position rows are zero, so the measurement corrects velocity,
-  /// attitude and biases but not the position, and the Joseph form keeps P exact for that gain.
+  /// consider: the states it leaves uncorrected (filter/consider_states.hpp; none by default): with
+  /// position, it corrects velocity, attitude and biases but not the position; with heading, not
+  /// the yaw and the z gyro bias.
   template <int M>
   UpdateResult update_vehicle_velocity(const VehicleFrame& vf, const std::array<int, M>& axes,
                                        const Eigen::Matrix<double, M, 1>& v_meas_mps,
                                        const Eigen::Matrix<double, M, 1>& sigma_mps,
-                                       double gate_chi2 = 0.0, bool correct_position = true);
+                                       double gate_chi2 = 0.0, ConsiderStates consider = {});
 
   /// Zero-velocity update (a stop): v_n = 0 with this sigma per axis.
   UpdateResult update_zero_velocity(double sigma_mps);
@@ -112,7 +112,7 @@ class Ekf {
   template <int M>
   UpdateResult update(const Eigen::Matrix<double, M, kStates>& H,
                       const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, M>& R,
-                      double gate_chi2, bool correct_position = true);
+                      double gate_chi2, ConsiderStates consider = {});
 
   /// Closed-loop feedback: corrects the INS and bias estimates with the error state, then zeroes
   /// it.
@@ -187,7 +187,7 @@ class Ekf {
                                 const Eigen::Matrix<double, M, 3>& H_g,
                                 const Eigen::Matrix<double, M, 1>& z,
                                 const Eigen::Matrix<double, M, M>& R, double gate_chi2,
-                                bool correct_position = true);
+                                ConsiderStates consider = {});
   void propagate_gnss_error(const Transition* Phi, double dt_s);
 
   bool gm_on_ = false;

@@ -150,6 +150,7 @@ void Filter::apply_motion(double t_s) {
   d.p_stationary = m->p_stationary;
   const VehicleFrame& vf = motion_->vehicle_frame();
   begin_node();
+  const ConsiderStates consider{!opt_.motion_corrects_position, !opt_.motion_corrects_heading};
   if (m->stationary) {
     ekf_.update_zero_velocity(m->sigma_zupt_mps);
     ekf_.update_zero_rate(m->sigma_zaru_radps);
@@ -160,12 +161,11 @@ void Filter::apply_motion(double t_s) {
     // other, so that the speed alone can be gated.
     if (m->sigma_lat_up_mps)
       ekf_.update_vehicle_velocity<2>(vf, {1, 2}, Eigen::Vector2d::Zero(), *m->sigma_lat_up_mps,
-                                      0.0, opt_.motion_corrects_position);
+                                      0.0, consider);
     if (m->forward_speed_mps) {
       const UpdateResult r = ekf_.update_vehicle_velocity<1>(
           vf, {0}, Eigen::Matrix<double, 1, 1>(*m->forward_speed_mps),
-          Eigen::Matrix<double, 1, 1>(m->sigma_forward_mps), m->speed_gate_chi2,
-          opt_.motion_corrects_position);
+          Eigen::Matrix<double, 1, 1>(m->sigma_forward_mps), m->speed_gate_chi2, consider);
       d.speed_rejected = !r.accepted;
       if (!r.accepted) ++stats_.motion_speed_rejected;
     }

@@ -75,6 +75,10 @@ struct FilterOptions {
   /// corrections they make through the velocity-position covariance can accumulate them
   /// (docs/motion.md).
   bool motion_corrects_position = true;
+  /// false: nor do they correct the heading (the yaw error and the z gyro bias): only GNSS moves it
+  /// (filter/consider_states.hpp). Their lateral velocity observes the yaw only through the
+  /// vehicle's turns and with the constraint's own correlated errors (docs/motion.md).
+  bool motion_corrects_heading = true;
   /// Cadence of the motion pseudo-measurements (the fixed constraint or a motion source), s.
   double motion_interval_s = 0.1;
   /// A fix is applied at the first IMU epoch at or after its time, if within this tolerance.

@@ -3,6 +3,9 @@
 // filter/error_state.hpp (estimate minus truth), and what each update does to a filter.
 #include <gtest/gtest.h>
 
+#include <utility>
+#include <vector>
+
 #include "common/units.hpp"
 #include "filter/ekf.hpp"
 #include "filter/vehicle_measurement.hpp"
@@ -130,29 +133,28 @@ TEST(VehicleMeasurement, ZeroRateUpdateEstimatesTheGyroBias) {
   EXPECT_LT(ekf.nav().v_n.norm(), 0.01);
 }
 
-// The consider update (correct_position false) against the dense formulas: the gain of the
-// ordinary update with its position rows zeroed, the Joseph form for that gain. With position and
-// velocity correlated, the ordinary update moves the position and the consider update does not,
-// and the consider update's covariance is larger (it uses less of the measurement) yet symmetric
-// and positive definite.
-TEST(VehicleMeasurement, ConsiderUpdateLeavesThePositionAndKeepsTheJosephCovariance) {
+// The consider updates (filter/consider_states.hpp) against the dense formulas: the gain of the
+// ordinary update with the rows of the states left out zeroed, the Joseph form for that gain. With
+// position correlated with velocity and the lateral velocity with the yaw, the ordinary update
+// moves the position and the heading and the consider updates do not; their covariance is larger
+// (they use less of the measurement) yet symmetric and positive definite.
+TEST(VehicleMeasurement, ConsiderUpdatesLeaveTheirStatesAndKeepTheJosephCovariance) {
   EkfOptions opt;
   opt.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600, 3600);
   const NavState s = moving_state();
   Mat15 A = Mat15::Identity();
   for (int i = 0; i < 3; ++i) A(kPos + i, kVel + i) = 0.8;  // position correlated with velocity
   A(kVel + 1, kAtt + 2) = 0.3;
+  A(kAtt + 2, kBg + 2) = 0.5;  // the yaw with the z gyro bias
   Vec15 d;
-  d << 1.0, 1.0, 1.5, 0.3, 0.3, 0.2, 0.01, 0.01, 0.03, 1e-3, 1e-3, 1e-3, 1e-5, 1e-5, 1e-5;
+  d << 1.0, 1.0, 1.5, 0.3, 0.3, 0.2, 0.01, 0.01, 0.03, 1e-3, 1e-3, 1e-3, 1e-5, 1e-5, 1e-4;
   const Mat15 P0 = A * d.cwiseAbs2().asDiagonal() * A.transpose();
   const VehicleFrame vf = tilted_frame();
   const Eigen::Vector2d sigma(0.05, 0.1);
-  Ekf plain(s, opt), consider(s, opt);
-  plain.set_covariance(P0);
-  consider.set_covariance(P0);
   const Eigen::Vector2d v_meas(0.4, -0.2);  // lateral and vertical velocity "measured"
+  Ekf plain(s, opt);
+  plain.set_covariance(P0);
   ASSERT_TRUE(plain.update_vehicle_velocity<2>(vf, {1, 2}, v_meas, sigma).accepted);
-  ASSERT_TRUE(consider.update_vehicle_velocity<2>(vf, {1, 2}, v_meas, sigma, 0.0, false).accepted);
 
   const VehicleVelocity pred = vehicle_velocity(s, Vector3d::Zero(), vf);
   Eigen::Matrix<double, 2, kStates> H;
@@ -160,17 +162,33 @@ TEST(VehicleMeasurement, ConsiderUpdateLeavesThePositionAndKeepsTheJosephCovaria
   const Eigen::Vector2d z(pred.v_v_mps(1) - v_meas(0), pred.v_v_mps(2) - v_meas(1));
   const Eigen::Matrix2d R = sigma.cwiseAbs2().asDiagonal();
   const Eigen::Matrix2d S = H * P0 * H.transpose() + R;
-  Eigen::Matrix<double, kStates, 2> K = P0 * H.transpose() * S.inverse();
-  ASSERT_GT(K.middleRows<3>(kPos).norm(), 1e-3);  // the ordinary update does move the position
-  EXPECT_GT(plain.error_state().segment<3>(kPos).norm(), 1e-3);
-  K.middleRows<3>(kPos).setZero();
-  const Mat15 IKH = Mat15::Identity() - K * H;
-  const Mat15 P1 = IKH * P0 * IKH.transpose() + K * R * K.transpose();
-  EXPECT_LT((consider.covariance() - P1).cwiseAbs().maxCoeff(), 1e-12 * P1.cwiseAbs().maxCoeff());
-  EXPECT_LT((consider.error_state() - K * z).norm(), 1e-12);
-  EXPECT_EQ(consider.error_state().segment<3>(kPos).norm(), 0.0);
-  EXPECT_LT((consider.covariance() - consider.covariance().transpose()).norm(), 1e-15);
-  EXPECT_EQ(Eigen::LLT<Mat15>(consider.covariance()).info(), Eigen::Success);
-  // It uses less of the measurement: every variance at least the ordinary update's.
-  EXPECT_TRUE(((consider.covariance() - plain.covariance()).diagonal().array() >= -1e-15).all());
+  const Eigen::Matrix<double, kStates, 2> K0 = P0 * H.transpose() * S.inverse();
+  // The ordinary update does move the position and the heading.
+  ASSERT_GT(K0.middleRows<3>(kPos).norm(), 1e-3);
+  ASSERT_GT(std::abs(K0(kAtt + 2, 0)), 1e-4);
+  ASSERT_GT(std::abs(plain.error_state()(kAtt + 2)), 1e-5);
+
+  const std::vector<int> position{kPos, kPos + 1, kPos + 2}, heading{kAtt + 2, kBg + 2};
+  for (const auto& [c, left] :
+       {std::make_pair(ConsiderStates{true, false}, position),
+        std::make_pair(ConsiderStates{false, true}, heading),
+        std::make_pair(ConsiderStates{true, true},
+                       std::vector<int>{kPos, kPos + 1, kPos + 2, kAtt + 2, kBg + 2})}) {
+    Ekf consider(s, opt);
+    consider.set_covariance(P0);
+    ASSERT_TRUE(consider.update_vehicle_velocity<2>(vf, {1, 2}, v_meas, sigma, 0.0, c).accepted);
+    Eigen::Matrix<double, kStates, 2> K = K0;
+    for (int i : left) K.row(i).setZero();
+    const Mat15 IKH = Mat15::Identity() - K * H;
+    const Mat15 P1 = IKH * P0 * IKH.transpose() + K * R * K.transpose();
+    EXPECT_LT((consider.covariance() - P1).cwiseAbs().maxCoeff(), 1e-12 * P1.cwiseAbs().maxCoeff());
+    EXPECT_LT((consider.error_state() - K * z).norm(), 1e-12);
+    for (int i : left) EXPECT_EQ(consider.error_state()(i), 0.0) << i;
+    // What is not left out is corrected as the gain says: the velocity always.
+    EXPECT_GT(consider.error_state().segment<3>(kVel).norm(), 1e-4);
+    EXPECT_LT((consider.covariance() - consider.covariance().transpose()).norm(), 1e-15);
+    EXPECT_EQ(Eigen::LLT<Mat15>(consider.covariance()).info(), Eigen::Success);
+    // It uses less of the measurement: every variance at least the ordinary update's.
+    EXPECT_TRUE(((consider.covariance() - plain.covariance()).diagonal().array() >= -1e-15).all());
+  }
 }

@@ -282,3 +282,15 @@ TEST(Config, MotionCorrectsPositionIsABooleanDefaultingToTrue) {
       [] { io::parse_run_config("filter:\n  motion_corrects_position: sometimes\n", "c.yaml"); },
       {"c.yaml:2", "filter.motion_corrects_position", "true or false"});
 }
+
+TEST(Config, MotionCorrectsHeadingIsABooleanDefaultingToTrue) {
+  const io::RunConfig plain = io::parse_run_config("filter: {nhc_sigma_mps: 0.1}\n", "t.yaml");
+  EXPECT_TRUE(plain.run.motion_corrects_heading);
+  const io::RunConfig off =
+      io::parse_run_config("filter: {motion_corrects_heading: false}\n", "t.yaml");
+  EXPECT_FALSE(off.run.motion_corrects_heading);
+  EXPECT_TRUE(off.run.motion_corrects_position);  // the two are separate
+  expect_input_error(
+      [] { io::parse_run_config("filter:\n  motion_corrects_heading: 2\n", "c.yaml"); },
+      {"c.yaml:2", "filter.motion_corrects_heading", "true or false"});
+}

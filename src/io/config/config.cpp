@@ -157,6 +157,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                   "nhc_sigma_mps",
                   "nhc_interval_s",
                   "motion_corrects_position",
+                  "motion_corrects_heading",
                   "imu_only",
                   "gnss_reacquire_after_s",
                   "gnss_downweight_below_chi2",
@@ -205,6 +206,9 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (f["motion_corrects_position"])
       c.run.motion_corrects_position =
           r.boolean(f["motion_corrects_position"], "filter.motion_corrects_position");
+    if (f["motion_corrects_heading"])
+      c.run.motion_corrects_heading =
+          r.boolean(f["motion_corrects_heading"], "filter.motion_corrects_heading");
     if (f["gap_rate_sigma_dps"])
       c.run.gap_rate_sigma_radps =
           r.positive(f["gap_rate_sigma_dps"], "filter.gap_rate_sigma_dps") * units::kDegToRad;
