@@ -52,6 +52,17 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
     desc.notes.push_back(describe_filter_noise(filter_noise));
     fmt::print("{}: {}\n", run.command, desc.notes.back());
   }
+  const bool has_motion = cfg.motion || run.motion_override || cfg.run.nhc_sigma_mps > 0.0;
+  if (has_motion && (!cfg.run.motion_corrects_position || !cfg.run.motion_corrects_heading)) {
+    const char* left = !cfg.run.motion_corrects_position && !cfg.run.motion_corrects_heading
+                           ? "the position and the heading"
+                       : !cfg.run.motion_corrects_position ? "the position"
+                                                           : "the heading";
+    desc.notes.push_back(fmt::format(
+        "motion pseudo-measurements applied as a consider update: they leave {} uncorrected",
+        left));
+    fmt::print("{}: {}\n", run.command, desc.notes.back());
+  }
   if (!whole && !cfg.data.gnss_faults.empty()) {
     desc.notes.push_back(eval::describe_gnss_faults(cfg.data.gnss_faults));
     fmt::print("{}: {}\n", run.command, desc.notes.back());
@@ -60,7 +71,7 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
   desc.config_file = run.config_file;
   desc.command_line = command_line();
   desc.outage_windows = cfg.run.outages.windows(sp.last_epoch_t_s);
-  desc.motion_csv = cfg.motion || run.motion_override || cfg.run.nhc_sigma_mps > 0.0;
+  desc.motion_csv = has_motion;
   desc.motion_source = cfg.motion            ? "learned " + cfg.motion->model.string()
                        : run.motion_override ? run.motion_override_source
                        : cfg.run.nhc_sigma_mps > 0.0

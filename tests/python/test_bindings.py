@@ -289,6 +289,29 @@ class KittiTest(unittest.TestCase):
             refused(self, tune + ["--step", "2", "-o", str(d / "x.dkfm")], "--step 2", "--network-bound 1")
             refused(self, tune + ["--fixed", "-o", str(d / "x.dkfm")], "--network", "excludes --fixed")
 
+    def test_consider_updates_are_said_in_the_summary(self):
+        # --motion-keeps-position / --motion-keeps-heading change what the constraint corrects: the
+        # summary's notes say which, the run differs from the ordinary one, and without a constraint
+        # nothing is said.
+        cli = os.environ["DKF_CLI"]
+        with tempfile.TemporaryDirectory() as d:
+            d = pathlib.Path(d)
+            base = [cli, "ekf", "-c", str(KITTI_10HZ), "--no-study", "--imu-only"]
+            runs = {}
+            for name, extra in (("plain", ["--nhc", "0.1"]), ("heading", ["--nhc", "0.1", "--motion-keeps-heading"]),
+                                ("both", ["--nhc", "0.1", "--motion-keeps-heading", "--motion-keeps-position"]),
+                                ("none", ["--nhc", "0", "--motion-keeps-heading"])):
+                r = subprocess.run(base + extra + ["-o", str(d / name)], capture_output=True, text=True)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                runs[name] = json.loads((d / name / "summary.json").read_text())
+            said = lambda n: [x for x in runs[n]["data_notes"] if "consider update" in x]
+            self.assertEqual(said("plain"), [])
+            self.assertEqual(said("none"), [])
+            self.assertEqual(len(said("heading")), 1)
+            self.assertIn("leave the heading uncorrected", said("heading")[0])
+            self.assertIn("leave the position and the heading uncorrected", said("both")[0])
+            self.assertNotEqual(runs["plain"]["odometry"]["t_rel_pct"], runs["heading"]["odometry"]["t_rel_pct"])
+
     def test_motion_train_with_bias_augmentation(self):
         # `dkf motion train --augment-*` perturbs the training inputs only: the report says what was
         # asked, the network differs from the one trained without it, and a negative sigma is refused
