@@ -78,8 +78,8 @@ double call(unsigned n, const double* x, double*, void* data) {
   double f = (*c->objective)(v);
   c->trace->push_back({v, f});
   // NLopt compares numbers: a run that failed must lose to every run that did not. BOBYQA also
-  // fits a quadratic through the values, which DBL_MAX would wreck: there a failure counts twice
-  // the worst run so far, finite.
+  // fits a quadratic through the values, which DBL_MAX would wreck: there a failure counts as the
+  // worst run so far plus its magnitude (at least 1), finite.
   if (std::isfinite(f)) {
     c->worst_finite = std::max(c->worst_finite, f);
     return f;

@@ -2,6 +2,7 @@
 // outage.
 #include <gtest/gtest.h>
 
+#include "../eval/sim_drive.hpp"
 #include "common/units.hpp"
 #include "eval/outage_study.hpp"
 #include "sim/scenarios.hpp"
@@ -16,16 +17,8 @@ TEST(OutageStudy, BranchEqualsASeparateRunWithThatOutage) {
     s.gyro_b += Eigen::Vector3d(2e-5, -1e-5, 3e-5);
     s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
   }
-  std::vector<GnssFix> gnss;
-  for (std::size_t i = 0; i < tr.truth.size(); i += 5) {
-    GnssFix f;
-    f.t_s = tr.truth[i].t_s;
-    f.lat_rad = tr.truth[i].lat_rad;
-    f.lon_rad = tr.truth[i].lon_rad;
-    f.h_m = tr.truth[i].h_m;
-    f.sigma_ned_m = Eigen::Vector3d::Constant(0.1);
-    gnss.push_back(f);
-  }
+  const std::vector<GnssFix> gnss =
+      dkf::test::exact_fixes(tr.truth, 5, Eigen::Vector3d::Constant(0.1));
   RunOptions o;
   o.ekf.imu = ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
   auto imu = std::make_shared<std::vector<ImuSample>>(tr.rates);

@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "../eval/sim_drive.hpp"
 #include "common/error.hpp"
 #include "common/units.hpp"
 #include "eval/reference_track.hpp"
@@ -24,17 +25,8 @@ Sim simulate(double duration_s, double rate_hz) {
   Sim s;
   s.truth = sim::generate_truth(sim::weaving(12.0), 48.98 * units::kDegToRad,
                                 8.47 * units::kDegToRad, 120.0, duration_s, rate_hz);
-  const int step = static_cast<int>(rate_hz / 10.0);
-  for (std::size_t i = 0; i < s.truth.truth.size(); i += static_cast<std::size_t>(step)) {
-    const NavState& t = s.truth.truth[i];
-    GnssFix f;
-    f.t_s = t.t_s;
-    f.lat_rad = t.lat_rad;
-    f.lon_rad = t.lon_rad;
-    f.h_m = t.h_m;
-    f.sigma_ned_m = Eigen::Vector3d(0.05, 0.05, 0.1);
-    s.gnss.push_back(f);
-  }
+  const auto step = static_cast<std::size_t>(rate_hz / 10.0);
+  s.gnss = dkf::test::exact_fixes(s.truth.truth, step, Eigen::Vector3d(0.05, 0.05, 0.1));
   return s;
 }
 

@@ -117,6 +117,7 @@ TEST(LearnedMotion, ACloneKeepsItsOwnWindow) {
   EXPECT_TRUE(b->measure({}).has_value());
 }
 
+#include "../eval/sim_drive.hpp"
 #include "eval/outage_study.hpp"
 #include "filter/runner.hpp"
 #include "sim/scenarios.hpp"
@@ -126,16 +127,7 @@ TEST(LearnedMotion, OutageStudyWithTheLearnedSourceEqualsSeparateRuns) {
   // branch must be what a run with only that outage gives.
   auto tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 60.0, 100.0);
   for (auto& s : tr.rates) s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
-  std::vector<GnssFix> gnss;
-  for (std::size_t i = 0; i < tr.truth.size(); i += 10) {
-    GnssFix f;
-    f.t_s = tr.truth[i].t_s;
-    f.lat_rad = tr.truth[i].lat_rad;
-    f.lon_rad = tr.truth[i].lon_rad;
-    f.h_m = tr.truth[i].h_m;
-    f.sigma_ned_m = Eigen::Vector3d::Constant(0.1);
-    gnss.push_back(f);
-  }
+  const std::vector<GnssFix> gnss = test::exact_fixes(tr.truth, 10, Eigen::Vector3d::Constant(0.1));
   filter::RunOptions o;
   o.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
   o.motion_interval_s = 0.1;

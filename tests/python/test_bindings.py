@@ -41,6 +41,13 @@ def normal_gravity_mps2(lat_rad):
     return 9.7803253359 * (1 + 0.00193185265241 * s2) / math.sqrt(1 - 0.00669437999013 * s2)
 
 
+def ran(test, args):
+    """Runs the CLI with args and expects success (standard error shown otherwise); returns the result."""
+    r = subprocess.run(args, capture_output=True, text=True)
+    test.assertEqual(r.returncode, 0, r.stderr)
+    return r
+
+
 def refused(test, args, *fragments):
     """Runs the CLI with args and expects a failure whose standard error contains every fragment."""
     r = subprocess.run(args, capture_output=True, text=True)
@@ -191,17 +198,15 @@ class KittiTest(unittest.TestCase):
             d = pathlib.Path(d)
             base = small_motion_model(cli, d / "m.dkfm")
             tuned = d / "n.dkfm"
-            run = subprocess.run([cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train",
-                                  "@0:200", "--evaluations", "5", "--step", "0.7", "--tune-filter-noise",
-                                  "-o", str(tuned), "--report", str(d / "t.json")], capture_output=True, text=True)
-            self.assertEqual(run.returncode, 0, run.stderr)
+            ran(self, [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train",
+                       "@0:200", "--evaluations", "5", "--step", "0.7", "--tune-filter-noise",
+                       "-o", str(tuned), "--report", str(d / "t.json")])
             factors = json.loads((d / "t.json").read_text())["filter_noise_factors_best"]
             self.assertEqual(set(factors), {"arw", "vrw", "gyro_bias", "acc_bias"})
             # On this window the search moves off the start (measured: t_rel 1.97 -> 1.89 %).
             self.assertTrue(any(v != 1.0 for v in factors.values()), factors)
-            out = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--imu-only", "--motion-model", str(tuned),
-                                  "--no-study", "-o", str(d / "out")], capture_output=True, text=True)
-            self.assertEqual(out.returncode, 0, out.stderr)
+            out = ran(self, [cli, "ekf", "-c", str(KITTI_10HZ), "--imu-only", "--motion-model", str(tuned),
+                             "--no-study", "-o", str(d / "out")])
             self.assertIn("IMU error model scaled by the motion model's factors", out.stdout)
             summary = json.loads((d / "out" / "summary.json").read_text())
             self.assertTrue(any("IMU error model scaled" in n for n in summary["data_notes"]))
@@ -227,17 +232,15 @@ class KittiTest(unittest.TestCase):
             d = pathlib.Path(d)
             base = small_motion_model(cli, d / "m.dkfm")
             tune = [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--evaluations", "3"]
-            run = subprocess.run(tune + ["--train", str(KITTI_DATA), "--objective", "outages", "-o", str(d / "o.dkfm"),
-                                         "--report", str(d / "o.json")], capture_output=True, text=True)
-            self.assertEqual(run.returncode, 0, run.stderr)
+            run = ran(self, tune + ["--train", str(KITTI_DATA), "--objective", "outages", "-o", str(d / "o.dkfm"),
+                                    "--report", str(d / "o.json")])
             self.assertIn("outage score", run.stdout)
             rep = json.loads((d / "o.json").read_text())
             self.assertEqual(rep["objective"], "outages")
             self.assertEqual(rep["objective_lengths_s"], [30.0, 60.0])
             self.assertNotIn("train_mean_t_rel_pct_start", rep)
-            ekf = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--motion-model", str(base), "--motion-use", "nhc",
-                                  "-o", str(d / "study")], capture_output=True, text=True)
-            self.assertEqual(ekf.returncode, 0, ekf.stderr)
+            ran(self, [cli, "ekf", "-c", str(KITTI_10HZ), "--motion-model", str(base), "--motion-use", "nhc",
+                       "-o", str(d / "study")])
             med = {int(x["length_s"]): x["median_horiz_end_m"]
                    for x in json.loads((d / "study" / "summary.json").read_text())["outage_study"]}
             self.assertAlmostEqual(rep["train_mean_outage_score_m_start"], (med[30] * med[60]) ** 0.5, places=9)
@@ -265,9 +268,7 @@ class KittiTest(unittest.TestCase):
             base = small_motion_model(cli, d / "m.dkfm")
             tune = [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train", str(KITTI_DATA),
                     "--network"]
-            run = subprocess.run(tune + ["--evaluations", "134", "-o", str(d / "n.dkfm"), "--report", str(d / "n.json")],
-                                 capture_output=True, text=True)
-            self.assertEqual(run.returncode, 0, run.stderr)
+            ran(self, tune + ["--evaluations", "134", "-o", str(d / "n.dkfm"), "--report", str(d / "n.json")])
             rep = json.loads((d / "n.json").read_text())
             self.assertEqual(rep["mode"], "network")
             self.assertEqual(rep["network_parameters"], 66)  # 2 rows of 32 weights and their biases
@@ -276,10 +277,8 @@ class KittiTest(unittest.TestCase):
             self.assertLessEqual(rep["train_mean_t_rel_pct_best"], rep["train_mean_t_rel_pct_start"])
             self.assertTrue(any(v != 0.0 for v in rep["head_delta_best"]))
             self.assertEqual(rep["best"], rep["start"])  # the calibration is kept
-            ekf = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--imu-only", "--motion-model",
-                                  str(d / "n.dkfm"), "--motion-use", "nhc", "--no-study", "-o", str(d / "out")],
-                                 capture_output=True, text=True)
-            self.assertEqual(ekf.returncode, 0, ekf.stderr)
+            ran(self, [cli, "ekf", "-c", str(KITTI_10HZ), "--imu-only", "--motion-model",
+                       str(d / "n.dkfm"), "--motion-use", "nhc", "--no-study", "-o", str(d / "out")])
             t_rel = json.loads((d / "out" / "summary.json").read_text())["odometry"]["t_rel_pct"]
             self.assertAlmostEqual(t_rel, rep["train_mean_t_rel_pct_best"], places=9)
             meta = [l for l in (d / "n.dkfm").read_bytes().split(b"\n") if l.startswith(b"meta motion.network_tuned_on ")]
@@ -301,8 +300,7 @@ class KittiTest(unittest.TestCase):
             for name, extra in (("plain", ["--nhc", "0.1"]), ("heading", ["--nhc", "0.1", "--motion-keeps-heading"]),
                                 ("both", ["--nhc", "0.1", "--motion-keeps-heading", "--motion-keeps-position"]),
                                 ("none", ["--nhc", "0", "--motion-keeps-heading"])):
-                r = subprocess.run(base + extra + ["-o", str(d / name)], capture_output=True, text=True)
-                self.assertEqual(r.returncode, 0, r.stderr)
+                ran(self, base + extra + ["-o", str(d / name)])
                 runs[name] = json.loads((d / name / "summary.json").read_text())
             said = lambda n: [x for x in runs[n]["data_notes"] if "consider update" in x]
             self.assertEqual(said("plain"), [])
@@ -321,10 +319,9 @@ class KittiTest(unittest.TestCase):
             d = pathlib.Path(d)
             plain = small_motion_model(cli, d / "plain.dkfm")
             aug = d / "aug.dkfm"
-            run = subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--epochs", "1",
-                                  "--augment-gyro-bias", "0.001", "--augment-acc-bias", "0.05", "-o", str(aug),
-                                  "--report", str(d / "a.json")], capture_output=True, text=True)
-            self.assertEqual(run.returncode, 0, run.stderr)
+            ran(self, [cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--epochs", "1",
+                       "--augment-gyro-bias", "0.001", "--augment-acc-bias", "0.05", "-o", str(aug),
+                       "--report", str(d / "a.json")])
             rep = json.loads((d / "a.json").read_text())["augment"]
             self.assertEqual(rep, {"gyro_bias_radps": 0.001, "acc_bias_mps2": 0.05, "gyro_noise_radps": 0.0,
                                    "acc_noise_mps2": 0.0})
@@ -338,9 +335,8 @@ class KittiTest(unittest.TestCase):
         cli = os.environ["DKF_CLI"]
         with tempfile.TemporaryDirectory() as d:
             model = str(pathlib.Path(d) / "w.dkfm")
-            ok = subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--val",
-                                 "@200:300", "--epochs", "1", "-o", model], capture_output=True, text=True)
-            self.assertEqual(ok.returncode, 0, ok.stderr)
+            ran(self, [cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--val",
+                       "@200:300", "--epochs", "1", "-o", model])
             self.assertTrue(pathlib.Path(model).exists())
             for spec, words in (("@abc", "T0:T1"), ("@10:5", "after its start"), ("@9000:9100", "fewer than 2")):
                 bad = subprocess.run([cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", spec, "--epochs", "1",
@@ -356,14 +352,12 @@ class KittiTest(unittest.TestCase):
         cli = os.environ["DKF_CLI"]
         with tempfile.TemporaryDirectory() as d:
             d = pathlib.Path(d)
-            run = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--nhc", "0", "--outages", "none", "--no-study",
-                                  "-o", str(d / "gnss")], capture_output=True, text=True)
-            self.assertEqual(run.returncode, 0, run.stderr)
+            ran(self, [cli, "ekf", "-c", str(KITTI_10HZ), "--nhc", "0", "--outages", "none", "--no-study",
+                       "-o", str(d / "gnss")])
             sol = str(d / "gnss" / "solution.csv")
             base = [cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:300", "--epochs", "1"]
             for name, extra in (("ref", []), ("sol", ["--train-target", sol])):
-                ok = subprocess.run(base + extra + ["-o", str(d / f"{name}.dkfm")], capture_output=True, text=True)
-                self.assertEqual(ok.returncode, 0, ok.stderr)
+                ran(self, base + extra + ["-o", str(d / f"{name}.dkfm")])
             self.assertNotEqual((d / "ref.dkfm").read_bytes(), (d / "sol.dkfm").read_bytes())
             bad = subprocess.run(base + ["--train-target", sol, "--train-target", sol, "-o", str(d / "x.dkfm")],
                                  capture_output=True, text=True)
