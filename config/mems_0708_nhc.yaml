@@ -23,17 +23,19 @@ align:
   mounting: estimate          # from the drive itself (Wahba's problem on GNSS kinematics)
   imu_time_offset_s: estimate # vertical rate against the GNSS course rate
   min_speed_mps: 3.0
-# Noise chosen on the training part only (outages ending before 325 s; docs/tuning/mems_0708_training_part.txt).
-imu: {arw_deg_sqrt_h: 3.0, vrw_mps_sqrt_h: 0.2, gyro_bias_deg_h: 100, acc_bias_mgal: 5000, gyro_bias_tau_s: 300, acc_bias_tau_s: 300}
+# Noise chosen on the training part only (t < 325 s; docs/tuning/mems_0708_training_part.txt): among the
+# settings whose GNSS NIS there is within 0.5-1.5 of its expected value, the smallest 20 + 30 s outage medians.
+# The angle random walk is far above the part's data sheet: it stands for what a car adds to a consumer IMU.
+imu: {arw_deg_sqrt_h: 10.0, vrw_mps_sqrt_h: 0.2, gyro_bias_deg_h: 100, acc_bias_mgal: 5000, gyro_bias_tau_s: 300, acc_bias_tau_s: 300}
 filter:
   innovation_gate_chi2: 16.27         # GNSS gate (chi-square 3 dof, p = 0.001) with re-acquisition of a drifting
   gnss_reacquire_drift_mps: 0.5      # INS: the defaults, chosen on the validation drives (docs/gnss-integrity.md)
   gnss_reacquire_after_s: 10
   gnss_downweight_below_chi2: 100    # beyond the gate but under this NIS: applied down-weighted (docs/gnss-integrity.md, section 9)
-  gnss_adapt_tau_s: 10               # GNSS noise adapted from the innovations: without it 18 % of the RTK fixes of the
-                                     # training part (t < 325 s) are rejected, with it 1.2 % (docs/gnss-integrity.md)
+  # No GNSS noise adaptation (filter.gnss_adapt_tau_s): with the IMU noise above, the RTK fixes' innovations are
+  # consistent and none of the training part's is rejected; the adaptation widened cm-level fixes to decimetres.
   lever_arm_m: [0.0, -0.05, 0.0]
-  nhc_sigma_mps: 0.1           # non-holonomic constraint (the IMU is in the vehicle frame after align)
+  nhc_sigma_mps: 0.2           # non-holonomic constraint (the IMU is in the vehicle frame after align)
   init_sigma_att_deg: [2, 2, 5]
   init_sigma_vel_mps: [0.1, 0.1, 0.1]
 # Outages on the test part only: after the 60 % split of the aligned run (344.6 s), as in the deep filter's experiment.

@@ -67,7 +67,7 @@ def read_rejections(path):
     with open(path) as f:
         for row in csv.DictReader(f):
             if row["kind"] == "position" and row["result"] != "used":
-                rows.append((float(row["t_s"]), kinds[row["result"]], float(row["nis"])))
+                rows.append((float(row["time_s"]), kinds[row["result"]], float(row["nis"])))
     return rows
 
 

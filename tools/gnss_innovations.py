@@ -17,7 +17,7 @@ import numpy as np
 def load(run):
     rows = list(csv.DictReader(open(f"{run}/gnss_innovations.csv")))
     pos = [r for r in rows if r["kind"] == "position"]
-    t = np.array([float(r["t_s"]) for r in pos])
+    t = np.array([float(r["time_s"]) for r in pos])
     y = np.array([[float(r[k]) for k in ("innov_n", "innov_e", "innov_d")] for r in pos])
     s = np.array([[float(r[k]) for k in ("sigma_n", "sigma_e", "sigma_d")] for r in pos])
     nis = np.array([float(r["nis"]) for r in pos])

@@ -43,7 +43,7 @@ def config_text(c, imu, per_length, first, last_end, lengths):
 def training_counts(run_dir, split=SPLIT_S):
     nis, rtk, rej = [], 0, 0
     for r in csv.DictReader(open(os.path.join(run_dir, "gnss_innovations.csv"))):
-        if r["kind"] != "position" or float(r["t_s"]) >= split:
+        if r["kind"] != "position" or float(r["time_s"]) >= split:
             continue
         nis.append(float(r["nis"]))
         if r["quality"] == "1":

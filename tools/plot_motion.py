@@ -39,7 +39,7 @@ def main():
         rows = list(csv.DictReader(f))
     if not rows:
         sys.exit(f"plot_motion.py: {path} has no rows")
-    t = column(rows, "t_s")
+    t = column(rows, "time_s")
     fig, ax = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
     ax[0].semilogy(t, column(rows, "sigma_lat_mps"), label="sigma lateral")
     ax[0].semilogy(t, column(rows, "sigma_up_mps"), label="sigma vertical")

@@ -1,6 +1,7 @@
 #include "cli/results_run.hpp"
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <optional>
 
@@ -98,12 +99,9 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
         writer.append(rec, err);
       },
       run.make_step, make_motion, faults);
-  writer.finish(res);
+  const std::vector<std::string> files = writer.finish(res);
   fmt::print("\n{}\n", io::summary_text(res, desc));
-  fmt::print(
-      "Results in {}/ (solution.csv, biases.csv, errors.csv, outage_study.csv, summary.json, "
-      "summary.md)\n",
-      cfg.output_dir.string());
+  fmt::print("Results in {}/: {}\n", cfg.output_dir.string(), fmt::join(files, ", "));
   return res;
 }
 

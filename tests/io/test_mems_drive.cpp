@@ -45,8 +45,12 @@ TEST(MemsDrive, MountingAndClockOffsetMatchTheHandConfiguredOnes) {
   EXPECT_NEAR(std::abs(rpy.y()), 6.60, 1.0);
   EXPECT_NEAR(std::abs(rpy.x()), 180.0 - 0.29, 1.5);
   EXPECT_NEAR(r.prep.applied_time_offset_s, -0.125, 0.02);
-  // With GNSS the solution follows the RTK fixes to a decimetre; outages end within metres.
-  EXPECT_LT(r.job.rmse_horiz_with_gnss_m, 0.2);
+  // With GNSS the solution follows the cm-level RTK fixes to a few centimetres (0.064 m measured;
+  // 0.149 m when the innovation-adapted GNSS noise widened the fixes), and the gate keeps nearly
+  // all of them (none rejected measured; issue 24's bounds: 0.08 m and 1 %).
+  EXPECT_LT(r.job.rmse_horiz_with_gnss_m, 0.08);
+  ASSERT_GT(r.job.stats.gnss_due, 2000u);
+  EXPECT_LE(r.job.stats.gnss_rejected, r.job.stats.gnss_due / 100);
   ASSERT_EQ(r.job.study_summary.size(), 3u);
   EXPECT_LT(r.job.study_summary[0].median_m, 10.0);  // 10 s
 }

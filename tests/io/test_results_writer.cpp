@@ -97,3 +97,44 @@ TEST(ResultsWriter, KfginsLayoutOnRequestReadsBack) {
       [] { io::parse_run_config("output: {kfgins: perhaps}\n", "c.yaml"); },
       {"c.yaml:1", "output.kfgins", "true or false"});
 }
+
+#include <set>
+
+#include "io/common/csv_table.hpp"
+
+// On GPS time the solution carries the GPS week and time of week, across a week's end too; every
+// CSV file names its time column time_s; summary.json lists exactly the files the folder holds.
+TEST(ResultsWriter, GpsWeekAndTimeOfWeekAndTheListOfFilesWritten) {
+  eval::JobResult r;
+  for (int i = 0; i < 4; ++i) {
+    filter::EpochRecord e;
+    e.t_s = 0.25 * i;
+    e.nav.lat_rad = 0.7;
+    e.gnss_due = e.gnss_used = true;
+    r.records.push_back(e);
+  }
+  r.errors.resize(r.records.size());
+  r.stats.epochs = r.records.size();
+  dkf::test::TempDir d;
+  io::RunDescription desc;
+  desc.gps_origin_s = 2374 * 604800.0 + 604799.5;  // half a second before week 2375 starts
+  const std::vector<std::string> files = io::write_results(d.path(), r, desc);
+  const io::CsvTable sol = io::read_csv_table(d.path() / "solution.csv");
+  const std::size_t cw = sol.col("gps_week"), ct = sol.col("gps_tow_s");
+  ASSERT_EQ(sol.rows.size(), 4u);
+  const int weeks[4] = {2374, 2374, 2375, 2375};
+  const double tows[4] = {604799.5, 604799.75, 0.0, 0.25};
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(sol.rows[k][cw], weeks[k]) << k;
+    EXPECT_NEAR(sol.rows[k][ct], tows[k], 1e-9) << k;
+  }
+  for (const char* f : {"solution.csv", "biases.csv", "gnss_innovations.csv"})
+    EXPECT_EQ(io::read_file(d.path() / f).rfind("time_s,", 0), 0u) << f;
+  const auto sj = nlohmann::json::parse(io::read_file(d.path() / "summary.json"));
+  std::set<std::string> listed(files.begin(), files.end()), on_disk;
+  for (const auto& e : std::filesystem::directory_iterator(d.path()))
+    on_disk.insert(e.path().filename().string());
+  EXPECT_EQ(listed, on_disk);
+  EXPECT_EQ(sj["files"].get<std::vector<std::string>>(), files);
+  EXPECT_NE(io::read_file(d.path() / "summary.md").find("Files: solution.csv"), std::string::npos);
+}

@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include "common/error.hpp"
+#include "common/gps_time.hpp"
 #include "common/units.hpp"
 #include "io/common/number_format.hpp"
 #include "io/common/text_reader.hpp"
@@ -15,7 +16,7 @@ namespace dkf::io {
 
 namespace {
 
-constexpr double kSecondsPerWeek = 604800.0;
+constexpr double kSecondsPerWeek = kGpsSecondsPerWeek;
 
 // The non-blank lines of a file with their 1-based numbers; '#' and '%' lines are comments
 // (KF-GINS writes none, but hand-made truth files often carry a header).
@@ -43,9 +44,9 @@ double check_sow(double t, const Location& loc) {
 }  // namespace
 
 void gps_week_sow(double gps_s, int& week, double& sow) {
-  week = static_cast<int>(std::floor(gps_s / kSecondsPerWeek));
-  if (week < 0) week = 0;
-  sow = gps_s - week * kSecondsPerWeek;
+  const GpsWeekTime t = gps_week_time(gps_s);
+  week = t.week;
+  sow = t.tow_s;
 }
 
 std::vector<ImuSample> read_kfgins_imu(const std::filesystem::path& file) {

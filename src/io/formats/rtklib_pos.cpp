@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "common/gps_time.hpp"
 #include "common/units.hpp"
 #include "io/common/text_reader.hpp"
 #include "io/common/validate.hpp"
@@ -25,7 +26,7 @@ constexpr std::array<const char*, 13> kPositionColumns{
 constexpr std::array<const char*, 9> kVelocityColumns{
     "vn(m/s)", "ve(m/s)", "vu(m/s)", "sdvn", "sdve", "sdvu", "sdvne", "sdveu", "sdvun"};
 
-constexpr double kSecondsPerWeek = 604800.0;
+constexpr double kSecondsPerWeek = kGpsSecondsPerWeek;
 
 // Checks the column header (the last '%' line before the data) and says whether velocity follows.
 bool parse_column_header(std::string_view line, const Location& loc) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "common/gps_time.hpp"
 #include "common/units.hpp"
 #include "io/common/number_format.hpp"
 #include "io/formats/kfgins.hpp"
@@ -14,6 +15,11 @@ const char* const kSolutionCsvHeader =
     "time_s,lat_deg,lon_deg,h_m,vn_mps,ve_mps,vd_mps,roll_deg,pitch_deg,yaw_deg,sigma_n_m,sigma_e_"
     "m,sigma_d_m,sigma_vn_mps,sigma_ve_mps,sigma_vd_mps,sigma_att_n_deg,sigma_att_e_deg,sigma_att_"
     "d_deg,gnss_used,in_outage,model_prior\n";
+const char* const kSolutionCsvHeaderGpsTime =
+    "time_s,gps_week,gps_tow_s,lat_deg,lon_deg,h_m,vn_mps,ve_mps,vd_mps,roll_deg,pitch_deg,yaw_deg,"
+    "sigma_n_m,sigma_e_m,sigma_d_m,sigma_vn_mps,sigma_ve_mps,sigma_vd_mps,sigma_att_n_deg,sigma_"
+    "att_"
+    "e_deg,sigma_att_d_deg,gnss_used,in_outage,model_prior\n";
 const char* const kBiasesCsvHeader =
     "time_s,bax_mps2,bay_mps2,baz_mps2,bgx_degph,bgy_degph,bgz_degph,sigma_bax_mps2,sigma_bay_"
     "mps2,sigma_baz_mps2,sigma_bgx_degph,sigma_bgy_degph,sigma_bgz_degph\n";
@@ -21,11 +27,17 @@ const char* const kErrorsCsvHeader =
     "time_s,err_n_m,err_e_m,err_d_m,err_horiz_m,err_3d_m,err_vn_mps,err_ve_mps,err_vd_mps,err_att_"
     "n_deg,err_att_e_deg,err_att_d_deg,in_outage\n";
 
-void append_solution_row(std::string& out, const filter::EpochRecord& e) {
+void append_solution_row(std::string& out, const filter::EpochRecord& e,
+                         std::optional<double> gps_origin_s) {
   const Eigen::Vector3d rpy = e.nav.rpy() * kRadToDeg;
   const auto& q = e.sigma;
   RowWriter w(out);
-  w.fixed(e.t_s, 6).ch(',').fixed(e.nav.lat_rad * kRadToDeg, 10).ch(',');
+  w.fixed(e.t_s, 6).ch(',');
+  if (gps_origin_s) {
+    const GpsWeekTime g = gps_week_time(*gps_origin_s, e.t_s);
+    w.integer(g.week).ch(',').fixed(g.tow_s, 6).ch(',');
+  }
+  w.fixed(e.nav.lat_rad * kRadToDeg, 10).ch(',');
   w.fixed(e.nav.lon_rad * kRadToDeg, 10).ch(',').fixed(e.nav.h_m, 4).ch(',');
   for (int i = 0; i < 3; ++i) w.fixed(e.nav.v_n(i), 4).ch(',');
   for (int i = 0; i < 3; ++i) w.fixed(rpy(i), 5).ch(',');

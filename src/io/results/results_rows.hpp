@@ -9,10 +9,16 @@
 namespace dkf::io {
 
 extern const char* const kSolutionCsvHeader;
+/// solution.csv's header when the data set's times are on GPST: gps_week and gps_tow_s follow
+/// time_s (the rest as kSolutionCsvHeader).
+extern const char* const kSolutionCsvHeaderGpsTime;
 extern const char* const kBiasesCsvHeader;
 extern const char* const kErrorsCsvHeader;
 
-void append_solution_row(std::string& out, const filter::EpochRecord& e);
+/// gps_origin_s: GPS seconds (since 1980-01-06) of t_s = 0; with it the row carries the GPS week
+/// and time of week after time_s (kSolutionCsvHeaderGpsTime).
+void append_solution_row(std::string& out, const filter::EpochRecord& e,
+                         std::optional<double> gps_origin_s = std::nullopt);
 void append_biases_row(std::string& out, const filter::EpochRecord& e);
 /// Nothing for an epoch without a reference (err.valid false).
 void append_errors_row(std::string& out, const filter::EpochRecord& e, const eval::EpochError& err);

@@ -1,6 +1,7 @@
 #include "io/results/results_writer.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <nlohmann/json.hpp>
 
@@ -41,13 +42,15 @@ void write_curves_csv(AtomicFileWriter& out, const eval::JobResult& r) {
     }
 }
 
-nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
+nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d,
+                            const std::vector<std::string>& files) {
   nlohmann::json j;
   j["filter"] = d.filter_name;
   j["dataset"] = d.dataset;
   j["data_notes"] = d.notes;
   j["config_file"] = d.config_file;
   j["command_line"] = d.command_line;
+  j["files"] = files;
   j["epochs"] = r.stats.epochs;
   j["run_seconds"] = r.run_seconds;
   const auto nis = [](const filter::InnovationStats& n) {
@@ -138,10 +141,12 @@ nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d) {
 
 }  // namespace
 
-std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
+std::string summary_text(const eval::JobResult& r, const RunDescription& d,
+                         const std::vector<std::string>& files) {
   std::string s;
   s += fmt::format("# {} on {}\n\n", d.filter_name, d.dataset);
   if (!d.config_file.empty()) s += fmt::format("Configuration: `{}`\n\n", d.config_file);
+  if (!files.empty()) s += fmt::format("Files: {}\n\n", fmt::join(files, ", "));
   const auto& t = r.time_report;
   s += fmt::format(
       "- IMU records: {} read, {} used ({} backward and {} duplicate time tags, {} interpolated "
@@ -188,11 +193,11 @@ std::string summary_text(const eval::JobResult& r, const RunDescription& d) {
 namespace {
 
 constexpr const char* kMotionCsvHeader =
-    "t_s,stationary,p_stationary,sigma_lat_mps,sigma_up_mps,speed_mps,sigma_speed_mps,"
+    "time_s,stationary,p_stationary,sigma_lat_mps,sigma_up_mps,speed_mps,sigma_speed_mps,"
     "ins_speed_mps,ref_speed_mps\n";
 
 constexpr const char* kInnovationsCsvHeader =
-    "t_s,kind,innov_n,innov_e,innov_d,sigma_n,sigma_e,sigma_d,nis,gate_chi2,result,quality\n";
+    "time_s,kind,innov_n,innov_e,innov_d,sigma_n,sigma_e,sigma_d,nis,gate_chi2,result,quality\n";
 
 /// The GNSS updates tried at an epoch: position (m) and velocity (m/s) innovations, INS minus fix,
 /// their standard deviations from the filter's S, the NIS, the gate and what became of the fix
@@ -266,7 +271,7 @@ struct ResultsWriter::Files {
       motion.emplace(dir / "motion.csv");
       motion->buffer() += kMotionCsvHeader;
     }
-    solution.buffer() += kSolutionCsvHeader;
+    solution.buffer() += d.gps_origin_s ? kSolutionCsvHeaderGpsTime : kSolutionCsvHeader;
     biases.buffer() += kBiasesCsvHeader;
     errors.buffer() += kErrorsCsvHeader;
     innovations.buffer() += kInnovationsCsvHeader;
@@ -302,7 +307,7 @@ void ResultsWriter::append(const filter::EpochRecord& e, const eval::EpochError&
     append_kfgins_imu_err_row(f.imu_err->buffer(), e, f.desc.gps_origin_s);
     f.imu_err->maybe_flush();
   }
-  append_solution_row(f.solution.buffer(), e);
+  append_solution_row(f.solution.buffer(), e, f.desc.gps_origin_s);
   f.solution.maybe_flush();
   append_biases_row(f.biases.buffer(), e);
   f.biases.maybe_flush();
@@ -321,7 +326,7 @@ void ResultsWriter::append(const filter::EpochRecord& e, const eval::EpochError&
   f.kml.add(e, outage);
 }
 
-void ResultsWriter::finish(const eval::JobResult& r) {
+std::vector<std::string> ResultsWriter::finish(const eval::JobResult& r) {
   Files& f = *files_;
   std::vector<AtomicFileWriter*> all;
   all.reserve(16);
@@ -343,18 +348,22 @@ void ResultsWriter::finish(const eval::JobResult& r) {
     all.push_back(&*curves);
   }
   AtomicFileWriter json(f.dir / "summary.json"), md(f.dir / "summary.md");
-  json.buffer() = summary_json(r, f.desc).dump(2) + "\n";
-  md.buffer() = summary_text(r, f.desc);
   all.push_back(&json);
   all.push_back(&md);
+  std::vector<std::string> names;
+  names.reserve(all.size());
+  for (const AtomicFileWriter* w : all) names.push_back(w->path().filename().string());
+  json.buffer() = summary_json(r, f.desc, names).dump(2) + "\n";
+  md.buffer() = summary_text(r, f.desc, names);
   // Every file synced at once, then renamed (each still synced before its rename).
   sync_all(all);
   for (AtomicFileWriter* w : all) w->commit();
   f.staged.commit();
+  return names;
 }
 
-void write_results(const std::filesystem::path& dir, const eval::JobResult& r,
-                   const RunDescription& d) {
+std::vector<std::string> write_results(const std::filesystem::path& dir, const eval::JobResult& r,
+                                       const RunDescription& d) {
   TrackLayout layout;
   // Every epoch at 10 Hz, every 10th at higher rates: a viewer needs no more.
   layout.point_step = r.stats.epochs > 20000 ? 10 : 1;
@@ -363,7 +372,7 @@ void write_results(const std::filesystem::path& dir, const eval::JobResult& r,
     for (const auto& o : r.configured_outages) layout.outages.push_back(o.window);
   ResultsWriter w(dir, d, layout);
   for (std::size_t i = 0; i < r.records.size(); ++i) w.append(r.records[i], r.errors[i]);
-  w.finish(r);
+  return w.finish(r);
 }
 
 }  // namespace dkf::io

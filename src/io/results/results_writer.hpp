@@ -72,18 +72,22 @@ class ResultsWriter {
   ResultsWriter& operator=(const ResultsWriter&) = delete;
 
   void append(const filter::EpochRecord& rec, const eval::EpochError& err);
-  void finish(const eval::JobResult& totals);
+  /// Writes the totals' files and swaps the folder in; returns the names of every file written, in
+  /// the order summary.json lists them.
+  std::vector<std::string> finish(const eval::JobResult& totals);
 
  private:
   struct Files;
   std::unique_ptr<Files> files_;
 };
 
-/// The whole result at once: a loop over ResultsWriter.
-void write_results(const std::filesystem::path& dir, const eval::JobResult& res,
-                   const RunDescription& desc);
+/// The whole result at once: a loop over ResultsWriter. Returns the names of the files written.
+std::vector<std::string> write_results(const std::filesystem::path& dir, const eval::JobResult& res,
+                                       const RunDescription& desc);
 
-/// The summary as a terminal-friendly text block (also the body of summary.md).
-std::string summary_text(const eval::JobResult& res, const RunDescription& desc);
+/// The summary as a terminal-friendly text block (also the body of summary.md); files: the names
+/// of the files written beside it (none: the line is left out).
+std::string summary_text(const eval::JobResult& res, const RunDescription& desc,
+                         const std::vector<std::string>& files = {});
 
 }  // namespace dkf::io
