@@ -411,6 +411,57 @@ class KittiTest(unittest.TestCase):
         self.assertEqual(len(first), len(results[0]))
 
 
+
+class AllanTest(unittest.TestCase):
+    """dkf allan on a user's own IMU log, described by a configuration's data.imu (docs/getting-started.md)."""
+
+    @unittest.skipUnless(os.environ.get("DKF_CLI"), "DKF_CLI (the dkf program) not given")
+    def test_a_jittered_logger_csv_gives_the_simulated_noise(self):
+        cli = os.environ["DKF_CLI"]
+        with tempfile.TemporaryDirectory() as tmp:
+            tmp = pathlib.Path(tmp)
+            (tmp / "static.yaml").write_text(
+                "name: static\nseed: 3\nprofile:\n  name: static\n"
+                "  start: {lat_deg: 49.0, lon_deg: 8.4, h_m: 115.0, yaw_deg: 0.0}\n"
+                "  segments:\n    - stop: {dwell_s: 1800}\n"
+                "imu:\n  rate_hz: 100\n  grade: consumer_mems\ngnss:\n  enabled: false\n")
+            ran(self, [cli, "simulate", "-c", str(tmp / "static.yaml"), "-o", str(tmp / "sim")])
+            sim = np.loadtxt(tmp / "sim" / "imu.csv", delimiter=",", comments="#", skiprows=2)
+            self.assertEqual(sim.shape[1], 7)
+            # The simulator writes increments (the first record only starts the clock): as rates.
+            sim = sim[1:]
+            sim[:, 1:] /= np.diff(np.r_[0.0, sim[:, 0]])[:, None]
+            # A logger's layout: accel in g, gyro in deg/s, a millisecond tick that jitters by
+            # +-2 ms around the 10 ms interval (the rtklibexplorer IMU's 8..11 ms).
+            rng = np.random.default_rng(1)
+            tick = np.round(sim[:, 0] * 1000.0) + rng.integers(-2, 3, len(sim))
+            log = np.column_stack([sim[:, 4:7] / 9.80665, np.degrees(sim[:, 1:4]), tick])
+            np.savetxt(tmp / "log.csv", log, delimiter=",", fmt=["%.9g"] * 6 + ["%d"])
+            (tmp / "gnss.pos").write_text("% none\n")
+            (tmp / "car.yaml").write_text(
+                "data:\n  format: files\n  imu:\n    path: unused.csv\n    format: csv\n    csv:\n"
+                "      columns: {accel: [0, 1, 2], gyro: [3, 4, 5], time: 6}\n"
+                "      accel_unit: g\n      gyro_unit: dps\n      time_unit: ms\n"
+                "  gnss: {path: gnss.pos, format: rtklib_pos}\n")
+            r = ran(self, [cli, "allan", "-c", str(tmp / "car.yaml"), "-i", str(tmp / "log.csv")])
+            self.assertIn("taken as equally spaced", r.stdout)
+            line = [l for l in r.stdout.splitlines() if l.startswith("imu: {arw_deg_sqrt_h:")]
+            self.assertEqual(len(line), 1, r.stdout)
+            words = line[0].replace("{", " ").replace("}", " ").replace(",", " ").split()
+            arw, vrw = float(words[2]), float(words[4])
+            # consumer_mems: 0.6 deg/sqrt(h) and 0.15 m/s/sqrt(h) (src/sim/imu_errors.cpp); the
+            # same record read as dkf's own imu.csv gives the same numbers.
+            self.assertAlmostEqual(arw, 0.6, delta=0.05)
+            self.assertAlmostEqual(vrw, 0.15, delta=0.015)
+            direct = ran(self, [cli, "allan", "-i", str(tmp / "sim" / "imu.csv")])
+            self.assertIn(line[0].split("#")[0], direct.stdout)
+            # A gap is refused with its record; a configuration of another format is refused by name.
+            np.savetxt(tmp / "gap.csv", np.delete(log, range(1000, 1100), axis=0), delimiter=",",
+                       fmt=["%.9g"] * 6 + ["%d"])
+            refused(self, [cli, "allan", "-c", str(tmp / "car.yaml"), "-i", str(tmp / "gap.csv")],
+                    "gap.csv: record 1001 is", "without gaps")
+            refused(self, [cli, "allan", "-c", str(KITTI_10HZ)], "data.format is kitti_oxts")
+
 class BadInputTest(unittest.TestCase):
     def test_bad_yaml_names_file_and_key(self):
         with tempfile.TemporaryDirectory() as d:

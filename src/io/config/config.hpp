@@ -103,5 +103,9 @@ std::optional<double> gps_time_origin(const DataConfig& cfg, const Dataset& ds);
 /// data.format files: reads each stream, puts them on one GPS-seconds time base and makes t_s of
 /// every stream relative to the first IMU time (Dataset::t0_source_s). `report` may be null.
 Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report = nullptr);
+/// The IMU stream of a files data set alone (e.g. a static log for dkf allan), on its own time
+/// base; seconds_of_week: whether its times are seconds of the GPS week.
+std::vector<ImuSample> read_files_imu(const FilesConfig::Imu& cfg, CsvImuReport* report = nullptr,
+                                      bool* seconds_of_week = nullptr);
 
 }  // namespace dkf::io

@@ -37,6 +37,28 @@ void span_check(double a0, double a1, const std::string& a, double b0, double b1
 
 }  // namespace
 
+std::vector<ImuSample> read_files_imu(const FilesConfig::Imu& cfg, CsvImuReport* report,
+                                      bool* seconds_of_week) {
+  std::vector<ImuSample> out;
+  bool sow = false;
+  if (cfg.format == "csv") {
+    CsvImuData d = read_csv_imu(cfg.path, cfg.csv);
+    out = std::move(d.samples);
+    if (report) *report = d.report;
+    sow = d.report.seconds_of_week;
+  } else if (cfg.format == "dkf") {
+    out = read_imu_csv(cfg.path);
+  } else if (cfg.format == "kfgins") {
+    out = read_kfgins_imu(cfg.path);
+    sow = true;
+  } else {
+    unknown_format("data.imu.format", cfg.format);
+  }
+  if (out.empty()) throw InputError(fmt::format("{}: no IMU records", cfg.path.string()));
+  if (seconds_of_week) *seconds_of_week = sow;
+  return out;
+}
+
 Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report) {
   FilesReport rep;
   Dataset ds;
@@ -45,20 +67,7 @@ Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report) {
   Stream imu{false, fmt::format("data.imu ({})", cfg.imu.path.string())};
   Stream gnss{false, fmt::format("data.gnss ({})", cfg.gnss.path.string())};
   Stream ref{false, fmt::format("data.reference ({})", cfg.reference.path.string())};
-  if (cfg.imu.format == "csv") {
-    CsvImuData d = read_csv_imu(cfg.imu.path, cfg.imu.csv);
-    ds.imu = std::move(d.samples);
-    rep.imu = d.report;
-    imu.seconds_of_week = d.report.seconds_of_week;
-  } else if (cfg.imu.format == "dkf") {
-    ds.imu = read_imu_csv(cfg.imu.path);
-  } else if (cfg.imu.format == "kfgins") {
-    ds.imu = read_kfgins_imu(cfg.imu.path);
-    imu.seconds_of_week = true;
-  } else {
-    unknown_format("data.imu.format", cfg.imu.format);
-  }
-  if (ds.imu.empty()) throw InputError(fmt::format("{}: no IMU records", cfg.imu.path.string()));
+  ds.imu = read_files_imu(cfg.imu, &rep.imu, &imu.seconds_of_week);
   if (cfg.gnss.format == "rtklib_pos") {
     RtklibPosData d = read_rtklib_pos(cfg.gnss.path, cfg.gnss.rtklib);
     ds.gnss = std::move(d.fixes);
