@@ -64,7 +64,7 @@ class FixQueue {
       else
         done_ = true;
     }
-    if (!peeked_ || next_.t_s > t_s + 1e-9) return false;
+    if (!peeked_ || next_.t_s > t_s + filter::kFixTimeSlack_s) return false;
     out = next_;
     peeked_ = false;
     return true;
@@ -117,13 +117,13 @@ class StudyRun {
 
   void epoch(StudyEpoch& e) {
     for (auto& [slot, f] : e.branches_from_main) start_branch(std::move(*f), slot);
-    // Branches start before the record at or after their outage's start, and end after the last
-    // record within it.
+    // Branches start before the record at or after their outage's start, and end before the
+    // first record the returning fix could be applied at (filter::Outage::scores_epoch).
     while (base_ && next_ < windows_.size() && e.s.t_s >= windows_[next_].start_s)
       start_branch(filter::Filter(*base_), next_);
     if (next_ >= windows_.size()) base_.reset();  // every branch taken
     for (auto it = branches_.begin(); it != branches_.end();) {
-      if (e.s.t_s <= it->result.window.end_s() + 1e-9) {
+      if (e.s.t_s < it->result.window.end_s() - filter::kFixTimeSlack_s) {
         ++it;
         continue;
       }
@@ -464,7 +464,7 @@ JobResult run_ekf_stream(RecordSource& src, const SourcePlan& sp, const filter::
           info.reference_has_attitude ? attitude_error(rec.nav, *rs) : Vector3d::Constant(kNan);
       bool in_window = false;
       for (std::size_t w = 0; w < windows.size(); ++w) {
-        if (rec.t_s >= windows[w].start_s && rec.t_s <= windows[w].end_s()) {
+        if (windows[w].scores_epoch(rec.t_s)) {
           in_window = true;
           win_h[w].add(e.pos_ned_m.head<2>().norm());
           win_last[w] = e;

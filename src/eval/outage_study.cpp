@@ -57,7 +57,7 @@ std::vector<OutageResult> run_outage_study(const filter::FilterRunner& base,
       std::vector<double> hz;
       std::optional<NavState> last_ref;
       NavState last_est;
-      while (!branch.done() && branch.next_time() <= o.end_s() + 1e-9) {
+      while (!branch.done() && branch.next_time() < o.end_s() - filter::kFixTimeSlack_s) {
         const filter::EpochRecord& rec = branch.step();
         if (auto rs = ref.at(rec.t_s)) {
           const Eigen::Vector3d e = position_error_ned(rec.nav, *rs);

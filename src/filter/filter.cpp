@@ -191,7 +191,7 @@ void Filter::apply_gnss(const ImuSample& s) {
     pending_.pop_front();
     ++stats_.gnss_stale;
   }
-  if (pending_.empty() || pending_.front().t_s > s.t_s + 1e-9) return;
+  if (pending_.empty() || pending_.front().t_s > s.t_s + kFixTimeSlack_s) return;
   const GnssFix fix = pending_.front();
   pending_.pop_front();
   rec_.gnss_due = true;

@@ -6,11 +6,19 @@
 
 namespace dkf::filter {
 
+/// A fix is applied at the first IMU epoch at or after its time, up to this rounding (Filter).
+inline constexpr double kFixTimeSlack_s = 1e-9;
+
 struct Outage {
   double start_s;  ///< on the data's time axis t_s (the KITTI readers start it at 0 at the first
                    ///< record)
   double length_s;
   double end_s() const { return start_s + length_s; }
+  /// Whether the epoch at t_s is scored as inside the outage: fixes on [start, end) are hidden,
+  /// and the first returning fix (t >= end) is applied at the first epoch at or after its time,
+  /// so the epochs scored are those before end, and the error "at the outage end" is the last
+  /// epoch's before GNSS returns. One rule for the run's outages and the outage study.
+  bool scores_epoch(double t_s) const { return t_s >= start_s && t_s < end_s() - kFixTimeSlack_s; }
 };
 
 struct OutageSchedule {

@@ -42,13 +42,13 @@ TEST(EkfStream, StudyBranchesEqualSeparateRunsWithTheConstraintOn) {
     filter::RunOptions single = o;
     single.outages.list = {r.window};
     const eval::JobResult s = eval::run_ekf_job(ds, single, {false, {}, 0, 0.0});
-    // The separate run's epochs up to the window's end (the study's rule: t <= end + 1e-9, so an
-    // epoch a rounding after the end, where the next fix is used again, is the branch's last).
+    // The separate run's epochs inside the window (filter::Outage::scores_epoch: before the end,
+    // where the returning fix is applied).
     std::vector<double> horiz;
     Eigen::Vector3d last = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < s.records.size(); ++i) {
       const double t = s.records[i].t_s;
-      if (t < r.window.start_s || t > r.window.end_s() + 1e-9 || !s.errors[i].valid) continue;
+      if (!r.window.scores_epoch(t) || !s.errors[i].valid) continue;
       horiz.push_back(s.errors[i].pos_ned_m.head<2>().norm());
       last = s.errors[i].pos_ned_m;
     }
@@ -59,6 +59,39 @@ TEST(EkfStream, StudyBranchesEqualSeparateRunsWithTheConstraintOn) {
     EXPECT_GT(r.horiz_end_m, 1e-3);  // the outage did drift (not a trivially zero comparison)
   }
   EXPECT_GT(res.stats.motion_updates, 300u);
+}
+
+// On an exact grid an IMU epoch and a fix fall on the outage's end: the fix is not hidden and is
+// applied at that epoch, so the error there is GNSS-aided again. Both the run's configured outage
+// and the study's branch score the last epoch before it.
+TEST(EkfStream, AnOutageIsScoredAtItsLastEpochBeforeGnssReturns) {
+  const Dataset ds = sim_drive();
+  filter::RunOptions o = nhc_options();
+  o.nhc_sigma_mps = 0.0;  // a free-inertial outage drifts by metres, so the returning fix shows
+  o.outages.list = {{30.0, 10.0}};
+  const eval::JobResult res = eval::run_ekf_job(ds, o, {true, {10.0}, 1, 30.0, 0.0});
+  ASSERT_EQ(res.configured_outages.size(), 1u);
+  ASSERT_EQ(res.study.size(), 1u);
+  ASSERT_EQ(res.study[0].window.start_s, 30.0);
+  std::size_t last = 0, at_end = 0;
+  for (std::size_t i = 0; i < res.records.size(); ++i) {
+    if (res.records[i].t_s < 40.0 - 0.005) last = i;
+    if (std::abs(res.records[i].t_s - 40.0) < 1e-6) at_end = i;
+  }
+  ASSERT_EQ(at_end, last + 1);
+  ASSERT_TRUE(res.records[at_end].gnss_used);  // the fix at 40.0 s came back
+  const double h_last = res.errors[last].pos_ned_m.head<2>().norm();
+  const double h_end = res.errors[at_end].pos_ned_m.head<2>().norm();
+  EXPECT_GT(h_last, 0.5);
+  EXPECT_LT(h_end, 0.5 * h_last);  // scored there, the outage would look half as bad or better
+  EXPECT_EQ(res.configured_outages[0].horiz_end_m, h_last);
+  EXPECT_EQ(res.study[0].horiz_end_m, h_last);
+  std::size_t scored = 0;  // the epochs of 30.00 .. 39.99 s with a reference state (50 Hz truth)
+  for (std::size_t i = 0; i < res.records.size(); ++i)
+    scored +=
+        res.errors[i].valid && res.configured_outages[0].window.scores_epoch(res.records[i].t_s);
+  EXPECT_EQ(scored, 500u);
+  EXPECT_EQ(res.study[0].horiz_m.size(), scored);
 }
 
 TEST(EkfStream, RecordsAndTotalsDoNotDependOnTheStudy) {
