@@ -33,7 +33,7 @@ TEST(OutageStudy, BranchEqualsASeparateRunWithThatOutage) {
     oo.outages.list = {r.window};
     FilterRunner single(imu, gp, tr.truth.front(), oo);
     NavState last;
-    while (!single.done() && single.next_time() <= r.window.end_s() + 1e-9)
+    while (!single.done() && single.next_time() < r.window.end_s() - filter::kFixTimeSlack_s)
       last = single.step().nav;
     const double e = eval::position_error_ned(last, *ref.at(last.t_s)).head<2>().norm();
     EXPECT_DOUBLE_EQ(e, r.horiz_end_m);

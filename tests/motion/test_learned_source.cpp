@@ -145,7 +145,7 @@ TEST(LearnedMotion, OutageStudyWithTheLearnedSourceEqualsSeparateRuns) {
     filter::FilterRunner single(imu, gp, tr.truth.front(), oo);
     single.set_motion_source(std::make_unique<LearnedMotion>(model, MotionUse{}));
     NavState last;
-    while (!single.done() && single.next_time() <= r.window.end_s() + 1e-9)
+    while (!single.done() && single.next_time() < r.window.end_s() - filter::kFixTimeSlack_s)
       last = single.step().nav;
     EXPECT_DOUBLE_EQ(eval::position_error_ned(last, *ref.at(last.t_s)).head<2>().norm(),
                      r.horiz_end_m);
