@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Installation folders (bin, lib, include, share; lib/<multiarch> under /usr on Debian).
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -57,6 +59,9 @@ if(DKF_BUILD_PYTHON)
 endif()
 
 # Warnings for our own targets only (dependencies are included as SYSTEM by their imported targets).
+# The libraries link it as $<BUILD_INTERFACE:dkf_warnings>: a static library's private links are part
+# of its exported interface, and a project using an installed dkf gets neither our warnings nor a
+# target it cannot find.
 add_library(dkf_warnings INTERFACE)
 target_compile_options(dkf_warnings INTERFACE -Wall -Wextra -Wpedantic)
 # No fused multiply-adds the source does not ask for: GCC in ISO mode (-std=c++20) contracts none,
@@ -83,6 +88,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
+include(cmake/dkfGeographicLibTarget.cmake)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
@@ -100,6 +106,7 @@ add_subdirectory(src/cli)
 if(DKF_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+include(cmake/dkfInstall.cmake)
 
 if(DKF_BUILD_TESTS)
   enable_testing()

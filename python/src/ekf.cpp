@@ -258,7 +258,7 @@ void init_ekf(py::module_& m) {
           },
           py::arg("dir"),
           "Writes the CLI's results folder (solution.csv, errors.csv, summary.json, ...; "
-          "docs/formats.md); tools/plot_results.py plots it.")
+          "docs/formats.md); dkf plot RESULTS_DIR draws its figures.")
       .def("__len__", [](const EkfResult& r) { return r.job->records.size(); })
       .def("__repr__", [](const EkfResult& r) {
         return fmt::format(

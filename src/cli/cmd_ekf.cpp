@@ -145,7 +145,7 @@ void run(const EkfArgs& a) {
   }
   if (cfg.run.imu_only) run.filter_name = "EKF, IMU only";
   dkf::cli::run_to_results_folder(cfg, run);
-  fmt::print("Plots: /usr/bin/python3 tools/plot_results.py {}\n", cfg.output_dir.string());
+  fmt::print("Plots: dkf plot {}\n", cfg.output_dir.string());
 }
 
 dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {

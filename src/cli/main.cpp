@@ -3,6 +3,7 @@
 
 #include <exception>
 
+#include "cli/build_info.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
       "integration.\nRun 'dkf <command> --help' for the options of each command."};
   app.require_subcommand(1);
   for (int i = 0; i < argc; ++i) dkf::cli::command_line() += (i ? " " : "") + std::string(argv[i]);
-  app.set_version_flag("--version", "dkf 0.1.0");
+  app.set_version_flag("--version", std::string("dkf ") + dkf::cli::kVersion);
   for (const auto& [name, setup] : dkf::cli::command_registry()) setup(app);
   try {
     app.parse(argc, argv);

@@ -6,8 +6,10 @@
 #   results/  the results folder: per-epoch rows, the writer and its reader, GIS tracks, reports
 #   model/    model files (sequence models, motion models)
 add_library(dkf_io STATIC)
-target_include_directories(dkf_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dkf_io PUBLIC dkf_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt PRIVATE dkf_warnings)
+target_include_directories(dkf_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dkf>)
+target_link_libraries(dkf_io PUBLIC dkf_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
+                             PRIVATE $<BUILD_INTERFACE:dkf_warnings>)
 file(GLOB DKF_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
 target_sources(dkf_io PRIVATE ${DKF_IO_SOURCES})
 # What nearly every reader and writer includes, parsed once (its own header: dkf_core's is built

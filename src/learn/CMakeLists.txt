@@ -15,10 +15,11 @@ message(STATUS "dkf: instruction set ${DKF_ARCH}")
 find_package(OpenMP REQUIRED)
 file(GLOB DKF_LEARN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(dkf_learn STATIC ${DKF_LEARN_SOURCES})
-target_include_directories(dkf_learn PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(dkf_learn PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dkf>)
 # OpenMP only inside the learn layer: Eigen's matrix products then honour set_num_threads().
 target_compile_options(dkf_learn PRIVATE ${OpenMP_CXX_FLAGS})
-target_link_libraries(dkf_learn PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE dkf_warnings)
+target_link_libraries(dkf_learn PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE $<BUILD_INTERFACE:dkf_warnings>)
 # Eigen/Core is parsed once instead of once per file (about 1.5 s each, in each build tree).
 if(DKF_PCH)
   target_precompile_headers(dkf_learn PRIVATE <Eigen/Core> <algorithm> <cmath> <cstdint> <string> <vector>)
