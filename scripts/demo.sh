@@ -9,7 +9,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh" "$root/build" dkf
 cd "$root"
 ./build/dkf ekf --config config/kitti_0034_10hz.yaml
-/usr/bin/python3 tools/plot_results.py results/kitti_0034_10hz
+./build/dkf plot results/kitti_0034_10hz
 ./build/dkf experiment --quiet --config config/experiments/demo_dkf_0034_10hz.yaml
 /usr/bin/python3 tools/plot_experiment.py results/demo_dkf_0034_10hz
 # The module target exists only where pybind11 and python3-dev were found (CMakeLists.txt).

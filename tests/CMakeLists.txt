@@ -54,3 +54,17 @@ if(DKF_BUILD_PYTHON)
   endif()
   add_subdirectory(python)
 endif()
+
+# The command-line program as installed users meet it: `dkf --version` is the project's version
+# (src/cli/build_info.hpp.in), and `dkf plot` (tests/python/test_plot.py: the figures of a short
+# simulated run, the refusals) with the Python it runs, which needs matplotlib
+# (python3-matplotlib, deps/debian-packages.txt). Neither needs the Python module.
+add_test(NAME cli.version COMMAND dkf --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^dkf ${PROJECT_VERSION}\n$")
+add_test(NAME cli.plot
+         COMMAND ${DKF_PLOT_PYTHON} -m unittest -v test_plot
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(cli.plot PROPERTIES
+  LABELS python
+  TIMEOUT 120
+  ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")

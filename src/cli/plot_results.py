@@ -121,12 +121,12 @@ def main():
     north = (np.radians(sol["lat_deg"]) - lat0) * r
     east = (np.radians(sol["lon_deg"]) - lon0) * r * math.cos(lat0)
     fig, ax = plt.subplots(figsize=(7, 7))
+    ax.plot(east, north, color="0.3", lw=1.2, label="filter solution")
     if err is not None:
         # errors.csv is estimate minus reference at a subset of the solution's epochs.
         ref_n = np.interp(te, t, north) - err["err_n_m"]
         ref_e = np.interp(te, t, east) - err["err_e_m"]
-        ax.plot(ref_e, ref_n, color="tab:blue", lw=1.0, ls="--", label="reference")
-    ax.plot(east, north, color="0.3", lw=1.2, label="filter solution")
+        ax.plot(ref_e, ref_n, color="tab:blue", lw=0.9, ls="--", label="reference")
     for i, (s, e) in enumerate(windows):
         m = (t >= s) & (t <= e)
         ax.plot(east[m], north[m], color="tab:red", lw=2.5, label="GNSS outage" if i == 0 else None)
