@@ -61,6 +61,9 @@ class CMakeBuild(build_ext):
             tree = Path(reuse).resolve()
             if not (tree / "CMakeCache.txt").is_file():
                 sys.exit(f"setup.py: DKF_CMAKE_BUILD_DIR={reuse}: no CMakeCache.txt there (not a configured build tree)")
+            if not (tree / "python" / "cmake_install.cmake").is_file():
+                sys.exit(f"setup.py: DKF_CMAKE_BUILD_DIR={reuse} was configured without the Python module "
+                         "(DKF_BUILD_PYTHON off, or pybind11-dev / python3-dev missing)")
         else:
             tree = BUILD
             configure = ["cmake", "-S", ROOT, "-B", tree, "-DCMAKE_BUILD_TYPE=Release", "-DDKF_BUILD_TESTS=OFF",

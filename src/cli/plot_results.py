@@ -34,7 +34,7 @@ except ImportError as e:
     sys.exit(f"plot_results: {e.name or e} is not installed for {sys.executable} "
              "(Debian: apt install python3-matplotlib; or run with a Python that has matplotlib: dkf plot --python)")
 
-# The epoch time's column: solution.csv's may be renamed (time_s today), the innovations' is t_s.
+# The epoch time's column: time_s in every results file, t_s in older gnss_innovations.csv files.
 TIME_COLUMNS = ("time_s", "t_s")
 
 
