@@ -86,7 +86,7 @@ logged venv "$python" -m venv --system-site-packages "$venv"
 pip_env=(env -u DKF_CMAKE_BUILD_DIR)
 [[ "${DKF_PIP_OWN_BUILD:-0}" == 1 ]] || pip_env=(env DKF_CMAKE_BUILD_DIR="$build_dir")
 step "pip install --no-build-isolation $root (${pip_env[*]:1})"
-logged pip "${pip_env[@]}" "$venv/bin/pip" install --no-build-isolation --no-index "$root"
+logged pip "${pip_env[@]}" "$venv/bin/pip" install --no-build-isolation --no-index --no-cache-dir "$root"
 check_version "pip-installed dkf --version" "$("$venv/bin/dkf" --version)"
 check_version "dkf.__version__" "$(cd "$tmp" && "$venv/bin/python" -c 'import dkf; print(dkf.__version__)')"
 check_version "the package's metadata" \
