@@ -9,6 +9,7 @@
 
 #include "common/units.hpp"
 #include "geodesy/wgs84.hpp"
+#include "io/config/config.hpp"
 #include "io/formats/gps_time.hpp"
 #include "io/formats/nmea.hpp"
 #include "io/formats/receiver_scanner.hpp"
@@ -252,4 +253,81 @@ TEST(ReceiverRealLog, FixesAgreeWithTheNmeaAndThePosBesideIt) {
   EXPECT_NEAR(sep_min, 21.387, 0.0015);
   EXPECT_NEAR(sep_max, 21.387, 0.0015);
   EXPECT_LT(max_dv_pos, 0.002);
+}
+
+// ---------------------------------------------------------------- data.format files
+namespace {
+std::string walk_yaml(const std::string& gnss) {
+  return R"(
+data:
+  format: files
+  imu:
+    path: imu_1730.csv
+    format: csv
+    csv:
+      columns: {accel: [0, 1, 2], gyro: [3, 4, 5], time: 6}
+      accel_unit: g
+      gyro_unit: dps
+      time_unit: ms
+      time_source: rtklib_tag
+      skip_malformed_lines: true
+      axes: [-x, y, -z]
+  gnss:
+    path: gnss_1730.ubx
+)" + gnss;
+}
+}  // namespace
+
+TEST(ReceiverConfig, OptionsUnderTheirFormatWithUnknownKeyErrors) {
+  const auto c = io::parse_run_config(walk_yaml(R"(    format: nmea
+    nmea: {uere_m: 0.5, vertical_ratio: 1.5, velocity: horizontal, date: 2025-08-28,
+           quality_factor: {float: 4}, keep_quality: [fix, float]}
+)"),
+                                      "/w/x.yaml");
+  const io::NmeaOptions& n = c.data.files.gnss.nmea;
+  EXPECT_EQ(c.data.files.gnss.format, "nmea");
+  EXPECT_DOUBLE_EQ(n.uere_m, 0.5);
+  EXPECT_DOUBLE_EQ(n.vertical_ratio, 1.5);
+  EXPECT_EQ(n.velocity, io::NmeaOptions::Velocity::kHorizontal);
+  ASSERT_TRUE(n.date.has_value());
+  EXPECT_EQ(*n.date, (io::CivilDate{2025, 8, 28}));
+  EXPECT_DOUBLE_EQ(n.weights.quality_factor[2], 4.0);
+  EXPECT_FALSE(n.weights.keep[5]);
+  const auto u = io::parse_run_config(walk_yaml("    format: ubx\n    ubx: {gps_week: 2381, "
+                                                "velocity: false}\n"),
+                                      "/w/x.yaml");
+  EXPECT_EQ(u.data.files.gnss.ubx.gps_week, 2381);
+  EXPECT_FALSE(u.data.files.gnss.ubx.velocity);
+  expect_input_error(
+      [] {
+        (void)io::parse_run_config(walk_yaml("    format: ubx\n    ubx: {uere_m: 1}\n"), "x.yaml");
+      },
+      {"data.gnss.ubx.uere_m", "unknown key"});
+  expect_input_error(
+      [] {
+        (void)io::parse_run_config(walk_yaml("    format: ubx\n    nmea: {uere_m: 1}\n"), "x.yaml");
+      },
+      {"data.gnss.nmea", "only with data.gnss.format nmea"});
+  expect_input_error(
+      [] {
+        (void)io::parse_run_config(walk_yaml("    format: nmea\n    nmea: {date: 2025-02-30}\n"),
+                                   "x.yaml");
+      },
+      {"data.gnss.nmea.date", "YYYY-MM-DD"});
+}
+
+TEST(ReceiverConfig, TheWalkLoadsWithItsReceiverCountsInTheNotes) {
+  TempDir d;
+  const auto yaml = d.write("walk.yaml", walk_yaml("    format: ubx\n"));
+  // The paths are relative to the YAML's folder: point them at the data.
+  auto c = io::load_run_config(yaml);
+  c.data.files.imu.path = walk_dir() + "imu_1730.csv";
+  c.data.files.gnss.path = walk_dir() + "gnss_1730.ubx";
+  const Dataset ds = io::read_dataset(c.data);
+  EXPECT_EQ(ds.gnss.size(), 536u);
+  bool noted = false;
+  for (const auto& n : ds.notes)
+    noted |=
+        n.find("gnss_1730.ubx: 536 fixes (fix 349, float 187) of 536 epochs") != std::string::npos;
+  EXPECT_TRUE(noted);
 }

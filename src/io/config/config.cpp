@@ -502,6 +502,14 @@ Dataset read_dataset(const DataConfig& cfg) {
     if (rep.gnss_dropped_by_quality > 0)
       ds.notes.push_back(
           fmt::format("{} GNSS epochs dropped by their quality flag", rep.gnss_dropped_by_quality));
+    if (rep.gnss_receiver)
+      ds.notes.push_back(
+          "GNSS receiver log " +
+          describe_receiver_report(*rep.gnss_receiver, cfg.files.gnss.path.filename().string()));
+    if (rep.reference_receiver)
+      ds.notes.push_back("reference receiver log " +
+                         describe_receiver_report(*rep.reference_receiver,
+                                                  cfg.files.reference.path.filename().string()));
     if (rep.reference_dropped_by_quality > 0)
       ds.notes.push_back(fmt::format("{} reference epochs dropped by their quality flag",
                                      rep.reference_dropped_by_quality));

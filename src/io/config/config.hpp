@@ -13,7 +13,9 @@
 #include "filter/runner.hpp"
 #include "io/formats/csv_imu.hpp"
 #include "io/formats/kitti.hpp"
+#include "io/formats/nmea.hpp"
 #include "io/formats/rtklib_pos.hpp"
+#include "io/formats/ubx.hpp"
 #include "motion/learned_source.hpp"
 
 namespace dkf::io {
@@ -27,13 +29,17 @@ struct FilesConfig {
   } imu;
   struct Gnss {
     std::filesystem::path path;
-    std::string format = "rtklib_pos";  ///< rtklib_pos | kfgins | dkf
+    std::string format = "rtklib_pos";  ///< rtklib_pos | kfgins | dkf | nmea | ubx
     RtklibPosOptions rtklib;
+    NmeaOptions nmea;
+    UbxOptions ubx;
   } gnss;
   struct Reference {
     std::filesystem::path path;         ///< empty: no reference
-    std::string format = "rtklib_pos";  ///< rtklib_pos | kfgins_nav | dkf
+    std::string format = "rtklib_pos";  ///< rtklib_pos | kfgins_nav | dkf | nmea | ubx
     RtklibPosOptions rtklib;
+    NmeaOptions nmea;
+    UbxOptions ubx;
   } reference;
   /// GPS week of the seconds-of-week files, needed when they are mixed with dated ones; -1: none.
   int gps_week = -1;
@@ -55,6 +61,9 @@ struct FilesReport {
   CsvImuReport imu;  ///< csv IMU only
   std::size_t gnss_dropped_by_quality = 0;
   std::size_t reference_dropped_by_quality = 0;
+  /// data.gnss / data.reference format nmea or ubx: what the receiver reader counted.
+  std::optional<ReceiverReport> gnss_receiver;
+  std::optional<ReceiverReport> reference_receiver;
   double t0_gps_s = 0.0;         ///< the first IMU time on the common base
   bool seconds_of_week = false;  ///< the common base is seconds of the GPS week (no week known)
 };

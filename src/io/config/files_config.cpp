@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <cstdio>
+#include <initializer_list>
+#include <set>
 
 #include "common/error.hpp"
 
@@ -142,10 +145,15 @@ int quality_of(const YamlReader& r, const YAML::Node& n, const std::string& key)
                         n.IsScalar() ? n.Scalar() : std::string("(not a name)")));
 }
 
+// The quality weights of RTKLIB solutions, also those of the receiver formats (whose own keys are
+// `extra`, parsed by the caller).
 RtklibPosOptions parse_rtklib_options(const YamlReader& r, const YAML::Node& n,
-                                      const std::string& pre) {
+                                      const std::string& pre,
+                                      std::initializer_list<std::string> extra = {}) {
   r.require_map(n, pre);
-  r.check_keys(n, pre + ".", {"quality_factor", "floor_m", "floor_v_mps", "keep_quality"});
+  std::set<std::string> keys{"quality_factor", "floor_m", "floor_v_mps", "keep_quality"};
+  keys.insert(extra.begin(), extra.end());
+  r.check_keys(n, pre + ".", keys);
   RtklibPosOptions o;
   if (const auto q = n["quality_factor"]) {
     const std::string k = pre + ".quality_factor";
@@ -169,6 +177,63 @@ RtklibPosOptions parse_rtklib_options(const YamlReader& r, const YAML::Node& n,
     for (const auto& e : l) o.keep[quality_of(r, e, k)] = true;
   }
   return o;
+}
+
+NmeaOptions parse_nmea_options(const YamlReader& r, const YAML::Node& n, const std::string& pre) {
+  NmeaOptions o;
+  o.weights = parse_rtklib_options(
+      r, n, pre,
+      {"uere_m", "vertical_ratio", "velocity", "sigma_v_h_mps", "sigma_v_d_mps", "date"});
+  if (n["uere_m"]) o.uere_m = r.positive(n["uere_m"], pre + ".uere_m");
+  if (n["vertical_ratio"])
+    o.vertical_ratio = r.positive(n["vertical_ratio"], pre + ".vertical_ratio");
+  if (n["velocity"])
+    o.velocity = r.one_of(n["velocity"], pre + ".velocity", {"none", "horizontal"}) == "none"
+                     ? NmeaOptions::Velocity::kNone
+                     : NmeaOptions::Velocity::kHorizontal;
+  if (n["sigma_v_h_mps"]) o.sigma_v_h_mps = r.positive(n["sigma_v_h_mps"], pre + ".sigma_v_h_mps");
+  if (n["sigma_v_d_mps"]) o.sigma_v_d_mps = r.positive(n["sigma_v_d_mps"], pre + ".sigma_v_d_mps");
+  if (const auto d = n["date"]) {
+    const std::string text = r.text(d, pre + ".date");
+    CivilDate date;
+    char dash1 = 0, dash2 = 0;
+    int used = 0;
+    if (std::sscanf(text.c_str(), "%4d%c%2d%c%2d%n", &date.year, &dash1, &date.month, &dash2,
+                    &date.day, &used) != 5 ||
+        used != static_cast<int>(text.size()) || dash1 != '-' || dash2 != '-' || !valid_date(date))
+      r.fail_at(d, pre + ".date", fmt::format("'{}' is not a UTC date YYYY-MM-DD", text));
+    o.date = date;
+  }
+  return o;
+}
+
+UbxOptions parse_ubx_options(const YamlReader& r, const YAML::Node& n, const std::string& pre) {
+  UbxOptions o;
+  o.weights = parse_rtklib_options(r, n, pre, {"gps_week", "velocity"});
+  if (n["gps_week"])
+    o.gps_week = static_cast<int>(r.whole(n["gps_week"], pre + ".gps_week", 0, 100000));
+  if (n["velocity"]) o.velocity = r.boolean(n["velocity"], pre + ".velocity");
+  return o;
+}
+
+// The options map of a stream's format (rtklib, nmea, ubx): only with that format.
+template <class Stream>
+void parse_format_options(const YamlReader& r, const YAML::Node& s, const std::string& pre,
+                          Stream& out) {
+  if (s["rtklib"]) {
+    if (out.format != "rtklib_pos")
+      r.fail_at(s["rtklib"], pre + ".rtklib", "only with " + pre + ".format rtklib_pos");
+    out.rtklib = parse_rtklib_options(r, s["rtklib"], pre + ".rtklib");
+  }
+  if (s["nmea"]) {
+    if (out.format != "nmea")
+      r.fail_at(s["nmea"], pre + ".nmea", "only with " + pre + ".format nmea");
+    out.nmea = parse_nmea_options(r, s["nmea"], pre + ".nmea");
+  }
+  if (s["ubx"]) {
+    if (out.format != "ubx") r.fail_at(s["ubx"], pre + ".ubx", "only with " + pre + ".format ubx");
+    out.ubx = parse_ubx_options(r, s["ubx"], pre + ".ubx");
+  }
 }
 
 }  // namespace
@@ -197,32 +262,23 @@ void parse_files_section(const YamlReader& r, const YAML::Node& d, FilesConfig& 
   }
   {
     r.require_map(gnss, "data.gnss");
-    r.check_keys(gnss, "data.gnss.", {"path", "format", "rtklib"});
+    r.check_keys(gnss, "data.gnss.", {"path", "format", "rtklib", "nmea", "ubx"});
     if (!gnss["path"]) r.fail_at(gnss, "data.gnss.path", "missing");
     fc.gnss.path = resolve_path(r, gnss["path"], "data.gnss.path", base);
     if (gnss["format"])
-      fc.gnss.format =
-          r.one_of(gnss["format"], "data.gnss.format", {"rtklib_pos", "kfgins", "dkf"});
-    if (gnss["rtklib"]) {
-      if (fc.gnss.format != "rtklib_pos")
-        r.fail_at(gnss["rtklib"], "data.gnss.rtklib", "only with data.gnss.format rtklib_pos");
-      fc.gnss.rtklib = parse_rtklib_options(r, gnss["rtklib"], "data.gnss.rtklib");
-    }
+      fc.gnss.format = r.one_of(gnss["format"], "data.gnss.format",
+                                {"rtklib_pos", "kfgins", "dkf", "nmea", "ubx"});
+    parse_format_options(r, gnss, "data.gnss", fc.gnss);
   }
   if (const auto ref = d["reference"]) {
     r.require_map(ref, "data.reference");
-    r.check_keys(ref, "data.reference.", {"path", "format", "rtklib"});
+    r.check_keys(ref, "data.reference.", {"path", "format", "rtklib", "nmea", "ubx"});
     if (!ref["path"]) r.fail_at(ref, "data.reference.path", "missing");
     fc.reference.path = resolve_path(r, ref["path"], "data.reference.path", base);
     if (ref["format"])
-      fc.reference.format =
-          r.one_of(ref["format"], "data.reference.format", {"rtklib_pos", "kfgins_nav", "dkf"});
-    if (ref["rtklib"]) {
-      if (fc.reference.format != "rtklib_pos")
-        r.fail_at(ref["rtklib"], "data.reference.rtklib",
-                  "only with data.reference.format rtklib_pos");
-      fc.reference.rtklib = parse_rtklib_options(r, ref["rtklib"], "data.reference.rtklib");
-    }
+      fc.reference.format = r.one_of(ref["format"], "data.reference.format",
+                                     {"rtklib_pos", "kfgins_nav", "dkf", "nmea", "ubx"});
+    parse_format_options(r, ref, "data.reference", fc.reference);
   }
   if (d["gps_week"])
     fc.gps_week = static_cast<int>(r.whole(d["gps_week"], "data.gps_week", 0, 100000));

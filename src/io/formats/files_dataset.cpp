@@ -72,6 +72,12 @@ Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report) {
     RtklibPosData d = read_rtklib_pos(cfg.gnss.path, cfg.gnss.rtklib);
     ds.gnss = std::move(d.fixes);
     rep.gnss_dropped_by_quality = d.dropped_by_quality;
+  } else if (cfg.gnss.format == "nmea" || cfg.gnss.format == "ubx") {
+    ReceiverData d = cfg.gnss.format == "nmea" ? read_nmea(cfg.gnss.path, cfg.gnss.nmea)
+                                               : read_ubx(cfg.gnss.path, cfg.gnss.ubx);
+    ds.gnss = std::move(d.fixes);
+    rep.gnss_dropped_by_quality = d.report.dropped_by_quality;
+    rep.gnss_receiver = d.report;
   } else if (cfg.gnss.format == "dkf") {
     ds.gnss = read_gnss_csv(cfg.gnss.path);
   } else if (cfg.gnss.format == "kfgins") {
@@ -89,6 +95,15 @@ Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report) {
       ds.reference_has_velocity = d.has_velocity;
       ds.reference_has_attitude = false;
       rep.reference_dropped_by_quality = d.dropped_by_quality;
+    } else if (cfg.reference.format == "nmea" || cfg.reference.format == "ubx") {
+      const ReceiverData d = cfg.reference.format == "nmea"
+                                 ? read_nmea(cfg.reference.path, cfg.reference.nmea)
+                                 : read_ubx(cfg.reference.path, cfg.reference.ubx);
+      ds.reference = receiver_reference_track(d);
+      ds.reference_has_velocity = !d.fixes.empty() && d.fixes.front().has_velocity();
+      ds.reference_has_attitude = false;
+      rep.reference_dropped_by_quality = d.report.dropped_by_quality;
+      rep.reference_receiver = d.report;
     } else if (cfg.reference.format == "dkf") {
       ds.reference = read_truth_csv(cfg.reference.path);
     } else if (cfg.reference.format == "kfgins_nav") {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/imu_sample.hpp"
+#include "common/nav_state.hpp"
 #include "io/formats/receiver_scanner.hpp"
 
 namespace dkf::io {
@@ -45,6 +46,10 @@ struct ReceiverData {
 
 /// One line for the run's data notes: the counts of fixes, messages and skipped input.
 std::string describe_receiver_report(const ReceiverReport& r, const std::string& file_name);
+
+/// The fixes as a reference track: positions, velocity when the fixes have it, identity attitude
+/// (Dataset::reference_has_attitude must then be false).
+std::vector<NavState> receiver_reference_track(const ReceiverData& d);
 
 /// The report's counts of skipped input, summed (0 for a clean log).
 std::size_t skipped_total(const ReceiverReport& r);
