@@ -13,6 +13,7 @@
 #include "io/formats/gps_time.hpp"
 #include "io/formats/nmea.hpp"
 #include "io/formats/receiver_scanner.hpp"
+#include "io/formats/receiver_writer.hpp"
 #include "io/formats/rtklib_pos.hpp"
 #include "io/formats/ubx.hpp"
 #include "test_util.hpp"
@@ -330,4 +331,109 @@ TEST(ReceiverConfig, TheWalkLoadsWithItsReceiverCountsInTheNotes) {
     noted |=
         n.find("gnss_1730.ubx: 536 fixes (fix 349, float 187) of 536 epochs") != std::string::npos;
   EXPECT_TRUE(noted);
+}
+
+// ---------------------------------------------------------------- writer -> reader
+namespace {
+// A simulated walk of fixes at 4 Hz: a circle of 20 m radius at 1.5 m/s, qualities cycling.
+std::vector<GnssFix> simulated_fixes(std::size_t n) {
+  std::vector<GnssFix> out;
+  const double t0 = io::days_since_gps_epoch({2025, 8, 28}) * 86400.0 + 63000.0;
+  const double lat0 = 40.0966916 * units::kDegToRad, lon0 = -105.1471665 * units::kDegToRad;
+  const geodesy::Radii R = geodesy::radii(lat0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = 0.25 * static_cast<double>(i), w = 1.5 / 20.0;
+    GnssFix f;
+    f.t_s = t0 + t;
+    const double north = 20.0 * std::sin(w * t), east = 20.0 * (1.0 - std::cos(w * t));
+    f.lat_rad = lat0 + north / (R.R_M_m + 1580.0);
+    f.lon_rad = lon0 + east / ((R.R_N_m + 1580.0) * std::cos(lat0));
+    f.h_m = 1580.0 + 0.1 * std::sin(0.05 * t);
+    f.v_n =
+        Eigen::Vector3d(1.5 * std::cos(w * t), 1.5 * std::sin(w * t), -0.005 * std::cos(0.05 * t));
+    f.quality = i % 7 == 3 ? 2 : i % 11 == 5 ? 5 : 1;
+    f.sigma_ned_m = Eigen::Vector3d(0.03, 0.03, 0.06) * (f.quality == 1 ? 1.0 : 10.0);
+    f.sigma_v_mps = Eigen::Vector3d::Constant(0.06);
+    out.push_back(f);
+  }
+  return out;
+}
+}  // namespace
+
+TEST(ReceiverWriter, RoundTripCountsEveryInjectedFaultExactly) {
+  TempDir d;
+  const auto fixes = simulated_fixes(400);
+  for (const auto format : {io::ReceiverFormat::kUbx, io::ReceiverFormat::kNmea}) {
+    for (const std::uint64_t seed : {1u, 2u, 3u}) {
+      const bool ubx = format == io::ReceiverFormat::kUbx;
+      SCOPED_TRACE(fmt::format("{} seed {}", ubx ? "ubx" : "nmea", seed));
+      io::ReceiverFaults faults;
+      faults.bad_checksum = 7;
+      faults.truncated = 5;
+      faults.garbage = 9;
+      faults.foreign = 11;
+      faults.seed = seed;
+      const auto p = d.write("log.bin", "");
+      const io::ReceiverWriteReport w = io::write_receiver_log(p, fixes, format, faults);
+      EXPECT_EQ(w.bad_checksum, 7u);
+      EXPECT_EQ(w.truncated, 5u);
+      EXPECT_EQ(w.garbage_runs, 9u);
+      EXPECT_EQ(w.foreign_ubx + w.foreign_nmea, 11u);
+      io::NmeaOptions nopt;
+      nopt.velocity = io::NmeaOptions::Velocity::kHorizontal;
+      const io::ReceiverData r = ubx ? io::read_ubx(p, {}) : io::read_nmea(p, nopt);
+      const io::ReceiverReport& rep = r.report;
+      if (ubx) {
+        EXPECT_EQ(rep.scan.ubx_bad_checksum, 12u);  // a cut-short frame fails its checksum too
+        EXPECT_EQ(rep.scan.nmea_bad_checksum + rep.scan.nmea_malformed, 0u);
+        EXPECT_EQ(rep.messages.at("NAV-PVT"), 400u - 12u);
+        EXPECT_EQ(r.fixes.size(), 400u - 12u);
+        EXPECT_EQ(w.position_lost, 12u);
+      } else {
+        EXPECT_EQ(rep.scan.nmea_bad_checksum, 7u);
+        EXPECT_EQ(rep.scan.nmea_malformed, 5u);
+        EXPECT_EQ(rep.scan.ubx_bad_checksum, 0u);
+        EXPECT_EQ(rep.without_position, w.position_lost);
+        EXPECT_EQ(r.fixes.size(), 400u - w.position_lost);
+      }
+      EXPECT_EQ(rep.scan.truncated_at_end, 0u);
+      EXPECT_EQ(rep.scan.garbage_bytes, w.expected_garbage_bytes);
+      const auto count = [&](const char* name) {
+        const auto it = rep.messages.find(name);
+        return it == rep.messages.end() ? std::size_t{0} : it->second;
+      };
+      EXPECT_EQ(count("RXM-SFRBX"), w.foreign_ubx);
+      EXPECT_EQ(count(ubx ? "TXT" : "GSV"), w.foreign_nmea);
+      EXPECT_EQ(rep.no_fix + rep.no_time + rep.bad_fields + rep.not_after_previous, 0u);
+      // The fixes that remain are the written ones, to the formats' resolution.
+      std::size_t j = 0;
+      double max_dt = 0, max_dpos = 0, max_dv = 0, max_dsig = 0;
+      std::size_t sigma_changed = 0;
+      for (const GnssFix& f : r.fixes) {
+        while (j < fixes.size() && fixes[j].t_s < f.t_s - 1e-4) ++j;
+        ASSERT_LT(j, fixes.size());
+        const GnssFix& g = fixes[j];
+        max_dt = std::max(max_dt, std::abs(f.t_s - g.t_s));
+        max_dpos = std::max(max_dpos, geodesy::ned_offset_exact(g.lat_rad, g.lon_rad, g.h_m,
+                                                                f.lat_rad, f.lon_rad, f.h_m)
+                                          .norm());
+        EXPECT_EQ(f.quality, g.quality);
+        if (f.has_velocity()) max_dv = std::max(max_dv, (f.v_n - g.v_n).head<2>().norm());
+        // With GST / hAcc the sigmas come back (the fix factor 1; others weighted).
+        // (An NMEA epoch whose GST was damaged falls back to HDOP: at most the damaged ones.)
+        if (g.quality == 1) {
+          const double e = (f.sigma_ned_m - g.sigma_ned_m).cwiseAbs().maxCoeff();
+          if (e < 0.001)
+            max_dsig = std::max(max_dsig, e);
+          else
+            ++sigma_changed;
+        }
+      }
+      EXPECT_LT(max_dt, 1e-6);
+      EXPECT_LT(max_dpos, ubx ? 0.012 : 0.001);  // 1e-7 deg and 1 mm; 1e-8 minutes and 0.1 mm
+      EXPECT_LT(max_dv, ubx ? 0.002 : 0.001);
+      EXPECT_LT(max_dsig, 0.001);
+      EXPECT_LE(sigma_changed, ubx ? 0u : 12u);
+    }
+  }
 }
