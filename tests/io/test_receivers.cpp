@@ -329,7 +329,8 @@ TEST(ReceiverConfig, TheWalkLoadsWithItsReceiverCountsInTheNotes) {
   bool noted = false;
   for (const auto& n : ds.notes)
     noted |=
-        n.find("gnss_1730.ubx: 536 fixes (fix 349, float 187) of 536 epochs") != std::string::npos;
+        n.find("gnss_1730.ubx: 536 fixes of 536 epochs (usable by quality: fix 349, float 187)") !=
+        std::string::npos;
   EXPECT_TRUE(noted);
 }
 

@@ -121,6 +121,25 @@ std::string nmea_sentence_type(std::string_view body) {
   return std::string(address);
 }
 
+namespace {
+
+// Receivers leave the course empty when they stand (almost) still: the velocity is then 0 to
+// within the speed they give.
+template <class Epoch>
+void set_velocity(Epoch& e, double speed_mps, std::optional<double> course_deg) {
+  if (speed_mps < 0.0) throw BadField{};
+  if (course_deg) {
+    const double c = *course_deg * units::kDegToRad;
+    e.v_ne = Eigen::Vector2d(speed_mps * std::cos(c), speed_mps * std::sin(c));
+    e.speed_no_course_mps = 0.0;
+  } else {
+    e.v_ne = Eigen::Vector2d::Zero();
+    e.speed_no_course_mps = speed_mps;
+  }
+}
+
+}  // namespace
+
 struct NmeaDecoder::State {
   struct Epoch {
     long tod_ms = -1;
@@ -131,6 +150,7 @@ struct NmeaDecoder::State {
     std::optional<double> hdop;
     std::optional<CivilDate> date;
     std::optional<Eigen::Vector2d> v_ne;       ///< from RMC or VTG
+    double speed_no_course_mps = 0.0;          ///< a speed without course: v_ne 0 within this much
     std::optional<Eigen::Vector3d> sigma_ned;  ///< from GST
   };
   std::optional<Epoch> epoch;
@@ -195,10 +215,7 @@ void NmeaDecoder::sentence(std::string_view body, std::size_t offset, ReceiverDa
       if (const auto d = rmc_date(at(f, 9))) e.date = d;
       const auto speed_kn = number(at(f, 7));
       const auto course = number(at(f, 8));
-      if (at(f, 2) == "A" && speed_kn && course && !e.v_ne) {
-        const double v = *speed_kn * kKnotToMps, c = *course * units::kDegToRad;
-        e.v_ne = Eigen::Vector2d(v * std::cos(c), v * std::sin(c));
-      }
+      if (at(f, 2) == "A" && speed_kn && !e.v_ne) set_velocity(e, *speed_kn * kKnotToMps, course);
     } else if (type == "ZDA") {
       const auto day = number(at(f, 2)), month = number(at(f, 3)), year = number(at(f, 4));
       if (day && month && year) {
@@ -214,10 +231,7 @@ void NmeaDecoder::sentence(std::string_view body, std::size_t offset, ReceiverDa
       double to_mps = kKmhToMps;
       if (!speed) speed = number(at(f, 5)), to_mps = kKnotToMps;
       const bool void_mode = at(f, 9) == "N";
-      if (course && speed && !void_mode) {
-        const double v = *speed * to_mps, c = *course * units::kDegToRad;
-        e.v_ne = Eigen::Vector2d(v * std::cos(c), v * std::sin(c));
-      }
+      if (speed && !void_mode) set_velocity(e, *speed * to_mps, course);
     } else if (type == "GST") {
       const auto sn = number(at(f, 6)), se = number(at(f, 7)), sd = number(at(f, 8));
       if (sn && se && sd) {
@@ -292,9 +306,10 @@ void NmeaDecoder::finish(ReceiverData& out) {
   fix.sigma_ned_m = sigma.cwiseMax(opt_.weights.floor_m) * factor;
   if (opt_.velocity == NmeaOptions::Velocity::kHorizontal && e.v_ne) {
     fix.v_n = Eigen::Vector3d(e.v_ne->x(), e.v_ne->y(), 0.0);
-    fix.sigma_v_mps = Eigen::Vector3d(opt_.sigma_v_h_mps, opt_.sigma_v_h_mps, opt_.sigma_v_d_mps)
-                          .cwiseMax(opt_.weights.floor_v_mps) *
-                      factor;
+    const double sigma_h = std::max(opt_.sigma_v_h_mps, e.speed_no_course_mps);
+    fix.sigma_v_mps =
+        Eigen::Vector3d(sigma_h, sigma_h, opt_.sigma_v_d_mps).cwiseMax(opt_.weights.floor_v_mps) *
+        factor;
   }
   out.fixes.push_back(fix);
   out.info.push_back({q, e.num_sats, e.offset});

@@ -41,11 +41,14 @@ struct NmeaOptions {
   double uere_m = 0.2;
   /// VDOP is not in GGA; it is typically 1.5..2 times HDOP.
   double vertical_ratio = 2.0;
-  /// NMEA has no vertical velocity. none: the fixes carry no velocity (the alignment then
-  /// differentiates the positions, as for a .pos without velocity columns). horizontal: RMC/VTG
-  /// speed and course north/east with sigma_v_h_mps, down 0 with sigma_v_d_mps (each floored and
-  /// weighted like the RTKLIB velocity sigmas).
-  enum class Velocity { kNone, kHorizontal } velocity = Velocity::kNone;
+  /// NMEA has no vertical velocity. horizontal (default): RMC/VTG speed and course north/east
+  /// with sigma_v_h_mps, down 0 with sigma_v_d_mps (floored and weighted like the RTKLIB velocity
+  /// sigmas; a speed without course, as receivers give when standing, is 0 within that speed).
+  /// The filter uses it only with filter.gnss_velocity; the alignment (mounting, heading) uses it
+  /// when every fix has one, else differentiates the positions: on the walk of
+  /// data/rtklibexplorer/walk_0827 (about 1 m/s) that gave a heading 70 deg off and a diverged run
+  /// (config/mems_walk_0827_nmea.yaml, docs/formats.md). none: no velocity.
+  enum class Velocity { kNone, kHorizontal } velocity = Velocity::kHorizontal;
   double sigma_v_h_mps = 0.1;
   double sigma_v_d_mps = 1.0;
   /// The UTC date of the sentences before the first RMC or ZDA (none: they are skipped).

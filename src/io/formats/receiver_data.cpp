@@ -24,11 +24,12 @@ std::string describe_receiver_report(const ReceiverReport& r, const std::string&
     m += fmt::format("{}{} {}", m.empty() ? "" : ", ", name, n);
   const ScanReport& s = r.scan;
   return fmt::format(
-      "{}: {} fixes ({}) of {} epochs; messages: {}; skipped: {} no fix, {} no date/week, {} "
+      "{}: {} fixes of {} epochs (usable by quality: {}); messages: {}; skipped: {} no fix, {} no "
+      "date/week, {} "
       "without GGA, {} without sigma, {} bad fields, {} not after the previous, {} by quality; "
       "framing: {} UBX bad checksum, {} NMEA bad checksum, {} NMEA malformed, {} cut short at the "
       "end, {} garbage bytes",
-      file_name, r.fixes, q.empty() ? "none" : q, r.epochs, m.empty() ? "none" : m, r.no_fix,
+      file_name, r.fixes, r.epochs, q.empty() ? "none" : q, m.empty() ? "none" : m, r.no_fix,
       r.no_time, r.without_position, r.no_sigma, r.bad_fields, r.not_after_previous,
       r.dropped_by_quality, s.ubx_bad_checksum, s.nmea_bad_checksum, s.nmea_malformed,
       s.truncated_at_end, s.garbage_bytes);

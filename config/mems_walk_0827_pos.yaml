@@ -1,0 +1,37 @@
+# The rtklibexplorer walk of 2025-08-28 (data/rtklibexplorer/README.md): the same MEMS IMU as the
+# drive of config/mems_0708.yaml (raw, ~166 Hz) carried by a pedestrian, GNSS from the u-blox log.
+data:
+  format: files
+  imu:
+    path: ../data/rtklibexplorer/walk_0827/imu_1730.csv   # ax,ay,az [g], gx,gy,gz [deg/s], tick [ms]
+    format: csv
+    csv:
+      columns: {accel: [0, 1, 2], gyro: [3, 4, 5], time: 6}
+      accel_unit: g
+      gyro_unit: dps
+      time_unit: ms
+      time_source: rtklib_tag
+      skip_malformed_lines: true   # the first and last lines are cut short
+      axes: [-x, y, -z]
+  gnss:
+    path: ../data/rtklibexplorer/walk_0827/gnss_1730_sf.pos
+    format: rtklib_pos
+  reference:
+    path: ../data/rtklibexplorer/walk_0827/gnss_1730_sf.pos
+    format: rtklib_pos
+    rtklib: {keep_quality: [fix]}
+align:
+  mounting: estimate
+  min_speed_mps: 0.8
+imu: {arw_deg_sqrt_h: 3.0, vrw_mps_sqrt_h: 0.2, gyro_bias_deg_h: 100, acc_bias_mgal: 5000, gyro_bias_tau_s: 300, acc_bias_tau_s: 300}
+filter:
+  innovation_gate_chi2: 16.27
+  gnss_reacquire_drift_mps: 0.5
+  gnss_reacquire_after_s: 10
+  gnss_downweight_below_chi2: 100
+  gnss_adapt_tau_s: 10
+  init_sigma_att_deg: [2, 2, 5]
+  init_sigma_vel_mps: [0.1, 0.1, 0.1]
+study: {lengths_s: [5, 10], per_length: 3, first_start_s: 40}
+output:
+  dir: results/walk_0827_pos
