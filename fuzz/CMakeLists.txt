@@ -11,7 +11,7 @@ foreach(lib dkf_learn dkf_core dkf_io)
 endforeach()
 
 set(DKF_FUZZ_TARGETS csv_table kitti_csv dkf_csv run_config deep_config profile model kitti_timestamp
-    rtklib_pos rtklib_timetag csv_imu kfgins)
+    rtklib_pos rtklib_timetag csv_imu kfgins ubx nmea)
 foreach(t ${DKF_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE dkf_io dkf_warnings)

@@ -13,7 +13,7 @@ seconds="${1:-60}"
 shift || true
 build="${DKF_FUZZ_BUILD_DIR:-$root/build-asan}"
 jobs="${DKF_FUZZ_JOBS:-$(nproc)}"
-all=(csv_table kitti_csv dkf_csv run_config deep_config profile model kitti_timestamp rtklib_pos rtklib_timetag csv_imu kfgins)
+all=(csv_table kitti_csv dkf_csv run_config deep_config profile model kitti_timestamp rtklib_pos rtklib_timetag csv_imu kfgins ubx nmea)
 targets=("$@")
 ((${#targets[@]})) || targets=("${all[@]}")
 

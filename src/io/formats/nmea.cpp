@@ -123,9 +123,23 @@ std::string nmea_sentence_type(std::string_view body) {
 
 namespace {
 
+// The sentences of one time of day. Outside NmeaDecoder::State: clang cannot default-construct
+// a nested struct with member initializers inside std::optional of the enclosing class.
+struct Epoch {
+  long tod_ms = -1;
+  std::size_t offset = 0;
+  bool gga = false;
+  double lat_deg = 0.0, lon_deg = 0.0, alt_m = 0.0;
+  int gga_quality = 0, num_sats = 0;
+  std::optional<double> hdop;
+  std::optional<CivilDate> date;
+  std::optional<Eigen::Vector2d> v_ne;       ///< from RMC or VTG
+  double speed_no_course_mps = 0.0;          ///< a speed without course: v_ne 0 within this much
+  std::optional<Eigen::Vector3d> sigma_ned;  ///< from GST
+};
+
 // Receivers leave the course empty when they stand (almost) still: the velocity is then 0 to
 // within the speed they give.
-template <class Epoch>
 void set_velocity(Epoch& e, double speed_mps, std::optional<double> course_deg) {
   if (speed_mps < 0.0) throw BadField{};
   if (course_deg) {
@@ -141,18 +155,6 @@ void set_velocity(Epoch& e, double speed_mps, std::optional<double> course_deg) 
 }  // namespace
 
 struct NmeaDecoder::State {
-  struct Epoch {
-    long tod_ms = -1;
-    std::size_t offset = 0;
-    bool gga = false;
-    double lat_deg = 0.0, lon_deg = 0.0, alt_m = 0.0;
-    int gga_quality = 0, num_sats = 0;
-    std::optional<double> hdop;
-    std::optional<CivilDate> date;
-    std::optional<Eigen::Vector2d> v_ne;       ///< from RMC or VTG
-    double speed_no_course_mps = 0.0;          ///< a speed without course: v_ne 0 within this much
-    std::optional<Eigen::Vector3d> sigma_ned;  ///< from GST
-  };
   std::optional<Epoch> epoch;
   std::optional<CivilDate> date;  ///< of the last dated epoch (or the option)
   long date_tod_ms = -1;
@@ -189,7 +191,7 @@ void NmeaDecoder::sentence(std::string_view body, std::size_t offset, ReceiverDa
     } else if (!s_->epoch) {
       return;  // a VTG before any timed sentence: no epoch to join
     }
-    State::Epoch& e = *s_->epoch;
+    Epoch& e = *s_->epoch;
     if (type == "GGA") {
       const double q = required(at(f, 6));
       if (q != std::floor(q) || q < 0 || q > 9) throw BadField{};
@@ -219,6 +221,10 @@ void NmeaDecoder::sentence(std::string_view body, std::size_t offset, ReceiverDa
     } else if (type == "ZDA") {
       const auto day = number(at(f, 2)), month = number(at(f, 3)), year = number(at(f, 4));
       if (day && month && year) {
+        // Range before the casts: a double beyond int's range makes them undefined.
+        if (!(*year >= 1980 && *year <= 2200 && *month >= 1 && *month <= 12 && *day >= 1 &&
+              *day <= 31))
+          throw BadField{};
         const CivilDate d{static_cast<int>(*year), static_cast<int>(*month),
                           static_cast<int>(*day)};
         if (!valid_date(d)) throw BadField{};
@@ -246,7 +252,7 @@ void NmeaDecoder::sentence(std::string_view body, std::size_t offset, ReceiverDa
 
 void NmeaDecoder::finish(ReceiverData& out) {
   if (!s_->epoch) return;
-  const State::Epoch e = *s_->epoch;
+  const Epoch e = *s_->epoch;
   s_->epoch.reset();
   ReceiverReport& rep = out.report;
   ++rep.epochs;
