@@ -1,7 +1,8 @@
 // dkf stream: the filter behind a logger or a ROS bridge. Records (io/formats/stream_records.hpp)
 // come in on standard input, one per line, as they are produced; each IMU record closes an epoch
 // whose solution row (solution.csv's layout) goes to standard output at once. The per-epoch latency
-// (reading the line to the row written) is reported on standard error at the end.
+// (reading the line to the row written) is reported on standard error at the end. A receiver's
+// NMEA sentences and UBX frames may be mixed in (io/formats/stream_receiver.hpp).
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -20,6 +21,7 @@
 #include "common/error.hpp"
 #include "filter/filter.hpp"
 #include "io/config/config.hpp"
+#include "io/formats/stream_receiver.hpp"
 #include "io/formats/stream_records.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/results/results_rows.hpp"
@@ -32,9 +34,35 @@ namespace {
 /// full buffer or copy every character).
 class StdinLines {
  public:
-  /// The next line without its newline (and \r); false at the end of the input.
-  bool next(std::string_view& line) {
+  /// The next line without its newline (and \r), or a UBX frame (sync 0xB5 0x62 at the start of a
+  /// record: binary, it may hold newlines, so it is cut by its length; frame = true); false at the
+  /// end of the input.
+  bool next(std::string_view& line, bool& frame) {
+    frame = false;
     for (;;) {
+      const std::size_t have = end_ - pos_;
+      if (have >= 1 && static_cast<unsigned char>(buf_[pos_]) == 0xB5) {
+        if (have < 2 && !eof_) {
+          fill();
+          continue;
+        }
+        if (have >= 2 && static_cast<unsigned char>(buf_[pos_ + 1]) == 0x62) {
+          const std::size_t need =
+              have < 6 ? 6
+                       : 8 + (static_cast<unsigned char>(buf_[pos_ + 4]) |
+                              (static_cast<std::size_t>(static_cast<unsigned char>(buf_[pos_ + 5]))
+                               << 8));
+          if (have < need && !eof_) {
+            fill();
+            continue;
+          }
+          const std::size_t take = std::min(have, need);  // cut short by the end: as it is
+          line = std::string_view(buf_.data() + pos_, take);
+          pos_ += take;
+          frame = true;
+          return true;
+        }
+      }
       const char* nl = static_cast<const char*>(std::memchr(buf_.data() + pos_, '\n', end_ - pos_));
       if (nl) {
         line =
@@ -87,6 +115,7 @@ void write_stdout(const std::string& out) {
 
 struct Args {
   std::string config, motion_model;
+  double receiver_t0_gps_s = 0.0;
   int flush_every = 1;
   bool quiet = false;
 };
@@ -120,13 +149,36 @@ void run(const Args& a) {
   std::optional<double> last_t;
   StdinLines lines;
   std::string_view line;
+  bool frame = false;
   dkf::io::Location loc{"stdin", 0};
   std::size_t& n = loc.line;
   std::size_t epochs = 0, pending_rows = 0;
+  // Receiver messages among the records: options from data.gnss.nmea / data.gnss.ubx.
+  dkf::io::StreamReceiverInput receiver(cfg.data.files.gnss.nmea, cfg.data.files.gnss.ubx,
+                                        a.receiver_t0_gps_s);
+  auto feed_receiver_fixes = [&] {
+    for (const auto& f : receiver.take_fixes()) {
+      if (!filter)
+        dkf::io::fail({"stdin", n},
+                      "a receiver fix before the init record (the filter's initial "
+                      "state must come first)");
+      filter->feed(f);
+    }
+  };
   using clock = std::chrono::steady_clock;
-  while (lines.next(line)) {
+  while (lines.next(line, frame)) {
     ++n;
     const auto t0 = clock::now();
+    if (frame || (!line.empty() && line.front() == '$')) {
+      if (frame)
+        receiver.ubx_frame(line);
+      else
+        receiver.nmea_line(line);
+      feed_receiver_fixes();
+      continue;
+    }
+    receiver.close_epoch();
+    feed_receiver_fixes();
     const auto rec = dkf::io::parse_stream_line(line, loc);
     if (!rec) continue;
     using K = dkf::io::StreamRecord::Kind;
@@ -172,7 +224,16 @@ void run(const Args& a) {
     ++timed;
     max_us = std::max(max_us, us);
   }
+  receiver.finish();
+  if (filter) feed_receiver_fixes();
   write_stdout(out);
+  if (!a.quiet && receiver.seen_any())
+    fmt::print(stderr, "dkf stream: receiver messages: {}{}\n",
+               dkf::io::describe_receiver_report(receiver.report(), "stdin"),
+               receiver.nmea_duplicates() > 0
+                   ? fmt::format("; {} NMEA fixes not used (NAV-PVT gives the same solution)",
+                                 receiver.nmea_duplicates())
+                   : std::string());
   if (!a.quiet && timed > 0) {
     auto q = [&](double p) {
       const auto want = static_cast<std::size_t>(p * static_cast<double>(timed));
@@ -204,6 +265,10 @@ dkf::cli::RegisterCommand reg("stream", [](CLI::App& app) {
   cmd->add_option("--flush-every", args->flush_every,
                   "write the output after this many epochs (1: every epoch, lowest latency)")
       ->check(dkf::cli::kPositive);
+  cmd->add_option("--receiver-t0", args->receiver_t0_gps_s,
+                  "GPS time (s since 1980-01-06) of the stream's t_s = 0, for the fixes of NMEA "
+                  "sentences and UBX NAV-PVT frames mixed into the input (default 0: the records' "
+                  "t_s are GPS seconds)");
   cmd->add_flag("-q,--quiet", args->quiet, "no latency report on standard error");
   cmd->callback([args]() { run(*args); });
 });

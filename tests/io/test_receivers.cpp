@@ -15,6 +15,7 @@
 #include "io/formats/receiver_scanner.hpp"
 #include "io/formats/receiver_writer.hpp"
 #include "io/formats/rtklib_pos.hpp"
+#include "io/formats/stream_receiver.hpp"
 #include "io/formats/ubx.hpp"
 #include "test_util.hpp"
 
@@ -437,4 +438,45 @@ TEST(ReceiverWriter, RoundTripCountsEveryInjectedFaultExactly) {
       EXPECT_LE(sigma_changed, ubx ? 0u : 12u);
     }
   }
+}
+
+// ---------------------------------------------------------------- dkf stream's receiver input
+TEST(StreamReceiver, NmeaLinesAndUbxFramesGiveFixesOnTheStreamTimeBase) {
+  const auto fixes = simulated_fixes(6);
+  const double t0 = fixes[0].t_s - 10.0;
+  io::StreamReceiverInput in({}, {}, t0);
+  // NMEA only: an epoch's fix is made when another kind of record arrives.
+  for (const auto& s : io::nmea_epoch_sentences(fixes[0])) in.nmea_line(s.substr(0, s.size() - 2));
+  EXPECT_TRUE(in.take_fixes().empty());
+  in.close_epoch();
+  auto got = in.take_fixes();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_NEAR(got[0].t_s, 10.0, 1e-6);
+  // A bad sentence is counted, not fatal.
+  in.nmea_line("$GNGGA,garbage*00");
+  in.close_epoch();
+  EXPECT_TRUE(in.take_fixes().empty());
+  // A NAV-PVT frame: at once; from then on NMEA fixes (the same solution) are not used.
+  in.ubx_frame(io::ubx_nav_pvt_frame(fixes[1]));
+  got = in.take_fixes();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_NEAR(got[0].t_s, 10.25, 1e-6);
+  for (const auto& s : io::nmea_epoch_sentences(fixes[2])) in.nmea_line(s.substr(0, s.size() - 2));
+  in.close_epoch();
+  EXPECT_TRUE(in.take_fixes().empty());
+  EXPECT_EQ(in.nmea_duplicates(), 1u);
+  std::string bad = io::ubx_nav_pvt_frame(fixes[3]);
+  bad[bad.size() - 1] ^= 0x11;
+  in.ubx_frame(bad);
+  in.ubx_frame(io::ubx_nav_pvt_frame(fixes[4]));
+  in.finish();
+  got = in.take_fixes();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_NEAR(got[0].t_s, 11.0, 1e-6);
+  const io::ReceiverReport r = in.report();
+  EXPECT_EQ(r.scan.nmea_bad_checksum, 1u);
+  EXPECT_EQ(r.scan.ubx_bad_checksum, 1u);
+  EXPECT_EQ(r.messages.at("NAV-PVT"), 2u);
+  EXPECT_EQ(r.messages.at("GGA"), 2u);
+  EXPECT_EQ(r.fixes, 3u);
 }
