@@ -23,6 +23,11 @@ data:
 align:
   mounting: estimate
   min_speed_mps: 0.8
+# Not tuned on the walk: the noise config/mems_0708.yaml had before its re-tuning (ARW 3, GNSS noise
+# adaptation). With today's mems_0708 noise (ARW 10, no adaptation) the 10 s outage ends grow from a median of
+# 2.5 m to 3.3 m on this walk (3 outages per length: a small sample).
+# The mounting estimate needs min_speed_mps below the walker's ~1 m/s (384 epochs at 0.8); with mounting none
+# the run diverges (the IMU sits at ~106 deg yaw to the walking direction).
 imu: {arw_deg_sqrt_h: 3.0, vrw_mps_sqrt_h: 0.2, gyro_bias_deg_h: 100, acc_bias_mgal: 5000, gyro_bias_tau_s: 300, acc_bias_tau_s: 300}
 filter:
   innovation_gate_chi2: 16.27

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Receiver inputs at drive level (docs/formats.md, "Receiver logs"): the rtklibexplorer drive's
 # RTKLIB solution written as a u-blox receiver would log it, UBX NAV-PVT and NMEA 0183, with seeded
-# faults (dkf convert), then config/mems_0708.yaml run on the .pos and on each log
-# (config/mems_0708_ubx.yaml, config/mems_0708_nmea.yaml). Prints RMSE with GNSS, outage-end
-# errors and the readers' counts against the injected faults. Needs build/dkf (scripts/setup.sh).
+# faults (dkf convert), then config/mems_0708.yaml run on the .pos and on each log (its copies
+# results/receivers_0708/mems_0708_{ubx,nmea}.yaml with only data.gnss changed, made here so that
+# they follow the shipped configuration). Prints RMSE with GNSS, outage-end errors and the readers'
+# counts against the injected faults. Needs build/dkf (scripts/setup.sh).
 # Usage: scripts/receiver_drive.sh [faults [seed]]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,7 +20,19 @@ for f in ubx nmea; do
 done
 ./build/dkf ekf -c config/mems_0708.yaml -o "$out/pos" >"$out/pos.log"
 for f in ubx nmea; do
-  ./build/dkf ekf -c "config/mems_0708_$f.yaml" -o "$out/$f" >"$out/$f.log"
+  # The same configuration with data.gnss from the log; its paths are relative to its folder.
+  /usr/bin/python3 - "$f" "$out" <<'PY'
+import re, sys
+fmt, out = sys.argv[1], sys.argv[2]
+s = open("config/mems_0708.yaml").read()
+gnss = re.search(r"  gnss:\n    path: [^\n]*\n    format: rtklib_pos\n", s)
+assert gnss, "config/mems_0708.yaml: data.gnss is not the .pos block this script replaces"
+s = s[:gnss.start()] + f"  gnss:\n    path: gnss_1934_faults.{fmt}\n    format: {fmt}\n" + s[gnss.end():]
+s = s.replace("../data/", "../../data/")
+open(f"{out}/mems_0708_{fmt}.yaml", "w").write(
+    f"# Made by scripts/receiver_drive.sh from config/mems_0708.yaml: data.gnss from the {fmt} log.\n" + s)
+PY
+  ./build/dkf ekf -c "$out/mems_0708_$f.yaml" -o "$out/$f" >"$out/$f.log"
   grep "GNSS receiver log" "$out/$f.log"
 done
 /usr/bin/python3 - "$out" <<'PY'
