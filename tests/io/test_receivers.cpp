@@ -480,3 +480,45 @@ TEST(StreamReceiver, NmeaLinesAndUbxFramesGiveFixesOnTheStreamTimeBase) {
   EXPECT_EQ(r.messages.at("GGA"), 2u);
   EXPECT_EQ(r.fixes, 3u);
 }
+
+// ---------------------------------------------------------------- UBX bad input
+namespace {
+// The NAV-PVT frame of a fix with payload bytes changed (checksum recomputed).
+std::string changed_pvt(const GnssFix& f, const std::vector<std::pair<std::size_t, int>>& bytes,
+                        std::size_t length = io::kNavPvtLength) {
+  const std::string frame = io::ubx_nav_pvt_frame(f);
+  std::string payload = frame.substr(6, io::kNavPvtLength);
+  for (const auto& [offset, value] : bytes) payload[offset] = static_cast<char>(value);
+  payload.resize(length);
+  return io::ubx_frame(0x01, 0x07, payload);
+}
+}  // namespace
+
+TEST(Ubx, NoFixWrongLengthAndUndatedEpochsAreCountedNotUsed) {
+  TempDir d;
+  const auto fixes = simulated_fixes(8);
+  const std::string log = changed_pvt(fixes[0], {{11, 0x00}}) +  // no valid date: no week yet
+                          changed_pvt(fixes[1], {{21, 0x00}}) +  // gnssFixOK 0
+                          changed_pvt(fixes[2], {{20, 2}}) +     // 2D fix
+                          changed_pvt(fixes[3], {}, 84) +        // u-blox 6 length
+                          io::ubx_nav_pvt_frame(fixes[4]) +
+                          changed_pvt(fixes[5], {{11, 0x00}}) +  // no valid date: week carried on
+                          changed_pvt(fixes[6], {{28, 0xFF}, {29, 0xFF}, {30, 0xFF}, {31, 0x7F}}) +
+                          io::ubx_nav_pvt_frame(fixes[7]);
+  const auto p = d.write("a.ubx", log);
+  const io::ReceiverData r = io::read_ubx(p, {});
+  ASSERT_EQ(r.fixes.size(), 3u);
+  EXPECT_NEAR(r.fixes[0].t_s, fixes[4].t_s, 1e-6);
+  EXPECT_NEAR(r.fixes[1].t_s, fixes[5].t_s, 1e-6);
+  EXPECT_EQ(r.report.epochs, 8u);
+  EXPECT_EQ(r.report.no_time, 1u);
+  EXPECT_EQ(r.report.no_fix, 2u);
+  EXPECT_EQ(r.report.bad_fields, 2u);  // the 84-byte message and the latitude beyond 90 deg
+  // With the week given, the first message is used too.
+  io::UbxOptions opt;
+  opt.gps_week = static_cast<int>(std::floor(fixes[0].t_s / 604800.0));
+  EXPECT_EQ(io::read_ubx(p, opt).fixes.size(), 4u);
+  // Nothing usable: an error naming the file.
+  const auto q = d.write("b.ubx", changed_pvt(fixes[1], {{21, 0x00}}) + "garbage");
+  expect_input_error([&] { (void)io::read_ubx(q, {}); }, {"b.ubx", "no usable UBX-NAV-PVT fix"});
+}
