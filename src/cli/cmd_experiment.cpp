@@ -17,11 +17,13 @@ struct Args {
   std::string out;
   int threads = 1;
   bool quiet = false;
+  std::vector<std::string> sets;
 };
 
 void run(const Args& a) {
-  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
-  const dkf::io::DeepConfig deep = dkf::io::load_deep_config(a.config);
+  const std::vector<dkf::io::ConfigOverride> sets = dkf::io::parse_set_options(a.sets);
+  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config, sets);
+  const dkf::io::DeepConfig deep = dkf::io::load_deep_config(a.config, sets);
   if (!a.data.empty()) cfg.data.path = a.data;
   if (!a.format.empty()) cfg.data.format = a.format;
   if (!a.out.empty()) cfg.output_dir = a.out;
@@ -61,6 +63,7 @@ dkf::cli::RegisterCommand reg("experiment", [](CLI::App& app) {
   cmd->add_option("--threads", a->threads,
                   "training threads (results are reproducible for a given count)");
   cmd->add_flag("-q,--quiet", a->quiet, "no per-epoch progress");
+  dkf::cli::add_set_option(cmd, a->sets);
   cmd->callback([a]() { run(*a); });
 });
 

@@ -31,6 +31,7 @@ struct Args {
   bool estimate_frame = true;
   bool estimate_lever = false;
   bool estimate_attitude_lead = false;
+  std::vector<std::string> sets;
 };
 
 std::vector<dkf::learn::ConvLayerSpec> parse_layers(const std::string& text) {
@@ -70,7 +71,8 @@ Drive load_drive(const dkf::io::RunConfig& cfg, const std::string& spec,
 }
 
 void run(const Args& a) {
-  const dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
+  const dkf::io::RunConfig cfg =
+      dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
   if (a.train.empty()) throw dkf::InputError("dkf motion train: give at least one --train drive");
   std::vector<Drive> tr, va;
   for (const auto& p : a.train) tr.push_back(load_drive(cfg, p, a.reference_solution, "--train"));
@@ -264,6 +266,7 @@ dkf::cli::RegisterCommand reg("motion", [](CLI::App& app) {
       "constrain the point ahead of the IMU whose lateral velocity the training drives' "
       "turns say is zero, instead of the IMU's own velocity (off by default: on KITTI the "
       "offset is a timing artefact of the reference and hurts, docs/motion.md)");
+  dkf::cli::add_set_option(cmd, args->sets);
   cmd->callback([args]() { run(*args); });
   dkf::cli::add_motion_tune(motion);
 });

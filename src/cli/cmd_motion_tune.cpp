@@ -38,6 +38,7 @@ struct Args {
   double step = 0.0;    ///< 0: the mode's default (0.5; --network 0.1)
   std::string objective = "t_rel";
   std::vector<double> objective_lengths_s{30.0, 60.0};
+  std::vector<std::string> sets;
 };
 
 struct Loaded {
@@ -105,7 +106,8 @@ nlohmann::json noise_json(const dkf::motion::FilterNoiseCalibration& c) {
 }
 
 void run(const Args& a) {
-  const dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
+  const dkf::io::RunConfig cfg =
+      dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
   if (a.train.empty()) throw dkf::InputError("dkf motion tune: give at least one --train drive");
   dkf::motion::MotionModel base = dkf::io::read_motion_model(a.model);
   const auto tr = load(cfg, a.train, base, a.model, a.reference_solution, "--train");
@@ -369,6 +371,7 @@ void add_motion_tune(CLI::App* motion) {
   cmd->add_option("--objective-lengths", args->objective_lengths_s,
                   "--objective outages: the outage lengths scored, s (default 30 60)")
       ->check(dkf::cli::kPositive);
+  dkf::cli::add_set_option(cmd, args->sets);
   cmd->callback([args]() { cmd_motion_tune::run(*args); });
 }
 

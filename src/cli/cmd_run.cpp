@@ -16,10 +16,12 @@ namespace {
 struct Args {
   std::string config, data, format, model, out, outages, motion_model;
   bool no_study = false;
+  std::vector<std::string> sets;
 };
 
 void run(const Args& a) {
-  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
+  dkf::io::RunConfig cfg =
+      dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
   if (!a.data.empty()) cfg.data.path = a.data;
   if (!a.format.empty()) cfg.data.format = a.format;
   if (!a.out.empty()) cfg.output_dir = a.out;
@@ -63,6 +65,7 @@ dkf::cli::RegisterCommand reg("run", [](CLI::App& app) {
                   "learned motion measurements beside the modelling step (dkf motion train)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-study", a->no_study, "skip the outage study");
+  dkf::cli::add_set_option(cmd, a->sets);
   cmd->callback([a]() { run(*a); });
 });
 

@@ -118,11 +118,12 @@ struct Args {
   double receiver_t0_gps_s = 0.0;
   int flush_every = 1;
   bool quiet = false;
+  std::vector<std::string> sets;
 };
 
 void run(const Args& a) {
   dkf::io::RunConfig cfg =
-      a.config.empty() ? dkf::io::default_run_config() : dkf::io::load_run_config(a.config);
+      dkf::io::load_run_config_or_defaults(a.config, dkf::io::parse_set_options(a.sets));
   std::optional<dkf::motion::MotionModel> model;
   std::string model_path = a.motion_model;
   if (model_path.empty() && cfg.motion) model_path = cfg.motion->model.string();
@@ -270,6 +271,7 @@ dkf::cli::RegisterCommand reg("stream", [](CLI::App& app) {
                   "sentences and UBX NAV-PVT frames mixed into the input (default 0: the records' "
                   "t_s are GPS seconds)");
   cmd->add_flag("-q,--quiet", args->quiet, "no latency report on standard error");
+  dkf::cli::add_set_option(cmd, args->sets);
   cmd->callback([args]() { run(*args); });
 });
 

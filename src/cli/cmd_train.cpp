@@ -21,11 +21,13 @@ struct Args {
   double until_s = -1.0;
   bool resume = false, quiet = false;
   int threads = 1;
+  std::vector<std::string> sets;
 };
 
 void run(const Args& a) {
-  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
-  const dkf::io::DeepConfig deep = dkf::io::load_deep_config(a.config);
+  const std::vector<dkf::io::ConfigOverride> overrides = dkf::io::parse_set_options(a.sets);
+  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config, overrides);
+  const dkf::io::DeepConfig deep = dkf::io::load_deep_config(a.config, overrides);
   if (!a.format.empty()) cfg.data.format = a.format;
   std::vector<std::filesystem::path> paths;
   for (const auto& d : a.data) paths.emplace_back(d);
@@ -112,6 +114,7 @@ dkf::cli::RegisterCommand reg("train", [](CLI::App& app) {
   cmd->add_flag("--resume", a->resume, "continue an interrupted training from --checkpoint");
   cmd->add_option("--threads", a->threads, "training threads");
   cmd->add_flag("-q,--quiet", a->quiet, "no per-epoch progress");
+  dkf::cli::add_set_option(cmd, a->sets);
   cmd->callback([a]() { run(*a); });
 });
 

@@ -49,6 +49,21 @@ inline CLI::Validator number_check(bool zero_allowed) {
 inline const CLI::Validator kNonNegative = number_check(true);
 inline const CLI::Validator kPositive = number_check(false);
 
+/// `--set section.key=value`, repeatable: any key of the YAML configuration (docs/configuration.md),
+/// applied to the file's tree before it is checked, so an override passes the same checks and its
+/// errors name it.
+inline CLI::Option* add_set_option(CLI::App* cmd, std::vector<std::string>& sets) {
+  return cmd
+      ->add_option("--set", sets,
+                   "set a configuration key before the file is checked: section.key=value, the "
+                   "value YAML (e.g. filter.innovation_gate_chi2=0, "
+                   "'filter.lever_arm_m=[0,0.1,0]', experimental.gnss_gm_sigma_m=0.2); "
+                   "repeatable, a later one wins; every key: docs/configuration.md")
+      ->type_name("KEY=VALUE")
+      ->default_str("")  // "[]" says nothing
+      ->allow_extra_args(false);
+}
+
 struct RegisterCommand {
   RegisterCommand(const std::string& name, CommandSetup setup) {
     if (!command_registry().emplace(name, std::move(setup)).second)

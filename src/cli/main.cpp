@@ -24,13 +24,21 @@ int main(int argc, char** argv) {
       "GNSS/IMU "
       "integration.\nRun 'dkf <command> --help' for the options of each command."};
   app.require_subcommand(1);
+  // Every option's default in --help (the subcommands copy these settings when they are added).
+  app.option_defaults()->always_capture_default();
+  app.footer(
+      "Exit status: 0 success (also --help, --version); 1 a failed run (an unexpected error); 2 a "
+      "usage or input error (a command-line option, a configuration key, a data file); 3 a "
+      "numerical failure (the solution stopped being finite). docs/configuration.md");
   for (int i = 0; i < argc; ++i) dkf::cli::command_line() += (i ? " " : "") + std::string(argv[i]);
   app.set_version_flag("--version", std::string("dkf ") + dkf::cli::kVersion);
   for (const auto& [name, setup] : dkf::cli::command_registry()) setup(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11's own statuses (105, 109, ...) folded into the one for usage errors; --help and
+    // --version keep 0.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const dkf::InputError& e) {
     fmt::print(stderr, "dkf: error: {}\n", e.what());
     return 2;

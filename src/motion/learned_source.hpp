@@ -14,7 +14,9 @@ namespace dkf::motion {
 /// Which learned measurements the filter uses (the ablations), and how a stop is applied.
 struct MotionUse {
   bool nhc = true;    ///< zero lateral and vertical velocity with the learned sigmas
-  bool speed = true;  ///< the learned forward speed
+  /// The learned forward speed: off by default, as it hurt on every drive measured
+  /// (docs/motion.md, "The learned forward speed hurts").
+  bool speed = false;
   bool stops = true;  ///< zero-velocity and zero-rate updates when p_stationary > threshold
   double stationary_threshold = 0.5;
   double sigma_zupt_mps = 0.02;

@@ -42,11 +42,33 @@ ImuSample sample(double t) {
   return s;
 }
 
+/// Every learned measurement, the learned speed included (off by default).
+MotionUse all_measurements() {
+  MotionUse u;
+  u.speed = true;
+  return u;
+}
+
 }  // namespace
+
+TEST(LearnedMotion, TheDefaultLeavesTheLearnedSpeedOut) {
+  // docs/motion.md: the learned forward speed hurt on every drive; the constraint and stops stay.
+  const MotionUse u;
+  EXPECT_TRUE(u.nhc);
+  EXPECT_FALSE(u.speed);
+  EXPECT_TRUE(u.stops);
+  const MotionModel m = constant_model({0.0, 0.0, 0.5, 0.0, -6.0});
+  LearnedMotion src(m, u);
+  for (int i = 0; i < m.net.receptive_field(); ++i) src.observe(sample(0.01 * i));
+  const auto meas = src.measure({});
+  ASSERT_TRUE(meas.has_value());
+  EXPECT_FALSE(meas->forward_speed_mps.has_value());
+  EXPECT_TRUE(meas->sigma_lat_up_mps.has_value());
+}
 
 TEST(LearnedMotion, SilentUntilTheWindowIsFullThenMeasures) {
   const MotionModel m = constant_model({0.0, 0.0, 0.5, 0.0, -6.0});
-  LearnedMotion src(m, MotionUse{});
+  LearnedMotion src(m, all_measurements());
   const int rf = m.net.receptive_field();
   ASSERT_EQ(rf, 7);
   for (int i = 0; i < rf - 1; ++i) {
@@ -135,7 +157,7 @@ TEST(LearnedMotion, OutageStudyWithTheLearnedSourceEqualsSeparateRuns) {
   auto gp = std::make_shared<std::vector<GnssFix>>(gnss);
   const MotionModel model = constant_model({0.0, 0.0, 0.4, -1.0, -6.0});
   filter::FilterRunner base(imu, gp, tr.truth.front(), o);
-  base.set_motion_source(std::make_unique<LearnedMotion>(model, MotionUse{}));
+  base.set_motion_source(std::make_unique<LearnedMotion>(model, all_measurements()));
   const eval::ReferenceTrack ref(tr.truth);
   const auto res = eval::run_outage_study(base, ref, {{20.05, 10.0}, {33.3, 15.0}});
   ASSERT_EQ(res.size(), 2u);
@@ -143,7 +165,7 @@ TEST(LearnedMotion, OutageStudyWithTheLearnedSourceEqualsSeparateRuns) {
     filter::RunOptions oo = o;
     oo.outages.list = {r.window};
     filter::FilterRunner single(imu, gp, tr.truth.front(), oo);
-    single.set_motion_source(std::make_unique<LearnedMotion>(model, MotionUse{}));
+    single.set_motion_source(std::make_unique<LearnedMotion>(model, all_measurements()));
     NavState last;
     while (!single.done() && single.next_time() < r.window.end_s() - filter::kFixTimeSlack_s)
       last = single.step().nav;

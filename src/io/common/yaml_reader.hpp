@@ -14,12 +14,29 @@
 
 namespace dkf::io {
 
+/// A key the command line set (`--set section.key=value`, or an option that stands for one):
+/// errors about it name the option, not a line of the file.
+struct OverriddenKey {
+  std::string key;     ///< "filter.innovation_gate_chi2"
+  std::string option;  ///< "--set filter.innovation_gate_chi2=abc"
+};
+
 class YamlReader {
  public:
-  explicit YamlReader(std::string source) : source_(std::move(source)) {}
+  explicit YamlReader(std::string source, std::vector<OverriddenKey> overridden = {})
+      : source_(std::move(source)), overridden_(std::move(overridden)) {}
 
   [[noreturn]] void fail_at(const YAML::Node& n, const std::string& key,
                             const std::string& msg) const {
+    // The key itself, an element of it ("outages.list start_s") or, for an unknown key, the
+    // section it would create.
+    const auto within = [](const std::string& a, const std::string& b) {
+      return a == b || (a.size() > b.size() && a.compare(0, b.size(), b) == 0 &&
+                        (a[b.size()] == '.' || a[b.size()] == ' '));
+    };
+    for (auto o = overridden_.rbegin(); o != overridden_.rend(); ++o)  // the last one set wins
+      if (within(key, o->key) || within(o->key, key))
+        throw InputError(fmt::format("{}: {}: {}", o->option, key, msg));
     const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
     if (line > 0) throw InputError(fmt::format("{}:{}: {}: {}", source_, line, key, msg));
     throw InputError(fmt::format("{}: {}: {}", source_, key, msg));
@@ -130,6 +147,7 @@ class YamlReader {
 
  private:
   std::string source_;
+  std::vector<OverriddenKey> overridden_;
 };
 
 }  // namespace dkf::io

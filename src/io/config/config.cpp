@@ -12,6 +12,7 @@
 #include "common/units.hpp"
 #include "io/common/text_reader.hpp"
 #include "io/common/yaml_reader.hpp"
+#include "io/config/config_tree.hpp"
 #include "io/config/files_config.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/kfgins.hpp"
@@ -35,22 +36,113 @@ RunConfig default_run_config() {
   return c;
 }
 
-RunConfig parse_run_config(const std::string& yaml_text, const std::string& source_name) {
-  RunConfig c = default_run_config();
-  c.source = source_name;
-  YAML::Node root;
+ConfigOverride parse_set_option(const std::string& text) {
+  const std::string option = "--set " + text;
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos)
+    throw InputError(fmt::format("{}: expected section.key=value", option));
+  ConfigOverride o{option, text.substr(0, eq), text.substr(eq + 1)};
+  // Every part of the key a plain name: "filter..gate" or "filter.gate " would create a key no
+  // parser reads, reported only as "unknown key" under a confusing name.
+  std::size_t p = 0;
+  while (true) {
+    const std::size_t q = std::min(o.key.find('.', p), o.key.size());
+    const std::string part = o.key.substr(p, q - p);
+    if (part.empty() || part.find_first_of(" \t:[]{},#") != std::string::npos)
+      throw InputError(fmt::format(
+          "{}: '{}' is not a key path of plain names separated by dots (section.key)", option,
+          o.key));
+    if (q == o.key.size()) break;
+    p = q + 1;
+  }
+  return o;
+}
+
+std::vector<ConfigOverride> parse_set_options(const std::vector<std::string>& texts) {
+  std::vector<ConfigOverride> out;
+  for (const std::string& t : texts) out.push_back(parse_set_option(t));
+  return out;
+}
+
+ConfigTree load_config_tree(const std::string& yaml_text, const std::string& source_name,
+                            const std::vector<ConfigOverride>& overrides) {
+  ConfigTree t;
   try {
-    root = YAML::Load(yaml_text);
+    t.root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw InputError(
         fmt::format("{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1, e.msg));
   }
+  for (const ConfigOverride& o : overrides) {
+    YAML::Node value;
+    try {
+      value = o.literal ? YAML::Node(o.value) : YAML::Load(o.value);
+    } catch (const YAML::Exception& e) {
+      throw InputError(fmt::format("{}: the value is not YAML: {}", o.option, e.msg));
+    }
+    if (t.root.IsNull()) t.root = YAML::Node(YAML::NodeType::Map);
+    if (!t.root.IsMap())
+      throw InputError(fmt::format("{}: the top level of {} is not a mapping of sections",
+                                   o.option, source_name));
+    // Down the dotted path, creating the sections that are missing; reset() rebinds a node
+    // (operator= would overwrite the node it refers to).
+    YAML::Node cur;
+    cur.reset(t.root);
+    std::size_t p = 0;
+    std::string walked;
+    while (true) {
+      const std::size_t q = o.key.find('.', p);
+      const std::string part = o.key.substr(p, q == std::string::npos ? q : q - p);
+      if (q == std::string::npos) {
+        cur[part] = value;
+        break;
+      }
+      walked += (walked.empty() ? "" : ".") + part;
+      YAML::Node next = cur[part];
+      if (!next.IsDefined() || next.IsNull()) {
+        cur[part] = YAML::Node(YAML::NodeType::Map);
+        next.reset(cur[part]);
+      }
+      if (!next.IsMap())
+        throw InputError(fmt::format("{}: {} is not a section (a mapping of keys) in {}", o.option,
+                                     walked, source_name));
+      cur.reset(next);
+      p = q + 1;
+    }
+    t.overridden.push_back({o.key, o.option});
+  }
+  return t;
+}
+
+namespace {
+
+/// The keys that moved to the experimental: section (measured, left off: docs/configuration.md).
+/// The old place is an error that says where the key went, so that no configuration silently
+/// changes its meaning.
+void reject_moved_keys(const YamlReader& r, const YAML::Node& section, const std::string& name,
+                       std::initializer_list<const char*> keys) {
+  for (const char* k : keys)
+    if (section[k])
+      r.fail_at(section[k], name + "." + k,
+                fmt::format("moved to experimental.{} (docs/configuration.md, section "
+                            "'experimental')",
+                            k));
+}
+
+}  // namespace
+
+RunConfig parse_run_config(const std::string& yaml_text, const std::string& source_name,
+                           const std::vector<ConfigOverride>& overrides) {
+  RunConfig c = default_run_config();
+  c.source = source_name;
+  ConfigTree tree = load_config_tree(yaml_text, source_name, overrides);
+  const YAML::Node root = tree.root;
   if (root.IsNull()) return c;
-  const YamlReader r(source_name);
+  const YamlReader r(source_name, std::move(tree.overridden));
   r.require_map(root, "(top level)");
   r.check_keys(root, "",
                {"data", "imu", "filter", "outages", "study", "output", "deep", "align", "motion",
-                "gnss_faults"});
+                "gnss_faults", "experimental"});
 
   if (const auto d = root["data"]) {
     r.require_map(d, "data");
@@ -93,10 +185,11 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   }
   if (const auto m = root["imu"]) {
     r.require_map(m, "imu");
+    reject_moved_keys(r, m, "imu",
+                      {"unaided_after_s", "unaided_arw_deg_sqrt_h", "unaided_vrw_mps_sqrt_h"});
     r.check_keys(m, "imu.",
                  {"arw_deg_sqrt_h", "vrw_mps_sqrt_h", "gyro_bias_deg_h", "acc_bias_mgal",
-                  "gyro_bias_tau_s", "acc_bias_tau_s", "gyro_lag_s", "unaided_after_s",
-                  "unaided_arw_deg_sqrt_h", "unaided_vrw_mps_sqrt_h"});
+                  "gyro_bias_tau_s", "acc_bias_tau_s", "gyro_lag_s"});
     auto& im = c.run.ekf.imu;
     if (m["arw_deg_sqrt_h"])
       im.arw_rad_per_sqrt_s =
@@ -113,27 +206,6 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       im.gyro_bias_tau_s = r.positive(m["gyro_bias_tau_s"], "imu.gyro_bias_tau_s");
     if (m["acc_bias_tau_s"])
       im.acc_bias_tau_s = r.positive(m["acc_bias_tau_s"], "imu.acc_bias_tau_s");
-    // The white noise without GNSS (filter::UnaidedImuNoise): after_s 0 is off. The bounds: an
-    // hour without a fix is no longer an outage, and 100 deg/sqrt(h) or m/s/sqrt(h) is far beyond
-    // any IMU (a MEMS gyro's ARW is about 0.1-1 deg/sqrt(h)).
-    auto& un = c.run.unaided_imu;
-    const auto density = [&](const char* name, const char* unit) {  // positive, at most 100
-      const std::string key = std::string("imu.") + name;
-      const double v = r.positive(m[name], key);
-      if (v > 100.0) r.fail_at(m[name], key, fmt::format("must be at most 100 {}", unit));
-      return v;
-    };
-    if (m["unaided_after_s"]) {
-      un.after_s = r.non_negative(m["unaided_after_s"], "imu.unaided_after_s");
-      if (un.after_s > 3600.0)
-        r.fail_at(m["unaided_after_s"], "imu.unaided_after_s", "must be within [0, 3600] s");
-    }
-    if (m["unaided_arw_deg_sqrt_h"])
-      un.arw_rad_per_sqrt_s =
-          units::deg_per_sqrt_h(density("unaided_arw_deg_sqrt_h", "deg/sqrt(h)"));
-    if (m["unaided_vrw_mps_sqrt_h"])
-      un.vrw_mps_per_sqrt_s =
-          units::mps_per_sqrt_h(density("unaided_vrw_mps_sqrt_h", "m/s/sqrt(h)"));
     if (m["gyro_lag_s"]) {
       c.run.gyro_lag_s = r.number(m["gyro_lag_s"], "imu.gyro_lag_s");
       if (std::abs(c.run.gyro_lag_s) > 1.0)
@@ -142,6 +214,10 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   }
   if (const auto f = root["filter"]) {
     r.require_map(f, "filter");
+    reject_moved_keys(r, f, "filter",
+                      {"gnss_gm_sigma_m", "gnss_gm_tau_s", "gnss_adapt_min_fraction",
+                       "gnss_adapt_velocity_tau_s", "gnss_adapt_velocity_min_fraction",
+                       "motion_corrects_position", "motion_corrects_heading"});
     r.check_keys(f, "filter.",
                  {"lever_arm_m",
                   "init_sigma_pos_m",
@@ -156,8 +232,6 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                   "drop_interpolated_imu",
                   "nhc_sigma_mps",
                   "nhc_interval_s",
-                  "motion_corrects_position",
-                  "motion_corrects_heading",
                   "imu_only",
                   "gnss_reacquire_after_s",
                   "gnss_downweight_below_chi2",
@@ -166,12 +240,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                   "gnss_reacquire_spread_m",
                   "gnss_adapt_tau_s",
                   "gnss_adapt_sigma_max_m",
-                  "gnss_adapt_sigma_max_mps",
-                  "gnss_adapt_min_fraction",
-                  "gnss_adapt_velocity_tau_s",
-                  "gnss_adapt_velocity_min_fraction",
-                  "gnss_gm_sigma_m",
-                  "gnss_gm_tau_s"});
+                  "gnss_adapt_sigma_max_mps"});
     auto& e = c.run.ekf;
     if (f["lever_arm_m"])
       e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", YamlReader::Sign::kAny);
@@ -203,12 +272,6 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (f["imu_only"]) c.run.imu_only = r.boolean(f["imu_only"], "filter.imu_only");
     if (f["gnss_velocity"])
       c.run.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");
-    if (f["motion_corrects_position"])
-      c.run.motion_corrects_position =
-          r.boolean(f["motion_corrects_position"], "filter.motion_corrects_position");
-    if (f["motion_corrects_heading"])
-      c.run.motion_corrects_heading =
-          r.boolean(f["motion_corrects_heading"], "filter.motion_corrects_heading");
     if (f["gap_rate_sigma_dps"])
       c.run.gap_rate_sigma_radps =
           r.positive(f["gap_rate_sigma_dps"], "filter.gap_rate_sigma_dps") * units::kDegToRad;
@@ -246,45 +309,87 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       c.run.gnss_pos_adapt.time_constant_s = tau;
       c.run.gnss_vel_adapt.time_constant_s = tau;
     }
-    const auto min_fraction = [&](const char* key, const std::string& name) {
-      const double m = r.positive(f[key], name);
-      if (m > 1.0) r.fail_at(f[key], name, "must be in (0, 1]: a fraction of the fix's sigma");
-      return m;
-    };
-    if (f["gnss_adapt_min_fraction"])
-      c.run.gnss_pos_adapt.min_fraction = c.run.gnss_vel_adapt.min_fraction =
-          min_fraction("gnss_adapt_min_fraction", "filter.gnss_adapt_min_fraction");
-    // Overrides for the velocity adapter alone, read after the keys for both (so they win whatever
-    // the order in the file): e.g. a velocity sigma that may narrow while positions only widen.
-    if (f["gnss_adapt_velocity_tau_s"])
-      c.run.gnss_vel_adapt.time_constant_s =
-          r.non_negative(f["gnss_adapt_velocity_tau_s"], "filter.gnss_adapt_velocity_tau_s");
-    if (f["gnss_adapt_velocity_min_fraction"])
-      c.run.gnss_vel_adapt.min_fraction = min_fraction("gnss_adapt_velocity_min_fraction",
-                                                       "filter.gnss_adapt_velocity_min_fraction");
     if (f["gnss_adapt_sigma_max_m"])
       c.run.gnss_pos_adapt.sigma_max =
           r.positive(f["gnss_adapt_sigma_max_m"], "filter.gnss_adapt_sigma_max_m");
-    // The GNSS correlated-error model (filter::GnssCorrelatedError): a sigma of 0 turns an axis
-    // off. The bounds keep the discretisation meaningful: a tau under 1 ms is white noise at any
-    // IMU rate, and a sigma beyond 100 m is no GNSS position error model.
-    if (f["gnss_gm_sigma_m"]) {
-      const Eigen::Vector3d s_m =
-          r.vec3(f["gnss_gm_sigma_m"], "filter.gnss_gm_sigma_m", YamlReader::Sign::kNonNegative);
-      if (s_m.maxCoeff() > 100.0)
-        r.fail_at(f["gnss_gm_sigma_m"], "filter.gnss_gm_sigma_m", "must be at most 100 m");
-      e.gnss_gm.sigma_gm_pos_m = s_m;
-    }
-    if (f["gnss_gm_tau_s"]) {
-      const Eigen::Vector3d t_s =
-          r.vec3(f["gnss_gm_tau_s"], "filter.gnss_gm_tau_s", YamlReader::Sign::kPositive);
-      if (t_s.minCoeff() < 1e-3 || t_s.maxCoeff() > 1e5)
-        r.fail_at(f["gnss_gm_tau_s"], "filter.gnss_gm_tau_s", "must be within [0.001, 100000] s");
-      e.gnss_gm.tau_gm_s = t_s;
-    }
     if (f["gnss_adapt_sigma_max_mps"])
       c.run.gnss_vel_adapt.sigma_max =
           r.positive(f["gnss_adapt_sigma_max_mps"], "filter.gnss_adapt_sigma_max_mps");
+  }
+  // The experimental: section: settings built, measured and left off (docs/configuration.md says
+  // where each was measured). Read after filter:, so that its adapter floors and the velocity
+  // adapter's own keys apply after filter.gnss_adapt_tau_s, as they did there.
+  if (const auto x = root["experimental"]) {
+    r.require_map(x, "experimental");
+    r.check_keys(x, "experimental.",
+                 {"gnss_gm_sigma_m", "gnss_gm_tau_s", "unaided_after_s", "unaided_arw_deg_sqrt_h",
+                  "unaided_vrw_mps_sqrt_h", "gnss_adapt_min_fraction", "gnss_adapt_velocity_tau_s",
+                  "gnss_adapt_velocity_min_fraction", "motion_corrects_position",
+                  "motion_corrects_heading", "nhc_frame"});
+    // The GNSS correlated-error model (filter::GnssCorrelatedError): a sigma of 0 turns an axis
+    // off. The bounds keep the discretisation meaningful: a tau under 1 ms is white noise at any
+    // IMU rate, and a sigma beyond 100 m is no GNSS position error model.
+    auto& e = c.run.ekf;
+    if (x["gnss_gm_sigma_m"]) {
+      const Eigen::Vector3d s_m = r.vec3(x["gnss_gm_sigma_m"], "experimental.gnss_gm_sigma_m",
+                                         YamlReader::Sign::kNonNegative);
+      if (s_m.maxCoeff() > 100.0)
+        r.fail_at(x["gnss_gm_sigma_m"], "experimental.gnss_gm_sigma_m", "must be at most 100 m");
+      e.gnss_gm.sigma_gm_pos_m = s_m;
+    }
+    if (x["gnss_gm_tau_s"]) {
+      const Eigen::Vector3d t_s =
+          r.vec3(x["gnss_gm_tau_s"], "experimental.gnss_gm_tau_s", YamlReader::Sign::kPositive);
+      if (t_s.minCoeff() < 1e-3 || t_s.maxCoeff() > 1e5)
+        r.fail_at(x["gnss_gm_tau_s"], "experimental.gnss_gm_tau_s",
+                  "must be within [0.001, 100000] s");
+      e.gnss_gm.tau_gm_s = t_s;
+    }
+    // The white noise without GNSS (filter::UnaidedImuNoise): after_s 0 is off. The bounds: an
+    // hour without a fix is no longer an outage, and 100 deg/sqrt(h) or m/s/sqrt(h) is far beyond
+    // any IMU (a MEMS gyro's ARW is about 0.1-1 deg/sqrt(h)).
+    auto& un = c.run.unaided_imu;
+    const auto density = [&](const char* name, const char* unit) {  // positive, at most 100
+      const std::string key = std::string("experimental.") + name;
+      const double v = r.positive(x[name], key);
+      if (v > 100.0) r.fail_at(x[name], key, fmt::format("must be at most 100 {}", unit));
+      return v;
+    };
+    if (x["unaided_after_s"]) {
+      un.after_s = r.non_negative(x["unaided_after_s"], "experimental.unaided_after_s");
+      if (un.after_s > 3600.0)
+        r.fail_at(x["unaided_after_s"], "experimental.unaided_after_s",
+                  "must be within [0, 3600] s");
+    }
+    if (x["unaided_arw_deg_sqrt_h"])
+      un.arw_rad_per_sqrt_s =
+          units::deg_per_sqrt_h(density("unaided_arw_deg_sqrt_h", "deg/sqrt(h)"));
+    if (x["unaided_vrw_mps_sqrt_h"])
+      un.vrw_mps_per_sqrt_s =
+          units::mps_per_sqrt_h(density("unaided_vrw_mps_sqrt_h", "m/s/sqrt(h)"));
+    const auto min_fraction = [&](const char* key) {
+      const std::string name = std::string("experimental.") + key;
+      const double m = r.positive(x[key], name);
+      if (m > 1.0) r.fail_at(x[key], name, "must be in (0, 1]: a fraction of the fix's sigma");
+      return m;
+    };
+    if (x["gnss_adapt_min_fraction"])
+      c.run.gnss_pos_adapt.min_fraction = c.run.gnss_vel_adapt.min_fraction =
+          min_fraction("gnss_adapt_min_fraction");
+    // Overrides for the velocity adapter alone, read after the key for both (so they win whatever
+    // the order in the file): e.g. a velocity sigma that may narrow while positions only widen.
+    if (x["gnss_adapt_velocity_tau_s"])
+      c.run.gnss_vel_adapt.time_constant_s = r.non_negative(
+          x["gnss_adapt_velocity_tau_s"], "experimental.gnss_adapt_velocity_tau_s");
+    if (x["gnss_adapt_velocity_min_fraction"])
+      c.run.gnss_vel_adapt.min_fraction = min_fraction("gnss_adapt_velocity_min_fraction");
+    if (x["motion_corrects_position"])
+      c.run.motion_corrects_position =
+          r.boolean(x["motion_corrects_position"], "experimental.motion_corrects_position");
+    if (x["motion_corrects_heading"])
+      c.run.motion_corrects_heading =
+          r.boolean(x["motion_corrects_heading"], "experimental.motion_corrects_heading");
+    if (x["nhc_frame"]) c.experimental.nhc_frame = r.text(x["nhc_frame"], "experimental.nhc_frame");
   }
   if (const auto o = root["outages"]) {
     r.require_map(o, "outages");
@@ -446,8 +551,18 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   return c;
 }
 
-RunConfig load_run_config(const std::filesystem::path& file) {
-  return parse_run_config(read_file(file), file.string());
+RunConfig load_run_config(const std::filesystem::path& file,
+                          const std::vector<ConfigOverride>& overrides) {
+  return parse_run_config(read_file(file), file.string(), overrides);
+}
+
+RunConfig load_run_config_or_defaults(const std::filesystem::path& file,
+                                      const std::vector<ConfigOverride>& overrides) {
+  if (!file.empty()) return load_run_config(file, overrides);
+  if (overrides.empty()) return default_run_config();
+  RunConfig c = parse_run_config("", "the defaults", overrides);
+  c.source.clear();
+  return c;
 }
 
 std::vector<filter::Outage> parse_outage_list(const std::string& text,

@@ -74,12 +74,21 @@ struct MotionConfig {
   motion::MotionUse use;
 };
 
+/// The experimental: section's settings that are not options of the library's filter (the others
+/// are set in RunConfig::run directly).
+struct ExperimentalConfig {
+  /// experimental.nhc_frame: apply the fixed constraint (filter.nhc_sigma_mps) in the vehicle frame
+  /// stored in this motion model file; empty: not used.
+  std::filesystem::path nhc_frame;
+};
+
 struct RunConfig {
   std::filesystem::path source;  ///< the YAML file (empty: defaults)
   DataConfig data;
   filter::RunOptions run;
   eval::StudyPlan study;
   std::optional<MotionConfig> motion;
+  ExperimentalConfig experimental;
   std::filesystem::path output_dir = "results/ekf";
   /// output.kfgins: also write NavResult.nav and ImuErr.txt in KF-GINS's layout.
   bool output_kfgins = false;
@@ -88,12 +97,32 @@ struct RunConfig {
 /// Defaults: OXTS RT3003-class noise (data/kitti/extract_100hz/NOTES-consistency.md).
 RunConfig default_run_config();
 
+/// A configuration key set on the command line: `--set section.key=value` (the value is YAML: a
+/// scalar or a flow sequence/map, e.g. `filter.lever_arm_m=[0,0.1,0]`), or an option that stands
+/// for one (`--motion-model FILE`: motion.model). It is applied to the YAML tree before it is
+/// parsed, so it passes the same checks as the file; its errors name `option`.
+struct ConfigOverride {
+  std::string option;  ///< as typed, for messages: "--set filter.innovation_gate_chi2=abc"
+  std::string key;     ///< dotted path: "filter.innovation_gate_chi2"
+  std::string value;   ///< YAML text, or with `literal` the string itself
+  bool literal = false;  ///< a path: "a: b.dkfm" must not be read as a YAML mapping
+};
+
+/// "section.key=value" (the argument of --set) -> its override; throws InputError naming it.
+ConfigOverride parse_set_option(const std::string& text);
+std::vector<ConfigOverride> parse_set_options(const std::vector<std::string>& texts);
+
 /// Loads a YAML file over the defaults. data.path, when relative, is taken relative to the current
 /// directory (the --data option's rule); the paths in data.imu / data.gnss / data.reference
 /// (data.format files) relative to the YAML file's folder, so a configuration and its files can
 /// move together.
-RunConfig load_run_config(const std::filesystem::path& file);
-RunConfig parse_run_config(const std::string& yaml_text, const std::string& source_name);
+RunConfig load_run_config(const std::filesystem::path& file,
+                          const std::vector<ConfigOverride>& overrides = {});
+RunConfig parse_run_config(const std::string& yaml_text, const std::string& source_name,
+                           const std::vector<ConfigOverride>& overrides = {});
+/// The file (empty path: the defaults alone) with the overrides: what the commands read.
+RunConfig load_run_config_or_defaults(const std::filesystem::path& file,
+                                      const std::vector<ConfigOverride>& overrides);
 
 /// "100:30,250:30" (start_s:length_s, comma-separated) -> outages; throws InputError naming the
 /// option.

@@ -2,6 +2,7 @@
 
 #include "io/common/text_reader.hpp"
 #include "io/common/yaml_reader.hpp"
+#include "io/config/config_tree.hpp"
 
 namespace dkf::io {
 
@@ -144,16 +145,12 @@ deep::Variant parse_variant(const YAML::Node& n, const YamlReader& r, const std:
 
 }  // namespace
 
-DeepConfig parse_deep_config(const std::string& yaml_text, const std::string& source_name) {
+DeepConfig parse_deep_config(const std::string& yaml_text, const std::string& source_name,
+                             const std::vector<ConfigOverride>& overrides) {
   DeepConfig c;
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(
-        fmt::format("{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1, e.msg));
-  }
-  const YamlReader r(source_name);
+  ConfigTree tree = load_config_tree(yaml_text, source_name, overrides);
+  const YAML::Node root = tree.root;
+  const YamlReader r(source_name, std::move(tree.overridden));
   const YAML::Node d = root.IsMap() ? root["deep"] : YAML::Node();
   std::string preset = "fast";
   if (d) {
@@ -199,8 +196,9 @@ DeepConfig parse_deep_config(const std::string& yaml_text, const std::string& so
   return c;
 }
 
-DeepConfig load_deep_config(const std::filesystem::path& file) {
-  return parse_deep_config(read_file(file), file.string());
+DeepConfig load_deep_config(const std::filesystem::path& file,
+                            const std::vector<ConfigOverride>& overrides) {
+  return parse_deep_config(read_file(file), file.string(), overrides);
 }
 
 }  // namespace dkf::io

@@ -20,7 +20,9 @@ deep::Variant preset_variant(const std::string& preset);
 
 /// Parses the deep: section of the YAML text (the rest is parse_run_config's). A missing section
 /// gives the fast preset's single LSTM variant.
-DeepConfig parse_deep_config(const std::string& yaml_text, const std::string& source_name);
-DeepConfig load_deep_config(const std::filesystem::path& file);
+DeepConfig parse_deep_config(const std::string& yaml_text, const std::string& source_name,
+                             const std::vector<ConfigOverride>& overrides = {});
+DeepConfig load_deep_config(const std::filesystem::path& file,
+                            const std::vector<ConfigOverride>& overrides = {});
 
 }  // namespace dkf::io
