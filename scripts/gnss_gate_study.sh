@@ -7,9 +7,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 out=results/gnss_gate_study
 mkdir -p "$out"
-off=(--gate 0 --gnss-reacquire-drift 0 --gnss-reacquire-after 0 --gnss-adapt-tau 0)
+off=(--set filter.innovation_gate_chi2=0 --set filter.gnss_reacquire_drift_mps=0
+     --set filter.gnss_reacquire_after_s=0 --set filter.gnss_adapt_tau_s=0)
 # GATE_STUDY_ARGS: more dkf ekf options for the runs with the defaults (a candidate rule), e.g.
-# "--gnss-downweight-below 400"; GATE_STUDY_OUT: another results folder.
+# "--set filter.gnss_downweight_below_chi2=400"; GATE_STUDY_OUT: another results folder.
 read -r -a cand <<<"${GATE_STUDY_ARGS:-}"
 out=${GATE_STUDY_OUT:-$out}
 mkdir -p "$out"

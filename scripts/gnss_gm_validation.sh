@@ -2,7 +2,8 @@
 # The Gauss-Markov GNSS error on the validation drives only (docs/gnss-integrity.md, section 5):
 # 2011_09_30_drive_0018 and 2011_10_03_drive_0027 at 100 Hz and 10 Hz, with copies of the shipped
 # kitti_0034_*.yaml whose white GNSS sigma (data.gnss_sigma_m, vertical twice the horizontal) and any
-# imu.* keys are replaced, and any extra dkf ekf options (e.g. --gnss-gm-sigma 0.03 --gnss-gm-tau 100);
+# imu.* keys are replaced, and any extra dkf ekf options (e.g. --set experimental.gnss_gm_sigma_m=0.03
+# --set experimental.gnss_gm_tau_s=100);
 # outage study included. Prints per run: rejected genuine fixes, NIS / 3, RMSE with GNSS, study medians.
 # Usage: scripts/gnss_gm_validation.sh TAG WHITE_SIGMA_M [imu_key=value...] [-- dkf ekf options...]
 set -euo pipefail

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # GNSS innovation consistency (docs/gnss-integrity.md): runs `dkf ekf` with GNSS throughout (no outages,
 # no study) on the 9 KITTI drives at 100 Hz and 10 Hz and on the MEMS drive, with the shipped configurations
-# and any extra options given (e.g. --gate 0), and prints each run's GNSS NIS statistics and rejection
+# and any extra options given (e.g. --set filter.innovation_gate_chi2=0), and prints each run's GNSS NIS statistics and rejection
 # counts from its summary.json, as a table and as results/gnss_nis/<tag>.json.
 # Usage: scripts/gnss_nis.sh TAG [dkf ekf options...]
 set -euo pipefail

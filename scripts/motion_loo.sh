@@ -16,7 +16,8 @@
 # Nothing is chosen on the test drive. Folds are independent processes: run through GNU parallel
 # when it is installed, serially otherwise. Then tools/motion_loo_merge.py merges the folds.
 # Usage: scripts/motion_loo.sh [--rates "100 10"] [--jobs N] [--out results/motion_loo]
-#        (MOTION_TRAIN_ARGS: more options for dkf motion train, e.g. --estimate-lever;
+#        (MOTION_TRAIN_ARGS: more options for dkf motion train, e.g.
+#         "--set experimental.train_estimate_lever=true";
 #         MOTION_TARGETS=filter: targets from the GNSS-aided EKF's solution of each drive)
 #        scripts/motion_loo.sh --fold RATE INDEX OUT   (one fold; what the driver runs)
 set -euo pipefail
@@ -31,7 +32,8 @@ nets=("32:5:1,32:5:3" "32:5:1,32:5:3,32:5:9")   # AI-IMU's (receptive field 17) 
 speed_scales=(1 3)
 epochs="${MOTION_EPOCHS:-30}"
 tune_evals="${MOTION_TUNE_EVALUATIONS:-60}"
-read -r -a train_extra <<<"${MOTION_TRAIN_ARGS:-}"  # e.g. --estimate-attitude-lead (an ablation)
+# e.g. "--set experimental.train_estimate_attitude_lead=true" (an ablation)
+read -r -a train_extra <<<"${MOTION_TRAIN_ARGS:-}"
 
 path_of() {  # rate drive
   if [[ $1 == 100 ]]; then echo "data/kitti/extract_100hz/$2_extract.csv"; else echo "data/kitti/raw_sync/$2_oxts"; fi
@@ -94,7 +96,7 @@ run_fold() {
   # The same constraint in the vehicle frame the model was trained in (its sigma chosen likewise).
   local bestv="" bestv_t=""
   for s in "${nhc_grid[@]}"; do
-    "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "$val")" --imu-only --nhc "$s" --nhc-frame "$dir/motion.dkfm" \
+    "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "$val")" --imu-only --nhc "$s" --set experimental.nhc_frame="$dir/motion.dkfm" \
       -o "$dir/val_nhcv_$s" >/dev/null
     local t; t=$(t_rel_of "$dir/val_nhcv_$s/summary.json")
     if [[ -z $bestv_t ]] || less "$t" "$bestv_t"; then bestv=$s bestv_t=$t; fi
@@ -104,7 +106,7 @@ run_fold() {
   for cand in "nhc,stops 1" "nhc,speed,stops 1" "nhc,speed,stops 3"; do
     local u=${cand% *} k=${cand#* }
     "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "$val")" --imu-only --motion-model "$dir/motion.dkfm" \
-      --motion-use "$u" --motion-speed-scale "$k" -o "$dir/val_learned" >/dev/null
+      --motion-use "$u" --set motion.speed_sigma_scale="$k" -o "$dir/val_learned" >/dev/null
     local t; t=$(t_rel_of "$dir/val_learned/summary.json")
     if [[ -z $choice_t ]] || less "$t" "$choice_t"; then choice_t=$t use_chosen=$u scale=$k; fi
   done
@@ -127,7 +129,7 @@ run_fold() {
     done
   fi
   local tune_s=$((SECONDS - t1))
-  # The consider update (the constraint leaves the position: --motion-keeps-position) in the outage
+  # The consider update (the constraint leaves the position: experimental.motion_corrects_position) in the outage
   # study, chosen per tuned variant on the validation drive: on where it lowers the mean of the
   # validation drive's 30 s and 60 s medians.
   local consider=()
@@ -135,7 +137,7 @@ run_fold() {
     "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "$val")" --motion-model "$dir/$tuned.dkfm" --motion-use nhc \
       -o "$dir/val_study_${tuned}_0" >/dev/null
     "$dkf" ekf -c "$cfg" -d "$(path_of "$rate" "$val")" --motion-model "$dir/$tuned.dkfm" --motion-use nhc \
-      --motion-keeps-position -o "$dir/val_study_${tuned}_1" >/dev/null
+      --set experimental.motion_corrects_position=false -o "$dir/val_study_${tuned}_1" >/dev/null
     local c0 c1
     c0=$(study_score "$dir/val_study_${tuned}_0/summary.json")
     c1=$(study_score "$dir/val_study_${tuned}_1/summary.json")
@@ -145,12 +147,12 @@ run_fold() {
   local data; data=$(path_of "$rate" "$test")
   # IMU only (dead reckoning from the reference's first state).
   "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc "$best" -o "$dir/imu_fixed_nhc" >/dev/null
-  "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc "$bestv" --nhc-frame "$dir/motion.dkfm" \
+  "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc "$bestv" --set experimental.nhc_frame="$dir/motion.dkfm" \
     -o "$dir/imu_fixed_nhc_vframe" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --imu-only --nhc 0 -o "$dir/imu_free" >/dev/null
   for use in nhc speed nhc,speed nhc,speed,stops; do
     "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/motion.dkfm" --motion-use "$use" \
-      --motion-speed-scale "$scale" -o "$dir/imu_learned_${use//,/_}" >/dev/null
+      --set motion.speed_sigma_scale="$scale" -o "$dir/imu_learned_${use//,/_}" >/dev/null
   done
   for tuned in motion_tuned fixed_tuned "${noise_variants[@]}"; do
     "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/$tuned.dkfm" --motion-use nhc \
@@ -159,18 +161,18 @@ run_fold() {
   # The outage study with GNSS.
   "$dkf" ekf -c "$cfg" -d "$data" --nhc 0 -o "$dir/study_ekf" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --nhc "$best" -o "$dir/study_fixed_nhc" >/dev/null
-  "$dkf" ekf -c "$cfg" -d "$data" --nhc "$bestv" --nhc-frame "$dir/motion.dkfm" \
+  "$dkf" ekf -c "$cfg" -d "$data" --nhc "$bestv" --set experimental.nhc_frame="$dir/motion.dkfm" \
     -o "$dir/study_fixed_nhc_vframe" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --imu-only --motion-model "$dir/motion.dkfm" --motion-use "$use_chosen" \
-    --motion-speed-scale "$scale" -o "$dir/imu_learned_chosen" >/dev/null
+    --set motion.speed_sigma_scale="$scale" -o "$dir/imu_learned_chosen" >/dev/null
   "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/motion.dkfm" --motion-use "$use_chosen" \
-    --motion-speed-scale "$scale" -o "$dir/study_learned" >/dev/null
+    --set motion.speed_sigma_scale="$scale" -o "$dir/study_learned" >/dev/null
   for tuned in motion_tuned fixed_tuned "${noise_variants[@]}"; do
     "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/$tuned.dkfm" --motion-use nhc -o "$dir/study_$tuned" >/dev/null
   done
   # With the consider update (fold.json's study_consider says where the validation drive chose it).
   for tuned in motion_tuned fixed_tuned; do
-    "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/$tuned.dkfm" --motion-use nhc --motion-keeps-position \
+    "$dkf" ekf -c "$cfg" -d "$data" --motion-model "$dir/$tuned.dkfm" --motion-use nhc --set experimental.motion_corrects_position=false \
       -o "$dir/study_${tuned}_consider" >/dev/null
   done
   rm -rf "$dir"/val_* "$dir"/target_*  # keep the fold's folder small: fold.json holds what was chosen

@@ -12,7 +12,7 @@
 #      tuned ones with the IMU error model's factors then tuned on the training part too; and both
 #      calibrations tuned instead on the training part's own outage study (dkf motion tune
 #      --objective outages, 20 per length inside [70, 290] s, scored on the 20 s and 30 s medians);
-#   5. the network trained with AI-IMU's bias augmentation (dkf motion train --augment-*), at the
+#   5. the network trained with AI-IMU's bias augmentation (experimental.train_augment_*), at the
 #      configuration's bias sigmas (100 deg/h, 5000 mGal) and four times them, the level chosen by the
 #      validation part's loss (the training's own criterion), then tuned and studied as in 3-4;
 #   6. the head's lateral and vertical sigma rows trained through the filter (dkf motion tune
@@ -61,7 +61,8 @@ levels=("0.000484814 0.05" "0.001939255 0.2")   # gyro rad/s (100, 400 deg/h), a
 for k in 1 2; do
   read -r gb ab <<<"${levels[$((k - 1))]}"
   "$dkf" motion train -c "$cfg" --train "$train" --val "$val" --reference-solution "$ref" \
-    --augment-gyro-bias "$gb" --augment-acc-bias "$ab" -o "$out/motion_aug$k.dkfm" \
+    --set experimental.train_augment_gyro_bias_radps="$gb" \
+    --set experimental.train_augment_acc_bias_mps2="$ab" -o "$out/motion_aug$k.dkfm" \
     --report "$out/train_aug$k.json" >"$out/train_aug$k.log"
 done
 best_aug=$(/usr/bin/python3 -c "

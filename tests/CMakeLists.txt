@@ -68,3 +68,15 @@ set_tests_properties(cli.plot PROPERTIES
   LABELS python
   TIMEOUT 120
   ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
+
+# The command line against docs/configuration.md's option tables, and its exit statuses
+# (tests/python/test_cli_docs.py): plain Python, so it runs whether or not the module is built.
+find_program(DKF_PYTHON3 NAMES python3)
+if(DKF_PYTHON3)
+  add_test(NAME cli.docs
+           COMMAND ${DKF_PYTHON3} -m unittest -v test_cli_docs
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(cli.docs PROPERTIES
+    TIMEOUT 60
+    ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -30,7 +30,8 @@ import numpy as np
 
 from study_common import ROOT, split_dkf_args, wait_quiet, with_study
 
-OFF = ["--gate", "0", "--gnss-reacquire-drift", "0", "--gnss-reacquire-after", "0", "--gnss-adapt-tau", "0"]
+OFF = ["--set", "filter.innovation_gate_chi2=0", "--set", "filter.gnss_reacquire_drift_mps=0",
+       "--set", "filter.gnss_reacquire_after_s=0", "--set", "filter.gnss_adapt_tau_s=0"]
 
 
 def study_of(text):

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """GNSS velocity noise adapted in both directions, position noise as given or widened only
 (docs/gnss-integrity.md, section 7): runs tools/imu_noise_study.py on the validation drives for a grid of
-filter.gnss_adapt_velocity_tau_s, filter.gnss_adapt_velocity_min_fraction, the position adapter
+experimental.gnss_adapt_velocity_tau_s, experimental.gnss_adapt_velocity_min_fraction, the position adapter
 (off, or widening-only with tau 10 / 30 / 100 s: w10, w30, w100) and the position floor data.gnss_sigma_m
 (vertical twice the horizontal), and prints one row
 per setting: NIS / 3 and velocity NIS / 3 per run, the largest share of genuine fixes rejected, the RMSE
@@ -57,9 +57,10 @@ def main():
             for vt in a.vel_tau.split(","):
                 for vf in a.vel_frac.split(","):
                     sets = [f"data.gnss_sigma_m=[{floor},{floor},{2 * float(floor):g}]",
-                            f"filter.gnss_adapt_velocity_tau_s={vt}", f"filter.gnss_adapt_velocity_min_fraction={vf}"]
+                            f"experimental.gnss_adapt_velocity_tau_s={vt}",
+                            f"experimental.gnss_adapt_velocity_min_fraction={vf}"]
                     if pos != "off":
-                        sets += [f"filter.gnss_adapt_tau_s={pos[1:]}", "filter.gnss_adapt_min_fraction=1"]
+                        sets += [f"filter.gnss_adapt_tau_s={pos[1:]}", "experimental.gnss_adapt_min_fraction=1"]
                     name = f"v tau {vt}, frac {vf}, pos {pos}, floor {floor}"
                     table.append((name, study(tag_of(vt, vf, pos, floor, suffix), sets, a.configs)))
     runs = list(base)

@@ -48,6 +48,10 @@ def replace_keys(text, pairs, src):
             # Not in the file: add it to the section (block style only).
             text, n = re.subn(rf"^{section}:\s*(#.*)?\n", lambda m: m.group(0) + f"  {k}: {v}\n", text,
                               count=1, flags=re.M)
+        if n == 0 and not re.search(rf"^{section}:", text, flags=re.M):
+            # Nor the section (e.g. experimental:): a new one at the end.
+            text = text.rstrip("\n") + f"\n{section}:\n  {k}: {v}\n"
+            n = 1
         if n != 1:
             sys.exit(f"{section}.{k}: not found once in {src}")
     return text

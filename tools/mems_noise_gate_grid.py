@@ -3,7 +3,7 @@
 
 For every setting of a grid of the MEMS IMU noise (ARW, VRW, gyro and accelerometer bias sigmas), runs
 `dkf ekf` on copies of config/mems_0708.yaml and mems_0708_nhc.yaml with the `imu:` keys replaced, the GNSS
-noise adaptation off (--gnss-adapt-tau 0, gate and re-acquisition as shipped), GNSS throughout and an outage
+noise adaptation off (--set filter.gnss_adapt_tau_s=0, gate and re-acquisition as shipped), GNSS throughout and an outage
 study restricted to the training part (study.last_end_s 325, first_start_s 60), and prints, from the rows of
 gnss_innovations.csv before 325 s: the position NIS / 3, the share of RTK fixes (Q = 1) rejected, and the
 training-part outage medians. The rule (fixed before the test part was looked at): in both configurations
@@ -83,7 +83,7 @@ def main():
             run_dir = os.path.join(out, name)
             cmd = [os.path.join(ROOT, "build", "dkf"), "ekf", "-c", cfg, "--outages", "none", "-o", run_dir]
             if not a.no_adapt_off:
-                cmd += ["--gnss-adapt-tau", "0"]
+                cmd += ["--set", "filter.gnss_adapt_tau_s=0"]
             wait_quiet()
             with open(run_dir + ".log", "w") as log:
                 if subprocess.call(cmd + extra, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT) != 0:

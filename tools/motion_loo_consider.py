@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The consider update (dkf ekf --motion-keeps-position) on the leave-one-out folds of docs/motion.md.
+"""The consider update (dkf ekf --set experimental.motion_corrects_position=false) on the leave-one-out folds of docs/motion.md.
 
   /usr/bin/python3 tools/motion_loo_consider.py SWEEP/100hz OUT [--dkf build/dkf] [--keeps heading]
 
@@ -8,7 +8,8 @@ fold.json and the IMU-only runs imu_motion_tuned and imu_fixed_nhc_vframe). Each
 command line is run again with and without the flag, on the fold's test drive and on its validation
 drive. The rule, fixed before running: per fold and variant, the flag is used where it lowers the
 validation drive's t_rel. Prints the tables of docs/motion.md and writes OUT/results.json. --keeps: what the
-consider update leaves (position: --motion-keeps-position, the default; heading: --motion-keeps-heading).
+consider update leaves (position: experimental.motion_corrects_position, the default; heading:
+experimental.motion_corrects_heading).
 """
 import argparse
 import json
@@ -40,7 +41,7 @@ for test in sorted(os.listdir(root)):
                 a = list(args)
                 i = a.index('-d'); a[i + 1] = f'data/kitti/extract_100hz/{drive}_extract.csv'
                 i = a.index('-o'); a[i + 1] = f'{out}/{test}/{variant}_{int(flag)}_{drive}'
-                if flag: a.append(f'--motion-keeps-{cli.keeps}')
+                if flag: a += ['--set', f'experimental.motion_corrects_{cli.keeps}=false']
                 r = subprocess.run([cli.dkf] + a, capture_output=True, text=True)
                 if r.returncode != 0: sys.exit(r.stderr)
                 j = json.load(open(f'{out}/{test}/{variant}_{int(flag)}_{drive}/summary.json'))['odometry']

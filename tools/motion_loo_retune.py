@@ -12,7 +12,7 @@ imu_*/study_*). Each fold's network, as trained, is tuned again with `dkf motion
 training drives and with the same number of evaluations, for the learned sigmas and for the fixed
 constraint's two sigmas:
 
---mode consider: with the consider update in place (`filter.motion_corrects_position: false` in a copy of
+--mode consider: with the consider update in place (`experimental.motion_corrects_position: false` in a copy of
   the configuration). The rule, fixed before running: per fold and variant the consider-tuned model
   replaces the ordinary tuned one where its validation drive's IMU-only t_rel (each tuning's own
   report) is lower.
@@ -74,11 +74,10 @@ if consider:
     tune_cfg = os.path.join(out, f"kitti_{cli.rate}hz_consider.yaml")
     with open(base_cfg) as f:
         lines = f.read().splitlines()
-    i = lines.index("filter:")
-    lines.insert(i + 1, "  motion_corrects_position: false    # the consider update (tools/motion_loo_retune.py)")
+    lines += ["experimental:", "  motion_corrects_position: false    # the consider update (tools/motion_loo_retune.py)"]
     with open(tune_cfg, "w") as f:
         f.write("\n".join(lines) + "\n")
-    run_flags, tune_flags = ["--motion-keeps-position"], []
+    run_flags, tune_flags = ["--set", "experimental.motion_corrects_position=false"], []
 if augment:
     tune_flags = []
 if network:
@@ -129,8 +128,8 @@ def fold(test):
             losses = [json.load(open(os.path.join(src, "train.json")))["best_val_loss"]]
             for k, (gb, ab) in enumerate(AUGMENT_LEVELS, 1):
                 run(["motion", "train", "-c", base_cfg] + train + ["--val"] + old["val"] +
-                    ["--layers", fj["net"], "--epochs", "30", "--augment-gyro-bias", str(gb), "--augment-acc-bias",
-                     str(ab), "-o", os.path.join(dst, f"motion_aug{k}.dkfm"), "--report",
+                    ["--layers", fj["net"], "--epochs", "30", "--set", f"experimental.train_augment_gyro_bias_radps={gb}",
+                     "--set", f"experimental.train_augment_acc_bias_mps2={ab}", "-o", os.path.join(dst, f"motion_aug{k}.dkfm"), "--report",
                      os.path.join(dst, f"train_aug{k}.json")])
                 losses.append(json.load(open(os.path.join(dst, f"train_aug{k}.json")))["best_val_loss"])
             level = min(range(len(losses)), key=losses.__getitem__)

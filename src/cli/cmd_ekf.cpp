@@ -129,8 +129,7 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
   dkf::cli::add_set_option(cmd, args->sets);
   cmd->add_option("--gnss-fault", args->faults,
                   "inject a GNSS fault: kind,start_s,duration_s,north_m,east_m,down_m with kind "
-                  "jump (one fix), step or ramp; repeatable; adds to the gnss_faults: section")
-      ->default_str("");
+                  "jump (one fix), step or ramp; repeatable; adds to the gnss_faults: section");
   cmd->add_option("--nhc", args->nhc,
                   "non-holonomic constraint sigma, m/s (0 off); overrides filter.nhc_sigma_mps")
       ->check(dkf::cli::kNonNegative)

@@ -26,11 +26,8 @@ struct Args {
   std::string layers = "32:5:1,32:5:3";
   int epochs = 30, patience = 6, chunk = 500, batch = 16;
   double lr = 1e-3, dropout = 0.0;
-  dkf::motion::InputAugmentation augment;
   std::uint64_t seed = 1;
   bool estimate_frame = true;
-  bool estimate_lever = false;
-  bool estimate_attitude_lead = false;
   std::vector<std::string> sets;
 };
 
@@ -116,7 +113,7 @@ void run(const Args& a) {
   if (cfg.motion && cfg.motion->use.lever_b_m) {
     vf.lever_b_m = *cfg.motion->use.lever_b_m;
     fmt::print("dkf motion train: constrained point from motion.lever_arm_m\n");
-  } else if (a.estimate_lever) {
+  } else if (cfg.experimental.train_estimate_lever) {
     std::vector<dkf::motion::LeverDrive> ld;
     for (const Drive& d : tr) ld.push_back({&d.ds, &d.imu});
     const double d_m = dkf::motion::estimate_forward_lever_m(ld, vf.C_bv);
@@ -129,7 +126,7 @@ void run(const Args& a) {
 
   dkf::motion::MotionDataOptions mdo;
   mdo.max_gap_s = cfg.run.max_imu_gap_s;
-  if (a.estimate_attitude_lead) {
+  if (cfg.experimental.train_estimate_attitude_lead) {
     mdo.attitude_lead_s = dkf::motion::estimate_attitude_lead_s(sets, vf.C_bv);
     fmt::print(
         "dkf motion train: the reference's attitude leads its velocity by {:.0f} ms (the training "
@@ -143,7 +140,10 @@ void run(const Args& a) {
   dkf::motion::MotionTrainOptions o;
   o.net.layers = parse_layers(a.layers);
   o.net.dropout = a.dropout;
-  o.augment = a.augment;
+  o.augment.gyro_bias_radps = cfg.experimental.train_augment_gyro_bias_radps;
+  o.augment.acc_bias_mps2 = cfg.experimental.train_augment_acc_bias_mps2;
+  o.augment.gyro_noise_radps = cfg.experimental.train_augment_gyro_noise_radps;
+  o.augment.acc_noise_mps2 = cfg.experimental.train_augment_acc_noise_mps2;
   o.epochs = a.epochs;
   o.patience = a.patience;
   o.chunk_outputs = a.chunk;
@@ -177,10 +177,10 @@ void run(const Args& a) {
                         {"lever_b_m", {vf.lever_b_m.x(), vf.lever_b_m.y(), vf.lever_b_m.z()}},
                         {"attitude_lead_s", mdo.attitude_lead_s},
                         {"augment",
-                         {{"gyro_bias_radps", a.augment.gyro_bias_radps},
-                          {"acc_bias_mps2", a.augment.acc_bias_mps2},
-                          {"gyro_noise_radps", a.augment.gyro_noise_radps},
-                          {"acc_noise_mps2", a.augment.acc_noise_mps2}}},
+                         {{"gyro_bias_radps", o.augment.gyro_bias_radps},
+                          {"acc_bias_mps2", o.augment.acc_bias_mps2},
+                          {"gyro_noise_radps", o.augment.gyro_noise_radps},
+                          {"acc_noise_mps2", o.augment.acc_noise_mps2}}},
                         {"layers", a.layers},
                         {"parameters", rep.parameters},
                         {"receptive_field", m.net.receptive_field()},
@@ -242,30 +242,9 @@ dkf::cli::RegisterCommand reg("motion", [](CLI::App& app) {
   cmd->add_option("--lr", args->lr, "Adam learning rate")->check(dkf::cli::kPositive);
   cmd->add_option("--dropout", args->dropout, "dropout after each convolution (training only)")
       ->check(CLI::Range(0.0, 0.9));
-  cmd->add_option("--augment-gyro-bias", args->augment.gyro_bias_radps,
-                  "training only: a constant gyro bias per sequence and axis, drawn with this "
-                  "sigma, rad/s (AI-IMU's bias augmentation; default 0, off)")
-      ->check(dkf::cli::kNonNegative);
-  cmd->add_option("--augment-acc-bias", args->augment.acc_bias_mps2,
-                  "training only: as --augment-gyro-bias for the accelerometers, m/s^2")
-      ->check(dkf::cli::kNonNegative);
-  cmd->add_option("--augment-gyro-noise", args->augment.gyro_noise_radps,
-                  "training only: white noise added to every gyro record, sigma in rad/s")
-      ->check(dkf::cli::kNonNegative);
-  cmd->add_option("--augment-acc-noise", args->augment.acc_noise_mps2,
-                  "training only: white noise added to every accelerometer record, m/s^2")
-      ->check(dkf::cli::kNonNegative);
   cmd->add_option("--seed", args->seed, "initialisation and shuffling seed");
   cmd->add_flag("!--no-vehicle-frame", args->estimate_frame,
                 "take the IMU's axes as the vehicle's instead of estimating the rotation");
-  cmd->add_flag("--estimate-attitude-lead", args->estimate_attitude_lead,
-                "take the targets' attitude earlier than their velocity by the lag the training "
-                "drives' reference shows (KITTI's OXTS velocity lags its attitude by about 0.1 s)");
-  cmd->add_flag(
-      "--estimate-lever", args->estimate_lever,
-      "constrain the point ahead of the IMU whose lateral velocity the training drives' "
-      "turns say is zero, instead of the IMU's own velocity (off by default: on KITTI the "
-      "offset is a timing artefact of the reference and hurts, docs/motion.md)");
   dkf::cli::add_set_option(cmd, args->sets);
   cmd->callback([args]() { run(*args); });
   dkf::cli::add_motion_tune(motion);

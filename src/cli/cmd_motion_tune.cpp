@@ -359,10 +359,12 @@ void add_motion_tune(CLI::App* motion) {
       ->check(dkf::cli::kPositive);
   cmd->add_option("--evaluations", args->evaluations,
                   "filter runs over the drives at most (default 60; --network 400)")
-      ->check(dkf::cli::kPositive);
+      ->check(dkf::cli::kPositive)
+      ->default_str("60 (--network: 400)");
   cmd->add_option("--step", args->step,
                   "initial search step per parameter (default 0.5; --network 0.1)")
-      ->check(dkf::cli::kPositive);
+      ->check(dkf::cli::kPositive)
+      ->default_str("0.5 (--network: 0.1)");
   cmd->add_option("--objective", args->objective,
                   "what the search minimises over the training drives: t_rel (the mean IMU-only "
                   "t_rel) or outages (the geometric mean of the outage study's medians, with GNSS, "

@@ -60,7 +60,6 @@ inline CLI::Option* add_set_option(CLI::App* cmd, std::vector<std::string>& sets
                    "'filter.lever_arm_m=[0,0.1,0]', experimental.gnss_gm_sigma_m=0.2); "
                    "repeatable, a later one wins; every key: docs/configuration.md")
       ->type_name("KEY=VALUE")
-      ->default_str("")  // "[]" says nothing
       ->allow_extra_args(false);
 }
 

@@ -18,6 +18,18 @@ std::string& command_line() {
 }
 }  // namespace dkf::cli
 
+namespace {
+
+/// A list option's captured default, "[]", says nothing in --help: shown as no default instead.
+void drop_empty_list_defaults(CLI::App& app) {
+  for (CLI::Option* o : app.get_options())
+    if (o->get_default_str() == "[]") o->default_str("");
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    drop_empty_list_defaults(*sub);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "dkf: strapdown INS, error-state EKF and the deep Kalman filter (Hosseinyalamdary 2018) for "
@@ -33,6 +45,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) dkf::cli::command_line() += (i ? " " : "") + std::string(argv[i]);
   app.set_version_flag("--version", std::string("dkf ") + dkf::cli::kVersion);
   for (const auto& [name, setup] : dkf::cli::command_registry()) setup(app);
+  drop_empty_list_defaults(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

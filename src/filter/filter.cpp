@@ -32,7 +32,7 @@ Filter::Filter(const NavState& initial, const FilterOptions& options)
   if (opt_.record_smoother_nodes && opt_.ekf.gnss_gm.enabled())
     throw InputError(
         "the RTS smoother (smoothed training targets) does not support the GNSS correlated-error "
-        "state: leave filter.gnss_gm_sigma_m at 0 for it");
+        "state: leave experimental.gnss_gm_sigma_m at 0 for it");
   ekf_.set_track_transition(opt_.record_smoother_nodes);
   set_motion_source(nullptr);
 }

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "common/units.hpp"
 #include "io/config/config.hpp"
+#include "io/config/deep_config.hpp"
+#include "io/config/profile_reader.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;
@@ -87,7 +91,7 @@ gnss_faults:
 TEST(Config, GnssVelocityAdaptationOverridesBothKeysInAnyOrder) {
   // Alone: the position adapter keeps its defaults (off, widening only).
   const auto alone = io::parse_run_config(
-      "filter: {gnss_adapt_velocity_tau_s: 100, gnss_adapt_velocity_min_fraction: 0.2}\n",
+      "experimental: {gnss_adapt_velocity_tau_s: 100, gnss_adapt_velocity_min_fraction: 0.2}\n",
       "t.yaml");
   EXPECT_EQ(alone.run.gnss_pos_adapt.time_constant_s, 0.0);
   EXPECT_EQ(alone.run.gnss_pos_adapt.min_fraction, 1.0);
@@ -95,12 +99,13 @@ TEST(Config, GnssVelocityAdaptationOverridesBothKeysInAnyOrder) {
   EXPECT_EQ(alone.run.gnss_vel_adapt.min_fraction, 0.2);
   // With the keys for both, before or after them: the override wins for the velocity only.
   for (const char* text :
-       {"filter: {gnss_adapt_tau_s: 10, gnss_adapt_min_fraction: 1,\n"
+       {"filter: {gnss_adapt_tau_s: 10}\n"
+        "experimental: {gnss_adapt_min_fraction: 1,\n"
         "          gnss_adapt_velocity_tau_s: 300, gnss_adapt_velocity_min_fraction: 0.3}\n",
-        "filter: {gnss_adapt_velocity_min_fraction: 0.3, gnss_adapt_velocity_tau_s: 300, "
-        "gnss_adapt_min_fraction: 1, gnss_adapt_tau_s: 10}\n",
-        "filter:\n  gnss_adapt_velocity_tau_s: 300\n  gnss_adapt_velocity_min_fraction: 0.3\n"
-        "  gnss_adapt_tau_s: 10\n  gnss_adapt_min_fraction: 1\n"}) {
+        "experimental: {gnss_adapt_velocity_min_fraction: 0.3, gnss_adapt_velocity_tau_s: 300, "
+        "gnss_adapt_min_fraction: 1}\nfilter: {gnss_adapt_tau_s: 10}\n",
+        "experimental:\n  gnss_adapt_velocity_tau_s: 300\n  gnss_adapt_velocity_min_fraction: 0.3\n"
+        "  gnss_adapt_min_fraction: 1\nfilter:\n  gnss_adapt_tau_s: 10\n"}) {
     SCOPED_TRACE(text);
     const auto c = io::parse_run_config(text, "t.yaml");
     EXPECT_EQ(c.run.gnss_pos_adapt.time_constant_s, 10.0);
@@ -110,7 +115,7 @@ TEST(Config, GnssVelocityAdaptationOverridesBothKeysInAnyOrder) {
   }
   // Velocity tau 0 turns the velocity adapter off while positions adapt.
   const auto off = io::parse_run_config(
-      "filter: {gnss_adapt_velocity_tau_s: 0, gnss_adapt_tau_s: 10}\n", "t.yaml");
+      "experimental: {gnss_adapt_velocity_tau_s: 0}\nfilter: {gnss_adapt_tau_s: 10}\n", "t.yaml");
   EXPECT_EQ(off.run.gnss_pos_adapt.time_constant_s, 10.0);
   EXPECT_EQ(off.run.gnss_vel_adapt.time_constant_s, 0.0);
 }
@@ -148,30 +153,30 @@ TEST(ConfigBadInput, GnssDownweightLimit) {
 
 TEST(ConfigBadInput, GnssAdaptation) {
   expect_input_error(
-      [] { io::parse_run_config("filter: {gnss_adapt_min_fraction: 1.5}\n", "c.yaml"); },
-      {"c.yaml:1", "filter.gnss_adapt_min_fraction", "(0, 1]"});
+      [] { io::parse_run_config("experimental: {gnss_adapt_min_fraction: 1.5}\n", "c.yaml"); },
+      {"c.yaml:1", "experimental.gnss_adapt_min_fraction", "(0, 1]"});
   expect_input_error(
-      [] { io::parse_run_config("filter: {gnss_adapt_velocity_tau_s: -1}\n", "c.yaml"); },
-      {"c.yaml:1", "filter.gnss_adapt_velocity_tau_s", "negative"});
+      [] { io::parse_run_config("experimental: {gnss_adapt_velocity_tau_s: -1}\n", "c.yaml"); },
+      {"c.yaml:1", "experimental.gnss_adapt_velocity_tau_s", "negative"});
   expect_input_error(
-      [] { io::parse_run_config("filter: {gnss_adapt_velocity_tau_s: fast}\n", "c.yaml"); },
-      {"filter.gnss_adapt_velocity_tau_s", "expected a number"});
+      [] { io::parse_run_config("experimental: {gnss_adapt_velocity_tau_s: fast}\n", "c.yaml"); },
+      {"experimental.gnss_adapt_velocity_tau_s", "expected a number"});
   expect_input_error(
-      [] { io::parse_run_config("filter: {gnss_adapt_velocity_min_fraction: 0}\n", "c.yaml"); },
-      {"c.yaml:1", "filter.gnss_adapt_velocity_min_fraction", "positive"});
+      [] { io::parse_run_config("experimental: {gnss_adapt_velocity_min_fraction: 0}\n", "c.yaml"); },
+      {"c.yaml:1", "experimental.gnss_adapt_velocity_min_fraction", "positive"});
   expect_input_error(
-      [] { io::parse_run_config("filter: {gnss_adapt_velocity_min_fraction: 2}\n", "c.yaml"); },
-      {"c.yaml:1", "filter.gnss_adapt_velocity_min_fraction", "(0, 1]"});
+      [] { io::parse_run_config("experimental: {gnss_adapt_velocity_min_fraction: 2}\n", "c.yaml"); },
+      {"c.yaml:1", "experimental.gnss_adapt_velocity_min_fraction", "(0, 1]"});
   expect_input_error(
-      [] { io::parse_run_config("filter: {gnss_adapt_velocity_min_fraction: .nan}\n", "c.yaml"); },
-      {"filter.gnss_adapt_velocity_min_fraction", "finite"});
+      [] { io::parse_run_config("experimental: {gnss_adapt_velocity_min_fraction: .nan}\n", "c.yaml"); },
+      {"experimental.gnss_adapt_velocity_min_fraction", "finite"});
 }
 
 TEST(Config, GnssCorrelatedErrorKeys) {
   const auto off = io::parse_run_config("filter: {}\n", "t.yaml");
   EXPECT_FALSE(off.run.ekf.gnss_gm.enabled());
   const auto c = io::parse_run_config(
-      "filter: {gnss_gm_sigma_m: [0.2, 0.3, 0.5], gnss_gm_tau_s: 20}\n", "t.yaml");
+      "experimental: {gnss_gm_sigma_m: [0.2, 0.3, 0.5], gnss_gm_tau_s: 20}\n", "t.yaml");
   EXPECT_TRUE(c.run.ekf.gnss_gm.enabled());
   EXPECT_EQ(c.run.ekf.gnss_gm.sigma_gm_pos_m, Eigen::Vector3d(0.2, 0.3, 0.5));
   EXPECT_EQ(c.run.ekf.gnss_gm.tau_gm_s, Eigen::Vector3d::Constant(20.0));
@@ -179,25 +184,25 @@ TEST(Config, GnssCorrelatedErrorKeys) {
 
 TEST(ConfigBadInput, GnssCorrelatedError) {
   expect_input_error(
-      [] { io::parse_run_config("filter: {gnss_gm_sigma_m: [0.2, -0.1, 0.5]}\n", "c.yaml"); },
-      {"c.yaml:1", "filter.gnss_gm_sigma_m", "negative"});
-  expect_input_error([] { io::parse_run_config("filter: {gnss_gm_sigma_m: 500}\n", "c.yaml"); },
-                     {"filter.gnss_gm_sigma_m", "at most 100 m"});
-  expect_input_error([] { io::parse_run_config("filter: {gnss_gm_sigma_m: [1, 2]}\n", "c.yaml"); },
-                     {"filter.gnss_gm_sigma_m", "list of three"});
-  expect_input_error([] { io::parse_run_config("filter: {gnss_gm_tau_s: 0}\n", "c.yaml"); },
-                     {"filter.gnss_gm_tau_s", "positive"});
-  expect_input_error([] { io::parse_run_config("filter: {gnss_gm_tau_s: 1e-5}\n", "c.yaml"); },
-                     {"filter.gnss_gm_tau_s", "[0.001, 100000]"});
-  expect_input_error([] { io::parse_run_config("filter: {gnss_gm_tau_s: .nan}\n", "c.yaml"); },
-                     {"filter.gnss_gm_tau_s"});
+      [] { io::parse_run_config("experimental: {gnss_gm_sigma_m: [0.2, -0.1, 0.5]}\n", "c.yaml"); },
+      {"c.yaml:1", "experimental.gnss_gm_sigma_m", "negative"});
+  expect_input_error([] { io::parse_run_config("experimental: {gnss_gm_sigma_m: 500}\n", "c.yaml"); },
+                     {"experimental.gnss_gm_sigma_m", "at most 100 m"});
+  expect_input_error([] { io::parse_run_config("experimental: {gnss_gm_sigma_m: [1, 2]}\n", "c.yaml"); },
+                     {"experimental.gnss_gm_sigma_m", "list of three"});
+  expect_input_error([] { io::parse_run_config("experimental: {gnss_gm_tau_s: 0}\n", "c.yaml"); },
+                     {"experimental.gnss_gm_tau_s", "positive"});
+  expect_input_error([] { io::parse_run_config("experimental: {gnss_gm_tau_s: 1e-5}\n", "c.yaml"); },
+                     {"experimental.gnss_gm_tau_s", "[0.001, 100000]"});
+  expect_input_error([] { io::parse_run_config("experimental: {gnss_gm_tau_s: .nan}\n", "c.yaml"); },
+                     {"experimental.gnss_gm_tau_s"});
 }
 
 TEST(Config, UnaidedImuNoiseKeys) {
   const auto off = io::parse_run_config("imu: {arw_deg_sqrt_h: 0.2}\n", "t.yaml");
   EXPECT_FALSE(off.run.unaided_imu.enabled());
   const auto c = io::parse_run_config(
-      "imu: {unaided_after_s: 2.5, unaided_arw_deg_sqrt_h: 1.0, unaided_vrw_mps_sqrt_h: 0.5}\n",
+      "experimental: {unaided_after_s: 2.5, unaided_arw_deg_sqrt_h: 1.0, unaided_vrw_mps_sqrt_h: 0.5}\n",
       "t.yaml");
   EXPECT_TRUE(c.run.unaided_imu.enabled());
   EXPECT_EQ(c.run.unaided_imu.after_s, 2.5);
@@ -206,24 +211,24 @@ TEST(Config, UnaidedImuNoiseKeys) {
 }
 
 TEST(ConfigBadInput, UnaidedImuNoise) {
-  expect_input_error([] { io::parse_run_config("imu: {unaided_after_s: -1}\n", "c.yaml"); },
-                     {"c.yaml:1", "imu.unaided_after_s", "negative"});
-  expect_input_error([] { io::parse_run_config("imu: {unaided_after_s: 4000}\n", "c.yaml"); },
-                     {"imu.unaided_after_s", "[0, 3600] s"});
-  expect_input_error([] { io::parse_run_config("imu: {unaided_after_s: .nan}\n", "c.yaml"); },
-                     {"imu.unaided_after_s"});
-  expect_input_error([] { io::parse_run_config("imu: {unaided_arw_deg_sqrt_h: 0}\n", "c.yaml"); },
-                     {"imu.unaided_arw_deg_sqrt_h", "positive"});
-  expect_input_error([] { io::parse_run_config("imu: {unaided_arw_deg_sqrt_h: 200}\n", "c.yaml"); },
-                     {"imu.unaided_arw_deg_sqrt_h", "at most 100"});
+  expect_input_error([] { io::parse_run_config("experimental: {unaided_after_s: -1}\n", "c.yaml"); },
+                     {"c.yaml:1", "experimental.unaided_after_s", "negative"});
+  expect_input_error([] { io::parse_run_config("experimental: {unaided_after_s: 4000}\n", "c.yaml"); },
+                     {"experimental.unaided_after_s", "[0, 3600] s"});
+  expect_input_error([] { io::parse_run_config("experimental: {unaided_after_s: .nan}\n", "c.yaml"); },
+                     {"experimental.unaided_after_s"});
+  expect_input_error([] { io::parse_run_config("experimental: {unaided_arw_deg_sqrt_h: 0}\n", "c.yaml"); },
+                     {"experimental.unaided_arw_deg_sqrt_h", "positive"});
+  expect_input_error([] { io::parse_run_config("experimental: {unaided_arw_deg_sqrt_h: 200}\n", "c.yaml"); },
+                     {"experimental.unaided_arw_deg_sqrt_h", "at most 100"});
   expect_input_error(
-      [] { io::parse_run_config("imu: {unaided_vrw_mps_sqrt_h: -0.5}\n", "c.yaml"); },
-      {"imu.unaided_vrw_mps_sqrt_h", "positive"});
-  expect_input_error([] { io::parse_run_config("imu: {unaided_vrw_mps_sqrt_h: 1e3}\n", "c.yaml"); },
-                     {"imu.unaided_vrw_mps_sqrt_h", "at most 100"});
+      [] { io::parse_run_config("experimental: {unaided_vrw_mps_sqrt_h: -0.5}\n", "c.yaml"); },
+      {"experimental.unaided_vrw_mps_sqrt_h", "positive"});
+  expect_input_error([] { io::parse_run_config("experimental: {unaided_vrw_mps_sqrt_h: 1e3}\n", "c.yaml"); },
+                     {"experimental.unaided_vrw_mps_sqrt_h", "at most 100"});
   expect_input_error(
-      [] { io::parse_run_config("imu: {unaided_vrw_mps_sqrt_h: [1, 2, 3]}\n", "c.yaml"); },
-      {"imu.unaided_vrw_mps_sqrt_h"});
+      [] { io::parse_run_config("experimental: {unaided_vrw_mps_sqrt_h: [1, 2, 3]}\n", "c.yaml"); },
+      {"experimental.unaided_vrw_mps_sqrt_h"});
 }
 
 TEST(ConfigBadInput, GnssFaults) {
@@ -267,30 +272,141 @@ TEST(ConfigBadInput, OutageOption) {
                      {"--outages", "not a number"});
 }
 
-TEST(Config, ShippedConfigsLoad) {
-  for (const char* f : {"config/kitti_0034_10hz.yaml", "config/kitti_0034_100hz.yaml"}) {
-    EXPECT_NO_THROW(io::load_run_config(dkf::test::source_dir() + "/" + f)) << f;
+TEST(Config, EveryShippedConfigurationLoads) {
+  // Each YAML file under config/ with the parser of the command that reads it: config/profiles/
+  // and config/sim/ (but config/sim/ekf/) are dkf simulate's, the rest dkf ekf's (and the deep
+  // commands', whose deep: section is read too). A key renamed or moved must be renamed in them.
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(dkf::test::source_dir()) / "config";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_regular_file() && e.path().extension() == ".yaml") files.push_back(e.path());
+  EXPECT_GE(files.size(), 32u);
+  for (const fs::path& f : files) {
+    SCOPED_TRACE(f.string());
+    const std::string rel = fs::relative(f, root).generic_string();
+    if (rel.rfind("profiles/", 0) == 0) {
+      EXPECT_NO_THROW(io::load_motion_profile(f));
+    } else if (rel.rfind("sim/", 0) == 0 && rel.rfind("sim/ekf/", 0) != 0) {
+      EXPECT_NO_THROW(io::load_sim_config(f));
+    } else {
+      EXPECT_NO_THROW(io::load_run_config(f));
+      EXPECT_NO_THROW(io::load_deep_config(f));
+    }
   }
+}
+
+TEST(ConfigBadInput, AKeyMovedToExperimentalSaysWhereItWent) {
+  // So that no configuration silently changes meaning: the old place is an error naming the new.
+  for (const auto& [section, key] : std::vector<std::pair<std::string, std::string>>{
+           {"filter", "gnss_gm_sigma_m"},
+           {"filter", "gnss_gm_tau_s"},
+           {"filter", "gnss_adapt_min_fraction"},
+           {"filter", "gnss_adapt_velocity_tau_s"},
+           {"filter", "gnss_adapt_velocity_min_fraction"},
+           {"filter", "motion_corrects_position"},
+           {"filter", "motion_corrects_heading"},
+           {"imu", "unaided_after_s"},
+           {"imu", "unaided_arw_deg_sqrt_h"},
+           {"imu", "unaided_vrw_mps_sqrt_h"}}) {
+    SCOPED_TRACE(key);
+    const std::string text = section + ":\n  gyro_lag_s_unused: 1\n  " + key + ": 1\n";
+    // The moved key is reported before the unknown one: it is the one with a known fix.
+    expect_input_error([&] { io::parse_run_config(text, "c.yaml"); },
+                       {"c.yaml:3", section + "." + key, "moved to experimental." + key});
+    // And it is read in its new place.
+    EXPECT_NO_THROW(
+        io::parse_run_config("experimental: {" + key + ": " +
+                                 (key.rfind("motion_", 0) == 0 ? "false" : "1") + "}\n",
+                             "c.yaml"));
+  }
+  const auto c = io::parse_run_config(
+      "experimental: {motion_corrects_position: false, nhc_frame: m.dkfm}\n", "c.yaml");
+  EXPECT_FALSE(c.run.motion_corrects_position);
+  EXPECT_EQ(c.experimental.nhc_frame, "m.dkfm");
+  expect_input_error([] { io::parse_run_config("experimental: {gnss_gm: 1}\n", "c.yaml"); },
+                     {"c.yaml:1", "experimental.gnss_gm", "unknown key"});
+}
+
+TEST(Config, SetOverridesAKeyBeforeTheChecks) {
+  const std::string file = "filter: {innovation_gate_chi2: 30}\n";
+  const auto set = [](std::vector<std::string> s) { return io::parse_set_options(s); };
+  // A file's key, a missing section, a flow sequence, and the later of two for the same key.
+  const auto c = io::parse_run_config(
+      file, "c.yaml",
+      set({"filter.innovation_gate_chi2=0", "study.per_length=3", "filter.lever_arm_m=[0,0.1,0]",
+           "data.gnss_rate_hz=2", "data.gnss_rate_hz=5"}));
+  EXPECT_EQ(c.run.ekf.innovation_gate_chi2, 0.0);
+  EXPECT_EQ(c.study.per_length, 3);
+  EXPECT_EQ(c.run.ekf.lever_arm_b_m, Eigen::Vector3d(0.0, 0.1, 0.0));
+  EXPECT_EQ(c.data.kitti.gnss_rate_hz, 5.0);
+  // Without a file: over the defaults.
+  const auto d =
+      io::load_run_config_or_defaults("", set({"experimental.gnss_gm_sigma_m=[0.1,0.1,0.2]"}));
+  EXPECT_TRUE(d.run.ekf.gnss_gm.enabled());
+  EXPECT_TRUE(d.source.empty());
+  EXPECT_EQ(io::load_run_config_or_defaults("", {}).run.ekf.innovation_gate_chi2,
+            io::default_run_config().run.ekf.innovation_gate_chi2);
+  // A path is a string, not YAML (a colon and blank would make it a mapping).
+  const auto m = io::parse_run_config(
+      "", "c.yaml", {{"--motion-model a: b.dkfm", "motion.model", "a: b.dkfm", true}});
+  ASSERT_TRUE(m.motion.has_value());
+  EXPECT_EQ(m.motion->model, "a: b.dkfm");
+  // The deep: section reads the same overrides.
+  EXPECT_EQ(io::parse_deep_config("", "d.yaml", set({"deep.split.train_fraction=0.5"}))
+                .split.train_fraction,
+            0.5);
+}
+
+TEST(ConfigBadInput, ASetErrorNamesTheOption) {
+  const auto parse = [](const std::string& s) {
+    (void)io::parse_run_config("filter: {nhc_sigma_mps: 0.1}\n", "c.yaml",
+                               io::parse_set_options({s}));
+  };
+  expect_input_error([&] { parse("filter.innovation_gate_chi2=abc"); },
+                     {"--set filter.innovation_gate_chi2=abc", "filter.innovation_gate_chi2",
+                      "expected a number, got 'abc'"});
+  expect_input_error([&] { parse("filter.gate=1"); },
+                     {"--set filter.gate=1", "filter.gate", "unknown key"});
+  expect_input_error([&] { parse("filtr.gate=1"); }, {"--set filtr.gate=1", "unknown key"});
+  expect_input_error([&] { parse("filter.gnss_gm_tau_s=5"); },
+                     {"--set filter.gnss_gm_tau_s=5", "moved to experimental.gnss_gm_tau_s"});
+  expect_input_error([&] { parse("filter.lever_arm_m=[0,1"); },
+                     {"--set filter.lever_arm_m=[0,1", "not YAML"});
+  expect_input_error([&] { parse("filter.lever_arm_m=[0,1]"); },
+                     {"--set filter.lever_arm_m=[0,1]", "list of three"});
+  expect_input_error([&] { parse("filter.nhc_sigma_mps.x=1"); },
+                     {"--set filter.nhc_sigma_mps.x=1", "filter.nhc_sigma_mps", "not a section"});
+  expect_input_error([&] { parse("filter"); }, {"--set filter", "section.key=value"});
+  expect_input_error([&] { parse("filter..gate=1"); }, {"--set filter..gate=1", "key path"});
+  expect_input_error([&] { parse("=1"); }, {"--set =1", "key path"});
+  // An error in the file itself still names the file and line.
+  expect_input_error(
+      [] {
+        (void)io::parse_run_config("filter:\n  nhc_sigma_mps: -1\n", "c.yaml",
+                                   io::parse_set_options({"filter.innovation_gate_chi2=3"}));
+      },
+      {"c.yaml:2", "filter.nhc_sigma_mps"});
 }
 
 TEST(Config, MotionCorrectsPositionIsABooleanDefaultingToTrue) {
   EXPECT_TRUE(io::parse_run_config("filter: {nhc_sigma_mps: 0.1}\n", "t.yaml")
                   .run.motion_corrects_position);
-  EXPECT_FALSE(io::parse_run_config("filter: {motion_corrects_position: false}\n", "t.yaml")
+  EXPECT_FALSE(io::parse_run_config("experimental: {motion_corrects_position: false}\n", "t.yaml")
                    .run.motion_corrects_position);
   expect_input_error(
-      [] { io::parse_run_config("filter:\n  motion_corrects_position: sometimes\n", "c.yaml"); },
-      {"c.yaml:2", "filter.motion_corrects_position", "true or false"});
+      [] { io::parse_run_config("experimental:\n  motion_corrects_position: sometimes\n", "c.yaml"); },
+      {"c.yaml:2", "experimental.motion_corrects_position", "true or false"});
 }
 
 TEST(Config, MotionCorrectsHeadingIsABooleanDefaultingToTrue) {
   const io::RunConfig plain = io::parse_run_config("filter: {nhc_sigma_mps: 0.1}\n", "t.yaml");
   EXPECT_TRUE(plain.run.motion_corrects_heading);
   const io::RunConfig off =
-      io::parse_run_config("filter: {motion_corrects_heading: false}\n", "t.yaml");
+      io::parse_run_config("experimental: {motion_corrects_heading: false}\n", "t.yaml");
   EXPECT_FALSE(off.run.motion_corrects_heading);
   EXPECT_TRUE(off.run.motion_corrects_position);  // the two are separate
   expect_input_error(
-      [] { io::parse_run_config("filter:\n  motion_corrects_heading: 2\n", "c.yaml"); },
-      {"c.yaml:2", "filter.motion_corrects_heading", "true or false"});
+      [] { io::parse_run_config("experimental:\n  motion_corrects_heading: 2\n", "c.yaml"); },
+      {"c.yaml:2", "experimental.motion_corrects_heading", "true or false"});
 }

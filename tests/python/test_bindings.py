@@ -218,7 +218,7 @@ class KittiTest(unittest.TestCase):
             refused(self, [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train", "@0:200",
                            "--fixed", "--tune-filter-noise", "-o", str(d / "x.dkfm")], "exclude each other")
             for opt, val, words in (("--nhc", "-1", "must be 0 or more, got -1"),
-                                    ("--gnss-downweight-below", "abc", "'abc' is not a finite number")):
+                                    ("--set", "filter.gnss_downweight_below_chi2=abc", "expected a number, got 'abc'")):
                 refused(self, [cli, "ekf", "-c", str(KITTI_10HZ), opt, val, "-o", str(d / "y")], opt, words)
 
     def test_motion_tune_on_the_outage_study(self):
@@ -289,7 +289,7 @@ class KittiTest(unittest.TestCase):
             refused(self, tune + ["--fixed", "-o", str(d / "x.dkfm")], "--network", "excludes --fixed")
 
     def test_consider_updates_are_said_in_the_summary(self):
-        # --motion-keeps-position / --motion-keeps-heading change what the constraint corrects: the
+        # experimental.motion_corrects_position / _heading: false change what the constraint corrects: the
         # summary's notes say which, the run differs from the ordinary one, and without a constraint
         # nothing is said.
         cli = os.environ["DKF_CLI"]
@@ -297,9 +297,11 @@ class KittiTest(unittest.TestCase):
             d = pathlib.Path(d)
             base = [cli, "ekf", "-c", str(KITTI_10HZ), "--no-study", "--imu-only"]
             runs = {}
-            for name, extra in (("plain", ["--nhc", "0.1"]), ("heading", ["--nhc", "0.1", "--motion-keeps-heading"]),
-                                ("both", ["--nhc", "0.1", "--motion-keeps-heading", "--motion-keeps-position"]),
-                                ("none", ["--nhc", "0", "--motion-keeps-heading"])):
+            keeps_heading = ["--set", "experimental.motion_corrects_heading=false"]
+            keeps_position = ["--set", "experimental.motion_corrects_position=false"]
+            for name, extra in (("plain", ["--nhc", "0.1"]), ("heading", ["--nhc", "0.1", *keeps_heading]),
+                                ("both", ["--nhc", "0.1", *keeps_heading, *keeps_position]),
+                                ("none", ["--nhc", "0", *keeps_heading])):
                 ran(self, base + extra + ["-o", str(d / name)])
                 runs[name] = json.loads((d / name / "summary.json").read_text())
             said = lambda n: [x for x in runs[n]["data_notes"] if "consider update" in x]
@@ -311,23 +313,25 @@ class KittiTest(unittest.TestCase):
             self.assertNotEqual(runs["plain"]["odometry"]["t_rel_pct"], runs["heading"]["odometry"]["t_rel_pct"])
 
     def test_motion_train_with_bias_augmentation(self):
-        # `dkf motion train --augment-*` perturbs the training inputs only: the report says what was
-        # asked, the network differs from the one trained without it, and a negative sigma is refused
-        # naming the option.
+        # experimental.train_augment_* perturbs the training inputs of `dkf motion train` only: the
+        # report says what was asked, the network differs from the one trained without it, and a
+        # negative sigma is refused naming the option and the key.
         cli = os.environ["DKF_CLI"]
         with tempfile.TemporaryDirectory() as d:
             d = pathlib.Path(d)
             plain = small_motion_model(cli, d / "plain.dkfm")
             aug = d / "aug.dkfm"
             ran(self, [cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--epochs", "1",
-                       "--augment-gyro-bias", "0.001", "--augment-acc-bias", "0.05", "-o", str(aug),
+                       "--set", "experimental.train_augment_gyro_bias_radps=0.001",
+                       "--set", "experimental.train_augment_acc_bias_mps2=0.05", "-o", str(aug),
                        "--report", str(d / "a.json")])
             rep = json.loads((d / "a.json").read_text())["augment"]
             self.assertEqual(rep, {"gyro_bias_radps": 0.001, "acc_bias_mps2": 0.05, "gyro_noise_radps": 0.0,
                                    "acc_noise_mps2": 0.0})
             self.assertNotEqual(plain.read_bytes(), aug.read_bytes())
-            refused(self, [cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--augment-acc-noise",
-                           "-0.1", "-o", str(d / "x.dkfm")], "--augment-acc-noise")
+            refused(self, [cli, "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200", "--set",
+                           "experimental.train_augment_acc_noise_mps2=-0.1", "-o", str(d / "x.dkfm")],
+                    "--set experimental.train_augment_acc_noise_mps2=-0.1", "must not be negative")
 
     def test_motion_drive_windows_and_bad_specs(self):
         # A window of the configuration's own data ("@T0:T1") trains; a malformed or empty window is
@@ -480,28 +484,31 @@ class BadInputTest(unittest.TestCase):
             dkf.load_model("no_such.model")
 
     @unittest.skipUnless(os.environ.get("DKF_CLI"), "DKF_CLI (the dkf program) not given")
-    def test_gnss_gauss_markov_options_checked(self):
-        # One value or three (north,east,down); out of range refused naming the option.
+    def test_gnss_gauss_markov_keys_checked(self):
+        # One value or three (north,east,down); out of range refused naming the option and the key;
+        # the old key says where it went.
         cli = os.environ["DKF_CLI"]
-        for opt, value, words in (("--gnss-gm-sigma", "0.1,0.2", "one value or three"),
-                                  ("--gnss-gm-sigma", "-0.1", "--gnss-gm-sigma"),
-                                  ("--gnss-gm-tau", "0", "--gnss-gm-tau")):
-            bad = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--no-study", opt, value],
+        for value, words in (("experimental.gnss_gm_sigma_m=[0.1,0.2]", "list of three"),
+                             ("experimental.gnss_gm_sigma_m=-0.1", "must not be negative"),
+                             ("experimental.gnss_gm_tau_s=0", "must be positive"),
+                             ("filter.gnss_gm_tau_s=10", "moved to experimental.gnss_gm_tau_s")):
+            bad = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--no-study", "--set", value],
                                  capture_output=True, text=True)
-            self.assertNotEqual(bad.returncode, 0, (opt, value))
-            self.assertIn(words, bad.stderr + bad.stdout, (opt, value))
+            self.assertEqual(bad.returncode, 2, value)
+            self.assertIn("--set " + value, bad.stderr, value)
+            self.assertIn(words, bad.stderr, value)
 
     @unittest.skipUnless(os.environ.get("DKF_CLI"), "DKF_CLI (the dkf program) not given")
-    def test_unaided_imu_noise_options_checked(self):
-        # Out of range refused naming the option; the YAML keys are checked by the config reader
-        # (tests/io/test_config.cpp), which the bindings share.
+    def test_unaided_imu_noise_keys_checked(self):
+        # Out of range refused naming the option and the key; the YAML keys are checked by the
+        # config reader (tests/io/test_config.cpp), which the bindings share.
         cli = os.environ["DKF_CLI"]
-        for opt, value in (("--imu-unaided-after", "-1"), ("--imu-unaided-after", "4000"),
-                           ("--imu-unaided-arw", "0"), ("--imu-unaided-vrw", "500")):
-            bad = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--no-study", opt, value],
+        for value in ("experimental.unaided_after_s=-1", "experimental.unaided_after_s=4000",
+                      "experimental.unaided_arw_deg_sqrt_h=0", "experimental.unaided_vrw_mps_sqrt_h=500"):
+            bad = subprocess.run([cli, "ekf", "-c", str(KITTI_10HZ), "--no-study", "--set", value],
                                  capture_output=True, text=True)
-            self.assertNotEqual(bad.returncode, 0, (opt, value))
-            self.assertIn(opt, bad.stderr + bad.stdout, (opt, value))
+            self.assertEqual(bad.returncode, 2, value)
+            self.assertIn("--set " + value, bad.stderr, value)
 
     def test_arrays_validated(self):
         imu = np.zeros((10, 7))

@@ -325,7 +325,10 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                  {"gnss_gm_sigma_m", "gnss_gm_tau_s", "unaided_after_s", "unaided_arw_deg_sqrt_h",
                   "unaided_vrw_mps_sqrt_h", "gnss_adapt_min_fraction", "gnss_adapt_velocity_tau_s",
                   "gnss_adapt_velocity_min_fraction", "motion_corrects_position",
-                  "motion_corrects_heading", "nhc_frame"});
+                  "motion_corrects_heading", "nhc_frame", "train_augment_gyro_bias_radps",
+                  "train_augment_acc_bias_mps2", "train_augment_gyro_noise_radps",
+                  "train_augment_acc_noise_mps2", "train_estimate_lever",
+                  "train_estimate_attitude_lead"});
     // The GNSS correlated-error model (filter::GnssCorrelatedError): a sigma of 0 turns an axis
     // off. The bounds keep the discretisation meaningful: a tau under 1 ms is white noise at any
     // IMU rate, and a sigma beyond 100 m is no GNSS position error model.
@@ -389,7 +392,22 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (x["motion_corrects_heading"])
       c.run.motion_corrects_heading =
           r.boolean(x["motion_corrects_heading"], "experimental.motion_corrects_heading");
-    if (x["nhc_frame"]) c.experimental.nhc_frame = r.text(x["nhc_frame"], "experimental.nhc_frame");
+    auto& ex = c.experimental;
+    if (x["nhc_frame"]) ex.nhc_frame = r.text(x["nhc_frame"], "experimental.nhc_frame");
+    for (const auto& [key, value] : {std::pair{"train_augment_gyro_bias_radps",
+                                               &ex.train_augment_gyro_bias_radps},
+                                     {"train_augment_acc_bias_mps2", &ex.train_augment_acc_bias_mps2},
+                                     {"train_augment_gyro_noise_radps",
+                                      &ex.train_augment_gyro_noise_radps},
+                                     {"train_augment_acc_noise_mps2",
+                                      &ex.train_augment_acc_noise_mps2}})
+      if (x[key]) *value = r.non_negative(x[key], std::string("experimental.") + key);
+    if (x["train_estimate_lever"])
+      ex.train_estimate_lever =
+          r.boolean(x["train_estimate_lever"], "experimental.train_estimate_lever");
+    if (x["train_estimate_attitude_lead"])
+      ex.train_estimate_attitude_lead = r.boolean(x["train_estimate_attitude_lead"],
+                                                  "experimental.train_estimate_attitude_lead");
   }
   if (const auto o = root["outages"]) {
     r.require_map(o, "outages");

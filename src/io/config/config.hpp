@@ -80,6 +80,16 @@ struct ExperimentalConfig {
   /// experimental.nhc_frame: apply the fixed constraint (filter.nhc_sigma_mps) in the vehicle frame
   /// stored in this motion model file; empty: not used.
   std::filesystem::path nhc_frame;
+  /// dkf motion train's research settings (docs/motion.md measured each and left it off):
+  /// experimental.train_augment_* (AI-IMU's input augmentation, sigmas; 0 off), the constrained
+  /// point estimated from the turns (train_estimate_lever), the targets' attitude lead
+  /// (train_estimate_attitude_lead).
+  double train_augment_gyro_bias_radps = 0.0;
+  double train_augment_acc_bias_mps2 = 0.0;
+  double train_augment_gyro_noise_radps = 0.0;
+  double train_augment_acc_noise_mps2 = 0.0;
+  bool train_estimate_lever = false;
+  bool train_estimate_attitude_lead = false;
 };
 
 struct RunConfig {
