@@ -22,6 +22,7 @@ struct Options {
   double white_tau_max_s = 1.0;
   double fit_tau_max_s = 0.0;
   double min_clusters = 10.0;
+  std::vector<std::string> sets;
 };
 
 dkf::cli::RegisterCommand reg("allan", [](CLI::App& app) {
@@ -47,13 +48,15 @@ dkf::cli::RegisterCommand reg("allan", [](CLI::App& app) {
   cmd->add_option("--min-clusters", o->min_clusters,
                   "fewest clusters (N - 2m) / m for a point to be used")
       ->capture_default_str();
+  dkf::cli::add_set_option(cmd, o->sets);
   cmd->callback([o]() {
     if (o->imu.empty() && o->config.empty())
       throw dkf::InputError("dkf allan: give the static record (-i) or a configuration (-c)");
     std::vector<dkf::ImuSample> imu;
     std::string name = o->imu;
     if (!o->config.empty()) {
-      const dkf::io::RunConfig cfg = dkf::io::load_run_config(o->config);
+      const dkf::io::RunConfig cfg =
+          dkf::io::load_run_config(o->config, dkf::io::parse_set_options(o->sets));
       if (cfg.data.format != "files")
         throw dkf::InputError(fmt::format(
             "{}: data.format is {}; dkf allan -c reads the data.imu of data.format: files",

@@ -20,8 +20,7 @@ struct Args {
 };
 
 void run(const Args& a) {
-  dkf::io::RunConfig cfg =
-      dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
+  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
   if (!a.data.empty()) cfg.data.path = a.data;
   if (!a.format.empty()) cfg.data.format = a.format;
   if (!a.out.empty()) cfg.output_dir = a.out;

@@ -61,7 +61,7 @@ struct Row {
 /// outage's end.
 Row outage_row(const dkf::sim::SimConfig& cfg, const dkf::sim::SimResult& r, double len,
                const Options& o) {
-  dkf::filter::EkfOptions ekf;
+  dkf::filter::EkfOptions ekf = dkf::eval::every_fix_ekf();
   ekf.imu = dkf::eval::matching_filter_model(cfg.imu);
   ekf.lever_arm_b_m = cfg.gnss.lever_arm_b_m;
   std::vector<dkf::sim::Outage> outages;

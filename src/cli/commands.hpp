@@ -49,9 +49,9 @@ inline CLI::Validator number_check(bool zero_allowed) {
 inline const CLI::Validator kNonNegative = number_check(true);
 inline const CLI::Validator kPositive = number_check(false);
 
-/// `--set section.key=value`, repeatable: any key of the YAML configuration (docs/configuration.md),
-/// applied to the file's tree before it is checked, so an override passes the same checks and its
-/// errors name it.
+/// `--set section.key=value`, repeatable: any key of the YAML configuration
+/// (docs/configuration.md), applied to the file's tree before it is checked, so an override passes
+/// the same checks and its errors name it.
 inline CLI::Option* add_set_option(CLI::App* cmd, std::vector<std::string>& sets) {
   return cmd
       ->add_option("--set", sets,

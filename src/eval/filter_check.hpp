@@ -30,8 +30,16 @@ struct FilterScore {
   std::vector<double> nis_gnss;       ///< of every GNSS position update, 3 degrees of freedom
 };
 
+/// The EKF as the consistency checks run it: every fix used (no innovation gate: a gate would cut
+/// the tails the NEES and NIS statistics measure), the product's other defaults.
+inline filter::EkfOptions every_fix_ekf() {
+  filter::EkfOptions o;
+  o.innovation_gate_chi2 = 0.0;
+  return o;
+}
+
 struct FilterCheckOptions {
-  filter::EkfOptions ekf;
+  filter::EkfOptions ekf = every_fix_ekf();
   double score_every_s = 1.0;
   std::vector<sim::Outage>
       withheld;  ///< GNSS fixes in these intervals are not used (on top of the data's own gaps)

@@ -42,14 +42,18 @@ struct GnssCorrelatedError {
   bool enabled() const { return (sigma_gm_pos_m.array() > 0.0).any(); }
 };
 
+/// The product defaults (what a configuration without the key gets: docs/configuration.md).
 struct EkfOptions {
-  ImuErrorModel imu;
+  /// OXTS RT3003-class data-sheet noise (data/kitti/extract_100hz/NOTES-consistency.md).
+  ImuErrorModel imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600.0, 3600.0);
   InitialSigmas initial;
   Eigen::Vector3d lever_arm_b_m =
       Eigen::Vector3d::Zero();  ///< GNSS antenna in the body frame (FRD)
   /// Reject a fix whose normalised innovation squared exceeds this (chi-square, 3 dof); 0 disables
-  /// the gate.
-  double innovation_gate_chi2 = 0.0;
+  /// the gate. On by default at 99.9 %, with re-acquisition and down-weighting
+  /// (FilterOptions; docs/gnss-integrity.md: chosen on the validation drives
+  /// 2011_10_03_drive_0027 and 2011_09_30_drive_0018).
+  double innovation_gate_chi2 = 16.27;
   /// Bias estimates the filter starts from (e.g. a MEMS gyro's mean at rest).
   ImuBias initial_bias;
   /// Off by default: the GNSS errors are white with the fix's sigmas.

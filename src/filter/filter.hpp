@@ -94,9 +94,9 @@ struct FilterOptions {
   ///    covariance is too small for the drift, or a fault the drift test let in, such as a slow
   ///    ramp, whose end then looks like a step).
   /// Without it a covariance too small for the data (correlated GNSS errors, an optimistic IMU
-  /// model) locks GNSS out and the solution diverges. 0 / 0: the test is off.
-  double gnss_reacquire_after_s = 0.0;
-  double gnss_reacquire_drift_mps = 0.0;
+  /// model) locks GNSS out and the solution diverges. 0 / 0: the test is off; on by default.
+  double gnss_reacquire_after_s = 10.0;
+  double gnss_reacquire_drift_mps = 0.5;
   /// Down-weighting between the gate and a hard limit (a robust, Huber-type update instead of a
   /// hard cut: Chang 2014, "Robust Kalman filtering based on Mahalanobis distance as outlier
   /// judging criterion", J. Geodesy 88): a position fix whose NIS exceeds the gate but not this is
@@ -106,8 +106,9 @@ struct FilterOptions {
   /// KITTI's OXTS fixes wander in episodes of 0.3-1 m (docs/gnss-integrity.md, section 1), genuine
   /// but beyond a white R; a hard gate drops them, the INS departs from what the following fixes
   /// say, and the outages that start then begin further off. 0: off (every fix beyond the gate is
-  /// rejected).
-  double gnss_downweight_below_chi2 = 0.0;
+  /// rejected). On by default below a NIS of 100 (a 10-sigma innovation; KITTI's OXTS episodes
+  /// reach 0.3-1 m against an S of about 0.1 m; docs/gnss-integrity.md, section 9).
+  double gnss_downweight_below_chi2 = 100.0;
   int gnss_reacquire_fixes = 3;
   double gnss_reacquire_spread_m = 1.0;
   /// GNSS noise adapted from the innovations (filter/gnss_noise_adapter.hpp), for positions (m)

@@ -13,7 +13,7 @@ namespace dkf::motion {
 
 /// Which learned measurements the filter uses (the ablations), and how a stop is applied.
 struct MotionUse {
-  bool nhc = true;    ///< zero lateral and vertical velocity with the learned sigmas
+  bool nhc = true;  ///< zero lateral and vertical velocity with the learned sigmas
   /// The learned forward speed: off by default, as it hurt on every drive measured
   /// (docs/motion.md, "The learned forward speed hurts").
   bool speed = false;

@@ -30,9 +30,15 @@ Drive make_drive(double true_sigma_m, double given_sigma_m, unsigned seed = 7) {
                               .seed = seed});
 }
 
+/// The bare filter: no gate, no re-acquisition, no down-weighting (the library's defaults have all
+/// three on); each test turns on the defences it tests.
 FilterOptions options() {
   FilterOptions o;
   o.ekf.imu = ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
+  o.ekf.innovation_gate_chi2 = 0.0;
+  o.gnss_reacquire_after_s = 0.0;
+  o.gnss_reacquire_drift_mps = 0.0;
+  o.gnss_downweight_below_chi2 = 0.0;
   return o;
 }
 

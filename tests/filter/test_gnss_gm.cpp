@@ -219,7 +219,8 @@ TEST(GnssGaussMarkov, SmootherWithTheBlockIsRefused) {
     Filter f(start(), o);
     FAIL() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("experimental.gnss_gm_sigma_m"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("experimental.gnss_gm_sigma_m"), std::string::npos)
+        << e.what();
   }
   o.record_smoother_nodes = false;
   EXPECT_NO_THROW(Filter(start(), o));

@@ -126,7 +126,8 @@ TEST(Runner, NaNInTheDataStopsWithTheEpochNamed) {
 TEST(Runner, RejectsZeroInitialVarianceNamingTheState) {
   auto imu = std::make_shared<const std::vector<ImuSample>>(std::vector<ImuSample>(3));
   auto gnss = std::make_shared<const std::vector<GnssFix>>();
-  RunOptions opt;  // ImuErrorModel{}: all zero
+  RunOptions opt;
+  opt.ekf.imu = ImuErrorModel{};  // all zero (the options' default is a data sheet's)
   try {
     FilterRunner r(imu, gnss, NavState{}, opt);
     FAIL() << "no error";

@@ -162,13 +162,19 @@ TEST(ConfigBadInput, GnssAdaptation) {
       [] { io::parse_run_config("experimental: {gnss_adapt_velocity_tau_s: fast}\n", "c.yaml"); },
       {"experimental.gnss_adapt_velocity_tau_s", "expected a number"});
   expect_input_error(
-      [] { io::parse_run_config("experimental: {gnss_adapt_velocity_min_fraction: 0}\n", "c.yaml"); },
+      [] {
+        io::parse_run_config("experimental: {gnss_adapt_velocity_min_fraction: 0}\n", "c.yaml");
+      },
       {"c.yaml:1", "experimental.gnss_adapt_velocity_min_fraction", "positive"});
   expect_input_error(
-      [] { io::parse_run_config("experimental: {gnss_adapt_velocity_min_fraction: 2}\n", "c.yaml"); },
+      [] {
+        io::parse_run_config("experimental: {gnss_adapt_velocity_min_fraction: 2}\n", "c.yaml");
+      },
       {"c.yaml:1", "experimental.gnss_adapt_velocity_min_fraction", "(0, 1]"});
   expect_input_error(
-      [] { io::parse_run_config("experimental: {gnss_adapt_velocity_min_fraction: .nan}\n", "c.yaml"); },
+      [] {
+        io::parse_run_config("experimental: {gnss_adapt_velocity_min_fraction: .nan}\n", "c.yaml");
+      },
       {"experimental.gnss_adapt_velocity_min_fraction", "finite"});
 }
 
@@ -186,23 +192,28 @@ TEST(ConfigBadInput, GnssCorrelatedError) {
   expect_input_error(
       [] { io::parse_run_config("experimental: {gnss_gm_sigma_m: [0.2, -0.1, 0.5]}\n", "c.yaml"); },
       {"c.yaml:1", "experimental.gnss_gm_sigma_m", "negative"});
-  expect_input_error([] { io::parse_run_config("experimental: {gnss_gm_sigma_m: 500}\n", "c.yaml"); },
-                     {"experimental.gnss_gm_sigma_m", "at most 100 m"});
-  expect_input_error([] { io::parse_run_config("experimental: {gnss_gm_sigma_m: [1, 2]}\n", "c.yaml"); },
-                     {"experimental.gnss_gm_sigma_m", "list of three"});
+  expect_input_error(
+      [] { io::parse_run_config("experimental: {gnss_gm_sigma_m: 500}\n", "c.yaml"); },
+      {"experimental.gnss_gm_sigma_m", "at most 100 m"});
+  expect_input_error(
+      [] { io::parse_run_config("experimental: {gnss_gm_sigma_m: [1, 2]}\n", "c.yaml"); },
+      {"experimental.gnss_gm_sigma_m", "list of three"});
   expect_input_error([] { io::parse_run_config("experimental: {gnss_gm_tau_s: 0}\n", "c.yaml"); },
                      {"experimental.gnss_gm_tau_s", "positive"});
-  expect_input_error([] { io::parse_run_config("experimental: {gnss_gm_tau_s: 1e-5}\n", "c.yaml"); },
-                     {"experimental.gnss_gm_tau_s", "[0.001, 100000]"});
-  expect_input_error([] { io::parse_run_config("experimental: {gnss_gm_tau_s: .nan}\n", "c.yaml"); },
-                     {"experimental.gnss_gm_tau_s"});
+  expect_input_error(
+      [] { io::parse_run_config("experimental: {gnss_gm_tau_s: 1e-5}\n", "c.yaml"); },
+      {"experimental.gnss_gm_tau_s", "[0.001, 100000]"});
+  expect_input_error(
+      [] { io::parse_run_config("experimental: {gnss_gm_tau_s: .nan}\n", "c.yaml"); },
+      {"experimental.gnss_gm_tau_s"});
 }
 
 TEST(Config, UnaidedImuNoiseKeys) {
   const auto off = io::parse_run_config("imu: {arw_deg_sqrt_h: 0.2}\n", "t.yaml");
   EXPECT_FALSE(off.run.unaided_imu.enabled());
   const auto c = io::parse_run_config(
-      "experimental: {unaided_after_s: 2.5, unaided_arw_deg_sqrt_h: 1.0, unaided_vrw_mps_sqrt_h: 0.5}\n",
+      "experimental: {unaided_after_s: 2.5, unaided_arw_deg_sqrt_h: 1.0, unaided_vrw_mps_sqrt_h: "
+      "0.5}\n",
       "t.yaml");
   EXPECT_TRUE(c.run.unaided_imu.enabled());
   EXPECT_EQ(c.run.unaided_imu.after_s, 2.5);
@@ -211,21 +222,27 @@ TEST(Config, UnaidedImuNoiseKeys) {
 }
 
 TEST(ConfigBadInput, UnaidedImuNoise) {
-  expect_input_error([] { io::parse_run_config("experimental: {unaided_after_s: -1}\n", "c.yaml"); },
-                     {"c.yaml:1", "experimental.unaided_after_s", "negative"});
-  expect_input_error([] { io::parse_run_config("experimental: {unaided_after_s: 4000}\n", "c.yaml"); },
-                     {"experimental.unaided_after_s", "[0, 3600] s"});
-  expect_input_error([] { io::parse_run_config("experimental: {unaided_after_s: .nan}\n", "c.yaml"); },
-                     {"experimental.unaided_after_s"});
-  expect_input_error([] { io::parse_run_config("experimental: {unaided_arw_deg_sqrt_h: 0}\n", "c.yaml"); },
-                     {"experimental.unaided_arw_deg_sqrt_h", "positive"});
-  expect_input_error([] { io::parse_run_config("experimental: {unaided_arw_deg_sqrt_h: 200}\n", "c.yaml"); },
-                     {"experimental.unaided_arw_deg_sqrt_h", "at most 100"});
+  expect_input_error(
+      [] { io::parse_run_config("experimental: {unaided_after_s: -1}\n", "c.yaml"); },
+      {"c.yaml:1", "experimental.unaided_after_s", "negative"});
+  expect_input_error(
+      [] { io::parse_run_config("experimental: {unaided_after_s: 4000}\n", "c.yaml"); },
+      {"experimental.unaided_after_s", "[0, 3600] s"});
+  expect_input_error(
+      [] { io::parse_run_config("experimental: {unaided_after_s: .nan}\n", "c.yaml"); },
+      {"experimental.unaided_after_s"});
+  expect_input_error(
+      [] { io::parse_run_config("experimental: {unaided_arw_deg_sqrt_h: 0}\n", "c.yaml"); },
+      {"experimental.unaided_arw_deg_sqrt_h", "positive"});
+  expect_input_error(
+      [] { io::parse_run_config("experimental: {unaided_arw_deg_sqrt_h: 200}\n", "c.yaml"); },
+      {"experimental.unaided_arw_deg_sqrt_h", "at most 100"});
   expect_input_error(
       [] { io::parse_run_config("experimental: {unaided_vrw_mps_sqrt_h: -0.5}\n", "c.yaml"); },
       {"experimental.unaided_vrw_mps_sqrt_h", "positive"});
-  expect_input_error([] { io::parse_run_config("experimental: {unaided_vrw_mps_sqrt_h: 1e3}\n", "c.yaml"); },
-                     {"experimental.unaided_vrw_mps_sqrt_h", "at most 100"});
+  expect_input_error(
+      [] { io::parse_run_config("experimental: {unaided_vrw_mps_sqrt_h: 1e3}\n", "c.yaml"); },
+      {"experimental.unaided_vrw_mps_sqrt_h", "at most 100"});
   expect_input_error(
       [] { io::parse_run_config("experimental: {unaided_vrw_mps_sqrt_h: [1, 2, 3]}\n", "c.yaml"); },
       {"experimental.unaided_vrw_mps_sqrt_h"});
@@ -315,10 +332,9 @@ TEST(ConfigBadInput, AKeyMovedToExperimentalSaysWhereItWent) {
     expect_input_error([&] { io::parse_run_config(text, "c.yaml"); },
                        {"c.yaml:3", section + "." + key, "moved to experimental." + key});
     // And it is read in its new place.
-    EXPECT_NO_THROW(
-        io::parse_run_config("experimental: {" + key + ": " +
-                                 (key.rfind("motion_", 0) == 0 ? "false" : "1") + "}\n",
-                             "c.yaml"));
+    EXPECT_NO_THROW(io::parse_run_config(
+        "experimental: {" + key + ": " + (key.rfind("motion_", 0) == 0 ? "false" : "1") + "}\n",
+        "c.yaml"));
   }
   const auto c = io::parse_run_config(
       "experimental: {motion_corrects_position: false, nhc_frame: m.dkfm}\n", "c.yaml");
@@ -395,7 +411,9 @@ TEST(Config, MotionCorrectsPositionIsABooleanDefaultingToTrue) {
   EXPECT_FALSE(io::parse_run_config("experimental: {motion_corrects_position: false}\n", "t.yaml")
                    .run.motion_corrects_position);
   expect_input_error(
-      [] { io::parse_run_config("experimental:\n  motion_corrects_position: sometimes\n", "c.yaml"); },
+      [] {
+        io::parse_run_config("experimental:\n  motion_corrects_position: sometimes\n", "c.yaml");
+      },
       {"c.yaml:2", "experimental.motion_corrects_position", "true or false"});
 }
 
@@ -409,4 +427,20 @@ TEST(Config, MotionCorrectsHeadingIsABooleanDefaultingToTrue) {
   expect_input_error(
       [] { io::parse_run_config("experimental:\n  motion_corrects_heading: 2\n", "c.yaml"); },
       {"c.yaml:2", "experimental.motion_corrects_heading", "true or false"});
+}
+
+TEST(Config, TheDefaultsAreTheLibrarysOptionStructs) {
+  // One source: an empty configuration gives what filter::EkfOptions and FilterOptions hold (the
+  // gate on, with re-acquisition and down-weighting: docs/gnss-integrity.md).
+  const io::RunConfig c = io::parse_run_config("", "empty.yaml");
+  const filter::RunOptions lib;
+  EXPECT_EQ(c.run.ekf.innovation_gate_chi2, lib.ekf.innovation_gate_chi2);
+  EXPECT_EQ(lib.ekf.innovation_gate_chi2, 16.27);
+  EXPECT_EQ(c.run.gnss_reacquire_drift_mps, 0.5);
+  EXPECT_EQ(c.run.gnss_reacquire_after_s, 10.0);
+  EXPECT_EQ(c.run.gnss_downweight_below_chi2, 100.0);
+  EXPECT_EQ(lib.gnss_downweight_below_chi2, 100.0);
+  EXPECT_DOUBLE_EQ(c.run.ekf.imu.arw_rad_per_sqrt_s, units::deg_per_sqrt_h(0.2));
+  EXPECT_DOUBLE_EQ(lib.ekf.imu.acc_bias_sigma_mps2, units::mgal(50.0));
+  EXPECT_FALSE(c.motion.has_value());
 }

@@ -21,19 +21,10 @@ namespace dkf::io {
 
 namespace fs = std::filesystem;
 
+// The defaults are the library's option structs' (filter::EkfOptions, filter::FilterOptions, ...):
+// one place, which the configuration only overrides.
 RunConfig default_run_config() {
-  RunConfig c;
-  c.run.ekf.imu = filter::ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600.0, 3600.0);
-  // The GNSS gate is on by default, with re-acquisition (docs/gnss-integrity.md: chosen on the
-  // validation drives 2011_10_03_drive_0027 and 2011_09_30_drive_0018).
-  c.run.ekf.innovation_gate_chi2 = 16.27;
-  c.run.gnss_reacquire_drift_mps = 0.5;
-  c.run.gnss_reacquire_after_s = 10.0;
-  // Beyond the gate, a fix with a NIS under 100 (a 10-sigma innovation; KITTI's OXTS episodes reach
-  // 0.3-1 m against an S of about 0.1 m) is down-weighted, not rejected (docs/gnss-integrity.md,
-  // section 9).
-  c.run.gnss_downweight_below_chi2 = 100.0;
-  return c;
+  return RunConfig{};
 }
 
 ConfigOverride parse_set_option(const std::string& text) {
@@ -49,9 +40,9 @@ ConfigOverride parse_set_option(const std::string& text) {
     const std::size_t q = std::min(o.key.find('.', p), o.key.size());
     const std::string part = o.key.substr(p, q - p);
     if (part.empty() || part.find_first_of(" \t:[]{},#") != std::string::npos)
-      throw InputError(fmt::format(
-          "{}: '{}' is not a key path of plain names separated by dots (section.key)", option,
-          o.key));
+      throw InputError(
+          fmt::format("{}: '{}' is not a key path of plain names separated by dots (section.key)",
+                      option, o.key));
     if (q == o.key.size()) break;
     p = q + 1;
   }
@@ -82,8 +73,8 @@ ConfigTree load_config_tree(const std::string& yaml_text, const std::string& sou
     }
     if (t.root.IsNull()) t.root = YAML::Node(YAML::NodeType::Map);
     if (!t.root.IsMap())
-      throw InputError(fmt::format("{}: the top level of {} is not a mapping of sections",
-                                   o.option, source_name));
+      throw InputError(fmt::format("{}: the top level of {} is not a mapping of sections", o.option,
+                                   source_name));
     // Down the dotted path, creating the sections that are missing; reset() rebinds a node
     // (operator= would overwrite the node it refers to).
     YAML::Node cur;
@@ -321,14 +312,14 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   // adapter's own keys apply after filter.gnss_adapt_tau_s, as they did there.
   if (const auto x = root["experimental"]) {
     r.require_map(x, "experimental");
-    r.check_keys(x, "experimental.",
-                 {"gnss_gm_sigma_m", "gnss_gm_tau_s", "unaided_after_s", "unaided_arw_deg_sqrt_h",
-                  "unaided_vrw_mps_sqrt_h", "gnss_adapt_min_fraction", "gnss_adapt_velocity_tau_s",
-                  "gnss_adapt_velocity_min_fraction", "motion_corrects_position",
-                  "motion_corrects_heading", "nhc_frame", "train_augment_gyro_bias_radps",
-                  "train_augment_acc_bias_mps2", "train_augment_gyro_noise_radps",
-                  "train_augment_acc_noise_mps2", "train_estimate_lever",
-                  "train_estimate_attitude_lead"});
+    r.check_keys(
+        x, "experimental.",
+        {"gnss_gm_sigma_m", "gnss_gm_tau_s", "unaided_after_s", "unaided_arw_deg_sqrt_h",
+         "unaided_vrw_mps_sqrt_h", "gnss_adapt_min_fraction", "gnss_adapt_velocity_tau_s",
+         "gnss_adapt_velocity_min_fraction", "motion_corrects_position", "motion_corrects_heading",
+         "nhc_frame", "train_augment_gyro_bias_radps", "train_augment_acc_bias_mps2",
+         "train_augment_gyro_noise_radps", "train_augment_acc_noise_mps2", "train_estimate_lever",
+         "train_estimate_attitude_lead"});
     // The GNSS correlated-error model (filter::GnssCorrelatedError): a sigma of 0 turns an axis
     // off. The bounds keep the discretisation meaningful: a tau under 1 ms is white noise at any
     // IMU rate, and a sigma beyond 100 m is no GNSS position error model.
@@ -382,8 +373,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     // Overrides for the velocity adapter alone, read after the key for both (so they win whatever
     // the order in the file): e.g. a velocity sigma that may narrow while positions only widen.
     if (x["gnss_adapt_velocity_tau_s"])
-      c.run.gnss_vel_adapt.time_constant_s = r.non_negative(
-          x["gnss_adapt_velocity_tau_s"], "experimental.gnss_adapt_velocity_tau_s");
+      c.run.gnss_vel_adapt.time_constant_s =
+          r.non_negative(x["gnss_adapt_velocity_tau_s"], "experimental.gnss_adapt_velocity_tau_s");
     if (x["gnss_adapt_velocity_min_fraction"])
       c.run.gnss_vel_adapt.min_fraction = min_fraction("gnss_adapt_velocity_min_fraction");
     if (x["motion_corrects_position"])
@@ -394,20 +385,18 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
           r.boolean(x["motion_corrects_heading"], "experimental.motion_corrects_heading");
     auto& ex = c.experimental;
     if (x["nhc_frame"]) ex.nhc_frame = r.text(x["nhc_frame"], "experimental.nhc_frame");
-    for (const auto& [key, value] : {std::pair{"train_augment_gyro_bias_radps",
-                                               &ex.train_augment_gyro_bias_radps},
-                                     {"train_augment_acc_bias_mps2", &ex.train_augment_acc_bias_mps2},
-                                     {"train_augment_gyro_noise_radps",
-                                      &ex.train_augment_gyro_noise_radps},
-                                     {"train_augment_acc_noise_mps2",
-                                      &ex.train_augment_acc_noise_mps2}})
+    for (const auto& [key, value] :
+         {std::pair{"train_augment_gyro_bias_radps", &ex.train_augment_gyro_bias_radps},
+          {"train_augment_acc_bias_mps2", &ex.train_augment_acc_bias_mps2},
+          {"train_augment_gyro_noise_radps", &ex.train_augment_gyro_noise_radps},
+          {"train_augment_acc_noise_mps2", &ex.train_augment_acc_noise_mps2}})
       if (x[key]) *value = r.non_negative(x[key], std::string("experimental.") + key);
     if (x["train_estimate_lever"])
       ex.train_estimate_lever =
           r.boolean(x["train_estimate_lever"], "experimental.train_estimate_lever");
     if (x["train_estimate_attitude_lead"])
-      ex.train_estimate_attitude_lead = r.boolean(x["train_estimate_attitude_lead"],
-                                                  "experimental.train_estimate_attitude_lead");
+      ex.train_estimate_attitude_lead =
+          r.boolean(x["train_estimate_attitude_lead"], "experimental.train_estimate_attitude_lead");
   }
   if (const auto o = root["outages"]) {
     r.require_map(o, "outages");

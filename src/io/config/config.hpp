@@ -104,7 +104,7 @@ struct RunConfig {
   bool output_kfgins = false;
 };
 
-/// Defaults: OXTS RT3003-class noise (data/kitti/extract_100hz/NOTES-consistency.md).
+/// The defaults: those of the library's option structs (filter::EkfOptions, FilterOptions, ...).
 RunConfig default_run_config();
 
 /// A configuration key set on the command line: `--set section.key=value` (the value is YAML: a
@@ -112,9 +112,9 @@ RunConfig default_run_config();
 /// for one (`--motion-model FILE`: motion.model). It is applied to the YAML tree before it is
 /// parsed, so it passes the same checks as the file; its errors name `option`.
 struct ConfigOverride {
-  std::string option;  ///< as typed, for messages: "--set filter.innovation_gate_chi2=abc"
-  std::string key;     ///< dotted path: "filter.innovation_gate_chi2"
-  std::string value;   ///< YAML text, or with `literal` the string itself
+  std::string option;    ///< as typed, for messages: "--set filter.innovation_gate_chi2=abc"
+  std::string key;       ///< dotted path: "filter.innovation_gate_chi2"
+  std::string value;     ///< YAML text, or with `literal` the string itself
   bool literal = false;  ///< a path: "a: b.dkfm" must not be read as a YAML mapping
 };
 
