@@ -1,6 +1,8 @@
 // dkf eval odometry: the KITTI odometry benchmark's relative error (t_rel, r_rel;
 // eval/odometry.hpp) of a solution.csv against a reference: the data set of a configuration, as dkf
 // ekf loads it, or another solution-format CSV.
+// dkf eval oracle: a configuration's run and outage study with motion pseudo-measurements taken
+// from the reference (eval/reference_motion.hpp): the bound that no motion model can pass.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -8,9 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/results_run.hpp"
 #include "common/error.hpp"
 #include "common/units.hpp"
 #include "eval/odometry.hpp"
+#include "eval/reference_motion.hpp"
 #include "io/common/atomic_file.hpp"
 #include "io/config/config.hpp"
 #include "io/results/solution_reader.hpp"
@@ -111,6 +115,59 @@ void run_odometry(const OdometryArgs& a) {
   }
 }
 
+struct OracleArgs {
+  std::string config, data, out, oracle;
+  std::vector<std::string> sets;
+  double sigma_mps = 0.05;
+  bool recorded_velocity = false, throughout = false;
+};
+
+void run_oracle(const OracleArgs& a) {
+  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
+  if (!a.data.empty()) cfg.data.path = a.data;
+  if (cfg.motion)
+    throw dkf::InputError(fmt::format(
+        "{}: has a motion: section; the oracle replaces the motion measurements (remove it)",
+        a.config));
+  dkf::eval::OracleOptions opt;
+  opt.kind = dkf::eval::parse_oracle(a.oracle, "--oracle");
+  opt.sigma_mps = a.sigma_mps;
+  opt.velocity_from_positions = !a.recorded_velocity;
+  opt.only_in_outages = !a.throughout;
+  opt.nhc_sigma_mps = cfg.run.nhc_sigma_mps;
+  cfg.output_dir = a.out.empty()
+                       ? cfg.output_dir.string() + "_oracle_" + dkf::eval::oracle_name(opt.kind)
+                       : a.out;
+  // The reference on the run's own time axis (the data set read as the run reads it).
+  const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
+  if (ds.reference.empty())
+    throw dkf::InputError(fmt::format("{}: the data set has no reference", a.config));
+  if (a.recorded_velocity && !ds.reference_has_velocity)
+    throw dkf::InputError(
+        fmt::format("{}: the reference has no velocity; the oracle measures it", a.config));
+  auto ref = std::make_shared<const dkf::eval::ReferenceTrack>(ds.reference);
+  const bool att = ds.reference_has_attitude;
+  if (!att && opt.kind != dkf::eval::Oracle::kNedVelocity)
+    throw dkf::InputError(fmt::format(
+        "--oracle {}: the reference of {} has no attitude (e.g. an RTK track): the body-frame "
+        "oracles need its axes; ned_velocity does not",
+        a.oracle, a.config));
+  dkf::cli::FolderRun run;
+  run.command = "dkf eval oracle";
+  run.config_file = a.config;
+  run.filter_name = fmt::format("EKF + oracle {}", dkf::eval::oracle_name(opt.kind));
+  run.motion_override = [ref, att, opt]() {
+    return std::make_unique<dkf::eval::ReferenceMotionSource>(ref, att, opt);
+  };
+  run.motion_override_source = fmt::format(
+      "oracle {} from the reference's {} (sigma {} m/s; {})", dkf::eval::oracle_name(opt.kind),
+      opt.velocity_from_positions ? "positions" : "recorded velocity", opt.sigma_mps,
+      opt.only_in_outages ? fmt::format("in outages only, the fixed constraint ({} m/s) elsewhere",
+                                        opt.nhc_sigma_mps)
+                          : "throughout");
+  dkf::cli::run_to_results_folder(cfg, run);
+}
+
 dkf::cli::RegisterCommand reg("eval", [](CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "Evaluate a results folder after the run.");
   eval->require_subcommand(1);
@@ -140,6 +197,31 @@ dkf::cli::RegisterCommand reg("eval", [](CLI::App& app) {
   cmd->add_option("--lengths", args->lengths_m, "segment lengths in m (default 100 200 ... 800)")
       ->check(dkf::cli::kPositive);
   cmd->callback([args]() { run_odometry(*args); });
+
+  auto oa = std::make_shared<OracleArgs>();
+  CLI::App* oc = eval->add_subcommand(
+      "oracle",
+      "A configuration's run and outage study with motion pseudo-measurements taken from the "
+      "reference instead of a model: lateral (the lateral and vertical body velocity), velocity "
+      "(all of it), velocity_heading (and the heading at each outage's start), ned_velocity (the "
+      "NED velocity). The bound that no "
+      "motion model can pass (docs/motion.md); an evaluation, never a product setting.");
+  oc->add_option("-c,--config", oa->config, "YAML configuration (as dkf ekf)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  oc->add_option("-d,--data", oa->data, "data path, overrides data.path");
+  oc->add_option("--oracle", oa->oracle, "lateral | velocity | velocity_heading | ned_velocity")
+      ->required();
+  oc->add_option("--sigma", oa->sigma_mps, "sigma of each velocity component, m/s")
+      ->capture_default_str()
+      ->check(dkf::cli::kPositive);
+  oc->add_flag("--recorded-velocity", oa->recorded_velocity,
+               "take the reference's recorded velocity, not central differences of its positions");
+  oc->add_flag("--throughout", oa->throughout,
+               "apply the oracle with GNSS too (default: only while an outage hides GNSS)");
+  oc->add_option("-o,--out", oa->out, "results folder (default: output.dir + _oracle_<kind>)");
+  dkf::cli::add_set_option(oc, oa->sets);
+  oc->callback([oa]() { run_oracle(*oa); });
 });
 
 }  // namespace

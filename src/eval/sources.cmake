@@ -14,4 +14,5 @@ target_sources(dkf_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/motion_tuning.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dataset_window.cpp
   ${CMAKE_CURRENT_LIST_DIR}/filter_check.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/reference_motion.cpp
 )

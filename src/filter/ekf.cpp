@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "filter/heading_measurement.hpp"
 #include "filter/system_model.hpp"
 #include "filter/vehicle_measurement.hpp"
 #include "geodesy/wgs84.hpp"
@@ -226,6 +227,15 @@ UpdateResult Ekf::update_zero_rate(double sigma_radps) {
   const Eigen::Matrix3d R = Eigen::Matrix3d::Identity() * (sigma_radps * sigma_radps);
   UpdateResult r = update<3>(H, z, R, 0.0);
   r.innovation = z;
+  return r;
+}
+
+UpdateResult Ekf::update_heading(double yaw_rad, double sigma_rad) {
+  const Heading h = heading(ins_.state());
+  const Eigen::Matrix<double, 1, 1> z(wrap_pi(h.yaw_rad - yaw_rad));
+  const Eigen::Matrix<double, 1, 1> R(sigma_rad * sigma_rad);
+  UpdateResult r = update<1>(h.H, z, R, 0.0);
+  r.innovation(0) = z(0);
   return r;
 }
 

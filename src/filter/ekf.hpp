@@ -110,6 +110,9 @@ class Ekf {
   /// Zero angular-rate update (a stop): the bias-corrected gyro of the last epoch measures only the
   /// earth's rate, omega_b = C_nb omega_ie_n; z = C_nb omega_ie_n - omega_b = db_g + noise.
   UpdateResult update_zero_rate(double sigma_radps);
+  /// A heading (yaw) measurement with this sigma (filter/heading_measurement.hpp); the evaluation's
+  /// heading oracle uses it.
+  UpdateResult update_heading(double yaw_rad, double sigma_rad);
 
   /// Generic linear update z = H dx + noise(R), z = predicted measurement minus measured.
   /// Instantiated for M = 1, 2, 3 (fixed sizes: no allocation per epoch).

@@ -132,6 +132,9 @@ bool usable(const MotionMeasurement& m) {
     return false;
   if (m.stationary && !(finite_positive(m.sigma_zupt_mps) && finite_positive(m.sigma_zaru_radps)))
     return false;
+  if (!m.lat_up_mps.allFinite()) return false;
+  if (m.v_n_mps && !(m.v_n_mps->allFinite() && finite_positive(m.sigma_v_n_mps))) return false;
+  if (m.yaw_rad && !(std::isfinite(*m.yaw_rad) && finite_positive(m.sigma_yaw_rad))) return false;
   return true;
 }
 
@@ -140,7 +143,7 @@ bool usable(const MotionMeasurement& m) {
 void Filter::apply_motion(double t_s) {
   if (!motion_ || t_s - last_motion_t_ < opt_.motion_interval_s - 1e-9) return;
   last_motion_t_ = t_s;
-  const MotionContext ctx{t_s, &ekf_.nav(), &ekf_.bias()};
+  const MotionContext ctx{t_s, &ekf_.nav(), &ekf_.bias(), opt_.outages.in_outage(t_s)};
   const std::optional<MotionMeasurement> m = motion_->measure(ctx);
   if (!m || !usable(*m)) {
     ++stats_.motion_silent;
@@ -160,8 +163,8 @@ void Filter::apply_motion(double t_s) {
     // The constraint and the speed are independent measurements (diagonal noise): one after the
     // other, so that the speed alone can be gated.
     if (m->sigma_lat_up_mps)
-      ekf_.update_vehicle_velocity<2>(vf, {1, 2}, Eigen::Vector2d::Zero(), *m->sigma_lat_up_mps,
-                                      0.0, consider);
+      ekf_.update_vehicle_velocity<2>(vf, {1, 2}, m->lat_up_mps, *m->sigma_lat_up_mps, 0.0,
+                                      consider);
     if (m->forward_speed_mps) {
       const UpdateResult r = ekf_.update_vehicle_velocity<1>(
           vf, {0}, Eigen::Matrix<double, 1, 1>(*m->forward_speed_mps),
@@ -170,6 +173,9 @@ void Filter::apply_motion(double t_s) {
       if (!r.accepted) ++stats_.motion_speed_rejected;
     }
   }
+  if (m->v_n_mps)
+    ekf_.update_velocity(*m->v_n_mps, Eigen::Vector3d::Constant(m->sigma_v_n_mps), 0.0);
+  if (m->yaw_rad) ekf_.update_heading(*m->yaw_rad, m->sigma_yaw_rad);
   if (m->sigma_lat_up_mps) {
     d.sigma_lat_mps = m->sigma_lat_up_mps->x();
     d.sigma_up_mps = m->sigma_lat_up_mps->y();

@@ -26,8 +26,10 @@ struct VehicleFrame {
 
 /// What a source measures at one epoch; each part is optional. Sigmas are standard deviations.
 struct MotionMeasurement {
-  /// Zero lateral (y) and vertical (z) vehicle velocity with these sigmas, m/s.
+  /// Lateral (y) and vertical (z) vehicle velocity with these sigmas, m/s: zero for a car (the
+  /// non-holonomic constraint); a measured value only where the evaluation's oracle gives one.
   std::optional<Eigen::Vector2d> sigma_lat_up_mps;
+  Eigen::Vector2d lat_up_mps = Eigen::Vector2d::Zero();
   /// Forward (x) vehicle speed, m/s, and its sigma.
   std::optional<double> forward_speed_mps;
   double sigma_forward_mps = 0.0;
@@ -40,6 +42,12 @@ struct MotionMeasurement {
   bool stationary = false;
   double sigma_zupt_mps = 0.01;
   double sigma_zaru_radps = 1e-3;
+  /// Only the evaluation's oracles (eval/reference_motion.hpp) give these: the NED velocity with
+  /// this sigma per component; a heading (yaw of C_bn, rad) with its sigma.
+  std::optional<Eigen::Vector3d> v_n_mps;
+  double sigma_v_n_mps = 0.0;
+  std::optional<double> yaw_rad;
+  double sigma_yaw_rad = 0.0;
   /// Diagnostics kept in the epoch record (NaN when the source does not produce them).
   double p_stationary = std::numeric_limits<double>::quiet_NaN();
 };
@@ -49,6 +57,8 @@ struct MotionContext {
   double t_s = 0.0;
   const NavState* nav = nullptr;
   const ImuBias* bias = nullptr;
+  /// The filter's outage schedule hides GNSS at t_s.
+  bool gnss_hidden = false;
 };
 
 class MotionSource {

@@ -192,3 +192,42 @@ TEST(VehicleMeasurement, ConsiderUpdatesLeaveTheirStatesAndKeepTheJosephCovarian
     EXPECT_TRUE(((consider.covariance() - plain.covariance()).diagonal().array() >= -1e-15).all());
   }
 }
+
+#include "filter/heading_measurement.hpp"
+
+// The heading oracle's measurement (eval/reference_motion.hpp): the yaw's Jacobian against central
+// differences, on a tilted state where the roll and pitch terms matter; a heading update pulls the
+// yaw to the measurement.
+TEST(HeadingMeasurement, JacobianMatchesCentralDifferences) {
+  NavState truth = moving_state();
+  truth.q_bn = Quaterniond(dcm_from_euler(Vector3d(0.25, -0.35, 2.4)));
+  const Heading at_truth = heading(truth);
+  Eigen::Matrix<double, 1, kStates> num = Eigen::Matrix<double, 1, kStates>::Zero();
+  const double h = 1e-6;
+  for (int j = 0; j < kStates; ++j) {
+    Vec15 dx = Vec15::Zero();
+    dx(j) = h;
+    num(j) =
+        wrap_pi(heading(perturbed(truth, dx)).yaw_rad - heading(perturbed(truth, -dx)).yaw_rad) /
+        (2.0 * h);
+  }
+  EXPECT_NEAR(at_truth.yaw_rad, 2.4, 1e-12);
+  EXPECT_LT((num - at_truth.H).cwiseAbs().maxCoeff(), 1e-7) << at_truth.H << "\n" << num;
+  // Tilted, the north and east components enter (level, only -dtheta_D would).
+  EXPECT_GT(std::abs(at_truth.H(kAtt)) + std::abs(at_truth.H(kAtt + 1)), 0.1);
+}
+
+TEST(HeadingMeasurement, UpdatePullsTheYawToTheMeasurement) {
+  EkfOptions opt;
+  opt.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600, 3600);
+  opt.initial.att_rad = Vector3d(0.01, 0.01, 0.1);
+  const NavState s = moving_state();
+  Ekf ekf(s, opt);
+  const double yaw0 = s.rpy().z();
+  const UpdateResult r = ekf.update_heading(yaw0 + 0.05, 1e-3);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_NEAR(r.innovation.x(), -0.05, 1e-12);
+  ekf.feedback();
+  // Sigma 1 mrad against a prior of 0.1 rad: to within 1 % of the way (and the first-order model).
+  EXPECT_NEAR(ekf.nav().rpy().z(), yaw0 + 0.05, 5e-4);
+}
