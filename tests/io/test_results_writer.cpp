@@ -120,13 +120,15 @@ TEST(ResultsWriter, GpsWeekAndTimeOfWeekAndTheListOfFilesWritten) {
   desc.gps_origin_s = 2374 * 604800.0 + 604799.5;  // half a second before week 2375 starts
   const std::vector<std::string> files = io::write_results(d.path(), r, desc);
   const io::CsvTable sol = io::read_csv_table(d.path() / "solution.csv");
-  const std::size_t cw = sol.col("gps_week"), ct = sol.col("gps_tow_s");
+  const std::size_t cw = sol.col("gps_week"), ct = sol.col("gps_tow_s"), cu = sol.col("utc_unix_s");
   ASSERT_EQ(sol.rows.size(), 4u);
   const int weeks[4] = {2374, 2374, 2375, 2375};
   const double tows[4] = {604799.5, 604799.75, 0.0, 0.25};
   for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_EQ(sol.rows[k][cw], weeks[k]) << k;
     EXPECT_NEAR(sol.rows[k][ct], tows[k], 1e-9) << k;
+    // Week 2374 began on 2025-07-06, POSIX 1751760000 s; GPS was 18 s ahead of UTC then.
+    EXPECT_NEAR(sol.rows[k][cu], 1751760000.0 + 604799.5 + 0.25 * k - 18.0, 1e-3) << k;
   }
   for (const char* f : {"solution.csv", "biases.csv", "gnss_innovations.csv"})
     EXPECT_EQ(io::read_file(d.path() / f).rfind("time_s,", 0), 0u) << f;

@@ -1,6 +1,7 @@
 #include "io/formats/gps_time.hpp"
 
 #include <array>
+#include <cmath>
 
 namespace dkf::io {
 
@@ -90,6 +91,15 @@ std::optional<double> gps_seconds_from_utc(const CivilDate& utc_date, double utc
   const long days = days_since_gps_epoch(utc_date);
   if (days < 0) return std::nullopt;
   return static_cast<double>(days) * 86400.0 + utc_second_of_day + gps_minus_utc_s(utc_date);
+}
+
+double unix_utc_from_gps(int gps_week, double tow_s) {
+  // 1980-01-06 is 3657 days after 1970-01-01. The leap count of the GPS day is taken as the UTC
+  // day's: they differ only in the last GPS - UTC seconds of a day.
+  const long gps_days = 7L * gps_week + static_cast<long>(std::floor(tow_s / 86400.0));
+  const int leap = gps_minus_utc_s(date_from_gps_days(gps_days));
+  const double whole_s = (3657.0 + 7.0 * gps_week) * 86400.0 - leap;
+  return whole_s + tow_s;
 }
 
 }  // namespace dkf::io

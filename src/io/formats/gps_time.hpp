@@ -29,4 +29,9 @@ int gps_minus_utc_s(const CivilDate& utc_date);
 /// second); std::nullopt before the GPS epoch.
 std::optional<double> gps_seconds_from_utc(const CivilDate& utc_date, double utc_second_of_day);
 
+/// POSIX time (seconds since 1970-01-01 00:00:00 UTC, leap seconds not counted) of a GPS week and
+/// time of week: the UTC of results files, as a number any library turns into a date. Within the
+/// GPS - UTC seconds before a UTC midnight where a leap second was inserted, off by that second.
+double unix_utc_from_gps(int gps_week, double tow_s);
+
 }  // namespace dkf::io

@@ -5,6 +5,7 @@
 #include "common/gps_time.hpp"
 #include "common/units.hpp"
 #include "io/common/number_format.hpp"
+#include "io/formats/gps_time.hpp"
 #include "io/formats/kfgins.hpp"
 
 namespace dkf::io {
@@ -16,7 +17,8 @@ const char* const kSolutionCsvHeader =
     "m,sigma_d_m,sigma_vn_mps,sigma_ve_mps,sigma_vd_mps,sigma_att_n_deg,sigma_att_e_deg,sigma_att_"
     "d_deg,gnss_used,in_outage,model_prior\n";
 const char* const kSolutionCsvHeaderGpsTime =
-    "time_s,gps_week,gps_tow_s,lat_deg,lon_deg,h_m,vn_mps,ve_mps,vd_mps,roll_deg,pitch_deg,yaw_deg,"
+    "time_s,gps_week,gps_tow_s,utc_unix_s,lat_deg,lon_deg,h_m,vn_mps,ve_mps,vd_mps,roll_deg,pitch_"
+    "deg,yaw_deg,"
     "sigma_n_m,sigma_e_m,sigma_d_m,sigma_vn_mps,sigma_ve_mps,sigma_vd_mps,sigma_att_n_deg,sigma_"
     "att_"
     "e_deg,sigma_att_d_deg,gnss_used,in_outage,model_prior\n";
@@ -36,6 +38,7 @@ void append_solution_row(std::string& out, const filter::EpochRecord& e,
   if (gps_origin_s) {
     const GpsWeekTime g = gps_week_time(*gps_origin_s, e.t_s);
     w.integer(g.week).ch(',').fixed(g.tow_s, 6).ch(',');
+    w.fixed(unix_utc_from_gps(g.week, g.tow_s), 3).ch(',');
   }
   w.fixed(e.nav.lat_rad * kRadToDeg, 10).ch(',');
   w.fixed(e.nav.lon_rad * kRadToDeg, 10).ch(',').fixed(e.nav.h_m, 4).ch(',');

@@ -9,14 +9,14 @@
 namespace dkf::io {
 
 extern const char* const kSolutionCsvHeader;
-/// solution.csv's header when the data set's times are on GPST: gps_week and gps_tow_s follow
-/// time_s (the rest as kSolutionCsvHeader).
+/// solution.csv's header when the data set's times are on GPST: gps_week, gps_tow_s and utc_unix_s
+/// (POSIX seconds, UTC) follow time_s (the rest as kSolutionCsvHeader).
 extern const char* const kSolutionCsvHeaderGpsTime;
 extern const char* const kBiasesCsvHeader;
 extern const char* const kErrorsCsvHeader;
 
 /// gps_origin_s: GPS seconds (since 1980-01-06) of t_s = 0; with it the row carries the GPS week
-/// and time of week after time_s (kSolutionCsvHeaderGpsTime).
+/// and time of week and the UTC after time_s (kSolutionCsvHeaderGpsTime).
 void append_solution_row(std::string& out, const filter::EpochRecord& e,
                          std::optional<double> gps_origin_s = std::nullopt);
 void append_biases_row(std::string& out, const filter::EpochRecord& e);
