@@ -7,7 +7,8 @@ namespace dkf::units {
 inline constexpr double kDegToRad = M_PI / 180.0;
 inline constexpr double kRadToDeg = 180.0 / M_PI;
 inline constexpr double kSecondsPerHour = 3600.0;
-inline constexpr double kMilliGalToMps2 = 1e-5;  // 1 Gal = 1 cm/s^2
+inline constexpr double kMilliGalToMps2 = 1e-5;        // 1 Gal = 1 cm/s^2
+inline constexpr double kKnotToMps = 1852.0 / 3600.0;  // 1 knot = 1 nautical mile (1852 m) per hour
 inline constexpr double kStandardGravity = 9.80665;
 
 /// Gyro bias: deg/h -> rad/s.

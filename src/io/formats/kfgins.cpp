@@ -16,8 +16,6 @@ namespace dkf::io {
 
 namespace {
 
-constexpr double kSecondsPerWeek = kGpsSecondsPerWeek;
-
 // The non-blank lines of a file with their 1-based numbers; '#' and '%' lines are comments
 // (KF-GINS writes none, but hand-made truth files often carry a header).
 struct NumberedLine {
@@ -36,7 +34,7 @@ std::vector<NumberedLine> data_lines(const std::string& text) {
 }
 
 double check_sow(double t, const Location& loc) {
-  if (!(t >= 0.0 && t < kSecondsPerWeek))
+  if (!(t >= 0.0 && t < kGpsSecondsPerWeek))
     fail(loc, fmt::format("time {} s is not a second of the GPS week [0, 604800)", t));
   return t;
 }
@@ -140,7 +138,7 @@ KfginsNav read_kfgins_nav(const std::filesystem::path& file) {
     if (out.has_week) {
       if (v0[0] != std::floor(v0[0]) || v0[0] < 0.0 || v0[0] > 1e5)
         fail(loc, fmt::format("GPS week {} is not a whole number in [0, 100000]", v0[0]));
-      s.t_s += v0[0] * kSecondsPerWeek;
+      s.t_s += v0[0] * kGpsSecondsPerWeek;
     }
     s.lat_rad = check_latitude(v[1], loc) * units::kDegToRad;
     s.lon_rad = check_longitude(v[2], loc) * units::kDegToRad;

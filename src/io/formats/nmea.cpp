@@ -14,7 +14,6 @@ namespace dkf::io {
 
 namespace {
 
-constexpr double kKnotToMps = 1852.0 / 3600.0;
 constexpr double kKmhToMps = 1000.0 / 3600.0;
 constexpr long kMsPerDay = 86400000;
 
@@ -121,7 +120,9 @@ std::string nmea_sentence_type(std::string_view body) {
   return std::string(address);
 }
 
-namespace {
+// A named namespace, not an anonymous one: NmeaDecoder::State (external linkage) holds an Epoch,
+// and in a unity build GCC warns of a member of internal linkage (-Wsubobject-linkage).
+namespace nmea_detail {
 
 // The sentences of one time of day. Outside NmeaDecoder::State: clang cannot default-construct
 // a nested struct with member initializers inside std::optional of the enclosing class.
@@ -152,7 +153,9 @@ void set_velocity(Epoch& e, double speed_mps, std::optional<double> course_deg) 
   }
 }
 
-}  // namespace
+}  // namespace nmea_detail
+
+using nmea_detail::Epoch;
 
 struct NmeaDecoder::State {
   std::optional<Epoch> epoch;
@@ -217,7 +220,8 @@ void NmeaDecoder::sentence(std::string_view body, std::size_t offset, ReceiverDa
       if (const auto d = rmc_date(at(f, 9))) e.date = d;
       const auto speed_kn = number(at(f, 7));
       const auto course = number(at(f, 8));
-      if (at(f, 2) == "A" && speed_kn && !e.v_ne) set_velocity(e, *speed_kn * kKnotToMps, course);
+      if (at(f, 2) == "A" && speed_kn && !e.v_ne)
+        set_velocity(e, *speed_kn * units::kKnotToMps, course);
     } else if (type == "ZDA") {
       const auto day = number(at(f, 2)), month = number(at(f, 3)), year = number(at(f, 4));
       if (day && month && year) {
@@ -235,7 +239,7 @@ void NmeaDecoder::sentence(std::string_view body, std::size_t offset, ReceiverDa
       const auto course = number(at(f, 1));
       auto speed = number(at(f, 7));
       double to_mps = kKmhToMps;
-      if (!speed) speed = number(at(f, 5)), to_mps = kKnotToMps;
+      if (!speed) speed = number(at(f, 5)), to_mps = units::kKnotToMps;
       const bool void_mode = at(f, 9) == "N";
       if (speed && !void_mode) set_velocity(e, *speed * to_mps, course);
     } else if (type == "GST") {

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "common/error.hpp"
+#include "common/gps_time.hpp"
 #include "common/units.hpp"
 #include "io/formats/gps_time.hpp"
 #include "io/formats/receiver_scanner.hpp"
@@ -15,9 +16,6 @@
 namespace dkf::io {
 
 namespace {
-
-constexpr double kSecondsPerWeek = 604800.0;
-constexpr double kKnotToMps = 1852.0 / 3600.0;
 
 // UTC of a GPS time: the date and the seconds of the UTC day.
 struct Utc {
@@ -105,12 +103,12 @@ std::vector<std::string> nmea_epoch_sentences(const GnssFix& f) {
     speed_mps = std::hypot(f.v_n.x(), f.v_n.y());
     course_deg = std::atan2(f.v_n.y(), f.v_n.x()) * units::kRadToDeg;
     if (course_deg < 0.0) course_deg += 360.0;
-    speed_course = fmt::format("{:.4f},{:.3f}", speed_mps / kKnotToMps, course_deg);
+    speed_course = fmt::format("{:.4f},{:.3f}", speed_mps / units::kKnotToMps, course_deg);
   }
   out.push_back(sentence(fmt::format("GNRMC,{},A,{},{},{},,,A,V", time, pos, speed_course, date)));
   if (f.has_velocity())
     out.push_back(sentence(fmt::format("GNVTG,{:.3f},T,,M,{:.4f},N,{:.4f},K,A", course_deg,
-                                       speed_mps / kKnotToMps, speed_mps * 3.6)));
+                                       speed_mps / units::kKnotToMps, speed_mps * 3.6)));
   out.push_back(sentence(fmt::format("GNGST,{},{:.4f},,,,{:.4f},{:.4f},{:.4f}", time,
                                      f.sigma_ned_m.head<2>().norm(), f.sigma_ned_m.x(),
                                      f.sigma_ned_m.y(), f.sigma_ned_m.z())));
@@ -132,8 +130,9 @@ std::string ubx_frame(std::uint8_t cls, std::uint8_t id, const std::string& payl
 std::string ubx_nav_pvt_frame(const GnssFix& f) {
   // Offsets: ubx.hpp (u-blox ZED-F9P Interface Description, UBX-NAV-PVT).
   std::string p(92, '\0');
-  const double week = std::floor(f.t_s / kSecondsPerWeek);
-  put32(p, 0, static_cast<std::uint32_t>(std::lround((f.t_s - week * kSecondsPerWeek) * 1000.0)));
+  const double week = std::floor(f.t_s / kGpsSecondsPerWeek);
+  put32(p, 0,
+        static_cast<std::uint32_t>(std::lround((f.t_s - week * kGpsSecondsPerWeek) * 1000.0)));
   const Utc u = utc_of(f.t_s);
   const double sec_floor = std::floor(u.second_of_day);
   const long sod = static_cast<long>(sec_floor);

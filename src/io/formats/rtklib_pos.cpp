@@ -26,8 +26,6 @@ constexpr std::array<const char*, 13> kPositionColumns{
 constexpr std::array<const char*, 9> kVelocityColumns{
     "vn(m/s)", "ve(m/s)", "vu(m/s)", "sdvn", "sdve", "sdvu", "sdvne", "sdveu", "sdvun"};
 
-constexpr double kSecondsPerWeek = kGpsSecondsPerWeek;
-
 // Checks the column header (the last '%' line before the data) and says whether velocity follows.
 bool parse_column_header(std::string_view line, const Location& loc) {
   line.remove_prefix(1);  // '%'
@@ -83,9 +81,9 @@ double parse_week_tow(std::string_view week, std::string_view tow, const Locatio
   const double s = parse_double(tow, loc, "seconds of week");
   if (w != std::floor(w) || w < 0.0 || w > 1e5)
     fail(loc, fmt::format("GPS week '{}' is not a whole number in [0, 100000]", week));
-  if (s < 0.0 || s >= kSecondsPerWeek)
+  if (s < 0.0 || s >= kGpsSecondsPerWeek)
     fail(loc, fmt::format("seconds of week {} are outside [0, 604800)", s));
-  return w * kSecondsPerWeek + s;
+  return w * kGpsSecondsPerWeek + s;
 }
 
 int parse_quality(std::string_view field, const Location& loc) {

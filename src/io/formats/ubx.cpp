@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "common/error.hpp"
+#include "common/gps_time.hpp"
 #include "common/units.hpp"
 #include "io/formats/gps_time.hpp"
 #include "io/formats/nmea.hpp"
@@ -15,7 +16,6 @@ namespace dkf::io {
 
 namespace {
 
-constexpr double kSecondsPerWeek = 604800.0;
 constexpr long kMsPerWeek = 604800000;
 
 std::uint32_t u32(std::string_view p, std::size_t o) {
@@ -86,7 +86,7 @@ void UbxDecoder::frame(std::uint8_t cls, std::uint8_t id, std::string_view p, st
   if ((valid & 0x3u) == 0x3u && valid_date(date) && hour < 24 && minute < 60 && sec <= 60) {
     const auto t_utc =
         gps_seconds_from_utc(date, hour * 3600.0 + minute * 60.0 + sec + i32(p, 16) * 1e-9);
-    if (t_utc) week = std::lround((*t_utc - itow_ms * 1e-3) / kSecondsPerWeek);
+    if (t_utc) week = std::lround((*t_utc - itow_ms * 1e-3) / kGpsSecondsPerWeek);
   }
   if (week < 0) {
     if (week_ < 0 && opt_.gps_week >= 0) week_ = opt_.gps_week, last_itow_ms_ = itow_ms;
@@ -112,7 +112,7 @@ void UbxDecoder::frame(std::uint8_t cls, std::uint8_t id, std::string_view p, st
   const int q = carr == 2 ? 1 : carr == 1 ? 2 : (flags & 0x2u) ? 4 : 5;
   ++rep.count_by_quality[q];
   GnssFix fix;
-  fix.t_s = static_cast<double>(week) * kSecondsPerWeek + itow_ms * 1e-3;
+  fix.t_s = static_cast<double>(week) * kGpsSecondsPerWeek + itow_ms * 1e-3;
   if (!out.fixes.empty() && !(fix.t_s > out.fixes.back().t_s)) {
     ++rep.not_after_previous;
     return;
