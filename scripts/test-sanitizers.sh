@@ -7,8 +7,9 @@
 # sanitizers it would take minutes; scripts/test.sh runs it. The cases listed in
 # tests/sanitizer-skip.txt (long statistical repetitions, each with a cheaper sibling that runs
 # here) are left out too; scripts/test.sh runs them.
-# Only the test executables are built: the CLI is not run by any test here (the Python test that
-# runs it is off under the sanitizers), and the long-run test is left out anyway.
+# Only the test executables are built: the CLI is not run by any test here (the tests that run it,
+# label "cli", and the Python module's test are left to scripts/test.sh), and the long-run test is
+# left out anyway.
 # DKF_ARCH (default native) picks the instruction set; CI passes x86-64-v3 so that the portable build
 # is compiled and tested once.
 # Usage: scripts/test-sanitizers.sh [build-dir]
@@ -36,5 +37,5 @@ for name in "${skip[@]}"; do
   fi
 done
 skip_regex="^($(IFS='|'; echo "${skip[*]}" | sed 's/\./\\./g'))\$"
-ctest --output-on-failure -j"$(nproc)" -LE long -E "$skip_regex" --timeout 900
+ctest --output-on-failure -j"$(nproc)" -LE "^(long|cli)$" -E "$skip_regex" --timeout 900
 echo "sanitizer suite: build $((built - start)) s, tests $((SECONDS - built)) s"

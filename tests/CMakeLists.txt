@@ -60,12 +60,14 @@ endif()
 # simulated run, the refusals) with the Python it runs, which needs matplotlib
 # (python3-matplotlib, deps/debian-packages.txt). Neither needs the Python module.
 add_test(NAME cli.version COMMAND dkf --version)
-set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^dkf ${PROJECT_VERSION}\n$")
+# Label "cli": these run the program, which scripts/test-sanitizers.sh does not build (it runs the
+# test executables only and leaves out -L cli).
+set_tests_properties(cli.version PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "^dkf ${PROJECT_VERSION}\n$")
 add_test(NAME cli.plot
          COMMAND ${DKF_PLOT_PYTHON} -m unittest -v test_plot
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(cli.plot PROPERTIES
-  LABELS python
+  LABELS "python;cli"
   TIMEOUT 120
   ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
 
@@ -77,6 +79,7 @@ if(DKF_PYTHON3)
            COMMAND ${DKF_PYTHON3} -m unittest -v test_cli_docs
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(cli.docs PROPERTIES
+    LABELS cli
     TIMEOUT 60
     ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
 endif()
