@@ -36,18 +36,7 @@ std::string describe_receiver_report(const ReceiverReport& r, const std::string&
 }
 
 std::vector<NavState> receiver_reference_track(const ReceiverData& d) {
-  std::vector<NavState> track;
-  track.reserve(d.fixes.size());
-  for (const GnssFix& f : d.fixes) {
-    NavState s;
-    s.t_s = f.t_s;
-    s.lat_rad = f.lat_rad;
-    s.lon_rad = f.lon_rad;
-    s.h_m = f.h_m;
-    if (f.has_velocity()) s.v_n = f.v_n;
-    track.push_back(s);
-  }
-  return track;
+  return reference_track_of_fixes(d.fixes, false);
 }
 
 }  // namespace dkf::io

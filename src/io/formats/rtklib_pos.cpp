@@ -206,19 +206,24 @@ RtklibPosData read_rtklib_pos(const std::filesystem::path& file, const RtklibPos
   return out;
 }
 
-std::vector<NavState> rtklib_reference_track(const RtklibPosData& pos) {
+std::vector<NavState> reference_track_of_fixes(const std::vector<GnssFix>& fixes,
+                                               bool velocity_always) {
   std::vector<NavState> track;
-  track.reserve(pos.fixes.size());
-  for (const auto& f : pos.fixes) {
+  track.reserve(fixes.size());
+  for (const GnssFix& f : fixes) {
     NavState s;
     s.t_s = f.t_s;
     s.lat_rad = f.lat_rad;
     s.lon_rad = f.lon_rad;
     s.h_m = f.h_m;
-    if (pos.has_velocity) s.v_n = f.v_n;
+    if (velocity_always || f.has_velocity()) s.v_n = f.v_n;
     track.push_back(s);
   }
   return track;
+}
+
+std::vector<NavState> rtklib_reference_track(const RtklibPosData& pos) {
+  return reference_track_of_fixes(pos.fixes, pos.has_velocity);
 }
 
 }  // namespace dkf::io

@@ -62,4 +62,10 @@ RtklibPosData read_rtklib_pos(const std::filesystem::path& file, const RtklibPos
 /// attitude (Dataset::reference_has_attitude must then be false). t_s as in RtklibPosData.
 std::vector<NavState> rtklib_reference_track(const RtklibPosData& pos);
 
+/// GNSS fixes as a reference track (what rtklib_reference_track and the receiver readers'
+/// receiver_reference_track share): positions, the fix's velocity where velocity_always or the
+/// fix has one, identity attitude.
+std::vector<NavState> reference_track_of_fixes(const std::vector<GnssFix>& fixes,
+                                               bool velocity_always);
+
 }  // namespace dkf::io
