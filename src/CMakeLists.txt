@@ -9,7 +9,7 @@ if(DKF_PCH)
   target_precompile_headers(dkf_core PRIVATE <Eigen/Core> <Eigen/Geometry> <Eigen/Cholesky> <fmt/format.h>
                             <algorithm> <cmath> <filesystem> <functional> <memory> <optional> <string> <vector>)
 endif()
-foreach(layer geodesy ins filter eval sim dkf motion)
+foreach(layer geodesy ins filter motion eval sim pipeline dkf studies)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/sources.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${layer}/sources.cmake)
   endif()

@@ -39,7 +39,7 @@ function(dkf_add_test name)
 endfunction()
 
 # Every layer's tests. A missing folder is an error, not a silently smaller test suite.
-foreach(layer geodesy ins filter eval sim io learn dkf motion)
+foreach(layer geodesy ins filter eval sim pipeline io learn dkf motion)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     message(FATAL_ERROR "tests/${layer}/CMakeLists.txt is missing (tests/CMakeLists.txt lists the layers)")
   endif()

@@ -6,12 +6,13 @@
 #include <benchmark/benchmark.h>
 
 #include "common/units.hpp"
-#include "eval/ekf_job.hpp"
 #include "filter/ekf.hpp"
 #include "filter/system_model.hpp"
 #include "geodesy/wgs84.hpp"
 #include "ins/strapdown.hpp"
 #include "io/formats/kitti.hpp"
+#include "pipeline/dataset_source.hpp"
+#include "pipeline/run.hpp"
 
 using namespace dkf;
 
@@ -174,13 +175,19 @@ static void BM_WholeDrive_0034_100Hz(benchmark::State& state) {
   const Dataset ds = io::read_kitti_csv(
       std::string(DKF_SOURCE_DIR) + "/data/kitti/extract_100hz/2011_10_03_drive_0034_extract.csv",
       ko);
-  filter::RunOptions opt;
-  opt.ekf = options();
+  pipeline::Options opt;
+  opt.filter.ekf = options();
+  eval::StudyPlan no_study;
+  no_study.enabled = false;
   for (auto _ : state) {
-    filter::TimeReport rep;
-    filter::FilterRunner r = eval::make_runner(ds, opt, rep);
-    while (!r.done()) r.step();
-    benchmark::DoNotOptimize(r.last());
+    pipeline::DatasetSource scan(ds), src(ds);
+    const pipeline::SourcePlan sp = pipeline::scan_source(scan, opt);
+    double last_lat = 0.0;
+    pipeline::run(src, sp, opt, no_study,
+                  [&last_lat](const filter::EpochRecord& rec, const pipeline::EpochError&) {
+                    last_lat = rec.nav.lat_rad;
+                  });
+    benchmark::DoNotOptimize(last_lat);
   }
   state.counters["epochs"] = static_cast<double>(ds.imu.size());
 }

@@ -55,7 +55,7 @@ using OutageList = std::optional<std::vector<std::pair<double, double>>>;
 using StepFactory = std::function<std::unique_ptr<filter::ModellingStep>()>;
 using MotionFactory = std::function<std::unique_ptr<filter::MotionSource>()>;
 
-/// eval::run_ekf_job (what `dkf ekf` and `dkf run` call) with the GIL released, its result
+/// pipeline::run_in_memory (what `dkf ekf` and `dkf run` call) with the GIL released, its result
 /// converted to a dkf.EkfResult. outages / study (when given) override the configuration's, as the
 /// CLI's --outages / --no-study do. make_step empty: the EKF; else the deep EKF. make_motion (may
 /// be empty): the learned motion measurements; imu_only: no GNSS fix used (dead reckoning).

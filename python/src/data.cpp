@@ -306,31 +306,32 @@ void init_data(py::module_& m) {
           [](Config& c, double v) { c.run.data.kitti.gnss_rate_hz = v; },
           "GNSS rate taken from a 100 Hz KITTI stream (0: every record).")
       .def_property(
-          "outages", [](const Config& c) { return outage_list(c.run.run.outages.list); },
+          "outages", [](const Config& c) { return outage_list(c.run.run.filter.outages.list); },
           [](Config& c, const std::vector<std::pair<double, double>>& v) {
-            c.run.run.outages.list = to_outages(v, "RunConfig.outages");
+            c.run.run.filter.outages.list = to_outages(v, "RunConfig.outages");
           },
           "Simulated GNSS outages of the run, [(start_s, length_s), ...] on the data's time axis.")
       .def_property(
-          "gnss_velocity", [](const Config& c) { return c.run.run.gnss_velocity; },
-          [](Config& c, bool v) { c.run.run.gnss_velocity = v; },
+          "gnss_velocity", [](const Config& c) { return c.run.run.filter.gnss_velocity; },
+          [](Config& c, bool v) { c.run.run.filter.gnss_velocity = v; },
           "Also update with the fixes' velocities when they have them.")
       .def_property(
-          "nhc_sigma_mps", [](const Config& c) { return c.run.run.nhc_sigma_mps; },
-          [](Config& c, double v) { c.run.run.nhc_sigma_mps = v; },
+          "nhc_sigma_mps", [](const Config& c) { return c.run.run.filter.nhc_sigma_mps; },
+          [](Config& c, double v) { c.run.run.filter.nhc_sigma_mps = v; },
           "Non-holonomic constraint sigma, m/s (0: off).")
       .def_property(
           "innovation_gate_chi2",
-          [](const Config& c) { return c.run.run.ekf.innovation_gate_chi2; },
-          [](Config& c, double v) { c.run.run.ekf.innovation_gate_chi2 = v; },
+          [](const Config& c) { return c.run.run.filter.ekf.innovation_gate_chi2; },
+          [](Config& c, double v) { c.run.run.filter.ekf.innovation_gate_chi2 = v; },
           "Innovation gate, chi-square with 3 dof (0: off).")
       .def_property(
-          "max_imu_gap_s", [](const Config& c) { return c.run.run.max_imu_gap_s; },
-          [](Config& c, double v) { c.run.run.max_imu_gap_s = v; },
+          "max_imu_gap_s", [](const Config& c) { return c.run.run.filter.max_imu_gap_s; },
+          [](Config& c, double v) { c.run.run.filter.max_imu_gap_s = v; },
           "A longer step between IMU records is a data gap, bridged rather than integrated.")
       .def_property(
-          "drop_interpolated_imu", [](const Config& c) { return c.run.run.drop_interpolated_imu; },
-          [](Config& c, bool v) { c.run.run.drop_interpolated_imu = v; },
+          "drop_interpolated_imu",
+          [](const Config& c) { return c.run.run.prepare.drop_interpolated_imu; },
+          [](Config& c, bool v) { c.run.run.prepare.drop_interpolated_imu = v; },
           "Drop runs of exactly collinear (resampled) IMU records.")
       .def_property(
           "study_enabled", [](const Config& c) { return c.run.study.enabled; },

@@ -13,8 +13,8 @@
 #include "dkf/learned_step.hpp"
 #include "dkf/training.hpp"
 #include "dkf/training_data.hpp"
-#include "eval/ekf_job.hpp"
 #include "io/model/model_file.hpp"
+#include "pipeline/job.hpp"
 
 namespace dkf::python {
 

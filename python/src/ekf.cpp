@@ -1,4 +1,4 @@
-// The EKF run (eval::run_ekf_job, what `dkf ekf` and `dkf run` call) and its result as NumPy
+// The EKF run (pipeline::run_in_memory, what `dkf ekf` and `dkf run` call) and its result as NumPy
 // arrays.
 #include <fmt/core.h>
 #include <pybind11/stl.h>
@@ -9,10 +9,10 @@
 
 #include "bindings.hpp"
 #include "common/units.hpp"
-#include "eval/ekf_job.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/results/results_writer.hpp"
 #include "motion/learned_source.hpp"
+#include "pipeline/job.hpp"
 
 namespace dkf::python {
 
@@ -24,7 +24,7 @@ using units::kRadToDeg;
 /// in a notebook loop costs nothing; the library's result is kept for summary() and write().
 struct EkfResult {
   std::string dataset, filter_name, config_file;
-  std::shared_ptr<const eval::JobResult> job;
+  std::shared_ptr<const pipeline::JobResult> job;
   py::object t_s, lat_deg, lon_deg, h_m, v_ned_mps, rpy_deg, bias_acc_mps2, bias_gyro_radps, sigma,
       nis, gnss_due, gnss_used, gnss_rejected, in_outage, model_prior;
   py::object error_valid, pos_error_ned_m, vel_error_ned_mps, att_error_deg;
@@ -68,7 +68,7 @@ py::array_t<double> vector_array(const std::vector<double>& v) {
   return a;
 }
 
-EkfResult convert(const eval::JobResult& r) {
+EkfResult convert(const pipeline::JobResult& r) {
   EkfResult out;
   const auto& recs = r.records;
   const std::size_t n = recs.size();
@@ -174,15 +174,15 @@ py::object run_filter(const std::shared_ptr<const Dataset>& ds, const Config& cf
                       const OutageList& outages, std::optional<bool> study,
                       const StepFactory& make_step, const std::string& filter_name,
                       const MotionFactory& make_motion, bool imu_only) {
-  filter::RunOptions opt = cfg.run.run;
+  pipeline::Options opt = cfg.run.run;
   if (imu_only) opt.imu_only = true;
-  if (outages) opt.outages.list = to_outages(*outages, "outages");
+  if (outages) opt.filter.outages.list = to_outages(*outages, "outages");
   eval::StudyPlan plan = cfg.run.study;
   plan.enabled = study.value_or(plan.enabled);
-  auto job = std::make_shared<eval::JobResult>();
+  auto job = std::make_shared<pipeline::JobResult>();
   {
     py::gil_scoped_release nogil;
-    *job = eval::run_ekf_job(*ds, opt, plan, make_step, make_motion);
+    *job = pipeline::run_in_memory(*ds, opt, plan, make_step, make_motion);
   }
   EkfResult out = convert(*job);
   out.dataset = ds->name;
@@ -276,11 +276,11 @@ void init_ekf(py::module_& m) {
         if (motion_model) {
           auto model =
               std::make_shared<const motion::MotionModel>(io::read_motion_model(*motion_model));
-          model->check_rate(eval::imu_rate_hz(*ds), motion_model->string(), ds->name);
+          model->check_rate(pipeline::imu_rate_hz(*ds), motion_model->string(), ds->name);
           // As dkf ekf: the IMU error model's factors the model carries (identity unless tuned).
-          model->filter_noise.apply(c.run.run);
+          model->filter_noise.apply(c.run.run.filter);
           motion::MotionUse use = c.run.motion ? c.run.motion->use : motion::MotionUse{};
-          if (!c.run.motion) use.max_gap_s = c.run.run.max_imu_gap_s;
+          if (!c.run.motion) use.max_gap_s = c.run.run.filter.max_imu_gap_s;
           make_motion = [model, use]() {
             return std::make_unique<motion::LearnedMotion>(*model, use);
           };

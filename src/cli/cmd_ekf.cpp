@@ -63,13 +63,13 @@ void run(const EkfArgs& a) {
   }
   if (!a.out.empty()) cfg.output_dir = a.out;
   if (a.outages == "none")
-    cfg.run.outages = {};
+    cfg.run.filter.outages = {};
   else if (!a.outages.empty())
-    cfg.run.outages.list = dkf::io::parse_outage_list(a.outages, "--outages");
+    cfg.run.filter.outages.list = dkf::io::parse_outage_list(a.outages, "--outages");
   if (a.no_study) cfg.study.enabled = false;
   for (const std::string& f : a.faults)
     cfg.data.gnss_faults.push_back(dkf::eval::parse_gnss_fault(f, "--gnss-fault"));
-  if (a.nhc >= 0.0) cfg.run.nhc_sigma_mps = a.nhc;
+  if (a.nhc >= 0.0) cfg.run.filter.nhc_sigma_mps = a.nhc;
   if (a.imu_only) cfg.run.imu_only = true;
   if (!a.motion_use.empty()) {
     if (!cfg.motion)
@@ -85,7 +85,7 @@ void run(const EkfArgs& a) {
     // trained in: the baseline that separates the learned sigmas from the estimated mounting.
     if (cfg.motion)
       throw dkf::InputError("experimental.nhc_frame and a motion model exclude each other");
-    if (!(cfg.run.nhc_sigma_mps > 0.0))
+    if (!(cfg.run.filter.nhc_sigma_mps > 0.0))
       throw dkf::InputError(
           "experimental.nhc_frame needs the fixed constraint on (--nhc SIGMA > 0, or "
           "filter.nhc_sigma_mps)");
@@ -94,7 +94,7 @@ void run(const EkfArgs& a) {
     dkf::filter::VehicleFrame vf;
     vf.C_bv = frame_of.C_bv;
     vf.lever_b_m = frame_of.lever_b_m;
-    const double s = cfg.run.nhc_sigma_mps;
+    const double s = cfg.run.filter.nhc_sigma_mps;
     run.motion_override = [vf, s]() { return std::make_unique<dkf::filter::FixedNhc>(s, s, vf); };
     run.motion_override_source =
         fmt::format("fixed NHC sigma {} m/s in the vehicle frame of {}", s, frame_file.string());

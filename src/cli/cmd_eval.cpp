@@ -134,7 +134,7 @@ void run_oracle(const OracleArgs& a) {
   opt.sigma_mps = a.sigma_mps;
   opt.velocity_from_positions = !a.recorded_velocity;
   opt.only_in_outages = !a.throughout;
-  opt.nhc_sigma_mps = cfg.run.nhc_sigma_mps;
+  opt.nhc_sigma_mps = cfg.run.filter.nhc_sigma_mps;
   cfg.output_dir = a.out.empty()
                        ? cfg.output_dir.string() + "_oracle_" + dkf::eval::oracle_name(opt.kind)
                        : a.out;

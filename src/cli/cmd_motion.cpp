@@ -9,12 +9,12 @@
 #include "cli/commands.hpp"
 #include "cli/motion_drives.hpp"
 #include "common/error.hpp"
-#include "eval/ekf_job.hpp"
 #include "io/common/atomic_file.hpp"
 #include "io/config/config.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/results/solution_reader.hpp"
 #include "motion/motion_training.hpp"
+#include "pipeline/job.hpp"
 
 namespace cmd_motion {
 namespace {
@@ -62,7 +62,7 @@ Drive load_drive(const dkf::io::RunConfig& cfg, const std::string& spec,
   Drive d;
   d.ds = dkf::cli::load_motion_drive(cfg, spec, reference_solution, option).ds;
   dkf::filter::TimeReport rep;
-  d.imu = dkf::eval::prepare_imu(d.ds, cfg.run, rep);
+  d.imu = dkf::pipeline::prepare_imu(d.ds, cfg.run, rep);
   d.rate_hz = rep.median_dt_s > 0.0 ? 1.0 / rep.median_dt_s : 0.0;
   return d;
 }
@@ -125,7 +125,7 @@ void run(const Args& a) {
   }
 
   dkf::motion::MotionDataOptions mdo;
-  mdo.max_gap_s = cfg.run.max_imu_gap_s;
+  mdo.max_gap_s = cfg.run.filter.max_imu_gap_s;
   if (cfg.experimental.train_estimate_attitude_lead) {
     mdo.attitude_lead_s = dkf::motion::estimate_attitude_lead_s(sets, vf.C_bv);
     fmt::print(

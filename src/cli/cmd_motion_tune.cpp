@@ -15,13 +15,13 @@
 #include "cli/commands.hpp"
 #include "cli/motion_drives.hpp"
 #include "common/error.hpp"
-#include "eval/ekf_job.hpp"
-#include "eval/motion_tuning.hpp"
 #include "io/common/atomic_file.hpp"
 #include "io/config/config.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "motion/learned_source.hpp"
 #include "motion/sigma_rows.hpp"
+#include "pipeline/job.hpp"
+#include "studies/motion_tuning.hpp"
 
 namespace cmd_motion_tune {
 namespace {
@@ -43,7 +43,7 @@ struct Args {
 
 struct Loaded {
   dkf::Dataset ds;
-  dkf::eval::TuningDrive drive;
+  dkf::studies::TuningDrive drive;
 };
 
 std::vector<std::unique_ptr<Loaded>> load(const dkf::io::RunConfig& cfg,
@@ -56,8 +56,8 @@ std::vector<std::unique_ptr<Loaded>> load(const dkf::io::RunConfig& cfg,
   for (const std::string& p : paths) {
     auto l = std::make_unique<Loaded>();
     l->ds = dkf::cli::load_motion_drive(cfg, p, reference_solution, option).ds;
-    model.check_rate(dkf::eval::imu_rate_hz(l->ds), model_name, l->ds.name);
-    l->drive = dkf::eval::make_tuning_drive(l->ds, cfg.run);
+    model.check_rate(dkf::pipeline::imu_rate_hz(l->ds), model_name, l->ds.name);
+    l->drive = dkf::studies::make_tuning_drive(l->ds, cfg.run);
     out.push_back(std::move(l));
   }
   return out;
@@ -116,7 +116,7 @@ void run(const Args& a) {
   dkf::motion::MotionUse use;
   use.nhc = true;
   use.speed = use.stops = false;  // only the constraint's sigmas are tuned
-  use.max_gap_s = cfg.run.max_imu_gap_s;
+  use.max_gap_s = cfg.run.filter.max_imu_gap_s;
   if (cfg.motion) use.lever_b_m = cfg.motion->use.lever_b_m;
 
   // A candidate: the constraint's calibration and the IMU error model's factors (the model's own
@@ -131,7 +131,7 @@ void run(const Args& a) {
   if (outages && cfg.run.imu_only)
     throw dkf::InputError(a.config +
                           ": --objective outages needs GNSS, and the configuration sets imu_only");
-  // Per drive: its IMU-only t_rel (%), or its outage score (m, eval::outage_score_m; NaN for a
+  // Per drive: its IMU-only t_rel (%), or its outage score (m, studies::outage_score_m; NaN for a
   // drive too short for the study's outages of those lengths).
   const auto scores_of = [&](const std::vector<std::unique_ptr<Loaded>>& drives,
                              const Candidate& c) {
@@ -139,17 +139,17 @@ void run(const Args& a) {
     m.nhc_calibration = c.nhc;
     m.filter_noise = c.noise;
     if (!c.head.empty()) m.net = dkf::motion::with_deltas(base.net, rows, c.head);
-    const dkf::eval::MotionFactory make = [&m, &use]() {
+    const dkf::pipeline::MotionFactory make = [&m, &use]() {
       return std::make_unique<dkf::motion::LearnedMotion>(m, use);
     };
-    dkf::filter::RunOptions opt = cfg.run;
-    c.noise.apply(opt);
+    dkf::pipeline::Options opt = cfg.run;
+    c.noise.apply(opt.filter);
     std::vector<double> t;
     for (const auto& d : drives)
-      t.push_back(outages ? dkf::eval::outage_score_m(
-                                dkf::eval::outage_study_summary(d->drive, opt, cfg.study, make),
+      t.push_back(outages ? dkf::studies::outage_score_m(
+                                dkf::studies::outage_study_summary(d->drive, opt, cfg.study, make),
                                 a.objective_lengths_s)
-                          : dkf::eval::imu_only_odometry(d->drive, opt, make).t_rel_pct);
+                          : dkf::studies::imu_only_odometry(d->drive, opt, make).t_rel_pct);
     return t;
   };
   const auto candidate = [&](const std::vector<double>& x) {
@@ -229,11 +229,11 @@ void run(const Args& a) {
     std::fflush(stdout);
     return f;
   };
-  dkf::eval::SearchOptions so;
+  dkf::studies::SearchOptions so;
   so.max_evaluations = a.evaluations > 0 ? a.evaluations : a.network ? 400 : 60;
   so.initial_step = a.step > 0.0 ? a.step : a.network ? 0.1 : 0.5;
   if (a.network) {
-    so.method = dkf::eval::SearchMethod::bobyqa;
+    so.method = dkf::studies::SearchMethod::bobyqa;
     const int least = int(2 * x0.size() + 2);
     if (so.max_evaluations < least)
       throw dkf::InputError(fmt::format(
@@ -248,7 +248,7 @@ void run(const Args& a) {
         "--objective outages: no training drive has outages of the lengths asked for ({} s; the "
         "study: section of {} plans them)",
         fmt::join(a.objective_lengths_s, ", "), a.config));
-  const dkf::eval::SearchResult r = dkf::eval::minimise(objective, x0, lo, hi, so);
+  const dkf::studies::SearchResult r = dkf::studies::minimise(objective, x0, lo, hi, so);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -24,7 +24,8 @@ void run(const Args& a) {
   if (!a.data.empty()) cfg.data.path = a.data;
   if (!a.format.empty()) cfg.data.format = a.format;
   if (!a.out.empty()) cfg.output_dir = a.out;
-  if (!a.outages.empty()) cfg.run.outages.list = dkf::io::parse_outage_list(a.outages, "--outages");
+  if (!a.outages.empty())
+    cfg.run.filter.outages.list = dkf::io::parse_outage_list(a.outages, "--outages");
   if (a.no_study) cfg.study.enabled = false;
   auto model =
       std::make_shared<const dkf::learn::SequenceModel<float>>(dkf::io::read_model_file(a.model));

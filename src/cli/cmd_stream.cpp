@@ -132,7 +132,7 @@ void run(const Args& a) {
     // On stderr: stdout carries the solution.
     if (!model->filter_noise.identity())
       fmt::print(stderr, "dkf stream: {}\n", dkf::cli::describe_filter_noise(model->filter_noise));
-    model->filter_noise.apply(cfg.run);
+    model->filter_noise.apply(cfg.run.filter);
   }
   dkf::motion::MotionUse use = cfg.motion ? cfg.motion->use : dkf::motion::MotionUse{};
 
@@ -185,7 +185,7 @@ void run(const Args& a) {
     using K = dkf::io::StreamRecord::Kind;
     if (rec->kind == K::kInit) {
       if (filter) dkf::io::fail({"stdin", n}, "a second init record (the filter is running)");
-      filter.emplace(rec->init, cfg.run);
+      filter.emplace(rec->init, cfg.run.filter);
       if (model)
         filter->set_motion_source(std::make_unique<dkf::motion::LearnedMotion>(*model, use));
       continue;

@@ -8,9 +8,9 @@
 #include "common/error.hpp"
 #include "dkf/training.hpp"
 #include "dkf/training_data.hpp"
-#include "eval/ekf_job.hpp"
 #include "io/config/deep_config.hpp"
 #include "io/model/model_file.hpp"
+#include "pipeline/job.hpp"
 
 namespace cmd_train {
 namespace {

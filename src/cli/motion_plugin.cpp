@@ -10,7 +10,7 @@ void set_motion_model(io::RunConfig& cfg, const std::string& path) {
   if (path.empty()) return;
   if (!cfg.motion) {
     cfg.motion = io::MotionConfig{};
-    cfg.motion->use.max_gap_s = cfg.run.max_imu_gap_s;
+    cfg.motion->use.max_gap_s = cfg.run.filter.max_imu_gap_s;
   }
   cfg.motion->model = path;
 }

@@ -6,27 +6,27 @@
 #include <optional>
 
 #include "cli/commands.hpp"
-#include "eval/dataset_source.hpp"
-#include "eval/ekf_stream.hpp"
 #include "eval/gnss_faults.hpp"
 #include "io/formats/stream_sources.hpp"
 #include "io/results/results_writer.hpp"
+#include "pipeline/dataset_source.hpp"
+#include "pipeline/run.hpp"
 
 namespace dkf::cli {
 
-eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun& run) {
+pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun& run) {
   // Streamed from the files when the format allows and nothing needs the whole data set (an
   // align: estimate); otherwise read first.
-  eval::SourceOpener open = io::stream_opener(cfg.data);
+  pipeline::SourceOpener open = io::stream_opener(cfg.data);
   std::optional<Dataset> whole;
   if (!open) {
     whole = io::load_dataset(cfg.data);
-    open = eval::dataset_opener(*whole);
+    open = pipeline::dataset_opener(*whole);
   }
   // The planning pass (time tags only): the screening report, the reference's span, the epochs.
-  const eval::SourcePlan sp = eval::scan_source(*open(true), cfg.run);
-  const std::unique_ptr<eval::RecordSource> src = open(false);
-  const eval::SourceInfo& info = src->info();
+  const pipeline::SourcePlan sp = pipeline::scan_source(*open(true), cfg.run);
+  const std::unique_ptr<pipeline::RecordSource> src = open(false);
+  const pipeline::SourceInfo& info = src->info();
   fmt::print("{}: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", run.command, info.name,
              sp.imu_records, sp.gnss_fixes,
              sp.imu_records == 0 ? 0.0 : sp.last_imu_t_s - sp.first_imu_t_s);
@@ -34,14 +34,14 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
   // The model's rate is checked against the prepared epochs' median interval: the planning pass
   // knows it, so a learned motion model needs no whole data set.
   MotionFactory make_motion = run.motion_override;
-  filter::RunOptions run_options = cfg.run;
+  pipeline::Options run_options = cfg.run;
   motion::FilterNoiseCalibration filter_noise;
   if (cfg.motion) {
     const double rate_hz = sp.median_epoch_dt_s > 0.0 ? 1.0 / sp.median_epoch_dt_s : 0.0;
     make_motion = learned_motion(cfg, rate_hz, info.name, &filter_noise);
     fmt::print("{}: learned motion measurements from {}\n", run.command,
                cfg.motion->model.string());
-    filter_noise.apply(run_options);
+    filter_noise.apply(run_options.filter);
   }
   if (cfg.run.imu_only) fmt::print("{}: IMU only (no GNSS fix is used)\n", run.command);
   io::RunDescription desc;
@@ -53,12 +53,14 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
     desc.notes.push_back(describe_filter_noise(filter_noise));
     fmt::print("{}: {}\n", run.command, desc.notes.back());
   }
-  const bool has_motion = cfg.motion || run.motion_override || cfg.run.nhc_sigma_mps > 0.0;
-  if (has_motion && (!cfg.run.motion_corrects_position || !cfg.run.motion_corrects_heading)) {
-    const char* left = !cfg.run.motion_corrects_position && !cfg.run.motion_corrects_heading
-                           ? "the position and the heading"
-                       : !cfg.run.motion_corrects_position ? "the position"
-                                                           : "the heading";
+  const bool has_motion = cfg.motion || run.motion_override || cfg.run.filter.nhc_sigma_mps > 0.0;
+  if (has_motion &&
+      (!cfg.run.filter.motion_corrects_position || !cfg.run.filter.motion_corrects_heading)) {
+    const char* left =
+        !cfg.run.filter.motion_corrects_position && !cfg.run.filter.motion_corrects_heading
+            ? "the position and the heading"
+        : !cfg.run.filter.motion_corrects_position ? "the position"
+                                                   : "the heading";
     desc.notes.push_back(fmt::format(
         "motion pseudo-measurements applied as a consider update: they leave {} uncorrected",
         left));
@@ -71,12 +73,12 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
   if (whole) desc.gps_origin_s = io::gps_time_origin(cfg.data, *whole);
   desc.config_file = run.config_file;
   desc.command_line = command_line();
-  desc.outage_windows = cfg.run.outages.windows(sp.last_epoch_t_s);
+  desc.outage_windows = cfg.run.filter.outages.windows(sp.last_epoch_t_s);
   desc.motion_csv = has_motion;
   desc.motion_source = cfg.motion            ? "learned " + cfg.motion->model.string()
                        : run.motion_override ? run.motion_override_source
-                       : cfg.run.nhc_sigma_mps > 0.0
-                           ? fmt::format("fixed NHC sigma {} m/s", cfg.run.nhc_sigma_mps)
+                       : cfg.run.filter.nhc_sigma_mps > 0.0
+                           ? fmt::format("fixed NHC sigma {} m/s", cfg.run.filter.nhc_sigma_mps)
                            : "none";
   // Each epoch goes to the results folder as it closes (nothing per epoch is kept).
   io::TrackLayout layout;
@@ -85,7 +87,7 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
   io::ResultsWriter writer(cfg.output_dir, desc, layout);
   // Injected GNSS faults: io::load_dataset has applied them to a data set read whole; streamed
   // records get them here, fix by fix.
-  eval::GnssFixStage faults;
+  pipeline::GnssFixStage faults;
   if (!whole && !cfg.data.gnss_faults.empty()) {
     auto inj = std::make_shared<eval::GnssFaultInjector>(cfg.data.gnss_faults);
     faults = [inj](GnssFix& f) {
@@ -93,9 +95,9 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
       return true;
     };
   }
-  const eval::JobResult res = eval::run_ekf_stream(
+  const pipeline::JobResult res = pipeline::run(
       *src, sp, run_options, cfg.study,
-      [&writer](const filter::EpochRecord& rec, const eval::EpochError& err) {
+      [&writer](const filter::EpochRecord& rec, const pipeline::EpochError& err) {
         writer.append(rec, err);
       },
       run.make_step, make_motion, faults);

@@ -9,9 +9,9 @@
 #include <string>
 
 #include "cli/motion_plugin.hpp"
-#include "eval/ekf_job.hpp"
 #include "filter/modelling_step.hpp"
 #include "io/config/config.hpp"
+#include "pipeline/job.hpp"
 
 namespace dkf::cli {
 
@@ -29,6 +29,6 @@ struct FolderRun {
 };
 
 /// Runs, writes cfg.output_dir and prints the summary; InputError for bad data or models.
-eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun& run);
+pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun& run);
 
 }  // namespace dkf::cli

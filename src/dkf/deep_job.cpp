@@ -4,8 +4,8 @@
 #include <chrono>
 
 #include "dkf/learned_step.hpp"
-#include "eval/ekf_job.hpp"
 #include "eval/statistics.hpp"
+#include "pipeline/job.hpp"
 
 namespace dkf::deep {
 
@@ -77,38 +77,50 @@ OneStepMetrics one_step_metrics(const learn::SequenceModel<float>& model_in,
   return m;
 }
 
-DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
+namespace {
+
+/// The drive filtered with GNSS throughout, every epoch kept (and the smoother's update events when
+/// asked), with the modelling step make_step attached if any.
+pipeline::JobResult filter_with_gnss(const Dataset& ds, const pipeline::Options& opt,
+                                     const pipeline::StepFactory& make_step = {}) {
+  eval::StudyPlan no_study;
+  no_study.enabled = false;
+  return pipeline::run_in_memory(ds, opt, no_study, make_step);
+}
+
+}  // namespace
+
+DeepJobResult run_deep_job(const Dataset& ds, const pipeline::Options& ekf_opt,
                            const SplitOptions& split, const std::vector<Variant>& variants,
                            const Progress& progress) {
   DeepJobResult res;
-  filter::TimeReport rep;
-  filter::RunOptions opt = ekf_opt;
-  opt.outages = filter::OutageSchedule{};
-  const filter::FilterRunner base = eval::make_runner(ds, opt, rep);
+  pipeline::Options opt = ekf_opt;
+  opt.filter.outages = filter::OutageSchedule{};
 
   // E step: the EKF with GNSS throughout gives the posteriors (and, for smoothed targets, the
   // update events the RTS smoother runs back over).
-  std::vector<filter::EpochRecord> records;
-  std::vector<filter::SmootherNode> nodes;
-  {
-    filter::RunOptions o = opt;
-    o.record_smoother_nodes = std::any_of(variants.begin(), variants.end(), [](const Variant& v) {
-      return v.features.targets_from == TargetSource::kSmoother;
-    });
-    filter::FilterRunner r = eval::make_runner(ds, o, rep);
-    while (!r.done()) records.push_back(r.step());
-    nodes = r.smoother_nodes();
-  }
+  pipeline::Options o = opt;
+  o.filter.record_smoother_nodes = std::any_of(
+      variants.begin(), variants.end(),
+      [](const Variant& v) { return v.features.targets_from == TargetSource::kSmoother; });
+  const pipeline::JobResult e0 = filter_with_gnss(ds, o);
+  const std::vector<filter::EpochRecord>& records = e0.records;
+  const std::vector<filter::SmootherNode>& nodes = e0.smoother_nodes;
   const double t0 = records.front().t_s, t1 = records.back().t_s;
   res.t_split_s = t0 + split.train_fraction * (t1 - t0);
   res.t_end_s = t1;
   const double t_val = res.t_split_s - split.validation_fraction * (res.t_split_s - t0);
   const PosteriorSeries test = posterior_series(records, res.t_split_s, t1 + 1.0);
 
-  const eval::ReferenceTrack ref(ds.reference);
-  const auto windows = eval::plan_outages(split.outage_lengths_s, split.outages_per_length,
-                                          res.t_split_s + split.test_margin_s, t1 - 1.0, rep);
-  res.ekf_outages = eval::run_outage_study(base, ref, windows);
+  // The outage study on the test part: the same windows for the EKF and every model.
+  eval::StudyPlan plan;
+  plan.windows = eval::plan_outages(split.outage_lengths_s, split.outages_per_length,
+                                    res.t_split_s + split.test_margin_s, t1 - 1.0, e0.time_report);
+  const auto study = [&](const pipeline::StepFactory& make_step) {
+    if (plan.windows.empty()) return std::vector<eval::OutageResult>{};
+    return pipeline::run_in_memory(ds, opt, plan, make_step).study;
+  };
+  res.ekf_outages = study({});
   res.ekf_summary = eval::summarize_outages(res.ekf_outages);
 
   for (const Variant& v : variants) {
@@ -120,13 +132,12 @@ DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
                                 if (progress) progress(v.name, e);
                               });
     vr.one_step = one_step_metrics(*vr.training.model, test, v.features, v.model.sequence_length);
-    const auto study = [&](const std::shared_ptr<learn::SequenceModel<float>>& model) {
-      filter::FilterRunner deep = base;
-      deep.set_modelling_step(
-          std::make_unique<LearnedStep>(model, v.features, v.model.sequence_length));
-      return eval::run_outage_study(deep, ref, windows);
+    const auto step_of = [&](const std::shared_ptr<learn::SequenceModel<float>>& model) {
+      return [&v, model]() -> std::unique_ptr<filter::ModellingStep> {
+        return std::make_unique<LearnedStep>(model, v.features, v.model.sequence_length);
+      };
     };
-    vr.outages = study(vr.training.model);
+    vr.outages = study(step_of(vr.training.model));
     vr.summary = eval::summarize_outages(vr.outages);
     if (split.em_iterations > 0) {
       vr.em.push_back({0, vr.training.history.best_val_loss, vr.one_step.rmse_dkf_m, vr.summary});
@@ -134,21 +145,18 @@ DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
       for (int k = 1; k <= split.em_iterations; ++k) {
         // E step: the posteriors of the drive filtered with the current model as the prior (GNSS
         // throughout).
-        filter::RunOptions oe = opt;
-        oe.record_smoother_nodes = v.features.targets_from == TargetSource::kSmoother;
-        filter::FilterRunner e = eval::make_runner(ds, oe, rep);
-        e.set_modelling_step(
-            std::make_unique<LearnedStep>(model, v.features, v.model.sequence_length));
-        e.set_model_prior_with_gnss(true);
-        std::vector<filter::EpochRecord> rec_k;
-        while (!e.done()) rec_k.push_back(e.step());
+        pipeline::Options oe = opt;
+        oe.filter.record_smoother_nodes = v.features.targets_from == TargetSource::kSmoother;
+        oe.filter.model_prior_with_gnss = true;
+        const pipeline::JobResult ek = filter_with_gnss(ds, oe, step_of(model));
+        const std::vector<filter::EpochRecord>& rec_k = ek.records;
         // M step: retrain on them (the injected priors are known inputs to the smoother).
-        const TrainOutcome t = train_model(
-            training_series(rec_k, e.smoother_nodes(), v.features, t0, t_val),
-            training_series(rec_k, e.smoother_nodes(), v.features, t_val, res.t_split_s),
-            v.features, v.model, [&](const learn::EpochReport& ep) {
-              if (progress) progress(v.name + " EM" + std::to_string(k), ep);
-            });
+        const TrainOutcome t =
+            train_model(training_series(rec_k, ek.smoother_nodes, v.features, t0, t_val),
+                        training_series(rec_k, ek.smoother_nodes, v.features, t_val, res.t_split_s),
+                        v.features, v.model, [&](const learn::EpochReport& ep) {
+                          if (progress) progress(v.name + " EM" + std::to_string(k), ep);
+                        });
         model = t.model;
         EmIteration it;
         it.iteration = k;
@@ -157,7 +165,7 @@ DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf_opt,
             one_step_metrics(*model, posterior_series(rec_k, res.t_split_s, t1 + 1.0), v.features,
                              v.model.sequence_length)
                 .rmse_dkf_m;
-        it.summary = eval::summarize_outages(study(model));
+        it.summary = eval::summarize_outages(study(step_of(model)));
         vr.em.push_back(it);
       }
     }

@@ -10,7 +10,7 @@
 #include "common/dataset.hpp"
 #include "dkf/training.hpp"
 #include "eval/outage_study.hpp"
-#include "filter/runner.hpp"
+#include "pipeline/options.hpp"
 
 namespace dkf::deep {
 
@@ -67,7 +67,7 @@ struct DeepJobResult {
 
 using Progress = std::function<void(const std::string& variant, const learn::EpochReport&)>;
 
-DeepJobResult run_deep_job(const Dataset& ds, const filter::RunOptions& ekf,
+DeepJobResult run_deep_job(const Dataset& ds, const pipeline::Options& ekf,
                            const SplitOptions& split, const std::vector<Variant>& variants,
                            const Progress& progress = {});
 

@@ -38,7 +38,7 @@ PosteriorSeries posterior_series(const std::vector<filter::EpochRecord>& records
 /// (filter/rts_smoother.hpp: the smoothed counterpart of x+ as a correction), the events of
 /// [t_begin, t_end) smoothed as one interval of their own (nothing after t_end is used, so a
 /// training segment never sees its validation or test data). `nodes` from a run with
-/// RunOptions::record_smoother_nodes over the same records.
+/// pipeline::Options::record_smoother_nodes over the same records.
 PosteriorSeries smoothed_series(const std::vector<filter::EpochRecord>& records,
                                 const std::vector<filter::SmootherNode>& nodes, double t_begin,
                                 double t_end, double max_step_s = 0.0);

@@ -5,7 +5,7 @@
 #include <algorithm>
 
 #include "common/error.hpp"
-#include "eval/ekf_job.hpp"
+#include "pipeline/job.hpp"
 
 namespace dkf::deep {
 
@@ -19,25 +19,25 @@ std::string TrainingData::description() const {
 }
 
 TrainingData collect_training_data(const std::vector<const Dataset*>& sets,
-                                   const filter::RunOptions& run, const FeatureOptions& features,
+                                   const pipeline::Options& run, const FeatureOptions& features,
                                    double validation_fraction, double until_s) {
   TrainingData d;
   d.smoothed_targets = features.targets_from == TargetSource::kSmoother;
   for (const Dataset* ds : sets) {
-    filter::RunOptions opt = run;
-    opt.outages = {};
-    opt.record_smoother_nodes = d.smoothed_targets;
-    filter::TimeReport rep;
-    filter::FilterRunner r = eval::make_runner(*ds, opt, rep);
-    std::vector<filter::EpochRecord> recs;
-    while (!r.done()) recs.push_back(r.step());
+    pipeline::Options opt = run;
+    opt.filter.outages = {};
+    opt.filter.record_smoother_nodes = d.smoothed_targets;
+    eval::StudyPlan no_study;
+    no_study.enabled = false;
+    const pipeline::JobResult r = pipeline::run_in_memory(*ds, opt, no_study);
+    const std::vector<filter::EpochRecord>& recs = r.records;
     if (recs.size() < 2) throw InputError(ds->name + ": fewer than 2 IMU epochs to train on");
     TrainingData::Part p;
     p.dataset = ds->name;
     p.t_begin_s = recs.front().t_s;
     p.t_end_s = until_s > 0.0 ? std::min(until_s, recs.back().t_s) : recs.back().t_s;
     p.t_split_s = p.t_end_s - validation_fraction * (p.t_end_s - p.t_begin_s);
-    const auto& nodes = r.smoother_nodes();
+    const auto& nodes = r.smoother_nodes;
     append_series(d.train, training_series(recs, nodes, features, p.t_begin_s, p.t_split_s));
     append_series(d.val, training_series(recs, nodes, features, p.t_split_s, p.t_end_s));
     d.parts.push_back(p);

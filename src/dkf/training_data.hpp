@@ -8,7 +8,7 @@
 
 #include "common/dataset.hpp"
 #include "dkf/training.hpp"
-#include "filter/runner.hpp"
+#include "pipeline/options.hpp"
 
 namespace dkf::deep {
 
@@ -28,7 +28,7 @@ struct TrainingData {
 /// run: the filter settings (their outages are ignored: GNSS throughout); until_s <= 0: each set's
 /// end. Throws InputError for a set with fewer than two IMU epochs.
 TrainingData collect_training_data(const std::vector<const Dataset*>& sets,
-                                   const filter::RunOptions& run, const FeatureOptions& features,
+                                   const pipeline::Options& run, const FeatureOptions& features,
                                    double validation_fraction, double until_s = 0.0);
 
 }  // namespace dkf::deep

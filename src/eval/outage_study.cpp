@@ -37,48 +37,6 @@ std::vector<filter::Outage> plan_outages(const std::vector<double>& lengths_s, i
   return out;
 }
 
-std::vector<OutageResult> run_outage_study(const filter::FilterRunner& base,
-                                           const ReferenceTrack& ref,
-                                           std::vector<filter::Outage> outages) {
-  std::sort(outages.begin(), outages.end(),
-            [](const filter::Outage& a, const filter::Outage& b) { return a.start_s < b.start_s; });
-  std::vector<OutageResult> results;
-  filter::FilterRunner main = base;
-  std::size_t next = 0;
-  while (next < outages.size() && !main.done()) {
-    while (next < outages.size() && main.next_time() >= outages[next].start_s) {
-      const filter::Outage o = outages[next++];
-      filter::FilterRunner branch = main;
-      filter::OutageSchedule sched;
-      sched.list = {o};
-      branch.set_outages(sched);
-      OutageResult r;
-      r.window = o;
-      std::vector<double> hz;
-      std::optional<NavState> last_ref;
-      NavState last_est;
-      while (!branch.done() && branch.next_time() < o.end_s() - filter::kFixTimeSlack_s) {
-        const filter::EpochRecord& rec = branch.step();
-        if (auto rs = ref.at(rec.t_s)) {
-          const Eigen::Vector3d e = position_error_ned(rec.nav, *rs);
-          r.t_since_start_s.push_back(rec.t_s - o.start_s);
-          r.horiz_m.push_back(e.head<2>().norm());
-          last_ref = rs;
-          last_est = rec.nav;
-        }
-      }
-      if (!last_ref) continue;
-      const Eigen::Vector3d e = position_error_ned(last_est, *last_ref);
-      r.horiz_end_m = e.head<2>().norm();
-      r.err3d_end_m = e.norm();
-      r.rmse_horiz_m = rms(r.horiz_m);
-      results.push_back(std::move(r));
-    }
-    main.step();
-  }
-  return results;
-}
-
 std::vector<OutageSummary> summarize_outages(const std::vector<OutageResult>& results) {
   std::map<double, std::vector<double>> by_len;
   for (const auto& r : results) by_len[r.window.length_s].push_back(r.horiz_end_m);

@@ -1,13 +1,10 @@
 #pragma once
-// GNSS-outage evaluation. One filter run with GNSS throughout is branched at the start of every
-// outage; the branch runs without GNSS to the outage end and is compared with the reference. Each
-// outage is thereby evaluated exactly as in a run that has only that outage, at the cost of one run
-// plus the outage spans.
+// GNSS-outage evaluation: where the outages of a study go, what each one's result is, and their
+// summary per length. The runs themselves are the pipeline's (pipeline/outage_branches.hpp).
 #include <vector>
 
 #include "eval/reference_track.hpp"
 #include "filter/outages.hpp"
-#include "filter/runner.hpp"
 #include "filter/time_screen.hpp"
 
 namespace dkf::eval {
@@ -27,12 +24,6 @@ struct OutageResult {
 std::vector<filter::Outage> plan_outages(const std::vector<double>& lengths_s, int per_length,
                                          double t_first_s, double t_last_s,
                                          const filter::TimeReport& gaps, double margin_s = 2.0);
-
-/// Runs the study. base must be a fresh runner (nothing processed yet) whose own outage schedule is
-/// empty.
-std::vector<OutageResult> run_outage_study(const filter::FilterRunner& base,
-                                           const ReferenceTrack& ref,
-                                           std::vector<filter::Outage> outages);
 
 struct OutageSummary {
   double length_s;

@@ -1,17 +1,12 @@
 target_sources(dkf_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/reference_track.cpp
   ${CMAKE_CURRENT_LIST_DIR}/outage_study.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/ekf_job.cpp
   ${CMAKE_CURRENT_LIST_DIR}/allan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/prepare.cpp
   ${CMAKE_CURRENT_LIST_DIR}/odometry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gnss_faults.cpp
   ${CMAKE_CURRENT_LIST_DIR}/odometry_stream.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/dataset_source.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/record_preparation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/reference_window.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/ekf_stream.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/motion_tuning.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dataset_window.cpp
   ${CMAKE_CURRENT_LIST_DIR}/filter_check.cpp
   ${CMAKE_CURRENT_LIST_DIR}/reference_motion.cpp

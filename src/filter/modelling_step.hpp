@@ -26,9 +26,9 @@ class ModellingStep {
   /// x+_t).
   virtual void observe(const EpochRecord& rec) = 0;
   /// At each epoch at which a fix is due and the model is asked for x+-_t (during an outage; with
-  /// RunOptions::model_prior_with_gnss also before each GNSS update): the prediction, or nothing to
-  /// keep the EKF's prior x-_t. `rec` holds this epoch's IMU and navigation state (before any
-  /// feedback).
+  /// pipeline::Options::model_prior_with_gnss also before each GNSS update): the prediction, or
+  /// nothing to keep the EKF's prior x-_t. `rec` holds this epoch's IMU and navigation state
+  /// (before any feedback).
   virtual std::optional<ModelPrediction> predict(const EpochRecord& rec) = 0;
   /// Deep copy (the outage study branches the whole filter, model state included).
   virtual std::unique_ptr<ModellingStep> clone() const = 0;

@@ -5,5 +5,4 @@ target_sources(dkf_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/vehicle_measurement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/heading_measurement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/filter.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/runner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/rts_smoother.cpp)

@@ -43,10 +43,10 @@ struct MotionDataOptions {
   double attitude_lead_s = 0.0;
 };
 
-/// screened_imu: the records the filter is fed (eval::prepare_imu). The targets are the velocity of
-/// vf's point, v_v = C_bv (v_b + omega_b x lever_b), omega_b the record's gyro rate: what the
-/// filter's vehicle-velocity measurement (filter/vehicle_measurement.hpp) compares with zero. The
-/// reference must have velocity and attitude (InputError naming the data set otherwise).
+/// screened_imu: the records the filter is fed (pipeline::prepare_imu). The targets are the
+/// velocity of vf's point, v_v = C_bv (v_b + omega_b x lever_b), omega_b the record's gyro rate:
+/// what the filter's vehicle-velocity measurement (filter/vehicle_measurement.hpp) compares with
+/// zero. The reference must have velocity and attitude (InputError naming the data set otherwise).
 MotionData build_motion_data(const Dataset& ds, const std::vector<ImuSample>& screened_imu,
                              const filter::VehicleFrame& vf, const MotionDataOptions& opt);
 

@@ -256,7 +256,7 @@ TEST(DeepTrainingData, SplitsEachSetInTimeAndBreaksBetweenSets) {
   Dataset a = sim::simulate(cfg).data, b = a;
   a.name = "first";
   b.name = "second";
-  filter::RunOptions run = io::default_run_config().run;
+  pipeline::Options run = io::default_run_config().run;
   FeatureOptions f;
   f.outputs = Outputs::kPos3;
   f.targets_from = TargetSource::kSmoother;

@@ -11,12 +11,12 @@
 #include <stdexcept>
 
 #include "common/error.hpp"
-#include "eval/ekf_job.hpp"
-#include "eval/motion_tuning.hpp"
 #include "motion/filter_noise_calibration.hpp"
 #include "motion/learned_source.hpp"
 #include "motion/sigma_rows.hpp"
+#include "pipeline/job.hpp"
 #include "sim_drive.hpp"
+#include "studies/motion_tuning.hpp"
 
 using namespace dkf;
 
@@ -26,14 +26,14 @@ Dataset sim_car() {
   return test::biased_weaving_drive(120.0, "sim car");
 }
 
-filter::RunOptions options() {
-  filter::RunOptions o;
-  o.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
-  o.motion_interval_s = 0.1;
+pipeline::Options options() {
+  pipeline::Options o;
+  o.filter.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
+  o.filter.motion_interval_s = 0.1;
   return o;
 }
 
-eval::MotionFactory fixed(double lat, double up) {
+pipeline::MotionFactory fixed(double lat, double up) {
   return [lat, up]() { return std::make_unique<filter::FixedNhc>(lat, up); };
 }
 
@@ -46,10 +46,10 @@ TEST(Minimise, FindsABoundedMinimumAndRanksFailuresLast) {
     if (x[0] > 2.5) return std::nan("");  // a run that failed
     return (x[0] - 1.0) * (x[0] - 1.0) + 3.0 * (x[1] + 0.5) * (x[1] + 0.5) + 0.25;
   };
-  eval::SearchOptions so;
+  studies::SearchOptions so;
   so.max_evaluations = 200;
   so.initial_step = 1.0;
-  const eval::SearchResult r = eval::minimise(f, {2.0, 1.0}, {-3.0, -3.0}, {3.0, 3.0}, so);
+  const studies::SearchResult r = studies::minimise(f, {2.0, 1.0}, {-3.0, -3.0}, {3.0, 3.0}, so);
   EXPECT_NEAR(r.best.x[0], 1.0, 1e-2);
   EXPECT_NEAR(r.best.x[1], -0.5, 1e-2);
   EXPECT_NEAR(r.best.objective, 0.25, 1e-3);
@@ -57,10 +57,10 @@ TEST(Minimise, FindsABoundedMinimumAndRanksFailuresLast) {
   EXPECT_EQ(static_cast<int>(r.trace.size()), calls);
   EXPECT_LE(calls, 200);
   // The minimum on a bound.
-  const eval::SearchResult b = eval::minimise(f, {2.0, 0.0}, {1.5, -3.0}, {3.0, 3.0}, so);
+  const studies::SearchResult b = studies::minimise(f, {2.0, 0.0}, {1.5, -3.0}, {3.0, 3.0}, so);
   EXPECT_NEAR(b.best.x[0], 1.5, 1e-2);
-  EXPECT_THROW(eval::minimise(f, {4.0, 0.0}, {-3.0, -3.0}, {3.0, 3.0}), std::invalid_argument);
-  EXPECT_THROW(eval::minimise(f, {0.0}, {-3.0, -3.0}, {3.0, 3.0}), std::invalid_argument);
+  EXPECT_THROW(studies::minimise(f, {4.0, 0.0}, {-3.0, -3.0}, {3.0, 3.0}), std::invalid_argument);
+  EXPECT_THROW(studies::minimise(f, {0.0}, {-3.0, -3.0}, {3.0, 3.0}), std::invalid_argument);
 }
 
 TEST(Minimise, BobyqaReachesTwentyParametersWhereTheSimplexStalls) {
@@ -77,27 +77,27 @@ TEST(Minimise, BobyqaReachesTwentyParametersWhereTheSimplexStalls) {
     return s;
   };
   const std::vector<double> x0(n, 1.0), lo(n, -3.0), hi(n, 3.0);
-  eval::SearchOptions so;
+  studies::SearchOptions so;
   so.max_evaluations = 300;
   so.initial_step = 0.5;
-  so.method = eval::SearchMethod::bobyqa;
-  const eval::SearchResult r = eval::minimise(f, x0, lo, hi, so);
+  so.method = studies::SearchMethod::bobyqa;
+  const studies::SearchResult r = studies::minimise(f, x0, lo, hi, so);
   EXPECT_LE(static_cast<int>(r.trace.size()), 300);
   EXPECT_NEAR(r.best.objective, 0.5, 1e-4);
   for (int i = 0; i < n; ++i) EXPECT_NEAR(r.best.x[i], 0.1 * i - 1.0, 1e-2) << i;
-  so.method = eval::SearchMethod::nelder_mead;
-  const eval::SearchResult nm = eval::minimise(f, x0, lo, hi, so);
+  so.method = studies::SearchMethod::nelder_mead;
+  const studies::SearchResult nm = studies::minimise(f, x0, lo, hi, so);
   EXPECT_GT(nm.best.objective - 0.5, 100.0 * (r.best.objective - 0.5));
   // A quadratic model needs 2n + 1 points before its first step.
-  so.method = eval::SearchMethod::bobyqa;
+  so.method = studies::SearchMethod::bobyqa;
   so.max_evaluations = 2 * n + 1;
-  EXPECT_THROW(eval::minimise(f, x0, lo, hi, so), std::invalid_argument);
+  EXPECT_THROW(studies::minimise(f, x0, lo, hi, so), std::invalid_argument);
   // A failure counts as worse than every finite run (a penalty, which bends the quadratic model
   // there), and the search goes on past it.
   std::vector<double> near_failure(n, 1.0);
   near_failure[0] = 2.4;
   so.max_evaluations = 300;
-  const eval::SearchResult b = eval::minimise(f, near_failure, lo, hi, so);
+  const studies::SearchResult b = studies::minimise(f, near_failure, lo, hi, so);
   ASSERT_TRUE(std::isfinite(b.start.objective));
   EXPECT_LT(b.best.objective - 0.5, 0.02 * (b.start.objective - 0.5))
       << "start " << b.start.objective << ", best " << b.best.objective;
@@ -106,30 +106,30 @@ TEST(Minimise, BobyqaReachesTwentyParametersWhereTheSimplexStalls) {
 
 TEST(MotionTuning, ImuOnlyMetricIsTheJobsAndTheTunedConstraintBeatsAWeakOne) {
   const Dataset ds = sim_car();
-  const filter::RunOptions o = options();
-  const eval::TuningDrive drive = eval::make_tuning_drive(ds, o);
+  const pipeline::Options o = options();
+  const studies::TuningDrive drive = studies::make_tuning_drive(ds, o);
 
   // The same figure as the job `dkf ekf --imu-only` runs.
-  filter::RunOptions io = o;
+  pipeline::Options io = o;
   io.imu_only = true;
   eval::StudyPlan none;
   none.enabled = false;
-  const eval::JobResult job = eval::run_ekf_job(ds, io, none, {}, fixed(0.3, 0.3));
+  const pipeline::JobResult job = pipeline::run_in_memory(ds, io, none, {}, fixed(0.3, 0.3));
   ASSERT_TRUE(job.odometry.has_value());
-  const eval::OdometryResult direct = eval::imu_only_odometry(drive, o, fixed(0.3, 0.3));
+  const eval::OdometryResult direct = studies::imu_only_odometry(drive, o, fixed(0.3, 0.3));
   ASSERT_GT(direct.segments, 0u);
   EXPECT_EQ(direct.t_rel_pct, job.odometry->result.t_rel_pct);
 
   // From a constraint too weak to matter (5 m/s on both axes).
   const auto objective = [&](const std::vector<double>& x) {
-    return eval::imu_only_odometry(drive, o, fixed(std::exp(x[0]), std::exp(x[1]))).t_rel_pct;
+    return studies::imu_only_odometry(drive, o, fixed(std::exp(x[0]), std::exp(x[1]))).t_rel_pct;
   };
-  eval::SearchOptions so;
+  studies::SearchOptions so;
   so.max_evaluations = 40;
   so.initial_step = 1.5;
   const double l0 = std::log(5.0);
-  const eval::SearchResult r = eval::minimise(objective, {l0, l0}, {std::log(1e-3), std::log(1e-3)},
-                                              {std::log(10.0), std::log(10.0)}, so);
+  const studies::SearchResult r = studies::minimise(
+      objective, {l0, l0}, {std::log(1e-3), std::log(1e-3)}, {std::log(10.0), std::log(10.0)}, so);
   ASSERT_TRUE(std::isfinite(r.start.objective));
   EXPECT_LT(r.best.objective, 0.8 * r.start.objective)
       << "start " << r.start.objective << " %, best " << r.best.objective << " % at "
@@ -147,20 +147,20 @@ TEST(MotionTuning, TheImuErrorModelsFactorsFindAnAccelerometerBiasTheConfigurati
   // accelerometer bias's and lower the dead-reckoning error by a tenth at least (measured: 2.60 to
   // 2.23 %, the factor 4.6; `dkf motion tune --tune-filter-noise` composes the same parts).
   const Dataset ds = sim_car();
-  const filter::RunOptions o = options();
-  const eval::TuningDrive drive = eval::make_tuning_drive(ds, o);
+  const pipeline::Options o = options();
+  const studies::TuningDrive drive = studies::make_tuning_drive(ds, o);
   const auto objective = [&](const std::vector<double>& x) {
     motion::FilterNoiseCalibration c;
     c.log_scale = Eigen::Vector4d(x[0], x[1], x[2], x[3]);
-    filter::RunOptions scaled = o;
-    c.apply(scaled);
-    return eval::imu_only_odometry(drive, scaled, fixed(0.3, 0.3)).t_rel_pct;
+    pipeline::Options scaled = o;
+    c.apply(scaled.filter);
+    return studies::imu_only_odometry(drive, scaled, fixed(0.3, 0.3)).t_rel_pct;
   };
-  eval::SearchOptions so;
+  studies::SearchOptions so;
   so.max_evaluations = 40;
   so.initial_step = 1.0;
-  const eval::SearchResult r =
-      eval::minimise(objective, {0.0, 0.0, 0.0, 0.0}, {-3, -3, -3, -3}, {3, 3, 3, 3}, so);
+  const studies::SearchResult r =
+      studies::minimise(objective, {0.0, 0.0, 0.0, 0.0}, {-3, -3, -3, -3}, {3, 3, 3, 3}, so);
   ASSERT_TRUE(std::isfinite(r.start.objective));
   EXPECT_LT(r.best.objective, 0.9 * r.start.objective)
       << "start " << r.start.objective << " %, best " << r.best.objective << " % at " << r.best.x[0]
@@ -194,8 +194,8 @@ TEST(MotionTuning, TheNetworksSigmaRowsTrainedThroughTheFilterBeatAWeakStart) {
   use.speed = use.stops = false;
 
   const Dataset ds = sim_car();
-  const filter::RunOptions o = options();
-  const eval::TuningDrive drive = eval::make_tuning_drive(ds, o);
+  const pipeline::Options o = options();
+  const studies::TuningDrive drive = studies::make_tuning_drive(ds, o);
   const auto sigmas_of = [&](const std::vector<double>& x) {
     motion::Head z{};
     const learn::ConvNet<float> net = motion::with_deltas(m.net, rows, x);
@@ -209,17 +209,17 @@ TEST(MotionTuning, TheNetworksSigmaRowsTrainedThroughTheFilterBeatAWeakStart) {
   const auto objective = [&](const std::vector<double>& x) {
     motion::MotionModel mx = m;
     mx.net = motion::with_deltas(m.net, rows, x);
-    return eval::imu_only_odometry(
+    return studies::imu_only_odometry(
                drive, o, [&mx, &use]() { return std::make_unique<motion::LearnedMotion>(mx, use); })
         .t_rel_pct;
   };
-  eval::SearchOptions so;
-  so.method = eval::SearchMethod::bobyqa;
+  studies::SearchOptions so;
+  so.method = studies::SearchMethod::bobyqa;
   so.max_evaluations = 60;
   so.initial_step = 1.0;
-  const eval::SearchResult r =
-      eval::minimise(objective, std::vector<double>(10, 0.0), std::vector<double>(10, -4.0),
-                     std::vector<double>(10, 4.0), so);
+  const studies::SearchResult r =
+      studies::minimise(objective, std::vector<double>(10, 0.0), std::vector<double>(10, -4.0),
+                        std::vector<double>(10, 4.0), so);
   ASSERT_TRUE(std::isfinite(r.start.objective));
   EXPECT_LT(r.best.objective, 0.8 * r.start.objective)
       << "start " << r.start.objective << " %, best " << r.best.objective << " %";
@@ -233,7 +233,7 @@ TEST(MotionTuning, ADriveWithoutReferenceAttitudeIsRefusedByName) {
   Dataset ds = sim_car();
   ds.reference_has_attitude = false;
   try {
-    eval::make_tuning_drive(ds, options());
+    studies::make_tuning_drive(ds, options());
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("sim car"), std::string::npos);
@@ -242,16 +242,16 @@ TEST(MotionTuning, ADriveWithoutReferenceAttitudeIsRefusedByName) {
 
 TEST(MotionTuning, TheOutageObjectiveIsTheJobsStudyScoredAsAGeometricMean) {
   const Dataset ds = test::with_reference_fixes(test::biased_weaving_drive(150.0, "sim car"), 10);
-  const filter::RunOptions o = options();
-  const eval::TuningDrive drive = eval::make_tuning_drive(ds, o);
+  const pipeline::Options o = options();
+  const studies::TuningDrive drive = studies::make_tuning_drive(ds, o);
   eval::StudyPlan plan;
   plan.lengths_s = {30.0, 60.0};
   plan.per_length = 2;
   plan.first_start_s = 20.0;
-  const eval::JobResult job = eval::run_ekf_job(ds, o, plan, {}, fixed(0.3, 0.3));
+  const pipeline::JobResult job = pipeline::run_in_memory(ds, o, plan, {}, fixed(0.3, 0.3));
   plan.enabled = false;  // the tuning runs the study whatever the configuration says
   const std::vector<eval::OutageSummary> s =
-      eval::outage_study_summary(drive, o, plan, fixed(0.3, 0.3));
+      studies::outage_study_summary(drive, o, plan, fixed(0.3, 0.3));
   ASSERT_EQ(s.size(), 2u);
   ASSERT_EQ(job.study_summary.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
@@ -259,26 +259,26 @@ TEST(MotionTuning, TheOutageObjectiveIsTheJobsStudyScoredAsAGeometricMean) {
     EXPECT_EQ(s[i].count, 2u);
     EXPECT_EQ(s[i].median_m, job.study_summary[i].median_m);
   }
-  EXPECT_NEAR(eval::outage_score_m(s, {30.0, 60.0}), std::sqrt(s[0].median_m * s[1].median_m),
+  EXPECT_NEAR(studies::outage_score_m(s, {30.0, 60.0}), std::sqrt(s[0].median_m * s[1].median_m),
               1e-12);
-  EXPECT_DOUBLE_EQ(eval::outage_score_m(s, {60.0}), s[1].median_m);
-  EXPECT_TRUE(std::isnan(eval::outage_score_m(s, {10.0})));
+  EXPECT_DOUBLE_EQ(studies::outage_score_m(s, {60.0}), s[1].median_m);
+  EXPECT_TRUE(std::isnan(studies::outage_score_m(s, {10.0})));
   // A length without outages does not count.
   const std::vector<eval::OutageSummary> hand{{30.0, 4, 1.0, 0.0, 0.0, 0.0},
                                               {60.0, 2, 4.0, 0.0, 0.0, 0.0},
                                               {20.0, 0, 100.0, 0.0, 0.0, 0.0}};
-  EXPECT_DOUBLE_EQ(eval::outage_score_m(hand, {20.0, 30.0, 60.0}), 2.0);
+  EXPECT_DOUBLE_EQ(studies::outage_score_m(hand, {20.0, 30.0, 60.0}), 2.0);
   // The score sees what the constraint does in the outages: the truth's vertical body velocity is
   // not zero (up to 0.7 m/s), so a vertical constraint of 1 mm/s ends them further off than a
   // loose one.
   const auto score = [&](double lat, double up) {
-    return eval::outage_score_m(eval::outage_study_summary(drive, o, plan, fixed(lat, up)),
-                                {30.0, 60.0});
+    return studies::outage_score_m(studies::outage_study_summary(drive, o, plan, fixed(lat, up)),
+                                   {30.0, 60.0});
   };
   const double right = score(0.05, 5.0), wrong = score(0.05, 0.001);
   EXPECT_GT(wrong, 2.0 * right) << "right " << right << " m, wrong " << wrong << " m";
-  filter::RunOptions imu_only = o;
+  pipeline::Options imu_only = o;
   imu_only.imu_only = true;
-  EXPECT_THROW(eval::outage_study_summary(drive, imu_only, plan, fixed(0.3, 0.3)),
+  EXPECT_THROW(studies::outage_study_summary(drive, imu_only, plan, fixed(0.3, 0.3)),
                std::invalid_argument);
 }

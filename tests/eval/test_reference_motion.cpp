@@ -9,20 +9,20 @@
 
 #include "../io/test_util.hpp"
 #include "common/error.hpp"
-#include "eval/ekf_job.hpp"
 #include "eval/reference_motion.hpp"
+#include "pipeline/job.hpp"
 #include "sim_drive.hpp"
 
 using namespace dkf;
 
 namespace {
 
-eval::JobResult run(const Dataset& ds, std::optional<eval::Oracle> oracle) {
-  filter::RunOptions o;
+pipeline::JobResult run(const Dataset& ds, std::optional<eval::Oracle> oracle) {
+  pipeline::Options o;
   // The drive's biases (sim_drive.hpp: 4-6 deg/h, 2000 mGal) inside the model's sigmas: a
   // constraint in a filter whose bias model excludes the true bias turns the bias into attitude.
-  o.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 10.0, 3000.0, 3600.0, 3600.0);
-  o.motion_interval_s = 0.1;
+  o.filter.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 10.0, 3000.0, 3600.0, 3600.0);
+  o.filter.motion_interval_s = 0.1;
   std::function<std::unique_ptr<filter::MotionSource>()> make;
   if (oracle) {
     auto ref = std::make_shared<const eval::ReferenceTrack>(ds.reference);
@@ -30,19 +30,19 @@ eval::JobResult run(const Dataset& ds, std::optional<eval::Oracle> oracle) {
     opt.kind = *oracle;
     make = [ref, opt]() { return std::make_unique<eval::ReferenceMotionSource>(ref, true, opt); };
   }
-  return eval::run_ekf_job(ds, o, {true, {20.0}, 2, 20.0, 0.0}, {}, make);
+  return pipeline::run_in_memory(ds, o, {true, {20.0}, 2, 20.0, 0.0, {}}, {}, make);
 }
 
 }  // namespace
 
 TEST(ReferenceMotion, OraclesBoundTheOutageAndLeaveTheGnssRunAlone) {
   const Dataset ds = test::with_reference_fixes(test::biased_weaving_drive(90.0, "sim"), 10);
-  const eval::JobResult free_ins = run(ds, std::nullopt);
+  const pipeline::JobResult free_ins = run(ds, std::nullopt);
   ASSERT_EQ(free_ins.study.size(), 2u);
   std::map<eval::Oracle, std::vector<double>> end_m;
   for (const eval::Oracle k : {eval::Oracle::kLateral, eval::Oracle::kVelocity,
                                eval::Oracle::kVelocityHeading, eval::Oracle::kNedVelocity}) {
-    const eval::JobResult r = run(ds, k);
+    const pipeline::JobResult r = run(ds, k);
     ASSERT_EQ(r.study.size(), 2u) << eval::oracle_name(k);
     // With GNSS the oracle is silent: the main run (no outages configured) is the free one's.
     EXPECT_EQ(r.rmse_horiz_with_gnss_m, free_ins.rmse_horiz_with_gnss_m) << eval::oracle_name(k);

@@ -1,5 +1,5 @@
 dkf_add_test(test_filter SOURCES test_jacobian.cpp test_vehicle_measurement.cpp test_ekf_update.cpp test_discretize.cpp test_rts_smoother.cpp test_gnss_gm.cpp LIBS dkf_core)
-dkf_add_test(test_runner SOURCES test_time_screen.cpp test_runner.cpp test_outage_study.cpp test_filter_stream.cpp test_gnss_gate.cpp test_unaided_noise.cpp LIBS dkf_core)
+dkf_add_test(test_runner SOURCES test_time_screen.cpp test_filter_stream.cpp test_gnss_gate.cpp test_unaided_noise.cpp LIBS dkf_core)
 # 24 h at 100 Hz (8.64 million epochs, ~20 s in Release): one CTest test labelled "long" so that slow
 # builds (the sanitizer suite) can leave it out with -LE long.
 add_executable(test_long_run test_long_run.cpp)

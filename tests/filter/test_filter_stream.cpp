@@ -1,15 +1,14 @@
-// The streaming filter: a copy continues exactly as the original (plug-ins cloned), the outage
-// study equals separate runs with the motion constraint on, and a motion source that has nothing
-// or NaN leaves the filter untouched.
+// The streaming filter: pushing records by hand equals the pipeline's run, a copy continues exactly
+// as the original (plug-ins cloned), and a motion source that has nothing or NaN leaves the filter
+// untouched. (The outage study's branches: tests/pipeline/test_outage_study.cpp.)
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
 #include "common/error.hpp"
-#include "eval/outage_study.hpp"
 #include "filter/filter.hpp"
-#include "filter/runner.hpp"
+#include "pipeline/job.hpp"
 #include "sim/scenarios.hpp"
 #include "weaving_drive.hpp"
 
@@ -24,11 +23,13 @@ Drive make_drive() {
   return test::weaving_drive({.duration_s = 90.0, .imu_biases = true, .fix_sigma_m = 0.1});
 }
 
-RunOptions nhc_options() {
-  RunOptions o;
+FilterOptions nhc_options() {
+  FilterOptions o;
   o.ekf.imu = ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
   o.nhc_sigma_mps = 0.1;
   o.motion_interval_s = 0.1;
+  // The pipeline sub-steps a gap at the data's median interval (50 Hz here).
+  o.gap_substep_s = 0.02;
   return o;
 }
 
@@ -55,21 +56,30 @@ class FlakySource final : public MotionSource {
 
 }  // namespace
 
-TEST(FilterStream, PushingRecordsEqualsTheRunner) {
+TEST(FilterStream, PushingRecordsEqualsThePipeline) {
   const Drive d = make_drive();
-  const RunOptions o = nhc_options();
-  FilterRunner runner(std::make_shared<std::vector<ImuSample>>(d.tr.rates),
-                      std::make_shared<std::vector<GnssFix>>(d.gnss), d.tr.truth.front(), o);
+  const FilterOptions o = nhc_options();
+  Dataset ds;
+  ds.imu = d.tr.rates;
+  ds.gnss = d.gnss;
+  ds.reference = d.tr.truth;
+  pipeline::Options po;
+  po.filter = o;
+  eval::StudyPlan none;
+  none.enabled = false;
+  const pipeline::JobResult run = pipeline::run_in_memory(ds, po, none);
+  ASSERT_EQ(run.records.size(), d.tr.rates.size());
   Filter f(d.tr.truth.front(), o);
   std::size_t j = 0, sunk = 0;
   f.set_sink([&sunk](const EpochRecord&) { ++sunk; });
-  for (const ImuSample& s : d.tr.rates) {
+  for (std::size_t k = 0; k < d.tr.rates.size(); ++k) {
+    const ImuSample& s = d.tr.rates[k];
     // A live system hands over each fix as it arrives: here, just before the IMU record after it.
     while (j < d.gnss.size() && d.gnss[j].t_s <= s.t_s + 1e-9) f.feed(d.gnss[j++]);
     const EpochRecord& a = f.feed(s);
-    const EpochRecord& b = runner.step();
-    ASSERT_EQ(a.nav.lat_rad, b.nav.lat_rad);
-    ASSERT_EQ(a.gnss_used, b.gnss_used);
+    const EpochRecord& b = run.records[k];
+    ASSERT_EQ(a.nav.lat_rad, b.nav.lat_rad) << "epoch " << k;
+    ASSERT_EQ(a.gnss_used, b.gnss_used) << "epoch " << k;
   }
   EXPECT_EQ(sunk, d.tr.rates.size());
   EXPECT_GT(f.stats().gnss_used, 400u);  // 90 s of 50 Hz records, a fix every 10th
@@ -80,7 +90,7 @@ TEST(FilterStream, ACopyContinuesExactlyAsTheOriginal) {
   // The hand-written copy of the old runner dropped the motion cadence's clock: a copied filter
   // with the constraint on drifted from the original. The compiler's copy keeps everything.
   const Drive d = make_drive();
-  RunOptions o = nhc_options();
+  FilterOptions o = nhc_options();
   o.motion_interval_s = 0.25;  // not every epoch: the cadence's clock matters
   Filter a(d.tr.truth.front(), o);
   a.set_motion_source(std::make_unique<FlakySource>());
@@ -113,7 +123,7 @@ TEST(FilterStream, ACopyContinuesExactlyAsTheOriginal) {
 
 TEST(FilterStream, NonFiniteMotionMeasurementsAreCountedAndNeverApplied) {
   const Drive d = make_drive();
-  RunOptions o = nhc_options();
+  FilterOptions o = nhc_options();
   Filter f(d.tr.truth.front(), o);
   f.set_motion_source(std::make_unique<FlakySource>());
   std::size_t j = 0;
@@ -128,30 +138,6 @@ TEST(FilterStream, NonFiniteMotionMeasurementsAreCountedAndNeverApplied) {
   EXPECT_GT(f.stats().motion_silent, 400u);
   EXPECT_NEAR(static_cast<double>(f.stats().motion_silent),
               static_cast<double>(f.stats().motion_updates), 1.0);
-}
-
-TEST(FilterStream, OutageStudyWithTheConstraintEqualsSeparateRuns) {
-  const Drive d = make_drive();
-  RunOptions o = nhc_options();
-  o.motion_interval_s = 0.25;
-  auto imu = std::make_shared<std::vector<ImuSample>>(d.tr.rates);
-  auto gp = std::make_shared<std::vector<GnssFix>>(d.gnss);
-  const FilterRunner base(imu, gp, d.tr.truth.front(), o);
-  const eval::ReferenceTrack ref(d.tr.truth);
-  const std::vector<Outage> outages{{30.03, 10.0}, {47.31, 20.0}};
-  const auto res = eval::run_outage_study(base, ref, outages);
-  ASSERT_EQ(res.size(), 2u);
-  for (const auto& r : res) {
-    RunOptions oo = o;
-    oo.outages.list = {r.window};
-    FilterRunner single(imu, gp, d.tr.truth.front(), oo);
-    NavState last;
-    while (!single.done() && single.next_time() <= r.window.end_s() + 1e-9)
-      last = single.step().nav;
-    const double e = eval::position_error_ned(last, *ref.at(last.t_s)).head<2>().norm();
-    EXPECT_DOUBLE_EQ(e, r.horiz_end_m);
-    EXPECT_GT(r.horiz_end_m, 1e-3);
-  }
 }
 
 TEST(FilterStream, RefusesARecordThatIsNotAfterThePreviousOne) {

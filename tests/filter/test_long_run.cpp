@@ -17,7 +17,7 @@
 #include "common/error.hpp"
 #include "common/units.hpp"
 #include "filter/ekf.hpp"
-#include "filter/runner.hpp"
+#include "filter/filter.hpp"
 #include "geodesy/wgs84.hpp"
 
 using namespace dkf;
@@ -152,14 +152,14 @@ TEST(LongRun, ExplodedCovarianceStopsTheRunnerNamingTheEpoch) {
     s.accel_b = -geodesy::gravity_n(s0.lat_rad, s0.h_m);
     imu->push_back(s);
   }
-  RunOptions o;
+  FilterOptions o;
   o.ekf.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600.0, 3600.0);
   o.ekf.imu.arw_rad_per_sqrt_s = 1e5;
-  FilterRunner r(imu, std::make_shared<std::vector<GnssFix>>(), s0, o);
+  Filter r(s0, o);
   std::size_t completed = 0;
   try {
-    while (!r.done()) {
-      r.step();
+    for (const ImuSample& s : *imu) {
+      r.feed(s);
       ++completed;
     }
     FAIL() << "the covariance grew without bound and the run did not stop";

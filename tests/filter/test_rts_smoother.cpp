@@ -11,8 +11,8 @@
 #include <random>
 
 #include "eval/filter_check.hpp"
+#include "filter/filter.hpp"
 #include "filter/rts_smoother.hpp"
-#include "filter/runner.hpp"
 #include "sim/scenarios.hpp"
 #include "sim/simulate.hpp"
 
@@ -151,7 +151,7 @@ TEST(RtsSmoother, BeatsFilterAndIsConsistentOnSimulatedDrive) {
   cfg.gnss.rate_hz = 1.0;
   cfg.gnss.sigma_ned_m = Eigen::Vector3d(0.5, 0.5, 1.0);
   const sim::TruthRun truth = sim::simulate_truth(cfg);
-  filter::RunOptions opt;
+  filter::FilterOptions opt;
   opt.ekf.imu = eval::matching_filter_model(cfg.imu);
   opt.record_smoother_nodes = true;
   opt.gap_substep_s = 1.0 / cfg.imu_rate_hz;
@@ -161,11 +161,14 @@ TEST(RtsSmoother, BeatsFilterAndIsConsistentOnSimulatedDrive) {
   for (int seed = 1; seed <= 8; ++seed) {
     cfg.seed = static_cast<std::uint64_t>(seed);
     const sim::SimResult sr = sim::simulate(cfg, truth);
-    auto imu = std::make_shared<const std::vector<ImuSample>>(sr.data.imu);
-    auto gnss = std::make_shared<const std::vector<GnssFix>>(sr.data.gnss);
-    filter::FilterRunner r(imu, gnss, sr.data.reference.front(), opt);
+    filter::Filter r(sr.data.reference.front(), opt);
     std::vector<filter::EpochRecord> recs;
-    while (!r.done()) recs.push_back(r.step());
+    std::size_t j = 0;
+    for (const ImuSample& s : sr.data.imu) {
+      while (j < sr.data.gnss.size() && sr.data.gnss[j].t_s <= s.t_s + filter::kFixTimeSlack_s)
+        r.feed(sr.data.gnss[j++]);
+      recs.push_back(r.feed(s));
+    }
     const auto& nodes = r.smoother_nodes();
     ASSERT_GT(nodes.size(), 200u);
     const auto sm = filter::smooth_closed_loop(nodes, 0, nodes.size());

@@ -46,8 +46,9 @@ int main() {
   // The configuration layer (dkf::io, yaml-cpp): a run configuration from YAML text, one key set.
   const io::RunConfig cfg =
       io::parse_run_config("filter: {innovation_gate_chi2: 16.27}\n", "consumer");
-  check(cfg.run.ekf.innovation_gate_chi2 == 16.27, "filter.innovation_gate_chi2 read from YAML",
-        cfg.run.ekf.innovation_gate_chi2, 16.27);
+  check(cfg.run.filter.ekf.innovation_gate_chi2 == 16.27,
+        "filter.innovation_gate_chi2 read from YAML", cfg.run.filter.ekf.innovation_gate_chi2,
+        16.27);
 
   std::printf("%s\n", failures == 0 ? "consumer: all checks passed" : "consumer: FAILED");
   return failures == 0 ? 0 : 1;

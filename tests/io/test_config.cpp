@@ -24,17 +24,17 @@ output: {dir: out/x}
   EXPECT_EQ(c.data.format, "kitti_csv");
   EXPECT_EQ(c.data.kitti.gnss_rate_hz, 5.0);
   EXPECT_FALSE(c.data.kitti.use_pos_accuracy);
-  EXPECT_NEAR(c.run.ekf.imu.arw_rad_per_sqrt_s, 0.3 * units::kDegToRad / 60.0, 1e-15);
-  EXPECT_NEAR(c.run.ekf.imu.gyro_bias_sigma_radps, 4.0 * units::kDegToRad / 3600.0, 1e-15);
-  EXPECT_NEAR(c.run.ekf.imu.acc_bias_sigma_mps2, 1e-3, 1e-15);
-  EXPECT_EQ(c.run.ekf.imu.gyro_bias_tau_s, 600.0);
-  EXPECT_EQ(c.run.gyro_lag_s, 0.05);
-  EXPECT_EQ(c.run.ekf.lever_arm_b_m.z(), -1.0);
-  EXPECT_NEAR(c.run.ekf.initial.att_rad.x(), 2.0 * units::kDegToRad, 1e-15);
-  ASSERT_EQ(c.run.outages.list.size(), 2u);
-  EXPECT_TRUE(c.run.outages.in_outage(110.0));
-  EXPECT_TRUE(c.run.outages.in_outage(165.0));  // periodic: 150..170
-  EXPECT_FALSE(c.run.outages.in_outage(175.0));
+  EXPECT_NEAR(c.run.filter.ekf.imu.arw_rad_per_sqrt_s, 0.3 * units::kDegToRad / 60.0, 1e-15);
+  EXPECT_NEAR(c.run.filter.ekf.imu.gyro_bias_sigma_radps, 4.0 * units::kDegToRad / 3600.0, 1e-15);
+  EXPECT_NEAR(c.run.filter.ekf.imu.acc_bias_sigma_mps2, 1e-3, 1e-15);
+  EXPECT_EQ(c.run.filter.ekf.imu.gyro_bias_tau_s, 600.0);
+  EXPECT_EQ(c.run.prepare.gyro_lag_s, 0.05);
+  EXPECT_EQ(c.run.filter.ekf.lever_arm_b_m.z(), -1.0);
+  EXPECT_NEAR(c.run.filter.ekf.initial.att_rad.x(), 2.0 * units::kDegToRad, 1e-15);
+  ASSERT_EQ(c.run.filter.outages.list.size(), 2u);
+  EXPECT_TRUE(c.run.filter.outages.in_outage(110.0));
+  EXPECT_TRUE(c.run.filter.outages.in_outage(165.0));  // periodic: 150..170
+  EXPECT_FALSE(c.run.filter.outages.in_outage(175.0));
   EXPECT_FALSE(c.study.enabled);
   EXPECT_EQ(c.study.per_length, 12);
   EXPECT_EQ(c.output_dir, "out/x");
@@ -75,13 +75,13 @@ gnss_faults:
   - {kind: ramp, start_s: 200, duration_s: 30, offset_m: [10, 10, 0]}
 )",
                                       "t.yaml");
-  EXPECT_EQ(c.run.gnss_reacquire_after_s, 12.0);
-  EXPECT_EQ(c.run.gnss_reacquire_fixes, 8);
-  EXPECT_EQ(c.run.gnss_reacquire_spread_m, 2.0);
-  EXPECT_EQ(c.run.gnss_pos_adapt.time_constant_s, 30.0);
-  EXPECT_EQ(c.run.gnss_vel_adapt.time_constant_s, 30.0);
-  EXPECT_EQ(c.run.gnss_pos_adapt.sigma_max, 4.0);
-  EXPECT_EQ(c.run.gnss_vel_adapt.sigma_max, 0.5);
+  EXPECT_EQ(c.run.filter.gnss_reacquire_after_s, 12.0);
+  EXPECT_EQ(c.run.filter.gnss_reacquire_fixes, 8);
+  EXPECT_EQ(c.run.filter.gnss_reacquire_spread_m, 2.0);
+  EXPECT_EQ(c.run.filter.gnss_pos_adapt.time_constant_s, 30.0);
+  EXPECT_EQ(c.run.filter.gnss_vel_adapt.time_constant_s, 30.0);
+  EXPECT_EQ(c.run.filter.gnss_pos_adapt.sigma_max, 4.0);
+  EXPECT_EQ(c.run.filter.gnss_vel_adapt.sigma_max, 0.5);
   ASSERT_EQ(c.data.gnss_faults.size(), 2u);
   EXPECT_EQ(c.data.gnss_faults[1].kind, eval::GnssFault::Kind::kRamp);
   EXPECT_EQ(c.data.gnss_faults[1].duration_s, 30.0);
@@ -93,10 +93,10 @@ TEST(Config, GnssVelocityAdaptationOverridesBothKeysInAnyOrder) {
   const auto alone = io::parse_run_config(
       "experimental: {gnss_adapt_velocity_tau_s: 100, gnss_adapt_velocity_min_fraction: 0.2}\n",
       "t.yaml");
-  EXPECT_EQ(alone.run.gnss_pos_adapt.time_constant_s, 0.0);
-  EXPECT_EQ(alone.run.gnss_pos_adapt.min_fraction, 1.0);
-  EXPECT_EQ(alone.run.gnss_vel_adapt.time_constant_s, 100.0);
-  EXPECT_EQ(alone.run.gnss_vel_adapt.min_fraction, 0.2);
+  EXPECT_EQ(alone.run.filter.gnss_pos_adapt.time_constant_s, 0.0);
+  EXPECT_EQ(alone.run.filter.gnss_pos_adapt.min_fraction, 1.0);
+  EXPECT_EQ(alone.run.filter.gnss_vel_adapt.time_constant_s, 100.0);
+  EXPECT_EQ(alone.run.filter.gnss_vel_adapt.min_fraction, 0.2);
   // With the keys for both, before or after them: the override wins for the velocity only.
   for (const char* text :
        {"filter: {gnss_adapt_tau_s: 10}\n"
@@ -108,30 +108,30 @@ TEST(Config, GnssVelocityAdaptationOverridesBothKeysInAnyOrder) {
         "  gnss_adapt_min_fraction: 1\nfilter:\n  gnss_adapt_tau_s: 10\n"}) {
     SCOPED_TRACE(text);
     const auto c = io::parse_run_config(text, "t.yaml");
-    EXPECT_EQ(c.run.gnss_pos_adapt.time_constant_s, 10.0);
-    EXPECT_EQ(c.run.gnss_pos_adapt.min_fraction, 1.0);
-    EXPECT_EQ(c.run.gnss_vel_adapt.time_constant_s, 300.0);
-    EXPECT_EQ(c.run.gnss_vel_adapt.min_fraction, 0.3);
+    EXPECT_EQ(c.run.filter.gnss_pos_adapt.time_constant_s, 10.0);
+    EXPECT_EQ(c.run.filter.gnss_pos_adapt.min_fraction, 1.0);
+    EXPECT_EQ(c.run.filter.gnss_vel_adapt.time_constant_s, 300.0);
+    EXPECT_EQ(c.run.filter.gnss_vel_adapt.min_fraction, 0.3);
   }
   // Velocity tau 0 turns the velocity adapter off while positions adapt.
   const auto off = io::parse_run_config(
       "experimental: {gnss_adapt_velocity_tau_s: 0}\nfilter: {gnss_adapt_tau_s: 10}\n", "t.yaml");
-  EXPECT_EQ(off.run.gnss_pos_adapt.time_constant_s, 10.0);
-  EXPECT_EQ(off.run.gnss_vel_adapt.time_constant_s, 0.0);
+  EXPECT_EQ(off.run.filter.gnss_pos_adapt.time_constant_s, 10.0);
+  EXPECT_EQ(off.run.filter.gnss_vel_adapt.time_constant_s, 0.0);
 }
 
 TEST(Config, GnssDownweightLimitIsReadAndOnByDefault) {
-  EXPECT_EQ(io::default_run_config().run.gnss_downweight_below_chi2, 100.0);
+  EXPECT_EQ(io::default_run_config().run.filter.gnss_downweight_below_chi2, 100.0);
   EXPECT_EQ(io::parse_run_config("filter: {gnss_downweight_below_chi2: 400}\n", "c.yaml")
-                .run.gnss_downweight_below_chi2,
+                .run.filter.gnss_downweight_below_chi2,
             400.0);
   EXPECT_EQ(io::parse_run_config("filter: {gnss_downweight_below_chi2: 0}\n", "c.yaml")
-                .run.gnss_downweight_below_chi2,
+                .run.filter.gnss_downweight_below_chi2,
             0.0);
   // With the gate off a limit is inert, so any value is accepted.
   EXPECT_EQ(io::parse_run_config(
                 "filter: {innovation_gate_chi2: 0, gnss_downweight_below_chi2: 5}\n", "c.yaml")
-                .run.gnss_downweight_below_chi2,
+                .run.filter.gnss_downweight_below_chi2,
             5.0);
 }
 
@@ -180,12 +180,12 @@ TEST(ConfigBadInput, GnssAdaptation) {
 
 TEST(Config, GnssCorrelatedErrorKeys) {
   const auto off = io::parse_run_config("filter: {}\n", "t.yaml");
-  EXPECT_FALSE(off.run.ekf.gnss_gm.enabled());
+  EXPECT_FALSE(off.run.filter.ekf.gnss_gm.enabled());
   const auto c = io::parse_run_config(
       "experimental: {gnss_gm_sigma_m: [0.2, 0.3, 0.5], gnss_gm_tau_s: 20}\n", "t.yaml");
-  EXPECT_TRUE(c.run.ekf.gnss_gm.enabled());
-  EXPECT_EQ(c.run.ekf.gnss_gm.sigma_gm_pos_m, Eigen::Vector3d(0.2, 0.3, 0.5));
-  EXPECT_EQ(c.run.ekf.gnss_gm.tau_gm_s, Eigen::Vector3d::Constant(20.0));
+  EXPECT_TRUE(c.run.filter.ekf.gnss_gm.enabled());
+  EXPECT_EQ(c.run.filter.ekf.gnss_gm.sigma_gm_pos_m, Eigen::Vector3d(0.2, 0.3, 0.5));
+  EXPECT_EQ(c.run.filter.ekf.gnss_gm.tau_gm_s, Eigen::Vector3d::Constant(20.0));
 }
 
 TEST(ConfigBadInput, GnssCorrelatedError) {
@@ -210,15 +210,15 @@ TEST(ConfigBadInput, GnssCorrelatedError) {
 
 TEST(Config, UnaidedImuNoiseKeys) {
   const auto off = io::parse_run_config("imu: {arw_deg_sqrt_h: 0.2}\n", "t.yaml");
-  EXPECT_FALSE(off.run.unaided_imu.enabled());
+  EXPECT_FALSE(off.run.filter.unaided_imu.enabled());
   const auto c = io::parse_run_config(
       "experimental: {unaided_after_s: 2.5, unaided_arw_deg_sqrt_h: 1.0, unaided_vrw_mps_sqrt_h: "
       "0.5}\n",
       "t.yaml");
-  EXPECT_TRUE(c.run.unaided_imu.enabled());
-  EXPECT_EQ(c.run.unaided_imu.after_s, 2.5);
-  EXPECT_DOUBLE_EQ(c.run.unaided_imu.arw_rad_per_sqrt_s, units::deg_per_sqrt_h(1.0));
-  EXPECT_DOUBLE_EQ(c.run.unaided_imu.vrw_mps_per_sqrt_s, units::mps_per_sqrt_h(0.5));
+  EXPECT_TRUE(c.run.filter.unaided_imu.enabled());
+  EXPECT_EQ(c.run.filter.unaided_imu.after_s, 2.5);
+  EXPECT_DOUBLE_EQ(c.run.filter.unaided_imu.arw_rad_per_sqrt_s, units::deg_per_sqrt_h(1.0));
+  EXPECT_DOUBLE_EQ(c.run.filter.unaided_imu.vrw_mps_per_sqrt_s, units::mps_per_sqrt_h(0.5));
 }
 
 TEST(ConfigBadInput, UnaidedImuNoise) {
@@ -338,7 +338,7 @@ TEST(ConfigBadInput, AKeyMovedToExperimentalSaysWhereItWent) {
   }
   const auto c = io::parse_run_config(
       "experimental: {motion_corrects_position: false, nhc_frame: m.dkfm}\n", "c.yaml");
-  EXPECT_FALSE(c.run.motion_corrects_position);
+  EXPECT_FALSE(c.run.filter.motion_corrects_position);
   EXPECT_EQ(c.experimental.nhc_frame, "m.dkfm");
   expect_input_error([] { io::parse_run_config("experimental: {gnss_gm: 1}\n", "c.yaml"); },
                      {"c.yaml:1", "experimental.gnss_gm", "unknown key"});
@@ -352,17 +352,17 @@ TEST(Config, SetOverridesAKeyBeforeTheChecks) {
       file, "c.yaml",
       set({"filter.innovation_gate_chi2=0", "study.per_length=3", "filter.lever_arm_m=[0,0.1,0]",
            "data.gnss_rate_hz=2", "data.gnss_rate_hz=5"}));
-  EXPECT_EQ(c.run.ekf.innovation_gate_chi2, 0.0);
+  EXPECT_EQ(c.run.filter.ekf.innovation_gate_chi2, 0.0);
   EXPECT_EQ(c.study.per_length, 3);
-  EXPECT_EQ(c.run.ekf.lever_arm_b_m, Eigen::Vector3d(0.0, 0.1, 0.0));
+  EXPECT_EQ(c.run.filter.ekf.lever_arm_b_m, Eigen::Vector3d(0.0, 0.1, 0.0));
   EXPECT_EQ(c.data.kitti.gnss_rate_hz, 5.0);
   // Without a file: over the defaults.
   const auto d =
       io::load_run_config_or_defaults("", set({"experimental.gnss_gm_sigma_m=[0.1,0.1,0.2]"}));
-  EXPECT_TRUE(d.run.ekf.gnss_gm.enabled());
+  EXPECT_TRUE(d.run.filter.ekf.gnss_gm.enabled());
   EXPECT_TRUE(d.source.empty());
-  EXPECT_EQ(io::load_run_config_or_defaults("", {}).run.ekf.innovation_gate_chi2,
-            io::default_run_config().run.ekf.innovation_gate_chi2);
+  EXPECT_EQ(io::load_run_config_or_defaults("", {}).run.filter.ekf.innovation_gate_chi2,
+            io::default_run_config().run.filter.ekf.innovation_gate_chi2);
   // A path is a string, not YAML (a colon and blank would make it a mapping).
   const auto m = io::parse_run_config(
       "", "c.yaml", {{"--motion-model a: b.dkfm", "motion.model", "a: b.dkfm", true}});
@@ -407,9 +407,9 @@ TEST(ConfigBadInput, ASetErrorNamesTheOption) {
 
 TEST(Config, MotionCorrectsPositionIsABooleanDefaultingToTrue) {
   EXPECT_TRUE(io::parse_run_config("filter: {nhc_sigma_mps: 0.1}\n", "t.yaml")
-                  .run.motion_corrects_position);
+                  .run.filter.motion_corrects_position);
   EXPECT_FALSE(io::parse_run_config("experimental: {motion_corrects_position: false}\n", "t.yaml")
-                   .run.motion_corrects_position);
+                   .run.filter.motion_corrects_position);
   expect_input_error(
       [] {
         io::parse_run_config("experimental:\n  motion_corrects_position: sometimes\n", "c.yaml");
@@ -419,11 +419,11 @@ TEST(Config, MotionCorrectsPositionIsABooleanDefaultingToTrue) {
 
 TEST(Config, MotionCorrectsHeadingIsABooleanDefaultingToTrue) {
   const io::RunConfig plain = io::parse_run_config("filter: {nhc_sigma_mps: 0.1}\n", "t.yaml");
-  EXPECT_TRUE(plain.run.motion_corrects_heading);
+  EXPECT_TRUE(plain.run.filter.motion_corrects_heading);
   const io::RunConfig off =
       io::parse_run_config("experimental: {motion_corrects_heading: false}\n", "t.yaml");
-  EXPECT_FALSE(off.run.motion_corrects_heading);
-  EXPECT_TRUE(off.run.motion_corrects_position);  // the two are separate
+  EXPECT_FALSE(off.run.filter.motion_corrects_heading);
+  EXPECT_TRUE(off.run.filter.motion_corrects_position);  // the two are separate
   expect_input_error(
       [] { io::parse_run_config("experimental:\n  motion_corrects_heading: 2\n", "c.yaml"); },
       {"c.yaml:2", "experimental.motion_corrects_heading", "true or false"});
@@ -433,14 +433,14 @@ TEST(Config, TheDefaultsAreTheLibrarysOptionStructs) {
   // One source: an empty configuration gives what filter::EkfOptions and FilterOptions hold (the
   // gate on, with re-acquisition and down-weighting: docs/gnss-integrity.md).
   const io::RunConfig c = io::parse_run_config("", "empty.yaml");
-  const filter::RunOptions lib;
-  EXPECT_EQ(c.run.ekf.innovation_gate_chi2, lib.ekf.innovation_gate_chi2);
-  EXPECT_EQ(lib.ekf.innovation_gate_chi2, 16.27);
-  EXPECT_EQ(c.run.gnss_reacquire_drift_mps, 0.5);
-  EXPECT_EQ(c.run.gnss_reacquire_after_s, 10.0);
-  EXPECT_EQ(c.run.gnss_downweight_below_chi2, 100.0);
-  EXPECT_EQ(lib.gnss_downweight_below_chi2, 100.0);
-  EXPECT_DOUBLE_EQ(c.run.ekf.imu.arw_rad_per_sqrt_s, units::deg_per_sqrt_h(0.2));
-  EXPECT_DOUBLE_EQ(lib.ekf.imu.acc_bias_sigma_mps2, units::mgal(50.0));
+  const pipeline::Options lib;
+  EXPECT_EQ(c.run.filter.ekf.innovation_gate_chi2, lib.filter.ekf.innovation_gate_chi2);
+  EXPECT_EQ(lib.filter.ekf.innovation_gate_chi2, 16.27);
+  EXPECT_EQ(c.run.filter.gnss_reacquire_drift_mps, 0.5);
+  EXPECT_EQ(c.run.filter.gnss_reacquire_after_s, 10.0);
+  EXPECT_EQ(c.run.filter.gnss_downweight_below_chi2, 100.0);
+  EXPECT_EQ(lib.filter.gnss_downweight_below_chi2, 100.0);
+  EXPECT_DOUBLE_EQ(c.run.filter.ekf.imu.arw_rad_per_sqrt_s, units::deg_per_sqrt_h(0.2));
+  EXPECT_DOUBLE_EQ(lib.filter.ekf.imu.acc_bias_sigma_mps2, units::mgal(50.0));
   EXPECT_FALSE(c.motion.has_value());
 }

@@ -4,8 +4,8 @@
 // other drives (docs/tuning/), so this is a held-out comparison, not a fit.
 #include <gtest/gtest.h>
 
-#include "eval/ekf_job.hpp"
 #include "io/config/config.hpp"
+#include "pipeline/job.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;
@@ -16,9 +16,9 @@ void check(const std::string& config, const std::vector<double>& kf_gins_median)
   io::RunConfig cfg = io::load_run_config(root + "/" + config);
   cfg.data.path = root + "/" + cfg.data.path.string();
   const Dataset ds = io::load_dataset(cfg.data);
-  const eval::StudyPlan plan{true, cfg.study.lengths_s, cfg.study.per_length,
-                             cfg.study.first_start_s};
-  const auto res = eval::run_ekf_job(ds, cfg.run, plan);
+  const eval::StudyPlan plan{
+      true, cfg.study.lengths_s, cfg.study.per_length, cfg.study.first_start_s, 0.0, {}};
+  const auto res = pipeline::run_in_memory(ds, cfg.run, plan);
   ASSERT_EQ(res.study_summary.size(), kf_gins_median.size());
   for (std::size_t i = 0; i < kf_gins_median.size(); ++i) {
     const auto& s = res.study_summary[i];
@@ -44,15 +44,15 @@ TEST(KittiEkf, InnovationGateRejectsA50mJumpInjectedIntoRealData) {
   io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_10hz.yaml");
   cfg.data.path = root + "/" + cfg.data.path.string();
   Dataset ds = io::load_dataset(cfg.data);
-  cfg.run.ekf.innovation_gate_chi2 = 16.27;  // chi-square, 3 dof, p = 0.001
-  cfg.run.outages = {};
-  const eval::StudyPlan no_study{false, {}, 0, 0.0};
-  const auto clean = eval::run_ekf_job(ds, cfg.run, no_study);
+  cfg.run.filter.ekf.innovation_gate_chi2 = 16.27;  // chi-square, 3 dof, p = 0.001
+  cfg.run.filter.outages = {};
+  const eval::StudyPlan no_study{false, {}, 0, 0.0, 0.0, {}};
+  const auto clean = pipeline::run_in_memory(ds, cfg.run, no_study);
   // One fix, at t = 200 s, 50 m to the north.
   std::size_t k = 0;
   while (ds.gnss[k].t_s < 200.0) ++k;
   ds.gnss[k].lat_rad += 50.0 / 6.37e6;
-  const auto jumped = eval::run_ekf_job(ds, cfg.run, no_study);
+  const auto jumped = pipeline::run_in_memory(ds, cfg.run, no_study);
   EXPECT_EQ(jumped.stats.gnss_rejected, clean.stats.gnss_rejected + 1);
   double worst = 0.0;
   for (std::size_t i = 0; i < clean.records.size(); ++i)
@@ -64,10 +64,10 @@ TEST(KittiEkf, InnovationGateRejectsA50mJumpInjectedIntoRealData) {
       ds.gnss[k].t_s, jumped.stats.gnss_rejected, clean.stats.gnss_rejected, worst);
   EXPECT_LT(worst, 0.05);
   // Without the gate the same jump does pull the solution.
-  cfg.run.ekf.innovation_gate_chi2 = 0.0;
-  const auto ungated = eval::run_ekf_job(ds, cfg.run, no_study);
+  cfg.run.filter.ekf.innovation_gate_chi2 = 0.0;
+  const auto ungated = pipeline::run_in_memory(ds, cfg.run, no_study);
   ds.gnss[k].lat_rad -= 50.0 / 6.37e6;
-  const auto ungated_clean = eval::run_ekf_job(ds, cfg.run, no_study);
+  const auto ungated_clean = pipeline::run_in_memory(ds, cfg.run, no_study);
   double pulled = 0.0;
   for (std::size_t i = 0; i < clean.records.size(); ++i)
     pulled = std::max(

@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "common/units.hpp"
-#include "eval/ekf_job.hpp"
 #include "io/config/config.hpp"
+#include "pipeline/job.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;
@@ -17,7 +17,7 @@ namespace {
 
 struct DriveRun {
   eval::PrepareReport prep;
-  eval::JobResult job;
+  pipeline::JobResult job;
 };
 
 DriveRun run(const std::string& config) {
@@ -26,7 +26,7 @@ DriveRun run(const std::string& config) {
   DriveRun r;
   const Dataset ds = eval::prepare_dataset(io::read_dataset(cfg.data), cfg.data.align, &r.prep);
   const eval::StudyPlan& plan = cfg.study;
-  r.job = eval::run_ekf_job(ds, cfg.run, plan);
+  r.job = pipeline::run_in_memory(ds, cfg.run, plan);
   return r;
 }
 

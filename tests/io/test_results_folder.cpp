@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // A run of n epochs at 100 Hz; tag moves every number, so two runs' files differ.
-eval::JobResult fake_run(std::size_t n, double tag) {
-  eval::JobResult r;
+pipeline::JobResult fake_run(std::size_t n, double tag) {
+  pipeline::JobResult r;
   for (std::size_t i = 0; i < n; ++i) {
     filter::EpochRecord e;
     e.t_s = 0.01 * static_cast<double>(i);
@@ -28,7 +28,7 @@ eval::JobResult fake_run(std::size_t n, double tag) {
     e.nav.lon_rad = 0.15;
     e.nav.h_m = tag;
     r.records.push_back(e);
-    eval::EpochError err;
+    pipeline::EpochError err;
     err.valid = true;
     err.pos_ned_m.x() = tag;
     r.errors.push_back(err);
@@ -116,7 +116,7 @@ TEST(ResultsFolder, KeepsFilesItDoesNotOwnAndDropsItsOwnStaleOnes) {
   dkf::test::TempDir d;
   const fs::path out = d.path() / "run";
   io::RunDescription desc;
-  eval::JobResult with_study = fake_run(100, 1.0);
+  pipeline::JobResult with_study = fake_run(100, 1.0);
   with_study.study.resize(1);
   with_study.study[0].window = {10.0, 5.0};
   io::write_results(out, with_study, desc);

@@ -11,10 +11,10 @@
 #include <map>
 #include <sstream>
 
-#include "eval/ekf_job.hpp"
 #include "io/common/text_reader.hpp"
 #include "io/config/config.hpp"
 #include "io/results/results_writer.hpp"
+#include "pipeline/job.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;
@@ -50,7 +50,7 @@ std::map<std::string, std::string> run_case(const std::string& name, const std::
   io::RunConfig cfg = io::load_run_config(root + "/" + config);
   cfg.data.path = root + "/" + cfg.data.path.string();
   const Dataset ds = io::load_dataset(cfg.data);
-  eval::JobResult res = eval::run_ekf_job(ds, cfg.run, plan);
+  pipeline::JobResult res = pipeline::run_in_memory(ds, cfg.run, plan);
   res.run_seconds = 0.25;  // the one number that is not the same from run to run
   io::RunDescription desc;
   desc.dataset = ds.name;
@@ -119,11 +119,12 @@ void check(const std::map<std::string, std::string>& got) {
 TEST(ResultsGolden, Kitti0034TenHertzWithAShortStudyIsByteIdentical) {
   DKF_SKIP_OUTSIDE_RELEASE();
   // A two-outage study (not the shipped 40) keeps the test short and still writes both study files.
-  check(run_case("kitti_0034_10hz", "config/kitti_0034_10hz.yaml", {true, {10.0}, 2, 30.0}));
+  check(
+      run_case("kitti_0034_10hz", "config/kitti_0034_10hz.yaml", {true, {10.0}, 2, 30.0, 0.0, {}}));
 }
 
 TEST(ResultsGolden, Kitti0034HundredHertzWithoutStudyIsByteIdentical) {
   DKF_SKIP_OUTSIDE_RELEASE();
   // 48k epochs: the GIS track takes every 10th point here.
-  check(run_case("kitti_0034_100hz", "config/kitti_0034_100hz.yaml", {false, {}, 0, 0.0}));
+  check(run_case("kitti_0034_100hz", "config/kitti_0034_100hz.yaml", {false, {}, 0, 0.0, 0.0, {}}));
 }

@@ -9,7 +9,7 @@
 using namespace dkf;
 
 TEST(ResultsWriter, WritesEveryFileWithOutagesAsSeparateGisFeatures) {
-  eval::JobResult r;
+  pipeline::JobResult r;
   for (int i = 0; i < 50; ++i) {
     filter::EpochRecord e;
     e.t_s = 0.1 * i;
@@ -55,7 +55,7 @@ TEST(ResultsWriter, WritesEveryFileWithOutagesAsSeparateGisFeatures) {
 #include "io/formats/kfgins.hpp"
 
 TEST(ResultsWriter, KfginsLayoutOnRequestReadsBack) {
-  eval::JobResult r;
+  pipeline::JobResult r;
   for (int i = 0; i < 5; ++i) {
     filter::EpochRecord e;
     e.t_s = 0.01 * i;
@@ -105,7 +105,7 @@ TEST(ResultsWriter, KfginsLayoutOnRequestReadsBack) {
 // On GPS time the solution carries the GPS week and time of week, across a week's end too; every
 // CSV file names its time column time_s; summary.json lists exactly the files the folder holds.
 TEST(ResultsWriter, GpsWeekAndTimeOfWeekAndTheListOfFilesWritten) {
-  eval::JobResult r;
+  pipeline::JobResult r;
   for (int i = 0; i < 4; ++i) {
     filter::EpochRecord e;
     e.t_s = 0.25 * i;

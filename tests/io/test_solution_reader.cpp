@@ -11,7 +11,7 @@ using namespace dkf;
 using dkf::test::expect_input_error;
 
 TEST(SolutionReader, ReadsWhatTheWriterWrites) {
-  eval::JobResult r;
+  pipeline::JobResult r;
   for (int i = 0; i < 20; ++i) {
     filter::EpochRecord e;
     e.t_s = 0.1 * i;

@@ -4,14 +4,14 @@
 
 #include <fstream>
 
-#include "eval/dataset_source.hpp"
-#include "eval/ekf_job.hpp"
-#include "eval/ekf_stream.hpp"
 #include "io/common/text_reader.hpp"
 #include "io/config/config.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/kitti.hpp"
 #include "io/formats/stream_sources.hpp"
+#include "pipeline/dataset_source.hpp"
+#include "pipeline/job.hpp"
+#include "pipeline/run.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;
@@ -19,26 +19,26 @@ using namespace dkf;
 namespace {
 
 struct Streamed {
-  eval::SourcePlan plan;
-  eval::JobResult res;
+  pipeline::SourcePlan plan;
+  pipeline::JobResult res;
   std::vector<filter::EpochRecord> records;
-  std::vector<eval::EpochError> errors;
+  std::vector<pipeline::EpochError> errors;
 };
 
-Streamed stream(const eval::SourceOpener& open, const filter::RunOptions& o,
+Streamed stream(const pipeline::SourceOpener& open, const pipeline::Options& o,
                 const eval::StudyPlan& study) {
   Streamed s;
-  s.plan = eval::scan_source(*open(true), o);
+  s.plan = pipeline::scan_source(*open(true), o);
   auto src = open(false);
-  s.res = eval::run_ekf_stream(*src, s.plan, o, study,
-                               [&s](const filter::EpochRecord& r, const eval::EpochError& e) {
-                                 s.records.push_back(r);
-                                 s.errors.push_back(e);
-                               });
+  s.res = pipeline::run(*src, s.plan, o, study,
+                        [&s](const filter::EpochRecord& r, const pipeline::EpochError& e) {
+                          s.records.push_back(r);
+                          s.errors.push_back(e);
+                        });
   return s;
 }
 
-void expect_same(const Streamed& s, const eval::JobResult& whole) {
+void expect_same(const Streamed& s, const pipeline::JobResult& whole) {
   ASSERT_EQ(s.records.size(), whole.records.size());
   for (std::size_t i = 0; i < s.records.size(); ++i) {
     ASSERT_EQ(s.records[i].t_s, whole.records[i].t_s) << i;
@@ -72,9 +72,9 @@ TEST(StreamSources, KittiCsvStreamedEqualsTheWholeFile) {
   std::ofstream(file) << text.substr(0, pos + 1);
   cfg.data.path = file;
   const Dataset ds = io::load_dataset(cfg.data);
-  const eval::StudyPlan study{true, {10.0}, 3, 20.0, 0.0};
-  const eval::JobResult whole = eval::run_ekf_job(ds, cfg.run, study);
-  const eval::SourceOpener open = io::stream_opener(cfg.data);
+  const eval::StudyPlan study{true, {10.0}, 3, 20.0, 0.0, {}};
+  const pipeline::JobResult whole = pipeline::run_in_memory(ds, cfg.run, study);
+  const pipeline::SourceOpener open = io::stream_opener(cfg.data);
   ASSERT_TRUE(open);
   const Streamed s = stream(open, cfg.run, study);
   EXPECT_EQ(s.plan.imu_records, ds.imu.size());
@@ -97,9 +97,9 @@ TEST(StreamSources, DkfCsvStreamedEqualsTheWholeFolder) {
   dc.format = "dkf_csv";
   dc.path = d.path();
   const Dataset back = io::load_dataset(dc);
-  const eval::StudyPlan study{true, {10.0, 20.0}, 2, 30.0, 0.0};
-  const eval::JobResult whole = eval::run_ekf_job(back, cfg.run, study);
-  const eval::SourceOpener open = io::stream_opener(dc);
+  const eval::StudyPlan study{true, {10.0, 20.0}, 2, 30.0, 0.0, {}};
+  const pipeline::JobResult whole = pipeline::run_in_memory(back, cfg.run, study);
+  const pipeline::SourceOpener open = io::stream_opener(dc);
   ASSERT_TRUE(open);
   expect_same(stream(open, cfg.run, study), whole);
   EXPECT_FALSE(whole.study.empty());

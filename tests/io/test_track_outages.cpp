@@ -5,11 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "eval/ekf_job.hpp"
 #include "io/common/text_reader.hpp"
 #include "io/config/config.hpp"
 #include "io/results/results_writer.hpp"
 #include "io/results/track_writer.hpp"
+#include "pipeline/job.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;
@@ -25,7 +25,7 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 }  // namespace
 
 TEST(TrackOutages, OneFeaturePerConfiguredOutageAtHundredHertzImuAndTenHertzGnss) {
-  eval::JobResult r;
+  pipeline::JobResult r;
   const std::vector<filter::Outage> windows{{20.0, 10.0}, {50.0, 5.0}};
   for (int i = 0; i < 8000; ++i) {  // 80 s at 100 Hz
     filter::EpochRecord e;
@@ -67,8 +67,8 @@ TEST(TrackOutages, ShippedHundredHertzKittiRunHasOneFeatureEachWay) {
   io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_100hz.yaml");
   cfg.data.path = root + "/" + cfg.data.path.string();
   const Dataset ds = io::load_dataset(cfg.data);
-  ASSERT_EQ(cfg.run.outages.list.size(), 2u);  // [[100, 30], [250, 30]]
-  const auto res = eval::run_ekf_job(ds, cfg.run, {false, {}, 0, 0.0});
+  ASSERT_EQ(cfg.run.filter.outages.list.size(), 2u);  // [[100, 30], [250, 30]]
+  const auto res = pipeline::run_in_memory(ds, cfg.run, {false, {}, 0, 0.0, 0.0, {}});
   dkf::test::TempDir d;
   io::write_results(d.path(), res, {});
   const auto gj = nlohmann::json::parse(io::read_file(d.path() / "solution.geojson"));

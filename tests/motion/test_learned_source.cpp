@@ -141,7 +141,7 @@ TEST(LearnedMotion, ACloneKeepsItsOwnWindow) {
 
 #include "../eval/sim_drive.hpp"
 #include "eval/outage_study.hpp"
-#include "filter/runner.hpp"
+#include "pipeline/job.hpp"
 #include "sim/scenarios.hpp"
 
 TEST(LearnedMotion, OutageStudyWithTheLearnedSourceEqualsSeparateRuns) {
@@ -150,28 +150,33 @@ TEST(LearnedMotion, OutageStudyWithTheLearnedSourceEqualsSeparateRuns) {
   auto tr = sim::generate_truth(sim::weaving(12.0), 0.85, 0.15, 100.0, 60.0, 100.0);
   for (auto& s : tr.rates) s.accel_b += Eigen::Vector3d(0.02, -0.01, 0.0);
   const std::vector<GnssFix> gnss = test::exact_fixes(tr.truth, 10, Eigen::Vector3d::Constant(0.1));
-  filter::RunOptions o;
-  o.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
-  o.motion_interval_s = 0.1;
-  auto imu = std::make_shared<std::vector<ImuSample>>(tr.rates);
-  auto gp = std::make_shared<std::vector<GnssFix>>(gnss);
+  pipeline::Options o;
+  o.filter.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
+  o.filter.motion_interval_s = 0.1;
+  Dataset ds;
+  ds.imu = tr.rates;
+  ds.gnss = gnss;
+  ds.reference = tr.truth;
   const MotionModel model = constant_model({0.0, 0.0, 0.4, -1.0, -6.0});
-  filter::FilterRunner base(imu, gp, tr.truth.front(), o);
-  base.set_motion_source(std::make_unique<LearnedMotion>(model, all_measurements()));
-  const eval::ReferenceTrack ref(tr.truth);
-  const auto res = eval::run_outage_study(base, ref, {{20.05, 10.0}, {33.3, 15.0}});
-  ASSERT_EQ(res.size(), 2u);
-  for (const auto& r : res) {
-    filter::RunOptions oo = o;
-    oo.outages.list = {r.window};
-    filter::FilterRunner single(imu, gp, tr.truth.front(), oo);
-    single.set_motion_source(std::make_unique<LearnedMotion>(model, all_measurements()));
-    NavState last;
-    while (!single.done() && single.next_time() < r.window.end_s() - filter::kFixTimeSlack_s)
-      last = single.step().nav;
-    EXPECT_DOUBLE_EQ(eval::position_error_ned(last, *ref.at(last.t_s)).head<2>().norm(),
-                     r.horiz_end_m);
-    EXPECT_GT(single.stats().motion_updates, 100u);
+  const pipeline::MotionFactory make = [&model] {
+    return std::make_unique<LearnedMotion>(model, all_measurements());
+  };
+  eval::StudyPlan plan;
+  plan.windows = {{20.05, 10.0}, {33.3, 15.0}};
+  const pipeline::JobResult study = pipeline::run_in_memory(ds, o, plan, {}, make);
+  ASSERT_EQ(study.study.size(), 2u);
+  for (const auto& r : study.study) {
+    pipeline::Options oo = o;
+    oo.filter.outages.list = {r.window};
+    eval::StudyPlan none;
+    none.enabled = false;
+    const pipeline::JobResult single = pipeline::run_in_memory(ds, oo, none, {}, make);
+    double last = -1.0;
+    for (std::size_t i = 0; i < single.records.size(); ++i)
+      if (single.records[i].t_s < r.window.end_s() - filter::kFixTimeSlack_s)
+        last = single.errors[i].pos_ned_m.head<2>().norm();
+    EXPECT_DOUBLE_EQ(last, r.horiz_end_m);
+    EXPECT_GT(single.stats.motion_updates, 100u);
   }
 }
 

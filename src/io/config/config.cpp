@@ -181,7 +181,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     r.check_keys(m, "imu.",
                  {"arw_deg_sqrt_h", "vrw_mps_sqrt_h", "gyro_bias_deg_h", "acc_bias_mgal",
                   "gyro_bias_tau_s", "acc_bias_tau_s", "gyro_lag_s"});
-    auto& im = c.run.ekf.imu;
+    auto& im = c.run.filter.ekf.imu;
     if (m["arw_deg_sqrt_h"])
       im.arw_rad_per_sqrt_s =
           units::deg_per_sqrt_h(r.positive(m["arw_deg_sqrt_h"], "imu.arw_deg_sqrt_h"));
@@ -198,8 +198,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (m["acc_bias_tau_s"])
       im.acc_bias_tau_s = r.positive(m["acc_bias_tau_s"], "imu.acc_bias_tau_s");
     if (m["gyro_lag_s"]) {
-      c.run.gyro_lag_s = r.number(m["gyro_lag_s"], "imu.gyro_lag_s");
-      if (std::abs(c.run.gyro_lag_s) > 1.0)
+      c.run.prepare.gyro_lag_s = r.number(m["gyro_lag_s"], "imu.gyro_lag_s");
+      if (std::abs(c.run.prepare.gyro_lag_s) > 1.0)
         r.fail_at(m["gyro_lag_s"], "imu.gyro_lag_s", "must be within +-1 s");
     }
   }
@@ -232,7 +232,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                   "gnss_adapt_tau_s",
                   "gnss_adapt_sigma_max_m",
                   "gnss_adapt_sigma_max_mps"});
-    auto& e = c.run.ekf;
+    auto& e = c.run.filter.ekf;
     if (f["lever_arm_m"])
       e.lever_arm_b_m = r.vec3(f["lever_arm_m"], "filter.lever_arm_m", YamlReader::Sign::kAny);
     if (f["init_sigma_pos_m"])
@@ -249,25 +249,25 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       e.innovation_gate_chi2 =
           r.non_negative(f["innovation_gate_chi2"], "filter.innovation_gate_chi2");
     if (f["max_imu_gap_s"])
-      c.run.max_imu_gap_s = r.positive(f["max_imu_gap_s"], "filter.max_imu_gap_s");
+      c.run.filter.max_imu_gap_s = r.positive(f["max_imu_gap_s"], "filter.max_imu_gap_s");
     if (f["gap_accel_sigma_mps2"])
-      c.run.gap_accel_sigma_mps2 =
+      c.run.filter.gap_accel_sigma_mps2 =
           r.positive(f["gap_accel_sigma_mps2"], "filter.gap_accel_sigma_mps2");
     if (f["nhc_sigma_mps"])
-      c.run.nhc_sigma_mps = r.non_negative(f["nhc_sigma_mps"], "filter.nhc_sigma_mps");
+      c.run.filter.nhc_sigma_mps = r.non_negative(f["nhc_sigma_mps"], "filter.nhc_sigma_mps");
     if (f["nhc_interval_s"])
-      c.run.motion_interval_s = r.positive(f["nhc_interval_s"], "filter.nhc_interval_s");
+      c.run.filter.motion_interval_s = r.positive(f["nhc_interval_s"], "filter.nhc_interval_s");
     if (f["drop_interpolated_imu"])
-      c.run.drop_interpolated_imu =
+      c.run.prepare.drop_interpolated_imu =
           r.boolean(f["drop_interpolated_imu"], "filter.drop_interpolated_imu");
     if (f["imu_only"]) c.run.imu_only = r.boolean(f["imu_only"], "filter.imu_only");
     if (f["gnss_velocity"])
-      c.run.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");
+      c.run.filter.gnss_velocity = r.boolean(f["gnss_velocity"], "filter.gnss_velocity");
     if (f["gap_rate_sigma_dps"])
-      c.run.gap_rate_sigma_radps =
+      c.run.filter.gap_rate_sigma_radps =
           r.positive(f["gap_rate_sigma_dps"], "filter.gap_rate_sigma_dps") * units::kDegToRad;
     if (f["gnss_time_tolerance_s"])
-      c.run.gnss_time_tolerance_s =
+      c.run.filter.gnss_time_tolerance_s =
           r.positive(f["gnss_time_tolerance_s"], "filter.gnss_time_tolerance_s");
     if (f["gnss_downweight_below_chi2"]) {
       // Read after the gate (above): a limit at or below it would do nothing, surely a mistake.
@@ -277,34 +277,34 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
         r.fail_at(f["gnss_downweight_below_chi2"], "filter.gnss_downweight_below_chi2",
                   fmt::format("must be 0 (off) or above filter.innovation_gate_chi2 ({})",
                               e.innovation_gate_chi2));
-      c.run.gnss_downweight_below_chi2 = d;
+      c.run.filter.gnss_downweight_below_chi2 = d;
     }
     if (f["gnss_reacquire_after_s"])
-      c.run.gnss_reacquire_after_s =
+      c.run.filter.gnss_reacquire_after_s =
           r.non_negative(f["gnss_reacquire_after_s"], "filter.gnss_reacquire_after_s");
     if (f["gnss_reacquire_drift_mps"])
-      c.run.gnss_reacquire_drift_mps =
+      c.run.filter.gnss_reacquire_drift_mps =
           r.non_negative(f["gnss_reacquire_drift_mps"], "filter.gnss_reacquire_drift_mps");
     if (f["gnss_reacquire_fixes"]) {
       const double n = r.positive(f["gnss_reacquire_fixes"], "filter.gnss_reacquire_fixes");
       if (n != std::floor(n) || n > 16)
         r.fail_at(f["gnss_reacquire_fixes"], "filter.gnss_reacquire_fixes",
                   "must be a whole number from 1 to 16");
-      c.run.gnss_reacquire_fixes = static_cast<int>(n);
+      c.run.filter.gnss_reacquire_fixes = static_cast<int>(n);
     }
     if (f["gnss_reacquire_spread_m"])
-      c.run.gnss_reacquire_spread_m =
+      c.run.filter.gnss_reacquire_spread_m =
           r.positive(f["gnss_reacquire_spread_m"], "filter.gnss_reacquire_spread_m");
     if (f["gnss_adapt_tau_s"]) {
       const double tau = r.non_negative(f["gnss_adapt_tau_s"], "filter.gnss_adapt_tau_s");
-      c.run.gnss_pos_adapt.time_constant_s = tau;
-      c.run.gnss_vel_adapt.time_constant_s = tau;
+      c.run.filter.gnss_pos_adapt.time_constant_s = tau;
+      c.run.filter.gnss_vel_adapt.time_constant_s = tau;
     }
     if (f["gnss_adapt_sigma_max_m"])
-      c.run.gnss_pos_adapt.sigma_max =
+      c.run.filter.gnss_pos_adapt.sigma_max =
           r.positive(f["gnss_adapt_sigma_max_m"], "filter.gnss_adapt_sigma_max_m");
     if (f["gnss_adapt_sigma_max_mps"])
-      c.run.gnss_vel_adapt.sigma_max =
+      c.run.filter.gnss_vel_adapt.sigma_max =
           r.positive(f["gnss_adapt_sigma_max_mps"], "filter.gnss_adapt_sigma_max_mps");
   }
   // The experimental: section: settings built, measured and left off (docs/configuration.md says
@@ -323,7 +323,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     // The GNSS correlated-error model (filter::GnssCorrelatedError): a sigma of 0 turns an axis
     // off. The bounds keep the discretisation meaningful: a tau under 1 ms is white noise at any
     // IMU rate, and a sigma beyond 100 m is no GNSS position error model.
-    auto& e = c.run.ekf;
+    auto& e = c.run.filter.ekf;
     if (x["gnss_gm_sigma_m"]) {
       const Eigen::Vector3d s_m = r.vec3(x["gnss_gm_sigma_m"], "experimental.gnss_gm_sigma_m",
                                          YamlReader::Sign::kNonNegative);
@@ -342,7 +342,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     // The white noise without GNSS (filter::UnaidedImuNoise): after_s 0 is off. The bounds: an
     // hour without a fix is no longer an outage, and 100 deg/sqrt(h) or m/s/sqrt(h) is far beyond
     // any IMU (a MEMS gyro's ARW is about 0.1-1 deg/sqrt(h)).
-    auto& un = c.run.unaided_imu;
+    auto& un = c.run.filter.unaided_imu;
     const auto density = [&](const char* name, const char* unit) {  // positive, at most 100
       const std::string key = std::string("experimental.") + name;
       const double v = r.positive(x[name], key);
@@ -368,20 +368,20 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       return m;
     };
     if (x["gnss_adapt_min_fraction"])
-      c.run.gnss_pos_adapt.min_fraction = c.run.gnss_vel_adapt.min_fraction =
+      c.run.filter.gnss_pos_adapt.min_fraction = c.run.filter.gnss_vel_adapt.min_fraction =
           min_fraction("gnss_adapt_min_fraction");
     // Overrides for the velocity adapter alone, read after the key for both (so they win whatever
     // the order in the file): e.g. a velocity sigma that may narrow while positions only widen.
     if (x["gnss_adapt_velocity_tau_s"])
-      c.run.gnss_vel_adapt.time_constant_s =
+      c.run.filter.gnss_vel_adapt.time_constant_s =
           r.non_negative(x["gnss_adapt_velocity_tau_s"], "experimental.gnss_adapt_velocity_tau_s");
     if (x["gnss_adapt_velocity_min_fraction"])
-      c.run.gnss_vel_adapt.min_fraction = min_fraction("gnss_adapt_velocity_min_fraction");
+      c.run.filter.gnss_vel_adapt.min_fraction = min_fraction("gnss_adapt_velocity_min_fraction");
     if (x["motion_corrects_position"])
-      c.run.motion_corrects_position =
+      c.run.filter.motion_corrects_position =
           r.boolean(x["motion_corrects_position"], "experimental.motion_corrects_position");
     if (x["motion_corrects_heading"])
-      c.run.motion_corrects_heading =
+      c.run.filter.motion_corrects_heading =
           r.boolean(x["motion_corrects_heading"], "experimental.motion_corrects_heading");
     auto& ex = c.experimental;
     if (x["nhc_frame"]) ex.nhc_frame = r.text(x["nhc_frame"], "experimental.nhc_frame");
@@ -407,8 +407,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       for (const auto& p : l) {
         if (!p.IsSequence() || p.size() != 2)
           r.fail_at(p, "outages.list", "each entry must be [start_s, length_s]");
-        c.run.outages.list.push_back({r.non_negative(p[0], "outages.list start_s"),
-                                      r.positive(p[1], "outages.list length_s")});
+        c.run.filter.outages.list.push_back({r.non_negative(p[0], "outages.list start_s"),
+                                             r.positive(p[1], "outages.list length_s")});
       }
     }
     if (const auto p = o["periodic"]) {
@@ -416,11 +416,13 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       r.check_keys(p, "outages.periodic.", {"start_s", "period_s", "length_s"});
       if (!p["period_s"] || !p["length_s"])
         r.fail_at(p, "outages.periodic", "needs period_s and length_s");
-      c.run.outages.periodic_start_s =
+      c.run.filter.outages.periodic_start_s =
           p["start_s"] ? r.non_negative(p["start_s"], "outages.periodic.start_s") : 0.0;
-      c.run.outages.periodic_period_s = r.positive(p["period_s"], "outages.periodic.period_s");
-      c.run.outages.periodic_length_s = r.positive(p["length_s"], "outages.periodic.length_s");
-      if (c.run.outages.periodic_length_s >= c.run.outages.periodic_period_s)
+      c.run.filter.outages.periodic_period_s =
+          r.positive(p["period_s"], "outages.periodic.period_s");
+      c.run.filter.outages.periodic_length_s =
+          r.positive(p["length_s"], "outages.periodic.length_s");
+      if (c.run.filter.outages.periodic_length_s >= c.run.filter.outages.periodic_period_s)
         r.fail_at(p["length_s"], "outages.periodic.length_s", "must be shorter than period_s");
     }
   }
@@ -482,7 +484,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     }
     if (a["min_speed_mps"]) p.min_speed_mps = r.positive(a["min_speed_mps"], "align.min_speed_mps");
   }
-  c.data.align.lever_arm_b_m = c.run.ekf.lever_arm_b_m;
+  c.data.align.lever_arm_b_m = c.run.filter.ekf.lever_arm_b_m;
   if (const auto g = root["gnss_faults"]) {
     if (!g.IsSequence())
       r.fail_at(
@@ -526,7 +528,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
         (k == 0 ? u.nhc : k == 1 ? u.speed : u.stops) = true;
       }
     }
-    if (m["interval_s"]) c.run.motion_interval_s = r.positive(m["interval_s"], "motion.interval_s");
+    if (m["interval_s"])
+      c.run.filter.motion_interval_s = r.positive(m["interval_s"], "motion.interval_s");
     if (m["stationary_threshold"]) {
       u.stationary_threshold = r.positive(m["stationary_threshold"], "motion.stationary_threshold");
       if (u.stationary_threshold >= 1.0)
@@ -546,7 +549,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       u.speed_gate_chi2 = r.non_negative(m["speed_gate_chi2"], "motion.speed_gate_chi2");
     if (m["lever_arm_m"])
       u.lever_b_m = r.vec3(m["lever_arm_m"], "motion.lever_arm_m", YamlReader::Sign::kAny);
-    u.max_gap_s = c.run.max_imu_gap_s;
+    u.max_gap_s = c.run.filter.max_imu_gap_s;
     c.motion = mc;
   }
   if (const auto out = root["output"]) {

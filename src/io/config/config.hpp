@@ -7,16 +7,16 @@
 #include <string>
 #include <vector>
 
-#include "eval/ekf_job.hpp"
 #include "eval/gnss_faults.hpp"
 #include "eval/prepare.hpp"
-#include "filter/runner.hpp"
 #include "io/formats/csv_imu.hpp"
 #include "io/formats/kitti.hpp"
 #include "io/formats/nmea.hpp"
 #include "io/formats/rtklib_pos.hpp"
 #include "io/formats/ubx.hpp"
 #include "motion/learned_source.hpp"
+#include "pipeline/job.hpp"
+#include "pipeline/options.hpp"
 
 namespace dkf::io {
 
@@ -95,7 +95,7 @@ struct ExperimentalConfig {
 struct RunConfig {
   std::filesystem::path source;  ///< the YAML file (empty: defaults)
   DataConfig data;
-  filter::RunOptions run;
+  pipeline::Options run;
   eval::StudyPlan study;
   std::optional<MotionConfig> motion;
   ExperimentalConfig experimental;

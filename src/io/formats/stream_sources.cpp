@@ -63,7 +63,7 @@ DkfCsvRecordSource::DkfCsvRecordSource(const fs::path& dir)
   if (fs::exists(dir / "truth.csv")) truth_ = std::make_unique<TruthCsvSource>(dir / "truth.csv");
 }
 
-eval::SourceOpener stream_opener(const DataConfig& cfg) {
+pipeline::SourceOpener stream_opener(const DataConfig& cfg) {
   const eval::PrepareOptions& a = cfg.align;
   const bool prepares = a.mounting != eval::PrepareOptions::Mounting::kNone ||
                         a.estimate_time_offset || a.imu_time_offset_s != 0.0 ||
@@ -72,7 +72,7 @@ eval::SourceOpener stream_opener(const DataConfig& cfg) {
   if (cfg.format == "kitti_csv") {
     const fs::path path = cfg.path;
     const KittiOptions opt = cfg.kitti;
-    return [path, opt](bool times_only) -> std::unique_ptr<eval::RecordSource> {
+    return [path, opt](bool times_only) -> std::unique_ptr<pipeline::RecordSource> {
       return std::make_unique<KittiCsvRecordSource>(path, opt, times_only);
     };
   }
@@ -82,7 +82,7 @@ eval::SourceOpener stream_opener(const DataConfig& cfg) {
     if (!fs::is_directory(dir, ec))
       throw InputError(
           fmt::format("{}: no such folder (expected imu.csv, gnss.csv)", dir.string()));
-    return [dir](bool) -> std::unique_ptr<eval::RecordSource> {
+    return [dir](bool) -> std::unique_ptr<pipeline::RecordSource> {
       return std::make_unique<DkfCsvRecordSource>(dir);
     };
   }

@@ -1,5 +1,5 @@
 #pragma once
-// The data-set formats that can be read as record streams (eval/record_source.hpp), in chunks, so
+// The data-set formats that can be read as record streams (pipeline/record_source.hpp), in chunks, so
 // that `dkf ekf` holds no whole data set: the KITTI 100 Hz extract CSV (one file whose every line
 // is an IMU record, and may be a reference state and a GNSS fix: the three streams are split from
 // it with queues that stay a few records long while the job pulls them in time order) and the dkf
@@ -8,17 +8,17 @@
 #include <filesystem>
 #include <memory>
 
-#include "eval/record_source.hpp"
 #include "io/config/config.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/kitti.hpp"
+#include "pipeline/record_source.hpp"
 
 namespace dkf::io {
 
-class KittiCsvRecordSource final : public eval::RecordSource {
+class KittiCsvRecordSource final : public pipeline::RecordSource {
  public:
   KittiCsvRecordSource(const std::filesystem::path& file, const KittiOptions& opt, bool times_only);
-  const eval::SourceInfo& info() const override { return info_; }
+  const pipeline::SourceInfo& info() const override { return info_; }
   bool next_imu(ImuSample& out) override;
   bool next_gnss(GnssFix& out) override;
   bool next_reference(NavState& out) override;
@@ -28,23 +28,23 @@ class KittiCsvRecordSource final : public eval::RecordSource {
   KittiCsvSource src_;
   KittiOptions opt_;
   KittiCsvSplit split_;
-  eval::SourceInfo info_;
+  pipeline::SourceInfo info_;
   std::deque<ImuSample> imu_;
   std::deque<GnssFix> gnss_;
   std::deque<NavState> ref_;
   bool done_ = false, started_ = false;
 };
 
-class DkfCsvRecordSource final : public eval::RecordSource {
+class DkfCsvRecordSource final : public pipeline::RecordSource {
  public:
   explicit DkfCsvRecordSource(const std::filesystem::path& dir);
-  const eval::SourceInfo& info() const override { return info_; }
+  const pipeline::SourceInfo& info() const override { return info_; }
   bool next_imu(ImuSample& out) override { return imu_.next(out); }
   bool next_gnss(GnssFix& out) override { return gnss_.next(out); }
   bool next_reference(NavState& out) override { return truth_ && truth_->next(out); }
 
  private:
-  eval::SourceInfo info_;
+  pipeline::SourceInfo info_;
   ImuCsvSource imu_;
   GnssCsvSource gnss_;
   std::unique_ptr<TruthCsvSource> truth_;
@@ -52,7 +52,7 @@ class DkfCsvRecordSource final : public eval::RecordSource {
 
 /// A streaming opener for the data configuration, or an empty one when the data set must be read
 /// and prepared as a whole (data.format kitti_oxts or files, or an align: step that estimates
-/// from every record): then load_dataset and eval::dataset_opener.
-eval::SourceOpener stream_opener(const DataConfig& cfg);
+/// from every record): then load_dataset and pipeline::dataset_opener.
+pipeline::SourceOpener stream_opener(const DataConfig& cfg);
 
 }  // namespace dkf::io

@@ -64,7 +64,7 @@ void append_biases_row(std::string& out, const filter::EpochRecord& e) {
 }
 
 void append_errors_row(std::string& out, const filter::EpochRecord& rec,
-                       const eval::EpochError& e) {
+                       const pipeline::EpochError& e) {
   if (!e.valid) return;
   const Eigen::Vector3d a = e.att_rad * kRadToDeg;
   RowWriter w(out);

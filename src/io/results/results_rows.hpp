@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 
-#include "eval/ekf_job.hpp"
+#include "pipeline/job.hpp"
 
 namespace dkf::io {
 
@@ -21,7 +21,8 @@ void append_solution_row(std::string& out, const filter::EpochRecord& e,
                          std::optional<double> gps_origin_s = std::nullopt);
 void append_biases_row(std::string& out, const filter::EpochRecord& e);
 /// Nothing for an epoch without a reference (err.valid false).
-void append_errors_row(std::string& out, const filter::EpochRecord& e, const eval::EpochError& err);
+void append_errors_row(std::string& out, const filter::EpochRecord& e,
+                       const pipeline::EpochError& err);
 /// KF-GINS's ImuErr.txt: time (seconds of week), gyro bias (deg/h) x y z, accel bias (mGal) x y z.
 /// KF-GINS adds scale factors; dkf estimates none, so there are 7 columns.
 void append_kfgins_imu_err_row(std::string& out, const filter::EpochRecord& e,

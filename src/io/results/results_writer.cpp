@@ -19,7 +19,7 @@ using units::kRadToDeg;
 
 namespace {
 
-std::string study_csv(const eval::JobResult& r) {
+std::string study_csv(const pipeline::JobResult& r) {
   std::string s = "start_s,length_s,horiz_end_m,err3d_end_m,rmse_horiz_m\n";
   for (const auto& o : r.study)
     s += fmt::format("{:.3f},{:.1f},{:.4f},{:.4f},{:.4f}\n", o.window.start_s, o.window.length_s,
@@ -29,7 +29,7 @@ std::string study_csv(const eval::JobResult& r) {
 
 // Row by row into the file (the study's curves are 16 bytes an epoch in memory, their text twice
 // that).
-void write_curves_csv(AtomicFileWriter& out, const eval::JobResult& r) {
+void write_curves_csv(AtomicFileWriter& out, const pipeline::JobResult& r) {
   std::string& s = out.buffer();
   s += "start_s,length_s,t_since_start_s,err_horiz_m\n";
   for (const auto& o : r.study)
@@ -42,7 +42,7 @@ void write_curves_csv(AtomicFileWriter& out, const eval::JobResult& r) {
     }
 }
 
-nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d,
+nlohmann::json summary_json(const pipeline::JobResult& r, const RunDescription& d,
                             const std::vector<std::string>& files) {
   nlohmann::json j;
   j["filter"] = d.filter_name;
@@ -141,7 +141,7 @@ nlohmann::json summary_json(const eval::JobResult& r, const RunDescription& d,
 
 }  // namespace
 
-std::string summary_text(const eval::JobResult& r, const RunDescription& d,
+std::string summary_text(const pipeline::JobResult& r, const RunDescription& d,
                          const std::vector<std::string>& files) {
   std::string s;
   s += fmt::format("# {} on {}\n\n", d.filter_name, d.dataset);
@@ -227,7 +227,7 @@ void append_innovation_rows(std::string& out, const filter::EpochRecord& e) {
 /// One motion pseudo-measurement: what was applied, the INS's forward speed before it, and the
 /// reference's (the INS's minus the velocity error, along the body x axis).
 void append_motion_row(std::string& out, const filter::EpochRecord& rec,
-                       const eval::EpochError& err) {
+                       const pipeline::EpochError& err) {
   const filter::MotionDiag& m = rec.motion;
   const Eigen::Matrix3d C_nb = rec.nav.C_bn().transpose();
   const double ins_speed = (C_nb * rec.nav.v_n).x();
@@ -297,7 +297,7 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& dir, const RunDescript
 
 ResultsWriter::~ResultsWriter() = default;
 
-void ResultsWriter::append(const filter::EpochRecord& e, const eval::EpochError& err) {
+void ResultsWriter::append(const filter::EpochRecord& e, const pipeline::EpochError& err) {
   Files& f = *files_;
   if (f.nav) {
     NavState x = e.nav;
@@ -326,7 +326,7 @@ void ResultsWriter::append(const filter::EpochRecord& e, const eval::EpochError&
   f.kml.add(e, outage);
 }
 
-std::vector<std::string> ResultsWriter::finish(const eval::JobResult& r) {
+std::vector<std::string> ResultsWriter::finish(const pipeline::JobResult& r) {
   Files& f = *files_;
   std::vector<AtomicFileWriter*> all;
   all.reserve(16);
@@ -362,8 +362,8 @@ std::vector<std::string> ResultsWriter::finish(const eval::JobResult& r) {
   return names;
 }
 
-std::vector<std::string> write_results(const std::filesystem::path& dir, const eval::JobResult& r,
-                                       const RunDescription& d) {
+std::vector<std::string> write_results(const std::filesystem::path& dir,
+                                       const pipeline::JobResult& r, const RunDescription& d) {
   TrackLayout layout;
   // Every epoch at 10 Hz, every 10th at higher rates: a viewer needs no more.
   layout.point_step = r.stats.epochs > 20000 ? 10 : 1;

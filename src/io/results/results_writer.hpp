@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/ekf_job.hpp"
+#include "pipeline/job.hpp"
 
 namespace dkf::io {
 
@@ -71,10 +71,10 @@ class ResultsWriter {
   ResultsWriter(const ResultsWriter&) = delete;
   ResultsWriter& operator=(const ResultsWriter&) = delete;
 
-  void append(const filter::EpochRecord& rec, const eval::EpochError& err);
+  void append(const filter::EpochRecord& rec, const pipeline::EpochError& err);
   /// Writes the totals' files and swaps the folder in; returns the names of every file written, in
   /// the order summary.json lists them.
-  std::vector<std::string> finish(const eval::JobResult& totals);
+  std::vector<std::string> finish(const pipeline::JobResult& totals);
 
  private:
   struct Files;
@@ -82,12 +82,12 @@ class ResultsWriter {
 };
 
 /// The whole result at once: a loop over ResultsWriter. Returns the names of the files written.
-std::vector<std::string> write_results(const std::filesystem::path& dir, const eval::JobResult& res,
-                                       const RunDescription& desc);
+std::vector<std::string> write_results(const std::filesystem::path& dir,
+                                       const pipeline::JobResult& res, const RunDescription& desc);
 
 /// The summary as a terminal-friendly text block (also the body of summary.md); files: the names
 /// of the files written beside it (none: the line is left out).
-std::string summary_text(const eval::JobResult& res, const RunDescription& desc,
+std::string summary_text(const pipeline::JobResult& res, const RunDescription& desc,
                          const std::vector<std::string>& files = {});
 
 }  // namespace dkf::io

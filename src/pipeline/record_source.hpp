@@ -1,9 +1,9 @@
 #pragma once
 // A data set as three record streams read on demand: the IMU records in file order (they may step
 // back, repeat or pause: the preparation stage screens them), the GNSS fixes and the reference
-// states in time order. The streaming job (eval/ekf_stream.hpp) pulls from each as far as it needs,
+// states in time order. The streaming job (pipeline/run.hpp) pulls from each as far as it needs,
 // so a source that reads files in chunks keeps the run's memory independent of the drive's length.
-// Sources: an in-memory Dataset (eval/dataset_source.hpp) and the file readers in io/.
+// Sources: an in-memory Dataset (pipeline/dataset_source.hpp) and the file readers in io/.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -13,7 +13,7 @@
 #include "common/imu_sample.hpp"
 #include "common/nav_state.hpp"
 
-namespace dkf::eval {
+namespace dkf::pipeline {
 
 /// What is known of a data set before its records are read (Dataset without the vectors).
 struct SourceInfo {
@@ -40,8 +40,8 @@ class RecordSource {
   virtual bool next_reference(NavState& out) = 0;
 };
 
-/// Opens a source; times_only: a planning pass (eval::scan_source) needs only the time tags, and a
-/// source may leave every other field at its default to read faster.
+/// Opens a source; times_only: a planning pass (pipeline::scan_source) needs only the time tags,
+/// and a source may leave every other field at its default to read faster.
 using SourceOpener = std::function<std::unique_ptr<RecordSource>(bool times_only)>;
 
-}  // namespace dkf::eval
+}  // namespace dkf::pipeline

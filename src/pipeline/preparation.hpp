@@ -9,10 +9,10 @@
 #include <functional>
 #include <optional>
 
-#include "eval/record_source.hpp"
 #include "filter/time_screen.hpp"
+#include "pipeline/record_source.hpp"
 
-namespace dkf::eval {
+namespace dkf::pipeline {
 
 /// Applied to every GNSS fix in time order before the filter sees it; false drops the fix. A pure
 /// per-fix function (fault injection, quality screening).
@@ -20,7 +20,7 @@ using GnssFixStage = std::function<bool(GnssFix&)>;
 
 struct PreparationOptions {
   double max_imu_gap_s = 0.25;
-  /// Drop runs of collinear records (filter::RunOptions::drop_interpolated_imu): 4 or more.
+  /// Drop runs of collinear records (pipeline::Options::drop_interpolated_imu): 4 or more.
   bool drop_interpolated_imu = false;
   double gyro_lag_s = 0.0;
   /// Records before this time are not used (an alignment's start).
@@ -55,4 +55,4 @@ class RecordPreparation {
   bool screened_done_ = false;
 };
 
-}  // namespace dkf::eval
+}  // namespace dkf::pipeline

@@ -1,11 +1,11 @@
 #pragma once
-// An in-memory Dataset as a RecordSource (eval/record_source.hpp): for data sets that are prepared
+// An in-memory Dataset as a RecordSource (pipeline/record_source.hpp): for data sets that are prepared
 // as a whole before the run (an estimated mounting, clock offset or alignment needs every record)
 // and for the library's callers that hold one.
 #include "common/dataset.hpp"
-#include "eval/record_source.hpp"
+#include "pipeline/record_source.hpp"
 
-namespace dkf::eval {
+namespace dkf::pipeline {
 
 class DatasetSource final : public RecordSource {
  public:
@@ -28,4 +28,4 @@ SourceInfo info_of(const Dataset& ds);
 /// An opener for ds (the same records in both passes).
 SourceOpener dataset_opener(const Dataset& ds, bool gnss = true);
 
-}  // namespace dkf::eval
+}  // namespace dkf::pipeline

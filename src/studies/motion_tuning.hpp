@@ -13,41 +13,40 @@
 #include <vector>
 
 #include "common/dataset.hpp"
-#include "eval/ekf_stream.hpp"
 #include "eval/odometry.hpp"
 #include "filter/motion_source.hpp"
-#include "filter/runner.hpp"
+#include "pipeline/run.hpp"
 
-namespace dkf::eval {
+namespace dkf::studies {
 
-using MotionFactory = std::function<std::unique_ptr<filter::MotionSource>()>;
+using pipeline::MotionFactory;
 
 /// One drive ready for repeated runs: its planning pass is done once.
 struct TuningDrive {
   const Dataset* ds = nullptr;
-  SourcePlan plan;
+  pipeline::SourcePlan plan;
 };
-TuningDrive make_tuning_drive(const Dataset& ds, const filter::RunOptions& opt);
+TuningDrive make_tuning_drive(const Dataset& ds, const pipeline::Options& opt);
 
 /// Dead reckoning over the whole drive from the reference's first state (opt with imu_only set)
 /// with the motion source; the odometry metric against the reference. Throws InputError when the
 /// drive's reference has no attitude (the metric needs poses).
-OdometryResult imu_only_odometry(const TuningDrive& drive, const filter::RunOptions& opt,
-                                 const MotionFactory& make_motion);
+eval::OdometryResult imu_only_odometry(const TuningDrive& drive, const pipeline::Options& opt,
+                                       const MotionFactory& make_motion);
 
 /// The outage study with GNSS (plan as configured, plan.enabled taken as true) over the drive with
 /// the motion source: per outage length, the horizontal error at the outage end
 /// (eval/outage_study.hpp). opt.imu_only must be false.
-std::vector<OutageSummary> outage_study_summary(const TuningDrive& drive,
-                                                const filter::RunOptions& opt,
-                                                const StudyPlan& plan,
-                                                const MotionFactory& make_motion);
+std::vector<eval::OutageSummary> outage_study_summary(const TuningDrive& drive,
+                                                      const pipeline::Options& opt,
+                                                      const eval::StudyPlan& plan,
+                                                      const MotionFactory& make_motion);
 
 /// A drive's outage score: the geometric mean of the study's medians at the given lengths (those
 /// the study has, with at least one outage); NaN when it has none of them. Geometric, so that a
 /// drive whose outages end ten times further off does not outweigh the others, as the goal
 /// (the median over the drives of per-drive ratios) does not.
-double outage_score_m(const std::vector<OutageSummary>& study,
+double outage_score_m(const std::vector<eval::OutageSummary>& study,
                       const std::vector<double>& lengths_s);
 
 enum class SearchMethod {
@@ -86,4 +85,4 @@ SearchResult minimise(const std::function<double(const std::vector<double>&)>& o
                       const std::vector<double>& x0, const std::vector<double>& lower,
                       const std::vector<double>& upper, const SearchOptions& options = {});
 
-}  // namespace dkf::eval
+}  // namespace dkf::studies

@@ -1,18 +1,18 @@
-// The streaming job (eval/ekf_stream.hpp): its outage-study branches equal separate runs with only
+// The pipeline's run (pipeline/run.hpp): its outage-study branches equal separate runs with only
 // that outage, with the non-holonomic constraint on (the branch is a copy of the filter); the
 // preparation stage equals the whole-vector steps it replaced; the odometry metric does not depend
 // on how the two tracks interleave.
 #include <gtest/gtest.h>
 
+#include "../eval/sim_drive.hpp"
 #include "common/error.hpp"
-#include "eval/dataset_source.hpp"
-#include "eval/ekf_job.hpp"
-#include "eval/ekf_stream.hpp"
 #include "eval/odometry_stream.hpp"
-#include "eval/record_preparation.hpp"
 #include "eval/statistics.hpp"
 #include "ins/time_alignment.hpp"
-#include "sim_drive.hpp"
+#include "pipeline/dataset_source.hpp"
+#include "pipeline/job.hpp"
+#include "pipeline/preparation.hpp"
+#include "pipeline/run.hpp"
 
 using namespace dkf;
 
@@ -22,11 +22,11 @@ Dataset sim_drive() {
   return test::with_reference_fixes(test::biased_weaving_drive(90.0, "sim"), 10);
 }
 
-filter::RunOptions nhc_options() {
-  filter::RunOptions o;
-  o.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
-  o.nhc_sigma_mps = 0.1;
-  o.motion_interval_s = 0.25;
+pipeline::Options nhc_options() {
+  pipeline::Options o;
+  o.filter.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
+  o.filter.nhc_sigma_mps = 0.1;
+  o.filter.motion_interval_s = 0.25;
   return o;
 }
 
@@ -34,14 +34,14 @@ filter::RunOptions nhc_options() {
 
 TEST(EkfStream, StudyBranchesEqualSeparateRunsWithTheConstraintOn) {
   const Dataset ds = sim_drive();
-  const filter::RunOptions o = nhc_options();
-  const eval::StudyPlan plan{true, {10.0, 20.0}, 2, 20.0, 0.0};
-  const eval::JobResult res = eval::run_ekf_job(ds, o, plan);
+  const pipeline::Options o = nhc_options();
+  const eval::StudyPlan plan{true, {10.0, 20.0}, 2, 20.0, 0.0, {}};
+  const pipeline::JobResult res = pipeline::run_in_memory(ds, o, plan);
   ASSERT_EQ(res.study.size(), 4u);
   for (const auto& r : res.study) {
-    filter::RunOptions single = o;
-    single.outages.list = {r.window};
-    const eval::JobResult s = eval::run_ekf_job(ds, single, {false, {}, 0, 0.0});
+    pipeline::Options single = o;
+    single.filter.outages.list = {r.window};
+    const pipeline::JobResult s = pipeline::run_in_memory(ds, single, {false, {}, 0, 0.0, 0.0, {}});
     // The separate run's epochs inside the window (filter::Outage::scores_epoch: before the end,
     // where the returning fix is applied).
     std::vector<double> horiz;
@@ -66,10 +66,11 @@ TEST(EkfStream, StudyBranchesEqualSeparateRunsWithTheConstraintOn) {
 // and the study's branch score the last epoch before it.
 TEST(EkfStream, AnOutageIsScoredAtItsLastEpochBeforeGnssReturns) {
   const Dataset ds = sim_drive();
-  filter::RunOptions o = nhc_options();
-  o.nhc_sigma_mps = 0.0;  // a free-inertial outage drifts by metres, so the returning fix shows
-  o.outages.list = {{30.0, 10.0}};
-  const eval::JobResult res = eval::run_ekf_job(ds, o, {true, {10.0}, 1, 30.0, 0.0});
+  pipeline::Options o = nhc_options();
+  o.filter.nhc_sigma_mps =
+      0.0;  // a free-inertial outage drifts by metres, so the returning fix shows
+  o.filter.outages.list = {{30.0, 10.0}};
+  const pipeline::JobResult res = pipeline::run_in_memory(ds, o, {true, {10.0}, 1, 30.0, 0.0, {}});
   ASSERT_EQ(res.configured_outages.size(), 1u);
   ASSERT_EQ(res.study.size(), 1u);
   ASSERT_EQ(res.study[0].window.start_s, 30.0);
@@ -97,10 +98,10 @@ TEST(EkfStream, AnOutageIsScoredAtItsLastEpochBeforeGnssReturns) {
 TEST(EkfStream, RecordsAndTotalsDoNotDependOnTheStudy) {
   // The main run is fed alongside the study's runs: they must not disturb it.
   const Dataset ds = sim_drive();
-  filter::RunOptions o = nhc_options();
-  o.outages.list = {{40.0, 15.0}};
-  const auto with = eval::run_ekf_job(ds, o, {true, {10.0}, 3, 20.0, 0.0});
-  const auto without = eval::run_ekf_job(ds, o, {false, {}, 0, 0.0});
+  pipeline::Options o = nhc_options();
+  o.filter.outages.list = {{40.0, 15.0}};
+  const auto with = pipeline::run_in_memory(ds, o, {true, {10.0}, 3, 20.0, 0.0, {}});
+  const auto without = pipeline::run_in_memory(ds, o, {false, {}, 0, 0.0, 0.0, {}});
   ASSERT_EQ(with.records.size(), without.records.size());
   ASSERT_FALSE(with.study.empty());
   for (std::size_t i = 0; i < with.records.size(); ++i)
@@ -136,12 +137,12 @@ class CopiesFail final : public filter::MotionSource {
 
 TEST(EkfStream, AnErrorOnTheStudysThreadReachesTheCaller) {
   const Dataset ds = sim_drive();
-  const filter::RunOptions o = nhc_options();
+  const pipeline::Options o = nhc_options();
   const auto make = []() { return std::make_unique<CopiesFail>(false); };
   // Without the study nothing is copied and the run completes.
-  EXPECT_NO_THROW(eval::run_ekf_job(ds, o, {false, {}, 0, 0.0}, {}, make));
+  EXPECT_NO_THROW(pipeline::run_in_memory(ds, o, {false, {}, 0, 0.0, 0.0, {}}, {}, make));
   try {
-    eval::run_ekf_job(ds, o, {true, {10.0}, 3, 20.0, 0.0}, {}, make);
+    pipeline::run_in_memory(ds, o, {true, {10.0}, 3, 20.0, 0.0, {}}, {}, make);
     FAIL() << "the study's error was lost";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("study branch failed"), std::string::npos) << e.what();
@@ -162,12 +163,12 @@ TEST(RecordPreparation, EqualsScreeningThenGyroShiftThenTrimming) {
     const double t0 = 3.333;
     want.erase(want.begin(), std::find_if(want.begin(), want.end(),
                                           [t0](const ImuSample& s) { return s.t_s >= t0 - 1e-9; }));
-    eval::DatasetSource src(ds);
-    eval::PreparationOptions po;
+    pipeline::DatasetSource src(ds);
+    pipeline::PreparationOptions po;
     po.drop_interpolated_imu = true;
     po.gyro_lag_s = lag;
     po.start_t_s = t0;
-    eval::RecordPreparation prep(src, po);
+    pipeline::RecordPreparation prep(src, po);
     std::vector<ImuSample> got;
     ImuSample s;
     while (prep.next_imu(s)) got.push_back(s);

@@ -1,4 +1,4 @@
-#include "eval/motion_tuning.hpp"
+#include "studies/motion_tuning.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,54 +7,54 @@
 #include <stdexcept>
 
 #include "common/error.hpp"
-#include "eval/dataset_source.hpp"
+#include "pipeline/dataset_source.hpp"
 
-namespace dkf::eval {
+namespace dkf::studies {
 
-TuningDrive make_tuning_drive(const Dataset& ds, const filter::RunOptions& opt) {
+TuningDrive make_tuning_drive(const Dataset& ds, const pipeline::Options& opt) {
   if (!ds.reference_has_attitude || ds.reference.empty())
     throw InputError(ds.name +
                      ": the reference has no attitude: the dead-reckoning error (t_rel) cannot "
                      "be measured on it");
-  DatasetSource scan(ds);
-  return {&ds, scan_source(scan, opt)};
+  pipeline::DatasetSource scan(ds);
+  return {&ds, pipeline::scan_source(scan, opt)};
 }
 
-OdometryResult imu_only_odometry(const TuningDrive& drive, const filter::RunOptions& opt,
-                                 const MotionFactory& make_motion) {
-  filter::RunOptions o = opt;
+eval::OdometryResult imu_only_odometry(const TuningDrive& drive, const pipeline::Options& opt,
+                                       const MotionFactory& make_motion) {
+  pipeline::Options o = opt;
   o.imu_only = true;
-  StudyPlan none;
+  eval::StudyPlan none;
   none.enabled = false;
-  DatasetSource src(*drive.ds);
-  const JobResult r = run_ekf_stream(
-      src, drive.plan, o, none, [](const filter::EpochRecord&, const EpochError&) {}, {},
+  pipeline::DatasetSource src(*drive.ds);
+  const pipeline::JobResult r = pipeline::run(
+      src, drive.plan, o, none, [](const filter::EpochRecord&, const pipeline::EpochError&) {}, {},
       make_motion);
   if (!r.odometry)
     throw InputError(drive.ds->name + ": no odometry metric (the reference has no attitude)");
   return r.odometry->result;
 }
 
-std::vector<OutageSummary> outage_study_summary(const TuningDrive& drive,
-                                                const filter::RunOptions& opt,
-                                                const StudyPlan& plan,
-                                                const MotionFactory& make_motion) {
+std::vector<eval::OutageSummary> outage_study_summary(const TuningDrive& drive,
+                                                      const pipeline::Options& opt,
+                                                      const eval::StudyPlan& plan,
+                                                      const MotionFactory& make_motion) {
   if (opt.imu_only)
     throw std::invalid_argument("outage_study_summary: the study needs GNSS (imu_only is set)");
-  StudyPlan p = plan;
+  eval::StudyPlan p = plan;
   p.enabled = true;
-  DatasetSource src(*drive.ds);
-  return run_ekf_stream(
-             src, drive.plan, opt, p, [](const filter::EpochRecord&, const EpochError&) {}, {},
-             make_motion)
+  pipeline::DatasetSource src(*drive.ds);
+  return pipeline::run(
+             src, drive.plan, opt, p,
+             [](const filter::EpochRecord&, const pipeline::EpochError&) {}, {}, make_motion)
       .study_summary;
 }
 
-double outage_score_m(const std::vector<OutageSummary>& study,
+double outage_score_m(const std::vector<eval::OutageSummary>& study,
                       const std::vector<double>& lengths_s) {
   double sum_log = 0.0;
   int n = 0;
-  for (const OutageSummary& s : study)
+  for (const eval::OutageSummary& s : study)
     for (double L : lengths_s)
       if (s.length_s == L && s.count > 0) {
         sum_log += std::log(s.median_m);
@@ -129,4 +129,4 @@ SearchResult minimise(const std::function<double(const std::vector<double>&)>& o
   return res;
 }
 
-}  // namespace dkf::eval
+}  // namespace dkf::studies

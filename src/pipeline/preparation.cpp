@@ -1,8 +1,8 @@
-#include "eval/record_preparation.hpp"
+#include "pipeline/preparation.hpp"
 
 #include <algorithm>
 
-namespace dkf::eval {
+namespace dkf::pipeline {
 
 RecordPreparation::RecordPreparation(RecordSource& src, const PreparationOptions& opt)
     : src_(src), opt_(opt), screener_(opt.max_imu_gap_s, opt.drop_interpolated_imu ? 4 : 0) {}
@@ -81,4 +81,4 @@ bool RecordPreparation::next_gnss(GnssFix& out) {
   return false;
 }
 
-}  // namespace dkf::eval
+}  // namespace dkf::pipeline

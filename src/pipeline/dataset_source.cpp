@@ -1,6 +1,6 @@
-#include "eval/dataset_source.hpp"
+#include "pipeline/dataset_source.hpp"
 
-namespace dkf::eval {
+namespace dkf::pipeline {
 
 SourceInfo info_of(const Dataset& ds) {
   SourceInfo i;
@@ -39,4 +39,4 @@ SourceOpener dataset_opener(const Dataset& ds, bool gnss) {
   return [&ds, gnss](bool) { return std::make_unique<DatasetSource>(ds, gnss); };
 }
 
-}  // namespace dkf::eval
+}  // namespace dkf::pipeline

@@ -1,8 +1,9 @@
 #pragma once
-// The EKF evaluation in one streaming pass (what eval::run_ekf_job and `dkf ekf` run): the records
-// pulled from a RecordSource through the preparation stage (eval/record_preparation.hpp) into the
-// filter; each epoch's error against the reference computed as it closes and handed, with the
-// epoch, to an output (the results writer) and then forgotten; the summary statistics kept as
+// The pipeline's one engine, a streaming pass that every consumer runs (`dkf ekf`, `dkf run`, the
+// deep filter's training and study, `dkf motion tune`, pipeline::run_in_memory, Python): the
+// records pulled from a RecordSource through the preparation stage (pipeline/preparation.hpp)
+// into the filter; each epoch's error against the reference computed as it closes and handed, with
+// the epoch, to an output (the results writer) and then forgotten; the summary statistics kept as
 // running sums; the outage study's branches copies of the filter taken at each outage's start and
 // fed the same records alongside the main run until their window ends. Memory: the filters (the
 // main run, the study's GNSS-throughout run and the branches whose windows are open), the few
@@ -14,11 +15,12 @@
 // track's thinning) comes from a planning pass over the time tags alone (scan_source).
 #include <functional>
 
-#include "eval/ekf_job.hpp"
-#include "eval/record_preparation.hpp"
-#include "eval/record_source.hpp"
+#include "pipeline/job.hpp"
+#include "pipeline/options.hpp"
+#include "pipeline/preparation.hpp"
+#include "pipeline/record_source.hpp"
 
-namespace dkf::eval {
+namespace dkf::pipeline {
 
 /// What the planning pass finds.
 struct SourcePlan {
@@ -35,7 +37,11 @@ struct SourcePlan {
 };
 
 /// The planning pass: reads src to its end (a times-only source is enough).
-SourcePlan scan_source(RecordSource& src, const filter::RunOptions& opt);
+SourcePlan scan_source(RecordSource& src, const Options& opt);
+
+/// The preparation stage's options for a run of src: opt.prepare, with the filter's gap limit and
+/// the alignment's start (info.initial).
+PreparationOptions preparation_options(const SourceInfo& info, const Options& opt);
 
 /// Each closed epoch of the main run with its error against the reference (err.valid false where
 /// the reference does not cover it); both are valid only during the call.
@@ -43,12 +49,10 @@ using EpochOutput = std::function<void(const filter::EpochRecord&, const EpochEr
 
 /// The run: src (opened afresh, not the planning pass's) is read once. The JobResult holds the
 /// totals; its records and errors stay empty (out sees each epoch). gnss_stage: applied to every
-/// fix before the filter (eval/record_preparation.hpp), e.g. simulated GNSS faults.
-JobResult run_ekf_stream(
-    RecordSource& src, const SourcePlan& sp, const filter::RunOptions& opt, const StudyPlan& plan,
-    const EpochOutput& out,
-    const std::function<std::unique_ptr<filter::ModellingStep>()>& make_step = {},
-    const std::function<std::unique_ptr<filter::MotionSource>()>& make_motion = {},
-    const GnssFixStage& gnss_stage = {});
+/// fix before the filter (pipeline/preparation.hpp), e.g. simulated GNSS faults.
+JobResult run(RecordSource& src, const SourcePlan& sp, const Options& opt,
+              const eval::StudyPlan& plan, const EpochOutput& out,
+              const StepFactory& make_step = {}, const MotionFactory& make_motion = {},
+              const GnssFixStage& gnss_stage = {});
 
-}  // namespace dkf::eval
+}  // namespace dkf::pipeline
