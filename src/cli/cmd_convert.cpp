@@ -1,13 +1,21 @@
 // dkf convert: GNSS fixes (an RTKLIB .pos) written as a receiver's log, NMEA 0183 or UBX NAV-PVT,
-// optionally with seeded faults, to make receiver-input fixtures (docs/formats.md).
+// optionally with seeded faults, to make receiver-input fixtures (docs/formats.md); or a configured
+// data set written as the record stream `dkf stream` reads, to replay a recording as a live system
+// would receive it.
 #include <fmt/core.h>
 
 #include <sstream>
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "eval/gnss_faults.hpp"
+#include "eval/reference_track.hpp"
+#include "io/common/atomic_file.hpp"
+#include "io/config/config.hpp"
 #include "io/formats/receiver_writer.hpp"
 #include "io/formats/rtklib_pos.hpp"
+#include "io/formats/stream_records.hpp"
+#include "pipeline/job.hpp"
 
 namespace cmd_convert {
 namespace {
@@ -18,7 +26,48 @@ struct Options {
   std::string format;
   std::string faults;
   long long seed = 1;
+  std::string config;
+  std::vector<std::string> sets;
+  double gnss_delay_s = 0.0;
+  bool no_init = false;
 };
+
+// The data set as the files hold it (the stream does its own alignment), its fixes with the
+// configured faults, and the init line dkf ekf would start from: the reference at the first
+// prepared IMU record, unless the run aligns on the track.
+void write_stream(const Options& o) {
+  if (!o.pos.empty() || !o.faults.empty())
+    throw dkf::InputError("--format stream takes -c CONFIG, not --pos or --faults");
+  if (o.config.empty()) throw dkf::InputError("--format stream needs -c CONFIG (the data set)");
+  const dkf::io::RunConfig cfg =
+      dkf::io::load_run_config(o.config, dkf::io::parse_set_options(o.sets));
+  dkf::Dataset ds = dkf::io::read_dataset(cfg.data);
+  if (!cfg.data.gnss_faults.empty())
+    ds.gnss = dkf::eval::inject_gnss_faults(ds.gnss, cfg.data.gnss_faults);
+  using A = dkf::eval::PrepareOptions::Align;
+  const bool track = cfg.data.align.align == A::kTrack ||
+                     (cfg.data.align.align == A::kAuto && !ds.reference_has_attitude);
+  std::optional<dkf::NavState> init;
+  if (!track && !o.no_init) {
+    dkf::filter::TimeReport rep;
+    const std::vector<dkf::ImuSample> prepared = dkf::pipeline::prepare_imu(ds, cfg.run, rep);
+    if (prepared.empty() || ds.reference.empty())
+      throw dkf::InputError(
+          "--format stream: no reference to write the init line from (use --no-init: the stream "
+          "then aligns on the GNSS track)");
+    init = dkf::eval::ReferenceTrack(ds.reference).at(prepared.front().t_s);
+    if (!init)
+      throw dkf::InputError("--format stream: the reference does not cover the first IMU record");
+  }
+  const std::string text = dkf::io::record_stream(ds.imu, ds.gnss, init, o.gnss_delay_s);
+  dkf::io::write_file_atomic(o.out, text);
+  fmt::print(
+      "convert: {} IMU records and {} GNSS fixes of {} written as a record stream to {} "
+      "({} bytes{}{})\n",
+      ds.imu.size(), ds.gnss.size(), ds.name, o.out, text.size(),
+      init ? ", with the init line dkf ekf starts from" : ", no init line",
+      o.gnss_delay_s > 0.0 ? fmt::format(", each fix {:g} s late", o.gnss_delay_s) : "");
+}
 
 // "bad_checksum=3,truncated=2,garbage=4,foreign=5"
 dkf::io::ReceiverFaults parse_faults(const std::string& text) {
@@ -55,6 +104,8 @@ dkf::io::ReceiverFaults parse_faults(const std::string& text) {
 }
 
 void run(const Options& o) {
+  if (o.format == "stream") return write_stream(o);
+  if (o.pos.empty()) throw dkf::InputError("--format nmea|ubx needs --pos FILE");
   // The file's own sigmas (factor 1, no floors): the receiver reader applies its weights.
   dkf::io::RtklibPosOptions raw;
   raw.quality_factor.fill(1.0);
@@ -82,12 +133,22 @@ const dkf::cli::RegisterCommand reg("convert", [](CLI::App& root) {
   auto* c = root.add_subcommand(
       "convert",
       "Write GNSS fixes (an RTKLIB .pos) as a receiver log, NMEA 0183 (GGA RMC VTG GST) or UBX "
-      "NAV-PVT, with seeded faults for testing the receiver readers");
-  c->add_option("--pos", o->pos, "RTKLIB .pos solution to convert")->required();
-  c->add_option("--out", o->out, "output log")->required();
-  c->add_option("--format", o->format, "nmea or ubx")
+      "NAV-PVT, with seeded faults for testing the receiver readers; or a configured data set as "
+      "the record stream dkf stream reads (--format stream -c CONFIG)");
+  c->add_option("--pos", o->pos, "RTKLIB .pos solution to convert (nmea, ubx)");
+  c->add_option("--out", o->out, "output file")->required();
+  c->add_option("--format", o->format, "nmea, ubx or stream")
       ->required()
-      ->check(CLI::IsMember({"nmea", "ubx"}));
+      ->check(CLI::IsMember({"nmea", "ubx", "stream"}));
+  c->add_option("-c,--config", o->config, "stream: the configuration whose data set is written")
+      ->check(CLI::ExistingFile);
+  c->add_option("--gnss-delay", o->gnss_delay_s,
+                "stream: each fix placed this many seconds after its time (a receiver's latency)")
+      ->check(CLI::Range(0.0, 10.0));
+  c->add_flag("--no-init", o->no_init,
+              "stream: no init line even where the data set has a reference (dkf stream aligns "
+              "on the GNSS track)");
+  dkf::cli::add_set_option(c, o->sets);
   c->add_option("--faults", o->faults,
                 "faults to inject, e.g. bad_checksum=3,truncated=2,garbage=4,foreign=5");
   c->add_option("--seed", o->seed, "seed of the fault placement (default 1)");

@@ -25,6 +25,7 @@
 #include "io/formats/stream_records.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/results/results_rows.hpp"
+#include "pipeline/live_run.hpp"
 
 namespace cmd_stream {
 namespace {
@@ -117,6 +118,7 @@ struct Args {
   std::string config, motion_model;
   double receiver_t0_gps_s = 0.0;
   int flush_every = 1;
+  double fix_history_s = 1.0;
   bool quiet = false;
   std::vector<std::string> sets;
 };
@@ -136,10 +138,32 @@ void run(const Args& a) {
   }
   dkf::motion::MotionUse use = cfg.motion ? cfg.motion->use : dkf::motion::MotionUse{};
 
-  std::optional<dkf::filter::Filter> filter;
+  dkf::pipeline::MotionFactory make_motion;
+  if (model)
+    make_motion = [&model, use] {
+      return std::make_unique<dkf::motion::LearnedMotion>(*model, use);
+    };
+
   std::string out = dkf::io::kSolutionCsvHeader;
   write_stdout(out);
   out.clear();
+  std::size_t epochs = 0, pending_rows = 0;
+  dkf::pipeline::LiveOptions live;
+  live.replay.history_s = a.fix_history_s;
+  // The same preparation as dkf ekf (time screening, gyro lag, a given mounting and clock offset),
+  // the start from an init record or from the GNSS track, late fixes applied at their time.
+  dkf::pipeline::LiveRun run(
+      cfg.run, cfg.data.align, live,
+      [&](const dkf::filter::EpochRecord& e) {
+        dkf::io::append_solution_row(out, e);
+        ++epochs;
+        if (++pending_rows >= static_cast<std::size_t>(a.flush_every)) {
+          write_stdout(out);
+          out.clear();
+          pending_rows = 0;
+        }
+      },
+      make_motion);
   // Latency quantiles from a fixed histogram (0.05 us bins up to 200 us): memory must not grow
   // with the stream.
   constexpr double kBinUs = 0.05;
@@ -153,18 +177,11 @@ void run(const Args& a) {
   bool frame = false;
   dkf::io::Location loc{"stdin", 0};
   std::size_t& n = loc.line;
-  std::size_t epochs = 0, pending_rows = 0;
   // Receiver messages among the records: options from data.gnss.nmea / data.gnss.ubx.
   dkf::io::StreamReceiverInput receiver(cfg.data.files.gnss.nmea, cfg.data.files.gnss.ubx,
                                         a.receiver_t0_gps_s);
   auto feed_receiver_fixes = [&] {
-    for (const auto& f : receiver.take_fixes()) {
-      if (!filter)
-        dkf::io::fail({"stdin", n},
-                      "a receiver fix before the init record (the filter's initial "
-                      "state must come first)");
-      filter->feed(f);
-    }
+    for (const auto& f : receiver.take_fixes()) run.push_gnss(f);
   };
   using clock = std::chrono::steady_clock;
   while (lines.next(line, frame)) {
@@ -183,28 +200,21 @@ void run(const Args& a) {
     const auto rec = dkf::io::parse_stream_line(line, loc);
     if (!rec) continue;
     using K = dkf::io::StreamRecord::Kind;
-    if (rec->kind == K::kInit) {
-      if (filter) dkf::io::fail({"stdin", n}, "a second init record (the filter is running)");
-      filter.emplace(rec->init, cfg.run.filter);
-      if (model)
-        filter->set_motion_source(std::make_unique<dkf::motion::LearnedMotion>(*model, use));
-      continue;
-    }
-    if (!filter)
-      dkf::io::fail({"stdin", n}, "an init record must come first (the filter's initial state)");
-    if (rec->kind == K::kGnss) {
-      filter->feed(rec->gnss);
-      continue;
-    }
-    const dkf::filter::EpochRecord& e = [&]() -> const dkf::filter::EpochRecord& {
-      try {
-        return filter->feed(rec->imu);
-      } catch (const dkf::InputError& err) {
-        dkf::io::fail({"stdin", n}, err.what());
+    try {
+      if (rec->kind == K::kInit) {
+        if (run.started())
+          dkf::io::fail({"stdin", n}, "a second init record (the filter is running)");
+        run.start_at(rec->init);
+        continue;
       }
-    }();
-    dkf::io::append_solution_row(out, e);
-    ++epochs;
+      if (rec->kind == K::kGnss) {
+        run.push_gnss(rec->gnss);
+        continue;
+      }
+      run.push_imu(rec->imu);
+    } catch (const dkf::InputError& err) {
+      dkf::io::fail({"stdin", n}, err.what());
+    }
     // The model's rate is checked once the stream has shown its own (median of 50 intervals).
     if (model) {
       if (last_t) dts.push_back(rec->imu.t_s - *last_t);
@@ -215,19 +225,16 @@ void run(const Args& a) {
         dts.push_back(0.0);  // checked: never again
       }
     }
-    if (++pending_rows >= static_cast<std::size_t>(a.flush_every)) {
-      write_stdout(out);
-      out.clear();
-      pending_rows = 0;
-    }
     const double us = std::chrono::duration<double, std::micro>(clock::now() - t0).count();
     ++hist[std::min(hist.size() - 1, static_cast<std::size_t>(us / kBinUs))];
     ++timed;
     max_us = std::max(max_us, us);
   }
   receiver.finish();
-  if (filter) feed_receiver_fixes();
+  feed_receiver_fixes();
+  run.finish();
   write_stdout(out);
+  if (!a.quiet) fmt::print(stderr, "dkf stream: {}\n", run.start_note());
   if (!a.quiet && receiver.seen_any())
     fmt::print(stderr, "dkf stream: receiver messages: {}{}\n",
                dkf::io::describe_receiver_report(receiver.report(), "stdin"),
@@ -243,11 +250,19 @@ void run(const Args& a) {
         if ((seen += hist[b]) > want) return (static_cast<double>(b) + 0.5) * kBinUs;
       return max_us;
     };
-    const auto& st = filter->stats();
+    const auto& st = run.filter().stats();
     fmt::print(stderr,
-               "dkf stream: {} epochs, {} GNSS fixes used ({} stale, {} rejected); latency per "
-               "epoch (line read to row written) median {:.2f} us, p99 {:.2f} us, max {:.2f} us\n",
-               epochs, st.gnss_used, st.gnss_stale, st.gnss_rejected, q(0.5), q(0.99), max_us);
+               "dkf stream: {} epochs, {} GNSS fixes used ({} stale, {} rejected; {} arrived late "
+               "and were applied at their time); latency per line (read to row written) median "
+               "{:.2f} us, p99 {:.2f} us, max {:.2f} us\n",
+               epochs, st.gnss_used, st.gnss_stale, st.gnss_rejected, run.replay().late_applied(),
+               q(0.5), q(0.99), max_us);
+  }
+  if (run.replay().late_dropped() > 0) {
+    fmt::print(stderr,
+               "dkf stream: warning: {} GNSS fixes arrived more than {:g} s late (--fix-history) "
+               "and were not used\n",
+               run.replay().late_dropped(), a.fix_history_s);
   }
 }
 
@@ -255,10 +270,13 @@ dkf::cli::RegisterCommand reg("stream", [](CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "stream",
-      "Run the filter on records from standard input (init / imu / gnss lines, docs/formats.md) "
-      "and write a solution row to standard output as each IMU epoch closes");
+      "Run the filter on records from standard input (imu / gnss lines and an optional init line, "
+      "docs/formats.md; NMEA and UBX mixed in) and write a solution row to standard output as "
+      "each IMU epoch closes. The same preparation as dkf ekf; without an init line it aligns on "
+      "the GNSS track");
   cmd->add_option("-c,--config", args->config,
-                  "YAML configuration for the filter options (its data section is not used)")
+                  "YAML configuration: the filter, imu, align and motion sections (of data: only "
+                  "data.gnss.nmea / ubx for receiver messages)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--motion-model", args->motion_model,
                   "learned motion measurements (a model from 'dkf motion train')")
@@ -270,6 +288,13 @@ dkf::cli::RegisterCommand reg("stream", [](CLI::App& app) {
                   "GPS time (s since 1980-01-06) of the stream's t_s = 0, for the fixes of NMEA "
                   "sentences and UBX NAV-PVT frames mixed into the input (default 0: the records' "
                   "t_s are GPS seconds)");
+  cmd->add_option(
+         "--fix-history", args->fix_history_s,
+         "a GNSS fix arriving up to this late (s after IMU records newer than its time) is "
+         "applied at its own time, the filter re-run from a copy kept before it; later "
+         "ones are counted and not used (0: none is)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 60.0));
   cmd->add_flag("-q,--quiet", args->quiet, "no latency report on standard error");
   dkf::cli::add_set_option(cmd, args->sets);
   cmd->callback([args]() { run(*args); });

@@ -28,6 +28,34 @@ struct PreparationOptions {
   GnssFixStage gnss_stage;
 };
 
+/// The IMU half of the stage, driven by pushes (what a live stream needs): records in as they come,
+/// prepared records out as soon as they are decided (the screener holds a few; the gyro lag holds
+/// the records within one lag).
+class ImuPreparation {
+ public:
+  explicit ImuPreparation(const PreparationOptions& opt);
+  void push(const ImuSample& raw);
+  /// No more records: the ones still held are decided.
+  void finish();
+  /// The next prepared record (strictly increasing in time); false when none is decided yet (or,
+  /// after finish(), none is left).
+  bool pop(ImuSample& out);
+  /// The screening's report: complete after finish() and the last pop.
+  const filter::TimeReport& report() const { return screener_.report(); }
+
+ private:
+  bool pop_lagged(ImuSample& out);
+
+  PreparationOptions opt_;
+  filter::TimeScreener screener_;
+  bool finished_ = false, trimmed_ = false;
+  // Gyro lag: the screened records from the last one before the current target time on.
+  std::deque<ImuSample> win_;
+  std::size_t out_pos_ = 0;
+  std::optional<double> first_t_;
+};
+
+/// The stage pulling from a source (a file reader or an in-memory data set).
 class RecordPreparation {
  public:
   /// src must outlive this.
@@ -38,21 +66,13 @@ class RecordPreparation {
   bool next_gnss(GnssFix& out);
   bool next_reference(NavState& out) { return src_.next_reference(out); }
   /// The screening's report: complete once next_imu has returned false.
-  const filter::TimeReport& report() const { return screener_.report(); }
+  const filter::TimeReport& report() const { return imu_.report(); }
 
  private:
-  bool next_screened(ImuSample& out);
-  bool next_lagged(ImuSample& out);
-
   RecordSource& src_;
-  PreparationOptions opt_;
-  filter::TimeScreener screener_;
-  bool src_done_ = false, trimmed_ = false;
-  // Gyro lag: the screened records from the last one before the current target time on.
-  std::deque<ImuSample> win_;
-  std::size_t out_pos_ = 0;
-  std::optional<double> first_t_;
-  bool screened_done_ = false;
+  GnssFixStage gnss_stage_;
+  ImuPreparation imu_;
+  bool src_done_ = false;
 };
 
 }  // namespace dkf::pipeline

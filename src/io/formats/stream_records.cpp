@@ -5,7 +5,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 
+#include "common/error.hpp"
 #include "common/units.hpp"
 
 namespace dkf::io {
@@ -110,6 +112,47 @@ std::optional<StreamRecord> parse_stream_line(std::string_view line, const Locat
   for (std::size_t i = 1; i < f.size(); ++i)
     vs.push_back(parse_double(f[i], loc, fmt::format("field {}", i + 1)));
   return build(f[0], vs.data(), vs.size(), loc);
+}
+
+void append_stream_line(std::string& out, const NavState& s) {
+  const Eigen::Vector3d rpy = s.rpy() * units::kRadToDeg;
+  fmt::format_to(std::back_inserter(out), "init,{},{},{},{},{},{},{},{},{},{}\n", s.t_s,
+                 s.lat_rad * units::kRadToDeg, s.lon_rad * units::kRadToDeg, s.h_m, s.v_n.x(),
+                 s.v_n.y(), s.v_n.z(), rpy.x(), rpy.y(), rpy.z());
+}
+
+void append_stream_line(std::string& out, const ImuSample& s) {
+  if (s.kind != ImuSample::Kind::kRate)
+    throw InputError("the record stream carries IMU rates; this data set has increments");
+  fmt::format_to(std::back_inserter(out), "imu,{},{},{},{},{},{},{}\n", s.t_s, s.gyro_b.x(),
+                 s.gyro_b.y(), s.gyro_b.z(), s.accel_b.x(), s.accel_b.y(), s.accel_b.z());
+}
+
+void append_stream_line(std::string& out, const GnssFix& f) {
+  fmt::format_to(std::back_inserter(out), "gnss,{},{},{},{},{},{},{}", f.t_s,
+                 f.lat_rad * units::kRadToDeg, f.lon_rad * units::kRadToDeg, f.h_m,
+                 f.sigma_ned_m.x(), f.sigma_ned_m.y(), f.sigma_ned_m.z());
+  if (f.has_velocity())
+    fmt::format_to(std::back_inserter(out), ",{},{},{},{},{},{}", f.v_n.x(), f.v_n.y(), f.v_n.z(),
+                   f.sigma_v_mps.x(), f.sigma_v_mps.y(), f.sigma_v_mps.z());
+  out += '\n';
+}
+
+std::string record_stream(const std::vector<ImuSample>& imu, const std::vector<GnssFix>& gnss,
+                          const std::optional<NavState>& init, double delay_s) {
+  std::string out;
+  out.reserve(imu.size() * 100 + gnss.size() * 120);
+  if (init) append_stream_line(out, *init);
+  std::size_t j = 0;
+  for (const ImuSample& s : imu) {
+    // The pipeline's rule (filter::kFixTimeSlack_s): a fix is due at the first record at or
+    // after its time.
+    while (j < gnss.size() && gnss[j].t_s + delay_s <= s.t_s + 1e-9)
+      append_stream_line(out, gnss[j++]);
+    append_stream_line(out, s);
+  }
+  for (; j < gnss.size(); ++j) append_stream_line(out, gnss[j]);
+  return out;
 }
 
 }  // namespace dkf::io

@@ -6,7 +6,9 @@
 //   gnss,t_s,lat_deg,lon_deg,h_m,sigma_n_m,sigma_e_m,sigma_d_m[,vn,ve,vd,sigma_vn,sigma_ve,sigma_vd]
 // Blank lines and lines starting with '#' are skipped.
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "common/imu_sample.hpp"
 #include "common/nav_state.hpp"
@@ -24,5 +26,19 @@ struct StreamRecord {
 
 /// Nothing for a blank or comment line; throws InputError naming loc for anything malformed.
 std::optional<StreamRecord> parse_stream_line(std::string_view line, const Location& loc);
+
+/// The writer: each record as one line, its numbers in the shortest form that reads back to the
+/// same double (the angles in degrees, as the format has them: a round trip through degrees may
+/// move the last bit of a radian value).
+void append_stream_line(std::string& out, const NavState& init);
+void append_stream_line(std::string& out, const ImuSample& rate_record);
+void append_stream_line(std::string& out, const GnssFix& fix);
+
+/// Records and fixes interleaved as a live system receives them: each fix before the first IMU
+/// record at or after its time plus delay_s (0: on time, as dkf ekf feeds a recording; a
+/// receiver's 50-200 ms latency otherwise). init, when given, first. Throws InputError for
+/// increment records (the stream carries rates).
+std::string record_stream(const std::vector<ImuSample>& imu, const std::vector<GnssFix>& gnss,
+                          const std::optional<NavState>& init, double delay_s = 0.0);
 
 }  // namespace dkf::io
