@@ -1,6 +1,7 @@
 #pragma once
 // Shared pieces of the Python module: the configuration object, the NumPy helpers, and the
-// registration function of each topic's source file (data, ekf, deep, sim).
+// registration function of each topic's source file (data, ekf, deep, sim, filter_push,
+// model_arrays).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -68,5 +69,9 @@ void init_data(py::module_& m);
 void init_ekf(py::module_& m);
 void init_deep(py::module_& m);
 void init_sim(py::module_& m);
+/// dkf.Filter, the push API (filter_push.cpp).
+void init_filter_push(py::module_& m);
+/// read_model_arrays / write_model_arrays (model_arrays.cpp).
+void init_model_arrays(py::module_& m);
 
 }  // namespace dkf::python

@@ -21,4 +21,6 @@ PYBIND11_MODULE(dkf, m) {
   dkf::python::init_ekf(m);
   dkf::python::init_deep(m);
   dkf::python::init_sim(m);
+  dkf::python::init_filter_push(m);
+  dkf::python::init_model_arrays(m);
 }

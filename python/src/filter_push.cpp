@@ -1,0 +1,565 @@
+// The push API: dkf.Filter wraps the streaming filter::Filter, so that a script feeds IMU records
+// and GNSS fixes as they arrive (a live receiver, a replay, a branch for a what-if) instead of
+// handing a whole data set to run_ekf. The records are used as given: the batch run's preparation
+// stage (time screening, gyro re-timing, dropping a resampler's interpolated runs) is not applied,
+// so bad input is refused here with the argument and value named.
+#include <fmt/core.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "common/error.hpp"
+#include "common/rotation.hpp"
+#include "common/units.hpp"
+#include "eval/reference_track.hpp"
+#include "filter/filter.hpp"
+
+namespace dkf::python {
+
+namespace {
+
+using units::kDegToRad;
+using units::kRadToDeg;
+using PushInput = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+std::string push_shape_text(const PushInput& a) {
+  std::string s = "(";
+  for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+/// A 3-vector argument: exactly 3 finite values, else an InputError naming `where` and `arg`.
+Eigen::Vector3d vec3(const PushInput& a, const char* where, const char* arg) {
+  if (a.ndim() != 1 || a.shape(0) != 3)
+    throw InputError(
+        fmt::format("{}: {}: expected 3 values, got shape {}", where, arg, push_shape_text(a)));
+  const double* d = a.data();
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(d[k]))
+      throw InputError(fmt::format("{}: {}[{}]: not finite ({})", where, arg, k, d[k]));
+  return {d[0], d[1], d[2]};
+}
+
+void check_finite(double v, const char* where, const char* arg) {
+  if (!std::isfinite(v)) throw InputError(fmt::format("{}: {}: not finite ({})", where, arg, v));
+}
+
+ImuSample::Kind imu_kind_of(const std::string& kind, const char* where) {
+  if (kind == "rate") return ImuSample::Kind::kRate;
+  if (kind == "increment") return ImuSample::Kind::kIncrement;
+  throw InputError(fmt::format("{}: kind: '{}' is not one of rate, increment", where, kind));
+}
+
+/// One closed epoch, converted on access (a notebook loop reads a few fields of each).
+struct Epoch {
+  filter::EpochRecord rec;
+};
+
+py::array_t<double> vec_array(const Eigen::VectorXd& v) {
+  auto a = new_column(static_cast<std::size_t>(v.size()));
+  std::copy(v.data(), v.data() + v.size(), a.mutable_data());
+  return a;
+}
+
+/// The per-epoch arrays of feed_imu_array, named as EkfResult's attributes.
+class EpochTable {
+ public:
+  explicit EpochTable(std::size_t n)
+      : t_(new_column(n)),
+        lat_(new_column(n)),
+        lon_(new_column(n)),
+        h_(new_column(n)),
+        nis_(new_column(n)),
+        v_(new_table(n, 3)),
+        rpy_(new_table(n, 3)),
+        ba_(new_table(n, 3)),
+        bg_(new_table(n, 3)),
+        innov_(new_table(n, 3)),
+        innov_sigma_(new_table(n, 3)),
+        sigma_(new_table(n, 15)),
+        due_(static_cast<py::ssize_t>(n)),
+        used_(static_cast<py::ssize_t>(n)),
+        rejected_(static_cast<py::ssize_t>(n)),
+        outage_(static_cast<py::ssize_t>(n)) {
+    // Raw pointers taken with the GIL held, so that rows can be written without it.
+    p_ = {t_.mutable_data(),     lat_.mutable_data(),         lon_.mutable_data(),
+          h_.mutable_data(),     nis_.mutable_data(),         v_.mutable_data(),
+          rpy_.mutable_data(),   ba_.mutable_data(),          bg_.mutable_data(),
+          innov_.mutable_data(), innov_sigma_.mutable_data(), sigma_.mutable_data()};
+    f_ = {due_.mutable_data(), used_.mutable_data(), rejected_.mutable_data(),
+          outage_.mutable_data()};
+  }
+
+  void set(std::size_t i, const filter::EpochRecord& r) {
+    p_[0][i] = r.t_s;
+    p_[1][i] = r.nav.lat_rad * kRadToDeg;
+    p_[2][i] = r.nav.lon_rad * kRadToDeg;
+    p_[3][i] = r.nav.h_m;
+    p_[4][i] = r.nis;
+    put(p_[5], 3, i, 0, r.nav.v_n);
+    put(p_[6], 3, i, 0, r.nav.rpy() * kRadToDeg);
+    put(p_[7], 3, i, 0, r.bias.b_acc_b);
+    put(p_[8], 3, i, 0, r.bias.b_gyro_b);
+    put(p_[9], 3, i, 0, r.gnss_innovation_m);
+    put(p_[10], 3, i, 0, r.gnss_innovation_sigma_m);
+    put(p_[11], 15, i, 0, r.sigma);
+    f_[0][i] = r.gnss_due;
+    f_[1][i] = r.gnss_used;
+    f_[2][i] = r.gnss_rejected;
+    f_[3][i] = r.in_outage;
+  }
+
+  py::dict to_dict() const {
+    py::dict d;
+    d["t_s"] = t_, d["lat_deg"] = lat_, d["lon_deg"] = lon_, d["h_m"] = h_;
+    d["v_ned_mps"] = v_, d["rpy_deg"] = rpy_, d["bias_acc_mps2"] = ba_;
+    d["bias_gyro_radps"] = bg_, d["sigma"] = sigma_, d["nis"] = nis_;
+    d["gnss_innovation_m"] = innov_, d["gnss_innovation_sigma_m"] = innov_sigma_;
+    d["gnss_due"] = due_, d["gnss_used"] = used_, d["gnss_rejected"] = rejected_;
+    d["in_outage"] = outage_;
+    return d;
+  }
+
+ private:
+  py::array_t<double> t_, lat_, lon_, h_, nis_, v_, rpy_, ba_, bg_, innov_, innov_sigma_, sigma_;
+  py::array_t<bool> due_, used_, rejected_, outage_;
+  std::array<double*, 12> p_{};
+  std::array<bool*, 4> f_{};
+};
+
+/// The fixes of feed_imu_array's gnss argument (Dataset.from_arrays' layouts: 4, 7 or 13 columns).
+std::vector<GnssFix> fixes_of_table(const PushInput& g, const char* where) {
+  const bool ok = g.ndim() == 2 && (g.shape(1) == 4 || g.shape(1) == 7 || g.shape(1) == 13);
+  if (!ok)
+    throw InputError(fmt::format(
+        "{}: gnss: expected an N x 4, 7 or 13 array (t_s, lat_deg, lon_deg, h_m[, sigma NED m[, v "
+        "NED m/s, sigma v NED m/s]]), got shape {}",
+        where, push_shape_text(g)));
+  const auto rows = static_cast<std::size_t>(g.shape(0));
+  const auto cols = static_cast<std::size_t>(g.shape(1));
+  std::vector<GnssFix> out(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double* r = g.data() + i * cols;
+    for (std::size_t j = 0; j < cols; ++j)
+      if (!std::isfinite(r[j]))
+        throw InputError(
+            fmt::format("{}: gnss: row {}, column {}: not finite ({})", where, i, j, r[j]));
+    if (std::abs(r[1]) > 90.0)
+      throw InputError(
+          fmt::format("{}: gnss: row {}: lat_deg {} is outside [-90, 90]", where, i, r[1]));
+    GnssFix& f = out[i];
+    f.t_s = r[0];
+    f.lat_rad = r[1] * kDegToRad;
+    f.lon_rad = r[2] * kDegToRad;
+    f.h_m = r[3];
+    if (cols >= 7) {
+      f.sigma_ned_m = Eigen::Vector3d(r[4], r[5], r[6]);
+      if (!(f.sigma_ned_m.minCoeff() > 0.0))
+        throw InputError(fmt::format(
+            "{}: gnss: row {}: position sigmas (columns 4-6) must be positive", where, i));
+    }
+    if (cols == 13) {
+      f.v_n = Eigen::Vector3d(r[7], r[8], r[9]);
+      f.sigma_v_mps = Eigen::Vector3d(r[10], r[11], r[12]);
+      if (f.sigma_v_mps.minCoeff() < 0.0)
+        throw InputError(fmt::format(
+            "{}: gnss: row {}: velocity sigmas (columns 10-12) must not be negative (0: none)",
+            where, i));
+    }
+    if (i > 0 && f.t_s < out[i - 1].t_s)
+      throw InputError(
+          fmt::format("{}: gnss: row {}: time {} s is before the previous row's {} s "
+                      "(fixes must be in time order)",
+                      where, i, f.t_s, out[i - 1].t_s));
+  }
+  return out;
+}
+
+/// dkf.Filter: the streaming filter plus the time checks that name the Python argument.
+class PushFilter {
+ public:
+  PushFilter(const NavState& initial, const filter::FilterOptions& opt, std::string source)
+      : f_(initial, opt), source_(std::move(source)) {}
+
+  const filter::EpochRecord& feed_imu(const ImuSample& s, const char* where) {
+    check_imu_time(s.t_s, where, "t_s");
+    return f_.feed(s);
+  }
+
+  void feed_gnss(const GnssFix& fix, const char* where, const char* arg) {
+    check_gnss_time(fix.t_s, where, arg);
+    f_.feed(fix);
+    last_fix_t_ = fix.t_s;
+  }
+
+  void check_imu_time(double t_s, const char* where, const std::string& arg) const {
+    check_finite(t_s, where, arg.c_str());
+    if (const auto last = f_.last_imu_time(); last && !(t_s > *last))
+      throw InputError(fmt::format(
+          "{}: {}: {} s is not after the previous IMU record's {} s (IMU records must be strictly "
+          "increasing in time)",
+          where, arg, t_s, *last));
+  }
+  void check_gnss_time(double t_s, const char* where, const std::string& arg) const {
+    check_finite(t_s, where, arg.c_str());
+    if (last_fix_t_ && t_s < *last_fix_t_)
+      throw InputError(
+          fmt::format("{}: {}: {} s is before the previous fix's {} s (fixes must be in time "
+                      "order)",
+                      where, arg, t_s, *last_fix_t_));
+  }
+
+  filter::Filter& filter() { return f_; }
+  const filter::Filter& filter() const { return f_; }
+  const std::string& source() const { return source_; }
+
+ private:
+  filter::Filter f_;
+  std::string source_;
+  std::optional<double> last_fix_t_;
+};
+
+/// The filter options of a configuration, as dkf ekf takes them (outages: None keeps the
+/// configuration's, as run_ekf). The record preparation's options are not the filter's.
+filter::FilterOptions filter_options(const Config& c, const OutageList& outages) {
+  filter::RunOptions opt = c.run.run;
+  if (outages) opt.outages.list = to_outages(*outages, "Filter: outages");
+  if (opt.gyro_lag_s != 0.0 &&
+      PyErr_WarnEx(PyExc_UserWarning,
+                   fmt::format("dkf.Filter: the configuration's imu.gyro_lag_s ({} s) is not "
+                               "applied: the push API feeds the records as given",
+                               opt.gyro_lag_s)
+                       .c_str(),
+                   1) != 0)
+    throw py::error_already_set();
+  return static_cast<const filter::FilterOptions&>(opt);
+}
+
+PushFilter make_filter(const std::optional<Config>& cfg, double lat_deg, double lon_deg, double h_m,
+                       const PushInput& v_ned_mps, const PushInput& rpy_deg,
+                       const PushInput& bias_acc_mps2, const PushInput& bias_gyro_radps,
+                       const OutageList& outages) {
+  constexpr const char* kWhere = "Filter";
+  check_finite(lat_deg, kWhere, "lat_deg");
+  check_finite(lon_deg, kWhere, "lon_deg");
+  check_finite(h_m, kWhere, "h_m");
+  if (std::abs(lat_deg) > 90.0)
+    throw InputError(fmt::format("Filter: lat_deg: {} is outside [-90, 90]", lat_deg));
+  const Config c = cfg ? *cfg : default_config();
+  NavState s;
+  s.lat_rad = lat_deg * kDegToRad;
+  s.lon_rad = lon_deg * kDegToRad;
+  s.h_m = h_m;
+  s.v_n = vec3(v_ned_mps, kWhere, "v_ned_mps");
+  s.q_bn = Eigen::Quaterniond(dcm_from_euler(vec3(rpy_deg, kWhere, "rpy_deg") * kDegToRad));
+  filter::FilterOptions opt = filter_options(c, outages);
+  opt.ekf.initial_bias.b_acc_b = vec3(bias_acc_mps2, kWhere, "bias_acc_mps2");
+  opt.ekf.initial_bias.b_gyro_b = vec3(bias_gyro_radps, kWhere, "bias_gyro_radps");
+  return PushFilter(s, opt, c.run.source.string());
+}
+
+/// As run_ekf starts: the data set's aligned initial state, else the reference at its first IMU
+/// record; its initial bias; gaps sub-stepped at its median IMU interval.
+PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& cfg,
+                               const OutageList& outages) {
+  if (ds.imu.empty()) throw InputError("Filter.from_dataset: " + ds.name + ": no IMU records");
+  const Config c = cfg ? *cfg : default_config();
+  NavState initial;
+  if (ds.initial) {
+    initial = *ds.initial;
+  } else {
+    if (!ds.reference_has_attitude)
+      throw InputError("Filter.from_dataset: " + ds.name +
+                       ": the reference has no attitude to start from; give the initial state "
+                       "(dkf.Filter(config, lat_deg=..., ...))");
+    const auto r0 = eval::ReferenceTrack(ds.reference).at(ds.imu.front().t_s);
+    if (!r0)
+      throw InputError("Filter.from_dataset: " + ds.name +
+                       ": the reference does not cover the first IMU record");
+    initial = *r0;
+  }
+  filter::FilterOptions opt = filter_options(c, outages);
+  opt.ekf.initial_bias = ds.initial_bias;
+  std::vector<double> dt;
+  dt.reserve(ds.imu.size());
+  for (std::size_t i = 1; i < ds.imu.size(); ++i)
+    if (ds.imu[i].t_s > ds.imu[i - 1].t_s) dt.push_back(ds.imu[i].t_s - ds.imu[i - 1].t_s);
+  if (!dt.empty()) {
+    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+    opt.gap_substep_s = dt[dt.size() / 2];
+  }
+  return PushFilter(initial, opt, c.run.source.string());
+}
+
+py::dict feed_imu_array(PushFilter& pf, const PushInput& imu, const std::optional<PushInput>& gnss,
+                        const std::string& kind) {
+  constexpr const char* kWhere = "Filter.feed_imu_array";
+  const ImuSample::Kind k = imu_kind_of(kind, kWhere);
+  if (imu.ndim() != 2 || imu.shape(1) != 7)
+    throw InputError(fmt::format(
+        "{}: imu: expected an N x 7 array (t_s, gyro xyz, accel xyz; body FRD), got shape {}",
+        kWhere, push_shape_text(imu)));
+  const auto n = static_cast<std::size_t>(imu.shape(0));
+  std::vector<ImuSample> samples(n);
+  // Everything checked before the first record is fed, so that bad input leaves the filter as it
+  // was.
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* r = imu.data() + i * 7;
+    for (std::size_t j = 0; j < 7; ++j)
+      if (!std::isfinite(r[j]))
+        throw InputError(
+            fmt::format("{}: imu: row {}, column {}: not finite ({})", kWhere, i, j, r[j]));
+    ImuSample& s = samples[i];
+    s.t_s = r[0];
+    s.kind = k;
+    s.gyro_b = Eigen::Vector3d(r[1], r[2], r[3]);
+    s.accel_b = Eigen::Vector3d(r[4], r[5], r[6]);
+    if (i == 0)
+      pf.check_imu_time(s.t_s, kWhere, "imu[0, 0]");
+    else if (!(s.t_s > samples[i - 1].t_s))
+      throw InputError(fmt::format(
+          "{}: imu: row {}: time {} s is not after the previous row's {} s (IMU records must be "
+          "strictly increasing in time)",
+          kWhere, i, s.t_s, samples[i - 1].t_s));
+  }
+  std::vector<GnssFix> fixes;
+  if (gnss && gnss->size() > 0) {
+    fixes = fixes_of_table(*gnss, kWhere);
+    pf.check_gnss_time(fixes.front().t_s, kWhere, "gnss[0, 0]");
+  }
+  EpochTable table(n);
+  {
+    py::gil_scoped_release nogil;
+    std::size_t j = 0;
+    const char* fix_arg = "gnss";
+    for (std::size_t i = 0; i < n; ++i) {
+      // The batch runner's rule: a fix is fed before the first record at or after its time.
+      while (j < fixes.size() && fixes[j].t_s <= samples[i].t_s + filter::kFixTimeSlack_s)
+        pf.feed_gnss(fixes[j++], kWhere, fix_arg);
+      table.set(i, pf.feed_imu(samples[i], kWhere));
+    }
+    // Later fixes wait for the next call's records (as feed_gnss's would).
+    while (j < fixes.size()) pf.feed_gnss(fixes[j++], kWhere, fix_arg);
+  }
+  return table.to_dict();
+}
+
+py::dict stats_dict(const filter::RunStats& st) {
+  py::dict d;
+  d["epochs"] = st.epochs;
+  d["gnss_due"] = st.gnss_due;
+  d["gnss_used"] = st.gnss_used;
+  d["gnss_rejected"] = st.gnss_rejected;
+  d["gnss_reacquired"] = st.gnss_reacquired;
+  d["gnss_downweighted"] = st.gnss_downweighted;
+  d["gnss_hidden"] = st.gnss_hidden;
+  d["gnss_stale"] = st.gnss_stale;
+  d["motion_updates"] = st.motion_updates;
+  py::list gaps;
+  for (const auto& g : st.gaps) gaps.append(py::make_tuple(g.t_s, g.length_s));
+  d["gaps"] = gaps;
+  return d;
+}
+
+void init_epoch(py::module_& m) {
+  py::class_<Epoch>(m, "Epoch",
+                    "One closed filter epoch (what Filter.feed_imu returns). Vectors are NumPy "
+                    "arrays; sigma follows EkfResult's state order.")
+      .def_property_readonly("index", [](const Epoch& e) { return e.rec.index; })
+      .def_property_readonly("t_s", [](const Epoch& e) { return e.rec.t_s; })
+      .def_property_readonly("lat_deg",
+                             [](const Epoch& e) { return e.rec.nav.lat_rad * kRadToDeg; })
+      .def_property_readonly("lon_deg",
+                             [](const Epoch& e) { return e.rec.nav.lon_rad * kRadToDeg; })
+      .def_property_readonly("h_m", [](const Epoch& e) { return e.rec.nav.h_m; })
+      .def_property_readonly("v_ned_mps", [](const Epoch& e) { return vec_array(e.rec.nav.v_n); })
+      .def_property_readonly("rpy_deg",
+                             [](const Epoch& e) { return vec_array(e.rec.nav.rpy() * kRadToDeg); })
+      .def_property_readonly("bias_acc_mps2",
+                             [](const Epoch& e) { return vec_array(e.rec.bias.b_acc_b); })
+      .def_property_readonly("bias_gyro_radps",
+                             [](const Epoch& e) { return vec_array(e.rec.bias.b_gyro_b); })
+      .def_property_readonly(
+          "sigma", [](const Epoch& e) { return vec_array(e.rec.sigma); },
+          "15: standard deviations of the error states")
+      .def_property_readonly("gnss_due", [](const Epoch& e) { return e.rec.gnss_due; })
+      .def_property_readonly("gnss_used", [](const Epoch& e) { return e.rec.gnss_used; })
+      .def_property_readonly("gnss_rejected", [](const Epoch& e) { return e.rec.gnss_rejected; })
+      .def_property_readonly("in_outage", [](const Epoch& e) { return e.rec.in_outage; })
+      .def_property_readonly(
+          "nis", [](const Epoch& e) { return e.rec.nis; },
+          "normalised innovation squared of the GNSS position update (0 without one)")
+      .def_property_readonly(
+          "gnss_innovation_m", [](const Epoch& e) { return vec_array(e.rec.gnss_innovation_m); },
+          "INS minus fix, NED, m (zero without an update)")
+      .def_property_readonly(
+          "gnss_innovation_sigma_m",
+          [](const Epoch& e) { return vec_array(e.rec.gnss_innovation_sigma_m); },
+          "square root of the diagonal of the innovation covariance, m")
+      .def("__repr__", [](const Epoch& e) {
+        return fmt::format("<dkf.Epoch {} t={:.3f} s lat={:.8f} lon={:.8f} h={:.3f}{}>",
+                           e.rec.index, e.rec.t_s, e.rec.nav.lat_rad * kRadToDeg,
+                           e.rec.nav.lon_rad * kRadToDeg, e.rec.nav.h_m,
+                           e.rec.gnss_used ? " gnss" : "");
+      });
+}
+
+}  // namespace
+
+void init_filter_push(py::module_& m) {
+  init_epoch(m);
+  const auto zero3 = std::vector<double>{0.0, 0.0, 0.0};
+  py::class_<PushFilter>(
+      m, "Filter",
+      "The streaming 15-state error-state EKF (the engine of run_ekf and dkf ekf), fed one record "
+      "at a time. Filter(config, lat_deg=, lon_deg=, h_m=, ...) starts from a given state; "
+      "Filter.from_dataset(ds, config) starts as run_ekf does. feed_gnss queues a fix, applied at "
+      "the first IMU epoch at or after its time; feed_imu closes an epoch and returns it. "
+      "copy.copy(f) is an independent filter that continues exactly as f would (a branch). "
+      "See docs/python.md, 'Push API'.")
+      .def(py::init(&make_filter), py::arg("config") = py::none(), py::kw_only(),
+           py::arg("lat_deg"), py::arg("lon_deg"), py::arg("h_m"), py::arg("v_ned_mps") = zero3,
+           py::arg("rpy_deg") = zero3, py::arg("bias_acc_mps2") = zero3,
+           py::arg("bias_gyro_radps") = zero3, py::arg("outages") = py::none(),
+           "config: a RunConfig (default RunConfig()): its filter: and imu: sections give the "
+           "options. The initial state: position (deg, deg, m ellipsoidal), velocity NED (m/s), "
+           "roll/pitch/yaw of the body FRD in NED (deg), bias estimates (body). outages: "
+           "[(start_s, length_s), ...] of simulated GNSS outages, replacing the configuration's "
+           "(None: the configuration's).")
+      .def_static("from_dataset", &filter_from_dataset, py::arg("dataset"),
+                  py::arg("config") = py::none(), py::kw_only(), py::arg("outages") = py::none(),
+                  "A filter that starts as run_ekf(dataset, config) does: from the data set's "
+                  "aligned state, else its reference at the first IMU record, with its initial "
+                  "bias, and data gaps sub-stepped at its median IMU interval. Nothing is fed.")
+      .def(
+          "feed_imu",
+          [](PushFilter& pf, double t_s, const PushInput& gyro_radps, const PushInput& accel_mps2) {
+            constexpr const char* kWhere = "Filter.feed_imu";
+            ImuSample s;
+            s.t_s = t_s;
+            s.kind = ImuSample::Kind::kRate;
+            s.gyro_b = vec3(gyro_radps, kWhere, "gyro_radps");
+            s.accel_b = vec3(accel_mps2, kWhere, "accel_mps2");
+            return Epoch{pf.feed_imu(s, kWhere)};
+          },
+          py::arg("t_s"), py::arg("gyro_radps"), py::arg("accel_mps2"),
+          "One IMU record of rates (body FRD: angular rate rad/s, specific force m/s^2) at t_s, "
+          "strictly after the previous record; returns the Epoch it closes. Raises "
+          "dkf.InputError naming the argument (shape, NaN, time not increasing) and "
+          "dkf.NumericalError if the solution stops being finite.")
+      .def(
+          "feed_imu_increment",
+          [](PushFilter& pf, double t_s, const PushInput& dtheta_rad, const PushInput& dv_mps) {
+            constexpr const char* kWhere = "Filter.feed_imu_increment";
+            ImuSample s;
+            s.t_s = t_s;
+            s.kind = ImuSample::Kind::kIncrement;
+            s.gyro_b = vec3(dtheta_rad, kWhere, "dtheta_rad");
+            s.accel_b = vec3(dv_mps, kWhere, "dv_mps");
+            return Epoch{pf.feed_imu(s, kWhere)};
+          },
+          py::arg("t_s"), py::arg("dtheta_rad"), py::arg("dv_mps"),
+          "One IMU record of increments over the interval ending at t_s (body FRD: angle rad, "
+          "velocity m/s), as a logging INS gives them; otherwise as feed_imu.")
+      .def(
+          "feed_gnss",
+          [](PushFilter& pf, double t_s, double lat_deg, double lon_deg, double h_m,
+             const PushInput& sigma_ned_m, const std::optional<PushInput>& v_ned_mps,
+             const std::optional<PushInput>& sigma_v_ned_mps, int quality) {
+            constexpr const char* kWhere = "Filter.feed_gnss";
+            check_finite(lat_deg, kWhere, "lat_deg");
+            check_finite(lon_deg, kWhere, "lon_deg");
+            check_finite(h_m, kWhere, "h_m");
+            if (std::abs(lat_deg) > 90.0)
+              throw InputError(
+                  fmt::format("{}: lat_deg: {} is outside [-90, 90]", kWhere, lat_deg));
+            GnssFix f;
+            f.t_s = t_s;
+            f.lat_rad = lat_deg * kDegToRad;
+            f.lon_rad = lon_deg * kDegToRad;
+            f.h_m = h_m;
+            f.sigma_ned_m = vec3(sigma_ned_m, kWhere, "sigma_ned_m");
+            if (!(f.sigma_ned_m.minCoeff() > 0.0))
+              throw InputError(fmt::format("{}: sigma_ned_m: must be positive, got [{}, {}, {}]",
+                                           kWhere, f.sigma_ned_m[0], f.sigma_ned_m[1],
+                                           f.sigma_ned_m[2]));
+            if (v_ned_mps.has_value() != sigma_v_ned_mps.has_value())
+              throw InputError(
+                  fmt::format("{}: give both v_ned_mps and sigma_v_ned_mps, or neither", kWhere));
+            if (v_ned_mps) {
+              f.v_n = vec3(*v_ned_mps, kWhere, "v_ned_mps");
+              f.sigma_v_mps = vec3(*sigma_v_ned_mps, kWhere, "sigma_v_ned_mps");
+              if (!(f.sigma_v_mps.minCoeff() > 0.0))
+                throw InputError(fmt::format("{}: sigma_v_ned_mps: must be positive", kWhere));
+            }
+            if (quality < 0 || quality > 7)
+              throw InputError(fmt::format("{}: quality: {} is not in 0-7", kWhere, quality));
+            f.quality = quality;
+            pf.feed_gnss(f, kWhere, "t_s");
+          },
+          py::arg("t_s"), py::arg("lat_deg"), py::arg("lon_deg"), py::arg("h_m"),
+          py::arg("sigma_ned_m"), py::kw_only(), py::arg("v_ned_mps") = py::none(),
+          py::arg("sigma_v_ned_mps") = py::none(), py::arg("quality") = 0,
+          "Queues a GNSS position fix of the antenna (geodetic WGS-84, sigma per NED axis in m; "
+          "optionally a velocity NED with its sigmas, used when the configuration's "
+          "gnss_velocity is on). Fixes in time order; applied at the first IMU epoch at or after "
+          "t_s (within the configuration's gnss_time_tolerance_s; an older one is counted in "
+          "stats['gnss_stale']).")
+      .def("feed_imu_array", &feed_imu_array, py::arg("imu"), py::arg("gnss") = py::none(),
+           py::kw_only(), py::arg("kind") = "rate",
+           "Feeds many records at once: imu N x 7 (Dataset.imu's layout: t_s, gyro xyz, accel "
+           "xyz; kind 'rate' or 'increment'), gnss (optional) in Dataset.gnss's layout (4, 7 or "
+           "13 columns), each fix fed before the first IMU record at or after its time (the batch "
+           "run's rule; later ones wait for the next records). Returns a dict of arrays, one row "
+           "per record, named as EkfResult's: t_s, lat_deg, lon_deg, h_m, v_ned_mps, rpy_deg, "
+           "bias_acc_mps2, bias_gyro_radps, sigma, nis, gnss_innovation_m, "
+           "gnss_innovation_sigma_m, gnss_due, gnss_used, gnss_rejected, in_outage. The input is "
+           "checked before the first record is fed. Releases the GIL.")
+      .def_property_readonly(
+          "last",
+          [](const PushFilter& pf) -> py::object {
+            if (!pf.filter().last_imu_time()) return py::none();
+            return py::cast(Epoch{pf.filter().last()});
+          },
+          "The last closed Epoch (None before the first IMU record).")
+      .def_property_readonly(
+          "last_imu_t_s", [](const PushFilter& pf) { return pf.filter().last_imu_time(); },
+          "Time of the last IMU record fed (None before the first).")
+      .def_property_readonly(
+          "pending_fixes", [](const PushFilter& pf) { return pf.filter().pending_fixes(); },
+          "Fixes queued for a later epoch.")
+      .def_property_readonly(
+          "stats", [](const PushFilter& pf) { return stats_dict(pf.filter().stats()); },
+          "Counts so far: epochs, GNSS due/used/rejected/reacquired/downweighted/hidden/stale, "
+          "motion updates, data gaps [(t_s, length_s), ...].")
+      .def_property_readonly(
+          "covariance",
+          [](const PushFilter& pf) {
+            const auto& P = pf.filter().ekf().covariance();
+            auto a = new_table(15, 15);
+            for (int i = 0; i < 15; ++i)
+              for (int j = 0; j < 15; ++j) a.mutable_data()[i * 15 + j] = P(i, j);
+            return a;
+          },
+          "15 x 15 error-state covariance now (EkfResult's state order).")
+      .def(
+          "copy", [](const PushFilter& pf) { return PushFilter(pf); },
+          "An independent filter in the same state (as copy.copy).")
+      .def("__copy__", [](const PushFilter& pf) { return PushFilter(pf); })
+      .def("__deepcopy__", [](const PushFilter& pf, py::dict) { return PushFilter(pf); })
+      .def("__repr__", [](const PushFilter& pf) {
+        const auto t = pf.filter().last_imu_time();
+        return fmt::format("<dkf.Filter {} epochs{}, config '{}'>", pf.filter().stats().epochs,
+                           t ? fmt::format(", last IMU record at {} s", *t) : std::string(),
+                           pf.source().empty() ? "defaults" : pf.source());
+      });
+}
+
+}  // namespace dkf::python
