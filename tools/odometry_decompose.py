@@ -4,10 +4,11 @@
   /usr/bin/python3 tools/odometry_decompose.py SOLUTION.csv EXTRACT.csv [--dkf build/dkf] [--json OUT]
 
 SOLUTION.csv: a dkf solution (results/<name>/solution.csv) of a KITTI drive; EXTRACT.csv: the drive's
-100 Hz OXTS stream (data/kitti/extract_100hz/<drive>_extract.csv), read here as dkf's reader reads it
-(rows whose time does not increase are dropped; attitude turned to FRD/NED as io/formats/kitti.cpp
-does). Four trajectories are scored with `dkf eval odometry --reference` against the reference
-interpolated to the solution's epochs:
+100 Hz OXTS stream (data/kitti/extract_100hz/<drive>_extract.csv), read by dkf's own reader through the
+Python module (dkf.load_dataset(EXTRACT, format="kitti_csv").reference: rows whose time does not increase
+left out, attitude and velocity in FRD/NED; docs/python.md: the module must be built). Four trajectories
+are scored with `dkf eval odometry --reference` against the reference interpolated to the solution's
+epochs:
 
   estimate          the solution as it is;
   true heading      the estimate's speed along the reference's direction of travel, with the
@@ -35,6 +36,8 @@ import sys
 import tempfile
 
 import numpy as np
+
+from dkf_module import import_dkf
 
 A_WGS84 = 6378137.0
 E2_WGS84 = 6.69437999014e-3
@@ -65,27 +68,6 @@ def column(path, header, data, name):
     if name not in header:
         fail(f"{path}: no column '{name}'")
     return data[:, header.index(name)]
-
-
-def rot(axis, a):
-    c, s = math.cos(a), math.sin(a)
-    if axis == "x":
-        return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-    if axis == "y":
-        return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
-
-def oxts_to_euler_ned_deg(roll, pitch, yaw):
-    """OXTS roll/pitch/yaw (FLU body in ENU) to dkf's roll/pitch/yaw (FRD body in NED), degrees."""
-    T_ned_enu = np.array([[0, 1, 0], [1, 0, 0], [0, 0, -1]])
-    T_flu_frd = np.diag([1, -1, -1])
-    out = np.empty((len(roll), 3))
-    for i, (r, p, y) in enumerate(zip(roll, pitch, yaw)):
-        C = T_ned_enu @ rot("z", y) @ rot("y", p) @ rot("x", r) @ T_flu_frd
-        out[i] = (math.atan2(C[2, 1], C[2, 2]), -math.asin(max(-1.0, min(1.0, C[2, 0]))),
-                  math.atan2(C[1, 0], C[0, 0]))
-    return np.degrees(out)
 
 
 def unwrap_deg(a):
@@ -143,28 +125,23 @@ def main():
     e_est = np.stack([column(a.solution, sh, sd, k) for k in ("roll_deg", "pitch_deg", "yaw_deg")],
                      axis=1)
 
-    xh, xd = read_csv(a.extract)
-    tr = column(a.extract, xh, xd, "t_s")
-    # Keep only rows later than every earlier kept one (dkf's reader drops backward and repeated
-    # times the same way).
-    keep = np.zeros(len(tr), dtype=bool)
-    last = -math.inf
-    for i, ti in enumerate(tr):
-        if ti > last:
-            keep[i], last = True, ti
-    xd, tr = xd[keep], tr[keep]
+    dkf = import_dkf("odometry_decompose")
+    try:
+        # N x 10: t_s, lat_deg, lon_deg, h_m, v NED (m/s), roll/pitch/yaw (deg, FRD body in NED).
+        ref_states = dkf.load_dataset(a.extract, format="kitti_csv").reference
+    except ValueError as e:
+        fail(str(e))
+    tr = ref_states[:, 0]
     if t[0] < tr[0] or t[-1] > tr[-1]:
         fail(f"{a.solution}: its epochs ({t[0]:.2f}-{t[-1]:.2f} s) are outside the reference's "
              f"({tr[0]:.2f}-{tr[-1]:.2f} s); is it the same drive?")
 
-    def ref(name):
-        return np.interp(t, tr, column(a.extract, xh, xd, name))
+    def ref(k):
+        return np.interp(t, tr, ref_states[:, k])
 
-    lat_r, lon_r, h_r = ref("lat_deg"), ref("lon_deg"), ref("alt_m")
-    v_ref = np.stack([ref("vn"), ref("ve"), -ref("vu")], axis=1)
-    eul = oxts_to_euler_ned_deg(column(a.extract, xh, xd, "roll"), column(a.extract, xh, xd, "pitch"),
-                                column(a.extract, xh, xd, "yaw"))
-    e_ref = np.stack([np.interp(t, tr, unwrap_deg(eul[:, k])) for k in range(3)], axis=1)
+    lat_r, lon_r, h_r = ref(1), ref(2), ref(3)
+    v_ref = np.stack([ref(4), ref(5), ref(6)], axis=1)
+    e_ref = np.stack([np.interp(t, tr, unwrap_deg(ref_states[:, 7 + k])) for k in range(3)], axis=1)
 
     speed_est = np.linalg.norm(v_est, axis=1)
     speed_ref = np.linalg.norm(v_ref, axis=1)

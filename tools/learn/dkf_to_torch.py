@@ -8,11 +8,14 @@ for them. All layers must have the same hidden size (a torch multi-layer module'
   /usr/bin/python3 tools/learn/dkf_to_torch.py --model m.dkf --out m.pt
 """
 import argparse
+import os
 import sys
 
 import torch
 
-import dkf_model_format as fmt
+# The model file is read by the library itself, through the Python module (docs/python.md).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from dkf_module import import_dkf  # noqa: E402
 
 
 def convert_conv(a, m):
@@ -37,8 +40,9 @@ def main():
     ap.add_argument("--model", required=True)
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
+    dkf = import_dkf("dkf_to_torch.py")
     try:
-        m = fmt.read(a.model)
+        m = dkf.read_model_arrays(a.model)
     except (ValueError, OSError) as e:
         sys.exit(str(e))
     if m["kind"] == "conv_net":

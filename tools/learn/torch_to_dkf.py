@@ -18,11 +18,14 @@ head's <--linear-prefix>weight / bias (default "head."); each Conv1d must have p
 and a bias, and is followed by ReLU (and dropout in training) in the PyTorch model.
 """
 import argparse
+import os
 import sys
 
 import torch
 
-import dkf_model_format as fmt
+# The model file is written by the library itself, through the Python module (docs/python.md).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from dkf_module import import_dkf  # noqa: E402
 
 
 def floats(s, n, what):
@@ -50,7 +53,7 @@ def metadata(a):
     return meta
 
 
-def convert_conv(a, sd):
+def convert_conv(a, sd, dkf):
     if not a.layers:
         sys.exit("--layers is required for a conv net (channels:kernel:dilation, comma-separated)")
     try:
@@ -81,8 +84,10 @@ def convert_conv(a, sd):
             sys.exit("%s: no tensor %s (see --linear-prefix)" % (a.state_dict, lp + name))
         params["head." + name] = sd[lp + name].detach().float().numpy()
     try:
-        fmt.write_conv(a.out, a.input_size, layers, a.output_size, params, dropout=a.dropout,
-                       input_norm=norm(a.input_mean, a.input_std, a.input_size, "input"), metadata=metadata(a))
+        dkf.write_model_arrays(a.out, {"kind": "conv_net", "input_channels": a.input_size, "layers": layers,
+                                       "head_size": a.output_size, "dropout": a.dropout, "params": params,
+                                       "input_norm": norm(a.input_mean, a.input_std, a.input_size, "input"),
+                                       "metadata": metadata(a)})
     except ValueError as e:
         sys.exit("%s: %s" % (a.state_dict, e))
     print("wrote", a.out)
@@ -115,12 +120,13 @@ def main():
     ap.add_argument("--meta", action="append", default=[], help="KEY=VALUE metadata, repeatable")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
+    dkf = import_dkf("torch_to_dkf.py")
 
     sd = torch.load(a.state_dict, map_location="cpu")
     if not isinstance(sd, dict):
         sys.exit("%s: not a state_dict (save model.state_dict(), not the model)" % a.state_dict)
     if a.kind == "conv_net":
-        return convert_conv(a, sd)
+        return convert_conv(a, sd, dkf)
     for opt in ("cell", "hidden_size"):
         if getattr(a, opt) is None:
             sys.exit("--%s is required for a recurrent model" % opt.replace("_", "-"))
@@ -150,10 +156,13 @@ def main():
 
     meta = metadata(a)
     try:
-        fmt.write(a.out, a.cell, a.input_size, [a.hidden_size] * a.num_layers, a.output_size, params,
-                  loss=a.loss, output_mode=a.output_mode,
-                  input_norm=norm(a.input_mean, a.input_std, a.input_size, "input"),
-                  output_norm=norm(a.output_mean, a.output_std, a.output_size, "output"), metadata=meta)
+        dkf.write_model_arrays(a.out, {"kind": "recurrent", "cell": a.cell, "input_size": a.input_size,
+                                       "hidden_sizes": [a.hidden_size] * a.num_layers,
+                                       "output_size": a.output_size, "loss": a.loss, "output_mode": a.output_mode,
+                                       "params": params,
+                                       "input_norm": norm(a.input_mean, a.input_std, a.input_size, "input"),
+                                       "output_norm": norm(a.output_mean, a.output_std, a.output_size, "output"),
+                                       "metadata": meta})
     except ValueError as e:
         sys.exit("%s: %s" % (a.state_dict, e))
     print("wrote", a.out)
