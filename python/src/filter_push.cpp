@@ -20,6 +20,7 @@
 #include "common/units.hpp"
 #include "eval/reference_track.hpp"
 #include "filter/filter.hpp"
+#include "filter/time_screen.hpp"
 
 namespace dkf::python {
 
@@ -287,14 +288,16 @@ PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& c
   }
   filter::FilterOptions opt = filter_options(c, outages);
   opt.ekf.initial_bias = ds.initial_bias;
-  std::vector<double> dt;
-  dt.reserve(ds.imu.size());
-  for (std::size_t i = 1; i < ds.imu.size(); ++i)
-    if (ds.imu[i].t_s > ds.imu[i - 1].t_s) dt.push_back(ds.imu[i].t_s - ds.imu[i - 1].t_s);
-  if (!dt.empty()) {
-    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-    opt.gap_substep_s = dt[dt.size() / 2];
+  // The batch run's interval: the median of the records its screening keeps.
+  filter::TimeScreener screener(c.run.run.max_imu_gap_s, c.run.run.drop_interpolated_imu ? 4 : 0);
+  ImuSample kept;
+  for (const ImuSample& s : ds.imu) {
+    screener.push(s);
+    while (screener.pop(kept)) {
+    }
   }
+  screener.finish();
+  if (screener.report().median_dt_s > 0.0) opt.gap_substep_s = screener.report().median_dt_s;
   return PushFilter(initial, opt, c.run.source.string());
 }
 
@@ -349,6 +352,50 @@ py::dict feed_imu_array(PushFilter& pf, const PushInput& imu, const std::optiona
     while (j < fixes.size()) pf.feed_gnss(fixes[j++], kWhere, fix_arg);
   }
   return table.to_dict();
+}
+
+/// The batch run's IMU time screening (filter/time_screen.hpp) on an N x 7 array: the kept rows
+/// and the report.
+py::tuple screen_imu(const PushInput& imu, const std::optional<Config>& cfg) {
+  constexpr const char* kWhere = "screen_imu";
+  if (imu.ndim() != 2 || imu.shape(1) != 7)
+    throw InputError(
+        fmt::format("{}: imu: expected an N x 7 array (Dataset.imu's layout), got "
+                    "shape {}",
+                    kWhere, push_shape_text(imu)));
+  const Config c = cfg ? *cfg : default_config();
+  const auto n = static_cast<std::size_t>(imu.shape(0));
+  std::vector<ImuSample> in(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* r = imu.data() + i * 7;
+    for (std::size_t j = 0; j < 7; ++j)
+      if (!std::isfinite(r[j]))
+        throw InputError(
+            fmt::format("{}: imu: row {}, column {}: not finite ({})", kWhere, i, j, r[j]));
+    in[i].t_s = r[0];
+    in[i].gyro_b = Eigen::Vector3d(r[1], r[2], r[3]);
+    in[i].accel_b = Eigen::Vector3d(r[4], r[5], r[6]);
+  }
+  filter::TimeReport rep;
+  const std::vector<ImuSample> out = filter::screen_imu_times(
+      in, c.run.run.max_imu_gap_s, rep, c.run.run.drop_interpolated_imu ? 4 : 0);
+  auto a = new_table(out.size(), 7);
+  double* d = a.mutable_data();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    d[i * 7] = out[i].t_s;
+    put(d, 7, i, 1, out[i].gyro_b);
+    put(d, 7, i, 4, out[i].accel_b);
+  }
+  py::dict r;
+  r["input_records"] = rep.input_records;
+  r["kept_records"] = rep.kept_records;
+  r["backward"] = rep.backward;
+  r["duplicate"] = rep.duplicate;
+  r["gaps"] = rep.gaps;
+  r["synthetic"] = rep.synthetic;
+  r["longest_gap_s"] = rep.longest_gap_s;
+  r["median_dt_s"] = rep.median_dt_s;
+  return py::make_tuple(a, r);
 }
 
 py::dict stats_dict(const filter::RunStats& st) {
@@ -415,6 +462,13 @@ void init_epoch(py::module_& m) {
 
 void init_filter_push(py::module_& m) {
   init_epoch(m);
+  m.def("screen_imu", &screen_imu, py::arg("imu"), py::arg("config") = py::none(),
+        "The IMU time screening run_ekf applies before the filter (and dkf.Filter does not): "
+        "records whose time does not increase dropped, and with the configuration's "
+        "drop_interpolated_imu the runs a resampler interpolated across a dropout; steps longer "
+        "than max_imu_gap_s counted as gaps. imu: N x 7 in Dataset.imu's layout. Returns (kept "
+        "rows, report dict: input_records, kept_records, backward, duplicate, gaps, synthetic, "
+        "longest_gap_s, median_dt_s).");
   const auto zero3 = std::vector<double>{0.0, 0.0, 0.0};
   py::class_<PushFilter>(
       m, "Filter",
@@ -437,7 +491,8 @@ void init_filter_push(py::module_& m) {
                   py::arg("config") = py::none(), py::kw_only(), py::arg("outages") = py::none(),
                   "A filter that starts as run_ekf(dataset, config) does: from the data set's "
                   "aligned state, else its reference at the first IMU record, with its initial "
-                  "bias, and data gaps sub-stepped at its median IMU interval. Nothing is fed.")
+                  "bias, and data gaps sub-stepped at the median interval of its screened IMU "
+                  "records (screen_imu). Nothing is fed.")
       .def(
           "feed_imu",
           [](PushFilter& pf, double t_s, const PushInput& gyro_radps, const PushInput& accel_mps2) {

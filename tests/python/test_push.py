@@ -19,6 +19,7 @@ import dkf
 ROOT = pathlib.Path(os.environ.get("DKF_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 SIM_CONFIG = ROOT / "config" / "sim" / "hidden_variable_test.yaml"
 EKF_CONFIG = ROOT / "config" / "sim" / "ekf" / "hidden_variable_drive1.yaml"
+KITTI_10HZ = ROOT / "config" / "kitti_0034_10hz.yaml"
 # The per-epoch arrays a push run and run_ekf both give, compared element by element.
 COMPARED = ("t_s", "lat_deg", "lon_deg", "h_m", "v_ned_mps", "rpy_deg", "bias_acc_mps2", "bias_gyro_radps",
             "sigma", "nis", "gnss_due", "gnss_used", "gnss_rejected", "in_outage")
@@ -146,6 +147,30 @@ class PushMatchesBatchTest(unittest.TestCase):
                                  kind="rate")
         np.testing.assert_array_equal([e.lon_deg for e in epochs], batch.lon_deg)
         np.testing.assert_array_equal(np.array([e.rpy_deg for e in epochs]), batch.rpy_deg)
+
+
+class PushKittiTest(unittest.TestCase):
+    def test_screened_records_equal_run_ekf(self):
+        # Real data needs the batch run's screening: KITTI's sync folders fill dropouts with
+        # interpolated frames, which run_ekf drops (drop_interpolated_imu) and the push API takes as
+        # given. Screened with screen_imu and pushed, the run is run_ekf's, bit for bit, also
+        # through the configured outages and with the fixes' velocities.
+        cfg = dkf.load_config(KITTI_10HZ)
+        loaded = dkf.load_dataset(cfg)
+        ds = dkf.Dataset.from_arrays(imu=loaded.imu, gnss=loaded.gnss, reference=loaded.reference, kind="rate")
+        batch = dkf.run_ekf(ds, cfg, study=False)
+        kept, report = dkf.screen_imu(loaded.imu, cfg)
+        self.assertEqual(report, {k: batch.stats["imu_screening"][k] for k in report})
+        self.assertGreater(report["synthetic"], 0)
+        self.assertEqual(len(kept), len(batch))
+        pushed = dkf.Filter.from_dataset(ds, cfg).feed_imu_array(kept, loaded.gnss, kind="rate")
+        for name in COMPARED:
+            np.testing.assert_array_equal(pushed[name], getattr(batch, name), err_msg=name)
+        self.assertTrue(pushed["in_outage"].any())
+        # Unscreened, the interpolated frames are integrated as measurements: another solution.
+        raw = dkf.Filter.from_dataset(ds, cfg).feed_imu_array(loaded.imu, loaded.gnss, kind="rate")
+        self.assertEqual(len(raw["t_s"]), len(loaded.imu))
+        self.assertFalse(np.array_equal(raw["lat_deg"][np.isin(raw["t_s"], batch.t_s)], batch.lat_deg))
 
 
 class PushMatchesCliTest(unittest.TestCase):
