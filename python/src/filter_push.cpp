@@ -5,6 +5,7 @@
 // so bad input is refused here with the argument and value named.
 #include <fmt/core.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <algorithm>
 #include <array>
@@ -21,6 +22,8 @@
 #include "eval/reference_track.hpp"
 #include "filter/filter.hpp"
 #include "filter/time_screen.hpp"
+#include "io/model/motion_model_file.hpp"
+#include "motion/learned_source.hpp"
 
 namespace dkf::python {
 
@@ -183,14 +186,29 @@ std::vector<GnssFix> fixes_of_table(const PushInput& g, const char* where) {
   return out;
 }
 
+/// A motion model file's learned measurements, as dkf ekf and dkf stream use them.
+struct MotionPlugin {
+  std::shared_ptr<const motion::MotionModel> model;
+  motion::MotionUse use;
+  std::string path;
+};
+
 /// dkf.Filter: the streaming filter plus the time checks that name the Python argument.
 class PushFilter {
  public:
-  PushFilter(const NavState& initial, const filter::FilterOptions& opt, std::string source)
-      : f_(initial, opt), source_(std::move(source)) {}
+  PushFilter(const NavState& initial, const filter::FilterOptions& opt, std::string source,
+             const std::optional<MotionPlugin>& motion, bool rate_checked)
+      : f_(initial, opt), source_(std::move(source)) {
+    if (!motion) return;
+    f_.set_motion_source(std::make_unique<motion::LearnedMotion>(*motion->model, motion->use));
+    if (!rate_checked) unchecked_model_ = motion;
+  }
 
   const filter::EpochRecord& feed_imu(const ImuSample& s, const char* where) {
     check_imu_time(s.t_s, where, "t_s");
+    precheck_kind(s.kind, where);
+    kind_ = s.kind;
+    if (unchecked_model_) check_model_rate(s.t_s);
     return f_.feed(s);
   }
 
@@ -222,31 +240,99 @@ class PushFilter {
   const std::string& source() const { return source_; }
 
  private:
+  /// The model's rate is checked once the records have shown theirs (the median of the first 50
+  /// intervals), as dkf stream checks it; a wrong rate refuses this record and every later one.
+  void check_model_rate(double t_s) {
+    if (const auto last = f_.last_imu_time(); last && dts_.size() < 50) dts_.push_back(t_s - *last);
+    if (dts_.size() < 50) return;
+    check_rate_of(dts_);
+    unchecked_model_.reset();
+    dts_.clear();
+  }
+  void check_rate_of(std::vector<double> d) const {
+    std::nth_element(d.begin(), d.begin() + 25, d.end());
+    unchecked_model_->model->check_rate(1.0 / d[25], unchecked_model_->path, "the IMU input");
+  }
+
+ public:
+  /// The check feed_imu will make, made on records about to be fed (so that a whole array is
+  /// refused before any of it is fed).
+  void precheck_model_rate(const std::vector<ImuSample>& next) const {
+    if (!unchecked_model_) return;
+    std::vector<double> d = dts_;
+    std::optional<double> last = f_.last_imu_time();
+    for (const ImuSample& s : next) {
+      if (d.size() >= 50) break;
+      if (last) d.push_back(s.t_s - *last);
+      last = s.t_s;
+    }
+    if (d.size() >= 50) check_rate_of(d);
+  }
+  void precheck_kind(ImuSample::Kind k, const char* where) const {
+    if (kind_ && *kind_ != k)
+      throw InputError(fmt::format(
+          "{}: this filter was fed {} records so far (feed_imu takes rates, feed_imu_increment "
+          "increments; kind= of feed_imu_array): one filter takes one kind",
+          where, *kind_ == ImuSample::Kind::kRate ? "rate" : "increment"));
+  }
+
+ private:
   filter::Filter f_;
   std::string source_;
   std::optional<double> last_fix_t_;
+  std::optional<ImuSample::Kind> kind_;
+  std::optional<MotionPlugin> unchecked_model_;
+  std::vector<double> dts_;
 };
 
-/// The filter options of a configuration, as dkf ekf takes them (outages: None keeps the
-/// configuration's, as run_ekf). The record preparation's options are not the filter's.
-filter::FilterOptions filter_options(const Config& c, const OutageList& outages) {
+/// The filter options of a configuration and its learned motion measurements, as dkf ekf and dkf
+/// stream take them: outages None keeps the configuration's (as run_ekf); motion_model (else the
+/// configuration's motion: section) replaces the fixed constraint and scales the IMU error model
+/// by the factors it carries. The record preparation's options are not the filter's.
+struct PushSetup {
+  filter::FilterOptions opt;
+  std::optional<MotionPlugin> motion;
+};
+
+void warn(const std::string& text) {
+  if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) != 0) throw py::error_already_set();
+}
+
+PushSetup push_setup(const Config& c, const OutageList& outages,
+                     const std::optional<std::filesystem::path>& motion_model) {
+  PushSetup out;
   filter::RunOptions opt = c.run.run;
   if (outages) opt.outages.list = to_outages(*outages, "Filter: outages");
-  if (opt.gyro_lag_s != 0.0 &&
-      PyErr_WarnEx(PyExc_UserWarning,
-                   fmt::format("dkf.Filter: the configuration's imu.gyro_lag_s ({} s) is not "
-                               "applied: the push API feeds the records as given",
-                               opt.gyro_lag_s)
-                       .c_str(),
-                   1) != 0)
-    throw py::error_already_set();
-  return static_cast<const filter::FilterOptions&>(opt);
+  if (opt.gyro_lag_s != 0.0)
+    warn(
+        fmt::format("dkf.Filter: the configuration's imu.gyro_lag_s ({} s) is not applied: the "
+                    "push API feeds the records as given",
+                    opt.gyro_lag_s));
+  if (!c.run.experimental.nhc_frame.empty())
+    warn("dkf.Filter: the configuration's experimental.nhc_frame is not applied (dkf ekf only)");
+  std::optional<std::filesystem::path> path = motion_model;
+  if (!path && c.run.motion) path = c.run.motion->model;
+  if (path) {
+    MotionPlugin m;
+    m.path = path->string();
+    m.model = std::make_shared<const motion::MotionModel>(io::read_motion_model(*path));
+    m.model->filter_noise.apply(opt);
+    if (c.run.motion) {
+      m.use = c.run.motion->use;
+    } else {
+      m.use.max_gap_s = opt.max_imu_gap_s;
+    }
+    out.motion = std::move(m);
+  }
+  out.opt = static_cast<const filter::FilterOptions&>(opt);
+  return out;
 }
 
 PushFilter make_filter(const std::optional<Config>& cfg, double lat_deg, double lon_deg, double h_m,
                        const PushInput& v_ned_mps, const PushInput& rpy_deg,
                        const PushInput& bias_acc_mps2, const PushInput& bias_gyro_radps,
-                       const OutageList& outages) {
+                       const OutageList& outages,
+                       const std::optional<std::filesystem::path>& motion_model) {
   constexpr const char* kWhere = "Filter";
   check_finite(lat_deg, kWhere, "lat_deg");
   check_finite(lon_deg, kWhere, "lon_deg");
@@ -260,16 +346,17 @@ PushFilter make_filter(const std::optional<Config>& cfg, double lat_deg, double 
   s.h_m = h_m;
   s.v_n = vec3(v_ned_mps, kWhere, "v_ned_mps");
   s.q_bn = Eigen::Quaterniond(dcm_from_euler(vec3(rpy_deg, kWhere, "rpy_deg") * kDegToRad));
-  filter::FilterOptions opt = filter_options(c, outages);
-  opt.ekf.initial_bias.b_acc_b = vec3(bias_acc_mps2, kWhere, "bias_acc_mps2");
-  opt.ekf.initial_bias.b_gyro_b = vec3(bias_gyro_radps, kWhere, "bias_gyro_radps");
-  return PushFilter(s, opt, c.run.source.string());
+  PushSetup setup = push_setup(c, outages, motion_model);
+  setup.opt.ekf.initial_bias.b_acc_b = vec3(bias_acc_mps2, kWhere, "bias_acc_mps2");
+  setup.opt.ekf.initial_bias.b_gyro_b = vec3(bias_gyro_radps, kWhere, "bias_gyro_radps");
+  return PushFilter(s, setup.opt, c.run.source.string(), setup.motion, false);
 }
 
 /// As run_ekf starts: the data set's aligned initial state, else the reference at its first IMU
 /// record; its initial bias; gaps sub-stepped at its median IMU interval.
 PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& cfg,
-                               const OutageList& outages) {
+                               const OutageList& outages,
+                               const std::optional<std::filesystem::path>& motion_model) {
   if (ds.imu.empty()) throw InputError("Filter.from_dataset: " + ds.name + ": no IMU records");
   const Config c = cfg ? *cfg : default_config();
   NavState initial;
@@ -286,8 +373,8 @@ PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& c
                        ": the reference does not cover the first IMU record");
     initial = *r0;
   }
-  filter::FilterOptions opt = filter_options(c, outages);
-  opt.ekf.initial_bias = ds.initial_bias;
+  PushSetup setup = push_setup(c, outages, motion_model);
+  setup.opt.ekf.initial_bias = ds.initial_bias;
   // The batch run's interval: the median of the records its screening keeps.
   filter::TimeScreener screener(c.run.run.max_imu_gap_s, c.run.run.drop_interpolated_imu ? 4 : 0);
   ImuSample kept;
@@ -297,8 +384,19 @@ PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& c
     }
   }
   screener.finish();
-  if (screener.report().median_dt_s > 0.0) opt.gap_substep_s = screener.report().median_dt_s;
-  return PushFilter(initial, opt, c.run.source.string());
+  if (screener.report().median_dt_s > 0.0) setup.opt.gap_substep_s = screener.report().median_dt_s;
+  if (setup.motion) {
+    // run_ekf's rate: the median of the increasing steps of the records as loaded.
+    std::vector<double> dt;
+    for (std::size_t i = 1; i < ds.imu.size(); ++i)
+      if (ds.imu[i].t_s > ds.imu[i - 1].t_s) dt.push_back(ds.imu[i].t_s - ds.imu[i - 1].t_s);
+    if (!dt.empty()) {
+      std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2),
+                       dt.end());
+      setup.motion->model->check_rate(1.0 / dt[dt.size() / 2], setup.motion->path, ds.name);
+    }
+  }
+  return PushFilter(initial, setup.opt, c.run.source.string(), setup.motion, true);
 }
 
 py::dict feed_imu_array(PushFilter& pf, const PushInput& imu, const std::optional<PushInput>& gnss,
@@ -332,6 +430,8 @@ py::dict feed_imu_array(PushFilter& pf, const PushInput& imu, const std::optiona
           "strictly increasing in time)",
           kWhere, i, s.t_s, samples[i - 1].t_s));
   }
+  if (n > 0) pf.precheck_kind(k, kWhere);
+  pf.precheck_model_rate(samples);
   std::vector<GnssFix> fixes;
   if (gnss && gnss->size() > 0) {
     fixes = fixes_of_table(*gnss, kWhere);
@@ -482,17 +582,23 @@ void init_filter_push(py::module_& m) {
            py::arg("lat_deg"), py::arg("lon_deg"), py::arg("h_m"), py::arg("v_ned_mps") = zero3,
            py::arg("rpy_deg") = zero3, py::arg("bias_acc_mps2") = zero3,
            py::arg("bias_gyro_radps") = zero3, py::arg("outages") = py::none(),
+           py::arg("motion_model") = py::none(),
            "config: a RunConfig (default RunConfig()): its filter: and imu: sections give the "
            "options. The initial state: position (deg, deg, m ellipsoidal), velocity NED (m/s), "
            "roll/pitch/yaw of the body FRD in NED (deg), bias estimates (body). outages: "
            "[(start_s, length_s), ...] of simulated GNSS outages, replacing the configuration's "
-           "(None: the configuration's).")
-      .def_static("from_dataset", &filter_from_dataset, py::arg("dataset"),
-                  py::arg("config") = py::none(), py::kw_only(), py::arg("outages") = py::none(),
-                  "A filter that starts as run_ekf(dataset, config) does: from the data set's "
-                  "aligned state, else its reference at the first IMU record, with its initial "
-                  "bias, and data gaps sub-stepped at the median interval of its screened IMU "
-                  "records (screen_imu). Nothing is fed.")
+           "(None: the configuration's). motion_model: a motion model file (dkf motion train) "
+           "whose learned measurements replace the fixed constraint (default: the "
+           "configuration's motion: section, as dkf ekf and dkf stream), its rate checked on "
+           "the first 50 IMU intervals.")
+      .def_static(
+          "from_dataset", &filter_from_dataset, py::arg("dataset"), py::arg("config") = py::none(),
+          py::kw_only(), py::arg("outages") = py::none(), py::arg("motion_model") = py::none(),
+          "A filter that starts as run_ekf(dataset, config) does: from the data set's "
+          "aligned state, else its reference at the first IMU record, with its initial "
+          "bias, and data gaps sub-stepped at the median interval of its screened IMU "
+          "records (screen_imu); motion_model as for Filter(), its rate checked against the "
+          "data set's (as run_ekf's motion_model). Nothing is fed.")
       .def(
           "feed_imu",
           [](PushFilter& pf, double t_s, const PushInput& gyro_radps, const PushInput& accel_mps2) {

@@ -173,6 +173,57 @@ class PushKittiTest(unittest.TestCase):
         self.assertFalse(np.array_equal(raw["lat_deg"][np.isin(raw["t_s"], batch.t_s)], batch.lat_deg))
 
 
+class PushMotionModelTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.model = os.path.join(cls.tmp.name, "small.dkfm")
+        # One epoch on the first 200 s of the 10 Hz drive: plumbing, not accuracy.
+        subprocess.run([os.environ["DKF_CLI"], "motion", "train", "-c", str(KITTI_10HZ), "--train", "@0:200",
+                        "--epochs", "1", "-o", cls.model], check=True, capture_output=True)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_learned_measurements_equal_run_ekf(self):
+        cfg = dkf.load_config(KITTI_10HZ)
+        loaded = dkf.load_dataset(cfg)
+        ds = dkf.Dataset.from_arrays(imu=loaded.imu, gnss=loaded.gnss, reference=loaded.reference, kind="rate")
+        batch = dkf.run_ekf(ds, cfg, outages=[(100.0, 60.0)], study=False, motion_model=self.model)
+        kept, _ = dkf.screen_imu(loaded.imu, cfg)
+        f = dkf.Filter.from_dataset(ds, cfg, outages=[(100.0, 60.0)], motion_model=self.model)
+        pushed = f.feed_imu_array(kept, loaded.gnss, kind="rate")
+        for name in COMPARED:
+            np.testing.assert_array_equal(pushed[name], getattr(batch, name), err_msg=name)
+        self.assertEqual(f.stats["motion_updates"], batch.stats["motion_updates"])
+        self.assertGreater(f.stats["motion_updates"], 0)
+        plain = dkf.Filter.from_dataset(ds, cfg, outages=[(100.0, 60.0)]).feed_imu_array(kept, loaded.gnss)
+        self.assertFalse(np.array_equal(plain["lat_deg"], pushed["lat_deg"]))
+
+    def test_model_of_another_rate_is_refused(self):
+        # The 10 Hz model on 100 Hz records: refused once 50 intervals show the rate, naming the file;
+        # an array is refused before any of it is fed.
+        f = dkf.Filter(lat_deg=49.0, lon_deg=8.4, h_m=110.0, motion_model=self.model)
+        imu = np.zeros((80, 7))
+        imu[:, 0] = np.arange(80) * 0.01
+        imu[:, 6] = -9.81
+        with self.assertRaises(dkf.InputError) as cm:
+            f.feed_imu_array(imu)
+        self.assertIn("small.dkfm", str(cm.exception))
+        self.assertIn("but the IMU input is 100 Hz", str(cm.exception))
+        self.assertIsNone(f.last_imu_t_s)
+        for row in imu[:50]:
+            f.feed_imu(row[0], row[1:4], row[4:7])
+        with self.assertRaisesRegex(dkf.InputError, "small.dkfm"):
+            f.feed_imu(imu[50, 0], imu[50, 1:4], imu[50, 4:7])
+        self.assertEqual(f.last_imu_t_s, imu[49, 0])
+        with self.assertRaisesRegex(dkf.InputError, "small.dkfm"):
+            dkf.Filter.from_dataset(simulated(5.0, seed=1), motion_model=self.model)
+        with self.assertRaisesRegex(dkf.InputError, "nope.dkfm"):
+            dkf.Filter(lat_deg=49.0, lon_deg=8.4, h_m=110.0, motion_model=os.path.join(self.tmp.name, "nope.dkfm"))
+
+
 class PushMatchesCliTest(unittest.TestCase):
     def test_same_solution_as_dkf_ekf(self):
         # The drive written by `dkf simulate`, filtered by `dkf ekf --outages none`, and the same
@@ -261,6 +312,11 @@ class BadInputTest(unittest.TestCase):
                      [[0], [0], [0]])
         self.assertEqual(f.last_imu_t_s, 0.01)  # nothing refused was fed
         f.feed_imu(0.02, [0, 0, 0], [0, 0, -9.81])
+        self.refused(["feed_imu_increment", "fed rate records so far", "one kind"], f.feed_imu_increment, 0.03,
+                     [0, 0, 0], [0, 0, -0.0981])
+        self.refused(["feed_imu_array", "fed rate records so far"], f.feed_imu_array,
+                     np.array([[0.03, 0, 0, 0, 0, 0, -0.0981]]), kind="increment")
+        self.assertEqual(f.last_imu_t_s, 0.02)
 
     def test_gnss(self):
         f = self.f
