@@ -235,26 +235,6 @@ class PushFilter {
                       where, arg, t_s, *last_fix_t_));
   }
 
-  filter::Filter& filter() { return f_; }
-  const filter::Filter& filter() const { return f_; }
-  const std::string& source() const { return source_; }
-
- private:
-  /// The model's rate is checked once the records have shown theirs (the median of the first 50
-  /// intervals), as dkf stream checks it; a wrong rate refuses this record and every later one.
-  void check_model_rate(double t_s) {
-    if (const auto last = f_.last_imu_time(); last && dts_.size() < 50) dts_.push_back(t_s - *last);
-    if (dts_.size() < 50) return;
-    check_rate_of(dts_);
-    unchecked_model_.reset();
-    dts_.clear();
-  }
-  void check_rate_of(std::vector<double> d) const {
-    std::nth_element(d.begin(), d.begin() + 25, d.end());
-    unchecked_model_->model->check_rate(1.0 / d[25], unchecked_model_->path, "the IMU input");
-  }
-
- public:
   /// The check feed_imu will make, made on records about to be fed (so that a whole array is
   /// refused before any of it is fed).
   void precheck_model_rate(const std::vector<ImuSample>& next) const {
@@ -276,7 +256,25 @@ class PushFilter {
           where, *kind_ == ImuSample::Kind::kRate ? "rate" : "increment"));
   }
 
+  filter::Filter& filter() { return f_; }
+  const filter::Filter& filter() const { return f_; }
+  const std::string& source() const { return source_; }
+
  private:
+  /// The model's rate is checked once the records have shown theirs (the median of the first 50
+  /// intervals), as dkf stream checks it; a wrong rate refuses this record and every later one.
+  void check_model_rate(double t_s) {
+    if (const auto last = f_.last_imu_time(); last && dts_.size() < 50) dts_.push_back(t_s - *last);
+    if (dts_.size() < 50) return;
+    check_rate_of(dts_);
+    unchecked_model_.reset();
+    dts_.clear();
+  }
+  void check_rate_of(std::vector<double> d) const {
+    std::nth_element(d.begin(), d.begin() + 25, d.end());
+    unchecked_model_->model->check_rate(1.0 / d[25], unchecked_model_->path, "the IMU input");
+  }
+
   filter::Filter f_;
   std::string source_;
   std::optional<double> last_fix_t_;

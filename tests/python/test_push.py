@@ -167,6 +167,16 @@ class PushKittiTest(unittest.TestCase):
         for name in COMPARED:
             np.testing.assert_array_equal(pushed[name], getattr(batch, name), err_msg=name)
         self.assertTrue(pushed["in_outage"].any())
+        # One by one, with the fixes' velocities given to feed_gnss: the same run.
+        f = dkf.Filter.from_dataset(ds, cfg)
+        gnss, j, lat = loaded.gnss, 0, []
+        for row in kept:
+            while j < len(gnss) and gnss[j, 0] <= row[0] + 1e-9:
+                g = gnss[j]
+                f.feed_gnss(g[0], g[1], g[2], g[3], g[4:7], v_ned_mps=g[7:10], sigma_v_ned_mps=g[10:13])
+                j += 1
+            lat.append(f.feed_imu(row[0], row[1:4], row[4:7]).lat_deg)
+        np.testing.assert_array_equal(lat, batch.lat_deg)
         # Unscreened, the interpolated frames are integrated as measurements: another solution.
         raw = dkf.Filter.from_dataset(ds, cfg).feed_imu_array(loaded.imu, loaded.gnss, kind="rate")
         self.assertEqual(len(raw["t_s"]), len(loaded.imu))
