@@ -12,6 +12,7 @@ module's state_dict, which the C++ test loads; dkf_to_torch.py converts it back 
 the same tensors bit for bit.
 
 Run with Debian's python3-torch:  /usr/bin/python3 tools/learn/make_golden_fixtures.py [--only conv]
+(the conv fixtures' converters need the Python module dkf built: docs/python.md).
 """
 import argparse
 import math
