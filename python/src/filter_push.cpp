@@ -220,6 +220,11 @@ class PushFilter {
 
   void check_imu_time(double t_s, const char* where, const std::string& arg) const {
     check_finite(t_s, where, arg.c_str());
+    if (start_t_s_ && t_s < *start_t_s_ - 1e-9)
+      throw InputError(fmt::format(
+          "{}: {}: {} s is before the data set's alignment at {} s, where the filter starts "
+          "(Filter.start_t_s; run_ekf drops the records before it too)",
+          where, arg, t_s, *start_t_s_));
     if (const auto last = f_.last_imu_time(); last && !(t_s > *last))
       throw InputError(fmt::format(
           "{}: {}: {} s is not after the previous IMU record's {} s (IMU records must be strictly "
@@ -256,6 +261,8 @@ class PushFilter {
           where, *kind_ == ImuSample::Kind::kRate ? "rate" : "increment"));
   }
 
+  void set_start(double t_s) { start_t_s_ = t_s; }
+  std::optional<double> start_t_s() const { return start_t_s_; }
   filter::Filter& filter() { return f_; }
   const filter::Filter& filter() const { return f_; }
   const std::string& source() const { return source_; }
@@ -278,6 +285,7 @@ class PushFilter {
   filter::Filter f_;
   std::string source_;
   std::optional<double> last_fix_t_;
+  std::optional<double> start_t_s_;  ///< an aligned data set's start (from_dataset)
   std::optional<ImuSample::Kind> kind_;
   std::optional<MotionPlugin> unchecked_model_;
   std::vector<double> dts_;
@@ -394,7 +402,9 @@ PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& c
       setup.motion->model->check_rate(1.0 / dt[dt.size() / 2], setup.motion->path, ds.name);
     }
   }
-  return PushFilter(initial, setup.opt, c.run.source.string(), setup.motion, true);
+  PushFilter pf(initial, setup.opt, c.run.source.string(), setup.motion, true);
+  if (ds.initial) pf.set_start(ds.initial->t_s);
+  return pf;
 }
 
 py::dict feed_imu_array(PushFilter& pf, const PushInput& imu, const std::optional<PushInput>& gnss,
@@ -691,6 +701,10 @@ void init_filter_push(py::module_& m) {
       .def_property_readonly(
           "last_imu_t_s", [](const PushFilter& pf) { return pf.filter().last_imu_time(); },
           "Time of the last IMU record fed (None before the first).")
+      .def_property_readonly(
+          "start_t_s", [](const PushFilter& pf) { return pf.start_t_s(); },
+          "from_dataset on an aligned data set: the alignment's time, before which no record is "
+          "taken (as run_ekf drops them: feed imu[imu[:, 0] >= f.start_t_s - 1e-9]); else None.")
       .def_property_readonly(
           "pending_fixes", [](const PushFilter& pf) { return pf.filter().pending_fixes(); },
           "Fixes queued for a later epoch.")

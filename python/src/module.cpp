@@ -10,7 +10,8 @@ PYBIND11_MODULE(dkf, m) {
   m.doc() =
       "dkf: GNSS/IMU error-state EKF and deep Kalman filter (C++ library bindings).\n\n"
       "load_config / load_dataset / Dataset.from_arrays give the inputs; run_ekf, train, run_deep "
-      "and simulate do the work; results are NumPy arrays. Units are SI unless a name says "
+      "and simulate do the work; dkf.Filter takes records one at a time (the push API); results "
+      "are NumPy arrays. Units are SI unless a name says "
       "otherwise (lat_deg, rpy_deg). See docs/python.md.";
   m.attr("__version__") = DKF_VERSION;
   // Input errors are the caller's (a file, a key, an array): ValueError, so that plain `except

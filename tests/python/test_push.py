@@ -183,6 +183,30 @@ class PushKittiTest(unittest.TestCase):
         self.assertFalse(np.array_equal(raw["lat_deg"][np.isin(raw["t_s"], batch.t_s)], batch.lat_deg))
 
 
+class PushAlignedTest(unittest.TestCase):
+    def test_aligned_data_set(self):
+        # A data set aligned on its GNSS track (config/mems_0708.yaml: mounting, time offset, start
+        # state from the track): from_dataset starts at the alignment, records before it are
+        # refused naming it, and the records from it on give run_ekf's solution to the rounding of
+        # the fixes' degrees (Dataset.gnss) to radians.
+        cfg = dkf.load_config(ROOT / "config" / "mems_0708.yaml")
+        ds = dkf.load_dataset(cfg)
+        batch = dkf.run_ekf(ds, cfg, study=False)
+        f = dkf.Filter.from_dataset(ds, cfg)
+        self.assertGreater(f.start_t_s, ds.imu[0, 0])
+        with self.assertRaisesRegex(dkf.InputError, "before the data set's alignment at"):
+            f.feed_imu_array(ds.imu, ds.gnss)
+        kept, _ = dkf.screen_imu(ds.imu, cfg)
+        kept = kept[kept[:, 0] >= f.start_t_s - 1e-9]
+        pushed = f.feed_imu_array(kept, ds.gnss)
+        np.testing.assert_array_equal(pushed["t_s"], batch.t_s)
+        np.testing.assert_array_equal(pushed["gnss_used"], batch.gnss_used)
+        north_m = np.radians(pushed["lat_deg"] - batch.lat_deg) * 6.4e6
+        self.assertLess(np.max(np.abs(north_m)), 1e-6)
+        self.assertLess(np.max(np.abs(pushed["h_m"] - batch.h_m)), 1e-6)
+        self.assertEqual(f.stats["gnss_stale"], batch.stats["gnss_stale"])
+
+
 class PushMotionModelTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
