@@ -1,7 +1,7 @@
 #pragma once
 // Shared pieces of the Python module: the configuration object, the NumPy helpers, and the
 // registration function of each topic's source file (data, ekf, deep, sim, filter_push,
-// model_arrays).
+// imu_screen, model_arrays).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -69,8 +69,10 @@ void init_data(py::module_& m);
 void init_ekf(py::module_& m);
 void init_deep(py::module_& m);
 void init_sim(py::module_& m);
-/// dkf.Filter, the push API (filter_push.cpp).
+/// dkf.Filter, the push API (filter_push.cpp; its results: push_epoch.cpp).
 void init_filter_push(py::module_& m);
+/// dkf.screen_imu (imu_screen.cpp).
+void init_imu_screen(py::module_& m);
 /// read_model_arrays / write_model_arrays (model_arrays.cpp).
 void init_model_arrays(py::module_& m);
 

@@ -8,7 +8,6 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -24,13 +23,13 @@
 #include "filter/time_screen.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "motion/learned_source.hpp"
+#include "push_epoch.hpp"
 
 namespace dkf::python {
 
 namespace {
 
 using units::kDegToRad;
-using units::kRadToDeg;
 using PushInput = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 std::string push_shape_text(const PushInput& a) {
@@ -60,83 +59,6 @@ ImuSample::Kind imu_kind_of(const std::string& kind, const char* where) {
   if (kind == "increment") return ImuSample::Kind::kIncrement;
   throw InputError(fmt::format("{}: kind: '{}' is not one of rate, increment", where, kind));
 }
-
-/// One closed epoch, converted on access (a notebook loop reads a few fields of each).
-struct Epoch {
-  filter::EpochRecord rec;
-};
-
-py::array_t<double> vec_array(const Eigen::VectorXd& v) {
-  auto a = new_column(static_cast<std::size_t>(v.size()));
-  std::copy(v.data(), v.data() + v.size(), a.mutable_data());
-  return a;
-}
-
-/// The per-epoch arrays of feed_imu_array, named as EkfResult's attributes.
-class EpochTable {
- public:
-  explicit EpochTable(std::size_t n)
-      : t_(new_column(n)),
-        lat_(new_column(n)),
-        lon_(new_column(n)),
-        h_(new_column(n)),
-        nis_(new_column(n)),
-        v_(new_table(n, 3)),
-        rpy_(new_table(n, 3)),
-        ba_(new_table(n, 3)),
-        bg_(new_table(n, 3)),
-        innov_(new_table(n, 3)),
-        innov_sigma_(new_table(n, 3)),
-        sigma_(new_table(n, 15)),
-        due_(static_cast<py::ssize_t>(n)),
-        used_(static_cast<py::ssize_t>(n)),
-        rejected_(static_cast<py::ssize_t>(n)),
-        outage_(static_cast<py::ssize_t>(n)) {
-    // Raw pointers taken with the GIL held, so that rows can be written without it.
-    p_ = {t_.mutable_data(),     lat_.mutable_data(),         lon_.mutable_data(),
-          h_.mutable_data(),     nis_.mutable_data(),         v_.mutable_data(),
-          rpy_.mutable_data(),   ba_.mutable_data(),          bg_.mutable_data(),
-          innov_.mutable_data(), innov_sigma_.mutable_data(), sigma_.mutable_data()};
-    f_ = {due_.mutable_data(), used_.mutable_data(), rejected_.mutable_data(),
-          outage_.mutable_data()};
-  }
-
-  void set(std::size_t i, const filter::EpochRecord& r) {
-    p_[0][i] = r.t_s;
-    p_[1][i] = r.nav.lat_rad * kRadToDeg;
-    p_[2][i] = r.nav.lon_rad * kRadToDeg;
-    p_[3][i] = r.nav.h_m;
-    p_[4][i] = r.nis;
-    put(p_[5], 3, i, 0, r.nav.v_n);
-    put(p_[6], 3, i, 0, r.nav.rpy() * kRadToDeg);
-    put(p_[7], 3, i, 0, r.bias.b_acc_b);
-    put(p_[8], 3, i, 0, r.bias.b_gyro_b);
-    put(p_[9], 3, i, 0, r.gnss_innovation_m);
-    put(p_[10], 3, i, 0, r.gnss_innovation_sigma_m);
-    put(p_[11], 15, i, 0, r.sigma);
-    f_[0][i] = r.gnss_due;
-    f_[1][i] = r.gnss_used;
-    f_[2][i] = r.gnss_rejected;
-    f_[3][i] = r.in_outage;
-  }
-
-  py::dict to_dict() const {
-    py::dict d;
-    d["t_s"] = t_, d["lat_deg"] = lat_, d["lon_deg"] = lon_, d["h_m"] = h_;
-    d["v_ned_mps"] = v_, d["rpy_deg"] = rpy_, d["bias_acc_mps2"] = ba_;
-    d["bias_gyro_radps"] = bg_, d["sigma"] = sigma_, d["nis"] = nis_;
-    d["gnss_innovation_m"] = innov_, d["gnss_innovation_sigma_m"] = innov_sigma_;
-    d["gnss_due"] = due_, d["gnss_used"] = used_, d["gnss_rejected"] = rejected_;
-    d["in_outage"] = outage_;
-    return d;
-  }
-
- private:
-  py::array_t<double> t_, lat_, lon_, h_, nis_, v_, rpy_, ba_, bg_, innov_, innov_sigma_, sigma_;
-  py::array_t<bool> due_, used_, rejected_, outage_;
-  std::array<double*, 12> p_{};
-  std::array<bool*, 4> f_{};
-};
 
 /// The fixes of feed_imu_array's gnss argument (Dataset.from_arrays' layouts: 4, 7 or 13 columns).
 std::vector<GnssFix> fixes_of_table(const PushInput& g, const char* where) {
@@ -462,50 +384,6 @@ py::dict feed_imu_array(PushFilter& pf, const PushInput& imu, const std::optiona
   return table.to_dict();
 }
 
-/// The batch run's IMU time screening (filter/time_screen.hpp) on an N x 7 array: the kept rows
-/// and the report.
-py::tuple screen_imu(const PushInput& imu, const std::optional<Config>& cfg) {
-  constexpr const char* kWhere = "screen_imu";
-  if (imu.ndim() != 2 || imu.shape(1) != 7)
-    throw InputError(
-        fmt::format("{}: imu: expected an N x 7 array (Dataset.imu's layout), got "
-                    "shape {}",
-                    kWhere, push_shape_text(imu)));
-  const Config c = cfg ? *cfg : default_config();
-  const auto n = static_cast<std::size_t>(imu.shape(0));
-  std::vector<ImuSample> in(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double* r = imu.data() + i * 7;
-    for (std::size_t j = 0; j < 7; ++j)
-      if (!std::isfinite(r[j]))
-        throw InputError(
-            fmt::format("{}: imu: row {}, column {}: not finite ({})", kWhere, i, j, r[j]));
-    in[i].t_s = r[0];
-    in[i].gyro_b = Eigen::Vector3d(r[1], r[2], r[3]);
-    in[i].accel_b = Eigen::Vector3d(r[4], r[5], r[6]);
-  }
-  filter::TimeReport rep;
-  const std::vector<ImuSample> out = filter::screen_imu_times(
-      in, c.run.run.max_imu_gap_s, rep, c.run.run.drop_interpolated_imu ? 4 : 0);
-  auto a = new_table(out.size(), 7);
-  double* d = a.mutable_data();
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    d[i * 7] = out[i].t_s;
-    put(d, 7, i, 1, out[i].gyro_b);
-    put(d, 7, i, 4, out[i].accel_b);
-  }
-  py::dict r;
-  r["input_records"] = rep.input_records;
-  r["kept_records"] = rep.kept_records;
-  r["backward"] = rep.backward;
-  r["duplicate"] = rep.duplicate;
-  r["gaps"] = rep.gaps;
-  r["synthetic"] = rep.synthetic;
-  r["longest_gap_s"] = rep.longest_gap_s;
-  r["median_dt_s"] = rep.median_dt_s;
-  return py::make_tuple(a, r);
-}
-
 py::dict stats_dict(const filter::RunStats& st) {
   py::dict d;
   d["epochs"] = st.epochs;
@@ -523,60 +401,11 @@ py::dict stats_dict(const filter::RunStats& st) {
   return d;
 }
 
-void init_epoch(py::module_& m) {
-  py::class_<Epoch>(m, "Epoch",
-                    "One closed filter epoch (what Filter.feed_imu returns). Vectors are NumPy "
-                    "arrays; sigma follows EkfResult's state order.")
-      .def_property_readonly("index", [](const Epoch& e) { return e.rec.index; })
-      .def_property_readonly("t_s", [](const Epoch& e) { return e.rec.t_s; })
-      .def_property_readonly("lat_deg",
-                             [](const Epoch& e) { return e.rec.nav.lat_rad * kRadToDeg; })
-      .def_property_readonly("lon_deg",
-                             [](const Epoch& e) { return e.rec.nav.lon_rad * kRadToDeg; })
-      .def_property_readonly("h_m", [](const Epoch& e) { return e.rec.nav.h_m; })
-      .def_property_readonly("v_ned_mps", [](const Epoch& e) { return vec_array(e.rec.nav.v_n); })
-      .def_property_readonly("rpy_deg",
-                             [](const Epoch& e) { return vec_array(e.rec.nav.rpy() * kRadToDeg); })
-      .def_property_readonly("bias_acc_mps2",
-                             [](const Epoch& e) { return vec_array(e.rec.bias.b_acc_b); })
-      .def_property_readonly("bias_gyro_radps",
-                             [](const Epoch& e) { return vec_array(e.rec.bias.b_gyro_b); })
-      .def_property_readonly(
-          "sigma", [](const Epoch& e) { return vec_array(e.rec.sigma); },
-          "15: standard deviations of the error states")
-      .def_property_readonly("gnss_due", [](const Epoch& e) { return e.rec.gnss_due; })
-      .def_property_readonly("gnss_used", [](const Epoch& e) { return e.rec.gnss_used; })
-      .def_property_readonly("gnss_rejected", [](const Epoch& e) { return e.rec.gnss_rejected; })
-      .def_property_readonly("in_outage", [](const Epoch& e) { return e.rec.in_outage; })
-      .def_property_readonly(
-          "nis", [](const Epoch& e) { return e.rec.nis; },
-          "normalised innovation squared of the GNSS position update (0 without one)")
-      .def_property_readonly(
-          "gnss_innovation_m", [](const Epoch& e) { return vec_array(e.rec.gnss_innovation_m); },
-          "INS minus fix, NED, m (zero without an update)")
-      .def_property_readonly(
-          "gnss_innovation_sigma_m",
-          [](const Epoch& e) { return vec_array(e.rec.gnss_innovation_sigma_m); },
-          "square root of the diagonal of the innovation covariance, m")
-      .def("__repr__", [](const Epoch& e) {
-        return fmt::format("<dkf.Epoch {} t={:.3f} s lat={:.8f} lon={:.8f} h={:.3f}{}>",
-                           e.rec.index, e.rec.t_s, e.rec.nav.lat_rad * kRadToDeg,
-                           e.rec.nav.lon_rad * kRadToDeg, e.rec.nav.h_m,
-                           e.rec.gnss_used ? " gnss" : "");
-      });
-}
-
 }  // namespace
 
 void init_filter_push(py::module_& m) {
   init_epoch(m);
-  m.def("screen_imu", &screen_imu, py::arg("imu"), py::arg("config") = py::none(),
-        "The IMU time screening run_ekf applies before the filter (and dkf.Filter does not): "
-        "records whose time does not increase dropped, and with the configuration's "
-        "drop_interpolated_imu the runs a resampler interpolated across a dropout; steps longer "
-        "than max_imu_gap_s counted as gaps. imu: N x 7 in Dataset.imu's layout. Returns (kept "
-        "rows, report dict: input_records, kept_records, backward, duplicate, gaps, synthetic, "
-        "longest_gap_s, median_dt_s).");
+  init_imu_screen(m);
   const auto zero3 = std::vector<double>{0.0, 0.0, 0.0};
   py::class_<PushFilter>(
       m, "Filter",
