@@ -229,13 +229,13 @@ void warn(const std::string& text) {
 PushSetup push_setup(const Config& c, const OutageList& outages,
                      const std::optional<std::filesystem::path>& motion_model) {
   PushSetup out;
-  filter::RunOptions opt = c.run.run;
-  if (outages) opt.outages.list = to_outages(*outages, "Filter: outages");
-  if (opt.gyro_lag_s != 0.0)
+  pipeline::Options opt = c.run.run;
+  if (outages) opt.filter.outages.list = to_outages(*outages, "Filter: outages");
+  if (opt.prepare.gyro_lag_s != 0.0)
     warn(
         fmt::format("dkf.Filter: the configuration's imu.gyro_lag_s ({} s) is not applied: the "
                     "push API feeds the records as given",
-                    opt.gyro_lag_s));
+                    opt.prepare.gyro_lag_s));
   if (!c.run.experimental.nhc_frame.empty())
     warn("dkf.Filter: the configuration's experimental.nhc_frame is not applied (dkf ekf only)");
   std::optional<std::filesystem::path> path = motion_model;
@@ -244,15 +244,15 @@ PushSetup push_setup(const Config& c, const OutageList& outages,
     MotionPlugin m;
     m.path = path->string();
     m.model = std::make_shared<const motion::MotionModel>(io::read_motion_model(*path));
-    m.model->filter_noise.apply(opt);
+    m.model->filter_noise.apply(opt.filter);
     if (c.run.motion) {
       m.use = c.run.motion->use;
     } else {
-      m.use.max_gap_s = opt.max_imu_gap_s;
+      m.use.max_gap_s = opt.filter.max_imu_gap_s;
     }
     out.motion = std::move(m);
   }
-  out.opt = static_cast<const filter::FilterOptions&>(opt);
+  out.opt = opt.filter;
   return out;
 }
 
@@ -304,7 +304,8 @@ PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& c
   PushSetup setup = push_setup(c, outages, motion_model);
   setup.opt.ekf.initial_bias = ds.initial_bias;
   // The batch run's interval: the median of the records its screening keeps.
-  filter::TimeScreener screener(c.run.run.max_imu_gap_s, c.run.run.drop_interpolated_imu ? 4 : 0);
+  filter::TimeScreener screener(c.run.run.filter.max_imu_gap_s,
+                                c.run.run.prepare.drop_interpolated_imu ? 4 : 0);
   ImuSample kept;
   for (const ImuSample& s : ds.imu) {
     screener.push(s);

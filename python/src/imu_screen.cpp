@@ -48,7 +48,7 @@ py::tuple screen_imu(const ScreenInput& imu, const std::optional<Config>& cfg) {
   }
   filter::TimeReport rep;
   const std::vector<ImuSample> out = filter::screen_imu_times(
-      in, c.run.run.max_imu_gap_s, rep, c.run.run.drop_interpolated_imu ? 4 : 0);
+      in, c.run.run.filter.max_imu_gap_s, rep, c.run.run.prepare.drop_interpolated_imu ? 4 : 0);
   auto a = new_table(out.size(), 7);
   double* d = a.mutable_data();
   for (std::size_t i = 0; i < out.size(); ++i) {
