@@ -1,6 +1,7 @@
 # Installation (docs/install.md): `cmake --install <build> --prefix <prefix>` puts
 #   bin/dkf                          the command-line program
 #   share/dkf/plot_results.py        the script of `dkf plot`
+#   share/dkf/models/                the shipped motion models and their cards (motion: model: NAME)
 #   include/dkf/<layer>/*.hpp        the library headers (they include each other as "filter/ekf.hpp",
 #                                    so include/dkf is the include folder)
 #   lib/libdkf_{learn,core,io}.a     the library layers
@@ -43,6 +44,8 @@ install(FILES ${PROJECT_BINARY_DIR}/dkfConfig.cmake ${PROJECT_BINARY_DIR}/dkfCon
 
 install(TARGETS dkf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
 install(FILES ${DKF_PLOT_SCRIPT_SOURCE} DESTINATION ${CMAKE_INSTALL_DATADIR}/dkf COMPONENT cli)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dkf/models
+        COMPONENT cli FILES_MATCHING PATTERN "*.dkfm" PATTERN "*.md")
 
 if(DKF_BUILD_PYTHON)
   # Into the root of the prefix given: setup.py installs it from there into site-packages.

@@ -71,6 +71,21 @@ set_tests_properties(cli.plot PROPERTIES
   TIMEOUT 120
   ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
 
+# The shipped motion models by name (models/, docs/motion.md "Using the shipped model"): a 10 Hz
+# drive is refused by the 100 Hz model naming both rates; an unknown name lists the shipped ones.
+add_test(NAME cli.shipped_model_rate
+         COMMAND dkf ekf -c config/kitti_0034_10hz_nhc.yaml --motion-model kitti_car_100hz --imu-only
+                 --no-study -o ${CMAKE_CURRENT_BINARY_DIR}/cli_shipped_model_rate
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.shipped_model_rate PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "kitti_car_100hz: the motion model was trained on 100 Hz IMU data, but .+ is 9[.][0-9]+ Hz: train one for this rate")
+add_test(NAME cli.shipped_model_unknown
+         COMMAND dkf ekf -c config/kitti_0034_10hz_nhc.yaml --motion-model kitti_truck_10hz --imu-only
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_shipped_model_unknown
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.shipped_model_unknown PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "motion model 'kitti_truck_10hz': no such file, nor a shipped model \\(shipped: kitti_car_100hz, kitti_car_10hz;")
+
 # The command line against docs/configuration.md's option tables, and its exit statuses
 # (tests/python/test_cli_docs.py): plain Python, so it runs whether or not the module is built.
 find_program(DKF_PYTHON3 NAMES python3)

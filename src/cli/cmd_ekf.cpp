@@ -137,7 +137,7 @@ dkf::cli::RegisterCommand reg("ekf", [](CLI::App& app) {
   cmd->add_option("--motion-model", args->motion_model,
                   "learned motion measurements (a model from 'dkf motion train'); overrides "
                   "motion.model")
-      ->check(CLI::ExistingFile);
+      ->check(dkf::cli::motion_model_check());
   cmd->add_option("--motion-use", args->motion_use,
                   "which learned measurements: nhc,speed,stops (comma-separated); overrides "
                   "motion.use")

@@ -62,7 +62,7 @@ dkf::cli::RegisterCommand reg("run", [](CLI::App& app) {
   cmd->add_option("--outages", a->outages, "GNSS outages start_s:length_s[,...]");
   cmd->add_option("--motion-model", a->motion_model,
                   "learned motion measurements beside the modelling step (dkf motion train)")
-      ->check(CLI::ExistingFile);
+      ->check(dkf::cli::motion_model_check());
   cmd->add_flag("--no-study", a->no_study, "skip the outage study");
   dkf::cli::add_set_option(cmd, a->sets);
   cmd->callback([a]() { run(*a); });

@@ -186,8 +186,11 @@ void run(const Args& a) {
     if (rec->kind == K::kInit) {
       if (filter) dkf::io::fail({"stdin", n}, "a second init record (the filter is running)");
       filter.emplace(rec->init, cfg.run);
-      if (model)
-        filter->set_motion_source(std::make_unique<dkf::motion::LearnedMotion>(*model, use));
+      if (model) {
+        auto source = std::make_unique<dkf::motion::LearnedMotion>(*model, use);
+        source->check_inputs(model_path, "the IMU on standard input");
+        filter->set_motion_source(std::move(source));
+      }
       continue;
     }
     if (!filter)
@@ -262,7 +265,7 @@ dkf::cli::RegisterCommand reg("stream", [](CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--motion-model", args->motion_model,
                   "learned motion measurements (a model from 'dkf motion train')")
-      ->check(CLI::ExistingFile);
+      ->check(dkf::cli::motion_model_check());
   cmd->add_option("--flush-every", args->flush_every,
                   "write the output after this many epochs (1: every epoch, lowest latency)")
       ->check(dkf::cli::kPositive);

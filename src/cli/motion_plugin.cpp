@@ -2,9 +2,28 @@
 
 #include <fmt/format.h>
 
+#include <system_error>
+
+#include "common/error.hpp"
 #include "io/model/motion_model_file.hpp"
+#include "io/model/shipped_models.hpp"
 
 namespace dkf::cli {
+
+CLI::Validator motion_model_check() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        try {
+          std::error_code ec;
+          if (!std::filesystem::is_regular_file(io::resolve_motion_model(s), ec))
+            return "File does not exist: " + s;
+        } catch (const InputError& e) {
+          return e.what();
+        }
+        return "";
+      },
+      "FILE|NAME");
+}
 
 void set_motion_model(io::RunConfig& cfg, const std::string& path) {
   if (path.empty()) return;
@@ -24,7 +43,12 @@ MotionFactory learned_motion(const io::RunConfig& cfg, double imu_rate_hz,
   model->check_rate(imu_rate_hz, cfg.motion->model.string(), data_name);
   if (filter_noise) *filter_noise = model->filter_noise;
   const motion::MotionUse use = cfg.motion->use;
-  return [model, use]() { return std::make_unique<motion::LearnedMotion>(*model, use); };
+  const std::string model_name = cfg.motion->model.string();
+  return [model, use, model_name, data_name]() {
+    auto source = std::make_unique<motion::LearnedMotion>(*model, use);
+    source->check_inputs(model_name, data_name);
+    return source;
+  };
 }
 
 std::string describe_filter_noise(const motion::FilterNoiseCalibration& c) {

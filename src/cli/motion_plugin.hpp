@@ -3,6 +3,7 @@
 // run): the model named by --motion-model or the motion: section, read once and checked against the
 // data's IMU rate, and a factory that gives every filter (and every outage-study branch) its own
 // source.
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
 #include <string>
@@ -12,6 +13,10 @@
 #include "motion/filter_noise_calibration.hpp"
 
 namespace dkf::cli {
+
+/// The check of a motion-model option: an existing file, or the name of a shipped model
+/// (io/model/shipped_models.hpp), whose message lists the shipped names.
+CLI::Validator motion_model_check();
 
 using MotionFactory = std::function<std::unique_ptr<filter::MotionSource>()>;
 

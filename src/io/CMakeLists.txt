@@ -12,6 +12,11 @@ target_link_libraries(dkf_io PUBLIC dkf_core yaml-cpp nlohmann_json::nlohmann_js
                              PRIVATE $<BUILD_INTERFACE:dkf_warnings>)
 file(GLOB DKF_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
 target_sources(dkf_io PRIVATE ${DKF_IO_SOURCES})
+# Where the shipped motion models are (io/model/shipped_models.hpp): the source tree's models/, and
+# share/dkf/models relative to an installed program's bin/ (cmake/dkfInstall.cmake installs them).
+file(RELATIVE_PATH DKF_MODELS_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/dkf/models)
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/model/shipped_models.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             DKF_MODELS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/models" DKF_MODELS_FROM_BINDIR="${DKF_MODELS_FROM_BINDIR}")
 # What nearly every reader and writer includes, parsed once (its own header: dkf_core's is built
 # with other definitions and, as every library here, -fPIC, so it cannot be shared).
 if(DKF_PCH)

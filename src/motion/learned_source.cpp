@@ -13,6 +13,10 @@ LearnedMotion::LearnedMotion(MotionModel model, const MotionUse& use)
   model_.net.reset_stream();
 }
 
+void LearnedMotion::check_inputs(std::string model_name, std::string data_name) {
+  check_ = InputCheck{std::move(model_name), std::move(data_name)};
+}
+
 void LearnedMotion::observe(const ImuSample& raw) {
   const double nominal_dt = 1.0 / model_.imu_rate_hz;
   const double dt = prev_t_ ? raw.t_s - *prev_t_ : nominal_dt;
@@ -30,6 +34,14 @@ void LearnedMotion::observe(const ImuSample& raw) {
     ready_ = false;
     ++resets_;
     return;
+  }
+  if (check_ && !check_->done) {
+    check_->sum_f_b_mps2 += c.tail<3>();
+    if (++check_->records >= std::lround(MotionModel::kForceCheckSeconds * model_.imu_rate_hz)) {
+      check_->done = true;
+      model_.check_specific_force(check_->sum_f_b_mps2 / check_->records, check_->model_name,
+                                  check_->data_name);
+    }
   }
   float x[kChannels];
   for (int i = 0; i < kChannels; ++i) x[i] = static_cast<float>(c(i));

@@ -5,6 +5,7 @@
 // sigma, or a stop (zero velocity and zero rate), as `MotionUse` selects.
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "filter/motion_source.hpp"
 #include "motion/motion_model.hpp"
@@ -46,6 +47,10 @@ class LearnedMotion final : public filter::MotionSource {
   }
   /// Records at which the window could not be used (non-finite values, a gap restarting it).
   std::size_t resets() const { return resets_; }
+  /// From now on, the first MotionModel::kForceCheckSeconds of records are checked against the
+  /// model's axes and units (MotionModel::check_specific_force; observe throws InputError naming
+  /// both). Off unless asked: the commands that know the model's and the data's names ask.
+  void check_inputs(std::string model_name, std::string data_name);
 
  private:
   MotionModel model_;
@@ -55,6 +60,13 @@ class LearnedMotion final : public filter::MotionSource {
   bool ready_ = false;
   Head head_{};
   std::size_t resets_ = 0;
+  struct InputCheck {
+    std::string model_name, data_name;
+    Eigen::Vector3d sum_f_b_mps2 = Eigen::Vector3d::Zero();
+    int records = 0;
+    bool done = false;
+  };
+  std::optional<InputCheck> check_;
 };
 
 }  // namespace dkf::motion

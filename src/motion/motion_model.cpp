@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/units.hpp"
 
 namespace dkf::motion {
 
@@ -54,6 +56,7 @@ void MotionModel::store_metadata() {
   m["motion.inputs"] = kInputLayout;
   m["motion.outputs"] = kOutputLayout;
   m["motion.imu_rate_hz"] = fmt::format("{:.17g}", imu_rate_hz);
+  m["motion.imu_axes"] = imu_axes;
   Eigen::Matrix<double, 3, 3, Eigen::RowMajor> C = C_bv;
   m["motion.C_bv"] = join(C.data(), 9);
   m["motion.lever_b_m"] = join(lever_b_m.data(), 3);
@@ -88,6 +91,13 @@ MotionModel MotionModel::from_network(learn::ConvNet<float> net, const std::stri
         fmt::format("{}: the network has {} inputs and {} outputs; a motion model has 6 and {}",
                     source, net.spec().input_channels, net.spec().head_size, kHeadSize));
   MotionModel mm;
+  if (const auto it = net.metadata.find("motion.imu_axes"); it == net.metadata.end())
+    mm.imu_axes = "unknown";
+  else if (it->second != kImuAxes)
+    throw InputError(fmt::format(
+        "{}: metadata motion.imu_axes: trained in '{}' IMU axes; this dkf feeds '{}' (x forward, "
+        "y right, z down)",
+        source, it->second, kImuAxes));
   const auto rate =
       split_numbers(need(net, "motion.imu_rate_hz", source), source, "motion.imu_rate_hz");
   if (rate.size() != 1 || !(rate[0] > 0.0))
@@ -153,6 +163,43 @@ void MotionModel::check_rate(double data_rate_hz, const std::string& model_name,
         "{}: the motion model was trained on {:.4g} Hz IMU data, but {} is {:.4g} Hz: train one "
         "for this rate",
         model_name, imu_rate_hz, data_name, data_rate_hz));
+}
+
+}  // namespace dkf::motion
+
+namespace dkf::motion {
+
+std::optional<Eigen::Vector3d> MotionModel::mean_specific_force_b_mps2() const {
+  const auto& mean = net.input_normalizer.mean;
+  if (mean.size() != 6) return std::nullopt;
+  return Eigen::Vector3d(mean(3), mean(4), mean(5));  // kInputLayout: gyro x, y, z, then acc
+}
+
+void MotionModel::check_specific_force(const Eigen::Vector3d& data_f_b_mps2,
+                                       const std::string& model_name,
+                                       const std::string& data_name) const {
+  const auto model_f = mean_specific_force_b_mps2();
+  if (!model_f || !(model_f->norm() > 0.0)) return;
+  const double n_model = model_f->norm(), n_data = data_f_b_mps2.norm();
+  const double cos_angle = model_f->dot(data_f_b_mps2) / (n_model * std::max(n_data, 1e-12));
+  const double angle_deg = std::acos(std::clamp(cos_angle, -1.0, 1.0)) * units::kRadToDeg;
+  const std::string both = fmt::format(
+      "{} was trained on an IMU whose mean specific force is ({:.2f}, {:.2f}, {:.2f}) m/s^2 in its "
+      "{} axes; the first {:.0f} s of {} give ({:.2f}, {:.2f}, {:.2f}) m/s^2",
+      model_name, (*model_f)(0), (*model_f)(1), (*model_f)(2), imu_axes, kForceCheckSeconds,
+      data_name, data_f_b_mps2(0), data_f_b_mps2(1), data_f_b_mps2(2));
+  if (!std::isfinite(angle_deg) || angle_deg > kMaxForceAngleDeg)
+    throw InputError(fmt::format(
+        "{}, turned by {:.0f} deg: the data's axes or the IMU's mounting are not the model's "
+        "(check the reader's axes option, or train a model for this sensor with 'dkf motion "
+        "train')",
+        both, angle_deg));
+  const double ratio = n_data / n_model;
+  if (!(ratio <= kMaxForceRatio && ratio >= 1.0 / kMaxForceRatio))
+    throw InputError(fmt::format(
+        "{}, {:.3g} times the magnitude: the accelerometer's units are not the model's m/s^2 "
+        "(check the reader's accel_unit option)",
+        both, ratio));
 }
 
 }  // namespace dkf::motion

@@ -4,6 +4,7 @@
 // expressed in, and the IMU rate and channel layout it was trained for. Everything but the
 // network's tensors travels in the model file's metadata, so a file says what it is for.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "learn/conv_net.hpp"
@@ -18,6 +19,9 @@ inline constexpr const char* kInputLayout =
     "gyro_x_radps,gyro_y_radps,gyro_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2";
 inline constexpr const char* kOutputLayout =
     "log_sigma_lat,log_sigma_up,speed,log_sigma_speed,logit_stationary";
+/// The IMU axes every dkf reader delivers (common/rotation.hpp), and so the ones a model is trained
+/// in (metadata "motion.imu_axes"; files written before it say nothing: "unknown").
+inline constexpr const char* kImuAxes = "FRD";
 
 struct MotionModel {
   learn::ConvNet<float> net;
@@ -35,6 +39,16 @@ struct MotionModel {
   /// `dkf motion tune --tune-filter-noise` set them; metadata "motion.filter_noise_calibration",
   /// optional). The commands that run a filter with the model apply them to the run's options.
   FilterNoiseCalibration filter_noise;
+  std::string imu_axes = kImuAxes;  ///< "unknown" for a file written before the key
+  /// How far the data's mean specific force (over its first kForceCheckSeconds) may turn away from
+  /// the training drives' before the input is refused: a car's acceleration tilts it by less
+  /// than 20 deg; another axis convention or mounting (a swapped or flipped axis) by 90-180 deg.
+  static constexpr double kMaxForceAngleDeg = 30.0;
+  /// The ratio of the two magnitudes beyond which the units differ (g read as m/s^2: 9.8).
+  static constexpr double kMaxForceRatio = 1.25;
+  static constexpr double kForceCheckSeconds = 5.0;
+
+  /// Writes head, C_bv, lever, rate and layouts into net.metadata (before saving).
 
   /// Writes head, C_bv, lever, rate and layouts into net.metadata (before saving).
   void store_metadata();
@@ -44,6 +58,14 @@ struct MotionModel {
   /// Throws InputError naming both when the data's IMU rate is not the model's (within 10 %).
   void check_rate(double data_rate_hz, const std::string& model_name,
                   const std::string& data_name) const;
+  /// The training drives' mean specific force in the IMU axes, m/s^2 (the input standardisation's
+  /// mean); none when the network has no standardisation.
+  std::optional<Eigen::Vector3d> mean_specific_force_b_mps2() const;
+  /// Throws InputError naming both (values, model and data) when the data's mean specific force is
+  /// turned from the model's by more than kMaxForceAngleDeg (other axes or another mounting) or
+  /// differs in magnitude by more than kMaxForceRatio (other units). Nothing to check: no throw.
+  void check_specific_force(const Eigen::Vector3d& data_f_b_mps2, const std::string& model_name,
+                            const std::string& data_name) const;
 };
 
 }  // namespace dkf::motion

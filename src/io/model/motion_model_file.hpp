@@ -9,8 +9,9 @@ namespace dkf::io {
 
 /// Stores the model's metadata and writes it; throws InputError naming the path.
 void write_motion_model(const std::filesystem::path& path, motion::MotionModel model);
-/// Throws InputError naming the path and what is wrong: not a model file, another kind of model,
-/// another input or output layout, a damaged file.
-motion::MotionModel read_motion_model(const std::filesystem::path& path);
+/// A file, or the name of a shipped model (io/model/shipped_models.hpp). Throws InputError naming
+/// the path and what is wrong: not a model file, another kind of model, another input or output
+/// layout or IMU axes, a damaged file, an unknown shipped name.
+motion::MotionModel read_motion_model(const std::filesystem::path& name_or_path);
 
 }  // namespace dkf::io
