@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The shipped KITTI car motion models (scripts/ship_motion_model.sh) against the fixed constraint of
+# the shipped _nhc configurations, and on the MEMS drive; writes docs/results/shipped_motion_model.json.
+# Decision rule, fixed before running: a config/kitti_0034_<rate>hz_nhc.yaml uses the model only if,
+# on the validation drive 2011_10_03_drive_0047 run with that configuration, the model lowers the
+# outage study's score (the mean of its 30 s and 60 s medians where the drive has them, as
+# scripts/motion_loo.sh scores the study). Drive 0034 is one of the models' eight training drives:
+# its figures are in-sample and decide nothing. The MEMS drive (another IMU, another car) is out of
+# domain: reported, never chosen on.
+# Usage: scripts/shipped_model_check.sh [--work results/shipped_model_check] [--out FILE.json]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+dkf="${DKF:-$root/build/dkf}"
+work=results/shipped_model_check out=docs/results/shipped_motion_model.json
+while (($#)); do
+  case $1 in
+    --work) work=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    *) echo "shipped_model_check.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+mkdir -p "$work"
+path_of() {  # rate drive
+  if [[ $1 == 100 ]]; then echo "data/kitti/extract_100hz/$2_extract.csv"; else echo "data/kitti/raw_sync/$2_oxts"; fi
+}
+for rate in 100 10; do
+  cfg=config/kitti_0034_${rate}hz_nhc.yaml
+  for drive in 2011_10_03_drive_0047 2011_10_03_drive_0034; do
+    d=$(path_of "$rate" "$drive")
+    "$dkf" ekf -c "$cfg" -d "$d" -o "$work/${rate}hz_${drive}_fixed" >/dev/null
+    "$dkf" ekf -c "$cfg" -d "$d" --motion-model "kitti_car_${rate}hz" -o "$work/${rate}hz_${drive}_learned" >/dev/null
+    "$dkf" ekf -c "$cfg" -d "$d" --imu-only --no-study -o "$work/${rate}hz_${drive}_imu_fixed" >/dev/null
+    "$dkf" ekf -c "$cfg" -d "$d" --imu-only --no-study --motion-model "kitti_car_${rate}hz" \
+      -o "$work/${rate}hz_${drive}_imu_learned" >/dev/null
+  done
+done
+"$dkf" ekf -c config/mems_0708_nhc.yaml -o "$work/mems_fixed" >/dev/null
+# The MEMS drive is 100 Hz: the rate check passes, and the specific-force check sees the IMU after
+# the alignment turned it into the car (align.mounting: estimate).
+if "$dkf" ekf -c config/mems_0708_nhc.yaml --motion-model kitti_car_100hz -o "$work/mems_learned" \
+  >"$work/mems_learned.log" 2>&1; then :; else echo "MEMS drive refused: $(tail -1 "$work/mems_learned.log")"; fi
+/usr/bin/python3 - "$work" "$out" <<'PY'
+import json, os, sys
+work, out = sys.argv[1], sys.argv[2]
+def summary(name):
+    p = os.path.join(work, name, "summary.json")
+    return json.load(open(p)) if os.path.exists(p) else None
+def study(s):
+    return {int(x["length_s"]): {"median_m": x["median_horiz_end_m"], "p95_m": x.get("p95_horiz_end_m")}
+            for x in s.get("outage_study", [])} if s else None
+def score(st):
+    v = [st[L]["median_m"] for L in (30, 60) if L in st and st[L]["median_m"] is not None]
+    return sum(v) / len(v) if v else None
+res = {"rule": "use the model in config/kitti_0034_<rate>hz_nhc.yaml only if it lowers the "
+               "validation drive 2011_10_03_drive_0047's outage score (mean of the 30 s and 60 s medians "
+               "present) with that configuration", "kitti": {}, "mems_0708": {}}
+for rate in (100, 10):
+    for drive in ("2011_10_03_drive_0047", "2011_10_03_drive_0034"):
+        r = {"role": "validation" if drive.endswith("0047") else "training drive (in-sample)"}
+        for v in ("fixed", "learned"):
+            st = study(summary(f"{rate}hz_{drive}_{v}"))
+            imu = summary(f"{rate}hz_{drive}_imu_{v}")
+            r[v] = {"study": st, "study_score_m": score(st) if st else None,
+                    "imu_only_t_rel_pct": imu["odometry"]["t_rel_pct"] if imu else None}
+        if drive.endswith("0047"):
+            r["model_used_in_config"] = (r["learned"]["study_score_m"] is not None and
+                                         r["learned"]["study_score_m"] < r["fixed"]["study_score_m"])
+        res["kitti"][f"{rate}hz_{drive}"] = r
+for v in ("fixed", "learned"):
+    res["mems_0708"][v] = {"study": study(summary(f"mems_{v}"))}
+if not res["mems_0708"]["learned"]["study"]:
+    res["mems_0708"]["learned"]["refused"] = open(os.path.join(work, "mems_learned.log")).read().strip().splitlines()[-1]
+json.dump(res, open(out, "w"), indent=1)
+print(json.dumps(res, indent=1))
+PY
