@@ -32,5 +32,12 @@ study:
   lengths_s: [10, 20, 30, 60]
   per_length: 10
   first_start_s: 30
+# The constraint's noise from the shipped 10 Hz car model (models/kitti_car_10hz.md) instead of the fixed
+# sigma above: it lowered the outage medians on the validation drive 2011_10_03_drive_0047 (30 s: 2.34 against
+# 3.82 m; scripts/shipped_model_check.sh). 0034 is one of the model's eight training drives, so this
+# configuration's figures on 0034 are in-sample; held out, in the leave-one-out fold that tests 0034, the
+# same recipe gave 30 / 60 s medians of 2.81 / 5.65 m against 4.65 / 8.36 m (docs/results/motion_loo.json).
+motion:
+  model: kitti_car_10hz
 output:
   dir: results/kitti_0034_10hz_nhc

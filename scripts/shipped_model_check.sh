@@ -24,13 +24,20 @@ mkdir -p "$work"
 path_of() {  # rate drive
   if [[ $1 == 100 ]]; then echo "data/kitti/extract_100hz/$2_extract.csv"; else echo "data/kitti/raw_sync/$2_oxts"; fi
 }
+# The fixed constraint: the configuration without its motion: section (where it has one).
+without_motion() {
+  /usr/bin/python3 -c "
+import re, sys
+print(re.sub(r'(?ms)^motion:.*?(?=^\\S|\\Z)', '', open(sys.argv[1]).read()), end='')" "$1"
+}
 for rate in 100 10; do
-  cfg=config/kitti_0034_${rate}hz_nhc.yaml
+  cfg=config/kitti_0034_${rate}hz_nhc.yaml fixed="$work/kitti_0034_${rate}hz_nhc_fixed.yaml"
+  without_motion "$cfg" >"$fixed"
   for drive in 2011_10_03_drive_0047 2011_10_03_drive_0034; do
     d=$(path_of "$rate" "$drive")
-    "$dkf" ekf -c "$cfg" -d "$d" -o "$work/${rate}hz_${drive}_fixed" >/dev/null
+    "$dkf" ekf -c "$fixed" -d "$d" -o "$work/${rate}hz_${drive}_fixed" >/dev/null
     "$dkf" ekf -c "$cfg" -d "$d" --motion-model "kitti_car_${rate}hz" -o "$work/${rate}hz_${drive}_learned" >/dev/null
-    "$dkf" ekf -c "$cfg" -d "$d" --imu-only --no-study -o "$work/${rate}hz_${drive}_imu_fixed" >/dev/null
+    "$dkf" ekf -c "$fixed" -d "$d" --imu-only --no-study -o "$work/${rate}hz_${drive}_imu_fixed" >/dev/null
     "$dkf" ekf -c "$cfg" -d "$d" --imu-only --no-study --motion-model "kitti_car_${rate}hz" \
       -o "$work/${rate}hz_${drive}_imu_learned" >/dev/null
   done
