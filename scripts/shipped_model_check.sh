@@ -47,6 +47,18 @@ done
 # the alignment turned it into the car (align.mounting: estimate).
 if "$dkf" ekf -c config/mems_0708_nhc.yaml --motion-model kitti_car_100hz -o "$work/mems_learned" \
   >"$work/mems_learned.log" 2>&1; then :; else echo "MEMS drive refused: $(tail -1 "$work/mems_learned.log")"; fi
+# What a user of another sensor is told to do: train a model on their own drive (as
+# scripts/motion_mems.sh: training [40, 290) s, early stopping on [290, 344) s, targets from a
+# GNSS-aided run, as the RTK reference has no attitude), then tune it there; studied on the test part.
+mcfg=config/mems_0708_nhc.yaml ref="$work/mems_gnss_reference/solution.csv"
+"$dkf" ekf -c "$mcfg" --outages none --no-study -o "$work/mems_gnss_reference" >/dev/null
+"$dkf" motion train -c "$mcfg" --train @40:290 --val @290:344 --reference-solution "$ref" \
+  -o "$work/mems_own.dkfm" --report "$work/mems_own_train.json" >"$work/mems_own_train.log"
+"$dkf" motion tune -c "$mcfg" --model "$work/mems_own.dkfm" --train @40:290 --val @290:344 \
+  --reference-solution "$ref" --evaluations 100 -o "$work/mems_own_tuned.dkfm" \
+  --report "$work/mems_own_tune.json" >"$work/mems_own_tune.log"
+"$dkf" ekf -c "$mcfg" --motion-model "$work/mems_own.dkfm" -o "$work/mems_own" >/dev/null
+"$dkf" ekf -c "$mcfg" --motion-model "$work/mems_own_tuned.dkfm" -o "$work/mems_own_tuned" >/dev/null
 /usr/bin/python3 - "$work" "$out" <<'PY'
 import json, os, sys
 work, out = sys.argv[1], sys.argv[2]
@@ -74,8 +86,12 @@ for rate in (100, 10):
             r["model_used_in_config"] = (r["learned"]["study_score_m"] is not None and
                                          r["learned"]["study_score_m"] < r["fixed"]["study_score_m"])
         res["kitti"][f"{rate}hz_{drive}"] = r
-for v in ("fixed", "learned"):
+for v in ("fixed", "learned", "own", "own_tuned"):
     res["mems_0708"][v] = {"study": study(summary(f"mems_{v}"))}
+res["mems_0708"]["variants"] = {"fixed": "config/mems_0708_nhc.yaml (fixed NHC)",
+                                "learned": "the shipped kitti_car_100hz",
+                                "own": "a model trained on the drive's [40, 290) s",
+                                "own_tuned": "the same, tuned through the filter on [40, 290) s"}
 if not res["mems_0708"]["learned"]["study"]:
     res["mems_0708"]["learned"]["refused"] = open(os.path.join(work, "mems_learned.log")).read().strip().splitlines()[-1]
 json.dump(res, open(out, "w"), indent=1)
