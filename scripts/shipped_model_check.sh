@@ -47,6 +47,13 @@ done
 # the alignment turned it into the car (align.mounting: estimate).
 if "$dkf" ekf -c config/mems_0708_nhc.yaml --motion-model kitti_car_100hz -o "$work/mems_learned" \
   >"$work/mems_learned.log" 2>&1; then :; else echo "MEMS drive refused: $(tail -1 "$work/mems_learned.log")"; fi
+# The checks on real data: the MEMS IMU sits upside down and backwards in its car; taken as it is
+# (no alignment into the vehicle frame), or with its accelerometer's g read as m/s^2, it is refused.
+"$dkf" ekf -c config/mems_0708_nhc.yaml --motion-model kitti_car_100hz --set align.mounting=given \
+  --set "align.mounting_rpy_deg=[0,0,0]" --no-study --outages none -o "$work/mems_unaligned" \
+  >"$work/mems_unaligned.log" 2>&1 || true
+"$dkf" ekf -c config/mems_0708_nhc.yaml --motion-model kitti_car_100hz --set data.imu.csv.accel_unit=mps2 \
+  --no-study --outages none -o "$work/mems_units" >"$work/mems_units.log" 2>&1 || true
 # What a user of another sensor is told to do: train a model on their own drive (as
 # scripts/motion_mems.sh: training [40, 290) s, early stopping on [290, 344) s, targets from a
 # GNSS-aided run, as the RTK reference has no attitude), then tune it there; studied on the test part.
@@ -94,6 +101,11 @@ res["mems_0708"]["variants"] = {"fixed": "config/mems_0708_nhc.yaml (fixed NHC)"
                                 "own_tuned": "the same, tuned through the filter on [40, 290) s"}
 if not res["mems_0708"]["learned"]["study"]:
     res["mems_0708"]["learned"]["refused"] = open(os.path.join(work, "mems_learned.log")).read().strip().splitlines()[-1]
+def refusal(name):
+    lines = [l for l in open(os.path.join(work, name + ".log")) if l.startswith("dkf: error:")]
+    return lines[-1].strip() if lines else None
+res["mems_0708"]["refused_unaligned"] = refusal("mems_unaligned")
+res["mems_0708"]["refused_accel_unit_mps2"] = refusal("mems_units")
 json.dump(res, open(out, "w"), indent=1)
 print(json.dumps(res, indent=1))
 PY

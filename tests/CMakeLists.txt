@@ -86,6 +86,23 @@ add_test(NAME cli.shipped_model_unknown
 set_tests_properties(cli.shipped_model_unknown PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "motion model 'kitti_truck_10hz': no such file, nor a shipped model \\(shipped: kitti_car_100hz, kitti_car_10hz;")
 
+# On the MEMS drive, whose IMU sits upside down and backwards in the car: taken as it is (no alignment
+# into the vehicle frame) it is refused by the KITTI model's specific-force check naming both; so is
+# an accelerometer in g read as m/s^2.
+add_test(NAME cli.shipped_model_axes
+         COMMAND dkf ekf -c config/mems_0708_nhc.yaml --motion-model kitti_car_100hz --set align.mounting=given
+                 --set "align.mounting_rpy_deg=[0,0,0]" --no-study --outages none
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_shipped_model_axes
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.shipped_model_axes PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "kitti_car_100hz was trained on an IMU whose mean specific force is [(].+[)] m/s\\^2 in its FRD axes; the first 5 s of .+ give [(].+[)] m/s\\^2, turned by 1[0-9][0-9] deg: the data's axes or the IMU's mounting are not the model's")
+add_test(NAME cli.shipped_model_units
+         COMMAND dkf ekf -c config/mems_0708_nhc.yaml --motion-model kitti_car_100hz --set data.imu.csv.accel_unit=mps2
+                 --no-study --outages none -o ${CMAKE_CURRENT_BINARY_DIR}/cli_shipped_model_units
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.shipped_model_units PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "times the magnitude: the accelerometer's units are not the model's m/s\\^2")
+
 # The command line against docs/configuration.md's option tables, and its exit statuses
 # (tests/python/test_cli_docs.py): plain Python, so it runs whether or not the module is built.
 find_program(DKF_PYTHON3 NAMES python3)

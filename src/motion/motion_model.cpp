@@ -191,8 +191,8 @@ void MotionModel::check_specific_force(const Eigen::Vector3d& data_f_b_mps2,
   if (!std::isfinite(angle_deg) || angle_deg > kMaxForceAngleDeg)
     throw InputError(fmt::format(
         "{}, turned by {:.0f} deg: the data's axes or the IMU's mounting are not the model's "
-        "(check the reader's axes option, or train a model for this sensor with 'dkf motion "
-        "train')",
+        "(check the reader's axes option and align.mounting, or train a model for this sensor "
+        "with 'dkf motion train')",
         both, angle_deg));
   const double ratio = n_data / n_model;
   if (!(ratio <= kMaxForceRatio && ratio >= 1.0 / kMaxForceRatio))

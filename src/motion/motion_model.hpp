@@ -41,14 +41,13 @@ struct MotionModel {
   FilterNoiseCalibration filter_noise;
   std::string imu_axes = kImuAxes;  ///< "unknown" for a file written before the key
   /// How far the data's mean specific force (over its first kForceCheckSeconds) may turn away from
-  /// the training drives' before the input is refused: a car's acceleration tilts it by less
-  /// than 20 deg; another axis convention or mounting (a swapped or flipped axis) by 90-180 deg.
+  /// the training drives' before the input is refused: a car's mean acceleration over 5 s tilts
+  /// it by well under 20 deg; another axis convention or mounting (a swapped or flipped axis) by
+  /// 90-180 deg.
   static constexpr double kMaxForceAngleDeg = 30.0;
   /// The ratio of the two magnitudes beyond which the units differ (g read as m/s^2: 9.8).
   static constexpr double kMaxForceRatio = 1.25;
   static constexpr double kForceCheckSeconds = 5.0;
-
-  /// Writes head, C_bv, lever, rate and layouts into net.metadata (before saving).
 
   /// Writes head, C_bv, lever, rate and layouts into net.metadata (before saving).
   void store_metadata();
