@@ -140,8 +140,10 @@ void run(const Args& a) {
 
   dkf::pipeline::MotionFactory make_motion;
   if (model)
-    make_motion = [&model, use] {
-      return std::make_unique<dkf::motion::LearnedMotion>(*model, use);
+    make_motion = [&model, &model_path, use] {
+      auto source = std::make_unique<dkf::motion::LearnedMotion>(*model, use);
+      source->check_inputs(model_path, "the IMU on standard input");
+      return source;
     };
 
   std::string out = dkf::io::kSolutionCsvHeader;
@@ -280,7 +282,7 @@ dkf::cli::RegisterCommand reg("stream", [](CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--motion-model", args->motion_model,
                   "learned motion measurements (a model from 'dkf motion train')")
-      ->check(CLI::ExistingFile);
+      ->check(dkf::cli::motion_model_check());
   cmd->add_option("--flush-every", args->flush_every,
                   "write the output after this many epochs (1: every epoch, lowest latency)")
       ->check(dkf::cli::kPositive);
