@@ -6,7 +6,7 @@ function(dkf_add_bench name)
   target_compile_definitions(${name} PRIVATE DKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-foreach(part nav learn dkf)
+foreach(part nav learn dkf motion)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
   endif()

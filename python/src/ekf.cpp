@@ -12,6 +12,7 @@
 #include "eval/ekf_job.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/results/results_writer.hpp"
+#include "motion/adaptive_source.hpp"
 #include "motion/learned_source.hpp"
 
 namespace dkf::python {
@@ -285,6 +286,9 @@ void init_ekf(py::module_& m) {
             return std::make_unique<motion::LearnedMotion>(*model, use);
           };
         }
+        // motion_adapt: in the configuration: the online adaptation wraps whichever source runs.
+        make_motion =
+            motion::with_adaptation(make_motion, c.run.motion_adapt, c.run.run.nhc_sigma_mps);
         return run_filter(ds, c, outages, study, {}, "EKF", make_motion, imu_only);
       },
       py::arg("dataset"), py::arg("config") = py::none(), py::kw_only(),

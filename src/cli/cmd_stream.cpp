@@ -25,6 +25,7 @@
 #include "io/formats/stream_records.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/results/results_rows.hpp"
+#include "motion/adaptive_source.hpp"
 
 namespace cmd_stream {
 namespace {
@@ -186,8 +187,14 @@ void run(const Args& a) {
     if (rec->kind == K::kInit) {
       if (filter) dkf::io::fail({"stdin", n}, "a second init record (the filter is running)");
       filter.emplace(rec->init, cfg.run);
+      dkf::motion::MotionFactory base;
       if (model)
-        filter->set_motion_source(std::make_unique<dkf::motion::LearnedMotion>(*model, use));
+        base = [&model, &use]() {
+          return std::make_unique<dkf::motion::LearnedMotion>(*model, use);
+        };
+      if (const auto make =
+              dkf::motion::with_adaptation(base, cfg.motion_adapt, cfg.run.nhc_sigma_mps))
+        filter->set_motion_source(make());
       continue;
     }
     if (!filter)

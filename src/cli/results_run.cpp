@@ -43,6 +43,11 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
                cfg.motion->model.string());
     filter_noise.apply(run_options);
   }
+  if (cfg.motion_adapt.enabled) {
+    make_motion = motion::with_adaptation(make_motion, cfg.motion_adapt, cfg.run.nhc_sigma_mps);
+    fmt::print("{}: motion measurements adapted online while GNSS is available (motion_adapt)\n",
+               run.command);
+  }
   if (cfg.run.imu_only) fmt::print("{}: IMU only (no GNSS fix is used)\n", run.command);
   io::RunDescription desc;
   desc.dataset = info.name;
@@ -53,7 +58,8 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
     desc.notes.push_back(describe_filter_noise(filter_noise));
     fmt::print("{}: {}\n", run.command, desc.notes.back());
   }
-  const bool has_motion = cfg.motion || run.motion_override || cfg.run.nhc_sigma_mps > 0.0;
+  const bool has_motion =
+      cfg.motion || run.motion_override || cfg.run.nhc_sigma_mps > 0.0 || cfg.motion_adapt.enabled;
   if (has_motion && (!cfg.run.motion_corrects_position || !cfg.run.motion_corrects_heading)) {
     const char* left = !cfg.run.motion_corrects_position && !cfg.run.motion_corrects_heading
                            ? "the position and the heading"
@@ -78,6 +84,7 @@ eval::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun&
                        : cfg.run.nhc_sigma_mps > 0.0
                            ? fmt::format("fixed NHC sigma {} m/s", cfg.run.nhc_sigma_mps)
                            : "none";
+  if (cfg.motion_adapt.enabled) desc.motion_source += ", adapted online (motion_adapt)";
   // Each epoch goes to the results folder as it closes (nothing per epoch is kept).
   io::TrackLayout layout;
   layout.point_step = sp.epochs > 20000 ? 10 : 1;  // as write_results: a viewer needs no more

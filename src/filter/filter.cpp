@@ -143,7 +143,8 @@ bool usable(const MotionMeasurement& m) {
 void Filter::apply_motion(double t_s) {
   if (!motion_ || t_s - last_motion_t_ < opt_.motion_interval_s - 1e-9) return;
   last_motion_t_ = t_s;
-  const MotionContext ctx{t_s, &ekf_.nav(), &ekf_.bias(), opt_.outages.in_outage(t_s)};
+  const MotionContext ctx{t_s, &ekf_.nav(), &ekf_.bias(), opt_.outages.in_outage(t_s),
+                          t_s - last_accepted_t_};
   const std::optional<MotionMeasurement> m = motion_->measure(ctx);
   if (!m || !usable(*m)) {
     ++stats_.motion_silent;

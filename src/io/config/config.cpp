@@ -14,6 +14,7 @@
 #include "io/common/yaml_reader.hpp"
 #include "io/config/config_tree.hpp"
 #include "io/config/files_config.hpp"
+#include "io/config/motion_adapt_config.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/kfgins.hpp"
 
@@ -133,7 +134,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   r.require_map(root, "(top level)");
   r.check_keys(root, "",
                {"data", "imu", "filter", "outages", "study", "output", "deep", "align", "motion",
-                "gnss_faults", "experimental"});
+                "gnss_faults", "experimental", "motion_adapt"});
 
   if (const auto d = root["data"]) {
     r.require_map(d, "data");
@@ -549,6 +550,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     u.max_gap_s = c.run.max_imu_gap_s;
     c.motion = mc;
   }
+  if (const auto a = root["motion_adapt"]) parse_motion_adapt(a, r, c.motion_adapt);
   if (const auto out = root["output"]) {
     r.require_map(out, "output");
     r.check_keys(out, "output.", {"dir", "kfgins"});

@@ -16,6 +16,7 @@
 #include "io/formats/nmea.hpp"
 #include "io/formats/rtklib_pos.hpp"
 #include "io/formats/ubx.hpp"
+#include "motion/adaptive_source.hpp"
 #include "motion/learned_source.hpp"
 
 namespace dkf::io {
@@ -98,6 +99,8 @@ struct RunConfig {
   filter::RunOptions run;
   eval::StudyPlan study;
   std::optional<MotionConfig> motion;
+  /// The motion_adapt: section (motion/adaptive_source.hpp); off by default.
+  motion::AdaptOptions motion_adapt;
   ExperimentalConfig experimental;
   std::filesystem::path output_dir = "results/ekf";
   /// output.kfgins: also write NavResult.nav and ImuErr.txt in KF-GINS's layout.
