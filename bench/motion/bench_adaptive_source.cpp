@@ -1,8 +1,8 @@
 // Cost of the online adaptation of the motion measurements (motion/adaptive_source.hpp) per IMU
 // epoch at 100 Hz with the filter's 0.1 s motion cadence: ten records observed and one measurement
 // (a learning step while GNSS is recent, a prediction in an outage) per iteration, over the fixed
-// constraint. Target: a mean of at most 10 us per IMU epoch (issue 25); the counter us_per_epoch
-// gives it. Run: build/bench/bench_motion --benchmark_repetitions=5
+// constraint. Target: a mean of at most 10 us per IMU epoch (issue 25): one over items_per_second
+// (an item is an IMU epoch). Run: build/bench/bench_motion --benchmark_repetitions=5
 // --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -56,9 +56,7 @@ void run_epochs(benchmark::State& state, double t_since_fix_s) {
     benchmark::DoNotOptimize(
         source.measure({i * kBenchImuDt_s, &nav, &bias, false, t_since_fix_s}));
   }
-  state.counters["us_per_epoch"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * kRecordsPerMeasurement * 1e-6,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetItemsProcessed(state.iterations() * kRecordsPerMeasurement);
 }
 
 }  // namespace

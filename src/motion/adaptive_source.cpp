@@ -11,9 +11,6 @@ namespace {
 // about one) and the bound on its wind-up.
 constexpr double kRlsPrior = 1e3;
 constexpr double kRlsTraceMax = 1e4 * SpeedFeatures::kSize;
-// Residual statistics start once the fit has had this share of the warm-up: the first a-priori
-// residuals are those of the prior, not of the model.
-constexpr double kResidualStartShare = 0.25;
 // The lag-1 correlation is capped: at 1 the inflation (1 + rho) / (1 - rho) has no bound.
 constexpr double kMaxCorrelation = 0.995;
 // A pause in learning longer than this (an outage, a stop of the motion cadence) breaks the
@@ -32,22 +29,6 @@ AdaptiveMotion::AdaptiveMotion(std::unique_ptr<filter::MotionSource> base, const
       opt_(opt),
       features_(opt.feature_window_s, opt.max_gap_s),
       rls_(kRlsPrior, kRlsTraceMax) {}
-
-AdaptiveMotion::AdaptiveMotion(const AdaptiveMotion& o)
-    : base_(o.base_ ? o.base_->clone() : nullptr),
-      opt_(o.opt_),
-      features_(o.features_),
-      rls_(o.rls_),
-      feature_scale_(o.feature_scale_),
-      learned_s_(o.learned_s_),
-      last_learn_t_(o.last_learn_t_),
-      res_sq_(o.res_sq_),
-      res_lag_(o.res_lag_),
-      res_weight_(o.res_weight_),
-      prev_res_(o.prev_res_),
-      last_x_(o.last_x_),
-      nhc_nis_(o.nhc_nis_),
-      nhc_weight_(o.nhc_weight_) {}
 
 const filter::VehicleFrame& AdaptiveMotion::vehicle_frame() const {
   return base_ ? base_->vehicle_frame() : identity_frame();
@@ -76,13 +57,22 @@ void AdaptiveMotion::learn(const filter::MotionContext& ctx,
                            const Eigen::Vector3d& v_v_mps, const SpeedFeatures::Vec& x,
                            double dt_s) {
   const double lambda = std::exp(-dt_s / opt_.memory_s);
-  const double e = rls_.update(x, v_v_mps.x(), lambda);
-  learned_s_ += dt_s;
-  if (learned_s_ >= kResidualStartShare * opt_.warmup_s) {
+  const double y = v_v_mps.x();
+  if (snap_count_ == kSnapshots) {
+    // The residual of the model as it was extrapolation_s ago: what an outage of that length gets.
+    const double e = y - snaps_[static_cast<std::size_t>(snap_next_)].dot(x);
     res_weight_ = lambda * res_weight_ + 1.0;
     res_sq_ = lambda * res_sq_ + e * e;
     res_lag_ = lambda * res_lag_ + (prev_res_ ? e * *prev_res_ : 0.0);
     prev_res_ = e;
+  }
+  rls_.update(x, y, lambda);
+  learned_s_ += dt_s;
+  if (learned_s_ >= std::max(next_snap_s_, opt_.warmup_s)) {
+    snaps_[static_cast<std::size_t>(snap_next_)] = rls_.theta();
+    snap_next_ = (snap_next_ + 1) % kSnapshots;
+    snap_count_ = std::min(snap_count_ + 1, kSnapshots);
+    next_snap_s_ = learned_s_ + opt_.extrapolation_s / (kSnapshots - 1);
   }
   // The constraint's sigmas against the lateral and vertical velocity the aided INS shows: their
   // mean square in sigmas is 1 for a calibrated constraint.

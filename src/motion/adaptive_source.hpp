@@ -5,15 +5,18 @@
 // this mounting, causally and in fixed memory, and uses it once GNSS is gone:
 //  - a forward-speed model of this car: the vibration features of the raw IMU
 //    (motion/speed_features.hpp) regressed by recursive least squares with forgetting on the
-//    GNSS-aided INS forward speed; in an outage it emits that speed, with a sigma from its own
-//    running residuals, inflated for their time correlation and for extrapolation;
+//    GNSS-aided INS forward speed; in an outage it emits that speed with a sigma from the residuals
+//    of the model as it was extrapolation_s before (an outage uses a model that old: the fit's own
+//    residuals tell nothing of how it extrapolates), inflated for their time correlation;
 //  - the calibration of the constraint's sigmas: a running scale that brings the lateral and
 //    vertical vehicle velocities the GNSS-aided INS shows to one sigma, applied in outages.
 // Without a usable signature the residuals stay large and the speed model stays silent.
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
 
+#include "filter/cloned.hpp"
 #include "filter/motion_source.hpp"
 #include "motion/recursive_least_squares.hpp"
 #include "motion/speed_features.hpp"
@@ -23,9 +26,10 @@ namespace dkf::motion {
 /// The motion_adapt: section (docs/motion.md, "Online adaptation"). Off by default.
 struct AdaptOptions {
   bool enabled = false;
-  /// The forward-speed model (learned and used) and the constraint's sigma calibration.
+  /// The forward-speed model (learned and used) and the constraint's sigma calibration (off: it
+  /// hurt on the validation drive, docs/results/online_adaptation.md).
   bool speed = true;
-  bool calibrate_nhc = true;
+  bool calibrate_nhc = false;
   /// Learn while the last accepted fix is at most this old; use what was learned once it is older
   /// than outage_after_s.
   double learn_within_s = 1.5;
@@ -34,11 +38,16 @@ struct AdaptOptions {
   double memory_s = 600.0;
   /// Averaging time of the vibration features, s.
   double feature_window_s = 0.5;
-  /// The speed model speaks after this much learning time, s, and while its sigma is at most
+  /// The speed model keeps its first model for the delayed residuals after this much learning time,
+  /// s (those before are the prior's more than the data's), and speaks once it has their
+  /// statistics (extrapolation_s later) and while its sigma is at most
   /// max_speed_sigma_mps; its sigma is never below min_speed_sigma_mps.
-  double warmup_s = 60.0;
-  double max_speed_sigma_mps = 1.0;
+  double warmup_s = 20.0;
+  double max_speed_sigma_mps = 5.0;
   double min_speed_sigma_mps = 0.05;
+  /// The age of the model whose residuals give the speed's sigma, s: the outage length it is to
+  /// bridge.
+  double extrapolation_s = 30.0;
   /// Chi-square gate (1 dof) on the speed's innovation; 0: none.
   double speed_gate_chi2 = 9.0;
   /// Bounds of the constraint's sigma scale.
@@ -50,8 +59,8 @@ struct AdaptOptions {
 
 /// What the speed model would say now (diagnostics and tests).
 struct SpeedModelState {
-  double learned_s = 0.0;  ///< learning time so far
-  double residual_sigma_mps = 0.0;
+  double learned_s = 0.0;           ///< learning time so far
+  double residual_sigma_mps = 0.0;  ///< of the model as it was extrapolation_s before
   double correlation = 0.0;  ///< lag-1 autocorrelation of the residuals at the motion cadence
   std::optional<double> speed_mps, sigma_mps;  ///< the prediction for the current features
 };
@@ -59,8 +68,6 @@ struct SpeedModelState {
 class AdaptiveMotion final : public filter::MotionSource {
  public:
   AdaptiveMotion(std::unique_ptr<filter::MotionSource> base, const AdaptOptions& opt);
-  AdaptiveMotion(const AdaptiveMotion& o);
-  AdaptiveMotion& operator=(const AdaptiveMotion&) = delete;
 
   void observe(const ImuSample& raw) override;
   std::optional<filter::MotionMeasurement> measure(const filter::MotionContext& ctx) override;
@@ -79,14 +86,21 @@ class AdaptiveMotion final : public filter::MotionSource {
              const Eigen::Vector3d& v_v_mps, const SpeedFeatures::Vec& x, double dt_s);
   std::optional<SpeedFeatures::Vec> normalised_features();
 
-  std::unique_ptr<filter::MotionSource> base_;
+  /// Models kept for the delayed residuals: one every extrapolation_s / (kSnapshots - 1).
+  static constexpr int kSnapshots = 4;
+
+  filter::Cloned<filter::MotionSource> base_;
   AdaptOptions opt_;
   SpeedFeatures features_;
   Rls rls_;
   std::optional<SpeedFeatures::Vec> feature_scale_;
   double learned_s_ = 0.0;
   double last_learn_t_ = -1e300;
-  /// Forgetting averages of the a-priori residual's square and lag-1 product.
+  /// Ring of past parameter vectors (the oldest at snap_next_ once full).
+  std::array<SpeedFeatures::Vec, kSnapshots> snaps_{};
+  int snap_count_ = 0, snap_next_ = 0;
+  double next_snap_s_ = 0.0;  ///< learning time of the next snapshot
+  /// Forgetting averages of the delayed residual's square and lag-1 product.
   double res_sq_ = 0.0, res_lag_ = 0.0, res_weight_ = 0.0;
   std::optional<double> prev_res_;
   std::optional<SpeedFeatures::Vec> last_x_;

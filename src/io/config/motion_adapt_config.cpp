@@ -9,7 +9,7 @@ void parse_motion_adapt(const YAML::Node& n, const YamlReader& r, motion::AdaptO
   r.check_keys(n, "motion_adapt.",
                {"enabled", "speed", "calibrate_nhc", "learn_within_s", "outage_after_s", "memory_s",
                 "feature_window_s", "warmup_s", "max_speed_sigma_mps", "min_speed_sigma_mps",
-                "speed_gate_chi2", "nhc_scale_min", "nhc_scale_max"});
+                "extrapolation_s", "speed_gate_chi2", "nhc_scale_min", "nhc_scale_max"});
   const auto flag = [&](const char* key, bool& v) {
     if (n[key]) v = r.boolean(n[key], fmt::format("motion_adapt.{}", key));
   };
@@ -26,6 +26,7 @@ void parse_motion_adapt(const YAML::Node& n, const YamlReader& r, motion::AdaptO
   if (n["warmup_s"]) opt.warmup_s = r.non_negative(n["warmup_s"], "motion_adapt.warmup_s");
   positive("max_speed_sigma_mps", opt.max_speed_sigma_mps);
   positive("min_speed_sigma_mps", opt.min_speed_sigma_mps);
+  positive("extrapolation_s", opt.extrapolation_s);
   if (n["speed_gate_chi2"])
     opt.speed_gate_chi2 = r.non_negative(n["speed_gate_chi2"], "motion_adapt.speed_gate_chi2");
   positive("nhc_scale_min", opt.nhc_scale_min);
