@@ -82,4 +82,12 @@ if(DKF_PYTHON3)
     LABELS cli
     TIMEOUT 60
     ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
+  # motion_adapt: through dkf stream and dkf ekf (tests/python/test_motion_adapt_cli.py).
+  add_test(NAME cli.motion_adapt
+           COMMAND ${DKF_PYTHON3} -m unittest -v test_motion_adapt_cli
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(cli.motion_adapt PROPERTIES
+    LABELS cli
+    TIMEOUT 120
+    ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
 endif()

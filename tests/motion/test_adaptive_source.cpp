@@ -180,10 +180,10 @@ TEST(AdaptiveMotion, LearnsASpeedDependentVibrationAndBridgesOutagesWithIt) {
 }
 
 TEST(AdaptiveMotion, WithoutASignatureStaysSilentAndConsistent) {
-  constexpr int kRuns = 12;
+  constexpr int kQuietRuns = 12;
   const sim::TruthRun truth = sim::simulate_truth(drive_config(1));
   std::vector<Eigen::Vector2d> mean;
-  for (int r = 0; r < kRuns; ++r) {
+  for (int r = 0; r < kQuietRuns; ++r) {
     const sim::SimConfig cfg = drive_config(700 + static_cast<std::uint64_t>(r));
     const RunOutcome adapted = run(cfg, drive(cfg, truth, false), true);
     // Silent, or so unsure that it cannot matter: the speed's sigma at least twice the largest
@@ -193,9 +193,9 @@ TEST(AdaptiveMotion, WithoutASignatureStaysSilentAndConsistent) {
     }
     if (mean.empty()) mean.assign(adapted.outage_nees.size(), Eigen::Vector2d::Zero());
     ASSERT_EQ(mean.size(), adapted.outage_nees.size());
-    for (std::size_t i = 0; i < mean.size(); ++i) mean[i] += adapted.outage_nees[i] / kRuns;
+    for (std::size_t i = 0; i < mean.size(); ++i) mean[i] += adapted.outage_nees[i] / kQuietRuns;
   }
-  const eval::Band band = eval::averaged_nees_band(3, kRuns, 0.95);
+  const eval::Band band = eval::averaged_nees_band(3, kQuietRuns, 0.95);
   Eigen::Vector2d below = Eigen::Vector2d::Zero();
   for (const auto& v : mean)
     for (int i = 0; i < 2; ++i) below[i] += v[i] <= band.hi;
