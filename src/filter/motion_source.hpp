@@ -59,8 +59,8 @@ struct MotionContext {
   const ImuBias* bias = nullptr;
   /// The filter's outage schedule hides GNSS at t_s.
   bool gnss_hidden = false;
-  /// Time since the last accepted GNSS position fix, s (infinite before the first): a source that
-  /// learns while GNSS aids the INS tells a real outage, which no schedule announces, by it.
+  /// Time since the last accepted GNSS position fix, s (1e300 or more before the first): a source
+  /// that learns while GNSS aids the INS tells a real outage, which no schedule announces, by it.
   double t_since_gnss_fix_s = std::numeric_limits<double>::infinity();
 };
 
