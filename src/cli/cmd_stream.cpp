@@ -25,6 +25,7 @@
 #include "io/formats/stream_records.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/results/results_rows.hpp"
+#include "motion/adaptive_source.hpp"
 #include "pipeline/live_run.hpp"
 
 namespace cmd_stream {
@@ -140,11 +141,15 @@ void run(const Args& a) {
 
   dkf::pipeline::MotionFactory make_motion;
   if (model)
-    make_motion = [&model, &model_path, use] {
+    make_motion = [&model, &model_path, use]() -> std::unique_ptr<dkf::filter::MotionSource> {
       auto source = std::make_unique<dkf::motion::LearnedMotion>(*model, use);
       source->check_inputs(model_path, "the IMU on standard input");
       return source;
     };
+  // Online adaptation (motion_adapt:) wraps the learned source, or the fixed constraint.
+  if (const auto adapted =
+          dkf::motion::with_adaptation(make_motion, cfg.motion_adapt, cfg.run.filter.nhc_sigma_mps))
+    make_motion = adapted;
 
   std::string out = dkf::io::kSolutionCsvHeader;
   write_stdout(out);
