@@ -82,4 +82,12 @@ if(DKF_PYTHON3)
     LABELS cli
     TIMEOUT 60
     ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
+  # Multi-drive training against its golden file (tests/python/test_multi_drive_training.py, issue 23).
+  add_test(NAME cli.multi_drive_training
+           COMMAND ${DKF_PYTHON3} -m unittest -v test_multi_drive_training
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(cli.multi_drive_training PROPERTIES
+    LABELS cli
+    TIMEOUT 120
+    ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
 endif()
