@@ -4,8 +4,9 @@ four epochs), against tests/dkf/golden/multi_drive_training.txt.
 
 Two levels, because the trained weights depend on the float products' rounding:
 - portable: each drive's training and validation span, the window count and the first epoch's
-  training and validation loss (relative 1e-4: a changed order of the drives, shuffle across them or
-  normalisation over them moves these by percent; the kernels' rounding moves them by about 1e-7);
+  training and validation loss (relative 1e-4: the drives in reverse order move them by 0.5 %, other
+  batches or another normalisation would too; no change of the float kernels tried, AVX-512 or Eigen's,
+  moved a printed digit of a first epoch);
 - exact: the SHA-256 of the model file, for the instruction path the hash was recorded on (the
   AVX-512 kernel of learn/gemm.cpp or Eigen's products; a path without a recorded hash is skipped).
 
