@@ -23,7 +23,7 @@ data=()
 for d in "${train[@]}"; do data+=(-d "$raw/${d}_oxts"); done
 start=$(date +%s.%N)
 "$dkf" train -c "$cfg" -m "$out/model.dkfm" "${data[@]}" "$@" >"$out/train.log"
-echo "train: $(echo "$(date +%s.%N) - $start" | bc) s wall"
+awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "train: %.1f s wall\n", b - a }'
 for h in "${held[@]}"; do
   "$dkf" run -c "$cfg" -m "$out/model.dkfm" -d "$raw/${h}_oxts" -o "$out/deep_$h" >/dev/null
   [[ -f "$out/ekf_$h/outage_study.csv" ]] || "$dkf" ekf -c "$cfg" -d "$raw/${h}_oxts" -o "$out/ekf_$h" >/dev/null
