@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <numbers>
 #include <random>
 
@@ -99,8 +98,6 @@ double train(CellType cell, OutputMode mode, const SequenceSet<float>& in,
   s.output_size = 1;
   s.output_mode = mode;
   SequenceModel<float> m(s, 3);
-  if (cell == CellType::Lstm && std::getenv("FB"))
-    m.parameter("rnn.bias_hh_l0").middleRows(hidden, hidden).array() += 1.0f;
   const auto r = Trainer<float>(m, adam(epochs)).fit(in, out);
   return r.best_val_loss;
 }
