@@ -71,6 +71,13 @@ set_tests_properties(cli.plot PROPERTIES
   TIMEOUT 120
   ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
 
+# Every shipped configuration run by its command (tests/cli/dry_run_shipped_configs.sh: dkf ekf
+# --no-study, dkf simulate --duration 60): what Config.EveryShippedConfigurationLoads only parses.
+add_test(NAME cli.shipped_configs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/dry_run_shipped_configs.sh $<TARGET_FILE:dkf>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.shipped_configs PROPERTIES LABELS cli TIMEOUT 300)
+
 # The command line against docs/configuration.md's option tables, and its exit statuses
 # (tests/python/test_cli_docs.py): plain Python, so it runs whether or not the module is built.
 find_program(DKF_PYTHON3 NAMES python3)
