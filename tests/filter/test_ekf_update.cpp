@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "common/units.hpp"
 #include "filter/ekf.hpp"
 #include "geodesy/wgs84.hpp"
@@ -50,12 +52,65 @@ TEST(EkfUpdate, LeverArmIsAppliedAndCouplesAttitude) {
   EkfOptions opt;
   opt.imu = ImuErrorModel::from_datasheet(0.2, 0.05, 2.0, 50.0, 3600, 3600);
   opt.lever_arm_b_m = Vector3d(1.0, 0.0, -1.5);
-  Ekf ekf(start(), opt);
-  const NavState s0 = ekf.nav();
+  // An attitude uncertainty large enough that the lever arm's share of the innovation matters.
+  opt.initial.att_rad = Vector3d(2.0, 2.0, 5.0) * units::kDegToRad;
+  NavState s = start();
+  s.q_bn = Quaterniond(dcm_from_euler(Vector3d(0.03, -0.02, 0.5)));
+  const Vector3d lever_n = s.C_bn() * opt.lever_arm_b_m;
+  // The predicted antenna position minus the true one as a function of the error state (estimate
+  // = truth (+) dx, C_hat = exp(-[dtheta x]) C_bn): z(dx) = dp + (C_hat - C_bn) l_b.
+  auto z_of = [&](const Vec15& dx) {
+    const Matrix3d C_hat = quat_from_rotvec(-dx.segment<3>(kAtt)).toRotationMatrix() * s.C_bn();
+    return Vector3d(dx.segment<3>(kPos) + (C_hat - s.C_bn()) * opt.lever_arm_b_m);
+  };
+  // The analytic measurement matrix (Eq. A4 with the lever arm): [I, 0, (C_bn l_b) x, 0, 0].
+  Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Zero();
+  H.block<3, 3>(0, kPos).setIdentity();
+  H.block<3, 3>(0, kAtt) = skew(lever_n);
+  for (int j = 0; j < kStates; ++j) {
+    Vec15 d = Vec15::Zero();
+    d(j) = 1e-6;
+    const Vector3d num = (z_of(d) - z_of(-d)) / 2e-6;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(num(i), H(i, j), 1e-8) << "row " << i << " col " << j;
+  }
+  ASSERT_GT((H.block<3, 3>(0, kAtt).norm()), 1.0);  // the coupling is there to be tested
+
   // A fix exactly at the antenna gives a zero innovation.
-  const Vector3d ant_n = s0.C_bn() * opt.lever_arm_b_m;
-  const UpdateResult r = ekf.update_position(fix_offset(s0, ant_n, 0.1));
-  EXPECT_LT(r.innovation.norm(), 1e-6);
+  {
+    Ekf ekf(s, opt);
+    const UpdateResult r = ekf.update_position(fix_offset(s, lever_n, 0.1));
+    EXPECT_LT(r.innovation.norm(), 1e-6);
+  }
+  // A fix 0.4 m east and 0.2 m north of the antenna: the update's whole correction, attitude
+  // included, is the Kalman gain of that H applied to the innovation, and so is the posterior
+  // covariance with its position-attitude cross terms.
+  Ekf ekf(s, opt);
+  const Mat15 P0 = ekf.covariance();
+  const double sigma_fix_m = 0.1;
+  const UpdateResult r =
+      ekf.update_position(fix_offset(s, lever_n + Vector3d(0.2, 0.4, 0.0), sigma_fix_m));
+  ASSERT_TRUE(r.accepted);
+  const Eigen::Matrix3d Rm = Eigen::Matrix3d::Identity() * sigma_fix_m * sigma_fix_m;
+  const Eigen::Matrix3d S = H * P0 * H.transpose() + Rm;
+  const Eigen::Matrix<double, kStates, 3> K = P0 * H.transpose() * S.inverse();
+  const Vec15 dx_expected = K * r.innovation;
+  EXPECT_NEAR(r.innovation.x(), -0.2, 1e-6);
+  EXPECT_NEAR(r.innovation.y(), -0.4, 1e-6);
+  for (int j = 0; j < kStates; ++j) EXPECT_NEAR(ekf.error_state()(j), dx_expected(j), 1e-9) << j;
+  // The attitude part compared above is no rounding residue: against a 0.5 m position sigma, the
+  // lever arm (1.8 m) times the attitude sigma (2-5 deg) explains a few percent of the innovation,
+  // a correction of milliradians (7.56e-3 rad, printed), far above the 1e-9 the comparison allows.
+  std::printf("attitude correction %.3e rad\n", ekf.error_state().segment<3>(kAtt).norm());
+  EXPECT_GT(dx_expected.segment<3>(kAtt).norm(), 1e-4);
+  const Mat15 P_expected = (Mat15::Identity() - K * H) * P0;
+  EXPECT_LT((ekf.covariance() - P_expected).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((ekf.covariance().block<3, 3>(kPos, kAtt).cwiseAbs().maxCoeff()), 1e-4);
+  // Without the lever arm the same fix leaves the attitude alone.
+  EkfOptions no_lever = opt;
+  no_lever.lever_arm_b_m.setZero();
+  Ekf plain(s, no_lever);
+  ASSERT_TRUE(plain.update_position(fix_offset(s, Vector3d(0.2, 0.4, 0.0), sigma_fix_m)).accepted);
+  EXPECT_LT(plain.error_state().segment<3>(kAtt).norm(), 1e-15);
 }
 
 TEST(EkfUpdate, InnovationGateRejectsAJump) {
