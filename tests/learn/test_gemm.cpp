@@ -1,7 +1,9 @@
 // The learn layer's own float product (learn/gemm.hpp) against a float64 reference, and a float
 // model whose products take it against the same model in float64 (Eigen's products): only
-// rounding may differ. On a machine without AVX-512 fast_gemm declines and the checks that need it
-// are skipped.
+// rounding may differ. The layer's products run twice: as they fall on this machine, and with the
+// portable path forced (Eigen allowed two threads: fast_gemm then declines everywhere), so the
+// portable products are checked on every machine. Only the direct calls of the AVX-512 kernel skip
+// where it declines.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -35,14 +37,33 @@ double scaled_error(const C& got, const Mat<double>& ref, const A& a, const B& b
   return worst;
 }
 
+/// While alive, fast_gemm declines (it leaves a product to Eigen when Eigen may use more than one
+/// thread outside a parallel region), so every product takes the portable path.
+class PortablePath {
+ public:
+  PortablePath() : threads_(Eigen::nbThreads()) { Eigen::setNbThreads(2); }
+  ~PortablePath() { Eigen::setNbThreads(threads_); }
+  PortablePath(const PortablePath&) = delete;
+  PortablePath& operator=(const PortablePath&) = delete;
+
+ private:
+  int threads_;
+};
+
+/// Whether the kernel takes a product of this size now.
+bool kernel_takes(int m, int n, int k) {
+  const Mat<float> A = Mat<float>::Zero(m, k), B = Mat<float>::Zero(k, n);
+  Mat<float> C = Mat<float>::Zero(m, n);
+  return fast_gemm(m, n, k, A.data(), 1, m, B.data(), 1, k, C.data(), 1, m, true);
+}
+
 using Shape = std::tuple<int, int, int>;
 class FastGemm : public ::testing::TestWithParam<Shape> {};
 
 // Every layout the layer hands over (column-major, row-major maps, transposes, blocks with an
 // outer stride), edge tiles in both directions, depths across the KC block, and C = A B as well
 // as C += A B.
-TEST_P(FastGemm, AgreesWithFloat64InEveryLayout) {
-  const auto [m, n, k] = GetParam();
+void check_every_layout(int m, int n, int k) {
   const Mat<float> A = random_float(m, k, 1), B = random_float(k, n, 2), C0 = random_float(m, n, 3);
   const RowMat<float> Ar = A, Br = B;
   const Mat<double> ab = A.cast<double>() * B.cast<double>();
@@ -51,11 +72,6 @@ TEST_P(FastGemm, AgreesWithFloat64InEveryLayout) {
   Mat<float> Aw = random_float(m + 5, k, 4), Cw = random_float(m + 3, n, 5);
   Aw.topRows(m) = A;
   Cw.topRows(m) = C0;
-
-  Mat<float> c1 = C0;
-  if (!fast_gemm(m, n, k, A.data(), 1, m, B.data(), 1, k, c1.data(), 1, m, true))
-    GTEST_SKIP() << "fast_gemm declines here (no AVX-512, or too small a product)";
-  EXPECT_LT(scaled_error(c1, ref, A, B), 1e-6);
 
   Mat<float> c2 = C0;
   add_product<float>(c2, Ar, Br);
@@ -78,6 +94,28 @@ TEST_P(FastGemm, AgreesWithFloat64InEveryLayout) {
   EXPECT_LT(scaled_error(c6, ab, A, B), 1e-6);
 }
 
+// Every layout the layer hands over (column-major, row-major maps, transposes, blocks with an
+// outer stride), edge tiles in both directions, depths across the KC block, and C = A B as well
+// as C += A B: with the path this machine takes, and with the portable one.
+TEST_P(FastGemm, LayerProductsAgreeWithFloat64InEveryLayout) {
+  const auto [m, n, k] = GetParam();
+  check_every_layout(m, n, k);
+  PortablePath portable;
+  ASSERT_FALSE(kernel_takes(m, n, k)) << "the portable path could not be forced";
+  check_every_layout(m, n, k);
+}
+
+TEST_P(FastGemm, KernelAgreesWithFloat64) {
+  const auto [m, n, k] = GetParam();
+  const Mat<float> A = random_float(m, k, 1), B = random_float(k, n, 2), C0 = random_float(m, n, 3);
+  const Mat<double> ref = C0.cast<double>() + A.cast<double>() * B.cast<double>();
+  Mat<float> c1 = C0;
+  if (!fast_gemm(m, n, k, A.data(), 1, m, B.data(), 1, k, c1.data(), 1, m, true))
+    GTEST_SKIP() << "fast_gemm declines here (no AVX-512, or too small a product); the layer's "
+                    "products were checked on the portable path";
+  EXPECT_LT(scaled_error(c1, ref, A, B), 1e-6);
+}
+
 INSTANTIATE_TEST_SUITE_P(Shapes, FastGemm,
                          ::testing::Values(Shape{32, 8, 128}, Shape{512, 256, 128},
                                            Shape{15, 300, 40}, Shape{300, 15, 600},
@@ -98,7 +136,8 @@ TEST(FastGemm, PackedLhsAndItsCopies) {
   const Mat<float> B = random_float(40, 24, 2);
   const Mat<double> ref = A.cast<double>() * B.cast<double>();
   PackedLhs p;
-  if (!p.pack(96, 40, 24, A.data(), 40, 1)) GTEST_SKIP() << "fast_gemm declines here";
+  // Where the kernel declines, the packed factor stays empty and every product below is Eigen's.
+  const bool packed = p.pack(96, 40, 24, A.data(), 40, 1);
   std::vector<PackedLhs> copies(5, p);
   copies.push_back(p);
   for (const PackedLhs& q : copies) {
@@ -109,21 +148,16 @@ TEST(FastGemm, PackedLhsAndItsCopies) {
     set_product<float>(d, q, A, B);
     EXPECT_LT(scaled_error(d, ref, A, B), 1e-6);
   }
+  if (!packed) GTEST_SKIP() << "fast_gemm declines here: only the unpacked fallback was checked";
 }
 
 // A whole training pass at a shape where every product of the layer is large enough to take the
 // fast path: float against float64, loss, outputs and every gradient.
 class FastPathModel : public ::testing::TestWithParam<CellType> {};
 
-TEST_P(FastPathModel, FloatTrainingPassMatchesFloat64) {
-  {
-    const Mat<float> a = random_float(64, 64, 1);
-    Mat<float> c = Mat<float>::Zero(64, 64);
-    if (!fast_gemm(64, 64, 64, a.data(), 1, 64, a.data(), 1, 64, c.data(), 1, 64, true))
-      GTEST_SKIP() << "fast_gemm declines here";
-  }
+void check_training_pass(CellType cell) {
   ModelSpec s;
-  s.cell = GetParam();
+  s.cell = cell;
   s.input_size = 15;
   s.hidden_sizes = {48, 40};  // the second layer takes the input-gradient product too
   s.output_size = 15;
@@ -144,6 +178,16 @@ TEST_P(FastPathModel, FloatTrainingPassMatchesFloat64) {
     const Vec<double> gf = mf.gradients().segment(slot.offset, slot.size()).cast<double>();
     EXPECT_LT((gf - gd).norm(), 1e-5 * (gd.norm() + 1e-6)) << slot.name;
   }
+}
+
+TEST_P(FastPathModel, FloatTrainingPassMatchesFloat64) {
+  {
+    PortablePath portable;
+    check_training_pass(GetParam());
+  }
+  if (!kernel_takes(64, 64, 64))
+    GTEST_SKIP() << "fast_gemm declines here: only the portable path was checked";
+  check_training_pass(GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(AllLayers, FastPathModel,
