@@ -274,7 +274,13 @@ class KittiTest(unittest.TestCase):
             self.assertEqual(rep["network_parameters"], 66)  # 2 rows of 32 weights and their biases
             self.assertEqual(len(rep["head_delta_best"]), 66)
             self.assertEqual(len(rep["trace"]), 134)
-            self.assertLessEqual(rep["train_mean_t_rel_pct_best"], rep["train_mean_t_rel_pct_start"])
+            # Against a baseline measured apart from the tuner: the untuned model through `dkf ekf`.
+            # Its t_rel is the trace's start, and the tuned rows must do better than it.
+            ran(self, [cli, "ekf", "-c", str(KITTI_10HZ), "--imu-only", "--motion-model", str(base),
+                       "--motion-use", "nhc", "--no-study", "-o", str(d / "untuned")])
+            untuned = json.loads((d / "untuned" / "summary.json").read_text())["odometry"]["t_rel_pct"]
+            self.assertAlmostEqual(rep["train_mean_t_rel_pct_start"], untuned, places=9)
+            self.assertLess(rep["train_mean_t_rel_pct_best"], untuned)
             self.assertTrue(any(v != 0.0 for v in rep["head_delta_best"]))
             self.assertEqual(rep["best"], rep["start"])  # the calibration is kept
             ran(self, [cli, "ekf", "-c", str(KITTI_10HZ), "--imu-only", "--motion-model",
