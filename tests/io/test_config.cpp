@@ -293,6 +293,7 @@ TEST(Config, EveryShippedConfigurationLoads) {
   // Each YAML file under config/ with the parser of the command that reads it: config/profiles/
   // and config/sim/ (but config/sim/ekf/) are dkf simulate's, the rest dkf ekf's (and the deep
   // commands', whose deep: section is read too). A key renamed or moved must be renamed in them.
+  // That each also runs: cli.shipped_configs (tests/cli/dry_run_shipped_configs.sh).
   namespace fs = std::filesystem;
   const fs::path root = fs::path(dkf::test::source_dir()) / "config";
   std::vector<fs::path> files;
