@@ -296,5 +296,7 @@ TEST(ResultsGolden, RowsAgreeWithinTheLastPrintedDigitOnly) {
   EXPECT_FALSE(rows_agree("[8.469758880203734]", "[8.469758890203734]"));
   // Text that holds digits (a colour, a name) is text.
   EXPECT_FALSE(rows_agree("<color>ff404040</color>", "<color>ff404041</color>"));
-  EXPECT_EQ(rows_of(std::string(600, 'x') + "],[1,2],[3]\nb").size(), 4u);
+  std::string long_row(600, 'x');
+  long_row += "],[1,2],[3]\nb";
+  EXPECT_EQ(rows_of(long_row).size(), 4u);
 }
