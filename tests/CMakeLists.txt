@@ -103,6 +103,13 @@ add_test(NAME cli.shipped_model_units
 set_tests_properties(cli.shipped_model_units PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "times the magnitude: the accelerometer's units are not the model's m/s\\^2")
 
+# Every shipped configuration run by its command (tests/cli/dry_run_shipped_configs.sh: dkf ekf
+# --no-study, dkf simulate --duration 60): what Config.EveryShippedConfigurationLoads only parses.
+add_test(NAME cli.shipped_configs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/dry_run_shipped_configs.sh $<TARGET_FILE:dkf>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.shipped_configs PROPERTIES LABELS cli TIMEOUT 300)
+
 # The command line against docs/configuration.md's option tables, and its exit statuses
 # (tests/python/test_cli_docs.py): plain Python, so it runs whether or not the module is built.
 find_program(DKF_PYTHON3 NAMES python3)
