@@ -129,6 +129,14 @@ if(DKF_PYTHON3)
     LABELS cli
     TIMEOUT 120
     ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
+  # dkf stream against dkf ekf on the same records, and late fixes (tests/python/test_stream_parity.py).
+  add_test(NAME cli.stream_parity
+           COMMAND ${DKF_PYTHON3} -m unittest -v test_stream_parity
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(cli.stream_parity PROPERTIES
+    LABELS cli
+    TIMEOUT 300
+    ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
   # Multi-drive training against its golden file (tests/python/test_multi_drive_training.py, issue 23).
   add_test(NAME cli.multi_drive_training
            COMMAND ${DKF_PYTHON3} -m unittest -v test_multi_drive_training
