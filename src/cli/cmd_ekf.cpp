@@ -56,9 +56,12 @@ void run(const EkfArgs& a) {
   dkf::io::RunConfig cfg = dkf::io::load_run_config_or_defaults(a.config, overrides);
   if (!a.data.empty()) cfg.data.path = a.data;
   if (!a.format.empty()) {
-    if (a.format != "kitti_oxts" && a.format != "kitti_csv" && a.format != "dkf_csv")
+    // The registry's formats but files, whose several files only the configuration can name.
+    if (a.format == "files")
       throw dkf::InputError(
-          fmt::format("--format: '{}' is not one of kitti_oxts, kitti_csv, dkf_csv", a.format));
+          "--format files: the files are named in the configuration's data.imu, data.gnss and "
+          "data.reference");
+    dkf::io::data_format(a.format, "--format");  // an unknown name is refused, the known listed
     cfg.data.format = a.format;
   }
   if (!a.out.empty()) cfg.output_dir = a.out;

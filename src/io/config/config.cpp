@@ -143,11 +143,11 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
                   "use_data_sigma", "vertical_factor", "imu", "gnss", "reference", "gps_week"});
     if (d["format"]) {
       c.data.format = r.text(d["format"], "data.format");
-      if (c.data.format != "kitti_oxts" && c.data.format != "kitti_csv" &&
-          c.data.format != "dkf_csv" && c.data.format != "files")
-        r.fail_at(
-            d["format"], "data.format",
-            fmt::format("'{}' is not one of kitti_oxts, kitti_csv, dkf_csv, files", c.data.format));
+      const auto& formats = data_formats();
+      if (std::none_of(formats.begin(), formats.end(),
+                       [&](const DataFormat& f) { return f.name == c.data.format; }))
+        r.fail_at(d["format"], "data.format",
+                  fmt::format("'{}' is not one of {}", c.data.format, data_format_names(", ")));
     }
     // The per-stream maps belong to files, the single path and the KITTI options to the others: a
     // key of the other kind would be silently ignored.
@@ -594,61 +594,6 @@ std::vector<filter::Outage> parse_outage_list(const std::string& text,
   }
   if (out.empty()) throw InputError(fmt::format("{}: empty outage list", option_name));
   return out;
-}
-
-Dataset load_dataset(const DataConfig& cfg) {
-  Dataset ds = eval::prepare_dataset(read_dataset(cfg), cfg.align);
-  if (!cfg.gnss_faults.empty()) {
-    ds.gnss = eval::inject_gnss_faults(ds.gnss, cfg.gnss_faults);
-    ds.notes.push_back(eval::describe_gnss_faults(cfg.gnss_faults));
-  }
-  return ds;
-}
-
-Dataset read_dataset(const DataConfig& cfg) {
-  if (cfg.format == "files") {
-    // Only --data can set it here (the YAML rejects data.path with files); ignoring it would run
-    // on other files than the user named.
-    if (!cfg.path.empty())
-      throw InputError(fmt::format(
-          "data path '{}' (--data) is not used with data.format files: the files are named in "
-          "data.imu.path, data.gnss.path and data.reference.path",
-          cfg.path.string()));
-    FilesReport rep;
-    Dataset ds = load_files_dataset(cfg.files, &rep);
-    const TagFitReport& tag = rep.imu.tag;
-    if (tag.used)
-      ds.notes.push_back(fmt::format(
-          "IMU times from the RTKLIB time tags {}: {} of {} pairs, sensor clock rate {:.9f}, fit "
-          "residual rms {:.2f} ms, max {:.2f} ms{}",
-          tag.tag_file.filename().string(), tag.pairs_used, tag.pairs, tag.rate,
-          1e3 * tag.rms_residual_s, 1e3 * tag.max_residual_s,
-          tag.crlf_assumed ? " (byte positions matched as CR LF lines)" : ""));
-    if (rep.imu.skipped_lines > 0)
-      ds.notes.push_back(fmt::format("{} malformed IMU lines skipped", rep.imu.skipped_lines));
-    if (rep.gnss_dropped_by_quality > 0)
-      ds.notes.push_back(
-          fmt::format("{} GNSS epochs dropped by their quality flag", rep.gnss_dropped_by_quality));
-    if (rep.gnss_receiver)
-      ds.notes.push_back(
-          "GNSS receiver log " +
-          describe_receiver_report(*rep.gnss_receiver, cfg.files.gnss.path.filename().string()));
-    if (rep.reference_receiver)
-      ds.notes.push_back("reference receiver log " +
-                         describe_receiver_report(*rep.reference_receiver,
-                                                  cfg.files.reference.path.filename().string()));
-    if (rep.reference_dropped_by_quality > 0)
-      ds.notes.push_back(fmt::format("{} reference epochs dropped by their quality flag",
-                                     rep.reference_dropped_by_quality));
-    return ds;
-  }
-  if (cfg.path.empty())
-    throw InputError("data.path is not set (give it in the configuration or with --data)");
-  if (cfg.format == "kitti_oxts") return read_kitti_oxts(cfg.path, cfg.kitti);
-  if (cfg.format == "kitti_csv") return read_kitti_csv(cfg.path, cfg.kitti);
-  if (cfg.format == "dkf_csv") return read_dataset_csv(cfg.path);
-  throw InputError(fmt::format(
-      "data.format '{}' is not one of kitti_oxts, kitti_csv, dkf_csv, files", cfg.format));
 }
 
 }  // namespace dkf::io

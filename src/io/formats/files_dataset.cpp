@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "common/error.hpp"
-#include "io/config/config.hpp"
+#include "io/formats/data_set.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/kfgins.hpp"
 
@@ -150,13 +150,6 @@ Dataset load_files_dataset(const FilesConfig& cfg, FilesReport* report) {
   rep.t0_gps_s = t0;
   if (report) *report = rep;
   return ds;
-}
-
-std::optional<double> gps_time_origin(const DataConfig& cfg, const Dataset& ds) {
-  // Only the files composition puts t0_source_s on GPST; seconds of week are below one week, GPS
-  // seconds of any date after 1980-01-13 above.
-  if (cfg.format != "files") return std::nullopt;
-  return ds.t0_source_s;
 }
 
 }  // namespace dkf::io

@@ -69,24 +69,26 @@ pipeline::SourceOpener stream_opener(const DataConfig& cfg) {
                         a.estimate_time_offset || a.imu_time_offset_s != 0.0 ||
                         a.align == eval::PrepareOptions::Align::kTrack;
   if (prepares || cfg.path.empty()) return {};
-  if (cfg.format == "kitti_csv") {
-    const fs::path path = cfg.path;
-    const KittiOptions opt = cfg.kitti;
-    return [path, opt](bool times_only) -> std::unique_ptr<pipeline::RecordSource> {
-      return std::make_unique<KittiCsvRecordSource>(path, opt, times_only);
-    };
-  }
-  if (cfg.format == "dkf_csv") {
-    const fs::path dir = cfg.path;
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-      throw InputError(
-          fmt::format("{}: no such folder (expected imu.csv, gnss.csv)", dir.string()));
-    return [dir](bool) -> std::unique_ptr<pipeline::RecordSource> {
-      return std::make_unique<DkfCsvRecordSource>(dir);
-    };
-  }
-  return {};
+  const DataFormat& f = data_format(cfg.format, "data.format");
+  return f.open_stream ? f.open_stream(cfg) : pipeline::SourceOpener{};
+}
+
+pipeline::SourceOpener kitti_csv_opener(const DataConfig& cfg) {
+  const fs::path path = cfg.path;
+  const KittiOptions opt = cfg.kitti;
+  return [path, opt](bool times_only) -> std::unique_ptr<pipeline::RecordSource> {
+    return std::make_unique<KittiCsvRecordSource>(path, opt, times_only);
+  };
+}
+
+pipeline::SourceOpener dkf_csv_opener(const DataConfig& cfg) {
+  const fs::path dir = cfg.path;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw InputError(fmt::format("{}: no such folder (expected imu.csv, gnss.csv)", dir.string()));
+  return [dir](bool) -> std::unique_ptr<pipeline::RecordSource> {
+    return std::make_unique<DkfCsvRecordSource>(dir);
+  };
 }
 
 }  // namespace dkf::io

@@ -1,14 +1,14 @@
 #pragma once
-// The data-set formats that can be read as record streams (pipeline/record_source.hpp), in chunks, so
-// that `dkf ekf` holds no whole data set: the KITTI 100 Hz extract CSV (one file whose every line
-// is an IMU record, and may be a reference state and a GNSS fix: the three streams are split from
-// it with queues that stay a few records long while the job pulls them in time order) and the dkf
-// CSV folder (imu.csv, gnss.csv, truth.csv: three files read side by side).
+// The data-set formats that can be read as record streams (pipeline/record_source.hpp), in chunks,
+// so that `dkf ekf` holds no whole data set: the KITTI 100 Hz extract CSV (one file whose every
+// line is an IMU record, and may be a reference state and a GNSS fix: the three streams are split
+// from it with queues that stay a few records long while the job pulls them in time order) and the
+// dkf CSV folder (imu.csv, gnss.csv, truth.csv: three files read side by side).
 #include <deque>
 #include <filesystem>
 #include <memory>
 
-#include "io/config/config.hpp"
+#include "io/formats/data_set.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/kitti.hpp"
 #include "pipeline/record_source.hpp"
@@ -54,5 +54,9 @@ class DkfCsvRecordSource final : public pipeline::RecordSource {
 /// and prepared as a whole (data.format kitti_oxts or files, or an align: step that estimates
 /// from every record): then load_dataset and pipeline::dataset_opener.
 pipeline::SourceOpener stream_opener(const DataConfig& cfg);
+
+/// The streaming readers the format registry (io/formats/data_set.hpp) names.
+pipeline::SourceOpener kitti_csv_opener(const DataConfig& cfg);
+pipeline::SourceOpener dkf_csv_opener(const DataConfig& cfg);
 
 }  // namespace dkf::io
