@@ -15,6 +15,7 @@
 
 #include "common/dataset.hpp"
 #include "filter/modelling_step.hpp"
+#include "filter/time_screen.hpp"
 #include "io/config/config.hpp"
 #include "io/config/deep_config.hpp"
 
@@ -73,6 +74,8 @@ void init_sim(py::module_& m);
 void init_filter_push(py::module_& m);
 /// dkf.screen_imu (imu_screen.cpp).
 void init_imu_screen(py::module_& m);
+/// screen_imu's report dict (imu_screen.cpp; also Filter.time_report).
+py::dict time_report_dict(const filter::TimeReport& rep);
 /// read_model_arrays / write_model_arrays (model_arrays.cpp).
 void init_model_arrays(py::module_& m);
 

@@ -271,8 +271,9 @@ std::vector<filter::Outage> to_outages(const std::vector<std::pair<double, doubl
   return out;
 }
 
-Config load_config(const std::filesystem::path& file) {
-  return Config{io::load_run_config(file), io::load_deep_config(file)};
+Config load_config(const std::filesystem::path& file, const std::vector<std::string>& sets) {
+  const auto overrides = io::parse_set_options(sets);
+  return Config{io::load_run_config(file, overrides), io::load_deep_config(file, overrides)};
 }
 
 Config default_config() {
@@ -373,9 +374,11 @@ void init_data(py::module_& m) {
                            c.run.data.format, c.run.data.path.string());
       });
 
-  m.def("load_config", &load_config, py::arg("path"),
-        "Reads a YAML configuration (the file `dkf ekf/train/run --config` takes). Raises "
-        "dkf.InputError (a ValueError) naming the file, line and key on a bad file.");
+  m.def("load_config", &load_config, py::arg("path"), py::arg("set") = std::vector<std::string>{},
+        "Reads a YAML configuration (the file `dkf ekf/train/run --config` takes); set: "
+        "[\"section.key=value\", ...] overrides keys as the CLI's --set does. Raises "
+        "dkf.InputError (a ValueError) naming the file, line and key on a bad file or "
+        "override.");
 
   py::class_<Dataset, std::shared_ptr<Dataset>> ds(
       m, "Dataset",
@@ -438,6 +441,16 @@ void init_data(py::module_& m) {
         return std::make_shared<Dataset>(io::load_dataset(c.run.data));
       },
       py::arg("config"), "Loads the data set a RunConfig names (data_format, data_path).");
+  m.def(
+      "read_dataset",
+      [](const Config& c) {
+        py::gil_scoped_release nogil;
+        return std::make_shared<Dataset>(io::read_dataset(c.run.data));
+      },
+      py::arg("config"),
+      "The records a RunConfig names as read, without what its align: section does to them "
+      "(mounting, clock offset, alignment) and without simulated GNSS faults: what a stream or "
+      "dkf.Filter(config) is fed, which applies the align: section itself.");
   m.def(
       "load_dataset",
       [](const std::filesystem::path& path, const std::optional<std::string>& format) {

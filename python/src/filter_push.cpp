@@ -1,8 +1,9 @@
-// The push API: dkf.Filter wraps the streaming filter::Filter, so that a script feeds IMU records
-// and GNSS fixes as they arrive (a live receiver, a replay, a branch for a what-if) instead of
-// handing a whole data set to run_ekf. The records are used as given: the batch run's preparation
-// stage (time screening, gyro re-timing, dropping a resampler's interpolated runs) is not applied,
-// so bad input is refused here with the argument and value named.
+// The push API: dkf.Filter runs pipeline::LiveRun, the pipeline `dkf stream` runs, so that a script
+// feeds IMU records and GNSS fixes as they arrive (a live receiver, a replay, a branch for a
+// what-if) and gets what dkf stream gets: the preparation stage of dkf ekf (time screening, gyro
+// lag, interpolated records), a given mounting and clock offset, the start from a given state or
+// from an alignment on the GNSS track, late fixes applied at their own time. Bad input is refused
+// here with the argument and value named.
 #include <fmt/core.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -22,7 +23,9 @@
 #include "filter/filter.hpp"
 #include "filter/time_screen.hpp"
 #include "io/model/motion_model_file.hpp"
+#include "motion/adaptive_source.hpp"
 #include "motion/learned_source.hpp"
+#include "pipeline/live_run.hpp"
 #include "push_epoch.hpp"
 
 namespace dkf::python {
@@ -115,50 +118,109 @@ struct MotionPlugin {
   std::string path;
 };
 
-/// dkf.Filter: the streaming filter plus the time checks that name the Python argument.
+// LiveRun hands each closed epoch to its output; the wrapper's output writes to the list of the
+// call in progress, named here rather than captured, so that a copy of the run (a branch) needs no
+// rebinding: whichever copy is fed writes to its own call's list.
+thread_local std::vector<filter::EpochRecord>* t_closed = nullptr;
+
+void collect_closed(const filter::EpochRecord& rec) {
+  if (t_closed) t_closed->push_back(rec);
+}
+
+class ClosedInto {
+ public:
+  explicit ClosedInto(std::vector<filter::EpochRecord>& out) : prev_(t_closed) { t_closed = &out; }
+  ~ClosedInto() { t_closed = prev_; }
+  ClosedInto(const ClosedInto&) = delete;
+  ClosedInto& operator=(const ClosedInto&) = delete;
+
+ private:
+  std::vector<filter::EpochRecord>* prev_;
+};
+
+/// The run, its refusals of the configuration (an align: setting a stream cannot follow) named as
+/// the constructor's.
+pipeline::LiveRun live_run(const pipeline::Options& opt, const eval::PrepareOptions& align,
+                           double fix_history_s, pipeline::MotionFactory make_motion) {
+  pipeline::LiveOptions live;
+  live.replay.history_s = fix_history_s;
+  try {
+    return pipeline::LiveRun(opt, align, live, &collect_closed, std::move(make_motion));
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("Filter: config: {}", e.what()));
+  }
+}
+
+/// dkf.Filter: pipeline::LiveRun (what dkf stream runs) plus the checks that name the Python
+/// argument.
 class PushFilter {
  public:
-  PushFilter(const NavState& initial, const filter::FilterOptions& opt, std::string source,
-             const std::optional<MotionPlugin>& motion, bool rate_checked)
-      : f_(initial, opt), source_(std::move(source)) {
-    if (!motion) return;
-    f_.set_motion_source(std::make_unique<motion::LearnedMotion>(*motion->model, motion->use));
-    if (!rate_checked) unchecked_model_ = motion;
-  }
+  PushFilter(const pipeline::Options& opt, const eval::PrepareOptions& align, double fix_history_s,
+             pipeline::MotionFactory make_motion, std::string source,
+             const std::optional<MotionPlugin>& unchecked_model)
+      : run_(live_run(opt, align, fix_history_s, std::move(make_motion))),
+        source_(std::move(source)),
+        fix_history_s_(fix_history_s),
+        imu_offset_s_(align.imu_time_offset_s),
+        unchecked_model_(unchecked_model) {}
 
-  const filter::EpochRecord& feed_imu(const ImuSample& s, const char* where) {
+  void start_at(const NavState& initial, const ImuBias& bias) { run_.start_at(initial, bias); }
+
+  /// One record through the preparation; the epochs it closes are appended to closed.
+  void feed_imu(const ImuSample& s, const char* where, std::vector<filter::EpochRecord>& closed) {
     check_imu_time(s.t_s, where, "t_s");
     precheck_kind(s.kind, where);
     kind_ = s.kind;
     if (unchecked_model_) check_model_rate(s.t_s);
-    return f_.feed(s);
+    ClosedInto into(closed);
+    run_.push_imu(s);
+    last_imu_t_ = s.t_s;
   }
 
   void feed_gnss(const GnssFix& fix, const char* where, const char* arg) {
     check_gnss_time(fix.t_s, where, arg);
-    f_.feed(fix);
+    run_.push_gnss(fix);
     last_fix_t_ = fix.t_s;
   }
 
+  std::vector<filter::EpochRecord> finish() {
+    check_open("Filter.finish");
+    finished_ = true;
+    std::vector<filter::EpochRecord> closed;
+    ClosedInto into(closed);
+    try {
+      run_.finish();
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("Filter.finish: {}", e.what()));
+    }
+    return closed;
+  }
+
+  void check_open(const char* where) const {
+    if (finished_)
+      throw InputError(fmt::format(
+          "{}: this filter was finished (finish() was called): copy it before finishing to go on",
+          where));
+  }
+
+  /// The preparation drops backward and duplicate time tags as dkf stream and run_ekf do; refused
+  /// here is only what no screening can place.
   void check_imu_time(double t_s, const char* where, const std::string& arg) const {
+    check_open(where);
     check_finite(t_s, where, arg.c_str());
     if (start_t_s_ && t_s < *start_t_s_ - 1e-9)
       throw InputError(fmt::format(
           "{}: {}: {} s is before the data set's alignment at {} s, where the filter starts "
           "(Filter.start_t_s; run_ekf drops the records before it too)",
           where, arg, t_s, *start_t_s_));
-    if (const auto last = f_.last_imu_time(); last && !(t_s > *last))
-      throw InputError(fmt::format(
-          "{}: {}: {} s is not after the previous IMU record's {} s (IMU records must be strictly "
-          "increasing in time)",
-          where, arg, t_s, *last));
   }
   void check_gnss_time(double t_s, const char* where, const std::string& arg) const {
+    check_open(where);
     check_finite(t_s, where, arg.c_str());
     if (last_fix_t_ && t_s < *last_fix_t_)
       throw InputError(
           fmt::format("{}: {}: {} s is before the previous fix's {} s (fixes must be in time "
-                      "order)",
+                      "order; one may come late, after IMU records past its time: fix_history_s)",
                       where, arg, t_s, *last_fix_t_));
   }
 
@@ -167,7 +229,7 @@ class PushFilter {
   void precheck_model_rate(const std::vector<ImuSample>& next) const {
     if (!unchecked_model_) return;
     std::vector<double> d = dts_;
-    std::optional<double> last = f_.last_imu_time();
+    std::optional<double> last = last_imu_t_;
     for (const ImuSample& s : next) {
       if (d.size() >= 50) break;
       if (last) d.push_back(s.t_s - *last);
@@ -185,15 +247,26 @@ class PushFilter {
 
   void set_start(double t_s) { start_t_s_ = t_s; }
   std::optional<double> start_t_s() const { return start_t_s_; }
-  filter::Filter& filter() { return f_; }
-  const filter::Filter& filter() const { return f_; }
+  std::optional<double> last_imu_t_s() const { return last_imu_t_; }
+  const pipeline::LiveRun& run() const { return run_; }
+  /// The filter, once started; else an InputError naming `what`.
+  const filter::Filter& started_filter(const char* what) const {
+    if (!run_.started())
+      throw InputError(fmt::format(
+          "{}: the filter has not started yet (Filter.started is False: it waits for the GNSS "
+          "track to move fast enough for the alignment, align.min_speed_mps)",
+          what));
+    return run_.filter();
+  }
   const std::string& source() const { return source_; }
+  double fix_history_s() const { return fix_history_s_; }
+  double imu_offset_s() const { return imu_offset_s_; }
 
  private:
   /// The model's rate is checked once the records have shown theirs (the median of the first 50
   /// intervals), as dkf stream checks it; a wrong rate refuses this record and every later one.
   void check_model_rate(double t_s) {
-    if (const auto last = f_.last_imu_time(); last && dts_.size() < 50) dts_.push_back(t_s - *last);
+    if (last_imu_t_ && dts_.size() < 50) dts_.push_back(t_s - *last_imu_t_);
     if (dts_.size() < 50) return;
     check_rate_of(dts_);
     unchecked_model_.reset();
@@ -204,22 +277,27 @@ class PushFilter {
     unchecked_model_->model->check_rate(1.0 / d[25], unchecked_model_->path, "the IMU input");
   }
 
-  filter::Filter f_;
+  pipeline::LiveRun run_;
   std::string source_;
+  double fix_history_s_;
+  double imu_offset_s_;               ///< align.imu_time_offset_s, which LiveRun adds to IMU times
+  std::optional<double> last_imu_t_;  ///< the last record as given (before the clock offset)
   std::optional<double> last_fix_t_;
   std::optional<double> start_t_s_;  ///< an aligned data set's start (from_dataset)
   std::optional<ImuSample::Kind> kind_;
   std::optional<MotionPlugin> unchecked_model_;
   std::vector<double> dts_;
+  bool finished_ = false;
 };
 
-/// The filter options of a configuration and its learned motion measurements, as dkf ekf and dkf
-/// stream take them: outages None keeps the configuration's (as run_ekf); motion_model (else the
-/// configuration's motion: section) replaces the fixed constraint and scales the IMU error model
-/// by the factors it carries. The record preparation's options are not the filter's.
+/// The pipeline options of a configuration and its learned motion measurements, as dkf stream
+/// takes them: outages None keeps the configuration's (as run_ekf); motion_model (else the
+/// configuration's motion: section) replaces the fixed constraint and scales the IMU error model by
+/// the factors it carries; motion_adapt: wraps whichever source runs.
 struct PushSetup {
-  filter::FilterOptions opt;
+  pipeline::Options opt;
   std::optional<MotionPlugin> motion;
+  pipeline::MotionFactory make_motion;
 };
 
 void warn(const std::string& text) {
@@ -229,13 +307,8 @@ void warn(const std::string& text) {
 PushSetup push_setup(const Config& c, const OutageList& outages,
                      const std::optional<std::filesystem::path>& motion_model) {
   PushSetup out;
-  pipeline::Options opt = c.run.run;
-  if (outages) opt.filter.outages.list = to_outages(*outages, "Filter: outages");
-  if (opt.prepare.gyro_lag_s != 0.0)
-    warn(
-        fmt::format("dkf.Filter: the configuration's imu.gyro_lag_s ({} s) is not applied: the "
-                    "push API feeds the records as given",
-                    opt.prepare.gyro_lag_s));
+  out.opt = c.run.run;
+  if (outages) out.opt.filter.outages.list = to_outages(*outages, "Filter: outages");
   if (!c.run.experimental.nhc_frame.empty())
     warn("dkf.Filter: the configuration's experimental.nhc_frame is not applied (dkf ekf only)");
   std::optional<std::filesystem::path> path = motion_model;
@@ -244,47 +317,97 @@ PushSetup push_setup(const Config& c, const OutageList& outages,
     MotionPlugin m;
     m.path = path->string();
     m.model = std::make_shared<const motion::MotionModel>(io::read_motion_model(*path));
-    m.model->filter_noise.apply(opt.filter);
+    m.model->filter_noise.apply(out.opt.filter);
     if (c.run.motion) {
       m.use = c.run.motion->use;
     } else {
-      m.use.max_gap_s = opt.filter.max_imu_gap_s;
+      m.use.max_gap_s = out.opt.filter.max_imu_gap_s;
     }
+    out.make_motion = [model = m.model, use = m.use]() -> std::unique_ptr<filter::MotionSource> {
+      return std::make_unique<motion::LearnedMotion>(*model, use);
+    };
     out.motion = std::move(m);
   }
-  out.opt = opt.filter;
+  out.make_motion =
+      motion::with_adaptation(out.make_motion, c.run.motion_adapt, out.opt.filter.nhc_sigma_mps);
   return out;
 }
 
-PushFilter make_filter(const std::optional<Config>& cfg, double lat_deg, double lon_deg, double h_m,
-                       const PushInput& v_ned_mps, const PushInput& rpy_deg,
-                       const PushInput& bias_acc_mps2, const PushInput& bias_gyro_radps,
-                       const OutageList& outages,
-                       const std::optional<std::filesystem::path>& motion_model) {
+double checked_fix_history(double s) {
+  if (!std::isfinite(s) || s < 0.0 || s > 60.0)
+    throw InputError(fmt::format(
+        "Filter: fix_history_s: {} is not in [0, 60] s (0: no history, a late fix is stale)", s));
+  return s;
+}
+
+PushFilter make_filter(const std::optional<Config>& cfg, std::optional<double> lat_deg,
+                       std::optional<double> lon_deg, std::optional<double> h_m,
+                       const std::optional<PushInput>& v_ned_mps,
+                       const std::optional<PushInput>& rpy_deg,
+                       const std::optional<PushInput>& bias_acc_mps2,
+                       const std::optional<PushInput>& bias_gyro_radps, const OutageList& outages,
+                       const std::optional<std::filesystem::path>& motion_model,
+                       double fix_history_s) {
   constexpr const char* kWhere = "Filter";
-  check_finite(lat_deg, kWhere, "lat_deg");
-  check_finite(lon_deg, kWhere, "lon_deg");
-  check_finite(h_m, kWhere, "h_m");
-  if (std::abs(lat_deg) > 90.0)
-    throw InputError(fmt::format("Filter: lat_deg: {} is outside [-90, 90]", lat_deg));
   const Config c = cfg ? *cfg : default_config();
-  NavState s;
-  s.lat_rad = lat_deg * kDegToRad;
-  s.lon_rad = lon_deg * kDegToRad;
-  s.h_m = h_m;
-  s.v_n = vec3(v_ned_mps, kWhere, "v_ned_mps");
-  s.q_bn = Eigen::Quaterniond(dcm_from_euler(vec3(rpy_deg, kWhere, "rpy_deg") * kDegToRad));
+  const int position_args =
+      int{lat_deg.has_value()} + int{lon_deg.has_value()} + int{h_m.has_value()};
+  if (position_args != 0 && position_args != 3)
+    throw InputError(
+        "Filter: give lat_deg, lon_deg and h_m together (the initial state), or none of them (then "
+        "the filter aligns on the GNSS track, as the configuration's align: section says)");
+  const bool given = position_args == 3;
+  if (!given) {
+    const char* state_arg = v_ned_mps         ? "v_ned_mps"
+                            : rpy_deg         ? "rpy_deg"
+                            : bias_acc_mps2   ? "bias_acc_mps2"
+                            : bias_gyro_radps ? "bias_gyro_radps"
+                                              : nullptr;
+    if (state_arg)
+      throw InputError(fmt::format(
+          "Filter: {} is part of an initial state, given without lat_deg, lon_deg and h_m: give "
+          "the whole state, or none (the alignment on the GNSS track finds it)",
+          state_arg));
+    if (c.run.data.align.align == eval::PrepareOptions::Align::kReference)
+      throw InputError(
+          "Filter: no initial state (lat_deg, lon_deg, h_m) and the configuration's align.mode is "
+          "reference, which starts from a reference a stream does not have: give the initial "
+          "state, or align.mode: track (or auto)");
+  }
   PushSetup setup = push_setup(c, outages, motion_model);
-  setup.opt.ekf.initial_bias.b_acc_b = vec3(bias_acc_mps2, kWhere, "bias_acc_mps2");
-  setup.opt.ekf.initial_bias.b_gyro_b = vec3(bias_gyro_radps, kWhere, "bias_gyro_radps");
-  return PushFilter(s, setup.opt, c.run.source.string(), setup.motion, false);
+  PushFilter pf(setup.opt, c.run.data.align, checked_fix_history(fix_history_s), setup.make_motion,
+                c.run.source.string(), setup.motion);
+  if (!given) return pf;
+  check_finite(*lat_deg, kWhere, "lat_deg");
+  check_finite(*lon_deg, kWhere, "lon_deg");
+  check_finite(*h_m, kWhere, "h_m");
+  if (std::abs(*lat_deg) > 90.0)
+    throw InputError(fmt::format("Filter: lat_deg: {} is outside [-90, 90]", *lat_deg));
+  const auto vec_or_zero = [&](const std::optional<PushInput>& a,
+                               const char* arg) -> Eigen::Vector3d {
+    return a ? vec3(*a, kWhere, arg) : Eigen::Vector3d::Zero();
+  };
+  NavState s;
+  s.lat_rad = *lat_deg * kDegToRad;
+  s.lon_rad = *lon_deg * kDegToRad;
+  s.h_m = *h_m;
+  s.v_n = vec_or_zero(v_ned_mps, "v_ned_mps");
+  s.q_bn = Eigen::Quaterniond(dcm_from_euler(vec_or_zero(rpy_deg, "rpy_deg") * kDegToRad));
+  ImuBias bias;
+  bias.b_acc_b = vec_or_zero(bias_acc_mps2, "bias_acc_mps2");
+  bias.b_gyro_b = vec_or_zero(bias_gyro_radps, "bias_gyro_radps");
+  pf.start_at(s, bias);
+  return pf;
 }
 
 /// As run_ekf starts: the data set's aligned initial state, else the reference at its first IMU
-/// record; its initial bias; gaps sub-stepped at its median IMU interval.
+/// record; its initial bias; gaps sub-stepped at its median IMU interval. The data set's records
+/// are in the vehicle frame on the aligned clock already (load_dataset applied the align: section),
+/// so the run applies no mounting or clock offset of its own.
 PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& cfg,
                                const OutageList& outages,
-                               const std::optional<std::filesystem::path>& motion_model) {
+                               const std::optional<std::filesystem::path>& motion_model,
+                               double fix_history_s) {
   if (ds.imu.empty()) throw InputError("Filter.from_dataset: " + ds.name + ": no IMU records");
   const Config c = cfg ? *cfg : default_config();
   NavState initial;
@@ -294,7 +417,8 @@ PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& c
     if (!ds.reference_has_attitude)
       throw InputError("Filter.from_dataset: " + ds.name +
                        ": the reference has no attitude to start from; give the initial state "
-                       "(dkf.Filter(config, lat_deg=..., ...))");
+                       "(dkf.Filter(config, lat_deg=..., ...)) or let the filter align on the "
+                       "GNSS track (dkf.Filter(config))");
     const auto r0 = eval::ReferenceTrack(ds.reference).at(ds.imu.front().t_s);
     if (!r0)
       throw InputError("Filter.from_dataset: " + ds.name +
@@ -302,7 +426,6 @@ PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& c
     initial = *r0;
   }
   PushSetup setup = push_setup(c, outages, motion_model);
-  setup.opt.ekf.initial_bias = ds.initial_bias;
   // The batch run's interval: the median of the records its screening keeps.
   filter::TimeScreener screener(c.run.run.filter.max_imu_gap_s,
                                 c.run.run.prepare.drop_interpolated_imu ? 4 : 0);
@@ -313,7 +436,8 @@ PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& c
     }
   }
   screener.finish();
-  if (screener.report().median_dt_s > 0.0) setup.opt.gap_substep_s = screener.report().median_dt_s;
+  if (screener.report().median_dt_s > 0.0)
+    setup.opt.filter.gap_substep_s = screener.report().median_dt_s;
   if (setup.motion) {
     // run_ekf's rate: the median of the increasing steps of the records as loaded.
     std::vector<double> dt;
@@ -325,13 +449,29 @@ PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& c
       setup.motion->model->check_rate(1.0 / dt[dt.size() / 2], setup.motion->path, ds.name);
     }
   }
-  PushFilter pf(initial, setup.opt, c.run.source.string(), setup.motion, true);
+  eval::PrepareOptions as_loaded;
+  as_loaded.align = eval::PrepareOptions::Align::kReference;
+  PushFilter pf(setup.opt, as_loaded, checked_fix_history(fix_history_s), setup.make_motion,
+                c.run.source.string(), std::nullopt);
+  pf.start_at(initial, ds.initial_bias);
   if (ds.initial) pf.set_start(ds.initial->t_s);
   return pf;
 }
 
+py::list epoch_list(const std::vector<filter::EpochRecord>& recs) {
+  py::list out;
+  for (const auto& r : recs) out.append(Epoch{r});
+  return out;
+}
+
+py::dict epoch_table(const std::vector<filter::EpochRecord>& recs) {
+  EpochTable table(recs.size());
+  for (std::size_t i = 0; i < recs.size(); ++i) table.set(i, recs[i]);
+  return table.to_dict();
+}
+
 py::dict feed_imu_array(PushFilter& pf, const PushInput& imu, const std::optional<PushInput>& gnss,
-                        const std::string& kind) {
+                        const std::string& kind, bool finish) {
   constexpr const char* kWhere = "Filter.feed_imu_array";
   const ImuSample::Kind k = imu_kind_of(kind, kWhere);
   if (imu.ndim() != 2 || imu.shape(1) != 7)
@@ -353,13 +493,7 @@ py::dict feed_imu_array(PushFilter& pf, const PushInput& imu, const std::optiona
     s.kind = k;
     s.gyro_b = Eigen::Vector3d(r[1], r[2], r[3]);
     s.accel_b = Eigen::Vector3d(r[4], r[5], r[6]);
-    if (i == 0)
-      pf.check_imu_time(s.t_s, kWhere, "imu[0, 0]");
-    else if (!(s.t_s > samples[i - 1].t_s))
-      throw InputError(fmt::format(
-          "{}: imu: row {}: time {} s is not after the previous row's {} s (IMU records must be "
-          "strictly increasing in time)",
-          kWhere, i, s.t_s, samples[i - 1].t_s));
+    pf.check_imu_time(s.t_s, kWhere, fmt::format("imu[{}, 0]", i));
   }
   if (n > 0) pf.precheck_kind(k, kWhere);
   pf.precheck_model_rate(samples);
@@ -368,21 +502,27 @@ py::dict feed_imu_array(PushFilter& pf, const PushInput& imu, const std::optiona
     fixes = fixes_of_table(*gnss, kWhere);
     pf.check_gnss_time(fixes.front().t_s, kWhere, "gnss[0, 0]");
   }
-  EpochTable table(n);
+  std::vector<filter::EpochRecord> closed;
   {
     py::gil_scoped_release nogil;
     std::size_t j = 0;
     const char* fix_arg = "gnss";
     for (std::size_t i = 0; i < n; ++i) {
-      // The batch runner's rule: a fix is fed before the first record at or after its time.
-      while (j < fixes.size() && fixes[j].t_s <= samples[i].t_s + filter::kFixTimeSlack_s)
+      // The batch runner's rule: a fix is fed before the first record at or after its time (on the
+      // fixes' clock: the record's time with the configured clock offset).
+      const double t_gnss_clock_s = samples[i].t_s + pf.imu_offset_s();
+      while (j < fixes.size() && fixes[j].t_s <= t_gnss_clock_s + filter::kFixTimeSlack_s)
         pf.feed_gnss(fixes[j++], kWhere, fix_arg);
-      table.set(i, pf.feed_imu(samples[i], kWhere));
+      pf.feed_imu(samples[i], kWhere, closed);
     }
     // Later fixes wait for the next call's records (as feed_gnss's would).
     while (j < fixes.size()) pf.feed_gnss(fixes[j++], kWhere, fix_arg);
+    if (finish) {
+      const auto rest = pf.finish();
+      closed.insert(closed.end(), rest.begin(), rest.end());
+    }
   }
-  return table.to_dict();
+  return epoch_table(closed);
 }
 
 py::dict stats_dict(const filter::RunStats& st) {
@@ -407,36 +547,43 @@ py::dict stats_dict(const filter::RunStats& st) {
 void init_filter_push(py::module_& m) {
   init_epoch(m);
   init_imu_screen(m);
-  const auto zero3 = std::vector<double>{0.0, 0.0, 0.0};
   py::class_<PushFilter>(
       m, "Filter",
-      "The streaming 15-state error-state EKF (the engine of run_ekf and dkf ekf), fed one record "
-      "at a time. Filter(config, lat_deg=, lon_deg=, h_m=, ...) starts from a given state; "
-      "Filter.from_dataset(ds, config) starts as run_ekf does. feed_gnss queues a fix, applied at "
-      "the first IMU epoch at or after its time; feed_imu closes an epoch and returns it. "
-      "copy.copy(f) is an independent filter that continues exactly as f would (a branch). "
-      "See docs/python.md, 'Push API'.")
+      "The filter of dkf stream (pipeline::LiveRun: the preparation stage of dkf ekf, the start, "
+      "the 15-state error-state EKF with its plug-ins, late fixes applied at their time), fed one "
+      "record at a time. Filter(config, lat_deg=, lon_deg=, h_m=, ...) starts from a given state; "
+      "Filter(config) aligns on the GNSS track (Filter.started); Filter.from_dataset(ds, config) "
+      "starts as run_ekf does. feed_imu returns the list of the epochs it closed; finish() "
+      "closes the rest. copy.copy(f) is an independent filter that continues exactly as f would "
+      "(a branch). See docs/python.md, 'Push API'.")
       .def(py::init(&make_filter), py::arg("config") = py::none(), py::kw_only(),
-           py::arg("lat_deg"), py::arg("lon_deg"), py::arg("h_m"), py::arg("v_ned_mps") = zero3,
-           py::arg("rpy_deg") = zero3, py::arg("bias_acc_mps2") = zero3,
-           py::arg("bias_gyro_radps") = zero3, py::arg("outages") = py::none(),
-           py::arg("motion_model") = py::none(),
-           "config: a RunConfig (default RunConfig()): its filter: and imu: sections give the "
-           "options. The initial state: position (deg, deg, m ellipsoidal), velocity NED (m/s), "
-           "roll/pitch/yaw of the body FRD in NED (deg), bias estimates (body). outages: "
-           "[(start_s, length_s), ...] of simulated GNSS outages, replacing the configuration's "
-           "(None: the configuration's). motion_model: a motion model file (dkf motion train) "
-           "whose learned measurements replace the fixed constraint (default: the "
-           "configuration's motion: section, as dkf ekf and dkf stream), its rate checked on "
-           "the first 50 IMU intervals.")
+           py::arg("lat_deg") = py::none(), py::arg("lon_deg") = py::none(),
+           py::arg("h_m") = py::none(), py::arg("v_ned_mps") = py::none(),
+           py::arg("rpy_deg") = py::none(), py::arg("bias_acc_mps2") = py::none(),
+           py::arg("bias_gyro_radps") = py::none(), py::arg("outages") = py::none(),
+           py::arg("motion_model") = py::none(), py::arg("fix_history_s") = 1.0,
+           "config: a RunConfig (default RunConfig()): its filter:, imu: and align: sections, as "
+           "dkf stream takes them (a mounting or clock offset to be estimated is refused: give "
+           "the values dkf ekf estimated). The initial state: position (deg, deg, m "
+           "ellipsoidal), velocity NED (m/s), roll/pitch/yaw of the vehicle in NED (deg), bias "
+           "estimates (body), zeros where not given; without lat_deg, lon_deg and h_m the filter "
+           "aligns on the GNSS track. outages: [(start_s, length_s), ...] of simulated GNSS "
+           "outages, replacing the configuration's (None: the configuration's). motion_model: a "
+           "motion model file (dkf motion train) whose learned measurements replace the fixed "
+           "constraint (default: the configuration's motion: section, as dkf stream), its rate "
+           "checked on the first 50 IMU intervals. fix_history_s: a fix arriving up to this late "
+           "(after IMU records past its time) is applied at its own time (dkf stream "
+           "--fix-history).")
       .def_static(
           "from_dataset", &filter_from_dataset, py::arg("dataset"), py::arg("config") = py::none(),
           py::kw_only(), py::arg("outages") = py::none(), py::arg("motion_model") = py::none(),
+          py::arg("fix_history_s") = 1.0,
           "A filter that starts as run_ekf(dataset, config) does: from the data set's "
           "aligned state, else its reference at the first IMU record, with its initial "
           "bias, and data gaps sub-stepped at the median interval of its screened IMU "
-          "records (screen_imu); motion_model as for Filter(), its rate checked against the "
-          "data set's (as run_ekf's motion_model). Nothing is fed.")
+          "records (screen_imu). The data set's records are taken as loaded (load_dataset "
+          "applied the align: section). motion_model as for Filter(), its rate checked against "
+          "the data set's (as run_ekf's motion_model). Nothing is fed.")
       .def(
           "feed_imu",
           [](PushFilter& pf, double t_s, const PushInput& gyro_radps, const PushInput& accel_mps2) {
@@ -446,13 +593,17 @@ void init_filter_push(py::module_& m) {
             s.kind = ImuSample::Kind::kRate;
             s.gyro_b = vec3(gyro_radps, kWhere, "gyro_radps");
             s.accel_b = vec3(accel_mps2, kWhere, "accel_mps2");
-            return Epoch{pf.feed_imu(s, kWhere)};
+            std::vector<filter::EpochRecord> closed;
+            pf.feed_imu(s, kWhere, closed);
+            return epoch_list(closed);
           },
           py::arg("t_s"), py::arg("gyro_radps"), py::arg("accel_mps2"),
-          "One IMU record of rates (body FRD: angular rate rad/s, specific force m/s^2) at t_s, "
-          "strictly after the previous record; returns the Epoch it closes. Raises "
-          "dkf.InputError naming the argument (shape, NaN, time not increasing) and "
-          "dkf.NumericalError if the solution stops being finite.")
+          "One IMU record of rates (angular rate rad/s, specific force m/s^2, in the IMU's "
+          "frame) at t_s; returns the list of the Epochs it closed: usually one, none before "
+          "the start or while the preparation holds records (the gyro lag, the screening), "
+          "several at the start of an alignment. A backward or repeated time is dropped by the "
+          "screening (Filter.time_report). Raises dkf.InputError naming the argument (shape, "
+          "NaN) and dkf.NumericalError if the solution stops being finite.")
       .def(
           "feed_imu_increment",
           [](PushFilter& pf, double t_s, const PushInput& dtheta_rad, const PushInput& dv_mps) {
@@ -462,11 +613,13 @@ void init_filter_push(py::module_& m) {
             s.kind = ImuSample::Kind::kIncrement;
             s.gyro_b = vec3(dtheta_rad, kWhere, "dtheta_rad");
             s.accel_b = vec3(dv_mps, kWhere, "dv_mps");
-            return Epoch{pf.feed_imu(s, kWhere)};
+            std::vector<filter::EpochRecord> closed;
+            pf.feed_imu(s, kWhere, closed);
+            return epoch_list(closed);
           },
           py::arg("t_s"), py::arg("dtheta_rad"), py::arg("dv_mps"),
-          "One IMU record of increments over the interval ending at t_s (body FRD: angle rad, "
-          "velocity m/s), as a logging INS gives them; otherwise as feed_imu.")
+          "One IMU record of increments over the interval ending at t_s (angle rad, velocity "
+          "m/s), as a logging INS gives them; otherwise as feed_imu.")
       .def(
           "feed_gnss",
           [](PushFilter& pf, double t_s, double lat_deg, double lon_deg, double h_m,
@@ -506,60 +659,106 @@ void init_filter_push(py::module_& m) {
           py::arg("t_s"), py::arg("lat_deg"), py::arg("lon_deg"), py::arg("h_m"),
           py::arg("sigma_ned_m"), py::kw_only(), py::arg("v_ned_mps") = py::none(),
           py::arg("sigma_v_ned_mps") = py::none(), py::arg("quality") = 0,
-          "Queues a GNSS position fix of the antenna (geodetic WGS-84, sigma per NED axis in m; "
+          "A GNSS position fix of the antenna (geodetic WGS-84, sigma per NED axis in m; "
           "optionally a velocity NED with its sigmas, used when the configuration's "
           "gnss_velocity is on). Fixes in time order; applied at the first IMU epoch at or after "
-          "t_s (within the configuration's gnss_time_tolerance_s; an older one is counted in "
-          "stats['gnss_stale']).")
+          "t_s, also when it comes late (after records past t_s, within fix_history_s: the "
+          "filter is re-run from a copy kept before it; Filter.late_applied), else counted in "
+          "Filter.late_dropped and not used.")
       .def("feed_imu_array", &feed_imu_array, py::arg("imu"), py::arg("gnss") = py::none(),
-           py::kw_only(), py::arg("kind") = "rate",
+           py::kw_only(), py::arg("kind") = "rate", py::arg("finish") = false,
            "Feeds many records at once: imu N x 7 (Dataset.imu's layout: t_s, gyro xyz, accel "
            "xyz; kind 'rate' or 'increment'), gnss (optional) in Dataset.gnss's layout (4, 7 or "
            "13 columns), each fix fed before the first IMU record at or after its time (the batch "
            "run's rule; later ones wait for the next records). Returns a dict of arrays, one row "
-           "per record, named as EkfResult's: t_s, lat_deg, lon_deg, h_m, v_ned_mps, rpy_deg, "
-           "bias_acc_mps2, bias_gyro_radps, sigma, nis, gnss_innovation_m, "
-           "gnss_innovation_sigma_m, gnss_due, gnss_used, gnss_rejected, in_outage. The input is "
-           "checked before the first record is fed. Releases the GIL.")
+           "per epoch closed by the call, named as EkfResult's: t_s, lat_deg, lon_deg, h_m, "
+           "v_ned_mps, rpy_deg, bias_acc_mps2, bias_gyro_radps, sigma, nis, gnss_innovation_m, "
+           "gnss_innovation_sigma_m, gnss_due, gnss_used, gnss_rejected, in_outage. finish: the "
+           "input ends here (finish()), its last epochs included. The input is checked before "
+           "the first record is fed. Releases the GIL.")
+      .def(
+          "finish", [](PushFilter& pf) { return epoch_list(pf.finish()); },
+          "The end of the input: the records the preparation still holds (the screening's last "
+          "few, the gyro lag's) are processed; returns the list of their Epochs. Raises "
+          "dkf.InputError when the filter never started (no alignment). Nothing can be fed after "
+          "it (copy first to go on).")
+      .def_property_readonly(
+          "started", [](const PushFilter& pf) { return pf.run().started(); },
+          "Whether the filter runs: from construction with an initial state or from_dataset; "
+          "after the alignment on the GNSS track otherwise (the epochs before it are not "
+          "returned).")
+      .def_property_readonly(
+          "start_note", [](const PushFilter& pf) { return pf.run().start_note(); },
+          "How the filter started (the given state, or the alignment found: its time, attitude, "
+          "speed); empty before the start.")
+      .def_property_readonly(
+          "late_applied",
+          [](const PushFilter& pf) -> std::size_t {
+            return pf.run().started() ? pf.run().replay().late_applied() : 0;
+          },
+          "Fixes that came late and were applied at their own time.")
+      .def_property_readonly(
+          "late_dropped",
+          [](const PushFilter& pf) -> std::size_t {
+            return pf.run().started() ? pf.run().replay().late_dropped() : 0;
+          },
+          "Fixes that came more than fix_history_s late: not used.")
+      .def_property_readonly(
+          "fix_history_s", [](const PushFilter& pf) { return pf.fix_history_s(); },
+          "How late a fix may come and still be applied at its time, s.")
+      .def_property_readonly(
+          "time_report",
+          [](const PushFilter& pf) { return time_report_dict(pf.run().time_report()); },
+          "The preparation's time screening so far, as screen_imu's report: input_records, "
+          "kept_records, backward, duplicate, gaps, synthetic, longest_gap_s, median_dt_s.")
       .def_property_readonly(
           "last",
           [](const PushFilter& pf) -> py::object {
-            if (!pf.filter().last_imu_time()) return py::none();
-            return py::cast(Epoch{pf.filter().last()});
+            if (!pf.run().started() || pf.run().filter().stats().epochs == 0) return py::none();
+            return py::cast(Epoch{pf.run().filter().last()});
           },
-          "The last closed Epoch (None before the first IMU record).")
+          "The filter's latest Epoch (None before the first; after a late fix, the re-run one).")
       .def_property_readonly(
-          "last_imu_t_s", [](const PushFilter& pf) { return pf.filter().last_imu_time(); },
-          "Time of the last IMU record fed (None before the first).")
+          "last_imu_t_s", [](const PushFilter& pf) { return pf.last_imu_t_s(); },
+          "Time of the last IMU record fed, as given (None before the first).")
       .def_property_readonly(
           "start_t_s", [](const PushFilter& pf) { return pf.start_t_s(); },
           "from_dataset on an aligned data set: the alignment's time, before which no record is "
           "taken (as run_ekf drops them: feed imu[imu[:, 0] >= f.start_t_s - 1e-9]); else None.")
       .def_property_readonly(
-          "pending_fixes", [](const PushFilter& pf) { return pf.filter().pending_fixes(); },
-          "Fixes queued for a later epoch.")
+          "pending_fixes",
+          [](const PushFilter& pf) -> std::size_t {
+            return pf.run().started() ? pf.run().filter().pending_fixes() : 0;
+          },
+          "Fixes queued in the filter for a later epoch (0 before the start).")
       .def_property_readonly(
-          "stats", [](const PushFilter& pf) { return stats_dict(pf.filter().stats()); },
+          "stats",
+          [](const PushFilter& pf) {
+            return stats_dict(pf.run().started() ? pf.run().filter().stats() : filter::RunStats{});
+          },
           "Counts so far: epochs, GNSS due/used/rejected/reacquired/downweighted/hidden/stale, "
-          "motion updates, data gaps [(t_s, length_s), ...].")
+          "motion updates, data gaps [(t_s, length_s), ...] (zeros before the start).")
       .def_property_readonly(
           "covariance",
           [](const PushFilter& pf) {
-            const auto& P = pf.filter().ekf().covariance();
+            const auto& P = pf.started_filter("Filter.covariance").ekf().covariance();
             auto a = new_table(15, 15);
             for (int i = 0; i < 15; ++i)
               for (int j = 0; j < 15; ++j) a.mutable_data()[i * 15 + j] = P(i, j);
             return a;
           },
-          "15 x 15 error-state covariance now (EkfResult's state order).")
+          "15 x 15 error-state covariance now (EkfResult's state order); dkf.InputError before "
+          "the start.")
       .def(
           "copy", [](const PushFilter& pf) { return PushFilter(pf); },
           "An independent filter in the same state (as copy.copy).")
       .def("__copy__", [](const PushFilter& pf) { return PushFilter(pf); })
       .def("__deepcopy__", [](const PushFilter& pf, py::dict) { return PushFilter(pf); })
       .def("__repr__", [](const PushFilter& pf) {
-        const auto t = pf.filter().last_imu_time();
-        return fmt::format("<dkf.Filter {} epochs{}, config '{}'>", pf.filter().stats().epochs,
+        const auto t = pf.last_imu_t_s();
+        const std::size_t epochs = pf.run().started() ? pf.run().filter().stats().epochs : 0;
+        return fmt::format("<dkf.Filter {}{} epochs{}, config '{}'>",
+                           pf.run().started() ? "" : "not started, ", epochs,
                            t ? fmt::format(", last IMU record at {} s", *t) : std::string(),
                            pf.source().empty() ? "defaults" : pf.source());
       });

@@ -56,6 +56,12 @@ py::tuple screen_imu(const ScreenInput& imu, const std::optional<Config>& cfg) {
     put(d, 7, i, 1, out[i].gyro_b);
     put(d, 7, i, 4, out[i].accel_b);
   }
+  return py::make_tuple(a, time_report_dict(rep));
+}
+
+}  // namespace
+
+py::dict time_report_dict(const filter::TimeReport& rep) {
   py::dict r;
   r["input_records"] = rep.input_records;
   r["kept_records"] = rep.kept_records;
@@ -65,10 +71,8 @@ py::tuple screen_imu(const ScreenInput& imu, const std::optional<Config>& cfg) {
   r["synthetic"] = rep.synthetic;
   r["longest_gap_s"] = rep.longest_gap_s;
   r["median_dt_s"] = rep.median_dt_s;
-  return py::make_tuple(a, r);
+  return r;
 }
-
-}  // namespace
 
 void init_imu_screen(py::module_& m) {
   m.def("screen_imu", &screen_imu, py::arg("imu"), py::arg("config") = py::none(),

@@ -46,9 +46,9 @@ LiveRun::LiveRun(const Options& opt, const eval::PrepareOptions& align, const Li
     aligner_.emplace(align.lever_arm_b_m, align.min_speed_mps, live.align_buffer_s);
 }
 
-void LiveRun::start_at(const NavState& initial) {
+void LiveRun::start_at(const NavState& initial, const ImuBias& bias) {
   if (filter_ || any_imu_) throw InputError("an init record must come before the first IMU record");
-  start(initial, ImuBias{}, initial.t_s);
+  start(initial, bias, initial.t_s);
   start_note_ = fmt::format("started from the init record at t = {:.3f} s", initial.t_s);
 }
 

@@ -33,8 +33,8 @@ class LiveRun {
           Output out, MotionFactory make_motion = {}, StepFactory make_step = {});
 
   /// Starts the filter at this state (an init record) instead of aligning on the track; only
-  /// before the first IMU record.
-  void start_at(const NavState& initial);
+  /// before the first IMU record. bias: the initial bias estimates (Python's push API takes them).
+  void start_at(const NavState& initial, const ImuBias& bias = {});
   void push_imu(const ImuSample& raw);
   void push_gnss(const GnssFix& fix);
   /// The end of the input: the records the preparation still holds are processed. Throws
