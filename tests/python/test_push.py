@@ -20,6 +20,11 @@ ROOT = pathlib.Path(os.environ.get("DKF_SOURCE_DIR", pathlib.Path(__file__).reso
 SIM_CONFIG = ROOT / "config" / "sim" / "hidden_variable_test.yaml"
 EKF_CONFIG = ROOT / "config" / "sim" / "ekf" / "hidden_variable_drive1.yaml"
 KITTI_10HZ = ROOT / "config" / "kitti_0034_10hz.yaml"
+KITTI_100HZ = ROOT / "config" / "kitti_0034_100hz.yaml"
+MEMS_NHC = ROOT / "config" / "mems_0708_nhc.yaml"
+# The mounting and clock offset dkf ekf estimates on the MEMS drive (its summary's data notes).
+MEMS_GIVEN = ["align.mounting=given", "align.mounting_rpy_deg=[-179.48,6.43,-174.35]",
+              "align.imu_time_offset_s=-0.120"]
 # The per-epoch arrays a push run and run_ekf both give, compared element by element.
 COMPARED = ("t_s", "lat_deg", "lon_deg", "h_m", "v_ned_mps", "rpy_deg", "bias_acc_mps2", "bias_gyro_radps",
             "sigma", "nis", "gnss_due", "gnss_used", "gnss_rejected", "in_outage")
@@ -41,18 +46,22 @@ def simulated(seconds, seed, output="increments", tmp=None):
     return dkf.simulate(path, seed=seed, duration_s=seconds)
 
 
-def push_one_by_one(f, imu, gnss, kind="increment"):
+def push_one_by_one(f, imu, gnss, kind="increment", delay_s=0.0):
     """Feeds the records one by one as a live loop would: the fixes taken by each IMU record's time
-    first (the batch runner's rule), then the record. Returns the epochs."""
+    first (the batch runner's rule; with delay_s, each fix only once the records up to its time +
+    delay_s are in), then the record, and finish() at the end. Returns the epochs and, per fix fed,
+    the index of the first epoch closed after it."""
     feed = f.feed_imu if kind == "rate" else f.feed_imu_increment
-    epochs, j = [], 0
+    epochs, j, arrivals = [], 0, []
     for row in imu:
-        while j < len(gnss) and gnss[j, 0] <= row[0] + 1e-9:
+        while j < len(gnss) and gnss[j, 0] + delay_s <= row[0] + 1e-9:
             g = gnss[j]
             f.feed_gnss(g[0], g[1], g[2], g[3], g[4:7])
+            arrivals.append(len(epochs))
             j += 1
-        epochs.append(feed(row[0], row[1:4], row[4:7]))
-    return epochs
+        epochs.extend(feed(row[0], row[1:4], row[4:7]))
+    epochs.extend(f.finish())
+    return epochs, arrivals
 
 
 def same_records(sim, kind):
@@ -80,7 +89,7 @@ class PushMatchesBatchTest(unittest.TestCase):
         for outages in ([], [(40.0, 20.0)]):
             batch = dkf.run_ekf(self.ds, self.cfg, outages=outages, study=False)
             f = dkf.Filter.from_dataset(self.ds, self.cfg, outages=outages)
-            pushed = f.feed_imu_array(self.imu, self.gnss, kind="increment")
+            pushed = f.feed_imu_array(self.imu, self.gnss, kind="increment", finish=True)
             self.assert_same_as_batch(pushed, batch)
             self.assertEqual(f.stats["epochs"], len(batch))
             self.assertEqual(f.stats["gnss_used"], batch.stats["gnss_used"])
@@ -91,7 +100,8 @@ class PushMatchesBatchTest(unittest.TestCase):
         # run_ekf on the simulator's data set (fixes in radians) against the push of its arrays (in
         # degrees): apart by the rounding of degrees to radians, far below a millimetre.
         batch = dkf.run_ekf(self.sim, self.cfg, study=False)
-        pushed = dkf.Filter.from_dataset(self.sim, self.cfg).feed_imu_array(self.imu, self.gnss, kind="increment")
+        pushed = dkf.Filter.from_dataset(self.sim, self.cfg).feed_imu_array(self.imu, self.gnss, kind="increment",
+                                                                            finish=True)
         np.testing.assert_allclose(pushed["lat_deg"], batch.lat_deg, rtol=0, atol=1e-12)  # 1e-7 mm
         np.testing.assert_allclose(pushed["h_m"], batch.h_m, rtol=0, atol=1e-8)
         np.testing.assert_allclose(pushed["v_ned_mps"], batch.v_ned_mps, rtol=0, atol=1e-7)
@@ -99,7 +109,7 @@ class PushMatchesBatchTest(unittest.TestCase):
 
     def test_one_by_one_equals_run_ekf(self):
         f = dkf.Filter.from_dataset(self.ds, self.cfg)
-        epochs = push_one_by_one(f, self.imu, self.gnss)
+        epochs, _ = push_one_by_one(f, self.imu, self.gnss)
         batch = dkf.run_ekf(self.ds, self.cfg, study=False)
         self.assertEqual(len(epochs), len(batch))
         np.testing.assert_array_equal([e.lat_deg for e in epochs], batch.lat_deg)
@@ -117,14 +127,15 @@ class PushMatchesBatchTest(unittest.TestCase):
     def test_chunks_equal_one_call(self):
         # Records fed in chunks (a live system's batches): a fix after a chunk's last record waits
         # for the next one, so the run is the same as in one call.
-        whole = dkf.Filter.from_dataset(self.ds, self.cfg).feed_imu_array(self.imu, self.gnss, kind="increment")
+        whole = dkf.Filter.from_dataset(self.ds, self.cfg).feed_imu_array(self.imu, self.gnss, kind="increment",
+                                                                          finish=True)
         f = dkf.Filter.from_dataset(self.ds, self.cfg)
         imu, gnss = self.imu, self.gnss
         parts = []
         for a, b in ((0, 3001), (3001, 3002), (3002, len(imu))):
             t_end = imu[b, 0] if b < len(imu) else np.inf
             g = gnss[(gnss[:, 0] >= (imu[a, 0] if a else -np.inf)) & (gnss[:, 0] < t_end)]
-            parts.append(f.feed_imu_array(imu[a:b], g, kind="increment"))
+            parts.append(f.feed_imu_array(imu[a:b], g, kind="increment", finish=b == len(imu)))
         for name in COMPARED:
             np.testing.assert_array_equal(np.concatenate([p[name] for p in parts]), whole[name], err_msg=name)
 
@@ -135,7 +146,7 @@ class PushMatchesBatchTest(unittest.TestCase):
         self.assertEqual(ref[0, 0], self.imu[0, 0])
         f = dkf.Filter(self.cfg, lat_deg=ref[0, 1], lon_deg=ref[0, 2], h_m=ref[0, 3], v_ned_mps=ref[0, 4:7],
                        rpy_deg=ref[0, 7:10])
-        pushed = f.feed_imu_array(self.imu, self.gnss, kind="increment")
+        pushed = f.feed_imu_array(self.imu, self.gnss, kind="increment", finish=True)
         self.assert_same_as_batch(pushed, dkf.run_ekf(self.ds, self.cfg, study=False))
 
     def test_rates(self):
@@ -143,8 +154,8 @@ class PushMatchesBatchTest(unittest.TestCase):
             sim = simulated(40.0, seed=5, output="rates", tmp=tmp)
         self.assertEqual(sim.imu_kind, "rate")
         batch = dkf.run_ekf(same_records(sim, "rate"), self.cfg, study=False)
-        epochs = push_one_by_one(dkf.Filter.from_dataset(same_records(sim, "rate"), self.cfg), sim.imu, sim.gnss,
-                                 kind="rate")
+        epochs, _ = push_one_by_one(dkf.Filter.from_dataset(same_records(sim, "rate"), self.cfg), sim.imu,
+                                    sim.gnss, kind="rate")
         np.testing.assert_array_equal([e.lon_deg for e in epochs], batch.lon_deg)
         np.testing.assert_array_equal(np.array([e.rpy_deg for e in epochs]), batch.rpy_deg)
 
@@ -152,43 +163,130 @@ class PushMatchesBatchTest(unittest.TestCase):
 class PushKittiTest(unittest.TestCase):
     def test_screened_records_equal_run_ekf(self):
         # Real data needs the batch run's screening: KITTI's sync folders fill dropouts with
-        # interpolated frames, which run_ekf drops (drop_interpolated_imu) and the push API takes as
-        # given. Screened with screen_imu and pushed, the run is run_ekf's, bit for bit, also
-        # through the configured outages and with the fixes' velocities.
+        # interpolated frames, which run_ekf drops (drop_interpolated_imu). The push API's preparation
+        # stage is the batch run's: the records as loaded, pushed, give run_ekf's run bit for bit, also
+        # through the configured outages and with the fixes' velocities, and its screening report.
         cfg = dkf.load_config(KITTI_10HZ)
         loaded = dkf.load_dataset(cfg)
         ds = dkf.Dataset.from_arrays(imu=loaded.imu, gnss=loaded.gnss, reference=loaded.reference, kind="rate")
         batch = dkf.run_ekf(ds, cfg, study=False)
-        kept, report = dkf.screen_imu(loaded.imu, cfg)
-        self.assertEqual(report, {k: batch.stats["imu_screening"][k] for k in report})
-        self.assertGreater(report["synthetic"], 0)
-        self.assertEqual(len(kept), len(batch))
-        pushed = dkf.Filter.from_dataset(ds, cfg).feed_imu_array(kept, loaded.gnss, kind="rate")
+        f = dkf.Filter.from_dataset(ds, cfg)
+        pushed = f.feed_imu_array(loaded.imu, loaded.gnss, kind="rate", finish=True)
         for name in COMPARED:
             np.testing.assert_array_equal(pushed[name], getattr(batch, name), err_msg=name)
         self.assertTrue(pushed["in_outage"].any())
+        report = f.time_report
+        self.assertEqual(report, {k: batch.stats["imu_screening"][k] for k in report})
+        self.assertGreater(report["synthetic"], 0)
+        self.assertEqual(report, dkf.screen_imu(loaded.imu, cfg)[1])
+        self.assertLess(len(batch), len(loaded.imu))
         # One by one, with the fixes' velocities given to feed_gnss: the same run.
         f = dkf.Filter.from_dataset(ds, cfg)
         gnss, j, lat = loaded.gnss, 0, []
-        for row in kept:
+        for row in loaded.imu:
             while j < len(gnss) and gnss[j, 0] <= row[0] + 1e-9:
                 g = gnss[j]
                 f.feed_gnss(g[0], g[1], g[2], g[3], g[4:7], v_ned_mps=g[7:10], sigma_v_ned_mps=g[10:13])
                 j += 1
-            lat.append(f.feed_imu(row[0], row[1:4], row[4:7]).lat_deg)
+            lat += [e.lat_deg for e in f.feed_imu(row[0], row[1:4], row[4:7])]
+        lat += [e.lat_deg for e in f.finish()]
         np.testing.assert_array_equal(lat, batch.lat_deg)
-        # Unscreened, the interpolated frames are integrated as measurements: another solution.
-        raw = dkf.Filter.from_dataset(ds, cfg).feed_imu_array(loaded.imu, loaded.gnss, kind="rate")
-        self.assertEqual(len(raw["t_s"]), len(loaded.imu))
-        self.assertFalse(np.array_equal(raw["lat_deg"][np.isin(raw["t_s"], batch.t_s)], batch.lat_deg))
+
+
+class PipelineParityTest(unittest.TestCase):
+    """What dkf stream gets (pipeline::LiveRun), through Python: the same solution as run_ekf."""
+
+    def test_kitti_100hz_with_a_gyro_lag_equals_run_ekf(self):
+        # KITTI 2011_10_03_drive_0034 at 100 Hz with a gyro lag set in the configuration (the 55 ms
+        # 'dkf lag' measured; the file keeps 0): pushed, the records go through the same preparation
+        # (screening, gyro re-timing) as in run_ekf, to the bit. The data set is rebuilt from its
+        # arrays so that both runs convert the same degrees to radians.
+        cfg = dkf.load_config(KITTI_100HZ, set=["imu.gyro_lag_s=0.055"])
+        loaded = dkf.load_dataset(cfg)
+        ds = dkf.Dataset.from_arrays(imu=loaded.imu, gnss=loaded.gnss, reference=loaded.reference, kind="rate")
+        batch = dkf.run_ekf(ds, cfg, outages=[], study=False)
+        f = dkf.Filter.from_dataset(ds, cfg, outages=[])
+        pushed = f.feed_imu_array(ds.imu, ds.gnss, finish=True)
+        self.assertGreater(len(batch), 47000)
+        for name in COMPARED:
+            np.testing.assert_array_equal(pushed[name], getattr(batch, name), err_msg=name)
+        self.assertEqual(f.stats["gnss_used"], batch.stats["gnss_used"])
+        # The lag is applied, not ignored: without it the solution is another.
+        no_lag = dkf.Filter.from_dataset(ds, dkf.load_config(KITTI_100HZ), outages=[])
+        self.assertFalse(np.array_equal(no_lag.feed_imu_array(ds.imu, ds.gnss, finish=True)["rpy_deg"],
+                                        pushed["rpy_deg"]))
+
+    def test_mems_drive_aligned_by_the_push_api(self):
+        # The MEMS drive with the mounting and clock offset dkf ekf estimates given (its summary's
+        # data notes): the records as read (dkf.read_dataset), pushed into a filter with no initial
+        # state, are rotated, re-timed and aligned on the GNSS track by the filter itself; the run
+        # starts at run_ekf's first epoch and follows it. Not to the bit: run_ekf's fixes are the
+        # file's radians, the pushed ones Dataset.gnss's degrees; the difference is the rounding of
+        # that conversion, micrometres.
+        cfg = dkf.load_config(MEMS_NHC, set=MEMS_GIVEN)
+        batch = dkf.run_ekf(dkf.load_dataset(cfg), cfg, outages=[], study=False)
+        raw = dkf.read_dataset(cfg)
+        f = dkf.Filter(cfg, outages=[])
+        self.assertFalse(f.started)
+        head = f.feed_imu_array(raw.imu[:100], raw.gnss[raw.gnss[:, 0] < raw.imu[100, 0]])
+        self.assertFalse(f.started)
+        self.assertEqual(len(head["t_s"]), 0)
+        rest = f.feed_imu_array(raw.imu[100:], raw.gnss[raw.gnss[:, 0] >= raw.imu[100, 0]], finish=True)
+        self.assertTrue(f.started)
+        self.assertIn("aligned on the GNSS track at t = 38.76 s", f.start_note)
+        self.assertEqual(rest["t_s"][0], batch.t_s[0])  # the same first epoch
+        np.testing.assert_array_equal(rest["t_s"], batch.t_s)
+        np.testing.assert_array_equal(rest["gnss_used"], batch.gnss_used)
+        north_m = np.radians(rest["lat_deg"] - batch.lat_deg) * 6.4e6
+        east_m = np.radians(rest["lon_deg"] - batch.lon_deg) * 6.4e6 * np.cos(np.radians(batch.lat_deg))
+        self.assertLess(np.max(np.abs(north_m)), 1e-6)
+        self.assertLess(np.max(np.abs(east_m)), 1e-6)
+        self.assertLess(np.max(np.abs(rest["h_m"] - batch.h_m)), 1e-6)
+        self.assertEqual(f.stats["gnss_stale"], batch.stats["gnss_stale"])
+
+
+class LateFixTest(unittest.TestCase):
+    def test_late_fixes_are_applied_at_their_time(self):
+        # Every fix pushed 0.05 s late (after the IMU records up to its time + 0.05 s): the epoch
+        # closed right after it arrives is the on-time run's epoch, to the bit (the filter re-ran from
+        # a copy kept before the fix); the epochs handed out before it arrived are not revised.
+        cfg = dkf.load_config(EKF_CONFIG)
+        sim = simulated(60.0, seed=4)
+        ds = same_records(sim, "increment")
+        on_time, _ = push_one_by_one(dkf.Filter.from_dataset(ds, cfg), sim.imu, sim.gnss)
+        f = dkf.Filter.from_dataset(ds, cfg)
+        self.assertEqual(f.fix_history_s, 1.0)
+        late, arrivals = push_one_by_one(f, sim.imu, sim.gnss, delay_s=0.05)
+        self.assertEqual(len(late), len(on_time))
+        self.assertGreater(len(arrivals), 50)
+        self.assertEqual(f.late_applied, len(arrivals))
+        self.assertEqual(f.late_dropped, 0)
+        for k in arrivals:
+            a, b = on_time[k], late[k]
+            self.assertEqual((a.t_s, a.lat_deg, a.lon_deg, a.h_m), (b.t_s, b.lat_deg, b.lon_deg, b.h_m), k)
+            np.testing.assert_array_equal(a.v_ned_mps, b.v_ned_mps)
+            np.testing.assert_array_equal(a.sigma, b.sigma)
+        # The epoch before each arrival went out without the fix.
+        self.assertTrue(all(on_time[k - 1].lat_deg != late[k - 1].lat_deg for k in arrivals if k > 0))
+        # Without the history every late fix is stale: none is used.
+        g = dkf.Filter.from_dataset(ds, cfg, fix_history_s=0.0)
+        push_one_by_one(g, sim.imu, sim.gnss, delay_s=0.05)
+        self.assertEqual(g.stats["gnss_used"], 0)
+        self.assertEqual(g.stats["gnss_stale"], len(arrivals))
+        # Later than the history keeps copies for (at least fix_history_s, at most that plus the
+        # 0.1 s between copies): counted and not used.
+        h = dkf.Filter.from_dataset(ds, cfg, fix_history_s=0.2)
+        push_one_by_one(h, sim.imu, sim.gnss, delay_s=0.5)
+        self.assertEqual(h.late_dropped, len(arrivals))
+        self.assertEqual(h.stats["gnss_used"], 0)
 
 
 class PushAlignedTest(unittest.TestCase):
     def test_aligned_data_set(self):
         # A data set aligned on its GNSS track (config/mems_0708.yaml: mounting, time offset, start
-        # state from the track): from_dataset starts at the alignment, records before it are
-        # refused naming it, and the records from it on give run_ekf's solution to the rounding of
-        # the fixes' degrees (Dataset.gnss) to radians.
+        # state from the track, all estimated by load_dataset): from_dataset starts at the alignment,
+        # records before it are refused naming it, and the records from it on give run_ekf's solution
+        # to the rounding of the fixes' degrees (Dataset.gnss) to radians.
         cfg = dkf.load_config(ROOT / "config" / "mems_0708.yaml")
         ds = dkf.load_dataset(cfg)
         batch = dkf.run_ekf(ds, cfg, study=False)
@@ -196,9 +294,7 @@ class PushAlignedTest(unittest.TestCase):
         self.assertGreater(f.start_t_s, ds.imu[0, 0])
         with self.assertRaisesRegex(dkf.InputError, "before the data set's alignment at"):
             f.feed_imu_array(ds.imu, ds.gnss)
-        kept, _ = dkf.screen_imu(ds.imu, cfg)
-        kept = kept[kept[:, 0] >= f.start_t_s - 1e-9]
-        pushed = f.feed_imu_array(kept, ds.gnss)
+        pushed = f.feed_imu_array(ds.imu[ds.imu[:, 0] >= f.start_t_s - 1e-9], ds.gnss, finish=True)
         np.testing.assert_array_equal(pushed["t_s"], batch.t_s)
         np.testing.assert_array_equal(pushed["gnss_used"], batch.gnss_used)
         north_m = np.radians(pushed["lat_deg"] - batch.lat_deg) * 6.4e6
@@ -225,14 +321,14 @@ class PushMotionModelTest(unittest.TestCase):
         loaded = dkf.load_dataset(cfg)
         ds = dkf.Dataset.from_arrays(imu=loaded.imu, gnss=loaded.gnss, reference=loaded.reference, kind="rate")
         batch = dkf.run_ekf(ds, cfg, outages=[(100.0, 60.0)], study=False, motion_model=self.model)
-        kept, _ = dkf.screen_imu(loaded.imu, cfg)
         f = dkf.Filter.from_dataset(ds, cfg, outages=[(100.0, 60.0)], motion_model=self.model)
-        pushed = f.feed_imu_array(kept, loaded.gnss, kind="rate")
+        pushed = f.feed_imu_array(loaded.imu, loaded.gnss, kind="rate", finish=True)
         for name in COMPARED:
             np.testing.assert_array_equal(pushed[name], getattr(batch, name), err_msg=name)
         self.assertEqual(f.stats["motion_updates"], batch.stats["motion_updates"])
         self.assertGreater(f.stats["motion_updates"], 0)
-        plain = dkf.Filter.from_dataset(ds, cfg, outages=[(100.0, 60.0)]).feed_imu_array(kept, loaded.gnss)
+        plain = dkf.Filter.from_dataset(ds, cfg, outages=[(100.0, 60.0)]).feed_imu_array(loaded.imu, loaded.gnss,
+                                                                                          finish=True)
         self.assertFalse(np.array_equal(plain["lat_deg"], pushed["lat_deg"]))
 
     def test_model_of_another_rate_is_refused(self):
@@ -274,7 +370,8 @@ class PushMatchesCliTest(unittest.TestCase):
             cfg = dkf.load_config(EKF_CONFIG)
             cfg.data_path = str(d / "sim")
             ds = dkf.load_dataset(cfg)  # the records `dkf ekf` read
-        pushed = dkf.Filter.from_dataset(ds, cfg, outages=[]).feed_imu_array(ds.imu, ds.gnss, kind=ds.imu_kind)
+        pushed = dkf.Filter.from_dataset(ds, cfg, outages=[]).feed_imu_array(ds.imu, ds.gnss, kind=ds.imu_kind,
+                                                                              finish=True)
         self.assertEqual(len(rows), len(pushed["t_s"]))
         # solution.csv's digits (io/results/results_rows.cpp): fixed decimals, sigmas 4 significant.
         for col, values, decimals in (("time_s", pushed["t_s"], 6), ("lat_deg", pushed["lat_deg"], 10),
@@ -300,24 +397,41 @@ class CopyTest(unittest.TestCase):
         t_half = imu[half, 0]
         early = gnss[gnss[:, 0] < t_half]
         late = gnss[gnss[:, 0] >= t_half]
-        straight = dkf.Filter.from_dataset(ds, cfg).feed_imu_array(imu, gnss, kind="increment")
+        straight = dkf.Filter.from_dataset(ds, cfg).feed_imu_array(imu, gnss, kind="increment", finish=True)
 
         f = dkf.Filter.from_dataset(ds, cfg)
-        f.feed_imu_array(imu[:half], early, kind="increment")
+        first = len(f.feed_imu_array(imu[:half], early, kind="increment")["t_s"])
         for branch in (copy.copy(f), copy.deepcopy(f), f.copy()):
             # The branch runs without GNSS (dead reckoning); the original is not affected by it.
-            dr = branch.feed_imu_array(imu[half:], None, kind="increment")
+            dr = branch.feed_imu_array(imu[half:], None, kind="increment", finish=True)
             self.assertFalse(dr["gnss_used"].any())
             self.assertGreater(dr["sigma"][-1, 0], straight["sigma"][-1, 0])
             self.assertEqual(f.last_imu_t_s, imu[half - 1, 0])
-        rest = f.feed_imu_array(imu[half:], late, kind="increment")
-        np.testing.assert_array_equal(rest["lat_deg"], straight["lat_deg"][half:])
-        np.testing.assert_array_equal(rest["sigma"], straight["sigma"][half:])
+            self.assertTrue(branch.started)
+        rest = f.feed_imu_array(imu[half:], late, kind="increment", finish=True)
+        np.testing.assert_array_equal(rest["lat_deg"], straight["lat_deg"][first:])
+        np.testing.assert_array_equal(rest["sigma"], straight["sigma"][first:])
         # And a branch fed the same records continues exactly as the original did.
         g = dkf.Filter.from_dataset(ds, cfg)
         g.feed_imu_array(imu[:half], early, kind="increment")
-        twin = copy.copy(g).feed_imu_array(imu[half:], late, kind="increment")
-        np.testing.assert_array_equal(twin["h_m"], straight["h_m"][half:])
+        twin = copy.copy(g).feed_imu_array(imu[half:], late, kind="increment", finish=True)
+        np.testing.assert_array_equal(twin["h_m"], straight["h_m"][first:])
+
+    def test_copy_before_the_start_aligns_on_its_own(self):
+        # A filter still waiting for the alignment, copied: both align and run the same.
+        cfg = dkf.load_config(MEMS_NHC, set=MEMS_GIVEN)
+        raw = dkf.read_dataset(cfg)
+        f = dkf.Filter(cfg, outages=[])
+        n = 1000
+        f.feed_imu_array(raw.imu[:n], raw.gnss[raw.gnss[:, 0] < raw.imu[n, 0]])
+        self.assertFalse(f.started)
+        twin = copy.copy(f)
+        rest_gnss = raw.gnss[raw.gnss[:, 0] >= raw.imu[n, 0]]
+        a = f.feed_imu_array(raw.imu[n:8000], rest_gnss, finish=True)
+        b = twin.feed_imu_array(raw.imu[n:8000], rest_gnss, finish=True)
+        self.assertTrue(f.started and twin.started)
+        self.assertGreater(len(a["t_s"]), 1000)
+        np.testing.assert_array_equal(a["lat_deg"], b["lat_deg"])
 
 
 class BadInputTest(unittest.TestCase):
@@ -338,9 +452,6 @@ class BadInputTest(unittest.TestCase):
         self.refused(["Filter.feed_imu", "gyro_radps", "expected 3 values", "(2,)"], f.feed_imu, 0.02, [0, 0],
                      [0, 0, -9.81])
         self.refused(["accel_mps2[1]", "not finite", "nan"], f.feed_imu, 0.02, [0, 0, 0], [0, np.nan, -9.81])
-        self.refused(["t_s", "0.005 s is not after the previous IMU record's 0.01 s"], f.feed_imu, 0.005,
-                     [0, 0, 0], [0, 0, -9.81])
-        self.refused(["t_s", "0.01 s is not after"], f.feed_imu, 0.01, [0, 0, 0], [0, 0, -9.81])
         self.refused(["t_s", "not finite"], f.feed_imu, np.inf, [0, 0, 0], [0, 0, -9.81])
         self.refused(["feed_imu_increment", "dv_mps", "(3, 1)"], f.feed_imu_increment, 0.02, [0, 0, 0],
                      [[0], [0], [0]])
@@ -351,6 +462,13 @@ class BadInputTest(unittest.TestCase):
         self.refused(["feed_imu_array", "fed rate records so far"], f.feed_imu_array,
                      np.array([[0.03, 0, 0, 0, 0, 0, -0.0981]]), kind="increment")
         self.assertEqual(f.last_imu_t_s, 0.02)
+        # A backward or repeated time tag is not refused: the preparation drops it, as run_ekf's and
+        # dkf stream's do, and counts it.
+        self.assertEqual(f.feed_imu(0.005, [0, 0, 0], [0, 0, -9.81]), [])
+        self.assertEqual(f.feed_imu(0.02, [0, 0, 0], [0, 0, -9.81]), [])
+        self.assertEqual((f.time_report["backward"], f.time_report["duplicate"]), (1, 1))
+        self.assertEqual([e.t_s for e in f.feed_imu(0.03, [0, 0, 0], [0, 0, -9.81])], [0.03])
+        self.assertEqual(f.stats["epochs"], 4)
 
     def test_gnss(self):
         f = self.f
@@ -372,10 +490,8 @@ class BadInputTest(unittest.TestCase):
         bad[1, 5] = np.nan
         self.refused(["imu: row 1, column 5", "not finite"], f.feed_imu_array, bad)
         bad = good.copy()
-        bad[1, 0] = 0.02
-        self.refused(["imu: row 1", "not after the previous row's"], f.feed_imu_array, bad)
-        self.refused(["imu[0, 0]", "0.01 s is not after the previous IMU record's 0.01 s"], f.feed_imu_array,
-                     good - np.array([0.01, 0, 0, 0, 0, 0, 0]))
+        bad[1, 0] = np.inf
+        self.refused(["imu: row 1, column 0", "not finite"], f.feed_imu_array, bad)
         self.refused(["gnss", "N x 4, 7 or 13", "(1, 5)"], f.feed_imu_array, good, np.zeros((1, 5)))
         self.refused(["gnss: row 1", "before the previous row's"], f.feed_imu_array, good,
                      np.array([[0.03, 49, 8.4, 110], [0.02, 49, 8.4, 110]]))
@@ -389,8 +505,33 @@ class BadInputTest(unittest.TestCase):
                      rpy_deg=[0, 0])
         self.refused(["Filter", "lat_deg", "outside"], dkf.Filter, lat_deg=95, lon_deg=8, h_m=0)
         self.refused(["Filter: outages", "entry 0"], dkf.Filter, lat_deg=49, lon_deg=8, h_m=0, outages=[(10, -1)])
-        with self.assertRaises(TypeError):
-            dkf.Filter(lat_deg=49, lon_deg=8)  # h_m missing
+        self.refused(["Filter", "lat_deg, lon_deg and h_m together"], dkf.Filter, lat_deg=49, lon_deg=8)
+        self.refused(["Filter", "rpy_deg is part of an initial state"], dkf.Filter, rpy_deg=[0, 0, 10])
+        self.refused(["Filter: fix_history_s", "-1", "[0, 60]"], dkf.Filter, lat_deg=49, lon_deg=8, h_m=0,
+                     fix_history_s=-1)
+        # What a stream cannot do, named by its key: a mounting or clock offset to be estimated needs
+        # the whole drive; without an initial state, align.mode reference has nothing to start from.
+        self.refused(["Filter: config", "align.mounting: estimate"], dkf.Filter, dkf.load_config(MEMS_NHC))
+        self.refused(["Filter: config", "align.imu_time_offset_s: estimate"], dkf.Filter,
+                     dkf.load_config(MEMS_NHC, set=["align.mounting=none"]))
+        self.refused(["Filter", "align.mode is reference"], dkf.Filter,
+                     dkf.load_config(KITTI_10HZ, set=["align.mode=reference"]))
+        self.refused(["--set", "nope"], dkf.load_config, KITTI_10HZ, set=["nope"])
+
+    def test_before_the_start_and_after_the_end(self):
+        cfg = dkf.load_config(MEMS_NHC, set=MEMS_GIVEN)
+        f = dkf.Filter(cfg)
+        self.assertEqual(f.feed_imu(0.0, [0, 0, 0], [0, 0, -9.81]), [])
+        self.assertFalse(f.started)
+        self.assertIsNone(f.last)
+        self.assertEqual(f.stats["epochs"], 0)
+        self.refused(["Filter.covariance", "has not started yet"], getattr, f, "covariance")
+        self.refused(["Filter.finish", "before the filter could start", "align.min_speed_mps"], f.finish)
+        g = self.f
+        self.assertEqual(len(g.finish()), 0)
+        self.refused(["Filter.feed_imu", "finished"], g.feed_imu, 0.02, [0, 0, 0], [0, 0, -9.81])
+        self.refused(["Filter.feed_gnss", "finished"], g.feed_gnss, 0.02, 49.0, 8.4, 110.0, [1, 1, 2])
+        self.refused(["Filter.finish", "finished"], g.finish)
 
 
 class ModelArraysTest(unittest.TestCase):
