@@ -86,6 +86,14 @@ add_test(NAME cli.shipped_model_unknown
 set_tests_properties(cli.shipped_model_unknown PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "motion model 'kitti_truck_10hz': no such file, nor a shipped model \\(shipped: kitti_car_100hz, kitti_car_10hz;")
 
+# dkf eval odometry --frames (a KITTI odometry sequence's frame range): a reversed range is refused
+# naming the option, before any file is read.
+add_test(NAME cli.odometry_frames_refused
+         COMMAND dkf eval odometry -s CMakeLists.txt -r CMakeLists.txt --frames 5170-1100
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.odometry_frames_refused PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--frames '5170-1100': expected FIRST-LAST, two frame indices with FIRST <= LAST")
+
 # On the MEMS drive, whose IMU sits upside down and backwards in the car: taken as it is (no alignment
 # into the vehicle frame) it is refused by the KITTI model's specific-force check naming both; so is
 # an accelerometer in g read as m/s^2.

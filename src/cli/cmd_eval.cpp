@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <utility>
 
 #include "cli/commands.hpp"
 #include "cli/results_run.hpp"
@@ -31,7 +34,29 @@ struct OdometryArgs {
   double rate_hz = 10.0;
   std::size_t step = 10;
   std::vector<double> lengths_m;
+  std::string frames;  ///< "A-B": only these reference frames (empty: all)
 };
+
+// "A-B" with A <= B, both frame indices; the option's name in every message.
+std::pair<std::size_t, std::size_t> parse_frame_range(const std::string& text) {
+  const auto bad = [&]() {
+    return dkf::InputError(fmt::format(
+        "dkf eval odometry: --frames '{}': expected FIRST-LAST, two frame indices with FIRST <= "
+        "LAST (e.g. 1100-5170)",
+        text));
+  };
+  const auto dash = text.find('-');
+  if (dash == std::string::npos || dash == 0 || dash + 1 == text.size()) throw bad();
+  const std::string a = text.substr(0, dash), b = text.substr(dash + 1);
+  const auto digits = [](const std::string& v) {
+    return v.size() <= 9 &&
+           std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (!digits(a) || !digits(b)) throw bad();
+  const std::size_t first = std::stoul(a), last = std::stoul(b);
+  if (first > last) throw bad();
+  return {first, last};
+}
 
 nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nullptr;
@@ -42,6 +67,9 @@ void run_odometry(const OdometryArgs& a) {
     throw dkf::InputError("dkf eval odometry: give exactly one of --config and --reference");
   if (!a.data.empty() && a.config.empty())
     throw dkf::InputError("dkf eval odometry: --data needs --config (it overrides data.path)");
+  // Checked before any file is read: a wrong option costs nothing.
+  std::optional<std::pair<std::size_t, std::size_t>> range;
+  if (!a.frames.empty()) range = parse_frame_range(a.frames);
   const std::vector<dkf::NavState> est = dkf::io::read_solution_csv(a.solution);
   std::vector<dkf::NavState> ref;
   std::string ref_name;
@@ -62,6 +90,15 @@ void run_odometry(const OdometryArgs& a) {
           a.config, ds.name));
     ref = ds.reference;
     ref_name = ds.name;
+  }
+  if (range) {
+    try {
+      ref = dkf::eval::reference_frame_range(ref, a.rate_hz, range->first, range->second);
+    } catch (const std::invalid_argument&) {
+      throw dkf::InputError(fmt::format(
+          "dkf eval odometry: --frames {}: the reference {} has no frame in that range at {:g} Hz",
+          a.frames, ref_name, a.rate_hz));
+    }
   }
   dkf::eval::OdometryOptions opt;
   opt.frame_step = a.step;
@@ -94,6 +131,7 @@ void run_odometry(const OdometryArgs& a) {
     j["reference"] = ref_name;
     j["frame_rate_hz"] = a.rate_hz;
     j["frame_step"] = opt.frame_step;
+    if (!a.frames.empty()) j["frames"] = a.frames;
     j["interpolation"] =
         "solution interpolated linearly in time to the reference frames (slerp for attitude)";
     j["reference_frames"] = ev.reference_frames;
@@ -196,6 +234,10 @@ dkf::cli::RegisterCommand reg("eval", [](CLI::App& app) {
       ->check(dkf::cli::kPositive);
   cmd->add_option("--lengths", args->lengths_m, "segment lengths in m (default 100 200 ... 800)")
       ->check(dkf::cli::kPositive);
+  cmd->add_option(
+      "--frames", args->frames,
+      "only the reference frames FIRST-LAST (inclusive; frame k at the reference's "
+      "first epoch + k / rate), e.g. a KITTI odometry sequence's range of its raw drive");
   cmd->callback([args]() { run_odometry(*args); });
 
   auto oa = std::make_shared<OracleArgs>();

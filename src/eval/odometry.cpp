@@ -64,6 +64,24 @@ std::vector<NavState> reference_frames(const std::vector<NavState>& reference, d
   return out;
 }
 
+std::vector<NavState> reference_frame_range(const std::vector<NavState>& reference, double rate_hz,
+                                            std::size_t first, std::size_t last) {
+  if (first > last) throw std::invalid_argument("reference_frame_range: first frame after last");
+  if (reference.empty()) throw std::invalid_argument("reference_frame_range: empty reference");
+  // Frames of the whole reference, so that the range keeps the drive's own frame grid (a frame
+  // range is then kept whole by reference_frames, being at the rate already).
+  const std::vector<NavState> frames = reference_frames(reference, rate_hz);
+  const double t0 = reference.front().t_s;
+  std::vector<NavState> out;
+  for (const auto& f : frames) {
+    const double k = std::round((f.t_s - t0) * rate_hz);
+    if (k >= static_cast<double>(first) && k <= static_cast<double>(last)) out.push_back(f);
+  }
+  if (out.empty())
+    throw std::invalid_argument("reference_frame_range: no reference frame in the range");
+  return out;
+}
+
 MatchedFrames match_frames(const std::vector<NavState>& estimate,
                            const std::vector<NavState>& reference_frames) {
   MatchedFrames m;

@@ -34,6 +34,14 @@ std::vector<Pose> poses_in_local_level(const std::vector<NavState>& states, cons
 /// epoch within half a frame interval.
 std::vector<NavState> reference_frames(const std::vector<NavState>& reference, double rate_hz);
 
+/// The reference's frames (as reference_frames gives them) numbered first..last inclusive, frame k
+/// being the one at t0 + k / rate_hz (t0: the reference's first epoch); grid times with no epoch
+/// are skipped as there. A KITTI odometry sequence is such a range of its raw drive's 10 Hz frames.
+/// Throws std::invalid_argument when first > last, the rate is not positive or no frame is in the
+/// range.
+std::vector<NavState> reference_frame_range(const std::vector<NavState>& reference, double rate_hz,
+                                            std::size_t first, std::size_t last);
+
 /// The estimate at given frame times, interpolated linearly in time between its two neighbouring
 /// epochs (latitude, longitude, height; slerp for attitude), as eval::ReferenceTrack does.
 struct MatchedFrames {

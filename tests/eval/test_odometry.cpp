@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "common/units.hpp"
 #include "eval/odometry.hpp"
@@ -213,6 +214,46 @@ TEST(Odometry, ReferenceFramesDecimateAFastReference) {
   std::vector<NavState> ref10(ref100.begin(), ref100.begin() + 10);
   for (std::size_t i = 0; i < ref10.size(); ++i) ref10[i].t_s = 0.1 * static_cast<double>(i);
   EXPECT_EQ(reference_frames(ref10, 10.0).size(), 10u);
+}
+
+TEST(Odometry, AFrameRangeKeepsTheDrivesOwnFrames) {
+  std::vector<NavState> ref100;
+  for (int i = 0; i <= 1000; ++i) {
+    NavState s;
+    s.t_s = 5.0 + 0.01 * i + (i % 3 == 0 ? 0.001 : 0.0);
+    ref100.push_back(s);
+  }
+  const auto whole = reference_frames(ref100, 10.0);
+  const auto part = reference_frames(reference_frame_range(ref100, 10.0, 20, 60), 10.0);
+  ASSERT_EQ(part.size(), 41u);
+  for (std::size_t k = 0; k < part.size(); ++k)
+    EXPECT_DOUBLE_EQ(part[k].t_s, whole[20 + k].t_s) << k;
+  // A hole at the range's start (KITTI's 2011_09_30_drive_0020 stream has one of 1.7 s) leaves the
+  // frames after it on the drive's grid.
+  std::vector<NavState> holed;
+  for (const auto& s : ref100)
+    if (s.t_s < 5.0 + 0.01 || s.t_s > 5.0 + 0.25) holed.push_back(s);
+  const auto after_hole = reference_frame_range(holed, 10.0, 1, 10);
+  ASSERT_EQ(after_hole.size(), 8u);  // frames 3-10
+  EXPECT_DOUBLE_EQ(after_hole.front().t_s, whole[3].t_s);
+  EXPECT_THROW(reference_frame_range(ref100, 10.0, 61, 60), std::invalid_argument);
+  EXPECT_THROW(reference_frame_range(ref100, 10.0, 200, 300), std::invalid_argument);
+}
+
+TEST(Odometry, ErrorsOutsideTheFrameRangeDoNotCount) {
+  // The estimate drifts (2 % scale) from frame 2000 on; frames 0-1999 see none of it, the whole
+  // track does.
+  const auto ref = curvy_states(4000);
+  auto est = ref;
+  for (std::size_t i = 2000; i < est.size(); ++i) {
+    est[i].lat_rad = ref[2000].lat_rad + 1.02 * (ref[i].lat_rad - ref[2000].lat_rad);
+    est[i].lon_rad = ref[2000].lon_rad + 1.02 * (ref[i].lon_rad - ref[2000].lon_rad);
+  }
+  const auto in_range = evaluate_odometry(est, reference_frame_range(ref, 10.0, 0, 1999));
+  EXPECT_EQ(in_range.reference_frames, 2000u);
+  EXPECT_GT(in_range.result.segments, 500u);
+  EXPECT_NEAR(in_range.result.t_rel_pct, 0.0, 1e-9);
+  EXPECT_GT(evaluate_odometry(est, ref).result.t_rel_pct, 0.3);
 }
 
 TEST(Odometry, MatchFramesInterpolatesTheEstimateLinearly) {
