@@ -2,20 +2,27 @@
 """Issue 25 item 4: fixed constraint, offline learned, online-adapted, both, and the oracles, side by side
 (docs/results/issue25_comparison.md).
 
-Stages (each skips the runs whose output folder already exists, so a stage can be resumed):
+Stages (each skips what its output already holds, so a stage can be resumed; work files in --work):
 
-  tools/issue25_compare.py train  [--work results/issue25]   the leave-one-out fold models again
-      (scripts/motion_loo.sh's recipe, step 1, with the network that fold kept in docs/results/motion_loo.json;
-      the sweep's own models were not kept); checked against the sweep's best validation loss
-  tools/issue25_compare.py tune   [--work ...]   their calibration through the filter (step 3, learned only)
-  tools/issue25_compare.py run    [--work ...]   the runs missing from the existing JSON outputs:
-      adapted and learned + adapted outage studies (100 and 10 Hz folds, MEMS drive), learned IMU-only runs
-      for the odometry frame ranges
-  tools/issue25_compare.py report [--work ...] [--out docs/results/issue25_comparison]   tables (.md, .json)
+  tools/issue25_compare.py train   the leave-one-out fold models again: scripts/motion_loo.sh's step 1 with
+      the network that fold kept (docs/results/motion_loo.json; the sweep did not keep its models), printed
+      beside the sweep's best validation loss (10 min on 2 shared cores, both rates)
+  tools/issue25_compare.py tune    their calibration through the filter, step 3 for the learned sigmas
+      (dkf motion tune on the seven training drives, 100 evaluations; --rates 100 took 13 min)
+  tools/issue25_compare.py run     what the existing JSON outputs lack (3 min): per fold, the outage study
+      with motion_adapt on (fixed constraint, learned, learned tuned), the learned models' own runs without
+      it (to compare like with like), the oracles with their p95 (dkf eval oracle), IMU-only runs scored on
+      the odometry sequence's frame range (dkf eval odometry --frames); the MEMS drive's own model, with
+      and without adaptation, the shipped model with it, the NED-velocity oracle
+  tools/issue25_compare.py report  docs/results/issue25_comparison.json and _tables.md, with the re-runs
+      checked against the published runs they repeat
 
-Inputs reused, not re-run: docs/results/motion_loo.json (fixed, learned, learned tuned per fold),
-docs/results/oracle_bounds.json (oracles), docs/results/motion_mems.json (MEMS learned).
-DKF=path/to/dkf overrides build/dkf.
+  [--work results/issue25] [--rates 100,10] [--out docs/results/issue25_comparison]
+
+Reused, not re-run: docs/results/motion_loo.json (fixed, fixed tuned, learned, learned tuned per fold),
+docs/results/online_adaptation.json and shipped_motion_model.json (MEMS drive). DKF=path overrides build/dkf.
+Nothing is chosen on a tested drive: every setting comes from the fold's own choices, or from
+online_adaptation.md's validation drive (2011_10_03_drive_0047, left out of the means).
 """
 import argparse
 import json
@@ -180,6 +187,8 @@ def run_kitti(work, rate):
                                             *learned_args(fold, model), *ADAPT))
         tuned = os.path.join(d, "motion_tuned.dkfm")
         if os.path.exists(tuned):
+            row["learned_tuned_here"] = study(once(os.path.join(d, "study_tuned"), *base, "--motion-model", tuned,
+                                                   "--motion-use", "nhc"))
             row["learned_tuned_adapted"] = study(once(os.path.join(d, "study_tuned_adapted"), *base,
                                                       "--motion-model", tuned, "--motion-use", "nhc", *ADAPT))
         for k in ORACLES:
@@ -260,9 +269,11 @@ def kitti_rows(rate, runs):
     out = []
     for r in runs[f"{rate}hz"]:
         f = sw[r["drive"]]
-        row = {"drive": r["drive"], "fixed": from_sweep(f["study_fixed_nhc"]), "learned": from_sweep(f["study_learned"]),
+        row = {"drive": r["drive"], "fixed": from_sweep(f["study_fixed_nhc"]),
+               "fixed_tuned": from_sweep(f["study_fixed_tuned"]), "learned": from_sweep(f["study_learned"]),
                "learned_tuned": from_sweep(f["study_motion_tuned"])}
-        for k in ["adapted", "learned_retrained", "learned_adapted", "learned_tuned_adapted", *ORACLES]:
+        for k in ["adapted", "learned_retrained", "learned_adapted", "learned_tuned_here", "learned_tuned_adapted",
+                  *ORACLES]:
             if k in r:
                 row[k] = r[k]
         out.append(row)
@@ -271,11 +282,14 @@ def kitti_rows(rate, runs):
 
 METHODS = [
     ("fixed", "fixed constraint, sigma chosen on the fold's validation drive", "motion_loo.json study_fixed_nhc"),
+    ("fixed_tuned", "fixed constraint, two sigmas tuned through the filter on the training drives",
+     "motion_loo.json study_fixed_tuned"),
     ("learned", "offline learned, as trained (the fold's model)", "motion_loo.json study_learned"),
     ("learned_tuned", "offline learned, calibration tuned on the training drives", "motion_loo.json study_motion_tuned"),
     ("adapted", "online-adapted (fixed constraint + motion_adapt, defaults)", "re-run here"),
     ("learned_retrained", "offline learned, as trained, model retrained here", "re-run here"),
     ("learned_adapted", "learned (retrained) + online-adapted", "re-run here"),
+    ("learned_tuned_here", "offline learned, tuned here (dkf motion tune again)", "re-run here"),
     ("learned_tuned_adapted", "learned, tuned here + online-adapted", "re-run here"),
     ("lateral", "oracle (a): lateral + vertical body velocity", "re-run here (dkf eval oracle)"),
     ("velocity", "oracle (b): full body velocity", "re-run here"),
@@ -338,7 +352,10 @@ def report(work, out_base):
                 a = agg[k].get(L)
                 cells += ["–", "–"] if a is None else [f"{fmt(a['median_m'])} ({fmt(a['median_ratio'])})",
                                                       f"{fmt(a['p95_m'])} ({fmt(a['p95_ratio'])})"]
-            md.append(f"| {name} | {src} | " + " | ".join(cells) + " |")
+            nd_k = sorted({a["drives"] for a in agg[k].values()})
+            note = "" if all(agg[k][L]["drives"] == agg["fixed"][L]["drives"] for L in agg[k]) else \
+                f" ({'/'.join(map(str, nd_k))} drives only)"
+            md.append(f"| {name}{note} | {src} | " + " | ".join(cells) + " |")
         nd = {L: agg["fixed"][L]["drives"] for L in agg["fixed"]}
         md += ["", "Drives per length: " + ", ".join(f"{L} s: {n}" for L, n in nd.items()) + ".", "",
                "Fraction of the gap to oracle (b) closed, (fixed - method) / (fixed - oracle b), on the geometric "
@@ -347,6 +364,40 @@ def report(work, out_base):
         for k, name, _ in METHODS:
             if k in gaps:
                 md.append(f"| {name} | " + " | ".join(fmt(gaps[k].get(L)) for L in LENGTHS) + " |")
+        # The goal's other baseline: the fixed constraint tuned through the filter like the learned one.
+        vs_ft = {}
+        for k in ("learned", "learned_tuned", "learned_tuned_here", "learned_tuned_adapted"):
+            vs_ft[k] = {}
+            for L in LENGTHS:
+                both = [r for r in rows if k in r and L in r[k] and L in r["fixed_tuned"]]
+                vs_ft[k][L] = geo_mean([r[k][L]["median"] / r["fixed_tuned"][L]["median"] for r in both]) if both else None
+        res["kitti"][f"{rate}hz"]["median_ratio_to_fixed_tuned"] = vs_ft
+        md += ["", "Against the fixed constraint tuned through the filter the same way (geometric mean of the per-drive "
+               "median ratios):", "", "| method | " + " | ".join(f"{L} s" for L in LENGTHS) + " |",
+               "|---|" + "---|" * len(LENGTHS)]
+        for k, name, _ in METHODS:
+            if k in vs_ft and any(v is not None for v in vs_ft[k].values()):
+                md.append(f"| {name} | " + " | ".join(fmt(vs_ft[k][L]) for L in LENGTHS) + " |")
+        # Re-runs against the published runs they repeat: the largest difference of a median (m).
+        checks = []
+        ob = {r["drive"]: r for r in json.load(open(os.path.join(ROOT, "docs", "results", "oracle_bounds.json")))["rates"][str(rate)]}
+        diffs = [abs(r[k][L]["median"] - ob[r["drive"]][k][L]) for r in kitti_rows(rate, runs) for k in ORACLES
+                 if r["drive"] in ob for L in ob[r["drive"]][k] if L in r[k]]
+        checks.append(("the oracles against docs/results/oracle_bounds.json", max(diffs) if diffs else None))
+        diffs = [abs(r["learned_retrained"][L]["median"] - r["learned"][L]["median"]) for r in kitti_rows(rate, runs)
+                 for L in r["learned"] if L in r["learned_retrained"]]
+        checks.append(("the retrained models' learned runs against the sweep's", max(diffs) if diffs else None))
+        if rate == 100:
+            oa = {r["drive"]: r for r in json.load(open(os.path.join(ROOT, "docs", "results", "online_adaptation.json")))["kitti"]}
+            diffs = [abs(r["adapted"][L]["median"] - oa[r["drive"]]["adapted"][L]["median"]) for r in kitti_rows(rate, runs)
+                     if r["drive"] in oa for L in oa[r["drive"]]["adapted"] if L in r["adapted"]]
+            checks.append(("the adapted runs against docs/results/online_adaptation.json", max(diffs) if diffs else None))
+            diffs = [abs(r["learned_tuned_here"][L]["median"] - r["learned_tuned"][L]["median"]) for r in kitti_rows(rate, runs)
+                     if "learned_tuned_here" in r for L in r["learned_tuned"] if L in r["learned_tuned_here"]]
+            checks.append(("the models tuned here against the sweep's tuned runs", max(diffs) if diffs else None))
+        res["kitti"][f"{rate}hz"]["rerun_checks_max_median_diff_m"] = {n: v for n, v in checks}
+        md += ["", "Re-runs against the published runs they repeat (largest difference of a median, m): "
+               + "; ".join(f"{n}: {fmt(v, 3)}" for n, v in checks) + "."]
         md += ["", f"Per drive, 30 s and 60 s medians (m):", "",
                "| drive | L | fixed | learned | learned tuned | adapted | learned (retrained) | learned + adapted | "
                "(a) | (b) | (c) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -368,8 +419,8 @@ def report(work, out_base):
                "`dkf eval odometry --frames FIRST-LAST` on the run's solution.csv, the range moved by the 4-6 frames "
                "(0.43-0.60 s) by which the 100 Hz stream starts before the sync frames (the stream's header and the "
                "sync folder's timestamps.txt; frames_in_stream in the JSON). Whole drive: the run's own figure "
-               "(its summary.json, as the sweep measured it; `dkf eval odometry` on the whole solution.csv differs "
-               "from it by the amount in the JSON's whole_eval_t_rel_pct), and the sweep's (motion_loo.json).", "",
+               "(its summary.json, as the sweep measured it; `dkf eval odometry` on the whole solution.csv gives the "
+               "same figure, whole_eval_t_rel_pct in the JSON), and the sweep's (motion_loo.json).", "",
                "| seq | drive | frames | fixed | learned (retrained) | learned tuned (here) | AI-IMU | whole drive: fixed | "
                "learned (retrained) | learned (sweep) | learned tuned (sweep) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
         od = []
