@@ -39,7 +39,7 @@ motion::MotionModel level_model(double rate_hz) {
 }
 
 template <class F>
-std::string error_of(F f) {
+std::string shipped_error_of(F f) {
   try {
     f();
   } catch (const InputError& e) {
@@ -73,7 +73,7 @@ TEST_F(ShippedModels, ABareNameIsLookedUpFirstInDkfModelsDir) {
 }
 
 TEST_F(ShippedModels, AnUnknownNameIsRefusedListingTheShippedNames) {
-  const std::string e = error_of([] { io::read_motion_model("kitti_truck_100hz"); });
+  const std::string e = shipped_error_of([] { io::read_motion_model("kitti_truck_100hz"); });
   EXPECT_TRUE(has(e, "kitti_truck_100hz")) << e;
   EXPECT_TRUE(has(e, "test_car_50hz")) << e;
   EXPECT_TRUE(has(e, "kitti_car_100hz")) << e;  // the source tree's
@@ -91,7 +91,8 @@ TEST_F(ShippedModels, TheKittiCarModelLoadsByNameWithWhatItWasTrainedFor) {
   EXPECT_NEAR(f->norm(), 9.8, 0.2);
   EXPECT_LT((*f)(2), -9.7);  // z down, the IMU nearly level in the car
   // A 10 Hz input is refused naming both rates, the model and the data.
-  const std::string e = error_of([&] { m.check_rate(10.0, "kitti_car_100hz", "drive.csv"); });
+  const std::string e =
+      shipped_error_of([&] { m.check_rate(10.0, "kitti_car_100hz", "drive.csv"); });
   EXPECT_TRUE(has(e, "100 Hz") && has(e, "10 Hz") && has(e, "drive.csv")) << e;
   EXPECT_NO_THROW(m.check_rate(100.2, "kitti_car_100hz", "drive.csv"));
 }
@@ -102,7 +103,7 @@ TEST_F(ShippedModels, AnotherAxesConventionIsRefusedAndOldFilesReadAsUnknown) {
   m.net.metadata["motion.imu_axes"] = "FLU";
   const auto flu = models_dir() / "flu.dkfm";
   io::write_model_file(flu, m.net);
-  const std::string e = error_of([&] { io::read_motion_model(flu); });
+  const std::string e = shipped_error_of([&] { io::read_motion_model(flu); });
   EXPECT_TRUE(has(e, flu.string()) && has(e, "'FLU'") && has(e, "'FRD'")) << e;
   m.net.metadata.erase("motion.imu_axes");
   const auto old = models_dir() / "old.dkfm";
@@ -115,17 +116,17 @@ TEST_F(ShippedModels, TheDatasSpecificForceMustMatchTheModelsAxesAndUnits) {
   // A car accelerating at 3 m/s^2 and turning: still the model's axes.
   EXPECT_NO_THROW(m.check_specific_force({3.0, 1.0, -9.6}, "model.dkfm", "data.csv"));
   // z up (an FLU file read as FRD): refused naming both values and both names.
-  std::string e = error_of([&] {
+  std::string e = shipped_error_of([&] {
     m.check_specific_force({0.1, 0.0, 9.8}, "model.dkfm", "data.csv");
   });
   EXPECT_TRUE(has(e, "model.dkfm") && has(e, "data.csv") && has(e, "-9.80") && has(e, "9.80") &&
               has(e, "axes"))
       << e;
   // The IMU mounted on its side (y down).
-  e = error_of([&] { m.check_specific_force({0.0, 9.8, 0.0}, "model.dkfm", "data.csv"); });
+  e = shipped_error_of([&] { m.check_specific_force({0.0, 9.8, 0.0}, "model.dkfm", "data.csv"); });
   EXPECT_TRUE(has(e, "mounting")) << e;
   // g read as m/s^2.
-  e = error_of([&] { m.check_specific_force({0.0, 0.0, -1.0}, "model.dkfm", "data.csv"); });
+  e = shipped_error_of([&] { m.check_specific_force({0.0, 0.0, -1.0}, "model.dkfm", "data.csv"); });
   EXPECT_TRUE(has(e, "units") && has(e, "-1.00")) << e;
 }
 
@@ -147,7 +148,7 @@ TEST_F(ShippedModels, TheLearnedSourceChecksItsFirstSecondsWhenAsked) {
   motion::LearnedMotion flipped(m, {});
   flipped.check_inputs("model.dkfm", "flipped.csv");
   EXPECT_NO_THROW(feed(flipped, 9.8, 499));  // not yet 5 s
-  const std::string e = error_of([&] {
+  const std::string e = shipped_error_of([&] {
     ImuSample r;
     r.t_s = 5.0;
     r.accel_b = Eigen::Vector3d(0.0, 0.0, 9.8);

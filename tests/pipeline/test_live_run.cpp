@@ -13,7 +13,7 @@ using namespace dkf;
 
 namespace {
 
-pipeline::Options options() {
+pipeline::Options live_options() {
   pipeline::Options o;
   o.filter.ekf.imu = filter::ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
   o.filter.nhc_sigma_mps = 0.1;
@@ -48,7 +48,7 @@ std::vector<filter::EpochRecord> live(const Dataset& ds, const pipeline::Options
 TEST(LiveRun, AlignsOnTheTrackAndEqualsTheRunOverTheWholeDataSet) {
   Dataset ds = test::with_reference_fixes(test::biased_weaving_drive(60.0, "weaving"), 10);
   ds.reference_has_attitude = false;  // as an RTK track: the start must come from the alignment
-  const pipeline::Options o = options();
+  const pipeline::Options o = live_options();
   eval::StudyPlan none;
   none.enabled = false;
   const pipeline::JobResult whole =
@@ -66,7 +66,7 @@ TEST(LiveRun, AlignsOnTheTrackAndEqualsTheRunOverTheWholeDataSet) {
 
 TEST(LiveRun, StartsFromAnInitialStateAndEqualsTheRunFromTheReference) {
   const Dataset ds = test::with_reference_fixes(test::biased_weaving_drive(30.0, "weaving"), 10);
-  pipeline::Options o = options();
+  pipeline::Options o = live_options();
   o.filter.gap_substep_s = 0.02;  // the data's interval, which the run takes from its planning pass
   eval::StudyPlan none;
   none.enabled = false;
@@ -93,14 +93,14 @@ TEST(LiveRun, RefusesWhatAStreamCannotDoNamingTheKey) {
   eval::PrepareOptions a;
   a.mounting = eval::PrepareOptions::Mounting::kEstimate;
   try {
-    pipeline::LiveRun run(options(), a, {}, {});
+    pipeline::LiveRun run(live_options(), a, {}, {});
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("align.mounting: estimate"), std::string::npos);
   }
   eval::PrepareOptions t;
   t.estimate_time_offset = true;
-  EXPECT_THROW(pipeline::LiveRun(options(), t, {}, {}), InputError);
+  EXPECT_THROW(pipeline::LiveRun(live_options(), t, {}, {}), InputError);
 }
 
 TEST(LiveRun, SaysWhyItNeverStarted) {
@@ -111,7 +111,7 @@ TEST(LiveRun, SaysWhyItNeverStarted) {
     f.lon_rad = ds.gnss.front().lon_rad;
   }
   try {
-    live(ds, options(), track_alignment());
+    live(ds, live_options(), track_alignment());
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("never moved fast enough"), std::string::npos) << e.what();

@@ -41,7 +41,7 @@ void expect_branches_equal_single_runs(const Dataset& ds, const pipeline::Option
   }
 }
 
-pipeline::Options options() {
+pipeline::Options study_options() {
   pipeline::Options o;
   o.filter.ekf.imu = ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
   return o;
@@ -52,7 +52,7 @@ pipeline::Options options() {
 TEST(OutageStudy, BranchEqualsASeparateRunWithThatOutage) {
   // Rate errors so the outage has something to show: a gyro and an accelerometer bias.
   const Dataset ds = test::with_reference_fixes(test::biased_weaving_drive(90.0, "weaving"), 5);
-  expect_branches_equal_single_runs(ds, options(), {{30.0, 10.0}, {45.0, 20.0}});
+  expect_branches_equal_single_runs(ds, study_options(), {{30.0, 10.0}, {45.0, 20.0}});
 }
 
 TEST(OutagePlan, SpreadsOutagesAndAvoidsGaps) {

@@ -12,7 +12,7 @@ using namespace dkf::filter;
 
 namespace {
 
-FilterOptions options() {
+FilterOptions replay_options() {
   FilterOptions o;
   o.ekf.imu = ImuErrorModel::from_datasheet(0.1, 0.05, 5.0, 100.0, 3600.0, 3600.0);
   o.nhc_sigma_mps = 0.1;
@@ -45,13 +45,13 @@ TEST(ReplayFilter, ALateFixGivesTheOnTimeStateOnceItHasArrived) {
   std::vector<NavState> on_time;
   RunStats on_time_stats;
   {
-    pipeline::ReplayFilter f(Filter(d.tr.truth.front(), options()), {});
+    pipeline::ReplayFilter f(Filter(d.tr.truth.front(), replay_options()), {});
     feed_late(f, d, 0.0, [&](std::size_t, const Filter& x) { on_time.push_back(x.last().nav); });
     EXPECT_EQ(f.late_applied(), 0u);
     on_time_stats = f.filter().stats();
   }
   // 0.15 s late: 7-8 IMU records (50 Hz) after the fix's time.
-  pipeline::ReplayFilter late(Filter(d.tr.truth.front(), options()), {});
+  pipeline::ReplayFilter late(Filter(d.tr.truth.front(), replay_options()), {});
   std::size_t j = 0, compared = 0;
   const double delay_s = 0.15;
   const std::size_t fed = feed_late(late, d, delay_s, [&](std::size_t k, const Filter& x) {
@@ -78,7 +78,7 @@ TEST(ReplayFilter, FixesOlderThanTheHistoryAreCountedNotUsed) {
   const test::WeavingDrive d = test::weaving_drive({.duration_s = 20.0});
   pipeline::ReplayOptions o;
   o.history_s = 0.5;
-  pipeline::ReplayFilter f(Filter(d.tr.truth.front(), options()), o);
+  pipeline::ReplayFilter f(Filter(d.tr.truth.front(), replay_options()), o);
   const std::size_t fed = feed_late(f, d, 1.0, [](std::size_t, const Filter&) {});
   EXPECT_EQ(f.late_applied(), 0u);
   EXPECT_EQ(f.late_dropped(), fed);
@@ -89,7 +89,7 @@ TEST(ReplayFilter, WithoutHistoryALateFixIsStale) {
   const test::WeavingDrive d = test::weaving_drive({.duration_s = 20.0});
   pipeline::ReplayOptions o;
   o.history_s = 0.0;
-  pipeline::ReplayFilter f(Filter(d.tr.truth.front(), options()), o);
+  pipeline::ReplayFilter f(Filter(d.tr.truth.front(), replay_options()), o);
   feed_late(f, d, 0.1, [](std::size_t, const Filter&) {});
   EXPECT_EQ(f.late_applied(), 0u);
   EXPECT_GT(f.filter().stats().gnss_stale, 90u);

@@ -31,13 +31,13 @@ Dataset exact_drive(double duration_s) {
   return ds;
 }
 
-pipeline::Options options() {
+pipeline::Options run_options() {
   pipeline::Options o;
   o.filter.ekf.imu = ImuErrorModel::from_datasheet(0.05, 0.02, 0.5, 20.0, 3600.0, 3600.0);
   return o;
 }
 
-pipeline::JobResult run(const Dataset& ds, const pipeline::Options& o) {
+pipeline::JobResult run_without_study(const Dataset& ds, const pipeline::Options& o) {
   eval::StudyPlan none;
   none.enabled = false;
   return pipeline::run_in_memory(ds, o, none);
@@ -56,7 +56,7 @@ double worst_error(const pipeline::JobResult& r, double t0_s = -1e9, double t1_s
 
 TEST(Run, StaysOnTheTruthWithExactData) {
   const Dataset ds = exact_drive(120.0);
-  const pipeline::JobResult r = run(ds, options());
+  const pipeline::JobResult r = run_without_study(ds, run_options());
   const double worst = worst_error(r);
   std::printf("largest position error over 120 s with exact data: %.2e m\n", worst);
   // Measured 4.5e-6 m (the strapdown's integration error at 100 Hz; Release, x86-64): the bound is
@@ -78,7 +78,7 @@ TEST(Run, BridgesADataGapWithNoFixInItByInterpolatingTheRates) {
   for (const auto& f : ds.gnss)
     if (f.t_s < 59.95 || f.t_s > 61.65) fixes.push_back(f);
   ds.gnss = fixes;
-  const pipeline::JobResult r = run(ds, options());
+  const pipeline::JobResult r = run_without_study(ds, run_options());
   ASSERT_EQ(r.stats.gaps.size(), 1u);
   EXPECT_NEAR(r.stats.gaps[0].length_s, 1.61, 0.011);
   // The first epoch after the gap, before a fix corrects it.
@@ -86,7 +86,8 @@ TEST(Run, BridgesADataGapWithNoFixInItByInterpolatingTheRates) {
   std::printf("position error just after a 1.6 s gap with no fix in it: %.3e m\n", after_gap);
   // The weaving drive's rates are smooth (a 12 m/s sine), so linear interpolation across 1.6 s
   // errs by a few millimetres: measured 4.2e-3 m (Release, x86-64); the bound is ten times that.
-  EXPECT_GT(after_gap, worst_error(run(exact_drive(120.0), options()), 61.6, 61.65));
+  EXPECT_GT(after_gap,
+            worst_error(run_without_study(exact_drive(120.0), run_options()), 61.6, 61.65));
   EXPECT_LT(after_gap, 0.04);
 }
 
@@ -96,9 +97,9 @@ TEST(Run, InnovationGateKeepsASingleWrongFixFromPullingTheSolution) {
   for (auto& f : ds.gnss)
     if (std::abs(f.t_s - 30.0) < 1e-6) f.lat_rad += 50.0 / geodesy::radii(f.lat_rad).R_M_m;
   for (double gate : {0.0, 16.27}) {
-    pipeline::Options o = options();
+    pipeline::Options o = run_options();
     o.filter.ekf.innovation_gate_chi2 = gate;
-    const pipeline::JobResult r = run(ds, o);
+    const pipeline::JobResult r = run_without_study(ds, o);
     const double worst = worst_error(r);
     std::printf("gate %.2f: rejected %zu fixes, largest error %.3e m\n", gate,
                 r.stats.gnss_rejected, worst);
@@ -114,9 +115,9 @@ TEST(Run, InnovationGateKeepsASingleWrongFixFromPullingTheSolution) {
 
 TEST(Run, OutagesHideFixesAndTheFilterOnlyPredicts) {
   const Dataset ds = exact_drive(60.0);
-  pipeline::Options o = options();
+  pipeline::Options o = run_options();
   o.filter.outages.list = {{20.0, 10.0}};
-  const pipeline::JobResult r = run(ds, o);
+  const pipeline::JobResult r = run_without_study(ds, o);
   std::size_t hidden = 0;
   for (const auto& rec : r.records) hidden += rec.in_outage ? 1 : 0;
   EXPECT_EQ(hidden, 100u);  // the epochs of the hidden fixes: 10 s at 10 Hz
@@ -128,16 +129,17 @@ TEST(Run, PreparationSettingsReachThePreparationStage) {
   // exact, so the error grows (the filter alone, which never sees the preparation's settings,
   // could not do this).
   const Dataset ds = exact_drive(30.0);
-  pipeline::Options lagged = options();
+  pipeline::Options lagged = run_options();
   lagged.prepare.gyro_lag_s = 0.05;
-  EXPECT_GT(worst_error(run(ds, lagged)), 100.0 * worst_error(run(ds, options())));
+  EXPECT_GT(worst_error(run_without_study(ds, lagged)),
+            100.0 * worst_error(run_without_study(ds, run_options())));
 }
 
 TEST(Run, NaNInTheDataStopsWithTheEpochNamed) {
   Dataset ds = exact_drive(5.0);
   ds.imu[250].accel_b.x() = std::nan("");
   try {
-    run(ds, options());
+    run_without_study(ds, run_options());
     FAIL() << "expected a NumericalError";
   } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("epoch 25"), std::string::npos) << e.what();
