@@ -121,36 +121,23 @@ set_tests_properties(cli.shipped_configs PROPERTIES LABELS cli TIMEOUT 300)
 # The command line against docs/configuration.md's option tables, and its exit statuses
 # (tests/python/test_cli_docs.py): plain Python, so it runs whether or not the module is built.
 find_program(DKF_PYTHON3 NAMES python3)
+# dkf_add_cli_python_test(<name> <module> <timeout_s>): a plain-Python test of the dkf program in
+# tests/python (no module needed), run with DKF_CLI and DKF_SOURCE_DIR, labelled cli.
+function(dkf_add_cli_python_test name module timeout_s)
+  add_test(NAME ${name}
+           COMMAND ${DKF_PYTHON3} -m unittest -v ${module}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(${name} PROPERTIES
+    LABELS cli
+    TIMEOUT ${timeout_s}
+    ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
+endfunction()
 if(DKF_PYTHON3)
-  add_test(NAME cli.docs
-           COMMAND ${DKF_PYTHON3} -m unittest -v test_cli_docs
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(cli.docs PROPERTIES
-    LABELS cli
-    TIMEOUT 60
-    ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
+  dkf_add_cli_python_test(cli.docs test_cli_docs 60)
   # motion_adapt: through dkf stream and dkf ekf (tests/python/test_motion_adapt_cli.py).
-  add_test(NAME cli.motion_adapt
-           COMMAND ${DKF_PYTHON3} -m unittest -v test_motion_adapt_cli
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(cli.motion_adapt PROPERTIES
-    LABELS cli
-    TIMEOUT 120
-    ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
+  dkf_add_cli_python_test(cli.motion_adapt test_motion_adapt_cli 120)
   # dkf stream against dkf ekf on the same records, and late fixes (tests/python/test_stream_parity.py).
-  add_test(NAME cli.stream_parity
-           COMMAND ${DKF_PYTHON3} -m unittest -v test_stream_parity
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(cli.stream_parity PROPERTIES
-    LABELS cli
-    TIMEOUT 300
-    ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
-  # Multi-drive training against its golden file (tests/python/test_multi_drive_training.py, issue 23).
-  add_test(NAME cli.multi_drive_training
-           COMMAND ${DKF_PYTHON3} -m unittest -v test_multi_drive_training
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(cli.multi_drive_training PROPERTIES
-    LABELS cli
-    TIMEOUT 120
-    ENVIRONMENT "DKF_SOURCE_DIR=${PROJECT_SOURCE_DIR};DKF_CLI=$<TARGET_FILE:dkf>;PYTHONDONTWRITEBYTECODE=1")
+  dkf_add_cli_python_test(cli.stream_parity test_stream_parity 300)
+  # Multi-drive training against its golden file (tests/python/test_multi_drive_training.py).
+  dkf_add_cli_python_test(cli.multi_drive_training test_multi_drive_training 120)
 endif()

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 
+#include "arrays.hpp"
 #include "bindings.hpp"
 #include "common/dataset.hpp"
 #include "common/error.hpp"
@@ -30,14 +31,6 @@ const std::vector<std::string> kGnssColumns{
 const std::vector<std::string> kReferenceColumns{"t_s",       "lat_deg", "lon_deg", "h_m",
                                                  "v_n_mps",   "v_e_mps", "v_d_mps", "roll_deg",
                                                  "pitch_deg", "yaw_deg"};
-
-using InputArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-std::string shape_text(const InputArray& a) {
-  std::string s = "(";
-  for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
-  return s + (a.ndim() == 1 ? ",)" : ")");
-}
 
 /// Checks that `a` is 2-D with one of the allowed column counts and all values finite; returns the
 /// column count. The messages name the argument, the row and the column, as the file readers name
@@ -130,27 +123,7 @@ std::shared_ptr<Dataset> from_arrays(const InputArray& imu, const std::optional<
     check_latitude(g, "gnss");
     for (py::ssize_t i = 0; i < g.shape(0); ++i) {
       const double* r = g.data(i, 0);
-      GnssFix f;
-      f.t_s = r[0];
-      f.lat_rad = r[1] * kDegToRad;
-      f.lon_rad = r[2] * kDegToRad;
-      f.h_m = r[3];
-      if (cols >= 7) {
-        f.sigma_ned_m = Eigen::Vector3d(r[4], r[5], r[6]);
-        if (!(f.sigma_ned_m.minCoeff() > 0.0))
-          throw InputError(fmt::format(
-              "Dataset.from_arrays: gnss: row {}: position sigmas (columns 4-6) must be positive",
-              i));
-      }
-      if (cols == 13) {
-        f.v_n = Eigen::Vector3d(r[7], r[8], r[9]);
-        f.sigma_v_mps = Eigen::Vector3d(r[10], r[11], r[12]);
-        if (f.sigma_v_mps.minCoeff() < 0.0)
-          throw InputError(fmt::format(
-              "Dataset.from_arrays: gnss: row {}: velocity sigmas (columns 10-12) must not be "
-              "negative (0: no velocity)",
-              i));
-      }
+      const GnssFix f = fix_of_row(r, cols, static_cast<std::size_t>(i), "Dataset.from_arrays");
       ds->gnss.push_back(f);
     }
   }

@@ -287,8 +287,8 @@ void init_ekf(py::module_& m) {
           };
         }
         // motion_adapt: in the configuration: the online adaptation wraps whichever source runs.
-        make_motion =
-            motion::with_adaptation(make_motion, c.run.motion_adapt, c.run.run.filter.nhc_sigma_mps);
+        make_motion = motion::with_adaptation(make_motion, c.run.motion_adapt,
+                                              c.run.run.filter.nhc_sigma_mps);
         return run_filter(ds, c, outages, study, {}, "EKF", make_motion, imu_only);
       },
       py::arg("dataset"), py::arg("config") = py::none(), py::kw_only(),

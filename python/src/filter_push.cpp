@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "arrays.hpp"
 #include "bindings.hpp"
 #include "common/error.hpp"
 #include "common/rotation.hpp"
@@ -27,35 +28,14 @@
 #include "motion/learned_source.hpp"
 #include "pipeline/live_run.hpp"
 #include "push_epoch.hpp"
+#include "push_filter.hpp"
 
 namespace dkf::python {
 
 namespace {
 
 using units::kDegToRad;
-using PushInput = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-std::string push_shape_text(const PushInput& a) {
-  std::string s = "(";
-  for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
-  return s + (a.ndim() == 1 ? ",)" : ")");
-}
-
-/// A 3-vector argument: exactly 3 finite values, else an InputError naming `where` and `arg`.
-Eigen::Vector3d vec3(const PushInput& a, const char* where, const char* arg) {
-  if (a.ndim() != 1 || a.shape(0) != 3)
-    throw InputError(
-        fmt::format("{}: {}: expected 3 values, got shape {}", where, arg, push_shape_text(a)));
-  const double* d = a.data();
-  for (int k = 0; k < 3; ++k)
-    if (!std::isfinite(d[k]))
-      throw InputError(fmt::format("{}: {}[{}]: not finite ({})", where, arg, k, d[k]));
-  return {d[0], d[1], d[2]};
-}
-
-void check_finite(double v, const char* where, const char* arg) {
-  if (!std::isfinite(v)) throw InputError(fmt::format("{}: {}: not finite ({})", where, arg, v));
-}
+using PushInput = InputArray;
 
 ImuSample::Kind imu_kind_of(const std::string& kind, const char* where) {
   if (kind == "rate") return ImuSample::Kind::kRate;
@@ -70,7 +50,7 @@ std::vector<GnssFix> fixes_of_table(const PushInput& g, const char* where) {
     throw InputError(fmt::format(
         "{}: gnss: expected an N x 4, 7 or 13 array (t_s, lat_deg, lon_deg, h_m[, sigma NED m[, v "
         "NED m/s, sigma v NED m/s]]), got shape {}",
-        where, push_shape_text(g)));
+        where, shape_text(g)));
   const auto rows = static_cast<std::size_t>(g.shape(0));
   const auto cols = static_cast<std::size_t>(g.shape(1));
   std::vector<GnssFix> out(rows);
@@ -84,24 +64,7 @@ std::vector<GnssFix> fixes_of_table(const PushInput& g, const char* where) {
       throw InputError(
           fmt::format("{}: gnss: row {}: lat_deg {} is outside [-90, 90]", where, i, r[1]));
     GnssFix& f = out[i];
-    f.t_s = r[0];
-    f.lat_rad = r[1] * kDegToRad;
-    f.lon_rad = r[2] * kDegToRad;
-    f.h_m = r[3];
-    if (cols >= 7) {
-      f.sigma_ned_m = Eigen::Vector3d(r[4], r[5], r[6]);
-      if (!(f.sigma_ned_m.minCoeff() > 0.0))
-        throw InputError(fmt::format(
-            "{}: gnss: row {}: position sigmas (columns 4-6) must be positive", where, i));
-    }
-    if (cols == 13) {
-      f.v_n = Eigen::Vector3d(r[7], r[8], r[9]);
-      f.sigma_v_mps = Eigen::Vector3d(r[10], r[11], r[12]);
-      if (f.sigma_v_mps.minCoeff() < 0.0)
-        throw InputError(fmt::format(
-            "{}: gnss: row {}: velocity sigmas (columns 10-12) must not be negative (0: none)",
-            where, i));
-    }
+    f = fix_of_row(r, cols, i, where);
     if (i > 0 && f.t_s < out[i - 1].t_s)
       throw InputError(
           fmt::format("{}: gnss: row {}: time {} s is before the previous row's {} s "
@@ -110,185 +73,6 @@ std::vector<GnssFix> fixes_of_table(const PushInput& g, const char* where) {
   }
   return out;
 }
-
-/// A motion model file's learned measurements, as dkf ekf and dkf stream use them.
-struct MotionPlugin {
-  std::shared_ptr<const motion::MotionModel> model;
-  motion::MotionUse use;
-  std::string path;
-};
-
-// LiveRun hands each closed epoch to its output; the wrapper's output writes to the list of the
-// call in progress, named here rather than captured, so that a copy of the run (a branch) needs no
-// rebinding: whichever copy is fed writes to its own call's list.
-thread_local std::vector<filter::EpochRecord>* t_closed = nullptr;
-
-void collect_closed(const filter::EpochRecord& rec) {
-  if (t_closed) t_closed->push_back(rec);
-}
-
-class ClosedInto {
- public:
-  explicit ClosedInto(std::vector<filter::EpochRecord>& out) : prev_(t_closed) { t_closed = &out; }
-  ~ClosedInto() { t_closed = prev_; }
-  ClosedInto(const ClosedInto&) = delete;
-  ClosedInto& operator=(const ClosedInto&) = delete;
-
- private:
-  std::vector<filter::EpochRecord>* prev_;
-};
-
-/// The run, its refusals of the configuration (an align: setting a stream cannot follow) named as
-/// the constructor's.
-pipeline::LiveRun live_run(const pipeline::Options& opt, const eval::PrepareOptions& align,
-                           double fix_history_s, pipeline::MotionFactory make_motion) {
-  pipeline::LiveOptions live;
-  live.replay.history_s = fix_history_s;
-  try {
-    return pipeline::LiveRun(opt, align, live, &collect_closed, std::move(make_motion));
-  } catch (const InputError& e) {
-    throw InputError(fmt::format("Filter: config: {}", e.what()));
-  }
-}
-
-/// dkf.Filter: pipeline::LiveRun (what dkf stream runs) plus the checks that name the Python
-/// argument.
-class PushFilter {
- public:
-  PushFilter(const pipeline::Options& opt, const eval::PrepareOptions& align, double fix_history_s,
-             pipeline::MotionFactory make_motion, std::string source,
-             const std::optional<MotionPlugin>& unchecked_model)
-      : run_(live_run(opt, align, fix_history_s, std::move(make_motion))),
-        source_(std::move(source)),
-        fix_history_s_(fix_history_s),
-        imu_offset_s_(align.imu_time_offset_s),
-        unchecked_model_(unchecked_model) {}
-
-  void start_at(const NavState& initial, const ImuBias& bias) { run_.start_at(initial, bias); }
-
-  /// One record through the preparation; the epochs it closes are appended to closed.
-  void feed_imu(const ImuSample& s, const char* where, std::vector<filter::EpochRecord>& closed) {
-    check_imu_time(s.t_s, where, "t_s");
-    precheck_kind(s.kind, where);
-    kind_ = s.kind;
-    if (unchecked_model_) check_model_rate(s.t_s);
-    ClosedInto into(closed);
-    run_.push_imu(s);
-    last_imu_t_ = s.t_s;
-  }
-
-  void feed_gnss(const GnssFix& fix, const char* where, const char* arg) {
-    check_gnss_time(fix.t_s, where, arg);
-    run_.push_gnss(fix);
-    last_fix_t_ = fix.t_s;
-  }
-
-  std::vector<filter::EpochRecord> finish() {
-    check_open("Filter.finish");
-    finished_ = true;
-    std::vector<filter::EpochRecord> closed;
-    ClosedInto into(closed);
-    try {
-      run_.finish();
-    } catch (const InputError& e) {
-      throw InputError(fmt::format("Filter.finish: {}", e.what()));
-    }
-    return closed;
-  }
-
-  void check_open(const char* where) const {
-    if (finished_)
-      throw InputError(fmt::format(
-          "{}: this filter was finished (finish() was called): copy it before finishing to go on",
-          where));
-  }
-
-  /// The preparation drops backward and duplicate time tags as dkf stream and run_ekf do; refused
-  /// here is only what no screening can place.
-  void check_imu_time(double t_s, const char* where, const std::string& arg) const {
-    check_open(where);
-    check_finite(t_s, where, arg.c_str());
-    if (start_t_s_ && t_s < *start_t_s_ - 1e-9)
-      throw InputError(fmt::format(
-          "{}: {}: {} s is before the data set's alignment at {} s, where the filter starts "
-          "(Filter.start_t_s; run_ekf drops the records before it too)",
-          where, arg, t_s, *start_t_s_));
-  }
-  void check_gnss_time(double t_s, const char* where, const std::string& arg) const {
-    check_open(where);
-    check_finite(t_s, where, arg.c_str());
-    if (last_fix_t_ && t_s < *last_fix_t_)
-      throw InputError(
-          fmt::format("{}: {}: {} s is before the previous fix's {} s (fixes must be in time "
-                      "order; one may come late, after IMU records past its time: fix_history_s)",
-                      where, arg, t_s, *last_fix_t_));
-  }
-
-  /// The check feed_imu will make, made on records about to be fed (so that a whole array is
-  /// refused before any of it is fed).
-  void precheck_model_rate(const std::vector<ImuSample>& next) const {
-    if (!unchecked_model_) return;
-    std::vector<double> d = dts_;
-    std::optional<double> last = last_imu_t_;
-    for (const ImuSample& s : next) {
-      if (d.size() >= 50) break;
-      if (last) d.push_back(s.t_s - *last);
-      last = s.t_s;
-    }
-    if (d.size() >= 50) check_rate_of(d);
-  }
-  void precheck_kind(ImuSample::Kind k, const char* where) const {
-    if (kind_ && *kind_ != k)
-      throw InputError(fmt::format(
-          "{}: this filter was fed {} records so far (feed_imu takes rates, feed_imu_increment "
-          "increments; kind= of feed_imu_array): one filter takes one kind",
-          where, *kind_ == ImuSample::Kind::kRate ? "rate" : "increment"));
-  }
-
-  void set_start(double t_s) { start_t_s_ = t_s; }
-  std::optional<double> start_t_s() const { return start_t_s_; }
-  std::optional<double> last_imu_t_s() const { return last_imu_t_; }
-  const pipeline::LiveRun& run() const { return run_; }
-  /// The filter, once started; else an InputError naming `what`.
-  const filter::Filter& started_filter(const char* what) const {
-    if (!run_.started())
-      throw InputError(fmt::format(
-          "{}: the filter has not started yet (Filter.started is False: it waits for the GNSS "
-          "track to move fast enough for the alignment, align.min_speed_mps)",
-          what));
-    return run_.filter();
-  }
-  const std::string& source() const { return source_; }
-  double fix_history_s() const { return fix_history_s_; }
-  double imu_offset_s() const { return imu_offset_s_; }
-
- private:
-  /// The model's rate is checked once the records have shown theirs (the median of the first 50
-  /// intervals), as dkf stream checks it; a wrong rate refuses this record and every later one.
-  void check_model_rate(double t_s) {
-    if (last_imu_t_ && dts_.size() < 50) dts_.push_back(t_s - *last_imu_t_);
-    if (dts_.size() < 50) return;
-    check_rate_of(dts_);
-    unchecked_model_.reset();
-    dts_.clear();
-  }
-  void check_rate_of(std::vector<double> d) const {
-    std::nth_element(d.begin(), d.begin() + 25, d.end());
-    unchecked_model_->model->check_rate(1.0 / d[25], unchecked_model_->path, "the IMU input");
-  }
-
-  pipeline::LiveRun run_;
-  std::string source_;
-  double fix_history_s_;
-  double imu_offset_s_;               ///< align.imu_time_offset_s, which LiveRun adds to IMU times
-  std::optional<double> last_imu_t_;  ///< the last record as given (before the clock offset)
-  std::optional<double> last_fix_t_;
-  std::optional<double> start_t_s_;  ///< an aligned data set's start (from_dataset)
-  std::optional<ImuSample::Kind> kind_;
-  std::optional<MotionPlugin> unchecked_model_;
-  std::vector<double> dts_;
-  bool finished_ = false;
-};
 
 /// The pipeline options of a configuration and its learned motion measurements, as dkf stream
 /// takes them: outages None keeps the configuration's (as run_ekf); motion_model (else the
@@ -464,6 +248,20 @@ py::list epoch_list(const std::vector<filter::EpochRecord>& recs) {
   return out;
 }
 
+/// feed_imu and feed_imu_increment: one record of this kind, the epochs it closed.
+py::list feed_one(PushFilter& pf, ImuSample::Kind kind, double t_s, const PushInput& gyro,
+                  const PushInput& accel, const char* where, const char* gyro_arg,
+                  const char* accel_arg) {
+  ImuSample s;
+  s.t_s = t_s;
+  s.kind = kind;
+  s.gyro_b = vec3(gyro, where, gyro_arg);
+  s.accel_b = vec3(accel, where, accel_arg);
+  std::vector<filter::EpochRecord> closed;
+  pf.feed_imu(s, where, closed);
+  return epoch_list(closed);
+}
+
 py::dict epoch_table(const std::vector<filter::EpochRecord>& recs) {
   EpochTable table(recs.size());
   for (std::size_t i = 0; i < recs.size(); ++i) table.set(i, recs[i]);
@@ -474,25 +272,13 @@ py::dict feed_imu_array(PushFilter& pf, const PushInput& imu, const std::optiona
                         const std::string& kind, bool finish) {
   constexpr const char* kWhere = "Filter.feed_imu_array";
   const ImuSample::Kind k = imu_kind_of(kind, kWhere);
-  if (imu.ndim() != 2 || imu.shape(1) != 7)
-    throw InputError(fmt::format(
-        "{}: imu: expected an N x 7 array (t_s, gyro xyz, accel xyz; body FRD), got shape {}",
-        kWhere, push_shape_text(imu)));
-  const auto n = static_cast<std::size_t>(imu.shape(0));
-  std::vector<ImuSample> samples(n);
   // Everything checked before the first record is fed, so that bad input leaves the filter as it
   // was.
+  const std::vector<ImuSample> samples =
+      imu_records_of(imu, k, kWhere, "t_s, gyro xyz, accel xyz; body FRD");
+  const std::size_t n = samples.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const double* r = imu.data() + i * 7;
-    for (std::size_t j = 0; j < 7; ++j)
-      if (!std::isfinite(r[j]))
-        throw InputError(
-            fmt::format("{}: imu: row {}, column {}: not finite ({})", kWhere, i, j, r[j]));
-    ImuSample& s = samples[i];
-    s.t_s = r[0];
-    s.kind = k;
-    s.gyro_b = Eigen::Vector3d(r[1], r[2], r[3]);
-    s.accel_b = Eigen::Vector3d(r[4], r[5], r[6]);
+    const ImuSample& s = samples[i];
     pf.check_imu_time(s.t_s, kWhere, fmt::format("imu[{}, 0]", i));
   }
   if (n > 0) pf.precheck_kind(k, kWhere);
@@ -587,15 +373,8 @@ void init_filter_push(py::module_& m) {
       .def(
           "feed_imu",
           [](PushFilter& pf, double t_s, const PushInput& gyro_radps, const PushInput& accel_mps2) {
-            constexpr const char* kWhere = "Filter.feed_imu";
-            ImuSample s;
-            s.t_s = t_s;
-            s.kind = ImuSample::Kind::kRate;
-            s.gyro_b = vec3(gyro_radps, kWhere, "gyro_radps");
-            s.accel_b = vec3(accel_mps2, kWhere, "accel_mps2");
-            std::vector<filter::EpochRecord> closed;
-            pf.feed_imu(s, kWhere, closed);
-            return epoch_list(closed);
+            return feed_one(pf, ImuSample::Kind::kRate, t_s, gyro_radps, accel_mps2,
+                            "Filter.feed_imu", "gyro_radps", "accel_mps2");
           },
           py::arg("t_s"), py::arg("gyro_radps"), py::arg("accel_mps2"),
           "One IMU record of rates (angular rate rad/s, specific force m/s^2, in the IMU's "
@@ -607,15 +386,8 @@ void init_filter_push(py::module_& m) {
       .def(
           "feed_imu_increment",
           [](PushFilter& pf, double t_s, const PushInput& dtheta_rad, const PushInput& dv_mps) {
-            constexpr const char* kWhere = "Filter.feed_imu_increment";
-            ImuSample s;
-            s.t_s = t_s;
-            s.kind = ImuSample::Kind::kIncrement;
-            s.gyro_b = vec3(dtheta_rad, kWhere, "dtheta_rad");
-            s.accel_b = vec3(dv_mps, kWhere, "dv_mps");
-            std::vector<filter::EpochRecord> closed;
-            pf.feed_imu(s, kWhere, closed);
-            return epoch_list(closed);
+            return feed_one(pf, ImuSample::Kind::kIncrement, t_s, dtheta_rad, dv_mps,
+                            "Filter.feed_imu_increment", "dtheta_rad", "dv_mps");
           },
           py::arg("t_s"), py::arg("dtheta_rad"), py::arg("dv_mps"),
           "One IMU record of increments over the interval ending at t_s (angle rad, velocity "

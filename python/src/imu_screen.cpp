@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "arrays.hpp"
 #include "bindings.hpp"
 #include "common/error.hpp"
 #include "filter/time_screen.hpp"
@@ -16,36 +17,15 @@ namespace dkf::python {
 
 namespace {
 
-using ScreenInput = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-std::string screen_shape_text(const ScreenInput& a) {
-  std::string s = "(";
-  for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
-  return s + (a.ndim() == 1 ? ",)" : ")");
-}
+using ScreenInput = InputArray;
 
 /// The batch run's IMU time screening (filter/time_screen.hpp) on an N x 7 array: the kept rows
 /// and the report.
 py::tuple screen_imu(const ScreenInput& imu, const std::optional<Config>& cfg) {
   constexpr const char* kWhere = "screen_imu";
-  if (imu.ndim() != 2 || imu.shape(1) != 7)
-    throw InputError(
-        fmt::format("{}: imu: expected an N x 7 array (Dataset.imu's layout), got "
-                    "shape {}",
-                    kWhere, screen_shape_text(imu)));
   const Config c = cfg ? *cfg : default_config();
-  const auto n = static_cast<std::size_t>(imu.shape(0));
-  std::vector<ImuSample> in(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double* r = imu.data() + i * 7;
-    for (std::size_t j = 0; j < 7; ++j)
-      if (!std::isfinite(r[j]))
-        throw InputError(
-            fmt::format("{}: imu: row {}, column {}: not finite ({})", kWhere, i, j, r[j]));
-    in[i].t_s = r[0];
-    in[i].gyro_b = Eigen::Vector3d(r[1], r[2], r[3]);
-    in[i].accel_b = Eigen::Vector3d(r[4], r[5], r[6]);
-  }
+  const std::vector<ImuSample> in =
+      imu_records_of(imu, ImuSample::Kind::kRate, kWhere, "Dataset.imu's layout");
   filter::TimeReport rep;
   const std::vector<ImuSample> out = filter::screen_imu_times(
       in, c.run.run.filter.max_imu_gap_s, rep, c.run.run.prepare.drop_interpolated_imu ? 4 : 0);

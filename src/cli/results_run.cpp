@@ -44,7 +44,8 @@ pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const Folder
     filter_noise.apply(run_options.filter);
   }
   if (cfg.motion_adapt.enabled) {
-    make_motion = motion::with_adaptation(make_motion, cfg.motion_adapt, cfg.run.filter.nhc_sigma_mps);
+    make_motion =
+        motion::with_adaptation(make_motion, cfg.motion_adapt, cfg.run.filter.nhc_sigma_mps);
     fmt::print("{}: motion measurements adapted online while GNSS is available (motion_adapt)\n",
                run.command);
   }
@@ -58,8 +59,8 @@ pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const Folder
     desc.notes.push_back(describe_filter_noise(filter_noise));
     fmt::print("{}: {}\n", run.command, desc.notes.back());
   }
-  const bool has_motion = cfg.motion || run.motion_override ||
-                          cfg.run.filter.nhc_sigma_mps > 0.0 || cfg.motion_adapt.enabled;
+  const bool has_motion = cfg.motion || run.motion_override || cfg.run.filter.nhc_sigma_mps > 0.0 ||
+                          cfg.motion_adapt.enabled;
   if (has_motion &&
       (!cfg.run.filter.motion_corrects_position || !cfg.run.filter.motion_corrects_heading)) {
     const char* left =

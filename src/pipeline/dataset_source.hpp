@@ -1,7 +1,7 @@
 #pragma once
-// An in-memory Dataset as a RecordSource (pipeline/record_source.hpp): for data sets that are prepared
-// as a whole before the run (an estimated mounting, clock offset or alignment needs every record)
-// and for the library's callers that hold one.
+// An in-memory Dataset as a RecordSource (pipeline/record_source.hpp): for data sets that are
+// prepared as a whole before the run (an estimated mounting, clock offset or alignment needs every
+// record) and for the library's callers that hold one.
 #include "common/dataset.hpp"
 #include "pipeline/record_source.hpp"
 

@@ -8,19 +8,9 @@
 #include "common/rotation.hpp"
 #include "common/units.hpp"
 #include "filter/outages.hpp"
+#include "pipeline/run.hpp"
 
 namespace dkf::pipeline {
-
-namespace {
-
-PreparationOptions live_preparation(const Options& opt) {
-  PreparationOptions p = opt.prepare;
-  p.max_imu_gap_s = opt.filter.max_imu_gap_s;
-  p.start_t_s.reset();  // the start is decided on the stream (LiveRun::start)
-  return p;
-}
-
-}  // namespace
 
 LiveRun::LiveRun(const Options& opt, const eval::PrepareOptions& align, const LiveOptions& live,
                  Output out, MotionFactory make_motion, StepFactory make_step)
@@ -29,7 +19,8 @@ LiveRun::LiveRun(const Options& opt, const eval::PrepareOptions& align, const Li
       out_(std::move(out)),
       make_motion_(std::move(make_motion)),
       make_step_(std::move(make_step)),
-      prep_(live_preparation(opt)) {
+      // No SourceInfo::initial: the start is decided on the stream (start()).
+      prep_(preparation_options(SourceInfo{}, opt)) {
   using M = eval::PrepareOptions::Mounting;
   if (align.mounting == M::kEstimate)
     throw InputError(

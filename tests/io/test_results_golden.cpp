@@ -25,7 +25,6 @@
 #include "io/config/config.hpp"
 #include "io/results/results_writer.hpp"
 #include "pipeline/job.hpp"
-#include "pipeline/job.hpp"
 #include "test_util.hpp"
 
 using namespace dkf;
@@ -270,8 +269,8 @@ void check(const std::string& case_name, const std::map<std::string, std::string
 TEST(ResultsGolden, Kitti0034TenHertzWithAShortStudyMatchesItsExcerpts) {
   DKF_SKIP_OUTSIDE_RELEASE();
   // A two-outage study (not the shipped 40) keeps the test short and still writes both study files.
-  check("kitti_0034_10hz",
-        run_case("kitti_0034_10hz", "config/kitti_0034_10hz.yaml", {true, {10.0}, 2, 30.0, 0.0, {}}));
+  check("kitti_0034_10hz", run_case("kitti_0034_10hz", "config/kitti_0034_10hz.yaml",
+                                    {true, {10.0}, 2, 30.0, 0.0, {}}));
 }
 
 TEST(ResultsGolden, Kitti0034HundredHertzWithoutStudyMatchesItsExcerpts) {
