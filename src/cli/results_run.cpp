@@ -11,6 +11,7 @@
 #include "io/results/results_writer.hpp"
 #include "pipeline/dataset_source.hpp"
 #include "pipeline/run.hpp"
+#include "pipeline/sink_thread.hpp"
 
 namespace dkf::cli {
 
@@ -103,12 +104,15 @@ pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const Folder
       return true;
     };
   }
+  pipeline::SinkThread rows([&writer](const filter::EpochRecord& rec,
+                                      const pipeline::EpochError& err) { writer.append(rec, err); });
   const pipeline::JobResult res = pipeline::run(
       *src, sp, run_options, cfg.study,
-      [&writer](const filter::EpochRecord& rec, const pipeline::EpochError& err) {
-        writer.append(rec, err);
+      [&rows](const filter::EpochRecord& rec, const pipeline::EpochError& err) {
+        rows.push(rec, err);
       },
       run.make_step, make_motion, faults);
+  rows.finish();
   const std::vector<std::string> files = writer.finish(res);
   fmt::print("\n{}\n", io::summary_text(res, desc));
   fmt::print("Results in {}/: {}\n", cfg.output_dir.string(), fmt::join(files, ", "));

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <stdexcept>
 
 #include "filter/heading_measurement.hpp"
 #include "filter/system_model.hpp"
@@ -71,6 +72,10 @@ void Ekf::predict(const ImuIncrement& raw) {
   omega_raw_b_ = raw.dtheta_b / raw.dt_s;
   // F at the start of the interval (the state the errors refer to), as in a first-order-hold EKF.
   // F and Phi by blocks (system_model.hpp): the dense 15 x 15 forms are the tests' reference.
+  if (navigation_only_ && !track_transition_ && !gm_on_ && dx_.isZero(0.0)) {
+    ins_.propagate(inc);
+    return;
+  }
   if (interval_.dt_s != raw.dt_s) interval_ = interval_terms(opt_.imu, raw.dt_s);
   const Transition Phi = discretize(error_dynamics_blocks(ins_.state(), f_b_, opt_.imu), interval_);
   ins_.propagate(inc);
@@ -125,6 +130,8 @@ template <int M>
 UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
                          const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, M>& R,
                          double gate_chi2, ConsiderStates consider) {
+  if (navigation_only_)
+    throw std::logic_error("Ekf: a measurement update while navigation-only (set_navigation_only)");
   if (gm_on_)
     return update_augmented<M>(H, Eigen::Matrix<double, M, 3>::Zero(), z, R, gate_chi2, consider);
   UpdateResult res;

@@ -168,6 +168,13 @@ class Ekf {
   /// since the epoch may have changed), rad/s.
   Eigen::Vector3d corrected_omega_b() const { return omega_raw_b_ - bias_.b_gyro_b; }
   void reset_ins_history() { ins_.reset_history(); }
+  /// Navigation only: predict() mechanizes without forming Phi or propagating P while the error
+  /// state is zero and nothing else needs Phi (no transition tracking, no GNSS error block). Where
+  /// no measurement will be applied (an outage-study branch without motion measurements), the
+  /// navigation solution does not depend on P, and Phi P Phi' + Q is three quarters of an epoch's
+  /// arithmetic. Any update while it is on is a logic error (update() throws).
+  void set_navigation_only(bool on) { navigation_only_ = on; }
+  bool navigation_only() const { return navigation_only_; }
   /// Moves the INS to a new state (bridging a data gap, re-initialisation); forgets its history.
   void set_nav(const NavState& s) {
     ins_.set_state(s);
@@ -181,6 +188,7 @@ class Ekf {
   Vec15 dx_ = Vec15::Zero();
   Mat15 P_ = Mat15::Zero();
   bool track_transition_ = false;
+  bool navigation_only_ = false;
   Mat15 Phi_acc_ = Mat15::Identity();
   Eigen::Vector3d f_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_b_ = Eigen::Vector3d::Zero();

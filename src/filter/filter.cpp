@@ -43,6 +43,12 @@ void Filter::set_motion_source(std::unique_ptr<MotionSource> m) {
   motion_ = std::move(m);
 }
 
+bool Filter::navigate_without_covariance() {
+  const bool ok = !motion_ && !model_ && !opt_.record_smoother_nodes;
+  ekf_.set_navigation_only(ok);
+  return ok;
+}
+
 void Filter::inflate_for_gap(double dt) {
   const double sa = opt_.gap_accel_sigma_mps2, sw = opt_.gap_rate_sigma_radps;
   Vec15 add = Vec15::Zero();

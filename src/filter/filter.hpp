@@ -177,6 +177,12 @@ class Filter {
   /// Replaces the fixed non-holonomic constraint; nullptr restores it.
   void set_motion_source(std::unique_ptr<MotionSource> m);
   MotionSource* motion_source() { return motion_.get(); }
+  /// For a copy that will be fed no usable fix (an outage-study branch, fed up to its outage's
+  /// end): navigate without propagating the covariance (Ekf::set_navigation_only) when nothing
+  /// else updates the filter either (no motion measurements, no modelling step, no smoother
+  /// nodes). The navigation solution is then bit-for-bit the same; the sigmas stop changing.
+  /// Returns whether it took effect.
+  bool navigate_without_covariance();
 
   const FilterOptions& options() const { return opt_; }
   const RunStats& stats() const { return stats_; }

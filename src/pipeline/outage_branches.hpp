@@ -4,14 +4,9 @@
 // records without GNSS to its outage's end and compared with the reference there. Each outage is
 // thereby evaluated exactly as in a run that has only that outage, at the cost of one run plus the
 // outage spans. The branches run on a second thread beside the main run (StudyThread).
-#include <condition_variable>
-#include <deque>
-#include <exception>
 #include <list>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -19,6 +14,7 @@
 #include "eval/reference_track.hpp"
 #include "eval/statistics.hpp"
 #include "filter/filter.hpp"
+#include "pipeline/batch_thread.hpp"
 
 namespace dkf::pipeline {
 
@@ -113,6 +109,8 @@ class StudyRun {
     filter::OutageSchedule sched;
     sched.list = {windows_[slot]};
     f.set_outages(sched);
+    // A branch is scored on its position only and closes before GNSS returns.
+    f.navigate_without_covariance();
     Branch b{std::move(f), slot, {}, std::nullopt, {}};
     b.result.window = windows_[slot];
     branches_.push_back(std::move(b));
@@ -133,37 +131,11 @@ class StudyRun {
 /// order.
 class StudyThread {
  public:
-  explicit StudyThread(StudyRun& run) : run_(run), thread_([this] { loop(); }) {
-    batch_.reserve(kBatch);
-  }
-  StudyThread(const StudyThread&) = delete;
-  StudyThread& operator=(const StudyThread&) = delete;
-  /// Without finish() (the main run threw): stops the thread, dropping what it had not done.
-  ~StudyThread() {
-    if (!thread_.joinable()) return;
-    {
-      std::lock_guard<std::mutex> l(m_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-  }
-
-  void push(StudyEpoch&& e) {
-    batch_.push_back(std::move(e));
-    if (batch_.size() >= kBatch) flush();
-  }
+  explicit StudyThread(StudyRun& run)
+      : thread_([&run](StudyEpoch& e) { run.epoch(e); }, kBatch, kMaxBatches) {}
+  void push(StudyEpoch&& e) { thread_.push(std::move(e)); }
   /// Waits for the study's last epoch; rethrows what the study threw.
-  void finish() {
-    flush();
-    {
-      std::lock_guard<std::mutex> l(m_);
-      done_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-    if (error_) std::rethrow_exception(error_);
-  }
+  void finish() { thread_.finish(); }
 
  private:
   // The study's work comes in bursts (inside an outage window several branches run per epoch,
@@ -173,55 +145,7 @@ class StudyThread {
   // 11.8-18.5 MB (16) and 11.4-19.3 MB (64): the epochs queued while the main run runs ahead, and
   // what each thread's malloc arena keeps. Not worth it against the 20 MB bound.
   static constexpr std::size_t kBatch = 256, kMaxBatches = 4;
-
-  void flush() {
-    if (batch_.empty()) return;
-    std::unique_lock<std::mutex> l(m_);
-    cv_.wait(l, [&] { return queue_.size() < kMaxBatches || failed_; });
-    if (failed_) {
-      l.unlock();
-      thread_.join();
-      std::rethrow_exception(error_);
-    }
-    queue_.push_back(std::move(batch_));
-    l.unlock();
-    cv_.notify_all();
-    batch_ = std::vector<StudyEpoch>();
-    batch_.reserve(kBatch);
-  }
-
-  void loop() {
-    try {
-      for (;;) {
-        std::vector<StudyEpoch> b;
-        {
-          std::unique_lock<std::mutex> l(m_);
-          cv_.wait(l, [&] { return !queue_.empty() || done_ || stop_; });
-          if (stop_ || queue_.empty()) return;
-          b = std::move(queue_.front());
-          queue_.pop_front();
-        }
-        cv_.notify_all();
-        for (StudyEpoch& e : b) run_.epoch(e);
-      }
-    } catch (...) {
-      {
-        std::lock_guard<std::mutex> l(m_);
-        error_ = std::current_exception();
-        failed_ = true;
-      }
-      cv_.notify_all();
-    }
-  }
-
-  StudyRun& run_;
-  std::vector<StudyEpoch> batch_;
-  std::mutex m_;
-  std::condition_variable cv_;
-  std::deque<std::vector<StudyEpoch>> queue_;
-  bool done_ = false, stop_ = false, failed_ = false;
-  std::exception_ptr error_;
-  std::thread thread_;  // last: started after everything it uses
+  BatchThread<StudyEpoch> thread_;
 };
 
 }  // namespace dkf::pipeline

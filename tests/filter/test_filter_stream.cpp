@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "common/error.hpp"
 #include "filter/filter.hpp"
@@ -146,4 +147,69 @@ TEST(FilterStream, RefusesARecordThatIsNotAfterThePreviousOne) {
   f.feed(d.tr.rates[0]);
   f.feed(d.tr.rates[1]);
   EXPECT_THROW(f.feed(d.tr.rates[1]), InputError);
+}
+
+// An outage-study branch navigates without its covariance (Filter::navigate_without_covariance):
+// with no update possible the solution must be bit for bit the full filter's, the covariance
+// frozen, an update refused loudly, and with a motion constraint (which needs P) it must not
+// take effect at all.
+TEST(FilterStream, NavigationOnlyGivesTheSameSolutionWithoutTheCovariance) {
+  const Drive d = make_drive();
+  FilterOptions o = nhc_options();
+  o.nhc_sigma_mps = 0.0;  // GNSS only
+  Filter a(d.tr.truth.front(), o);
+  std::size_t j = 0, i = 0;
+  for (; i < 2003; ++i) {
+    const ImuSample& s = d.tr.rates[i];
+    while (j < d.gnss.size() && d.gnss[j].t_s <= s.t_s + 1e-9) a.feed(d.gnss[j++]);
+    a.feed(s);
+  }
+  OutageSchedule all;
+  all.list = {{0.0, 1e9}};
+  a.set_outages(all);
+  Filter b = a;
+  ASSERT_TRUE(b.navigate_without_covariance());
+  const Mat15 P_at_branch = b.ekf().covariance();
+  std::size_t hidden = 0;
+  for (std::size_t k = i; k < i + 1500; ++k) {
+    const ImuSample& s = d.tr.rates[k];
+    while (j < d.gnss.size() && d.gnss[j].t_s <= s.t_s + 1e-9) {
+      a.feed(d.gnss[j]);
+      b.feed(d.gnss[j++]);
+      ++hidden;
+    }
+    const EpochRecord& ra = a.feed(s);
+    const EpochRecord& rb = b.feed(s);
+    ASSERT_EQ(ra.nav.lat_rad, rb.nav.lat_rad) << "epoch " << k;
+    ASSERT_EQ(ra.nav.lon_rad, rb.nav.lon_rad) << "epoch " << k;
+    ASSERT_EQ(ra.nav.h_m, rb.nav.h_m) << "epoch " << k;
+    ASSERT_EQ(ra.nav.v_n, rb.nav.v_n) << "epoch " << k;
+    ASSERT_EQ(ra.nav.q_bn.coeffs(), rb.nav.q_bn.coeffs()) << "epoch " << k;
+  }
+  EXPECT_GT(hidden, 100u);  // fixes came and were hidden
+  EXPECT_EQ(b.ekf().covariance(), P_at_branch);
+  EXPECT_GT(a.ekf().covariance()(0, 0), 2.0 * P_at_branch(0, 0));  // 30 s unaided: it grew
+  // A fix outside an outage would need P: refused, not applied with a stale one.
+  b.set_outages(OutageSchedule{});
+  b.feed(d.gnss[j]);
+  EXPECT_THROW(
+      {
+        for (std::size_t k = i + 1500; k < i + 1520; ++k) b.feed(d.tr.rates[k]);
+      },
+      std::logic_error);
+}
+
+TEST(FilterStream, NavigationOnlyIsRefusedWhereAMeasurementNeedsTheCovariance) {
+  const Drive d = make_drive();
+  Filter nhc(d.tr.truth.front(), nhc_options());
+  EXPECT_FALSE(nhc.navigate_without_covariance());
+  FilterOptions o = nhc_options();
+  o.nhc_sigma_mps = 0.0;
+  o.record_smoother_nodes = true;
+  Filter smoothed(d.tr.truth.front(), o);
+  EXPECT_FALSE(smoothed.navigate_without_covariance());
+  // Refused means the covariance still propagates.
+  const Mat15 P0 = nhc.ekf().covariance();
+  for (std::size_t k = 0; k < 100; ++k) nhc.feed(d.tr.rates[k]);
+  EXPECT_NE(nhc.ekf().covariance(), P0);
 }
