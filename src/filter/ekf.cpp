@@ -116,7 +116,9 @@ UpdateResult Ekf::update_augmented(const Eigen::Matrix<double, M, kStates>& H,
   xa += K * y;
   const MatN IKH = MatN::Identity() - K * Ha;
   Pa = IKH * Pa * IKH.transpose() + K * R * K.transpose();
-  Pa = 0.5 * (Pa + Pa.transpose());
+  // eval(): written in place, the lower triangle would average the already averaged upper one
+  // (Eigen does not copy for an aliased transpose), and P would not be symmetric.
+  Pa = (0.5 * (Pa + Pa.transpose())).eval();
   dx_ = xa.template head<kStates>();
   g_n_m_ = xa.template tail<3>();
   P_ = Pa.template topLeftCorner<kStates, kStates>();
@@ -136,8 +138,11 @@ UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
     return update_augmented<M>(H, Eigen::Matrix<double, M, 3>::Zero(), z, R, gate_chi2, consider);
   UpdateResult res;
   const Eigen::Matrix<double, M, 1> y = z - H * dx_;
-  const Eigen::Matrix<double, kStates, M> PHt = P_ * H.transpose();
-  const Eigen::Matrix<double, M, M> S = H * PHt + R;
+  // Every product below is 15 x 15 x M at most and written lazyProduct: Eigen would run the 15 x
+  // 15 ones through its blocked GEMM (packing both operands), which took 17k instructions of a GNSS
+  // epoch.
+  const Eigen::Matrix<double, kStates, M> PHt = P_.lazyProduct(H.transpose());
+  const Eigen::Matrix<double, M, M> S = H.lazyProduct(PHt) + R;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   if (llt.info() != Eigen::Success) return res;
   res.nis = y.dot(llt.solve(y));
@@ -147,10 +152,13 @@ UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
   // A consider update (update_vehicle_velocity): the Joseph form below is exact for any gain.
   consider.apply(K);
   dx_ += K * y;  // Eq. 15
-  const Mat15 IKH = Mat15::Identity() - K * H;
-  P_ = IKH * P_ * IKH.transpose() +
-       K * R * K.transpose();  // Joseph form (Eq. 16, written correctly)
-  P_ = 0.5 * (P_ + P_.transpose());
+  // Joseph form (Eq. 16, written correctly), P+ = (I - K H) P (I - K H)' + K R K', by rank-M
+  // steps instead of two 15 x 15 x 15 products: with A = (I - K H) P = P - K (P H')',
+  // P+ = A - (A H') K' + K R K' = A + (K R - A H') K', for any K (the consider gain included).
+  const Mat15 A = P_ - K.lazyProduct(PHt.transpose());
+  const Eigen::Matrix<double, kStates, M> B = K.lazyProduct(R) - A.lazyProduct(H.transpose());
+  P_ = A + B.lazyProduct(K.transpose());
+  P_ = (0.5 * (P_ + P_.transpose())).eval();  // eval(): see update_augmented
   res.accepted = true;
   return res;
 }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "common/units.hpp"
 #include "filter/ekf.hpp"
@@ -154,4 +155,37 @@ TEST(EkfUpdate, NonholonomicJacobianMatchesNumericalDifferentiation) {
   ASSERT_TRUE(r.accepted);
   ekf.feedback();
   EXPECT_LT(std::abs((ekf.nav().C_bn().transpose() * ekf.nav().v_n).y()), 0.05);
+}
+
+// Ekf::update forms the Joseph form by rank-M steps (ekf.cpp). It must equal the textbook
+// (I - K H) P (I - K H)' + K R K' for a dense random P and H, for the optimal gain and for a
+// consider gain (rows zeroed), where the short form P+ = (I - K H) P would be wrong.
+TEST(EkfUpdate, JosephFormByRankStepsEqualsTheDenseFormula) {
+  std::srand(11);
+  for (int trial = 0; trial < 40; ++trial) {
+    EkfOptions opt;
+    Ekf ekf(start(), opt);
+    const Eigen::Matrix<double, kStates, kStates> L = Mat15::Random();
+    const Mat15 P = L * L.transpose() + 0.1 * Mat15::Identity();
+    ekf.set_covariance(P);
+    const Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Random();
+    const Eigen::Vector3d z = Eigen::Vector3d::Random();
+    const Eigen::Matrix3d R = Eigen::Vector3d(0.3, 0.5, 0.7).asDiagonal();
+    ConsiderStates consider;
+    consider.heading = trial % 2 == 1;
+    ASSERT_TRUE(ekf.update<3>(H, z, R, 0.0, consider).accepted);
+    const Eigen::Matrix3d S = H * P * H.transpose() + R;
+    Eigen::Matrix<double, kStates, 3> K = P * H.transpose() * S.inverse();
+    consider.apply(K);
+    const Mat15 IKH = Mat15::Identity() - K * H;
+    const Mat15 want = IKH * P * IKH.transpose() + K * R * K.transpose();
+    const double scale = want.cwiseAbs().maxCoeff();
+    EXPECT_LT((ekf.covariance() - want).cwiseAbs().maxCoeff(), 1e-12 * scale) << "trial " << trial;
+    EXPECT_EQ(ekf.covariance(), ekf.covariance().transpose());
+    if (consider.heading) {
+      // The short form differs: a test that the consider case is really exercised.
+      const Mat15 short_form = IKH * P;
+      EXPECT_GT((short_form - want).cwiseAbs().maxCoeff(), 1e-6 * scale);
+    }
+  }
 }
