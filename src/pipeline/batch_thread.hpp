@@ -67,9 +67,16 @@ class BatchThread {
       std::rethrow_exception(error_);
     }
     queue_.push_back(std::move(batch_));
+    // A batch the thread is done with, emptied but with its memory: no allocation per batch (and
+    // none freed on the other thread).
+    if (!spare_.empty()) {
+      batch_ = std::move(spare_.back());
+      spare_.pop_back();
+    } else {
+      batch_ = std::vector<T>();
+    }
     l.unlock();
     cv_.notify_all();
-    batch_ = std::vector<T>();
     batch_.reserve(batch_size_);
   }
 
@@ -86,6 +93,9 @@ class BatchThread {
         }
         cv_.notify_all();
         for (T& item : b) work_(item);
+        b.clear();
+        std::lock_guard<std::mutex> l(m_);
+        spare_.push_back(std::move(b));
       }
     } catch (...) {
       {
@@ -103,6 +113,7 @@ class BatchThread {
   std::mutex m_;
   std::condition_variable cv_;
   std::deque<std::vector<T>> queue_;
+  std::vector<std::vector<T>> spare_;  // at most max_batches + 1
   bool done_ = false, stop_ = false, failed_ = false;
   std::exception_ptr error_;
   std::thread thread_;  // last: started after everything it uses

@@ -4,12 +4,6 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <bit>
-#include <charconv>
-#include <cmath>
-#include <cstdint>
-#include <random>
-
 #include "io/common/csv_source.hpp"
 #include "io/common/csv_table.hpp"
 #include "io/formats/dkf_csv.hpp"
@@ -112,40 +106,4 @@ TEST(CsvSource, HeaderAndEmptyFileErrorsAsBefore) {
   expect_input_error([&] { io::CsvRecordSource s(d.path() / "none.csv"); },
                      {"none.csv", "no such file"});
   expect_input_error([&] { io::CsvRecordSource s(d.path()); }, {"is a directory"});
-}
-
-// The plain-decimal fast path (csv_source.cpp, parse_plain_decimal) must give the double
-// std::from_chars gives, bit for bit: random decimals of every length around its limits (19 digits,
-// 2^53, 22 fraction digits), signs, leading zeros, and the shapes it hands on (exponents, "1.",
-// ".5", inf) read through the same call.
-TEST(CsvSource, PlainDecimalsReadAsFromCharsReadsThem) {
-  std::mt19937_64 rng(20261224);
-  std::vector<std::string> fields = {"0",    "-0",   "0.0",    "-0.000", "007.50", "1e3",  "-2.5E-3",
-                                     "1.",   ".5",   "9007199254740992",  "9007199254740993",
-                                     "9999999999999999999", "0.0000000000000000000001",
-                                     "12345678901234567890.5", "4.9e-324", "1.7976931348623157e308"};
-  for (int i = 0; i < 400000; ++i) {
-    const int int_digits = static_cast<int>(rng() % 12);
-    const int frac_digits = static_cast<int>(rng() % 24);
-    std::string f = rng() % 2 ? "-" : "";
-    for (int k = 0; k < std::max(int_digits, 1); ++k) f += static_cast<char>('0' + rng() % 10);
-    if (frac_digits > 0) {
-      f += '.';
-      for (int k = 0; k < frac_digits; ++k) f += static_cast<char>('0' + rng() % 10);
-    }
-    fields.push_back(f);
-  }
-  std::vector<double> out;
-  std::size_t compared = 0;
-  for (const std::string& f : fields) {
-    double want = 0.0;
-    const char* b = f.data() + (f[0] == '+' ? 1 : 0);
-    const auto [ptr, ec] = std::from_chars(b, f.data() + f.size(), want);
-    if (ec != std::errc() || ptr != f.data() + f.size() || !std::isfinite(want)) continue;
-    io::parse_numbers_into(f + ",1", ',', 2, {"fields", 1}, out);
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(out[0]), std::bit_cast<std::uint64_t>(want))
-        << f << ": " << fmt::format("{:.17g} vs {:.17g}", out[0], want);
-    ++compared;
-  }
-  EXPECT_GT(compared, 400000u);
 }

@@ -5,7 +5,6 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdint>
 #include <cstring>
 
 #include "common/error.hpp"
@@ -110,47 +109,12 @@ bool is_blank(char c) {
   return c == ' ' || c == '\t' || c == '\r';
 }
 
-// 10^0 .. 10^22, each exact in a double.
-constexpr double kExactPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                                  1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-
-// A plain decimal ("-12.345678", no exponent) with at most 2^53 as its digits read as an integer
-// and at most 22 of them after the point: that integer and 10^k are both exact doubles, so one
-// IEEE division rounds it correctly, to the same double std::from_chars gives (Clinger's fast path:
-// W. D. Clinger, "How to read floating point numbers accurately", PLDI 1990). Hand-written because
-// libstdc++'s from_chars took about 200 instructions a field and half the reading of a KITTI
-// stream; everything else (exponents, long mantissas, inf/nan, malformed text) goes to from_chars.
-bool parse_plain_decimal(const char* b, const char* e, double& v) {
-  const char* p = b;
-  const bool neg = p < e && *p == '-';
-  if (neg) ++p;
-  std::uint64_t w = 0;
-  int digits = 0, frac = 0;
-  const char* const int_start = p;
-  for (; p < e && static_cast<unsigned>(*p - '0') < 10u; ++p, ++digits)
-    w = w * 10u + static_cast<unsigned>(*p - '0');
-  if (p == int_start) return false;
-  if (p < e && *p == '.') {
-    const char* const frac_start = ++p;
-    for (; p < e && static_cast<unsigned>(*p - '0') < 10u; ++p, ++digits)
-      w = w * 10u + static_cast<unsigned>(*p - '0');
-    frac = static_cast<int>(p - frac_start);
-    if (frac == 0) return false;
-  }
-  if (p != e || digits > 19 || frac > 22 || w > (std::uint64_t{1} << 53)) return false;
-  const double x = static_cast<double>(w) / kExactPow10[frac];
-  v = neg ? -x : x;
-  return true;
-}
-
 // One field as parse_double reads it (blanks around it, a leading '+'), if it is a finite number.
 bool parse_field(const char* b, const char* e, double& v) {
   while (b < e && is_blank(*b)) ++b;
   while (e > b && is_blank(e[-1])) --e;
   if (b < e && *b == '+') ++b;
   if (b == e) return false;
-  if (parse_plain_decimal(b, e, v)) return true;
   const auto [ptr, ec] = std::from_chars(b, e, v);
   return ec == std::errc() && ptr == e && std::isfinite(v);
 }
