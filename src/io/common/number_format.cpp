@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -113,8 +114,9 @@ bool fast_general(char*& out, double v, int precision) {
   if (!std::isnormal(a) || precision < 1 || precision > 17) return false;
   const int P = precision;
   // The decimal exponent e of a (10^e <= a < 10^(e+1)), from the binary one; corrected below.
-  int e2;
-  std::frexp(a, &e2);
+  // e2 as std::frexp gives it (a = m 2^e2, 0.5 <= m < 1) for a normal a, read off the bits: frexp
+  // is a library call, a tenth of a row's formatting.
+  const int e2 = static_cast<int>((std::bit_cast<std::uint64_t>(a) >> 52) & 0x7ff) - 1022;
   int e = static_cast<int>(std::floor((e2 - 1) * 0.30102999566398120));
   std::uint64_t n = 0;
   for (int tries = 0;; ++tries) {
