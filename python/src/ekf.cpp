@@ -9,6 +9,7 @@
 
 #include "bindings.hpp"
 #include "common/units.hpp"
+#include "io/model/motion_factory.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/results/results_writer.hpp"
 #include "motion/adaptive_source.hpp"
@@ -274,17 +275,17 @@ void init_ekf(py::module_& m) {
          const std::optional<std::filesystem::path>& motion_model, bool imu_only) {
         Config c = cfg ? *cfg : default_config();
         MotionFactory make_motion;
-        if (motion_model) {
-          auto model =
-              std::make_shared<const motion::MotionModel>(io::read_motion_model(*motion_model));
-          model->check_rate(pipeline::imu_rate_hz(*ds), motion_model->string(), ds->name);
-          // As dkf ekf: the IMU error model's factors the model carries (identity unless tuned).
-          model->filter_noise.apply(c.run.run.filter);
+        // The motion_model argument, or else the configuration's motion: section (as dkf ekf
+        // reads it: --motion-model over motion.model).
+        if (motion_model || c.run.motion) {
           motion::MotionUse use = c.run.motion ? c.run.motion->use : motion::MotionUse{};
           if (!c.run.motion) use.max_gap_s = c.run.run.filter.max_imu_gap_s;
-          make_motion = [model, use]() {
-            return std::make_unique<motion::LearnedMotion>(*model, use);
-          };
+          motion::FilterNoiseCalibration noise;
+          make_motion =
+              io::learned_motion_factory(motion_model ? *motion_model : c.run.motion->model, use,
+                                         pipeline::imu_rate_hz(*ds), ds->name, &noise);
+          // As dkf ekf: the IMU error model's factors the model carries (identity unless tuned).
+          noise.apply(c.run.run.filter);
         }
         // motion_adapt: in the configuration: the online adaptation wraps whichever source runs.
         make_motion = motion::with_adaptation(make_motion, c.run.motion_adapt,

@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "common/error.hpp"
+#include "io/model/motion_factory.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/model/shipped_models.hpp"
 
@@ -38,17 +39,8 @@ MotionFactory learned_motion(const io::RunConfig& cfg, double imu_rate_hz,
                              const std::string& data_name,
                              motion::FilterNoiseCalibration* filter_noise) {
   if (!cfg.motion) return {};
-  auto model =
-      std::make_shared<const motion::MotionModel>(io::read_motion_model(cfg.motion->model));
-  model->check_rate(imu_rate_hz, cfg.motion->model.string(), data_name);
-  if (filter_noise) *filter_noise = model->filter_noise;
-  const motion::MotionUse use = cfg.motion->use;
-  const std::string model_name = cfg.motion->model.string();
-  return [model, use, model_name, data_name]() {
-    auto source = std::make_unique<motion::LearnedMotion>(*model, use);
-    source->check_inputs(model_name, data_name);
-    return source;
-  };
+  return io::learned_motion_factory(cfg.motion->model, cfg.motion->use, imu_rate_hz, data_name,
+                                    filter_noise);
 }
 
 std::string describe_filter_noise(const motion::FilterNoiseCalibration& c) {

@@ -180,6 +180,12 @@ class KittiTest(unittest.TestCase):
             self.assertEqual(summary["odometry"]["r_rel_deg_per_100m"], r.odometry["r_rel_deg_per_100m"])
             self.assertGreater(r.stats["motion_updates"], 1000)
             self.assertEqual(r.stats["gnss_used"], 0)
+            # The configuration's motion: section alone gives the same run (run_ekf used to ignore
+            # it and run the fixed constraint without a word).
+            cfg_m = dkf.load_config(KITTI_10HZ, set=[f"motion.model={model}"])
+            r_cfg = dkf.run_ekf(self.ds, cfg_m, outages=[], study=False, imu_only=True)
+            self.assertEqual(r_cfg.odometry["t_rel_pct"], r.odometry["t_rel_pct"])
+            self.assertEqual(r_cfg.stats["motion_updates"], r.stats["motion_updates"])
             # Without a motion model the IMU-only run is another solution.
             free = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False, imu_only=True)
             self.assertNotEqual(free.odometry["t_rel_pct"], r.odometry["t_rel_pct"])
