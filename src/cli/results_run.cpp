@@ -108,7 +108,10 @@ pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const Folder
       [&writer](const filter::EpochRecord& rec, const pipeline::EpochError& err) {
         writer.append(rec, err);
       },
-      run.make_step, make_motion, faults);
+      run.make_step, make_motion, faults,
+      [&writer](std::size_t window, const eval::OutageResult* result) {
+        writer.outage_closed(window, result);
+      });
   const std::vector<std::string> files = writer.finish(res);
   fmt::print("\n{}\n", io::summary_text(res, desc));
   fmt::print("Results in {}/: {}\n", cfg.output_dir.string(), fmt::join(files, ", "));

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <list>
 #include <memory>
 #include <mutex>
@@ -58,8 +59,11 @@ struct StudyEpoch {
 /// loop of the main run used to feed them.
 class StudyRun {
  public:
-  explicit StudyRun(std::vector<filter::Outage> windows)
-      : windows_(std::move(windows)), results_(windows_.size()) {}
+  /// on_close (may be empty): sees each outage as its branch closes (pipeline::OutageOutput);
+  /// its curve is then dropped from the results.
+  explicit StudyRun(std::vector<filter::Outage> windows,
+                    std::function<void(std::size_t, const eval::OutageResult*)> on_close = {})
+      : windows_(std::move(windows)), results_(windows_.size()), on_close_(std::move(on_close)) {}
 
   void epoch(StudyEpoch& e) {
     for (auto& [slot, f] : e.branches_from_main) start_branch(std::move(*f), slot);
@@ -73,7 +77,7 @@ class StudyRun {
         ++it;
         continue;
       }
-      results_[it->slot] = close_branch(*it);
+      close(*it);
       it = branches_.erase(it);
     }
     for (std::size_t k = 0; k < e.fixes.size(); ++k) {
@@ -100,7 +104,7 @@ class StudyRun {
 
   /// The results in the windows' order (those with a reference epoch).
   std::vector<eval::OutageResult> finish() {
-    for (Branch& b : branches_) results_[b.slot] = close_branch(b);
+    for (Branch& b : branches_) close(b);
     branches_.clear();
     std::vector<eval::OutageResult> out;
     for (auto& r : results_)
@@ -109,6 +113,17 @@ class StudyRun {
   }
 
  private:
+  void close(Branch& b) {
+    std::optional<eval::OutageResult>& r = results_[b.slot];
+    r = close_branch(b);
+    if (!on_close_) return;
+    on_close_(b.slot, r ? &*r : nullptr);
+    if (r) {
+      std::vector<double>().swap(r->t_since_start_s);
+      std::vector<double>().swap(r->horiz_m);
+    }
+  }
+
   void start_branch(filter::Filter f, std::size_t slot) {
     filter::OutageSchedule sched;
     sched.list = {windows_[slot]};
@@ -124,6 +139,7 @@ class StudyRun {
   std::optional<filter::Filter> base_;
   std::list<Branch> branches_;  // no moves of a filter once branched
   std::size_t next_ = 0;
+  std::function<void(std::size_t, const eval::OutageResult*)> on_close_;
 };
 
 /// The study on a second thread: the main run hands it its epochs in batches through a bounded

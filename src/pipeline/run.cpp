@@ -144,7 +144,8 @@ SourcePlan scan_source(RecordSource& raw, const pipeline::Options& opt) {
 
 JobResult run(RecordSource& src, const SourcePlan& sp, const Options& opt,
               const eval::StudyPlan& plan, const EpochOutput& out, const StepFactory& make_step,
-              const MotionFactory& make_motion, const GnssFixStage& gnss_stage) {
+              const MotionFactory& make_motion, const GnssFixStage& gnss_stage,
+              const OutageOutput& outage_out) {
   JobResult res;
   res.time_report = sp.time_report;
   const SourceInfo& info = src.info();
@@ -207,7 +208,7 @@ JobResult run(RecordSource& src, const SourcePlan& sp, const Options& opt,
   std::optional<StudyRun> study_run;
   std::optional<StudyThread> study_thread;
   if (base_is_main) {
-    study_run.emplace(study_windows);
+    study_run.emplace(study_windows, outage_out);
     study_thread.emplace(*study_run);
   }
 

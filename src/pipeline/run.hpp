@@ -47,12 +47,21 @@ PreparationOptions preparation_options(const SourceInfo& info, const Options& op
 /// the reference does not cover it); both are valid only during the call.
 using EpochOutput = std::function<void(const filter::EpochRecord&, const EpochError&)>;
 
+/// Each outage of the study as its branch closes: its index in the study's windows (ordered by
+/// start; the branches close in the order of their ends), and its result (null: no epoch of the
+/// window had a reference). Called on the study's thread, one call at a time, and for the branches
+/// still open at the end of the data on the caller's, after the study's thread has finished.
+using OutageOutput = std::function<void(std::size_t window, const eval::OutageResult* result)>;
+
 /// The run: src (opened afresh, not the planning pass's) is read once. The JobResult holds the
 /// totals; its records and errors stay empty (out sees each epoch). gnss_stage: applied to every
-/// fix before the filter (pipeline/preparation.hpp), e.g. simulated GNSS faults.
+/// fix before the filter (pipeline/preparation.hpp), e.g. simulated GNSS faults. outage_out: sees
+/// each studied outage's error curve as it closes, and JobResult::study then keeps only each
+/// outage's end errors and RMS (its curves empty), so that the curves of all outages are never held
+/// at once.
 JobResult run(RecordSource& src, const SourcePlan& sp, const Options& opt,
               const eval::StudyPlan& plan, const EpochOutput& out,
               const StepFactory& make_step = {}, const MotionFactory& make_motion = {},
-              const GnssFixStage& gnss_stage = {});
+              const GnssFixStage& gnss_stage = {}, const OutageOutput& outage_out = {});
 
 }  // namespace dkf::pipeline

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "common/units.hpp"
@@ -27,19 +28,24 @@ std::string study_csv(const pipeline::JobResult& r) {
   return s;
 }
 
+constexpr const char* kCurvesCsvHeader = "start_s,length_s,t_since_start_s,err_horiz_m\n";
+
 // Row by row into the file (the study's curves are 16 bytes an epoch in memory, their text twice
 // that).
-void write_curves_csv(AtomicFileWriter& out, const pipeline::JobResult& r) {
+void append_curve_rows(AtomicFileWriter& out, const eval::OutageResult& o) {
   std::string& s = out.buffer();
-  s += "start_s,length_s,t_since_start_s,err_horiz_m\n";
-  for (const auto& o : r.study)
-    for (std::size_t i = 0; i < o.horiz_m.size(); ++i) {
-      RowWriter w(s);
-      w.fixed(o.window.start_s, 3).ch(',').fixed(o.window.length_s, 1).ch(',');
-      w.fixed(o.t_since_start_s[i], 3).ch(',').fixed(o.horiz_m[i], 4).ch('\n');
-      w.done();
-      out.maybe_flush();
-    }
+  for (std::size_t i = 0; i < o.horiz_m.size(); ++i) {
+    RowWriter w(s);
+    w.fixed(o.window.start_s, 3).ch(',').fixed(o.window.length_s, 1).ch(',');
+    w.fixed(o.t_since_start_s[i], 3).ch(',').fixed(o.horiz_m[i], 4).ch('\n');
+    w.done();
+    out.maybe_flush();
+  }
+}
+
+void write_curves_csv(AtomicFileWriter& out, const pipeline::JobResult& r) {
+  out.buffer() += kCurvesCsvHeader;
+  for (const auto& o : r.study) append_curve_rows(out, o);
 }
 
 nlohmann::json summary_json(const pipeline::JobResult& r, const RunDescription& d,
@@ -289,6 +295,20 @@ struct ResultsWriter::Files {
   AtomicFileWriter solution, biases, errors, innovations;
   GeoJsonTrackWriter geojson;
   KmlTrackWriter kml;
+  // The study's curves as its outages close (outage_closed): written in the windows' order, the
+  // outages that close before an earlier window kept (by window index; empty: no result) until it
+  // has closed. Touched only by the study's thread until finish().
+  std::optional<AtomicFileWriter> curves;
+  std::size_t curves_next = 0;
+  std::map<std::size_t, std::optional<eval::OutageResult>> curves_waiting;
+  void write_curve(const eval::OutageResult* r) {
+    if (!r) return;
+    if (!curves) {
+      curves.emplace(dir / "outage_curves.csv");
+      curves->buffer() += kCurvesCsvHeader;
+    }
+    append_curve_rows(*curves, *r);
+  }
 };
 
 ResultsWriter::ResultsWriter(const std::filesystem::path& dir, const RunDescription& desc,
@@ -326,8 +346,27 @@ void ResultsWriter::append(const filter::EpochRecord& e, const pipeline::EpochEr
   f.kml.add(e, outage);
 }
 
+void ResultsWriter::outage_closed(std::size_t window, const eval::OutageResult* result) {
+  Files& f = *files_;
+  if (window != f.curves_next) {
+    f.curves_waiting.emplace(window, result ? std::optional(*result) : std::nullopt);
+    return;
+  }
+  f.write_curve(result);
+  ++f.curves_next;
+  for (auto it = f.curves_waiting.begin();
+       it != f.curves_waiting.end() && it->first == f.curves_next;
+       it = f.curves_waiting.erase(it)) {
+    f.write_curve(it->second ? &*it->second : nullptr);
+    ++f.curves_next;
+  }
+}
+
 std::vector<std::string> ResultsWriter::finish(const pipeline::JobResult& r) {
   Files& f = *files_;
+  // Defensive: every window started closes, and they start in order, so nothing should wait here.
+  for (auto& [window, result] : f.curves_waiting) f.write_curve(result ? &*result : nullptr);
+  f.curves_waiting.clear();
   std::vector<AtomicFileWriter*> all;
   all.reserve(16);
   if (f.nav) {
@@ -342,10 +381,14 @@ std::vector<std::string> ResultsWriter::finish(const pipeline::JobResult& r) {
   if (!r.study.empty()) {
     study.emplace(f.dir / "outage_study.csv");
     study->buffer() = study_csv(r);
-    curves.emplace(f.dir / "outage_curves.csv");
-    write_curves_csv(*curves, r);
     all.push_back(&*study);
-    all.push_back(&*curves);
+    if (f.curves) {
+      all.push_back(&*f.curves);
+    } else {
+      curves.emplace(f.dir / "outage_curves.csv");
+      write_curves_csv(*curves, r);
+      all.push_back(&*curves);
+    }
   }
   AtomicFileWriter json(f.dir / "summary.json"), md(f.dir / "summary.md");
   all.push_back(&json);

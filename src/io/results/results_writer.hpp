@@ -72,6 +72,11 @@ class ResultsWriter {
   ResultsWriter& operator=(const ResultsWriter&) = delete;
 
   void append(const filter::EpochRecord& rec, const pipeline::EpochError& err);
+  /// One studied outage as the run closes its branch (pipeline::OutageOutput): its error curve goes
+  /// to outage_curves.csv, in the windows' order (one that closes before an earlier window is kept
+  /// until that has closed). May be called on another thread than append(), never at the same time
+  /// as finish(). Without these calls finish() writes the curves from the JobResult.
+  void outage_closed(std::size_t window, const eval::OutageResult* result);
   /// Writes the totals' files and swaps the folder in; returns the names of every file written, in
   /// the order summary.json lists them.
   std::vector<std::string> finish(const pipeline::JobResult& totals);
