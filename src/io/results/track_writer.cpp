@@ -188,7 +188,11 @@ void KmlTrackWriter::end(bool outage, const TrackPoint& first, const TrackPoint&
     std::fclose(spill_);
     spill_ = nullptr;
   }
-  s += coords_;
+  // In pieces, so that the file's buffer never has to grow past its chunk to take them.
+  for (std::size_t at = 0; at < coords_.size(); at += AtomicFileWriter::kChunkBytes) {
+    s.append(coords_, at, AtomicFileWriter::kChunkBytes);
+    out_.maybe_flush();
+  }
   s += "</coordinates></LineString></Placemark>\n";
   coords_.clear();
   out_.maybe_flush();

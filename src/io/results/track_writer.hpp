@@ -80,9 +80,11 @@ class KmlTrackWriter final : public TrackFeatures {
   AtomicFileWriter out_;
   // A Placemark's name (with its end time) comes before its coordinates: the feature's points are
   // held until it closes: in memory up to kSpillBytes, beyond that in an anonymous temporary file
-  // (so a drive of hours without outages, one feature, does not hold its track in memory).
+  // (so a drive of hours without outages, one feature, does not hold its track in memory). As
+  // small as the file's own chunk: 1 MB here (the string's doubling made it 2 MB, and appending it
+  // to the file's buffer 1 MB more) was 3 MB of a 2 h drive's peak RSS.
   void spill();
-  static constexpr std::size_t kSpillBytes = 1 << 20;
+  static constexpr std::size_t kSpillBytes = 1 << 16;
   std::string coords_;
   std::FILE* spill_ = nullptr;
   bool finished_ = false;
