@@ -187,8 +187,10 @@ class StudyThread {
   // 100 Hz (kitti_0034_100hz.yaml, 15 interleaved runs, load about 1): 16 or 64 batches instead of
   // 4 gained 0.01-0.02 s of the 0.28 s run, and raised the peak RSS from 10.6-11.1 MB to
   // 11.8-18.5 MB (16) and 11.4-19.3 MB (64): the epochs queued while the main run runs ahead, and
-  // what each thread's malloc arena keeps. Not worth it against the 20 MB bound.
-  static constexpr std::size_t kBatch = 256, kMaxBatches = 4;
+  // what each thread's malloc arena keeps. Not worth it against the 20 MB bound. Batches of 64
+  // instead of 256 (issue 23's 6 MB goal): the queue's 0.44 MB down to 0.11 MB
+  // (docs/results/memory.md).
+  static constexpr std::size_t kBatch = 64, kMaxBatches = 4;
 
   void flush() {
     if (batch_.empty()) return;

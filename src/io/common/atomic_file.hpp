@@ -19,7 +19,10 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
 /// exception, an early return), it removes the temporary file and leaves the old one.
 class AtomicFileWriter {
  public:
-  static constexpr std::size_t kChunkBytes = 1 << 16;
+  // 16 KB: a results folder has about a dozen files open at once, each buffer touched to its full
+  // size (64 KB was 0.55 MB more of the whole run's peak RSS; the larger writes were not faster:
+  // docs/results/memory.md).
+  static constexpr std::size_t kChunkBytes = 1 << 14;
 
   explicit AtomicFileWriter(std::filesystem::path path);
   ~AtomicFileWriter();

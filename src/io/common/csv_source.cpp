@@ -12,8 +12,10 @@
 namespace dkf::io {
 
 namespace {
-constexpr std::size_t kChunkBytes = 1 << 16;
-}
+// 16 KB a read (a source holds two: a line may straddle a chunk): a data set in several files has
+// each open at once (docs/results/memory.md).
+constexpr std::size_t kChunkBytes = 1 << 14;
+}  // namespace
 
 LineSource::LineSource(const std::filesystem::path& path) : name_(path.string()) {
   std::error_code ec;

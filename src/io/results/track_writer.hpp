@@ -84,7 +84,7 @@ class KmlTrackWriter final : public TrackFeatures {
   // small as the file's own chunk: 1 MB here (the string's doubling made it 2 MB, and appending it
   // to the file's buffer 1 MB more) was 3 MB of a 2 h drive's peak RSS.
   void spill();
-  static constexpr std::size_t kSpillBytes = 1 << 16;
+  static constexpr std::size_t kSpillBytes = AtomicFileWriter::kChunkBytes;
   std::string coords_;
   std::FILE* spill_ = nullptr;
   bool finished_ = false;
