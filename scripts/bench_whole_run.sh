@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Whole-process timing and peak memory of `dkf ekf` (issue 14's goals: <= 0.28 s and <= 20 MB on
-# KITTI 0034 at 100 Hz with every output written, memory independent of the drive's length).
+# KITTI 0034 at 100 Hz with every output written, memory independent of the drive's length; issue
+# 23's: <= 0.12 s and <= 6 MB, an 8 h drive within 5 % of a 10 min one's RSS, `dkf run` on 2 h
+# within 10 %). Where the memory goes: scripts/rss_breakdown.py, docs/results/memory.md.
 #
 #   scripts/bench_whole_run.sh [N]                 median of N (default 5) runs of the shipped config
 #   BASELINE=/path/to/dkf scripts/bench_whole_run.sh [N]
@@ -17,6 +19,13 @@
 #                                                  so that the car keeps driving; PARKED=1: the profile
 #                                                  once, then the car stands for the rest; RATE=200:
 #                                                  the IMU at 200 Hz instead of the config's 100)
+#   DEEP=1 LENGTHS="600 7200" scripts/bench_whole_run.sh
+#                                                  the same drives through the deep filter, `dkf run`
+#                                                  (issue 23: 2 h within 10 % of 10 min), with a model
+#                                                  that `dkf train` makes first on the shortest drive
+#                                                  (config/experiments/dkf_sim_hidden_variable.yaml's
+#                                                  first variant, the fast preset): a memory
+#                                                  measurement, not an accuracy one
 # Wall time and peak RSS from /usr/bin/time; the load average is printed with each block, as timings on
 # a shared machine are only comparable at the same load. DKF (default build/dkf) is the build measured.
 set -euo pipefail
@@ -88,14 +97,26 @@ else
     config/sim/city_industrial.yaml >"$tmp/sim.yaml"
   sim_config="$tmp/sim.yaml"
   [[ -n "${PARKED:-}" ]] && sim_config=config/sim/city_industrial.yaml
-  for len in $LENGTHS; do
+  deep_config=config/experiments/dkf_sim_hidden_variable.yaml
+  # Shortest first: the deep filter's model is trained on it.
+  read -r -a lengths <<<"$(printf '%s\n' $LENGTHS | sort -g | tr '\n' ' ')"
+  shortest=${lengths[0]}
+  for len in "${lengths[@]}"; do
     sim="$tmp/sim_$len"
     "$dkf" simulate -c "$sim_config" --duration "$len" -o "$sim" >/dev/null
+    if [[ -n "${DEEP:-}" && $len == "$shortest" ]]; then
+      "$dkf" train -c "$deep_config" -d "$sim" --format dkf_csv -m "$tmp/deep.model" -q >/dev/null
+    fi
     : >"$tmp/len_$len"
     for ((i = 0; i < n; i++)); do
-      one "$dkf" ekf -d "$sim" --format dkf_csv -o "$tmp/out_$len" >>"$tmp/len_$len"
+      if [[ -n "${DEEP:-}" ]]; then
+        one "$dkf" run -c "$deep_config" -m "$tmp/deep.model" -d "$sim" --format dkf_csv \
+          -o "$tmp/out_$len" >>"$tmp/len_$len"
+      else
+        one "$dkf" ekf -d "$sim" --format dkf_csv -o "$tmp/out_$len" >>"$tmp/len_$len"
+      fi
     done
-    report "${len}s" "$tmp/len_$len"
+    report "${len}s$([[ -n "${DEEP:-}" ]] && echo ' dkf run')" "$tmp/len_$len"
     rm -rf "$sim" "$tmp/out_$len"
   done
   echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
