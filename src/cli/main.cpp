@@ -44,7 +44,16 @@ int main(int argc, char** argv) {
       "numerical failure (the solution stopped being finite). docs/configuration.md");
   for (int i = 0; i < argc; ++i) dkf::cli::command_line() += (i ? " " : "") + std::string(argv[i]);
   app.set_version_flag("--version", std::string("dkf ") + dkf::cli::kVersion);
-  for (const auto& [name, setup] : dkf::cli::command_registry()) setup(app);
+  // Only the command named first on the command line is set up when there is one: all of them
+  // (about 230 options) touched code and heap that one command's run never uses, 0.3 MB of its
+  // peak RSS (docs/results/memory.md). Without one (dkf --help, --version, a mistyped name) all
+  // are, for the listing and CLI11's messages.
+  const auto& registry = dkf::cli::command_registry();
+  const auto named = argc > 1 ? registry.find(argv[1]) : registry.end();
+  if (named != registry.end())
+    named->second(app);
+  else
+    for (const auto& [name, setup] : registry) setup(app);
   drop_empty_list_defaults(app);
   try {
     app.parse(argc, argv);
