@@ -103,6 +103,37 @@ add_subdirectory(src/learn)
 add_subdirectory(src)
 add_subdirectory(src/io)
 add_subdirectory(src/cli)
+
+# ---- The dkf program's memory (issue 23; measurements in docs/results/memory.md) ----
+# Peak RSS counts every page of the program and its shared libraries that a run touches: a shared
+# library costs its symbol tables and relocated data besides its code. Two of the libraries the
+# program links are also shipped as static archives by the Debian packages the build needs already
+# (libgcc-12-dev with g++: libgomp.a; libyaml-cpp-dev: libyaml-cpp.a): linked into the program they
+# cost only the code it runs (0.25 MB less on the kitti_0034_100hz run, no change in speed). Only
+# for the program: the Python module and the installed libraries keep the shared ones (a second
+# OpenMP runtime in a Python process beside NumPy's or PyTorch's would oversubscribe the cores).
+# lld resolves from an archive named anywhere on the line before the shared library; --as-needed
+# then drops the shared one. keep-text-section-prefix: lld keeps GCC's start-up and cold code in
+# sections of their own (GNU ld does so by default), so the code a run executes lies on fewer
+# pages (0.15 MB).
+option(DKF_STATIC_PROGRAM_LIBS "Link libgomp and yaml-cpp statically into the dkf program" ON)
+if(DKF_STATIC_PROGRAM_LIBS)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.a
+                  OUTPUT_VARIABLE DKF_GOMP_STATIC OUTPUT_STRIP_TRAILING_WHITESPACE)
+  find_library(DKF_YAML_CPP_STATIC NAMES libyaml-cpp.a)
+  foreach(lib IN ITEMS "${DKF_GOMP_STATIC}" "${DKF_YAML_CPP_STATIC}")
+    if(IS_ABSOLUTE "${lib}" AND EXISTS "${lib}")
+      target_link_libraries(dkf PRIVATE "${lib}")
+    else()
+      message(STATUS "dkf: a static library for the program not found (${lib}): the shared one is used")
+    endif()
+  endforeach()
+  target_link_options(dkf PRIVATE -Wl,--as-needed)
+endif()
+if(DKF_LD_LLD)
+  target_link_options(dkf PRIVATE -Wl,-z,keep-text-section-prefix)
+endif()
+# ---- end of the program's memory ----
 if(DKF_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
