@@ -1,4 +1,4 @@
-dkf_add_test(test_io SOURCES test_kitti_reader.cpp test_csv_readers.cpp test_config.cpp test_motion_adapt_config.cpp test_atomic_file.cpp test_results_writer.cpp test_results_golden.cpp test_results_folder.cpp test_track_outages.cpp test_kitti_screening.cpp test_csv_source.cpp test_stream_records.cpp test_stream_sources.cpp LIBS dkf_io)
+dkf_add_test(test_io SOURCES test_kitti_reader.cpp test_csv_readers.cpp test_config.cpp test_motion_adapt_config.cpp test_atomic_file.cpp test_results_writer.cpp test_results_golden.cpp test_results_folder.cpp test_track_outages.cpp test_kitti_screening.cpp test_csv_source.cpp test_stream_records.cpp test_stream_sources.cpp test_streamed_curves.cpp LIBS dkf_io)
 dkf_add_test(test_kitti_ekf SOURCES test_kitti_ekf.cpp LIBS dkf_io)
 dkf_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS dkf_io)
 dkf_add_test(test_formats SOURCES test_rtklib.cpp test_csv_imu.cpp test_kfgins.cpp test_files_config.cpp test_number_format.cpp test_receivers.cpp LIBS dkf_io)
