@@ -118,14 +118,17 @@ add_subdirectory(src/cli)
 # pages (0.15 MB).
 option(DKF_STATIC_PROGRAM_LIBS "Link libgomp and yaml-cpp statically into the dkf program" ON)
 if(DKF_STATIC_PROGRAM_LIBS)
-  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.a
-                  OUTPUT_VARIABLE DKF_GOMP_STATIC OUTPUT_STRIP_TRAILING_WHITESPACE)
+  # GCC's OpenMP runtime only with GCC (clang's -fopenmp calls libomp's entry points instead).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.a
+                    OUTPUT_VARIABLE DKF_GOMP_STATIC OUTPUT_STRIP_TRAILING_WHITESPACE)
+  endif()
   find_library(DKF_YAML_CPP_STATIC NAMES libyaml-cpp.a)
   foreach(lib IN ITEMS "${DKF_GOMP_STATIC}" "${DKF_YAML_CPP_STATIC}")
     if(IS_ABSOLUTE "${lib}" AND EXISTS "${lib}")
       target_link_libraries(dkf PRIVATE "${lib}")
-    else()
-      message(STATUS "dkf: a static library for the program not found (${lib}): the shared one is used")
+    elseif(lib)
+      message(STATUS "dkf: ${lib} not found: the program links the shared library")
     endif()
   endforeach()
   target_link_options(dkf PRIVATE -Wl,--as-needed)
