@@ -7,8 +7,9 @@
 // running sums; the outage study's branches copies of the filter taken at each outage's start and
 // fed the same records alongside the main run until their window ends. Memory: the filters (the
 // main run, the study's GNSS-throughout run and the branches whose windows are open), the few
-// records around the current time, the study's error curves and the odometry metric's open
-// segments (eval/odometry_stream.hpp) -- none of it grows with the drive's length.
+// records around the current time, the study's error curves (with an OutageOutput, only the open
+// branches') and the odometry metric's open segments (eval/odometry_stream.hpp) -- none of it grows
+// with the drive's length (docs/results/memory.md).
 //
 // What the run must know before its first epoch (the screening's median interval for the gap
 // substep, the data gaps and the reference's span for the study plan, the epoch count for the GIS
