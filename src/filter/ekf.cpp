@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <stdexcept>
 
 #include "filter/heading_measurement.hpp"
 #include "filter/system_model.hpp"
@@ -71,6 +72,10 @@ void Ekf::predict(const ImuIncrement& raw) {
   omega_raw_b_ = raw.dtheta_b / raw.dt_s;
   // F at the start of the interval (the state the errors refer to), as in a first-order-hold EKF.
   // F and Phi by blocks (system_model.hpp): the dense 15 x 15 forms are the tests' reference.
+  if (navigation_only_ && !track_transition_ && !gm_on_ && dx_.isZero(0.0)) {
+    ins_.propagate(inc);
+    return;
+  }
   if (interval_.dt_s != raw.dt_s) interval_ = interval_terms(opt_.imu, raw.dt_s);
   const Transition Phi = discretize(error_dynamics_blocks(ins_.state(), f_b_, opt_.imu), interval_);
   ins_.propagate(inc);
@@ -111,7 +116,9 @@ UpdateResult Ekf::update_augmented(const Eigen::Matrix<double, M, kStates>& H,
   xa += K * y;
   const MatN IKH = MatN::Identity() - K * Ha;
   Pa = IKH * Pa * IKH.transpose() + K * R * K.transpose();
-  Pa = 0.5 * (Pa + Pa.transpose());
+  // eval(): written in place, the lower triangle would average the already averaged upper one
+  // (Eigen does not copy for an aliased transpose), and P would not be symmetric.
+  Pa = (0.5 * (Pa + Pa.transpose())).eval();
   dx_ = xa.template head<kStates>();
   g_n_m_ = xa.template tail<3>();
   P_ = Pa.template topLeftCorner<kStates, kStates>();
@@ -125,12 +132,17 @@ template <int M>
 UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
                          const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, M>& R,
                          double gate_chi2, ConsiderStates consider) {
+  if (navigation_only_)
+    throw std::logic_error("Ekf: a measurement update while navigation-only (set_navigation_only)");
   if (gm_on_)
     return update_augmented<M>(H, Eigen::Matrix<double, M, 3>::Zero(), z, R, gate_chi2, consider);
   UpdateResult res;
   const Eigen::Matrix<double, M, 1> y = z - H * dx_;
-  const Eigen::Matrix<double, kStates, M> PHt = P_ * H.transpose();
-  const Eigen::Matrix<double, M, M> S = H * PHt + R;
+  // Every product below is 15 x 15 x M at most and written lazyProduct: Eigen would run the 15 x
+  // 15 ones through its blocked GEMM (packing both operands), which took 17k instructions of a GNSS
+  // epoch.
+  const Eigen::Matrix<double, kStates, M> PHt = P_.lazyProduct(H.transpose());
+  const Eigen::Matrix<double, M, M> S = H.lazyProduct(PHt) + R;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   if (llt.info() != Eigen::Success) return res;
   res.nis = y.dot(llt.solve(y));
@@ -140,10 +152,13 @@ UpdateResult Ekf::update(const Eigen::Matrix<double, M, kStates>& H,
   // A consider update (update_vehicle_velocity): the Joseph form below is exact for any gain.
   consider.apply(K);
   dx_ += K * y;  // Eq. 15
-  const Mat15 IKH = Mat15::Identity() - K * H;
-  P_ = IKH * P_ * IKH.transpose() +
-       K * R * K.transpose();  // Joseph form (Eq. 16, written correctly)
-  P_ = 0.5 * (P_ + P_.transpose());
+  // Joseph form (Eq. 16, written correctly), P+ = (I - K H) P (I - K H)' + K R K', by rank-M
+  // steps instead of two 15 x 15 x 15 products: with A = (I - K H) P = P - K (P H')',
+  // P+ = A - (A H') K' + K R K' = A + (K R - A H') K', for any K (the consider gain included).
+  const Mat15 A = P_ - K.lazyProduct(PHt.transpose());
+  const Eigen::Matrix<double, kStates, M> B = K.lazyProduct(R) - A.lazyProduct(H.transpose());
+  P_ = A + B.lazyProduct(K.transpose());
+  P_ = (0.5 * (P_ + P_.transpose())).eval();  // eval(): see update_augmented
   res.accepted = true;
   return res;
 }
