@@ -111,7 +111,10 @@ pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const Folder
       [&rows](const filter::EpochRecord& rec, const pipeline::EpochError& err) {
         rows.push(rec, err);
       },
-      run.make_step, make_motion, faults);
+      run.make_step, make_motion, faults,
+      [&writer](std::size_t window, const eval::OutageResult* result) {
+        writer.outage_closed(window, result);
+      });
   rows.finish();
   const std::vector<std::string> files = writer.finish(res);
   fmt::print("\n{}\n", io::summary_text(res, desc));

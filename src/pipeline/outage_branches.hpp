@@ -4,6 +4,7 @@
 // records without GNSS to its outage's end and compared with the reference there. Each outage is
 // thereby evaluated exactly as in a run that has only that outage, at the cost of one run plus the
 // outage spans. The branches run on a second thread beside the main run (StudyThread).
+#include <functional>
 #include <list>
 #include <memory>
 #include <optional>
@@ -54,8 +55,11 @@ struct StudyEpoch {
 /// loop of the main run used to feed them.
 class StudyRun {
  public:
-  explicit StudyRun(std::vector<filter::Outage> windows)
-      : windows_(std::move(windows)), results_(windows_.size()) {}
+  /// on_close (may be empty): sees each outage as its branch closes (pipeline::OutageOutput);
+  /// its curve is then dropped from the results.
+  explicit StudyRun(std::vector<filter::Outage> windows,
+                    std::function<void(std::size_t, const eval::OutageResult*)> on_close = {})
+      : windows_(std::move(windows)), results_(windows_.size()), on_close_(std::move(on_close)) {}
 
   void epoch(StudyEpoch& e) {
     for (auto& [slot, f] : e.branches_from_main) start_branch(std::move(*f), slot);
@@ -69,7 +73,7 @@ class StudyRun {
         ++it;
         continue;
       }
-      results_[it->slot] = close_branch(*it);
+      close(*it);
       it = branches_.erase(it);
     }
     for (std::size_t k = 0; k < e.fixes.size(); ++k) {
@@ -96,7 +100,7 @@ class StudyRun {
 
   /// The results in the windows' order (those with a reference epoch).
   std::vector<eval::OutageResult> finish() {
-    for (Branch& b : branches_) results_[b.slot] = close_branch(b);
+    for (Branch& b : branches_) close(b);
     branches_.clear();
     std::vector<eval::OutageResult> out;
     for (auto& r : results_)
@@ -105,6 +109,17 @@ class StudyRun {
   }
 
  private:
+  void close(Branch& b) {
+    std::optional<eval::OutageResult>& r = results_[b.slot];
+    r = close_branch(b);
+    if (!on_close_) return;
+    on_close_(b.slot, r ? &*r : nullptr);
+    if (r) {
+      std::vector<double>().swap(r->t_since_start_s);
+      std::vector<double>().swap(r->horiz_m);
+    }
+  }
+
   void start_branch(filter::Filter f, std::size_t slot) {
     filter::OutageSchedule sched;
     sched.list = {windows_[slot]};
@@ -122,6 +137,7 @@ class StudyRun {
   std::optional<filter::Filter> base_;
   std::list<Branch> branches_;  // no moves of a filter once branched
   std::size_t next_ = 0;
+  std::function<void(std::size_t, const eval::OutageResult*)> on_close_;
 };
 
 /// The study on a second thread: the main run hands it its epochs in batches through a bounded
@@ -143,8 +159,10 @@ class StudyThread {
   // 100 Hz (kitti_0034_100hz.yaml, 15 interleaved runs, load about 1): 16 or 64 batches instead of
   // 4 gained 0.01-0.02 s of the 0.28 s run, and raised the peak RSS from 10.6-11.1 MB to
   // 11.8-18.5 MB (16) and 11.4-19.3 MB (64): the epochs queued while the main run runs ahead, and
-  // what each thread's malloc arena keeps. Not worth it against the 20 MB bound.
-  static constexpr std::size_t kBatch = 256, kMaxBatches = 4;
+  // what each thread's malloc arena keeps. Not worth it against the 20 MB bound. Batches of 64
+  // instead of 256 (issue 23's 6 MB goal): the queue's 0.44 MB down to 0.11 MB
+  // (docs/results/memory.md).
+  static constexpr std::size_t kBatch = 64, kMaxBatches = 4;
   BatchThread<StudyEpoch> thread_;
 };
 
