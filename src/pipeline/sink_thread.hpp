@@ -26,8 +26,9 @@ class SinkThread {
     filter::EpochRecord rec;
     EpochError err;
   };
-  // About 700 bytes an epoch: at most (4 + 2) x 64 epochs, 270 kB, are in flight.
-  static constexpr std::size_t kBatch = 64, kMaxBatches = 4;
+  // About 700 bytes an epoch: at most (2 + 2) x 32 epochs, 90 kB, are in flight. The writer is
+  // the lightest of the run's threads and rarely behind; 4 x 64 cost 0.44 MB of peak RSS.
+  static constexpr std::size_t kBatch = 32, kMaxBatches = 2;
   BatchThread<Item> thread_;
 };
 
