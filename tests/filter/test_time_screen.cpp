@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -78,6 +79,35 @@ TEST(ExactMedian, EqualsNthElementOnTheWholeStream) {
     EXPECT_EQ(m.value(), all[n / 2]) << n;
     EXPECT_EQ(m.size(), static_cast<std::size_t>(n));
     EXPECT_LE(m.distinct(), 81u);
+  }
+}
+
+// Nearly every value distinct (the table grows many times and probes past collisions), negative
+// values among them, and values that differ in their last bits only.
+TEST(ExactMedian, EqualsNthElementWithThousandsOfDistinctValues) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> jitter(0.0, 1e-5);
+  for (int n : {5000, 50001}) {
+    std::vector<double> all;
+    ExactMedian m;
+    double t = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double t_next = t + 0.01 + jitter(rng);
+      const double x = i % 97 == 0 ? -(t_next - t) : t_next - t;
+      t = t_next;
+      all.push_back(x);
+      m.add(x);
+      if (i % 5 == 0) {
+        const double y = std::nextafter(x, 1.0);
+        all.push_back(y);
+        m.add(y);
+      }
+    }
+    const std::size_t k = all.size() / 2;
+    std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k), all.end());
+    EXPECT_EQ(m.value(), all[k]) << n;
+    EXPECT_EQ(m.size(), all.size());
+    EXPECT_GT(m.distinct(), static_cast<std::size_t>(n) / 2);
   }
 }
 
