@@ -17,7 +17,7 @@ using dkf::io::RowWriter;
 namespace {
 
 void expect_same(double v) {
-  for (int p : {0, 1, 3, 4, 5, 6, 9, 10, 17}) {
+  for (int p = 0; p <= 17; ++p) {
     std::string s = "x";  // appended to what the string holds
     RowWriter(s).fixed(v, p);
     ASSERT_EQ(s.substr(1), fmt::format("{:.{}f}", v, p)) << "fixed " << p << " of " << v;
@@ -103,4 +103,29 @@ TEST(NumberFormat, IntegersTextAndGrowth) {
     w.ch(',').text("used").ch(',').fixed(1e300, 2);
   }
   EXPECT_EQ(s, fmt::format("0,-42,{},used,{:.2f}", std::numeric_limits<long long>::min(), 1e300));
+}
+
+// The fast paths copy fixed-size blocks past the digits (number_format.cpp): a row of many numbers
+// must come out exactly as fmt writes it field by field, whatever lengths follow one another.
+TEST(NumberFormat, ARowOfMixedLengthsAsFmt) {
+  std::mt19937_64 g(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int row = 0; row < 2000; ++row) {
+    std::string s, want;
+    {
+      RowWriter w(s, 16);  // small: the row grows through grow() too
+      for (int k = 0; k < 30; ++k) {
+        const double v = u(g) * std::pow(10.0, static_cast<int>(g() % 24) - 8);
+        const int p = static_cast<int>(g() % 18);
+        if (k % 3 == 2) {
+          w.general(v, p + 1).ch(',');
+          want += fmt::format("{:.{}g},", v, p + 1);
+        } else {
+          w.fixed(v, p).ch(',');
+          want += fmt::format("{:.{}f},", v, p);
+        }
+      }
+    }
+    ASSERT_EQ(s, want) << "row " << row;
+  }
 }

@@ -78,29 +78,24 @@ bool fast_fixed(char*& out, double v, int precision) {
     return false;
   std::uint64_t n;
   if (!round_certain(a * kPow10[precision], n)) return false;
-  char buf[24];
-  char* const end = buf + sizeof buf;
+  // The digits right-aligned at buf + 32 and left-padded with zeros to at least precision + 1,
+  // so that "0.000123" needs no case of its own; then fixed-size copies (no library call and no
+  // branch on the lengths, which vary from number to number): what they copy past the digits is
+  // overwritten or beyond the end, inside the kFastBytes the caller made room for.
+  char buf[64];
+  char* const end = buf + 32;
+  std::memset(end - 18, '0', 18);
   const char* d = digits_backward(end, n);
-  const int nd = static_cast<int>(end - d);
+  d = std::min(d, static_cast<const char*>(end - (precision + 1)));
+  const int whole = static_cast<int>(end - d) - precision;  // 1 .. 17
   char* p = out;
-  if (std::signbit(v)) *p++ = '-';
-  if (precision == 0) {
-    std::memcpy(p, d, static_cast<std::size_t>(nd));
-    out = p + nd;
-    return true;
-  }
-  const int whole = nd - precision;
-  if (whole <= 0) {
-    *p++ = '0';
+  *p = '-';
+  p += std::signbit(v) ? 1 : 0;
+  std::memcpy(p, d, 24);
+  p += whole;
+  if (precision > 0) {
     *p++ = '.';
-    for (int i = 0; i < -whole; ++i) *p++ = '0';
-    std::memcpy(p, d, static_cast<std::size_t>(nd));
-    p += nd;
-  } else {
-    std::memcpy(p, d, static_cast<std::size_t>(whole));
-    p += whole;
-    *p++ = '.';
-    std::memcpy(p, d + whole, static_cast<std::size_t>(precision));
+    std::memcpy(p, d + whole, 24);
     p += precision;
   }
   out = p;
@@ -139,39 +134,37 @@ bool fast_general(char*& out, double v, int precision) {
     }
     break;
   }
-  char buf[24];
-  char* const end = buf + sizeof buf;
-  char* d = digits_backward(end, n);  // exactly P digits
+  // As in fast_fixed: fixed-size copies, with room behind the digits for what they read past them.
+  char buf[64];
+  char* const end = buf + 32;
+  const char* d = digits_backward(end, n);  // exactly P digits
   // Trailing zeros go in either notation.
   int nd = P;
   while (nd > 1 && d[nd - 1] == '0') --nd;
   char* p = out;
-  if (std::signbit(v)) *p++ = '-';
+  *p = '-';
+  p += std::signbit(v) ? 1 : 0;
   if (e >= -4 && e < P) {
     if (e >= 0) {
       const int whole = e + 1;
-      if (nd <= whole) {
-        std::memcpy(p, d, static_cast<std::size_t>(whole));
-        p += whole;
-      } else {
-        std::memcpy(p, d, static_cast<std::size_t>(whole));
-        p += whole;
+      std::memcpy(p, d, 24);
+      p += whole;
+      if (nd > whole) {
         *p++ = '.';
-        std::memcpy(p, d + whole, static_cast<std::size_t>(nd - whole));
+        std::memcpy(p, d + whole, 24);
         p += nd - whole;
       }
     } else {
-      *p++ = '0';
-      *p++ = '.';
-      for (int i = 0; i < -e - 1; ++i) *p++ = '0';
-      std::memcpy(p, d, static_cast<std::size_t>(nd));
+      std::memcpy(p, "0.000000", 8);  // "0." and the -e - 1 zeros (at most three) after it
+      p += 1 - e;
+      std::memcpy(p, d, 24);
       p += nd;
     }
   } else {
     *p++ = d[0];
     if (nd > 1) {
       *p++ = '.';
-      std::memcpy(p, d + 1, static_cast<std::size_t>(nd - 1));
+      std::memcpy(p, d + 1, 24);
       p += nd - 1;
     }
     *p++ = 'e';
