@@ -82,7 +82,7 @@ bool fast_fixed(char*& out, double v, int precision) {
   // so that "0.000123" needs no case of its own; then fixed-size copies (no library call and no
   // branch on the lengths, which vary from number to number): what they copy past the digits is
   // overwritten or beyond the end, inside the kFastBytes the caller made room for.
-  char buf[64];
+  char buf[64] = {};  // defined bytes even where a copy reads past the digits
   char* const end = buf + 32;
   std::memset(end - 18, '0', 18);
   const char* d = digits_backward(end, n);
@@ -135,7 +135,7 @@ bool fast_general(char*& out, double v, int precision) {
     break;
   }
   // As in fast_fixed: fixed-size copies, with room behind the digits for what they read past them.
-  char buf[64];
+  char buf[64] = {};  // defined bytes even where a copy reads past the digits
   char* const end = buf + 32;
   const char* d = digits_backward(end, n);  // exactly P digits
   // Trailing zeros go in either notation.
