@@ -12,7 +12,10 @@
 #                                                  dkf stream's own median latency per epoch (line
 #                                                  read to row written) on the simulated 100 Hz
 #                                                  hidden_variable_drive1 (180k epochs): the median
-#                                                  over N runs of each run's median, and its p99
+#                                                  over N runs of each run's median, and its p99;
+#                                                  FLUSH=64: with --flush-every 64 (rows held while
+#                                                  more input waits: read to row formatted; without,
+#                                                  each row's write(2) is inside the latency)
 #   LENGTHS="600 7200" scripts/bench_whole_run.sh  peak RSS on simulated drives of these lengths (s),
 #                                                  made with `dkf simulate` (config/sim/city_industrial
 #                                                  with the city profile repeated to fill the length,
@@ -54,7 +57,7 @@ report() {  # label file
 
 # One dkf stream run: "<median us> <p99 us>" from its report on standard error.
 stream_one() {
-  "$1" stream -c config/sim/ekf/hidden_variable_drive1.yaml <"$tmp/hv1.stream" 2>&1 >/dev/null |
+  "$1" stream -c config/sim/ekf/hidden_variable_drive1.yaml ${FLUSH:+--flush-every "$FLUSH"} <"$tmp/hv1.stream" 2>&1 >/dev/null |
     sed -n 's/.* median \([0-9.]*\) us, p99 \([0-9.]*\) us.*/\1 \2/p'
 }
 

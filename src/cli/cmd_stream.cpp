@@ -84,6 +84,11 @@ class StdinLines {
     }
   }
 
+  /// Whether a whole line is already read and waiting (next() will not block for it).
+  bool line_waiting() const {
+    return std::memchr(buf_.data() + pos_, '\n', end_ - pos_) != nullptr;
+  }
+
  private:
   void fill() {
     // Keep the unread tail at the front; grow only for a line longer than the buffer.
@@ -191,7 +196,15 @@ void run(const Args& a) {
     for (const auto& f : receiver.take_fixes()) run.push_gnss(f);
   };
   using clock = std::chrono::steady_clock;
-  while (lines.next(line, frame)) {
+  for (;;) {
+    // Rows held (--flush-every N > 1) go out before the stream would wait for its next line: a
+    // live logger's rows leave as each line arrives, a replayed file's in batches of N.
+    if (pending_rows > 0 && !lines.line_waiting()) {
+      write_stdout(out);
+      out.clear();
+      pending_rows = 0;
+    }
+    if (!lines.next(line, frame)) break;
     ++n;
     const auto t0 = clock::now();
     if (frame || (!line.empty() && line.front() == '$')) {
@@ -260,10 +273,10 @@ void run(const Args& a) {
     const auto& st = run.filter().stats();
     fmt::print(stderr,
                "dkf stream: {} epochs, {} GNSS fixes used ({} stale, {} rejected; {} arrived late "
-               "and were applied at their time); latency per line (read to row written) median "
+               "and were applied at their time); latency per line (read to row {}) median "
                "{:.2f} us, p99 {:.2f} us, max {:.2f} us\n",
                epochs, st.gnss_used, st.gnss_stale, st.gnss_rejected, run.replay().late_applied(),
-               q(0.5), q(0.99), max_us);
+               a.flush_every == 1 ? "written" : "formatted", q(0.5), q(0.99), max_us);
   }
   if (run.replay().late_dropped() > 0) {
     fmt::print(stderr,
@@ -289,7 +302,8 @@ dkf::cli::RegisterCommand reg("stream", [](CLI::App& app) {
                   "learned motion measurements (a model from 'dkf motion train')")
       ->check(dkf::cli::motion_model_check());
   cmd->add_option("--flush-every", args->flush_every,
-                  "write the output after this many epochs (1: every epoch, lowest latency)")
+                  "hold up to this many rows while more input is already waiting (written at "
+                  "once whenever the stream would wait for input; 1: write every row)")
       ->check(dkf::cli::kPositive);
   cmd->add_option("--receiver-t0", args->receiver_t0_gps_s,
                   "GPS time (s since 1980-01-06) of the stream's t_s = 0, for the fixes of NMEA "

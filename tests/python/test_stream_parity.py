@@ -14,8 +14,10 @@ import csv
 import io
 import os
 import pathlib
+import queue
 import subprocess
 import tempfile
+import threading
 import unittest
 
 ROOT = pathlib.Path(os.environ.get("DKF_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
@@ -124,6 +126,53 @@ class StreamParity(unittest.TestCase):
         p = self.run_cli("stream", "-c", KITTI, "--set", "outages.list=[]", "--fix-history", "0",
                          stdin=(self.dir / "kitti_late.stream").read_text())
         self.assertRegex(p.stderr, r"0 GNSS fixes used \([0-9]+ stale")
+
+    def test_held_rows_are_the_same_rows_and_leave_before_the_stream_waits(self):
+        # --flush-every 64 on a replayed file: the same bytes as a row at a time, written in batches.
+        stream_file = self.dir / "kitti.stream"
+        if not stream_file.exists():
+            self.run_cli("convert", "--format", "stream", "-c", KITTI, "--out", str(stream_file))
+        text = stream_file.read_text()
+        one = self.run_cli("stream", "-c", KITTI, "--set", "outages.list=[]", stdin=text)
+        held = self.run_cli("stream", "-c", KITTI, "--set", "outages.list=[]", "--flush-every", "64",
+                            stdin=text)
+        self.assertEqual(held.stdout, one.stdout)
+        self.assertIn("read to row formatted", held.stderr)
+        self.assertIn("read to row written", one.stderr)
+        # Live: lines arrive one at a time and the stream waits between them, so each row comes out
+        # before the next line is sent, although fewer than 64 are held.
+        lines = text.splitlines(keepends=True)
+        p = subprocess.Popen([CLI, "stream", "-c", KITTI, "--set", "outages.list=[]", "--flush-every", "64",
+                              "-q"], cwd=ROOT, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
+                             bufsize=1)
+        got = queue.Queue()
+        threading.Thread(target=lambda: [got.put(r) for r in iter(p.stdout.readline, "")], daemon=True).start()
+
+        def next_row():
+            try:
+                return got.get(timeout=20)
+            except queue.Empty:
+                self.fail("no row came out although the stream waits for its next line")
+
+        try:
+            header = next_row()
+            self.assertTrue(header.startswith("time_s,"), header)
+            sent = 0
+            rows_seen = 0
+            for line in lines[:300]:
+                p.stdin.write(line)
+                p.stdin.flush()
+                sent += 1
+                if line.startswith("imu") and sent > 20:
+                    # The row of this record is written without more input.
+                    row = next_row()
+                    self.assertRegex(row, r"^[0-9.]+,")
+                    rows_seen += 1
+            self.assertGreater(rows_seen, 200)
+        finally:
+            p.stdin.close()
+            p.wait(timeout=60)
+        self.assertEqual(p.returncode, 0)
 
 
 if __name__ == "__main__":
