@@ -24,7 +24,7 @@ option(DKF_UNITY_TESTS "Build each test executable as a unity build (batches of 
 # dkf_io's files are small and dominated by the yaml-cpp, nlohmann-json and fmt headers: compiled in
 # batches of 8 they cost half the CPU time. Off by default, so that an ordinary build compiles each
 # on its own; CI turns it on (.ci/run).
-option(DKF_UNITY_IO "Build dkf_io as a unity build (batches of 8 files)" OFF)
+option(DKF_UNITY_IO "Build dkf_io and dkf_app as unity builds (batches of 8 files)" OFF)
 option(DKF_UNITY_FRONTENDS "Build the command-line program and the Python module as unity builds (src/cli, python)" ON)
 # Precompiled headers: Eigen (and fmt, GoogleTest, the common standard headers) parsed once per
 # target instead of once per translation unit, for dkf_core (src/CMakeLists.txt) and the test
@@ -102,6 +102,7 @@ find_package(NLopt REQUIRED)
 add_subdirectory(src/learn)
 add_subdirectory(src)
 add_subdirectory(src/io)
+add_subdirectory(src/app)
 add_subdirectory(src/cli)
 if(DKF_BUILD_PYTHON)
   add_subdirectory(python)

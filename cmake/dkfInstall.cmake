@@ -4,7 +4,7 @@
 #   share/dkf/models/                the shipped motion models and their cards (motion: model: NAME)
 #   include/dkf/<layer>/*.hpp        the library headers (they include each other as "filter/ekf.hpp",
 #                                    so include/dkf is the include folder)
-#   lib/libdkf_{learn,core,io}.a     the library layers
+#   lib/libdkf_{learn,core,io,app}.a the library layers
 #   lib/cmake/dkf/                   the package configuration: find_package(dkf CONFIG), dkf::dkf
 # The internal targets (dkf_warnings, the precompiled headers, the tests) are not installed.
 # Components: `cli` (bin, share: what the Python package bundles, setup.py), `dev` (headers,
@@ -14,19 +14,21 @@ include(CMakePackageConfigHelpers)
 
 # dkf::dkf: the whole library. An interface target of its own (the name dkf is the program's).
 add_library(dkf_lib INTERFACE)
-target_link_libraries(dkf_lib INTERFACE dkf_io dkf_core dkf_learn)
+target_link_libraries(dkf_lib INTERFACE dkf_app dkf_io dkf_core dkf_learn)
 set_target_properties(dkf_lib PROPERTIES EXPORT_NAME dkf)
 set_target_properties(dkf_learn PROPERTIES EXPORT_NAME learn)
 set_target_properties(dkf_core PROPERTIES EXPORT_NAME core)
 set_target_properties(dkf_io PROPERTIES EXPORT_NAME io)
+set_target_properties(dkf_app PROPERTIES EXPORT_NAME app)
 # The same names in the build tree, for a project that adds dkf with add_subdirectory().
 add_library(dkf::dkf ALIAS dkf_lib)
 add_library(dkf::learn ALIAS dkf_learn)
 add_library(dkf::core ALIAS dkf_core)
 add_library(dkf::io ALIAS dkf_io)
+add_library(dkf::app ALIAS dkf_app)
 
 set(DKF_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/dkf)
-install(TARGETS dkf_lib dkf_io dkf_core dkf_learn EXPORT dkfTargets
+install(TARGETS dkf_lib dkf_app dkf_io dkf_core dkf_learn EXPORT dkfTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dkf COMPONENT dev
         FILES_MATCHING PATTERN "*.hpp"

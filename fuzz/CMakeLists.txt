@@ -6,7 +6,7 @@ endif()
 
 # The libraries get coverage instrumentation so that the fuzzer sees the parsers' branches; the
 # fuzzer's main() comes with each target's link flag only.
-foreach(lib dkf_learn dkf_core dkf_io)
+foreach(lib dkf_learn dkf_core dkf_io dkf_app)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
 endforeach()
 
@@ -14,7 +14,7 @@ set(DKF_FUZZ_TARGETS csv_table kitti_csv dkf_csv run_config deep_config profile 
     rtklib_pos rtklib_timetag csv_imu kfgins ubx nmea)
 foreach(t ${DKF_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
-  target_link_libraries(fuzz_${t} PRIVATE dkf_io dkf_warnings)
+  target_link_libraries(fuzz_${t} PRIVATE dkf_app dkf_warnings)
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()

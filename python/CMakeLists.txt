@@ -2,7 +2,7 @@
 file(GLOB DKF_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # NO_EXTRAS: no link-time optimisation or stripping; the work is done in the static libraries.
 pybind11_add_module(dkf_python MODULE NO_EXTRAS ${DKF_PYTHON_SOURCES})
-target_link_libraries(dkf_python PRIVATE dkf_io dkf_warnings)
+target_link_libraries(dkf_python PRIVATE dkf_app dkf_warnings)
 # Imported as `dkf`; in its own folder so that PYTHONPATH=<build>/python finds it and not the CLI.
 set_target_properties(dkf_python PROPERTIES OUTPUT_NAME dkf LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_compile_definitions(dkf_python PRIVATE DKF_VERSION="${PROJECT_VERSION}")

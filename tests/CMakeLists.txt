@@ -2,8 +2,8 @@ include(GoogleTest)
 # Every executable made by dkf_add_test (not the long run): what scripts/test-sanitizers.sh builds.
 add_custom_target(dkf_tests)
 # The precompiled header of the test executables (DKF_PCH): built once, in a small executable of its
-# own that has the flags of a test linking dkf_core (dkf_core or dkf_io: their tests compile with
-# the same definitions and options), and reused by each of those tests (REUSE_FROM). The tests that
+# own that has the flags of a test linking dkf_core (dkf_core, dkf_io or dkf_app: their tests compile
+# with the same definitions and options), and reused by each of those tests (REUSE_FROM). The tests that
 # link only dkf_learn compile without fmt's FMT_SHARED, which a precompiled header must match: they
 # share a second one (dkf_test_learn_pch). The headers: what nearly every test file includes, and
 # the library headers' Eigen.
@@ -27,7 +27,7 @@ function(dkf_add_test name)
   add_dependencies(dkf_tests ${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dkf_warnings)
   target_compile_definitions(${name} PRIVATE DKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(DKF_PCH AND T_LIBS MATCHES "dkf_core|dkf_io")
+  if(DKF_PCH AND T_LIBS MATCHES "dkf_core|dkf_io|dkf_app")
     target_precompile_headers(${name} REUSE_FROM dkf_test_pch)
   elseif(DKF_PCH AND T_LIBS STREQUAL "dkf_learn")
     target_precompile_headers(${name} REUSE_FROM dkf_test_learn_pch)

@@ -4,13 +4,13 @@
 // Hz IMU epoch it costs a tenth. Target (issue 4): under 20 us per epoch.
 #include <benchmark/benchmark.h>
 
+#include "app/config/deep_config.hpp"
 #include "dkf/learned_step.hpp"
-#include "io/config/deep_config.hpp"
 
 using namespace dkf;
 
 static void BM_DeepStep(benchmark::State& state) {
-  deep::Variant v = io::preset_variant("fast");
+  deep::Variant v = app::preset_variant("fast");
   v.model.hidden_sizes = {static_cast<int>(state.range(0))};
   v.model.sequence_length = static_cast<int>(state.range(1));
   learn::ModelSpec spec;

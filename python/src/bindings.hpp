@@ -13,22 +13,22 @@
 #include <utility>
 #include <vector>
 
+#include "app/config/config.hpp"
+#include "app/config/deep_config.hpp"
 #include "common/dataset.hpp"
 #include "filter/modelling_step.hpp"
 #include "filter/time_screen.hpp"
-#include "io/config/config.hpp"
-#include "io/config/deep_config.hpp"
 
 namespace dkf::python {
 
 namespace py = pybind11;
 
-/// One YAML file as the CLI reads it: the filter run (io::RunConfig) and its deep: section. Kept
+/// One YAML file as the CLI reads it: the filter run (app::RunConfig) and its deep: section. Kept
 /// together so that a notebook passes one object to run_ekf, train and run_deep, as the CLI passes
 /// one --config file.
 struct Config {
-  io::RunConfig run;
-  io::DeepConfig deep;
+  app::RunConfig run;
+  app::DeepConfig deep;
 };
 
 /// A new C-contiguous float64 array of rows x cols, to be filled through data().
@@ -46,7 +46,7 @@ void put(double* table, std::size_t cols, std::size_t row, std::size_t col, cons
     table[row * cols + col + static_cast<std::size_t>(k)] = v[k];
 }
 
-/// The defaults (RunConfig()): io::default_run_config and the fast preset's deep variant.
+/// The defaults (RunConfig()): app::default_run_config and the fast preset's deep variant.
 Config default_config();
 
 /// [(start_s, length_s), ...] from Python; throws InputError naming `arg` and the entry.

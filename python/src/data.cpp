@@ -210,7 +210,7 @@ Dataset load_from_path(const std::filesystem::path& path,
     dc.format = *format;
   } else {
     const std::string ext = path.extension().string();
-    if (ext == ".yaml" || ext == ".yml") return io::load_dataset(io::load_run_config(path).data);
+    if (ext == ".yaml" || ext == ".yml") return io::load_dataset(app::load_run_config(path).data);
     // The layouts the readers take: a 100 Hz KITTI CSV file, a dkf CSV folder (imu.csv, gnss.csv,
     // truth.csv), else a KITTI sync folder.
     if (ext == ".csv")
@@ -245,12 +245,12 @@ std::vector<filter::Outage> to_outages(const std::vector<std::pair<double, doubl
 }
 
 Config load_config(const std::filesystem::path& file, const std::vector<std::string>& sets) {
-  const auto overrides = io::parse_set_options(sets);
-  return Config{io::load_run_config(file, overrides), io::load_deep_config(file, overrides)};
+  const auto overrides = app::parse_set_options(sets);
+  return Config{app::load_run_config(file, overrides), app::load_deep_config(file, overrides)};
 }
 
 Config default_config() {
-  return Config{io::default_run_config(), io::parse_deep_config("{}", "defaults")};
+  return Config{app::default_run_config(), app::parse_deep_config("{}", "defaults")};
 }
 
 void init_data(py::module_& m) {

@@ -3,9 +3,9 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "app/config/profile_reader.hpp"
 #include "bindings.hpp"
 #include "common/error.hpp"
-#include "io/config/profile_reader.hpp"
 #include "sim/simulate.hpp"
 
 namespace dkf::python {
@@ -18,7 +18,7 @@ void init_sim(py::module_& m) {
         sim::SimResult r;
         {
           py::gil_scoped_release nogil;
-          sim::SimConfig cfg = io::load_sim_config(config);
+          sim::SimConfig cfg = app::load_sim_config(config);
           if (seed) {
             if (*seed < 0) throw InputError("simulate: seed: must not be negative");
             cfg.seed = static_cast<std::uint64_t>(*seed);

@@ -2,7 +2,7 @@
 # a namespace named after the file (cmd_<name>), so that the files can share a translation unit.
 file(GLOB DKF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(dkf ${DKF_CLI_SOURCES})
-target_link_libraries(dkf PRIVATE dkf_io CLI11::CLI11 fmt::fmt dkf_warnings)
+target_link_libraries(dkf PRIVATE dkf_app CLI11::CLI11 fmt::fmt dkf_warnings)
 set_target_properties(dkf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # A unity build (DKF_UNITY_FRONTENDS, default ON): CLI11 is header-only (Debian's 2.1 has no compiled
 # mode), so every file that registers a command compiled CLI11's App and Option code again, about

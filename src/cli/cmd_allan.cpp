@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "eval/allan.hpp"
 #include "io/common/atomic_file.hpp"
-#include "io/config/config.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "sim/imu_errors.hpp"
 
@@ -55,8 +55,8 @@ dkf::cli::RegisterCommand reg("allan", [](CLI::App& app) {
     std::vector<dkf::ImuSample> imu;
     std::string name = o->imu;
     if (!o->config.empty()) {
-      const dkf::io::RunConfig cfg =
-          dkf::io::load_run_config(o->config, dkf::io::parse_set_options(o->sets));
+      const dkf::app::RunConfig cfg =
+          dkf::app::load_run_config(o->config, dkf::app::parse_set_options(o->sets));
       if (cfg.data.format != "files")
         throw dkf::InputError(fmt::format(
             "{}: data.format is {}; dkf allan -c reads the data.imu of data.format: files",

@@ -6,12 +6,12 @@
 
 #include <sstream>
 
+#include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "eval/gnss_faults.hpp"
 #include "eval/reference_track.hpp"
 #include "io/common/atomic_file.hpp"
-#include "io/config/config.hpp"
 #include "io/formats/receiver_writer.hpp"
 #include "io/formats/rtklib_pos.hpp"
 #include "io/formats/stream_records.hpp"
@@ -39,8 +39,8 @@ void write_stream(const Options& o) {
   if (!o.pos.empty() || !o.faults.empty())
     throw dkf::InputError("--format stream takes -c CONFIG, not --pos or --faults");
   if (o.config.empty()) throw dkf::InputError("--format stream needs -c CONFIG (the data set)");
-  const dkf::io::RunConfig cfg =
-      dkf::io::load_run_config(o.config, dkf::io::parse_set_options(o.sets));
+  const dkf::app::RunConfig cfg =
+      dkf::app::load_run_config(o.config, dkf::app::parse_set_options(o.sets));
   dkf::Dataset ds = dkf::io::read_dataset(cfg.data);
   if (!cfg.data.gnss_faults.empty())
     ds.gnss = dkf::eval::inject_gnss_faults(ds.gnss, cfg.data.gnss_faults);

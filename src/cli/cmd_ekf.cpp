@@ -2,13 +2,13 @@
 // outages.
 #include <fmt/core.h>
 
+#include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "cli/motion_plugin.hpp"
 #include "cli/results_run.hpp"
 #include "common/error.hpp"
 #include "eval/gnss_faults.hpp"
 #include "filter/motion_source.hpp"
-#include "io/config/config.hpp"
 #include "io/model/motion_model_file.hpp"
 
 namespace cmd_ekf {
@@ -49,11 +49,11 @@ void parse_motion_use(const std::string& text, dkf::motion::MotionUse& u) {
 }
 
 void run(const EkfArgs& a) {
-  std::vector<dkf::io::ConfigOverride> overrides = dkf::io::parse_set_options(a.sets);
+  std::vector<dkf::app::ConfigOverride> overrides = dkf::app::parse_set_options(a.sets);
   // The motion model as a key of its own, so that --set motion.* applies to it as to the file's.
   if (!a.motion_model.empty())
     overrides.push_back({"--motion-model " + a.motion_model, "motion.model", a.motion_model, true});
-  dkf::io::RunConfig cfg = dkf::io::load_run_config_or_defaults(a.config, overrides);
+  dkf::app::RunConfig cfg = dkf::app::load_run_config_or_defaults(a.config, overrides);
   if (!a.data.empty()) cfg.data.path = a.data;
   if (!a.format.empty()) {
     // The registry's formats but files, whose several files only the configuration can name.
@@ -68,7 +68,7 @@ void run(const EkfArgs& a) {
   if (a.outages == "none")
     cfg.run.filter.outages = {};
   else if (!a.outages.empty())
-    cfg.run.filter.outages.list = dkf::io::parse_outage_list(a.outages, "--outages");
+    cfg.run.filter.outages.list = dkf::app::parse_outage_list(a.outages, "--outages");
   if (a.no_study) cfg.study.enabled = false;
   for (const std::string& f : a.faults)
     cfg.data.gnss_faults.push_back(dkf::eval::parse_gnss_fault(f, "--gnss-fault"));

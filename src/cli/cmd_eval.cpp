@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "cli/results_run.hpp"
 #include "common/error.hpp"
@@ -19,7 +20,6 @@
 #include "eval/odometry.hpp"
 #include "eval/reference_motion.hpp"
 #include "io/common/atomic_file.hpp"
-#include "io/config/config.hpp"
 #include "io/results/solution_reader.hpp"
 
 namespace cmd_eval {
@@ -77,7 +77,7 @@ void run_odometry(const OdometryArgs& a) {
     ref = dkf::io::read_solution_csv(a.reference);
     ref_name = a.reference;
   } else {
-    dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
+    dkf::app::RunConfig cfg = dkf::app::load_run_config(a.config);
     if (!a.data.empty()) cfg.data.path = a.data;
     const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
     if (ds.reference.empty())
@@ -161,7 +161,8 @@ struct OracleArgs {
 };
 
 void run_oracle(const OracleArgs& a) {
-  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
+  dkf::app::RunConfig cfg =
+      dkf::app::load_run_config(a.config, dkf::app::parse_set_options(a.sets));
   if (!a.data.empty()) cfg.data.path = a.data;
   if (cfg.motion)
     throw dkf::InputError(fmt::format(

@@ -3,8 +3,8 @@
 // folder.
 #include <fmt/core.h>
 
+#include "app/config/deep_config.hpp"
 #include "cli/commands.hpp"
-#include "io/config/deep_config.hpp"
 #include "io/results/deep_report.hpp"
 
 namespace cmd_experiment {
@@ -21,9 +21,9 @@ struct Args {
 };
 
 void run(const Args& a) {
-  const std::vector<dkf::io::ConfigOverride> sets = dkf::io::parse_set_options(a.sets);
-  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config, sets);
-  const dkf::io::DeepConfig deep = dkf::io::load_deep_config(a.config, sets);
+  const std::vector<dkf::app::ConfigOverride> sets = dkf::app::parse_set_options(a.sets);
+  dkf::app::RunConfig cfg = dkf::app::load_run_config(a.config, sets);
+  const dkf::app::DeepConfig deep = dkf::app::load_deep_config(a.config, sets);
   if (!a.data.empty()) cfg.data.path = a.data;
   if (!a.format.empty()) cfg.data.format = a.format;
   if (!a.out.empty()) cfg.output_dir = a.out;

@@ -1,10 +1,10 @@
 // dkf lag: estimate the gyro's time lag against the reference attitude of a data set.
 #include <fmt/core.h>
 
+#include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "filter/time_screen.hpp"
 #include "ins/time_alignment.hpp"
-#include "io/config/config.hpp"
 
 namespace cmd_lag {
 namespace {

@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "cli/motion_drives.hpp"
 #include "common/error.hpp"
 #include "io/common/atomic_file.hpp"
-#include "io/config/config.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/results/solution_reader.hpp"
 #include "motion/motion_training.hpp"
@@ -57,7 +57,7 @@ struct Drive {
   double rate_hz = 0.0;
 };
 
-Drive load_drive(const dkf::io::RunConfig& cfg, const std::string& spec,
+Drive load_drive(const dkf::app::RunConfig& cfg, const std::string& spec,
                  const std::string& reference_solution, const std::string& option) {
   Drive d;
   d.ds = dkf::cli::load_motion_drive(cfg, spec, reference_solution, option).ds;
@@ -68,8 +68,8 @@ Drive load_drive(const dkf::io::RunConfig& cfg, const std::string& spec,
 }
 
 void run(const Args& a) {
-  const dkf::io::RunConfig cfg =
-      dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
+  const dkf::app::RunConfig cfg =
+      dkf::app::load_run_config(a.config, dkf::app::parse_set_options(a.sets));
   if (a.train.empty()) throw dkf::InputError("dkf motion train: give at least one --train drive");
   std::vector<Drive> tr, va;
   for (const auto& p : a.train) tr.push_back(load_drive(cfg, p, a.reference_solution, "--train"));

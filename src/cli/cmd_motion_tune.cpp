@@ -12,11 +12,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "cli/motion_drives.hpp"
 #include "common/error.hpp"
 #include "io/common/atomic_file.hpp"
-#include "io/config/config.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "motion/learned_source.hpp"
 #include "motion/sigma_rows.hpp"
@@ -46,7 +46,7 @@ struct Loaded {
   dkf::studies::TuningDrive drive;
 };
 
-std::vector<std::unique_ptr<Loaded>> load(const dkf::io::RunConfig& cfg,
+std::vector<std::unique_ptr<Loaded>> load(const dkf::app::RunConfig& cfg,
                                           const std::vector<std::string>& paths,
                                           const dkf::motion::MotionModel& model,
                                           const std::string& model_name,
@@ -106,8 +106,8 @@ nlohmann::json noise_json(const dkf::motion::FilterNoiseCalibration& c) {
 }
 
 void run(const Args& a) {
-  const dkf::io::RunConfig cfg =
-      dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
+  const dkf::app::RunConfig cfg =
+      dkf::app::load_run_config(a.config, dkf::app::parse_set_options(a.sets));
   if (a.train.empty()) throw dkf::InputError("dkf motion tune: give at least one --train drive");
   dkf::motion::MotionModel base = dkf::io::read_motion_model(a.model);
   const auto tr = load(cfg, a.train, base, a.model, a.reference_solution, "--train");

@@ -2,12 +2,12 @@
 // outages: the same streaming pass into a results folder as dkf ekf (cli/results_run.hpp).
 #include <fmt/core.h>
 
+#include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "cli/motion_plugin.hpp"
 #include "cli/results_run.hpp"
 #include "dkf/learned_step.hpp"
 #include "dkf/training.hpp"
-#include "io/config/config.hpp"
 #include "io/model/model_file.hpp"
 
 namespace cmd_run {
@@ -20,12 +20,13 @@ struct Args {
 };
 
 void run(const Args& a) {
-  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
+  dkf::app::RunConfig cfg =
+      dkf::app::load_run_config(a.config, dkf::app::parse_set_options(a.sets));
   if (!a.data.empty()) cfg.data.path = a.data;
   if (!a.format.empty()) cfg.data.format = a.format;
   if (!a.out.empty()) cfg.output_dir = a.out;
   if (!a.outages.empty())
-    cfg.run.filter.outages.list = dkf::io::parse_outage_list(a.outages, "--outages");
+    cfg.run.filter.outages.list = dkf::app::parse_outage_list(a.outages, "--outages");
   if (a.no_study) cfg.study.enabled = false;
   auto model =
       std::make_shared<const dkf::learn::SequenceModel<float>>(dkf::io::read_model_file(a.model));

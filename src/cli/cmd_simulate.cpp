@@ -5,10 +5,10 @@
 #include <cmath>
 #include <sstream>
 
+#include "app/config/profile_reader.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "eval/filter_check.hpp"
-#include "io/config/profile_reader.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/sim_writer.hpp"
 #include "sim/simulate.hpp"
@@ -138,7 +138,7 @@ dkf::cli::RegisterCommand reg("simulate", [](CLI::App& app) {
   cmd->callback([o]() {
     if (o->out.empty() && o->outage_eval.empty())
       throw dkf::InputError("simulate: give --out and/or --outage-eval");
-    dkf::sim::SimConfig cfg = dkf::io::load_sim_config(o->config);
+    dkf::sim::SimConfig cfg = dkf::app::load_sim_config(o->config);
     if (o->seed >= 0) cfg.seed = static_cast<std::uint64_t>(o->seed);
     if (o->seed < -1) throw dkf::InputError("--seed: must not be negative");
     if (o->duration_s < 0.0) throw dkf::InputError("--duration: must be positive");

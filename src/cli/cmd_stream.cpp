@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "cli/motion_plugin.hpp"
 #include "common/error.hpp"
 #include "filter/filter.hpp"
-#include "io/config/config.hpp"
 #include "io/formats/stream_receiver.hpp"
 #include "io/formats/stream_records.hpp"
 #include "io/model/motion_model_file.hpp"
@@ -125,8 +125,8 @@ struct Args {
 };
 
 void run(const Args& a) {
-  dkf::io::RunConfig cfg =
-      dkf::io::load_run_config_or_defaults(a.config, dkf::io::parse_set_options(a.sets));
+  dkf::app::RunConfig cfg =
+      dkf::app::load_run_config_or_defaults(a.config, dkf::app::parse_set_options(a.sets));
   std::optional<dkf::motion::MotionModel> model;
   std::string model_path = a.motion_model;
   if (model_path.empty() && cfg.motion) model_path = cfg.motion->model.string();

@@ -4,11 +4,11 @@
 
 #include <filesystem>
 
+#include "app/config/deep_config.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "dkf/training.hpp"
 #include "dkf/training_data.hpp"
-#include "io/config/deep_config.hpp"
 #include "io/model/model_file.hpp"
 #include "pipeline/job.hpp"
 
@@ -25,9 +25,9 @@ struct Args {
 };
 
 void run(const Args& a) {
-  const std::vector<dkf::io::ConfigOverride> overrides = dkf::io::parse_set_options(a.sets);
-  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config, overrides);
-  const dkf::io::DeepConfig deep = dkf::io::load_deep_config(a.config, overrides);
+  const std::vector<dkf::app::ConfigOverride> overrides = dkf::app::parse_set_options(a.sets);
+  dkf::app::RunConfig cfg = dkf::app::load_run_config(a.config, overrides);
+  const dkf::app::DeepConfig deep = dkf::app::load_deep_config(a.config, overrides);
   if (!a.format.empty()) cfg.data.format = a.format;
   std::vector<std::filesystem::path> paths;
   for (const auto& d : a.data) paths.emplace_back(d);

@@ -20,7 +20,7 @@ bool parse_number(const std::string& text, double& v) {
 
 }  // namespace
 
-MotionDrive load_motion_drive(const io::RunConfig& cfg, const std::string& spec,
+MotionDrive load_motion_drive(const app::RunConfig& cfg, const std::string& spec,
                               const std::string& reference_solution, const std::string& option) {
   const std::size_t at = spec.rfind('@');
   const std::string path = spec.substr(0, at);

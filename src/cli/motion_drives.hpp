@@ -6,8 +6,8 @@
 // attitude (an RTK track): the training targets and the dead-reckoning metric need attitude.
 #include <string>
 
+#include "app/config/config.hpp"
 #include "common/dataset.hpp"
-#include "io/config/config.hpp"
 
 namespace dkf::cli {
 
@@ -18,7 +18,7 @@ struct MotionDrive {
 
 /// Loads one drive; `option` names the command-line option in messages. Throws InputError for a
 /// malformed window ("--train: '...': ..."), a window outside the data, or a bad reference file.
-MotionDrive load_motion_drive(const io::RunConfig& cfg, const std::string& spec,
+MotionDrive load_motion_drive(const app::RunConfig& cfg, const std::string& spec,
                               const std::string& reference_solution, const std::string& option);
 
 }  // namespace dkf::cli

@@ -25,16 +25,16 @@ CLI::Validator motion_model_check() {
       "FILE|NAME");
 }
 
-void set_motion_model(io::RunConfig& cfg, const std::string& path) {
+void set_motion_model(app::RunConfig& cfg, const std::string& path) {
   if (path.empty()) return;
   if (!cfg.motion) {
-    cfg.motion = io::MotionConfig{};
+    cfg.motion = app::MotionConfig{};
     cfg.motion->use.max_gap_s = cfg.run.filter.max_imu_gap_s;
   }
   cfg.motion->model = path;
 }
 
-MotionFactory learned_motion(const io::RunConfig& cfg, double imu_rate_hz,
+MotionFactory learned_motion(const app::RunConfig& cfg, double imu_rate_hz,
                              const std::string& data_name,
                              motion::FilterNoiseCalibration* filter_noise) {
   if (!cfg.motion) return {};

@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
+#include "app/config/config.hpp"
 #include "filter/motion_source.hpp"
-#include "io/config/config.hpp"
 #include "motion/filter_noise_calibration.hpp"
 
 namespace dkf::cli {
@@ -22,14 +22,14 @@ using MotionFactory = std::function<std::unique_ptr<filter::MotionSource>()>;
 
 /// --motion-model: sets cfg.motion->model (creating the section with its defaults); nothing for an
 /// empty path.
-void set_motion_model(io::RunConfig& cfg, const std::string& path);
+void set_motion_model(app::RunConfig& cfg, const std::string& path);
 
 /// With a motion section: reads the model (InputError naming the file for a wrong kind, layout, or
 /// a rate other than the data's imu_rate_hz, named data_name) and returns the factory; an empty
 /// factory without one.
 /// filter_noise (when given) receives the factors of the IMU error model the model carries
 /// (motion::FilterNoiseCalibration), which the caller applies to the run's options.
-MotionFactory learned_motion(const io::RunConfig& cfg, double imu_rate_hz,
+MotionFactory learned_motion(const app::RunConfig& cfg, double imu_rate_hz,
                              const std::string& data_name,
                              motion::FilterNoiseCalibration* filter_noise = nullptr);
 

@@ -14,7 +14,7 @@
 
 namespace dkf::cli {
 
-pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun& run) {
+pipeline::JobResult run_to_results_folder(const app::RunConfig& cfg, const FolderRun& run) {
   // Streamed from the files when the format allows and nothing needs the whole data set (an
   // align: estimate); otherwise read first.
   pipeline::SourceOpener open = io::stream_opener(cfg.data);

@@ -8,9 +8,9 @@
 #include <memory>
 #include <string>
 
+#include "app/config/config.hpp"
 #include "cli/motion_plugin.hpp"
 #include "filter/modelling_step.hpp"
-#include "io/config/config.hpp"
 #include "pipeline/job.hpp"
 
 namespace dkf::cli {
@@ -29,6 +29,6 @@ struct FolderRun {
 };
 
 /// Runs, writes cfg.output_dir and prints the summary; InputError for bad data or models.
-pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun& run);
+pipeline::JobResult run_to_results_folder(const app::RunConfig& cfg, const FolderRun& run);
 
 }  // namespace dkf::cli

@@ -1,6 +1,6 @@
 #pragma once
 // The outage study's plan (eval/outage_study.hpp): which outages are simulated on top of a run. The
-// configuration's study: section reads straight into it (io/config/config.hpp).
+// configuration's study: section reads straight into it (app/config/config.hpp).
 #include <vector>
 
 #include "filter/outages.hpp"

@@ -1,8 +1,7 @@
 # Readers and writers around the core, one subfolder per kind (a format's reader sits beside its
-# writer):
+# writer). The configurations that name the engine's options are the application's (src/app/config).
 #   common/   text, CSV and YAML primitives, number formatting, atomic files and folders
 #   formats/  sensor data sets: KITTI, RTKLIB, KF-GINS, dkf CSV, generic CSV IMU, the record stream
-#   config/   the YAML configurations: run, deep, files section, simulation profiles
 #   results/  the results folder: per-epoch rows, the writer and its reader, GIS tracks, reports
 #   model/    model files (sequence models, motion models)
 add_library(dkf_io STATIC)

@@ -1,1 +1,1 @@
-dkf_add_test(test_dkf SOURCES test_deep_filter.cpp LIBS dkf_io)
+dkf_add_test(test_dkf SOURCES test_deep_filter.cpp LIBS dkf_app)

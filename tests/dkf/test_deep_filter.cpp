@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "../io/test_util.hpp"
+#include "app/config/config.hpp"
+#include "app/config/deep_config.hpp"
 #include "dkf/learned_step.hpp"
 #include "dkf/training.hpp"
 #include "dkf/training_data.hpp"
-#include "io/config/config.hpp"
-#include "io/config/deep_config.hpp"
 #include "io/model/model_file.hpp"
 #include "sim/scenarios.hpp"
 #include "sim/simulate.hpp"
@@ -40,7 +40,7 @@ std::vector<filter::EpochRecord> series(int n, double dt = 0.1) {
 }
 
 ModelOptions small_model() {
-  ModelOptions m = io::preset_variant("fast").model;
+  ModelOptions m = app::preset_variant("fast").model;
   m.hidden_sizes = {16};
   m.trainer.epochs = 30;
   return m;
@@ -207,7 +207,7 @@ TEST(DeepTraining, SmoothedTargetsReplaceOnlyTheTargets) {
 }
 
 TEST(DeepConfig, ParsesVariantsAndRejectsBadKeys) {
-  const auto c = io::parse_deep_config(R"(
+  const auto c = app::parse_deep_config(R"(
 deep:
   preset: fast
   split: {train_fraction: 0.7, outage_lengths_s: [10, 30]}
@@ -215,7 +215,7 @@ deep:
     - {name: a, cell: gru, sequence_length: 20, outputs: nav9, inputs: errors+imu, loss: gaussian_nll}
     - {name: p, preset: paper}
 )",
-                                       "d.yaml");
+                                        "d.yaml");
   ASSERT_EQ(c.variants.size(), 2u);
   EXPECT_EQ(c.variants[0].model.cell, learn::CellType::Gru);
   EXPECT_EQ(c.variants[0].model.sequence_length, 20);
@@ -226,22 +226,22 @@ deep:
   EXPECT_DOUBLE_EQ(c.variants[1].model.trainer.optimizer.learning_rate, 0.05);
   EXPECT_DOUBLE_EQ(c.split.train_fraction, 0.7);
   dkf::test::expect_input_error(
-      [] { io::parse_deep_config("deep: {variants: [{name: x, cel: rnn}]}\n", "d.yaml"); },
+      [] { app::parse_deep_config("deep: {variants: [{name: x, cel: rnn}]}\n", "d.yaml"); },
       {"d.yaml:1", "deep.variants[0].cel", "unknown key"});
   dkf::test::expect_input_error(
-      [] { io::parse_deep_config("deep: {variants: [{outputs: pos4}]}\n", "d.yaml"); },
+      [] { app::parse_deep_config("deep: {variants: [{outputs: pos4}]}\n", "d.yaml"); },
       {"deep.variants[0].outputs", "pos4"});
   dkf::test::expect_input_error(
-      [] { io::parse_deep_config("deep: {split: {train_fraction: 1.5}}\n", "d.yaml"); },
+      [] { app::parse_deep_config("deep: {split: {train_fraction: 1.5}}\n", "d.yaml"); },
       {"deep.split.train_fraction"});
   dkf::test::expect_input_error(
-      [] { io::parse_deep_config("deep: {variants: [{targets_from: rts}]}\n", "d.yaml"); },
+      [] { app::parse_deep_config("deep: {variants: [{targets_from: rts}]}\n", "d.yaml"); },
       {"deep.variants[0].targets_from", "'rts' is not filter or smoother"});
-  EXPECT_EQ(io::parse_deep_config("deep: {variants: [{targets_from: smoother}]}\n", "d.yaml")
+  EXPECT_EQ(app::parse_deep_config("deep: {variants: [{targets_from: smoother}]}\n", "d.yaml")
                 .variants[0]
                 .features.targets_from,
             TargetSource::kSmoother);
-  dkf::test::expect_input_error([] { io::parse_deep_config("deep: {preset: huge}\n", "d.yaml"); },
+  dkf::test::expect_input_error([] { app::parse_deep_config("deep: {preset: huge}\n", "d.yaml"); },
                                 {"huge"});
 }
 
@@ -256,7 +256,7 @@ TEST(DeepTrainingData, SplitsEachSetInTimeAndBreaksBetweenSets) {
   Dataset a = sim::simulate(cfg).data, b = a;
   a.name = "first";
   b.name = "second";
-  pipeline::Options run = io::default_run_config().run;
+  pipeline::Options run = app::default_run_config().run;
   FeatureOptions f;
   f.outputs = Outputs::kPos3;
   f.targets_from = TargetSource::kSmoother;

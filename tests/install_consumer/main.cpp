@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/config/config.hpp"
 #include "geodesy/wgs84.hpp"
-#include "io/config/config.hpp"
 
 namespace {
 
@@ -44,8 +44,8 @@ int main() {
         "ECEF x of (0, 0, 0) (m)", geodesy::geodetic_to_ecef(0, 0, 0).x(), 6378137.0);
 
   // The configuration layer (dkf::io, yaml-cpp): a run configuration from YAML text, one key set.
-  const io::RunConfig cfg =
-      io::parse_run_config("filter: {innovation_gate_chi2: 16.27}\n", "consumer");
+  const app::RunConfig cfg =
+      app::parse_run_config("filter: {innovation_gate_chi2: 16.27}\n", "consumer");
   check(cfg.run.filter.ekf.innovation_gate_chi2 == 16.27,
         "filter.innovation_gate_chi2 read from YAML", cfg.run.filter.ekf.innovation_gate_chi2,
         16.27);

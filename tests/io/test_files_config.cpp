@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <cstring>
 
+#include "app/config/config.hpp"
 #include "common/units.hpp"
 #include "formats_util.hpp"
 #include "io/common/text_reader.hpp"
-#include "io/config/config.hpp"
 #include "io/formats/csv_imu.hpp"
 #include "io/formats/kfgins.hpp"
 #include "io/formats/rtklib_pos.hpp"
@@ -47,7 +47,7 @@ data:
 }  // namespace
 
 TEST(FilesConfig, ParsesTheSubMapsAndResolvesPathsAgainstTheYamlFolder) {
-  const auto c = io::parse_run_config(kDriveYaml, "/some/where/drive.yaml");
+  const auto c = app::parse_run_config(kDriveYaml, "/some/where/drive.yaml");
   EXPECT_EQ(c.data.format, "files");
   const auto& fc = c.data.files;
   EXPECT_EQ(fc.imu.path, "/some/where/drive_0708/imu_1934.csv");
@@ -66,7 +66,7 @@ TEST(FilesConfig, ParsesTheSubMapsAndResolvesPathsAgainstTheYamlFolder) {
   EXPECT_FALSE(fc.reference.rtklib.keep[2]);
   EXPECT_EQ(fc.gps_week, -1);
   // Absolute paths stay as they are.
-  const auto abs = io::parse_run_config(
+  const auto abs = app::parse_run_config(
       "data: {format: files, imu: {path: /a/i.csv, format: dkf}, gnss: {path: /b/g.csv, format: "
       "dkf}}\n",
       "rel/c.yaml");
@@ -74,8 +74,8 @@ TEST(FilesConfig, ParsesTheSubMapsAndResolvesPathsAgainstTheYamlFolder) {
 }
 
 TEST(FilesConfig, LoadsTheRealDriveOnOneTimeBase) {
-  const auto c =
-      io::parse_run_config(kDriveYaml, dkf::test::source_dir() + "/data/rtklibexplorer/drive.yaml");
+  const auto c = app::parse_run_config(kDriveYaml,
+                                       dkf::test::source_dir() + "/data/rtklibexplorer/drive.yaml");
   io::FilesReport rep;
   const Dataset ds = io::load_files_dataset(c.data.files, &rep);
   EXPECT_EQ(ds.imu.size(), 54860u);
@@ -105,9 +105,9 @@ TEST(FilesConfig, MixesSecondsOfWeekWithDatedTimesWithGpsWeek) {
       "data:\n  format: files\n  imu: {path: i.csv, format: csv, csv: {time_base: gps_sow}}\n"
       "  gnss: {path: g.pos}\n";
   const auto yaml = (d.path() / "c.yaml").string();
-  expect_input_error([&] { io::load_dataset(io::parse_run_config(base, yaml).data); },
+  expect_input_error([&] { io::load_dataset(app::parse_run_config(base, yaml).data); },
                      {"data.gps_week", "seconds of the GPS week"});
-  const auto c = io::parse_run_config(base + "  gps_week: 2374\n", yaml);
+  const auto c = app::parse_run_config(base + "  gps_week: 2374\n", yaml);
   const Dataset ds = io::load_dataset(c.data);
   EXPECT_DOUBLE_EQ(ds.t0_source_s, 2374 * 604800.0 + 199999.5);
   EXPECT_DOUBLE_EQ(ds.gnss.front().t_s, 0.5);
@@ -115,13 +115,13 @@ TEST(FilesConfig, MixesSecondsOfWeekWithDatedTimesWithGpsWeek) {
   EXPECT_TRUE(ds.reference.empty());
   // The wrong week: no overlap.
   expect_input_error(
-      [&] { io::load_dataset(io::parse_run_config(base + "  gps_week: 2373\n", yaml).data); },
+      [&] { io::load_dataset(app::parse_run_config(base + "  gps_week: 2373\n", yaml).data); },
       {"do not overlap", "data.imu", "data.gnss"});
 }
 
 TEST(FilesConfigBadInput, KeysUnitsAndCombinations) {
   const auto bad = [](const std::string& yaml, std::initializer_list<std::string> frags) {
-    expect_input_error([&] { io::parse_run_config(yaml, "c.yaml"); }, frags);
+    expect_input_error([&] { app::parse_run_config(yaml, "c.yaml"); }, frags);
   };
   const std::string head = "data:\n  format: files\n  gnss: {path: g.pos}\n";
   bad(head + "  imu: {path: i.csv, format: csv, csv: {colums: {}}}\n",
@@ -174,17 +174,17 @@ TEST(FilesConfigBadInput, KeysUnitsAndCombinations) {
 }
 
 TEST(FilesConfigBadInput, DataOptionWithFilesIsAnError) {
-  auto c =
-      io::parse_run_config(std::string("data:\n  format: files\n  imu: {path: i.csv, format: dkf}\n"
-                                       "  gnss: {path: g.pos}\n"),
-                           "c.yaml");
+  auto c = app::parse_run_config(
+      std::string("data:\n  format: files\n  imu: {path: i.csv, format: dkf}\n"
+                  "  gnss: {path: g.pos}\n"),
+      "c.yaml");
   c.data.path = "somewhere";
   expect_input_error([&] { io::load_dataset(c.data); }, {"--data", "data.format files"});
 }
 
 TEST(FilesConfig, TheShippedDriveConfigurationLoads) {
   const auto c =
-      io::load_run_config(dkf::test::source_dir() + "/data/rtklibexplorer/drive_0708.yaml");
+      app::load_run_config(dkf::test::source_dir() + "/data/rtklibexplorer/drive_0708.yaml");
   const Dataset ds = io::load_dataset(c.data);
   EXPECT_EQ(ds.imu.size(), 54860u);
   EXPECT_EQ(ds.gnss.size(), 2197u);
@@ -205,7 +205,7 @@ TEST(FilesConfig, KfginsStreamsOnSecondsOfWeekAndMixedWithAWeek) {
       "data:\n  format: files\n  imu: {path: imu.txt, format: kfgins}\n  gnss: {path: gnss.txt, "
       "format: kfgins}\n";
   const Dataset ds = io::load_dataset(
-      io::parse_run_config(head + "  reference: {path: truth10.nav, format: kfgins_nav}\n", yaml)
+      app::parse_run_config(head + "  reference: {path: truth10.nav, format: kfgins_nav}\n", yaml)
           .data);
   EXPECT_DOUBLE_EQ(ds.t0_source_s, 100.0);
   EXPECT_DOUBLE_EQ(ds.gnss[0].t_s, 0.5);
@@ -213,10 +213,10 @@ TEST(FilesConfig, KfginsStreamsOnSecondsOfWeekAndMixedWithAWeek) {
   EXPECT_TRUE(ds.reference_has_attitude);
   EXPECT_EQ(ds.imu[1].kind, ImuSample::Kind::kIncrement);
   const std::string with11 = head + "  reference: {path: truth11.nav, format: kfgins_nav}\n";
-  expect_input_error([&] { io::load_dataset(io::parse_run_config(with11, yaml).data); },
+  expect_input_error([&] { io::load_dataset(app::parse_run_config(with11, yaml).data); },
                      {"data.gps_week"});
   const Dataset ds2 =
-      io::load_dataset(io::parse_run_config(with11 + "  gps_week: 2017\n", yaml).data);
+      io::load_dataset(app::parse_run_config(with11 + "  gps_week: 2017\n", yaml).data);
   EXPECT_DOUBLE_EQ(ds2.t0_source_s, 2017 * 604800.0 + 100.0);
   EXPECT_DOUBLE_EQ(ds2.reference[0].t_s, 0.0);
 }

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <string>
 
-#include "io/config/config.hpp"
-#include "io/config/deep_config.hpp"
-#include "io/config/profile_reader.hpp"
+#include "app/config/config.hpp"
+#include "app/config/deep_config.hpp"
+#include "app/config/profile_reader.hpp"
 #include "learn/serialize.hpp"
 #include "test_util.hpp"
 
@@ -29,23 +29,23 @@ std::string sealed(std::string body) {
 // yaml-cpp gives a list or mapping used as a key as a non-scalar node; as<std::string>() on it
 // threw YAML::TypedBadConversion out of the key check.
 TEST(FuzzRegressions, RunConfigKeyThatIsAList) {
-  expect_input_error([] { io::parse_run_config("[a]: 1\n", "c.yaml"); },
+  expect_input_error([] { app::parse_run_config("[a]: 1\n", "c.yaml"); },
                      {"c.yaml:1", "plain name"});
-  expect_input_error([] { io::parse_run_config("data:\n  {x: 1}: 2\n", "c.yaml"); },
+  expect_input_error([] { app::parse_run_config("data:\n  {x: 1}: 2\n", "c.yaml"); },
                      {"c.yaml:2", "data."});
 }
 
 TEST(FuzzRegressions, DeepConfigKeyThatIsAList) {
-  expect_input_error([] { io::parse_deep_config("deep:\n  [preset]: fast\n", "d.yaml"); },
+  expect_input_error([] { app::parse_deep_config("deep:\n  [preset]: fast\n", "d.yaml"); },
                      {"d.yaml:2", "deep."});
 }
 
 TEST(FuzzRegressions, ProfileKeyOrSegmentTypeThatIsAList) {
-  expect_input_error([] { io::parse_motion_profile("? [name]\n: p\n", "p.yaml"); },
+  expect_input_error([] { app::parse_motion_profile("? [name]\n: p\n", "p.yaml"); },
                      {"p.yaml:1", "plain name"});
   expect_input_error(
       [] {
-        io::parse_motion_profile(
+        app::parse_motion_profile(
             "name: p\nstart: {lat_deg: 48, lon_deg: 8, h_m: 100, yaw_deg: 0, speed_mps: "
             "0}\nsegments:\n  - [x]: 1\n",
             "p.yaml");
@@ -83,7 +83,7 @@ TEST(FuzzRegressions, TrainerStateSizesThatOverflowAreRejected) {
 // A count far beyond int's range was cast to int (undefined behaviour: UBSan's
 // float-cast-overflow).
 TEST(FuzzRegressions, RunConfigCountBeyondIntRange) {
-  expect_input_error([] { io::parse_run_config("study: {per_length: 1e300}\n", "c.yaml"); },
+  expect_input_error([] { app::parse_run_config("study: {per_length: 1e300}\n", "c.yaml"); },
                      {"c.yaml:1", "study.per_length", "whole number"});
 }
 
@@ -91,21 +91,21 @@ TEST(FuzzRegressions, RunConfigCountBeyondIntRange) {
 // behaviour, UBSan float-cast-overflow in the deep_config fuzz target).
 TEST(FuzzRegressions, DeepConfigCountsBeyondIntRange) {
   expect_input_error(
-      [] { io::parse_deep_config("deep:\n  split:\n    outages_per_length: 1e300\n", "d.yaml"); },
+      [] { app::parse_deep_config("deep:\n  split:\n    outages_per_length: 1e300\n", "d.yaml"); },
       {"d.yaml:3", "deep.split.outages_per_length", "whole number"});
   expect_input_error(
-      [] { io::parse_deep_config("deep:\n  split:\n    em_iterations: 1e300\n", "d.yaml"); },
+      [] { app::parse_deep_config("deep:\n  split:\n    em_iterations: 1e300\n", "d.yaml"); },
       {"d.yaml:3", "deep.split.em_iterations"});
   expect_input_error(
-      [] { io::parse_deep_config("deep:\n  variants:\n    - {hidden: [8, 1e300]}\n", "d.yaml"); },
+      [] { app::parse_deep_config("deep:\n  variants:\n    - {hidden: [8, 1e300]}\n", "d.yaml"); },
       {"d.yaml:3", "hidden", "whole number"});
   expect_input_error(
-      [] { io::parse_deep_config("deep:\n  variants:\n    - {seed: 1e300}\n", "d.yaml"); },
+      [] { app::parse_deep_config("deep:\n  variants:\n    - {seed: 1e300}\n", "d.yaml"); },
       {"d.yaml:3", "seed"});
   expect_input_error(
-      [] { io::parse_deep_config("deep:\n  variants:\n    - {patience: 1e300}\n", "d.yaml"); },
+      [] { app::parse_deep_config("deep:\n  variants:\n    - {patience: 1e300}\n", "d.yaml"); },
       {"d.yaml:3", "patience"});
   expect_input_error(
-      [] { io::parse_deep_config("deep:\n  variants:\n    - {epochs: 1e300}\n", "d.yaml"); },
+      [] { app::parse_deep_config("deep:\n  variants:\n    - {epochs: 1e300}\n", "d.yaml"); },
       {"d.yaml:3", "epochs", "whole number"});
 }

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <cstring>
 
+#include "app/config/config.hpp"
 #include "common/units.hpp"
 #include "formats_util.hpp"
 #include "io/common/text_reader.hpp"
-#include "io/config/config.hpp"
 #include "io/formats/csv_imu.hpp"
 #include "io/formats/kfgins.hpp"
 #include "io/formats/rtklib_pos.hpp"

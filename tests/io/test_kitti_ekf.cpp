@@ -4,7 +4,7 @@
 // other drives (docs/tuning/), so this is a held-out comparison, not a fit.
 #include <gtest/gtest.h>
 
-#include "io/config/config.hpp"
+#include "app/config/config.hpp"
 #include "pipeline/job.hpp"
 #include "test_util.hpp"
 
@@ -13,7 +13,7 @@ using namespace dkf;
 namespace {
 void check(const std::string& config, const std::vector<double>& kf_gins_median) {
   const std::string root = dkf::test::source_dir();
-  io::RunConfig cfg = io::load_run_config(root + "/" + config);
+  app::RunConfig cfg = app::load_run_config(root + "/" + config);
   cfg.data.path = root + "/" + cfg.data.path.string();
   const Dataset ds = io::load_dataset(cfg.data);
   const eval::StudyPlan plan{
@@ -41,7 +41,7 @@ TEST(KittiEkf, TenHertzBeatsThePublicEkfAtEveryOutageLength) {
 
 TEST(KittiEkf, InnovationGateRejectsA50mJumpInjectedIntoRealData) {
   const std::string root = dkf::test::source_dir();
-  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_10hz.yaml");
+  app::RunConfig cfg = app::load_run_config(root + "/config/kitti_0034_10hz.yaml");
   cfg.data.path = root + "/" + cfg.data.path.string();
   Dataset ds = io::load_dataset(cfg.data);
   cfg.run.filter.ekf.innovation_gate_chi2 = 16.27;  // chi-square, 3 dof, p = 0.001

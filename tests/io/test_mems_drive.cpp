@@ -6,8 +6,8 @@
 // filter against the cm-level RTK reference.
 #include <gtest/gtest.h>
 
+#include "app/config/config.hpp"
 #include "common/units.hpp"
-#include "io/config/config.hpp"
 #include "pipeline/job.hpp"
 #include "test_util.hpp"
 
@@ -22,7 +22,7 @@ struct DriveRun {
 
 DriveRun run(const std::string& config) {
   const std::string root = dkf::test::source_dir();
-  const io::RunConfig cfg = io::load_run_config(root + "/" + config);
+  const app::RunConfig cfg = app::load_run_config(root + "/" + config);
   DriveRun r;
   const Dataset ds = eval::prepare_dataset(io::read_dataset(cfg.data), cfg.data.align, &r.prep);
   const eval::StudyPlan& plan = cfg.study;
@@ -67,7 +67,7 @@ TEST(MemsDrive, NonHolonomicConstraintCutsThirtySecondOutages) {
 }
 
 TEST(AlignConfig, ParsesAndRejectsBadValues) {
-  const io::RunConfig c = io::parse_run_config(
+  const app::RunConfig c = app::parse_run_config(
       "align: {mounting: given, mounting_rpy_deg: [180, 0, 90], imu_time_offset_s: -0.1, mode: "
       "track}\nstudy: {last_end_s: 300}\n",
       "a.yaml");
@@ -76,22 +76,22 @@ TEST(AlignConfig, ParsesAndRejectsBadValues) {
   EXPECT_DOUBLE_EQ(c.data.align.imu_time_offset_s, -0.1);
   EXPECT_EQ(c.data.align.align, eval::PrepareOptions::Align::kTrack);
   EXPECT_DOUBLE_EQ(c.study.last_end_s, 300.0);
-  EXPECT_TRUE(io::parse_run_config("align: {imu_time_offset_s: estimate}\n", "a.yaml")
+  EXPECT_TRUE(app::parse_run_config("align: {imu_time_offset_s: estimate}\n", "a.yaml")
                   .data.align.estimate_time_offset);
   using dkf::test::expect_input_error;
-  expect_input_error([] { io::parse_run_config("align: {mounting: guess}\n", "a.yaml"); },
+  expect_input_error([] { app::parse_run_config("align: {mounting: guess}\n", "a.yaml"); },
                      {"a.yaml:1", "align.mounting", "'guess' is not one of none, given, estimate"});
-  expect_input_error([] { io::parse_run_config("align: {mounting: given}\n", "a.yaml"); },
+  expect_input_error([] { app::parse_run_config("align: {mounting: given}\n", "a.yaml"); },
                      {"align.mounting", "mounting_rpy_deg"});
   expect_input_error(
-      [] { io::parse_run_config("align: {mounting_rpy_deg: [1, 2, 3]}\n", "a.yaml"); },
+      [] { app::parse_run_config("align: {mounting_rpy_deg: [1, 2, 3]}\n", "a.yaml"); },
       {"align.mounting_rpy_deg", "only with align.mounting: given"});
-  expect_input_error([] { io::parse_run_config("align: {imu_time_offset_s: soon}\n", "a.yaml"); },
+  expect_input_error([] { app::parse_run_config("align: {imu_time_offset_s: soon}\n", "a.yaml"); },
                      {"align.imu_time_offset_s"});
-  expect_input_error([] { io::parse_run_config("align: {imu_time_offset_s: 60}\n", "a.yaml"); },
+  expect_input_error([] { app::parse_run_config("align: {imu_time_offset_s: 60}\n", "a.yaml"); },
                      {"align.imu_time_offset_s", "within +-10 s"});
-  expect_input_error([] { io::parse_run_config("align: {mode: magic}\n", "a.yaml"); },
+  expect_input_error([] { app::parse_run_config("align: {mode: magic}\n", "a.yaml"); },
                      {"align.mode", "'magic' is not one of auto, reference, track"});
-  expect_input_error([] { io::parse_run_config("align: {min_speed: 3}\n", "a.yaml"); },
+  expect_input_error([] { app::parse_run_config("align: {min_speed: 3}\n", "a.yaml"); },
                      {"align.min_speed", "unknown key"});
 }

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
+#include "app/config/config.hpp"
 #include "common/units.hpp"
 #include "geodesy/wgs84.hpp"
-#include "io/config/config.hpp"
 #include "io/formats/gps_time.hpp"
 #include "io/formats/nmea.hpp"
 #include "io/formats/receiver_scanner.hpp"
@@ -281,11 +281,11 @@ data:
 }  // namespace
 
 TEST(ReceiverConfig, OptionsUnderTheirFormatWithUnknownKeyErrors) {
-  const auto c = io::parse_run_config(walk_yaml(R"(    format: nmea
+  const auto c = app::parse_run_config(walk_yaml(R"(    format: nmea
     nmea: {uere_m: 0.5, vertical_ratio: 1.5, velocity: horizontal, date: 2025-08-28,
            quality_factor: {float: 4}, keep_quality: [fix, float]}
 )"),
-                                      "/w/x.yaml");
+                                       "/w/x.yaml");
   const io::NmeaOptions& n = c.data.files.gnss.nmea;
   EXPECT_EQ(c.data.files.gnss.format, "nmea");
   EXPECT_DOUBLE_EQ(n.uere_m, 0.5);
@@ -295,25 +295,26 @@ TEST(ReceiverConfig, OptionsUnderTheirFormatWithUnknownKeyErrors) {
   EXPECT_EQ(*n.date, (io::CivilDate{2025, 8, 28}));
   EXPECT_DOUBLE_EQ(n.weights.quality_factor[2], 4.0);
   EXPECT_FALSE(n.weights.keep[5]);
-  const auto u = io::parse_run_config(walk_yaml("    format: ubx\n    ubx: {gps_week: 2381, "
-                                                "velocity: false}\n"),
-                                      "/w/x.yaml");
+  const auto u = app::parse_run_config(walk_yaml("    format: ubx\n    ubx: {gps_week: 2381, "
+                                                 "velocity: false}\n"),
+                                       "/w/x.yaml");
   EXPECT_EQ(u.data.files.gnss.ubx.gps_week, 2381);
   EXPECT_FALSE(u.data.files.gnss.ubx.velocity);
   expect_input_error(
       [] {
-        (void)io::parse_run_config(walk_yaml("    format: ubx\n    ubx: {uere_m: 1}\n"), "x.yaml");
+        (void)app::parse_run_config(walk_yaml("    format: ubx\n    ubx: {uere_m: 1}\n"), "x.yaml");
       },
       {"data.gnss.ubx.uere_m", "unknown key"});
   expect_input_error(
       [] {
-        (void)io::parse_run_config(walk_yaml("    format: ubx\n    nmea: {uere_m: 1}\n"), "x.yaml");
+        (void)app::parse_run_config(walk_yaml("    format: ubx\n    nmea: {uere_m: 1}\n"),
+                                    "x.yaml");
       },
       {"data.gnss.nmea", "only with data.gnss.format nmea"});
   expect_input_error(
       [] {
-        (void)io::parse_run_config(walk_yaml("    format: nmea\n    nmea: {date: 2025-02-30}\n"),
-                                   "x.yaml");
+        (void)app::parse_run_config(walk_yaml("    format: nmea\n    nmea: {date: 2025-02-30}\n"),
+                                    "x.yaml");
       },
       {"data.gnss.nmea.date", "YYYY-MM-DD"});
 }
@@ -322,7 +323,7 @@ TEST(ReceiverConfig, TheWalkLoadsWithItsReceiverCountsInTheNotes) {
   TempDir d;
   const auto yaml = d.write("walk.yaml", walk_yaml("    format: ubx\n"));
   // The paths are relative to the YAML's folder: point them at the data.
-  auto c = io::load_run_config(yaml);
+  auto c = app::load_run_config(yaml);
   c.data.files.imu.path = walk_dir() + "imu_1730.csv";
   c.data.files.gnss.path = walk_dir() + "gnss_1730.ubx";
   const Dataset ds = io::read_dataset(c.data);

@@ -21,8 +21,8 @@
 #include <sstream>
 #include <vector>
 
+#include "app/config/config.hpp"
 #include "io/common/text_reader.hpp"
-#include "io/config/config.hpp"
 #include "io/results/results_writer.hpp"
 #include "pipeline/job.hpp"
 #include "test_util.hpp"
@@ -186,7 +186,7 @@ Excerpt read_excerpt(const std::filesystem::path& p) {
 std::map<std::string, std::string> run_case(const std::string& name, const std::string& config,
                                             const eval::StudyPlan& plan) {
   const std::string root = dkf::test::source_dir();
-  io::RunConfig cfg = io::load_run_config(root + "/" + config);
+  app::RunConfig cfg = app::load_run_config(root + "/" + config);
   cfg.data.path = root + "/" + cfg.data.path.string();
   const Dataset ds = io::load_dataset(cfg.data);
   pipeline::JobResult res = pipeline::run_in_memory(ds, cfg.run, plan);

@@ -50,8 +50,8 @@ TEST(ResultsWriter, WritesEveryFileWithOutagesAsSeparateGisFeatures) {
   EXPECT_EQ(sol.rfind("time_s,lat_deg,lon_deg,h_m,vn_mps", 0), 0u);
 }
 
+#include "app/config/config.hpp"
 #include "common/units.hpp"
-#include "io/config/config.hpp"
 #include "io/formats/kfgins.hpp"
 
 TEST(ResultsWriter, KfginsLayoutOnRequestReadsBack) {
@@ -91,10 +91,10 @@ TEST(ResultsWriter, KfginsLayoutOnRequestReadsBack) {
             0u)
       << err;
   // The key that asks for it.
-  EXPECT_TRUE(io::parse_run_config("output: {kfgins: true}\n", "c.yaml").output_kfgins);
-  EXPECT_FALSE(io::parse_run_config("output: {dir: x}\n", "c.yaml").output_kfgins);
+  EXPECT_TRUE(app::parse_run_config("output: {kfgins: true}\n", "c.yaml").output_kfgins);
+  EXPECT_FALSE(app::parse_run_config("output: {dir: x}\n", "c.yaml").output_kfgins);
   dkf::test::expect_input_error(
-      [] { io::parse_run_config("output: {kfgins: perhaps}\n", "c.yaml"); },
+      [] { app::parse_run_config("output: {kfgins: perhaps}\n", "c.yaml"); },
       {"c.yaml:1", "output.kfgins", "true or false"});
 }
 

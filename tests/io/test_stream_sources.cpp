@@ -4,8 +4,8 @@
 
 #include <fstream>
 
+#include "app/config/config.hpp"
 #include "io/common/text_reader.hpp"
-#include "io/config/config.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/kitti.hpp"
 #include "io/formats/stream_sources.hpp"
@@ -63,7 +63,7 @@ void expect_same(const Streamed& s, const pipeline::JobResult& whole) {
 TEST(StreamSources, KittiCsvStreamedEqualsTheWholeFile) {
   // The first 90 s of drive 0034's 100 Hz stream (its first backward time tags included).
   const std::string root = dkf::test::source_dir();
-  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_100hz.yaml");
+  app::RunConfig cfg = app::load_run_config(root + "/config/kitti_0034_100hz.yaml");
   const std::string text = io::read_file(root + "/" + cfg.data.path.string());
   std::size_t pos = 0;
   for (int i = 0; i < 9000 && pos != std::string::npos; ++i) pos = text.find('\n', pos + 1);
@@ -88,7 +88,7 @@ TEST(StreamSources, KittiCsvStreamedEqualsTheWholeFile) {
 
 TEST(StreamSources, DkfCsvStreamedEqualsTheWholeFolder) {
   const std::string root = dkf::test::source_dir();
-  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_10hz.yaml");
+  app::RunConfig cfg = app::load_run_config(root + "/config/kitti_0034_10hz.yaml");
   cfg.data.path = root + "/" + cfg.data.path.string();
   Dataset ds = io::load_dataset(cfg.data);
   dkf::test::TempDir d;

@@ -5,8 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/config/config.hpp"
 #include "io/common/text_reader.hpp"
-#include "io/config/config.hpp"
 #include "io/results/results_writer.hpp"
 #include "io/results/track_writer.hpp"
 #include "pipeline/job.hpp"
@@ -64,7 +64,7 @@ TEST(TrackOutages, OneFeaturePerConfiguredOutageAtHundredHertzImuAndTenHertzGnss
 
 TEST(TrackOutages, ShippedHundredHertzKittiRunHasOneFeatureEachWay) {
   const std::string root = dkf::test::source_dir();
-  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_100hz.yaml");
+  app::RunConfig cfg = app::load_run_config(root + "/config/kitti_0034_100hz.yaml");
   cfg.data.path = root + "/" + cfg.data.path.string();
   const Dataset ds = io::load_dataset(cfg.data);
   ASSERT_EQ(cfg.run.filter.outages.list.size(), 2u);  // [[100, 30], [250, 30]]

@@ -5,9 +5,9 @@
 
 #include <filesystem>
 
+#include "app/config/profile_reader.hpp"
 #include "common/error.hpp"
 #include "eval/filter_check.hpp"
-#include "io/config/profile_reader.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "sim/scenarios.hpp"
 
@@ -22,7 +22,7 @@ fs::path source_dir() {
 
 std::string error_of(const std::string& yaml) {
   try {
-    io::parse_motion_profile(yaml, "p.yaml");
+    app::parse_motion_profile(yaml, "p.yaml");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -31,7 +31,7 @@ std::string error_of(const std::string& yaml) {
 
 std::string config_error_of(const std::string& yaml) {
   try {
-    io::parse_sim_config(yaml, "s.yaml", source_dir() / "config" / "sim");
+    app::parse_sim_config(yaml, "s.yaml", source_dir() / "config" / "sim");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -41,7 +41,7 @@ std::string config_error_of(const std::string& yaml) {
 }  // namespace
 
 TEST(SimIo, ShippedCityProfileIsTheCityDriveOfTheTests) {
-  const sim::MotionProfile a = io::load_motion_profile(source_dir() / "config/profiles/city.yaml");
+  const sim::MotionProfile a = app::load_motion_profile(source_dir() / "config/profiles/city.yaml");
   const sim::MotionProfile b = sim::city_drive();
   ASSERT_EQ(a.segments.size(), b.segments.size());
   EXPECT_NEAR(a.start.lat_rad, b.start.lat_rad, 1e-15);
@@ -54,7 +54,7 @@ TEST(SimIo, ShippedCityProfileIsTheCityDriveOfTheTests) {
 TEST(SimIo, AllShippedProfilesAndConfigsLoad) {
   for (const char* p : {"city", "highway", "kitti_0034_like"}) {
     const sim::MotionProfile prof =
-        io::load_motion_profile(source_dir() / "config/profiles" / (std::string(p) + ".yaml"));
+        app::load_motion_profile(source_dir() / "config/profiles" / (std::string(p) + ".yaml"));
     const sim::Trajectory t(prof);
     std::printf("profile %-16s %3zu segments, %6.1f s\n", p, prof.segments.size(), t.duration_s());
     EXPECT_GT(t.duration_s(), 300.0) << p;
@@ -62,7 +62,7 @@ TEST(SimIo, AllShippedProfilesAndConfigsLoad) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(source_dir() / "config/sim")) {
     if (e.path().extension() != ".yaml") continue;
-    const sim::SimConfig c = io::load_sim_config(e.path());
+    const sim::SimConfig c = app::load_sim_config(e.path());
     EXPECT_GT(c.imu_rate_hz, 0.0) << e.path();
     ++n;
   }
@@ -108,7 +108,7 @@ TEST(SimIo, ConfigErrorsNameFileLineAndKey) {
 }
 
 TEST(SimIo, ConfigOverridesPresetTermsInDatasheetUnits) {
-  const sim::SimConfig c = io::parse_sim_config(
+  const sim::SimConfig c = app::parse_sim_config(
       "profile: ../profiles/city.yaml\nrepeat: 2\nseed: 9\nimu:\n  rate_hz: 50\n  grade: "
       "tactical\n  gyro: "
       "{arw_deg_sqrt_h: 0.5}\n",
@@ -124,7 +124,7 @@ TEST(SimIo, ConfigOverridesPresetTermsInDatasheetUnits) {
 }
 
 TEST(SimIo, SimulatedDataSetRoundTripsThroughDkfCsv) {
-  sim::SimConfig c = io::load_sim_config(source_dir() / "config/sim/city_industrial.yaml");
+  sim::SimConfig c = app::load_sim_config(source_dir() / "config/sim/city_industrial.yaml");
   c.duration_s = 30.0;
   const sim::SimResult r = sim::simulate(c);
   const fs::path dir = fs::temp_directory_path() / ("dkf_sim_io_" + std::to_string(::getpid()));
@@ -148,7 +148,7 @@ TEST(SimIo, SimulatedDataSetRoundTripsThroughDkfCsv) {
 // several times larger). Shortened to 900 s at 20 Hz; 30 s outages every 90 s from 180 s (8
 // outages).
 TEST(SimIo, HiddenVariableErrorIsWhatTheEkfCannotModel) {
-  sim::SimConfig c = io::load_sim_config(source_dir() / "config/sim/hidden_variable_drive1.yaml");
+  sim::SimConfig c = app::load_sim_config(source_dir() / "config/sim/hidden_variable_drive1.yaml");
   c.duration_s = 900.0;
   c.imu_rate_hz = 20.0;
   ASSERT_TRUE(c.thermal.enabled);

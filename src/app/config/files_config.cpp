@@ -1,4 +1,4 @@
-#include "io/config/files_config.hpp"
+#include "app/config/files_config.hpp"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,20 @@
 
 #include "common/error.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
+
+// The readers' primitives this layer builds on (io/).
+using io::check_axes;
+using io::CivilDate;
+using io::CsvImuFormat;
+using io::FilesConfig;
+using io::NmeaOptions;
+using io::parse_axis_token;
+using io::rtk_quality_from_name;
+using io::RtklibPosOptions;
+using io::UbxOptions;
+using io::valid_date;
+using io::YamlReader;
 
 namespace fs = std::filesystem;
 
@@ -284,4 +297,4 @@ void parse_files_section(const YamlReader& r, const YAML::Node& d, FilesConfig& 
     fc.gps_week = static_cast<int>(r.whole(d["gps_week"], "data.gps_week", 0, 100000));
 }
 
-}  // namespace dkf::io
+}  // namespace dkf::app

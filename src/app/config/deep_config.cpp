@@ -1,10 +1,14 @@
-#include "io/config/deep_config.hpp"
+#include "app/config/deep_config.hpp"
 
+#include "app/config/config_tree.hpp"
 #include "io/common/text_reader.hpp"
 #include "io/common/yaml_reader.hpp"
-#include "io/config/config_tree.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
+
+// The readers' primitives this layer builds on (io/).
+using io::read_file;
+using io::YamlReader;
 
 deep::Variant preset_variant(const std::string& preset) {
   deep::Variant v;
@@ -201,4 +205,4 @@ DeepConfig load_deep_config(const std::filesystem::path& file,
   return parse_deep_config(read_file(file), file.string(), overrides);
 }
 
-}  // namespace dkf::io
+}  // namespace dkf::app

@@ -1,4 +1,4 @@
-#include "io/config/profile_reader.hpp"
+#include "app/config/profile_reader.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -12,7 +12,11 @@
 #include "io/common/text_reader.hpp"
 #include "io/common/yaml_reader.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
+
+// The readers' primitives this layer builds on (io/).
+using io::read_file;
+using io::YamlReader;
 
 namespace {
 
@@ -386,4 +390,4 @@ sim::SimConfig load_sim_config(const std::filesystem::path& file) {
   return parse_sim_config(read_file(file), file.string(), file.parent_path());
 }
 
-}  // namespace dkf::io
+}  // namespace dkf::app

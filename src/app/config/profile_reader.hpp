@@ -9,7 +9,7 @@
 #include "sim/motion_profile.hpp"
 #include "sim/simulate.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
 
 /// A profile file: name, start {lat_deg, lon_deg, h_m, yaw_deg, speed_mps}, segments [...], repeat.
 /// The profile is compiled once (sim::Trajectory) so that a segment that cannot be driven is
@@ -24,4 +24,4 @@ sim::SimConfig load_sim_config(const std::filesystem::path& file);
 sim::SimConfig parse_sim_config(const std::string& yaml_text, const std::string& source_name,
                                 const std::filesystem::path& base_dir);
 
-}  // namespace dkf::io
+}  // namespace dkf::app

@@ -4,10 +4,10 @@
 #include <string>
 #include <vector>
 
+#include "app/config/config.hpp"
 #include "dkf/deep_job.hpp"
-#include "io/config/config.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
 
 struct DeepConfig {
   deep::SplitOptions split;
@@ -25,4 +25,4 @@ DeepConfig parse_deep_config(const std::string& yaml_text, const std::string& so
 DeepConfig load_deep_config(const std::filesystem::path& file,
                             const std::vector<ConfigOverride>& overrides = {});
 
-}  // namespace dkf::io
+}  // namespace dkf::app

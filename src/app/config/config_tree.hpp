@@ -6,15 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "app/config/config.hpp"
 #include "io/common/yaml_reader.hpp"
-#include "io/config/config.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
 
 struct ConfigTree {
   YAML::Node root;  ///< null for an empty text without overrides
   /// The keys the overrides set, for YamlReader's messages.
-  std::vector<OverriddenKey> overridden;
+  std::vector<io::OverriddenKey> overridden;
 };
 
 /// Parses the text (a syntax error names the file and line) and sets each override's key in it,
@@ -22,4 +22,4 @@ struct ConfigTree {
 ConfigTree load_config_tree(const std::string& yaml_text, const std::string& source_name,
                             const std::vector<ConfigOverride>& overrides);
 
-}  // namespace dkf::io
+}  // namespace dkf::app

@@ -1,4 +1,4 @@
-#include "io/config/config.hpp"
+#include "app/config/config.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -8,17 +8,27 @@
 #include <map>
 #include <set>
 
+#include "app/config/config_tree.hpp"
+#include "app/config/files_config.hpp"
+#include "app/config/motion_adapt_config.hpp"
 #include "common/error.hpp"
 #include "common/units.hpp"
 #include "io/common/text_reader.hpp"
 #include "io/common/yaml_reader.hpp"
-#include "io/config/config_tree.hpp"
-#include "io/config/files_config.hpp"
-#include "io/config/motion_adapt_config.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/kfgins.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
+
+// The readers' primitives this layer builds on (io/).
+using io::data_format_names;
+using io::data_formats;
+using io::DataFormat;
+using io::Location;
+using io::parse_double;
+using io::read_file;
+using io::split_fields;
+using io::YamlReader;
 
 namespace fs = std::filesystem;
 
@@ -596,4 +606,4 @@ std::vector<filter::Outage> parse_outage_list(const std::string& text,
   return out;
 }
 
-}  // namespace dkf::io
+}  // namespace dkf::app

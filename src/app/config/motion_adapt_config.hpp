@@ -6,10 +6,10 @@
 #include "io/common/yaml_reader.hpp"
 #include "motion/adaptive_source.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
 
 /// Parses section n into opt (keys it does not give keep opt's values); InputError naming the file,
 /// line and key for an unknown key or a value out of range.
-void parse_motion_adapt(const YAML::Node& n, const YamlReader& r, motion::AdaptOptions& opt);
+void parse_motion_adapt(const YAML::Node& n, const io::YamlReader& r, motion::AdaptOptions& opt);
 
-}  // namespace dkf::io
+}  // namespace dkf::app

@@ -1,8 +1,11 @@
-#include "io/config/motion_adapt_config.hpp"
+#include "app/config/motion_adapt_config.hpp"
 
 #include <fmt/format.h>
 
-namespace dkf::io {
+namespace dkf::app {
+
+// The readers' primitives this layer builds on (io/).
+using io::YamlReader;
 
 void parse_motion_adapt(const YAML::Node& n, const YamlReader& r, motion::AdaptOptions& opt) {
   r.require_map(n, "motion_adapt");
@@ -43,4 +46,4 @@ void parse_motion_adapt(const YAML::Node& n, const YamlReader& r, motion::AdaptO
               "must not exceed motion_adapt.max_speed_sigma_mps");
 }
 
-}  // namespace dkf::io
+}  // namespace dkf::app

@@ -15,7 +15,7 @@
 #include "pipeline/job.hpp"
 #include "pipeline/options.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
 
 /// The motion: section: learned vehicle-motion measurements replacing the fixed constraint.
 struct MotionConfig {
@@ -43,7 +43,7 @@ struct ExperimentalConfig {
 
 struct RunConfig {
   std::filesystem::path source;  ///< the YAML file (empty: defaults)
-  DataConfig data;
+  io::DataConfig data;
   pipeline::Options run;
   eval::StudyPlan study;
   std::optional<MotionConfig> motion;
@@ -90,4 +90,4 @@ RunConfig load_run_config_or_defaults(const std::filesystem::path& file,
 std::vector<filter::Outage> parse_outage_list(const std::string& text,
                                               const std::string& option_name);
 
-}  // namespace dkf::io
+}  // namespace dkf::app
