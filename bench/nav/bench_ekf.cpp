@@ -10,8 +10,8 @@
 #include "filter/system_model.hpp"
 #include "geodesy/wgs84.hpp"
 #include "ins/strapdown.hpp"
+#include "io/formats/dataset_source.hpp"
 #include "io/formats/kitti.hpp"
-#include "pipeline/dataset_source.hpp"
 #include "pipeline/run.hpp"
 
 using namespace dkf;
@@ -180,7 +180,7 @@ static void BM_WholeDrive_0034_100Hz(benchmark::State& state) {
   eval::StudyPlan no_study;
   no_study.enabled = false;
   for (auto _ : state) {
-    pipeline::DatasetSource scan(ds), src(ds);
+    io::DatasetSource scan(ds), src(ds);
     const pipeline::SourcePlan sp = pipeline::scan_source(scan, opt);
     double last_lat = 0.0;
     pipeline::run(src, sp, opt, no_study,

@@ -7,9 +7,9 @@
 
 #include "cli/commands.hpp"
 #include "eval/gnss_faults.hpp"
+#include "io/formats/dataset_source.hpp"
 #include "io/formats/stream_sources.hpp"
 #include "io/results/results_writer.hpp"
-#include "pipeline/dataset_source.hpp"
 #include "pipeline/run.hpp"
 
 namespace dkf::cli {
@@ -17,16 +17,16 @@ namespace dkf::cli {
 pipeline::JobResult run_to_results_folder(const app::RunConfig& cfg, const FolderRun& run) {
   // Streamed from the files when the format allows and nothing needs the whole data set (an
   // align: estimate); otherwise read first.
-  pipeline::SourceOpener open = io::stream_opener(cfg.data);
+  io::SourceOpener open = io::stream_opener(cfg.data);
   std::optional<Dataset> whole;
   if (!open) {
     whole = io::load_dataset(cfg.data);
-    open = pipeline::dataset_opener(*whole);
+    open = io::dataset_opener(*whole);
   }
   // The planning pass (time tags only): the screening report, the reference's span, the epochs.
   const pipeline::SourcePlan sp = pipeline::scan_source(*open(true), cfg.run);
-  const std::unique_ptr<pipeline::RecordSource> src = open(false);
-  const pipeline::SourceInfo& info = src->info();
+  const std::unique_ptr<io::RecordSource> src = open(false);
+  const io::SourceInfo& info = src->info();
   fmt::print("{}: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", run.command, info.name,
              sp.imu_records, sp.gnss_fixes,
              sp.imu_records == 0 ? 0.0 : sp.last_imu_t_s - sp.first_imu_t_s);

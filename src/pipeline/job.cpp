@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "pipeline/dataset_source.hpp"
+#include "io/formats/dataset_source.hpp"
 #include "pipeline/run.hpp"
 
 namespace dkf::pipeline {
@@ -19,7 +19,7 @@ double imu_rate_hz(const Dataset& ds) {
 
 std::vector<ImuSample> prepare_imu(const Dataset& ds, const Options& opt,
                                    filter::TimeReport& report) {
-  DatasetSource src(ds);
+  io::DatasetSource src(ds);
   RecordPreparation prep(src, preparation_options(src.info(), opt));
   std::vector<ImuSample> out;
   out.reserve(ds.imu.size());
@@ -31,13 +31,13 @@ std::vector<ImuSample> prepare_imu(const Dataset& ds, const Options& opt,
 
 JobResult run_in_memory(const Dataset& ds, const Options& opt, const eval::StudyPlan& plan,
                         const StepFactory& make_step, const MotionFactory& make_motion) {
-  DatasetSource scan(ds);
+  io::DatasetSource scan(ds);
   const SourcePlan sp = scan_source(scan, opt);
   std::vector<filter::EpochRecord> records;
   std::vector<EpochError> errors;
   records.reserve(sp.epochs);
   errors.reserve(sp.epochs);
-  DatasetSource src(ds);
+  io::DatasetSource src(ds);
   JobResult res = run(
       src, sp, opt, plan,
       [&](const filter::EpochRecord& rec, const EpochError& err) {

@@ -20,7 +20,7 @@ LiveRun::LiveRun(const Options& opt, const eval::PrepareOptions& align, const Li
       make_motion_(std::move(make_motion)),
       make_step_(std::move(make_step)),
       // No SourceInfo::initial: the start is decided on the stream (start()).
-      prep_(preparation_options(SourceInfo{}, opt)) {
+      prep_(preparation_options(io::SourceInfo{}, opt)) {
   using M = eval::PrepareOptions::Mounting;
   if (align.mounting == M::kEstimate)
     throw InputError(

@@ -62,7 +62,7 @@ bool ImuPreparation::pop(ImuSample& out) {
   return false;
 }
 
-RecordPreparation::RecordPreparation(RecordSource& src, const PreparationOptions& opt)
+RecordPreparation::RecordPreparation(io::RecordSource& src, const PreparationOptions& opt)
     : src_(src), gnss_stage_(opt.gnss_stage), imu_(opt) {}
 
 bool RecordPreparation::next_imu(ImuSample& out) {

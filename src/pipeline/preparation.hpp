@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "filter/time_screen.hpp"
-#include "pipeline/record_source.hpp"
+#include "io/formats/record_source.hpp"
 
 namespace dkf::pipeline {
 
@@ -59,7 +59,7 @@ class ImuPreparation {
 class RecordPreparation {
  public:
   /// src must outlive this.
-  RecordPreparation(RecordSource& src, const PreparationOptions& opt);
+  RecordPreparation(io::RecordSource& src, const PreparationOptions& opt);
   /// The next prepared IMU record (strictly increasing in time); false after the last.
   bool next_imu(ImuSample& out);
   /// The next GNSS fix that passes the per-fix stage; false after the last.
@@ -69,7 +69,7 @@ class RecordPreparation {
   const filter::TimeReport& report() const { return imu_.report(); }
 
  private:
-  RecordSource& src_;
+  io::RecordSource& src_;
   GnssFixStage gnss_stage_;
   ImuPreparation imu_;
   bool src_done_ = false;

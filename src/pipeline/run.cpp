@@ -24,10 +24,10 @@ namespace dkf::pipeline {
 namespace {
 
 /// Counts the IMU records as read on their way into the preparation stage.
-class CountingSource final : public RecordSource {
+class CountingSource final : public io::RecordSource {
  public:
-  explicit CountingSource(RecordSource& src) : src_(src) {}
-  const SourceInfo& info() const override { return src_.info(); }
+  explicit CountingSource(io::RecordSource& src) : src_(src) {}
+  const io::SourceInfo& info() const override { return src_.info(); }
   bool next_imu(ImuSample& out) override {
     if (!src_.next_imu(out)) return false;
     if (n_ == 0) first_t_ = out.t_s;
@@ -41,7 +41,7 @@ class CountingSource final : public RecordSource {
   double first_t_ = 0.0, last_t_ = 0.0;
 
  private:
-  RecordSource& src_;
+  io::RecordSource& src_;
 };
 
 /// The GNSS fixes in time order, read as far as the filter needs them.
@@ -70,14 +70,14 @@ class FixQueue {
 
 }  // namespace
 
-PreparationOptions preparation_options(const SourceInfo& info, const Options& opt) {
+PreparationOptions preparation_options(const io::SourceInfo& info, const Options& opt) {
   PreparationOptions p = opt.prepare;
   p.max_imu_gap_s = opt.filter.max_imu_gap_s;
   if (info.initial) p.start_t_s = info.initial->t_s;
   return p;
 }
 
-SourcePlan scan_source(RecordSource& raw, const pipeline::Options& opt) {
+SourcePlan scan_source(io::RecordSource& raw, const pipeline::Options& opt) {
   SourcePlan sp;
   CountingSource src(raw);
   RecordPreparation prep(src, preparation_options(src.info(), opt));
@@ -142,12 +142,12 @@ SourcePlan scan_source(RecordSource& raw, const pipeline::Options& opt) {
   return sp;
 }
 
-JobResult run(RecordSource& src, const SourcePlan& sp, const Options& opt,
+JobResult run(io::RecordSource& src, const SourcePlan& sp, const Options& opt,
               const eval::StudyPlan& plan, const EpochOutput& out, const StepFactory& make_step,
               const MotionFactory& make_motion, const GnssFixStage& gnss_stage) {
   JobResult res;
   res.time_report = sp.time_report;
-  const SourceInfo& info = src.info();
+  const io::SourceInfo& info = src.info();
   PreparationOptions po = preparation_options(info, opt);
   po.gnss_stage = gnss_stage;
   RecordPreparation prep(src, po);

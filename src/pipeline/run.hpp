@@ -1,7 +1,7 @@
 #pragma once
 // The pipeline's one engine, a streaming pass that every consumer runs (`dkf ekf`, `dkf run`, the
 // deep filter's training and study, `dkf motion tune`, pipeline::run_in_memory, Python): the
-// records pulled from a RecordSource through the preparation stage (pipeline/preparation.hpp)
+// records pulled from an io::RecordSource through the preparation stage (pipeline/preparation.hpp)
 // into the filter; each epoch's error against the reference computed as it closes and handed, with
 // the epoch, to an output (the results writer) and then forgotten; the summary statistics kept as
 // running sums; the outage study's branches copies of the filter taken at each outage's start and
@@ -15,10 +15,10 @@
 // track's thinning) comes from a planning pass over the time tags alone (scan_source).
 #include <functional>
 
+#include "io/formats/record_source.hpp"
 #include "pipeline/job.hpp"
 #include "pipeline/options.hpp"
 #include "pipeline/preparation.hpp"
-#include "pipeline/record_source.hpp"
 
 namespace dkf::pipeline {
 
@@ -37,11 +37,11 @@ struct SourcePlan {
 };
 
 /// The planning pass: reads src to its end (a times-only source is enough).
-SourcePlan scan_source(RecordSource& src, const Options& opt);
+SourcePlan scan_source(io::RecordSource& src, const Options& opt);
 
 /// The preparation stage's options for a run of src: opt.prepare, with the filter's gap limit and
 /// the alignment's start (info.initial).
-PreparationOptions preparation_options(const SourceInfo& info, const Options& opt);
+PreparationOptions preparation_options(const io::SourceInfo& info, const Options& opt);
 
 /// Each closed epoch of the main run with its error against the reference (err.valid false where
 /// the reference does not cover it); both are valid only during the call.
@@ -50,7 +50,7 @@ using EpochOutput = std::function<void(const filter::EpochRecord&, const EpochEr
 /// The run: src (opened afresh, not the planning pass's) is read once. The JobResult holds the
 /// totals; its records and errors stay empty (out sees each epoch). gnss_stage: applied to every
 /// fix before the filter (pipeline/preparation.hpp), e.g. simulated GNSS faults.
-JobResult run(RecordSource& src, const SourcePlan& sp, const Options& opt,
+JobResult run(io::RecordSource& src, const SourcePlan& sp, const Options& opt,
               const eval::StudyPlan& plan, const EpochOutput& out,
               const StepFactory& make_step = {}, const MotionFactory& make_motion = {},
               const GnssFixStage& gnss_stage = {});

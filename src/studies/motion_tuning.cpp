@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "common/error.hpp"
-#include "pipeline/dataset_source.hpp"
+#include "io/formats/dataset_source.hpp"
 
 namespace dkf::studies {
 
@@ -16,7 +16,7 @@ TuningDrive make_tuning_drive(const Dataset& ds, const pipeline::Options& opt) {
     throw InputError(ds.name +
                      ": the reference has no attitude: the dead-reckoning error (t_rel) cannot "
                      "be measured on it");
-  pipeline::DatasetSource scan(ds);
+  io::DatasetSource scan(ds);
   return {&ds, pipeline::scan_source(scan, opt)};
 }
 
@@ -26,7 +26,7 @@ eval::OdometryResult imu_only_odometry(const TuningDrive& drive, const pipeline:
   o.imu_only = true;
   eval::StudyPlan none;
   none.enabled = false;
-  pipeline::DatasetSource src(*drive.ds);
+  io::DatasetSource src(*drive.ds);
   const pipeline::JobResult r = pipeline::run(
       src, drive.plan, o, none, [](const filter::EpochRecord&, const pipeline::EpochError&) {}, {},
       make_motion);
@@ -43,7 +43,7 @@ std::vector<eval::OutageSummary> outage_study_summary(const TuningDrive& drive,
     throw std::invalid_argument("outage_study_summary: the study needs GNSS (imu_only is set)");
   eval::StudyPlan p = plan;
   p.enabled = true;
-  pipeline::DatasetSource src(*drive.ds);
+  io::DatasetSource src(*drive.ds);
   return pipeline::run(
              src, drive.plan, opt, p,
              [](const filter::EpochRecord&, const pipeline::EpochError&) {}, {}, make_motion)

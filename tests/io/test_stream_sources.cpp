@@ -6,10 +6,10 @@
 
 #include "app/config/config.hpp"
 #include "io/common/text_reader.hpp"
+#include "io/formats/dataset_source.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/kitti.hpp"
 #include "io/formats/stream_sources.hpp"
-#include "pipeline/dataset_source.hpp"
 #include "pipeline/job.hpp"
 #include "pipeline/run.hpp"
 #include "test_util.hpp"
@@ -25,7 +25,7 @@ struct Streamed {
   std::vector<pipeline::EpochError> errors;
 };
 
-Streamed stream(const pipeline::SourceOpener& open, const pipeline::Options& o,
+Streamed stream(const io::SourceOpener& open, const pipeline::Options& o,
                 const eval::StudyPlan& study) {
   Streamed s;
   s.plan = pipeline::scan_source(*open(true), o);
@@ -74,7 +74,7 @@ TEST(StreamSources, KittiCsvStreamedEqualsTheWholeFile) {
   const Dataset ds = io::load_dataset(cfg.data);
   const eval::StudyPlan study{true, {10.0}, 3, 20.0, 0.0, {}};
   const pipeline::JobResult whole = pipeline::run_in_memory(ds, cfg.run, study);
-  const pipeline::SourceOpener open = io::stream_opener(cfg.data);
+  const io::SourceOpener open = io::stream_opener(cfg.data);
   ASSERT_TRUE(open);
   const Streamed s = stream(open, cfg.run, study);
   EXPECT_EQ(s.plan.imu_records, ds.imu.size());
@@ -99,7 +99,7 @@ TEST(StreamSources, DkfCsvStreamedEqualsTheWholeFolder) {
   const Dataset back = io::load_dataset(dc);
   const eval::StudyPlan study{true, {10.0, 20.0}, 2, 30.0, 0.0, {}};
   const pipeline::JobResult whole = pipeline::run_in_memory(back, cfg.run, study);
-  const pipeline::SourceOpener open = io::stream_opener(dc);
+  const io::SourceOpener open = io::stream_opener(dc);
   ASSERT_TRUE(open);
   expect_same(stream(open, cfg.run, study), whole);
   EXPECT_FALSE(whole.study.empty());

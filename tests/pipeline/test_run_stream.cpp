@@ -9,7 +9,7 @@
 #include "eval/odometry_stream.hpp"
 #include "eval/statistics.hpp"
 #include "ins/time_alignment.hpp"
-#include "pipeline/dataset_source.hpp"
+#include "io/formats/dataset_source.hpp"
 #include "pipeline/job.hpp"
 #include "pipeline/preparation.hpp"
 #include "pipeline/run.hpp"
@@ -163,7 +163,7 @@ TEST(RecordPreparation, EqualsScreeningThenGyroShiftThenTrimming) {
     const double t0 = 3.333;
     want.erase(want.begin(), std::find_if(want.begin(), want.end(),
                                           [t0](const ImuSample& s) { return s.t_s >= t0 - 1e-9; }));
-    pipeline::DatasetSource src(ds);
+    io::DatasetSource src(ds);
     pipeline::PreparationOptions po;
     po.drop_interpolated_imu = true;
     po.gyro_lag_s = lag;

@@ -16,9 +16,9 @@
 #include "io/formats/kitti.hpp"
 #include "io/formats/nmea.hpp"
 #include "io/formats/receiver_data.hpp"
+#include "io/formats/record_source.hpp"
 #include "io/formats/rtklib_pos.hpp"
 #include "io/formats/ubx.hpp"
-#include "pipeline/record_source.hpp"
 
 namespace dkf::io {
 
@@ -77,7 +77,7 @@ struct DataFormat {
   std::string description;
   std::function<Dataset(const DataConfig&)> read;
   /// Empty: the format is read whole (then streamed from memory).
-  std::function<pipeline::SourceOpener(const DataConfig&)> open_stream;
+  std::function<SourceOpener(const DataConfig&)> open_stream;
 };
 
 /// Every format, in the order the documentation lists them.

@@ -63,30 +63,30 @@ DkfCsvRecordSource::DkfCsvRecordSource(const fs::path& dir)
   if (fs::exists(dir / "truth.csv")) truth_ = std::make_unique<TruthCsvSource>(dir / "truth.csv");
 }
 
-pipeline::SourceOpener stream_opener(const DataConfig& cfg) {
+SourceOpener stream_opener(const DataConfig& cfg) {
   const eval::PrepareOptions& a = cfg.align;
   const bool prepares = a.mounting != eval::PrepareOptions::Mounting::kNone ||
                         a.estimate_time_offset || a.imu_time_offset_s != 0.0 ||
                         a.align == eval::PrepareOptions::Align::kTrack;
   if (prepares || cfg.path.empty()) return {};
   const DataFormat& f = data_format(cfg.format, "data.format");
-  return f.open_stream ? f.open_stream(cfg) : pipeline::SourceOpener{};
+  return f.open_stream ? f.open_stream(cfg) : SourceOpener{};
 }
 
-pipeline::SourceOpener kitti_csv_opener(const DataConfig& cfg) {
+SourceOpener kitti_csv_opener(const DataConfig& cfg) {
   const fs::path path = cfg.path;
   const KittiOptions opt = cfg.kitti;
-  return [path, opt](bool times_only) -> std::unique_ptr<pipeline::RecordSource> {
+  return [path, opt](bool times_only) -> std::unique_ptr<RecordSource> {
     return std::make_unique<KittiCsvRecordSource>(path, opt, times_only);
   };
 }
 
-pipeline::SourceOpener dkf_csv_opener(const DataConfig& cfg) {
+SourceOpener dkf_csv_opener(const DataConfig& cfg) {
   const fs::path dir = cfg.path;
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw InputError(fmt::format("{}: no such folder (expected imu.csv, gnss.csv)", dir.string()));
-  return [dir](bool) -> std::unique_ptr<pipeline::RecordSource> {
+  return [dir](bool) -> std::unique_ptr<RecordSource> {
     return std::make_unique<DkfCsvRecordSource>(dir);
   };
 }

@@ -1,9 +1,13 @@
 #pragma once
 // A data set as three record streams read on demand: the IMU records in file order (they may step
 // back, repeat or pause: the preparation stage screens them), the GNSS fixes and the reference
-// states in time order. The streaming job (pipeline/run.hpp) pulls from each as far as it needs,
-// so a source that reads files in chunks keeps the run's memory independent of the drive's length.
-// Sources: an in-memory Dataset (pipeline/dataset_source.hpp) and the file readers in io/.
+// states in time order. The pipeline (pipeline/run.hpp) pulls from each as far as it needs, so a
+// source that reads files in chunks keeps the run's memory independent of the drive's length.
+//
+// The interface lives with the formats, below the engine: the readers of this folder implement it
+// (stream_sources.hpp; an in-memory Dataset: dataset_source.hpp) and the format registry hands
+// out its openers (data_set.hpp), while the pipeline only consumes it. It needs nothing but the
+// record types of common/, so the engine includes it without depending on any reader.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -13,7 +17,7 @@
 #include "common/imu_sample.hpp"
 #include "common/nav_state.hpp"
 
-namespace dkf::pipeline {
+namespace dkf::io {
 
 /// What is known of a data set before its records are read (Dataset without the vectors).
 struct SourceInfo {
@@ -44,4 +48,4 @@ class RecordSource {
 /// and a source may leave every other field at its default to read faster.
 using SourceOpener = std::function<std::unique_ptr<RecordSource>(bool times_only)>;
 
-}  // namespace dkf::pipeline
+}  // namespace dkf::io
