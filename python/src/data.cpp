@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 
+#include "app/data/load_dataset.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "common/dataset.hpp"
@@ -210,7 +211,7 @@ Dataset load_from_path(const std::filesystem::path& path,
     dc.format = *format;
   } else {
     const std::string ext = path.extension().string();
-    if (ext == ".yaml" || ext == ".yml") return io::load_dataset(app::load_run_config(path).data);
+    if (ext == ".yaml" || ext == ".yml") return app::load_dataset(app::load_run_config(path));
     // The layouts the readers take: a 100 Hz KITTI CSV file, a dkf CSV folder (imu.csv, gnss.csv,
     // truth.csv), else a KITTI sync folder.
     if (ext == ".csv")
@@ -218,7 +219,7 @@ Dataset load_from_path(const std::filesystem::path& path,
     else if (std::filesystem::exists(path / "imu.csv"))
       dc.format = "dkf_csv";
   }
-  return io::load_dataset(dc);
+  return app::load_dataset(app::default_run_config(), dc);
 }
 
 py::list outage_list(const std::vector<filter::Outage>& list) {
@@ -411,7 +412,7 @@ void init_data(py::module_& m) {
       "load_dataset",
       [](const Config& c) {
         py::gil_scoped_release nogil;
-        return std::make_shared<Dataset>(io::load_dataset(c.run.data));
+        return std::make_shared<Dataset>(app::load_dataset(c.run));
       },
       py::arg("config"), "Loads the data set a RunConfig names (data_format, data_path).");
   m.def(

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 
+#include "app/data/load_dataset.hpp"
 #include "bindings.hpp"
 #include "common/error.hpp"
 #include "dkf/learned_step.hpp"
@@ -80,7 +81,7 @@ Training train(const Config& cfg, const py::object& datasets,
   std::vector<std::shared_ptr<Dataset>> sets;
   if (datasets.is_none()) {
     py::gil_scoped_release nogil;
-    sets.push_back(std::make_shared<Dataset>(io::load_dataset(cfg.run.data)));
+    sets.push_back(std::make_shared<Dataset>(app::load_dataset(cfg.run)));
   } else if (py::isinstance<Dataset>(datasets)) {
     sets.push_back(datasets.cast<std::shared_ptr<Dataset>>());
   } else {

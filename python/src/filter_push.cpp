@@ -152,14 +152,14 @@ PushFilter make_filter(const std::optional<Config>& cfg, std::optional<double> l
           "Filter: {} is part of an initial state, given without lat_deg, lon_deg and h_m: give "
           "the whole state, or none (the alignment on the GNSS track finds it)",
           state_arg));
-    if (c.run.data.align.align == eval::PrepareOptions::Align::kReference)
+    if (c.run.align.align == pipeline::PrepareOptions::Align::kReference)
       throw InputError(
           "Filter: no initial state (lat_deg, lon_deg, h_m) and the configuration's align.mode is "
           "reference, which starts from a reference a stream does not have: give the initial "
           "state, or align.mode: track (or auto)");
   }
   PushSetup setup = push_setup(c, outages, motion_model);
-  PushFilter pf(setup.opt, c.run.data.align, checked_fix_history(fix_history_s), setup.make_motion,
+  PushFilter pf(setup.opt, c.run.align, checked_fix_history(fix_history_s), setup.make_motion,
                 c.run.source.string(), setup.motion);
   if (!given) return pf;
   check_finite(*lat_deg, kWhere, "lat_deg");
@@ -233,8 +233,8 @@ PushFilter filter_from_dataset(const Dataset& ds, const std::optional<Config>& c
       setup.motion->model->check_rate(1.0 / dt[dt.size() / 2], setup.motion->path, ds.name);
     }
   }
-  eval::PrepareOptions as_loaded;
-  as_loaded.align = eval::PrepareOptions::Align::kReference;
+  pipeline::PrepareOptions as_loaded;
+  as_loaded.align = pipeline::PrepareOptions::Align::kReference;
   PushFilter pf(setup.opt, as_loaded, checked_fix_history(fix_history_s), setup.make_motion,
                 c.run.source.string(), std::nullopt);
   pf.start_at(initial, ds.initial_bias);

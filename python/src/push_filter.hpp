@@ -47,8 +47,9 @@ class ClosedInto {
 
 /// The run, its refusals of the configuration (an align: setting a stream cannot follow) named as
 /// the constructor's.
-inline pipeline::LiveRun live_run(const pipeline::Options& opt, const eval::PrepareOptions& align,
-                                  double fix_history_s, pipeline::MotionFactory make_motion) {
+inline pipeline::LiveRun live_run(const pipeline::Options& opt,
+                                  const pipeline::PrepareOptions& align, double fix_history_s,
+                                  pipeline::MotionFactory make_motion) {
   pipeline::LiveOptions live;
   live.replay.history_s = fix_history_s;
   try {
@@ -62,8 +63,8 @@ inline pipeline::LiveRun live_run(const pipeline::Options& opt, const eval::Prep
 /// argument.
 class PushFilter {
  public:
-  PushFilter(const pipeline::Options& opt, const eval::PrepareOptions& align, double fix_history_s,
-             pipeline::MotionFactory make_motion, std::string source,
+  PushFilter(const pipeline::Options& opt, const pipeline::PrepareOptions& align,
+             double fix_history_s, pipeline::MotionFactory make_motion, std::string source,
              const std::optional<MotionPlugin>& unchecked_model)
       : run_(live_run(opt, align, fix_history_s, std::move(make_motion))),
         source_(std::move(source)),

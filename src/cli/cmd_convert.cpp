@@ -9,13 +9,13 @@
 #include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
-#include "eval/gnss_faults.hpp"
 #include "eval/reference_track.hpp"
 #include "io/common/atomic_file.hpp"
 #include "io/formats/receiver_writer.hpp"
 #include "io/formats/rtklib_pos.hpp"
 #include "io/formats/stream_records.hpp"
 #include "pipeline/job.hpp"
+#include "pipeline/prepare/gnss_faults.hpp"
 
 namespace cmd_convert {
 namespace {
@@ -42,11 +42,11 @@ void write_stream(const Options& o) {
   const dkf::app::RunConfig cfg =
       dkf::app::load_run_config(o.config, dkf::app::parse_set_options(o.sets));
   dkf::Dataset ds = dkf::io::read_dataset(cfg.data);
-  if (!cfg.data.gnss_faults.empty())
-    ds.gnss = dkf::eval::inject_gnss_faults(ds.gnss, cfg.data.gnss_faults);
-  using A = dkf::eval::PrepareOptions::Align;
-  const bool track = cfg.data.align.align == A::kTrack ||
-                     (cfg.data.align.align == A::kAuto && !ds.reference_has_attitude);
+  if (!cfg.gnss_faults.empty())
+    ds.gnss = dkf::pipeline::inject_gnss_faults(ds.gnss, cfg.gnss_faults);
+  using A = dkf::pipeline::PrepareOptions::Align;
+  const bool track =
+      cfg.align.align == A::kTrack || (cfg.align.align == A::kAuto && !ds.reference_has_attitude);
   std::optional<dkf::NavState> init;
   if (!track && !o.no_init) {
     dkf::filter::TimeReport rep;

@@ -7,9 +7,9 @@
 #include "cli/motion_plugin.hpp"
 #include "cli/results_run.hpp"
 #include "common/error.hpp"
-#include "eval/gnss_faults.hpp"
 #include "filter/motion_source.hpp"
 #include "io/model/motion_model_file.hpp"
+#include "pipeline/prepare/gnss_faults.hpp"
 
 namespace cmd_ekf {
 namespace {
@@ -71,7 +71,7 @@ void run(const EkfArgs& a) {
     cfg.run.filter.outages.list = dkf::app::parse_outage_list(a.outages, "--outages");
   if (a.no_study) cfg.study.enabled = false;
   for (const std::string& f : a.faults)
-    cfg.data.gnss_faults.push_back(dkf::eval::parse_gnss_fault(f, "--gnss-fault"));
+    cfg.gnss_faults.push_back(dkf::pipeline::parse_gnss_fault(f, "--gnss-fault"));
   if (a.nhc >= 0.0) cfg.run.filter.nhc_sigma_mps = a.nhc;
   if (a.imu_only) cfg.run.imu_only = true;
   if (!a.motion_use.empty()) {

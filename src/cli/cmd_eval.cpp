@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "cli/commands.hpp"
 #include "cli/results_run.hpp"
 #include "common/error.hpp"
@@ -79,7 +80,7 @@ void run_odometry(const OdometryArgs& a) {
   } else {
     dkf::app::RunConfig cfg = dkf::app::load_run_config(a.config);
     if (!a.data.empty()) cfg.data.path = a.data;
-    const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
+    const dkf::Dataset ds = dkf::app::load_dataset(cfg);
     if (ds.reference.empty())
       throw dkf::InputError(
           fmt::format("{}: the data set {} has no reference solution", a.config, ds.name));
@@ -178,7 +179,7 @@ void run_oracle(const OracleArgs& a) {
                        ? cfg.output_dir.string() + "_oracle_" + dkf::eval::oracle_name(opt.kind)
                        : a.out;
   // The reference on the run's own time axis (the data set read as the run reads it).
-  const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
+  const dkf::Dataset ds = dkf::app::load_dataset(cfg);
   if (ds.reference.empty())
     throw dkf::InputError(fmt::format("{}: the data set has no reference", a.config));
   if (a.recorded_velocity && !ds.reference_has_velocity)

@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include "app/config/deep_config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "cli/commands.hpp"
 #include "io/results/deep_report.hpp"
 
@@ -29,7 +30,7 @@ void run(const Args& a) {
   if (!a.out.empty()) cfg.output_dir = a.out;
   std::vector<dkf::deep::Variant> variants = deep.variants;
   for (auto& v : variants) v.model.trainer.threads = std::max(v.model.trainer.threads, a.threads);
-  const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
+  const dkf::Dataset ds = dkf::app::load_dataset(cfg);
   dkf::cli::print_notes(ds);
   fmt::print("dkf experiment: {} ({} IMU records), {} variant(s)\n", ds.name, ds.imu.size(),
              variants.size());

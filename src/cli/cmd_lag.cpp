@@ -2,9 +2,10 @@
 #include <fmt/core.h>
 
 #include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "cli/commands.hpp"
 #include "filter/time_screen.hpp"
-#include "ins/time_alignment.hpp"
+#include "pipeline/prepare/time_alignment.hpp"
 
 namespace cmd_lag {
 namespace {
@@ -23,10 +24,10 @@ dkf::cli::RegisterCommand reg("lag", [](CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-lag", *max_lag, "search range, s")->capture_default_str();
   cmd->callback([cfg, max_lag]() {
-    const dkf::Dataset ds = dkf::io::load_dataset(*cfg);
+    const dkf::Dataset ds = dkf::app::load_dataset(dkf::app::default_run_config(), *cfg);
     dkf::filter::TimeReport rep;
     const auto imu = dkf::filter::screen_imu_times(ds.imu, 0.25, rep);
-    const auto est = dkf::ins::estimate_gyro_lag(imu, ds.reference, *max_lag);
+    const auto est = dkf::pipeline::estimate_gyro_lag(imu, ds.reference, *max_lag);
     fmt::print(
         "{}: gyro lag {:.3f} s (rate residual against the reference {:.4f} rad/s at zero lag, "
         "{:.4f} at "

@@ -160,7 +160,7 @@ void run(const Args& a) {
   // The same preparation as dkf ekf (time screening, gyro lag, a given mounting and clock offset),
   // the start from an init record or from the GNSS track, late fixes applied at their time.
   dkf::pipeline::LiveRun run(
-      cfg.run, cfg.data.align, live,
+      cfg.run, cfg.align, live,
       [&](const dkf::filter::EpochRecord& e) {
         dkf::io::append_solution_row(out, e);
         ++epochs;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "app/config/deep_config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "dkf/training.hpp"
@@ -49,7 +50,7 @@ void run(const Args& a) {
   for (const auto& p : paths) {
     dkf::io::DataConfig dc = cfg.data;
     dc.path = p;
-    data.push_back(dkf::io::load_dataset(dc));
+    data.push_back(dkf::app::load_dataset(cfg, dc));
     dkf::cli::print_notes(data.back());
   }
   std::vector<const dkf::Dataset*> sets;

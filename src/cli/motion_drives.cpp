@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "app/data/load_dataset.hpp"
 #include "common/error.hpp"
 #include "eval/dataset_window.hpp"
 #include "io/results/solution_reader.hpp"
@@ -28,7 +29,7 @@ MotionDrive load_motion_drive(const app::RunConfig& cfg, const std::string& spec
   if (!path.empty()) dc.path = path;
   MotionDrive d;
   d.spec = spec;
-  d.ds = io::load_dataset(dc);
+  d.ds = app::load_dataset(cfg, dc);
   if (!reference_solution.empty()) {
     // The solution's time axis is the data's (the same configuration read the same files); the
     // filter then starts from it, not from an alignment made for the whole drive.

@@ -5,11 +5,12 @@
 
 #include <optional>
 
+#include "app/data/load_dataset.hpp"
 #include "cli/commands.hpp"
-#include "eval/gnss_faults.hpp"
 #include "io/formats/dataset_source.hpp"
 #include "io/formats/stream_sources.hpp"
 #include "io/results/results_writer.hpp"
+#include "pipeline/prepare/gnss_faults.hpp"
 #include "pipeline/run.hpp"
 
 namespace dkf::cli {
@@ -17,10 +18,10 @@ namespace dkf::cli {
 pipeline::JobResult run_to_results_folder(const app::RunConfig& cfg, const FolderRun& run) {
   // Streamed from the files when the format allows and nothing needs the whole data set (an
   // align: estimate); otherwise read first.
-  io::SourceOpener open = io::stream_opener(cfg.data);
+  io::SourceOpener open = app::stream_opener(cfg);
   std::optional<Dataset> whole;
   if (!open) {
-    whole = io::load_dataset(cfg.data);
+    whole = app::load_dataset(cfg);
     open = io::dataset_opener(*whole);
   }
   // The planning pass (time tags only): the screening report, the reference's span, the epochs.
@@ -73,8 +74,8 @@ pipeline::JobResult run_to_results_folder(const app::RunConfig& cfg, const Folde
         left));
     fmt::print("{}: {}\n", run.command, desc.notes.back());
   }
-  if (!whole && !cfg.data.gnss_faults.empty()) {
-    desc.notes.push_back(eval::describe_gnss_faults(cfg.data.gnss_faults));
+  if (!whole && !cfg.gnss_faults.empty()) {
+    desc.notes.push_back(pipeline::describe_gnss_faults(cfg.gnss_faults));
     fmt::print("{}: {}\n", run.command, desc.notes.back());
   }
   if (whole) desc.gps_origin_s = io::gps_time_origin(cfg.data, *whole);
@@ -93,16 +94,10 @@ pipeline::JobResult run_to_results_folder(const app::RunConfig& cfg, const Folde
   layout.point_step = sp.epochs > 20000 ? 10 : 1;  // as write_results: a viewer needs no more
   layout.outages = desc.outage_windows;
   io::ResultsWriter writer(cfg.output_dir, desc, layout);
-  // Injected GNSS faults: io::load_dataset has applied them to a data set read whole; streamed
-  // records get them here, fix by fix.
-  pipeline::GnssFixStage faults;
-  if (!whole && !cfg.data.gnss_faults.empty()) {
-    auto inj = std::make_shared<eval::GnssFaultInjector>(cfg.data.gnss_faults);
-    faults = [inj](GnssFix& f) {
-      f = inj->apply(f);
-      return true;
-    };
-  }
+  // Injected GNSS faults: app::load_dataset has applied them to a data set read whole; streamed
+  // records get them in the preparation stage, fix by fix.
+  const pipeline::GnssFixStage faults =
+      whole ? pipeline::GnssFixStage{} : pipeline::gnss_fault_stage(cfg.gnss_faults);
   const pipeline::JobResult res = pipeline::run(
       *src, sp, run_options, cfg.study,
       [&writer](const filter::EpochRecord& rec, const pipeline::EpochError& err) {

@@ -19,7 +19,7 @@ struct Dataset {
   bool reference_has_velocity = true;
   bool reference_has_attitude = true;
   /// Where the filter starts, when the reference cannot say (no attitude): set by an alignment
-  /// (eval/prepare.hpp); the IMU records before initial->t_s are then not used.
+  /// (pipeline/prepare/whole_dataset.hpp); the IMU records before initial->t_s are then not used.
   std::optional<NavState> initial;
   ImuBias initial_bias;  ///< the filter's starting bias estimates (e.g. the gyro mean at rest)
   /// What was done to the data after reading (estimated mounting, time offset, alignment), one

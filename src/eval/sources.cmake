@@ -2,9 +2,7 @@ target_sources(dkf_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/reference_track.cpp
   ${CMAKE_CURRENT_LIST_DIR}/outage_study.cpp
   ${CMAKE_CURRENT_LIST_DIR}/allan.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/prepare.cpp
   ${CMAKE_CURRENT_LIST_DIR}/odometry.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/gnss_faults.cpp
   ${CMAKE_CURRENT_LIST_DIR}/odometry_stream.cpp
   ${CMAKE_CURRENT_LIST_DIR}/reference_window.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dataset_window.cpp

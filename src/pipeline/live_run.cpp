@@ -12,7 +12,7 @@
 
 namespace dkf::pipeline {
 
-LiveRun::LiveRun(const Options& opt, const eval::PrepareOptions& align, const LiveOptions& live,
+LiveRun::LiveRun(const Options& opt, const pipeline::PrepareOptions& align, const LiveOptions& live,
                  Output out, MotionFactory make_motion, StepFactory make_step)
     : opt_(opt),
       live_(live),
@@ -21,7 +21,7 @@ LiveRun::LiveRun(const Options& opt, const eval::PrepareOptions& align, const Li
       make_step_(std::move(make_step)),
       // No SourceInfo::initial: the start is decided on the stream (start()).
       prep_(preparation_options(io::SourceInfo{}, opt)) {
-  using M = eval::PrepareOptions::Mounting;
+  using M = pipeline::PrepareOptions::Mounting;
   if (align.mounting == M::kEstimate)
     throw InputError(
         "align.mounting: estimate needs the whole data set, which a stream does not have: run "
@@ -33,7 +33,7 @@ LiveRun::LiveRun(const Options& opt, const eval::PrepareOptions& align, const Li
         "have: give the offset 'dkf ekf' estimated on a recording (in seconds)");
   if (align.mounting == M::kGiven) C_bv_ = dcm_from_euler(align.mounting_rpy_rad);
   imu_offset_s_ = align.imu_time_offset_s;
-  if (align.align != eval::PrepareOptions::Align::kReference)
+  if (align.align != pipeline::PrepareOptions::Align::kReference)
     aligner_.emplace(align.lever_arm_b_m, align.min_speed_mps, live.align_buffer_s);
 }
 

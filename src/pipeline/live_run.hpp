@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "eval/prepare.hpp"
 #include "pipeline/options.hpp"
+#include "pipeline/prepare/track_aligner.hpp"
+#include "pipeline/prepare/whole_dataset.hpp"
 #include "pipeline/replay_filter.hpp"
-#include "pipeline/track_aligner.hpp"
 
 namespace dkf::pipeline {
 
@@ -29,7 +29,7 @@ class LiveRun {
   using Output = std::function<void(const filter::EpochRecord&)>;
   /// align: the configuration's align: section; a mounting or clock offset to be estimated needs
   /// the whole data set and is refused (InputError naming the key).
-  LiveRun(const Options& opt, const eval::PrepareOptions& align, const LiveOptions& live,
+  LiveRun(const Options& opt, const pipeline::PrepareOptions& align, const LiveOptions& live,
           Output out, MotionFactory make_motion = {}, StepFactory make_step = {});
 
   /// Starts the filter at this state (an init record) instead of aligning on the track; only

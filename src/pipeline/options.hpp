@@ -9,13 +9,13 @@
 #include "filter/filter.hpp"
 #include "filter/modelling_step.hpp"
 #include "filter/motion_source.hpp"
-#include "pipeline/preparation.hpp"
+#include "pipeline/prepare/preparation.hpp"
 
 namespace dkf::pipeline {
 
 struct Options {
   filter::FilterOptions filter;
-  /// The preparation stage's settings (pipeline/preparation.hpp). Its max_imu_gap_s is the
+  /// The preparation stage's settings (pipeline/prepare/preparation.hpp). Its max_imu_gap_s is the
   /// filter's: the run sets it from filter.max_imu_gap_s, so the two cannot disagree.
   PreparationOptions prepare;
   /// Dead reckoning: the fixes are read but none is fed to the filter; it starts from the reference

@@ -1,14 +1,15 @@
 #pragma once
 // The pipeline's one engine, a streaming pass that every consumer runs (`dkf ekf`, `dkf run`, the
 // deep filter's training and study, `dkf motion tune`, pipeline::run_in_memory, Python): the
-// records pulled from an io::RecordSource through the preparation stage (pipeline/preparation.hpp)
-// into the filter; each epoch's error against the reference computed as it closes and handed, with
-// the epoch, to an output (the results writer) and then forgotten; the summary statistics kept as
-// running sums; the outage study's branches copies of the filter taken at each outage's start and
-// fed the same records alongside the main run until their window ends. Memory: the filters (the
-// main run, the study's GNSS-throughout run and the branches whose windows are open), the few
-// records around the current time, the study's error curves and the odometry metric's open
-// segments (eval/odometry_stream.hpp) -- none of it grows with the drive's length.
+// records pulled from an io::RecordSource through the preparation stage
+// (pipeline/prepare/preparation.hpp) into the filter; each epoch's error against the reference
+// computed as it closes and handed, with the epoch, to an output (the results writer) and then
+// forgotten; the summary statistics kept as running sums; the outage study's branches copies of the
+// filter taken at each outage's start and fed the same records alongside the main run until their
+// window ends. Memory: the filters (the main run, the study's GNSS-throughout run and the branches
+// whose windows are open), the few records around the current time, the study's error curves and
+// the odometry metric's open segments (eval/odometry_stream.hpp) -- none of it grows with the
+// drive's length.
 //
 // What the run must know before its first epoch (the screening's median interval for the gap
 // substep, the data gaps and the reference's span for the study plan, the epoch count for the GIS
@@ -18,7 +19,7 @@
 #include "io/formats/record_source.hpp"
 #include "pipeline/job.hpp"
 #include "pipeline/options.hpp"
-#include "pipeline/preparation.hpp"
+#include "pipeline/prepare/preparation.hpp"
 
 namespace dkf::pipeline {
 
@@ -49,7 +50,7 @@ using EpochOutput = std::function<void(const filter::EpochRecord&, const EpochEr
 
 /// The run: src (opened afresh, not the planning pass's) is read once. The JobResult holds the
 /// totals; its records and errors stay empty (out sees each epoch). gnss_stage: applied to every
-/// fix before the filter (pipeline/preparation.hpp), e.g. simulated GNSS faults.
+/// fix before the filter (pipeline/prepare/preparation.hpp), e.g. simulated GNSS faults.
 JobResult run(io::RecordSource& src, const SourcePlan& sp, const Options& opt,
               const eval::StudyPlan& plan, const EpochOutput& out,
               const StepFactory& make_step = {}, const MotionFactory& make_motion = {},

@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
-#include "eval/gnss_faults.hpp"
 #include "geodesy/wgs84.hpp"
+#include "pipeline/prepare/gnss_faults.hpp"
 
 using namespace dkf;
-using namespace dkf::eval;
+using namespace dkf::pipeline;
 
 namespace {
 

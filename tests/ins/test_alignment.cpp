@@ -5,8 +5,8 @@
 
 #include "common/error.hpp"
 #include "common/units.hpp"
-#include "eval/prepare.hpp"
 #include "ins/alignment.hpp"
+#include "pipeline/prepare/whole_dataset.hpp"
 #include "sim/scenarios.hpp"
 #include "sim/simulate.hpp"
 
@@ -114,10 +114,10 @@ TEST(Alignment, RecoversMountingAndTimeOffsetOnSimulatedDrive) {
 
 TEST(Alignment, PrepareAlignsOnTheTrackAndStartsThere) {
   const Dataset raw = mounted_drive(Vector3d(0.0, 3.0, 90.0), 0.0);
-  eval::PrepareOptions o;
-  o.mounting = eval::PrepareOptions::Mounting::kEstimate;
-  eval::PrepareReport rep;
-  const Dataset ds = eval::prepare_dataset(raw, o, &rep);
+  pipeline::PrepareOptions o;
+  o.mounting = pipeline::PrepareOptions::Mounting::kEstimate;
+  pipeline::PrepareReport rep;
+  const Dataset ds = pipeline::prepare_dataset(raw, o, &rep);
   ASSERT_TRUE(ds.initial.has_value());
   ASSERT_TRUE(rep.alignment.has_value());
   // The initial state is the truth's at that time to within the track's approximation.

@@ -84,10 +84,10 @@ gnss_faults:
   EXPECT_EQ(c.run.filter.gnss_vel_adapt.time_constant_s, 30.0);
   EXPECT_EQ(c.run.filter.gnss_pos_adapt.sigma_max, 4.0);
   EXPECT_EQ(c.run.filter.gnss_vel_adapt.sigma_max, 0.5);
-  ASSERT_EQ(c.data.gnss_faults.size(), 2u);
-  EXPECT_EQ(c.data.gnss_faults[1].kind, eval::GnssFault::Kind::kRamp);
-  EXPECT_EQ(c.data.gnss_faults[1].duration_s, 30.0);
-  EXPECT_EQ(c.data.gnss_faults[0].offset_ned_m.x(), 20.0);
+  ASSERT_EQ(c.gnss_faults.size(), 2u);
+  EXPECT_EQ(c.gnss_faults[1].kind, pipeline::GnssFault::Kind::kRamp);
+  EXPECT_EQ(c.gnss_faults[1].duration_s, 30.0);
+  EXPECT_EQ(c.gnss_faults[0].offset_ned_m.x(), 20.0);
 }
 
 TEST(Config, GnssVelocityAdaptationOverridesBothKeysInAnyOrder) {

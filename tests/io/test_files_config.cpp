@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "common/units.hpp"
 #include "formats_util.hpp"
 #include "io/common/text_reader.hpp"
@@ -90,7 +91,7 @@ TEST(FilesConfig, LoadsTheRealDriveOnOneTimeBase) {
   EXPECT_NEAR(ds.gnss.front().t_s, kT0 - ds.t0_source_s, 1e-6);
   EXPECT_NEAR(ds.gnss.front().t_s, -3.4, 0.3);
   // Same result through load_dataset.
-  const Dataset ds2 = io::load_dataset(c.data);
+  const Dataset ds2 = app::load_dataset(c);
   EXPECT_EQ(ds2.imu.size(), ds.imu.size());
 }
 
@@ -105,17 +106,17 @@ TEST(FilesConfig, MixesSecondsOfWeekWithDatedTimesWithGpsWeek) {
       "data:\n  format: files\n  imu: {path: i.csv, format: csv, csv: {time_base: gps_sow}}\n"
       "  gnss: {path: g.pos}\n";
   const auto yaml = (d.path() / "c.yaml").string();
-  expect_input_error([&] { io::load_dataset(app::parse_run_config(base, yaml).data); },
+  expect_input_error([&] { app::load_dataset(app::parse_run_config(base, yaml)); },
                      {"data.gps_week", "seconds of the GPS week"});
   const auto c = app::parse_run_config(base + "  gps_week: 2374\n", yaml);
-  const Dataset ds = io::load_dataset(c.data);
+  const Dataset ds = app::load_dataset(c);
   EXPECT_DOUBLE_EQ(ds.t0_source_s, 2374 * 604800.0 + 199999.5);
   EXPECT_DOUBLE_EQ(ds.gnss.front().t_s, 0.5);
   EXPECT_DOUBLE_EQ(ds.imu.back().t_s, 2.0);
   EXPECT_TRUE(ds.reference.empty());
   // The wrong week: no overlap.
   expect_input_error(
-      [&] { io::load_dataset(app::parse_run_config(base + "  gps_week: 2373\n", yaml).data); },
+      [&] { app::load_dataset(app::parse_run_config(base + "  gps_week: 2373\n", yaml)); },
       {"do not overlap", "data.imu", "data.gnss"});
 }
 
@@ -179,13 +180,13 @@ TEST(FilesConfigBadInput, DataOptionWithFilesIsAnError) {
                   "  gnss: {path: g.pos}\n"),
       "c.yaml");
   c.data.path = "somewhere";
-  expect_input_error([&] { io::load_dataset(c.data); }, {"--data", "data.format files"});
+  expect_input_error([&] { app::load_dataset(c); }, {"--data", "data.format files"});
 }
 
 TEST(FilesConfig, TheShippedDriveConfigurationLoads) {
   const auto c =
       app::load_run_config(dkf::test::source_dir() + "/data/rtklibexplorer/drive_0708.yaml");
-  const Dataset ds = io::load_dataset(c.data);
+  const Dataset ds = app::load_dataset(c);
   EXPECT_EQ(ds.imu.size(), 54860u);
   EXPECT_EQ(ds.gnss.size(), 2197u);
   EXPECT_EQ(ds.reference.size(), 2189u);
@@ -204,19 +205,17 @@ TEST(FilesConfig, KfginsStreamsOnSecondsOfWeekAndMixedWithAWeek) {
   const std::string head =
       "data:\n  format: files\n  imu: {path: imu.txt, format: kfgins}\n  gnss: {path: gnss.txt, "
       "format: kfgins}\n";
-  const Dataset ds = io::load_dataset(
-      app::parse_run_config(head + "  reference: {path: truth10.nav, format: kfgins_nav}\n", yaml)
-          .data);
+  const Dataset ds = app::load_dataset(
+      app::parse_run_config(head + "  reference: {path: truth10.nav, format: kfgins_nav}\n", yaml));
   EXPECT_DOUBLE_EQ(ds.t0_source_s, 100.0);
   EXPECT_DOUBLE_EQ(ds.gnss[0].t_s, 0.5);
   EXPECT_DOUBLE_EQ(ds.reference[1].t_s, 1.0);
   EXPECT_TRUE(ds.reference_has_attitude);
   EXPECT_EQ(ds.imu[1].kind, ImuSample::Kind::kIncrement);
   const std::string with11 = head + "  reference: {path: truth11.nav, format: kfgins_nav}\n";
-  expect_input_error([&] { io::load_dataset(app::parse_run_config(with11, yaml).data); },
+  expect_input_error([&] { app::load_dataset(app::parse_run_config(with11, yaml)); },
                      {"data.gps_week"});
-  const Dataset ds2 =
-      io::load_dataset(app::parse_run_config(with11 + "  gps_week: 2017\n", yaml).data);
+  const Dataset ds2 = app::load_dataset(app::parse_run_config(with11 + "  gps_week: 2017\n", yaml));
   EXPECT_DOUBLE_EQ(ds2.t0_source_s, 2017 * 604800.0 + 100.0);
   EXPECT_DOUBLE_EQ(ds2.reference[0].t_s, 0.0);
 }

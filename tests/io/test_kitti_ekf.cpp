@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "pipeline/job.hpp"
 #include "test_util.hpp"
 
@@ -15,7 +16,7 @@ void check(const std::string& config, const std::vector<double>& kf_gins_median)
   const std::string root = dkf::test::source_dir();
   app::RunConfig cfg = app::load_run_config(root + "/" + config);
   cfg.data.path = root + "/" + cfg.data.path.string();
-  const Dataset ds = io::load_dataset(cfg.data);
+  const Dataset ds = app::load_dataset(cfg);
   const eval::StudyPlan plan{
       true, cfg.study.lengths_s, cfg.study.per_length, cfg.study.first_start_s, 0.0, {}};
   const auto res = pipeline::run_in_memory(ds, cfg.run, plan);
@@ -43,7 +44,7 @@ TEST(KittiEkf, InnovationGateRejectsA50mJumpInjectedIntoRealData) {
   const std::string root = dkf::test::source_dir();
   app::RunConfig cfg = app::load_run_config(root + "/config/kitti_0034_10hz.yaml");
   cfg.data.path = root + "/" + cfg.data.path.string();
-  Dataset ds = io::load_dataset(cfg.data);
+  Dataset ds = app::load_dataset(cfg);
   cfg.run.filter.ekf.innovation_gate_chi2 = 16.27;  // chi-square, 3 dof, p = 0.001
   cfg.run.filter.outages = {};
   const eval::StudyPlan no_study{false, {}, 0, 0.0, 0.0, {}};

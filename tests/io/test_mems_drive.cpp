@@ -16,7 +16,7 @@ using namespace dkf;
 namespace {
 
 struct DriveRun {
-  eval::PrepareReport prep;
+  pipeline::PrepareReport prep;
   pipeline::JobResult job;
 };
 
@@ -24,7 +24,7 @@ DriveRun run(const std::string& config) {
   const std::string root = dkf::test::source_dir();
   const app::RunConfig cfg = app::load_run_config(root + "/" + config);
   DriveRun r;
-  const Dataset ds = eval::prepare_dataset(io::read_dataset(cfg.data), cfg.data.align, &r.prep);
+  const Dataset ds = pipeline::prepare_dataset(io::read_dataset(cfg.data), cfg.align, &r.prep);
   const eval::StudyPlan& plan = cfg.study;
   r.job = pipeline::run_in_memory(ds, cfg.run, plan);
   return r;
@@ -71,13 +71,13 @@ TEST(AlignConfig, ParsesAndRejectsBadValues) {
       "align: {mounting: given, mounting_rpy_deg: [180, 0, 90], imu_time_offset_s: -0.1, mode: "
       "track}\nstudy: {last_end_s: 300}\n",
       "a.yaml");
-  EXPECT_EQ(c.data.align.mounting, eval::PrepareOptions::Mounting::kGiven);
-  EXPECT_NEAR(c.data.align.mounting_rpy_rad.z(), M_PI / 2, 1e-12);
-  EXPECT_DOUBLE_EQ(c.data.align.imu_time_offset_s, -0.1);
-  EXPECT_EQ(c.data.align.align, eval::PrepareOptions::Align::kTrack);
+  EXPECT_EQ(c.align.mounting, pipeline::PrepareOptions::Mounting::kGiven);
+  EXPECT_NEAR(c.align.mounting_rpy_rad.z(), M_PI / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(c.align.imu_time_offset_s, -0.1);
+  EXPECT_EQ(c.align.align, pipeline::PrepareOptions::Align::kTrack);
   EXPECT_DOUBLE_EQ(c.study.last_end_s, 300.0);
   EXPECT_TRUE(app::parse_run_config("align: {imu_time_offset_s: estimate}\n", "a.yaml")
-                  .data.align.estimate_time_offset);
+                  .align.estimate_time_offset);
   using dkf::test::expect_input_error;
   expect_input_error([] { app::parse_run_config("align: {mounting: guess}\n", "a.yaml"); },
                      {"a.yaml:1", "align.mounting", "'guess' is not one of none, given, estimate"});

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "io/common/text_reader.hpp"
 #include "io/results/results_writer.hpp"
 #include "pipeline/job.hpp"
@@ -188,7 +189,7 @@ std::map<std::string, std::string> run_case(const std::string& name, const std::
   const std::string root = dkf::test::source_dir();
   app::RunConfig cfg = app::load_run_config(root + "/" + config);
   cfg.data.path = root + "/" + cfg.data.path.string();
-  const Dataset ds = io::load_dataset(cfg.data);
+  const Dataset ds = app::load_dataset(cfg);
   pipeline::JobResult res = pipeline::run_in_memory(ds, cfg.run, plan);
   res.run_seconds = 0.25;  // the one number that is not the same from run to run
   io::RunDescription desc;

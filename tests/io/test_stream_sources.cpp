@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "io/common/text_reader.hpp"
 #include "io/formats/dataset_source.hpp"
 #include "io/formats/dkf_csv.hpp"
@@ -71,10 +72,10 @@ TEST(StreamSources, KittiCsvStreamedEqualsTheWholeFile) {
   const auto file = d.path() / "short.csv";
   std::ofstream(file) << text.substr(0, pos + 1);
   cfg.data.path = file;
-  const Dataset ds = io::load_dataset(cfg.data);
+  const Dataset ds = app::load_dataset(cfg);
   const eval::StudyPlan study{true, {10.0}, 3, 20.0, 0.0, {}};
   const pipeline::JobResult whole = pipeline::run_in_memory(ds, cfg.run, study);
-  const io::SourceOpener open = io::stream_opener(cfg.data);
+  const io::SourceOpener open = app::stream_opener(cfg);
   ASSERT_TRUE(open);
   const Streamed s = stream(open, cfg.run, study);
   EXPECT_EQ(s.plan.imu_records, ds.imu.size());
@@ -90,28 +91,29 @@ TEST(StreamSources, DkfCsvStreamedEqualsTheWholeFolder) {
   const std::string root = dkf::test::source_dir();
   app::RunConfig cfg = app::load_run_config(root + "/config/kitti_0034_10hz.yaml");
   cfg.data.path = root + "/" + cfg.data.path.string();
-  Dataset ds = io::load_dataset(cfg.data);
+  Dataset ds = app::load_dataset(cfg);
   dkf::test::TempDir d;
   io::write_dataset_csv(ds, d.path());
   io::DataConfig dc;
   dc.format = "dkf_csv";
   dc.path = d.path();
-  const Dataset back = io::load_dataset(dc);
+  const Dataset back = app::load_dataset(app::default_run_config(), dc);
   const eval::StudyPlan study{true, {10.0, 20.0}, 2, 30.0, 0.0, {}};
   const pipeline::JobResult whole = pipeline::run_in_memory(back, cfg.run, study);
-  const io::SourceOpener open = io::stream_opener(dc);
+  const io::SourceOpener open = app::stream_opener(app::default_run_config(), dc);
   ASSERT_TRUE(open);
   expect_same(stream(open, cfg.run, study), whole);
   EXPECT_FALSE(whole.study.empty());
 }
 
 TEST(StreamSources, FormatsThatNeedTheWholeDataSetAreNotStreamed) {
-  io::DataConfig dc;
-  dc.format = "kitti_csv";
-  dc.path = "x.csv";
-  dc.align.mounting = eval::PrepareOptions::Mounting::kEstimate;
-  EXPECT_FALSE(io::stream_opener(dc));
-  dc.align = {};
-  dc.format = "kitti_oxts";
-  EXPECT_FALSE(io::stream_opener(dc));
+  app::RunConfig c;
+  c.data.format = "kitti_csv";
+  c.data.path = "x.csv";
+  c.align.mounting = pipeline::PrepareOptions::Mounting::kEstimate;
+  EXPECT_FALSE(app::stream_opener(c));
+  c.align = {};
+  EXPECT_TRUE(app::stream_opener(c));
+  c.data.format = "kitti_oxts";
+  EXPECT_FALSE(app::stream_opener(c));
 }

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "io/common/text_reader.hpp"
 #include "io/results/results_writer.hpp"
 #include "io/results/track_writer.hpp"
@@ -66,7 +67,7 @@ TEST(TrackOutages, ShippedHundredHertzKittiRunHasOneFeatureEachWay) {
   const std::string root = dkf::test::source_dir();
   app::RunConfig cfg = app::load_run_config(root + "/config/kitti_0034_100hz.yaml");
   cfg.data.path = root + "/" + cfg.data.path.string();
-  const Dataset ds = io::load_dataset(cfg.data);
+  const Dataset ds = app::load_dataset(cfg);
   ASSERT_EQ(cfg.run.filter.outages.list.size(), 2u);  // [[100, 30], [250, 30]]
   const auto res = pipeline::run_in_memory(ds, cfg.run, {false, {}, 0, 0.0, 0.0, {}});
   dkf::test::TempDir d;

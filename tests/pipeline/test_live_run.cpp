@@ -4,10 +4,10 @@
 
 #include "../eval/sim_drive.hpp"
 #include "common/error.hpp"
-#include "eval/prepare.hpp"
 #include "filter/outages.hpp"
 #include "pipeline/job.hpp"
 #include "pipeline/live_run.hpp"
+#include "pipeline/prepare/whole_dataset.hpp"
 
 using namespace dkf;
 
@@ -21,16 +21,16 @@ pipeline::Options live_options() {
   return o;
 }
 
-eval::PrepareOptions track_alignment() {
-  eval::PrepareOptions a;
-  a.align = eval::PrepareOptions::Align::kTrack;
+pipeline::PrepareOptions track_alignment() {
+  pipeline::PrepareOptions a;
+  a.align = pipeline::PrepareOptions::Align::kTrack;
   return a;
 }
 
 /// The records pushed as a live system receives them: each fix before the first IMU record at or
 /// after its time.
 std::vector<filter::EpochRecord> live(const Dataset& ds, const pipeline::Options& o,
-                                      const eval::PrepareOptions& align) {
+                                      const pipeline::PrepareOptions& align) {
   std::vector<filter::EpochRecord> out;
   pipeline::LiveRun run(o, align, {}, [&out](const filter::EpochRecord& r) { out.push_back(r); });
   std::size_t j = 0;
@@ -52,7 +52,7 @@ TEST(LiveRun, AlignsOnTheTrackAndEqualsTheRunOverTheWholeDataSet) {
   eval::StudyPlan none;
   none.enabled = false;
   const pipeline::JobResult whole =
-      pipeline::run_in_memory(eval::prepare_dataset(ds, track_alignment()), o, none);
+      pipeline::run_in_memory(pipeline::prepare_dataset(ds, track_alignment()), o, none);
   const std::vector<filter::EpochRecord> pushed = live(ds, o, track_alignment());
   ASSERT_EQ(pushed.size(), whole.records.size());
   ASSERT_GT(pushed.size(), 2500u);
@@ -72,8 +72,8 @@ TEST(LiveRun, StartsFromAnInitialStateAndEqualsTheRunFromTheReference) {
   none.enabled = false;
   const pipeline::JobResult whole = pipeline::run_in_memory(ds, o, none);
   std::vector<filter::EpochRecord> pushed;
-  eval::PrepareOptions reference;
-  reference.align = eval::PrepareOptions::Align::kReference;
+  pipeline::PrepareOptions reference;
+  reference.align = pipeline::PrepareOptions::Align::kReference;
   pipeline::LiveRun run(o, reference, {},
                         [&pushed](const filter::EpochRecord& r) { pushed.push_back(r); });
   run.start_at(ds.reference.front());
@@ -90,15 +90,15 @@ TEST(LiveRun, StartsFromAnInitialStateAndEqualsTheRunFromTheReference) {
 }
 
 TEST(LiveRun, RefusesWhatAStreamCannotDoNamingTheKey) {
-  eval::PrepareOptions a;
-  a.mounting = eval::PrepareOptions::Mounting::kEstimate;
+  pipeline::PrepareOptions a;
+  a.mounting = pipeline::PrepareOptions::Mounting::kEstimate;
   try {
     pipeline::LiveRun run(live_options(), a, {}, {});
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("align.mounting: estimate"), std::string::npos);
   }
-  eval::PrepareOptions t;
+  pipeline::PrepareOptions t;
   t.estimate_time_offset = true;
   EXPECT_THROW(pipeline::LiveRun(live_options(), t, {}, {}), InputError);
 }

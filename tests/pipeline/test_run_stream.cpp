@@ -8,10 +8,10 @@
 #include "common/error.hpp"
 #include "eval/odometry_stream.hpp"
 #include "eval/statistics.hpp"
-#include "ins/time_alignment.hpp"
 #include "io/formats/dataset_source.hpp"
 #include "pipeline/job.hpp"
-#include "pipeline/preparation.hpp"
+#include "pipeline/prepare/preparation.hpp"
+#include "pipeline/prepare/time_alignment.hpp"
 #include "pipeline/run.hpp"
 
 using namespace dkf;
@@ -159,7 +159,7 @@ TEST(RecordPreparation, EqualsScreeningThenGyroShiftThenTrimming) {
   for (const double lag : {0.037, -0.052}) {
     filter::TimeReport want_report;
     std::vector<ImuSample> want =
-        ins::shift_gyro(filter::screen_imu_times(ds.imu, 0.25, want_report, 4), lag);
+        pipeline::shift_gyro(filter::screen_imu_times(ds.imu, 0.25, want_report, 4), lag);
     const double t0 = 3.333;
     want.erase(want.begin(), std::find_if(want.begin(), want.end(),
                                           [t0](const ImuSample& s) { return s.t_s >= t0 - 1e-9; }));

@@ -460,22 +460,22 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     r.check_keys(a, "align.",
                  {"mode", "mounting", "mounting_rpy_deg", "imu_time_offset_s", "max_time_offset_s",
                   "min_speed_mps"});
-    eval::PrepareOptions& p = c.data.align;
+    pipeline::PrepareOptions& p = c.align;
     // The enums in the order of their names.
     if (a["mode"])
-      p.align = static_cast<eval::PrepareOptions::Align>(
+      p.align = static_cast<pipeline::PrepareOptions::Align>(
           r.index_of(a["mode"], "align.mode", {"auto", "reference", "track"}));
     if (a["mounting"])
-      p.mounting = static_cast<eval::PrepareOptions::Mounting>(
+      p.mounting = static_cast<pipeline::PrepareOptions::Mounting>(
           r.index_of(a["mounting"], "align.mounting", {"none", "given", "estimate"}));
     if (a["mounting_rpy_deg"]) {
-      if (p.mounting != eval::PrepareOptions::Mounting::kGiven)
+      if (p.mounting != pipeline::PrepareOptions::Mounting::kGiven)
         r.fail_at(a["mounting_rpy_deg"], "align.mounting_rpy_deg",
                   "only with align.mounting: given");
       p.mounting_rpy_rad =
           r.vec3(a["mounting_rpy_deg"], "align.mounting_rpy_deg", YamlReader::Sign::kAny) *
           units::kDegToRad;
-    } else if (p.mounting == eval::PrepareOptions::Mounting::kGiven) {
+    } else if (p.mounting == pipeline::PrepareOptions::Mounting::kGiven) {
       r.fail_at(a["mounting"], "align.mounting", "given needs align.mounting_rpy_deg");
     }
     if (a["imu_time_offset_s"]) {
@@ -495,7 +495,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     }
     if (a["min_speed_mps"]) p.min_speed_mps = r.positive(a["min_speed_mps"], "align.min_speed_mps");
   }
-  c.data.align.lever_arm_b_m = c.run.filter.ekf.lever_arm_b_m;
+  c.align.lever_arm_b_m = c.run.filter.ekf.lever_arm_b_m;
   if (const auto g = root["gnss_faults"]) {
     if (!g.IsSequence())
       r.fail_at(
@@ -504,20 +504,20 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     for (const auto& item : g) {
       r.require_map(item, "gnss_faults entry");
       r.check_keys(item, "gnss_faults.", {"kind", "start_s", "duration_s", "offset_m"});
-      eval::GnssFault f;
+      pipeline::GnssFault f;
       if (!item["kind"] || !item["start_s"] || !item["offset_m"])
         r.fail_at(item, "gnss_faults entry", "needs kind, start_s and offset_m");
       const int k = r.index_of(item["kind"], "gnss_faults.kind", {"jump", "step", "ramp"});
-      f.kind = k == 0   ? eval::GnssFault::Kind::kJump
-               : k == 1 ? eval::GnssFault::Kind::kStep
-                        : eval::GnssFault::Kind::kRamp;
+      f.kind = k == 0   ? pipeline::GnssFault::Kind::kJump
+               : k == 1 ? pipeline::GnssFault::Kind::kStep
+                        : pipeline::GnssFault::Kind::kRamp;
       f.start_s = r.non_negative(item["start_s"], "gnss_faults.start_s");
       if (item["duration_s"])
         f.duration_s = r.non_negative(item["duration_s"], "gnss_faults.duration_s");
       if (k != 0 && !(f.duration_s > 0.0))
         r.fail_at(item, "gnss_faults entry", "a step or ramp needs a positive duration_s");
       f.offset_ned_m = r.vec3(item["offset_m"], "gnss_faults.offset_m", YamlReader::Sign::kAny);
-      c.data.gnss_faults.push_back(f);
+      c.gnss_faults.push_back(f);
     }
   }
   if (const auto m = root["motion"]) {

@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "eval/gnss_faults.hpp"
-#include "eval/prepare.hpp"
 #include "io/formats/data_set.hpp"
 #include "motion/adaptive_source.hpp"
 #include "motion/learned_source.hpp"
 #include "pipeline/job.hpp"
 #include "pipeline/options.hpp"
+#include "pipeline/prepare/gnss_faults.hpp"
+#include "pipeline/prepare/whole_dataset.hpp"
 
 namespace dkf::app {
 
@@ -44,6 +44,11 @@ struct ExperimentalConfig {
 struct RunConfig {
   std::filesystem::path source;  ///< the YAML file (empty: defaults)
   io::DataConfig data;
+  /// The align: section: mounting, IMU time offset and alignment, applied after reading
+  /// (app/data/load_dataset.hpp).
+  pipeline::PrepareOptions align;
+  /// The gnss_faults: section (and --gnss-fault): faults injected into the fixes after reading.
+  std::vector<pipeline::GnssFault> gnss_faults;
   pipeline::Options run;
   eval::StudyPlan study;
   std::optional<MotionConfig> motion;

@@ -40,15 +40,6 @@ std::string data_format_names(const std::string& separator) {
   return s;
 }
 
-Dataset load_dataset(const DataConfig& cfg) {
-  Dataset ds = eval::prepare_dataset(read_dataset(cfg), cfg.align);
-  if (!cfg.gnss_faults.empty()) {
-    ds.gnss = eval::inject_gnss_faults(ds.gnss, cfg.gnss_faults);
-    ds.notes.push_back(eval::describe_gnss_faults(cfg.gnss_faults));
-  }
-  return ds;
-}
-
 namespace {
 
 // data.format files: the streams' own readers, and what they found, as the data set's notes.

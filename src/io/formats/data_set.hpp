@@ -10,8 +10,6 @@
 #include <vector>
 
 #include "common/dataset.hpp"
-#include "eval/gnss_faults.hpp"
-#include "eval/prepare.hpp"
 #include "io/formats/csv_imu.hpp"
 #include "io/formats/kitti.hpp"
 #include "io/formats/nmea.hpp"
@@ -52,10 +50,6 @@ struct DataConfig {
   std::filesystem::path path;         ///< not used by files
   KittiOptions kitti;
   FilesConfig files;
-  /// The align: section: mounting, IMU time offset and alignment, applied after reading.
-  eval::PrepareOptions align;
-  /// The gnss_faults: section (and --gnss-fault): faults injected into the fixes after reading.
-  std::vector<eval::GnssFault> gnss_faults;
 };
 
 /// What loading a data.format files data set found out (the tag fit, skipped lines, time bases).
@@ -88,9 +82,7 @@ const DataFormat& data_format(const std::string& name, const std::string& what);
 /// "kitti_oxts | kitti_csv | dkf_csv | files", for help texts.
 std::string data_format_names(const std::string& separator = " | ");
 
-/// Loads the data set a configuration names and prepares it (cfg.align: eval/prepare.hpp).
-Dataset load_dataset(const DataConfig& cfg);
-/// Reads it only, as the files hold it.
+/// Reads the data set, as the files hold it (its preparation: app/data/load_dataset.hpp).
 Dataset read_dataset(const DataConfig& cfg);
 
 /// GPS seconds (since 1980-01-06; seconds of week for a week-less KF-GINS set) of t_s = 0 when the

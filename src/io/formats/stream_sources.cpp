@@ -64,11 +64,7 @@ DkfCsvRecordSource::DkfCsvRecordSource(const fs::path& dir)
 }
 
 SourceOpener stream_opener(const DataConfig& cfg) {
-  const eval::PrepareOptions& a = cfg.align;
-  const bool prepares = a.mounting != eval::PrepareOptions::Mounting::kNone ||
-                        a.estimate_time_offset || a.imu_time_offset_s != 0.0 ||
-                        a.align == eval::PrepareOptions::Align::kTrack;
-  if (prepares || cfg.path.empty()) return {};
+  if (cfg.path.empty()) return {};
   const DataFormat& f = data_format(cfg.format, "data.format");
   return f.open_stream ? f.open_stream(cfg) : SourceOpener{};
 }

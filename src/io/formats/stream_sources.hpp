@@ -50,9 +50,9 @@ class DkfCsvRecordSource final : public RecordSource {
   std::unique_ptr<TruthCsvSource> truth_;
 };
 
-/// A streaming opener for the data configuration, or an empty one when the data set must be read
-/// and prepared as a whole (data.format kitti_oxts or files, or an align: step that estimates
-/// from every record): then load_dataset and dataset_opener.
+/// A streaming opener for the data configuration, or an empty one when the format is read whole
+/// (data.format kitti_oxts or files). Whether the run's preparation lets it stream (an align: step
+/// that estimates from every record does not) is app::stream_opener's decision.
 SourceOpener stream_opener(const DataConfig& cfg);
 
 /// The streaming readers the format registry (io/formats/data_set.hpp) names.

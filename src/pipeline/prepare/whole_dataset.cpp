@@ -1,10 +1,10 @@
-#include "eval/prepare.hpp"
+#include "pipeline/prepare/whole_dataset.hpp"
 
 #include <fmt/format.h>
 
 #include "common/units.hpp"
 
-namespace dkf::eval {
+namespace dkf::pipeline {
 
 Dataset prepare_dataset(Dataset ds, const PrepareOptions& opt, PrepareReport* report) {
   PrepareReport rep;
@@ -80,4 +80,9 @@ Dataset prepare_dataset(Dataset ds, const PrepareOptions& opt, PrepareReport* re
   return ds;
 }
 
-}  // namespace dkf::eval
+bool needs_whole_dataset(const PrepareOptions& opt) {
+  return opt.mounting != PrepareOptions::Mounting::kNone || opt.estimate_time_offset ||
+         opt.imu_time_offset_s != 0.0 || opt.align == PrepareOptions::Align::kTrack;
+}
+
+}  // namespace dkf::pipeline

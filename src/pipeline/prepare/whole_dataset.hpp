@@ -1,13 +1,15 @@
 #pragma once
 // Preparing a data set whose IMU is not the vehicle's frame, whose clock is offset, or whose
 // reference has no attitude (an RTK track): the steps of ins/alignment.hpp applied in order, with
-// what each found recorded in Dataset::notes and in the report.
+// what each found recorded in Dataset::notes and in the report. The part of the preparation stage
+// that needs every record (an estimate, or the IMU re-timed before the stream starts); the
+// streamed part is preparation.hpp.
 #include <optional>
 
 #include "common/dataset.hpp"
 #include "ins/alignment.hpp"
 
-namespace dkf::eval {
+namespace dkf::pipeline {
 
 struct PrepareOptions {
   enum class Mounting { kNone, kGiven, kEstimate };
@@ -36,4 +38,8 @@ struct PrepareReport {
 /// with attitude.
 Dataset prepare_dataset(Dataset ds, const PrepareOptions& opt, PrepareReport* report = nullptr);
 
-}  // namespace dkf::eval
+/// Whether opt needs the data set whole before the run (a mounting, a clock offset, an alignment on
+/// the track): the records cannot then be streamed from the files.
+bool needs_whole_dataset(const PrepareOptions& opt);
+
+}  // namespace dkf::pipeline

@@ -12,8 +12,9 @@
 #include <vector>
 
 #include "common/imu_sample.hpp"
+#include "pipeline/prepare/preparation.hpp"
 
-namespace dkf::eval {
+namespace dkf::pipeline {
 
 struct GnssFault {
   enum class Kind { kJump, kStep, kRamp };
@@ -42,6 +43,9 @@ class GnssFaultInjector {
 /// The whole list at once.
 std::vector<GnssFix> inject_gnss_faults(const std::vector<GnssFix>& fixes,
                                         const std::vector<GnssFault>& faults);
+/// The faults as the preparation stage's per-fix step, for fixes streamed one at a time (the
+/// same fixes moved as inject_gnss_faults); empty when there are none.
+GnssFixStage gnss_fault_stage(const std::vector<GnssFault>& faults);
 
 /// A fault as text, "kind,start_s,duration_s,north_m,east_m,down_m" (the --gnss-fault option);
 /// throws InputError naming `what` and the part that is wrong.
@@ -50,4 +54,4 @@ GnssFault parse_gnss_fault(const std::string& text, const std::string& what);
 /// One line describing the faults, for the run's data notes (empty when none).
 std::string describe_gnss_faults(const std::vector<GnssFault>& faults);
 
-}  // namespace dkf::eval
+}  // namespace dkf::pipeline

@@ -7,7 +7,7 @@
 #include "common/imu_sample.hpp"
 #include "common/nav_state.hpp"
 
-namespace dkf::ins {
+namespace dkf::pipeline {
 
 /// Returns the records with the gyro re-timed: a gyro that lags its time tag by lag_s (its value at
 /// tag t is the rate at t - lag_s) gets the value recorded at t + lag_s, interpolated linearly.
@@ -27,4 +27,4 @@ LagEstimate estimate_gyro_lag(const std::vector<ImuSample>& imu,
                               const std::vector<NavState>& reference, double max_lag_s = 0.2,
                               double step_s = 0.005);
 
-}  // namespace dkf::ins
+}  // namespace dkf::pipeline

@@ -1,4 +1,4 @@
-#include "pipeline/preparation.hpp"
+#include "pipeline/prepare/preparation.hpp"
 
 #include <algorithm>
 
@@ -17,10 +17,10 @@ void ImuPreparation::finish() {
   screener_.finish();
 }
 
-// ins::shift_gyro on the stream: the gyro of record k is the screened gyro interpolated linearly at
-// t_k + lag (unchanged outside the screened records' span), from the first record at or after that
-// time and the one before it. A record waits until a screened record at or after its target time
-// has come (or the input has ended).
+// pipeline::shift_gyro on the stream: the gyro of record k is the screened gyro interpolated
+// linearly at t_k + lag (unchanged outside the screened records' span), from the first record at or
+// after that time and the one before it. A record waits until a screened record at or after its
+// target time has come (or the input has ended).
 bool ImuPreparation::pop_lagged(ImuSample& out) {
   const double lag = opt_.gyro_lag_s;
   if (lag == 0.0) return screener_.pop(out);

@@ -1,4 +1,4 @@
-#include "pipeline/track_aligner.hpp"
+#include "pipeline/prepare/track_aligner.hpp"
 
 #include "common/error.hpp"
 

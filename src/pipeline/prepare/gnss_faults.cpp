@@ -1,14 +1,15 @@
-#include "eval/gnss_faults.hpp"
+#include "pipeline/prepare/gnss_faults.hpp"
 
 #include <fmt/format.h>
 
 #include <charconv>
 #include <cmath>
+#include <memory>
 
 #include "common/error.hpp"
 #include "geodesy/wgs84.hpp"
 
-namespace dkf::eval {
+namespace dkf::pipeline {
 
 const char* fault_kind_name(GnssFault::Kind k) {
   switch (k) {
@@ -121,4 +122,13 @@ std::string describe_gnss_faults(const std::vector<GnssFault>& faults) {
   return s;
 }
 
-}  // namespace dkf::eval
+GnssFixStage gnss_fault_stage(const std::vector<GnssFault>& faults) {
+  if (faults.empty()) return {};
+  auto inj = std::make_shared<GnssFaultInjector>(faults);
+  return [inj](GnssFix& f) {
+    f = inj->apply(f);
+    return true;
+  };
+}
+
+}  // namespace dkf::pipeline

@@ -2,9 +2,9 @@
 // The one preparation stage between the records as read and Filter::feed, streamed: the IMU
 // records time-screened (backward and duplicate tags dropped, gaps reported, optionally the
 // interpolated runs of a resampler dropped: filter/time_screen.hpp), the gyro re-timed by its lag
-// (ins/time_alignment.hpp), the records before an alignment's start trimmed; the GNSS fixes through
-// the per-fix stage (where simulated GNSS faults are applied). Memory: the screener's few held
-// records and the records within one gyro lag.
+// (pipeline/prepare/time_alignment.hpp), the records before an alignment's start trimmed; the GNSS
+// fixes through the per-fix stage (where simulated GNSS faults are applied). Memory: the screener's
+// few held records and the records within one gyro lag.
 #include <deque>
 #include <functional>
 #include <optional>

@@ -1,9 +1,9 @@
 #pragma once
 // Alignment on the GNSS track as the records stream in (ins::align_on_track, the step `dkf ekf`
-// runs over the whole data set in eval::prepare_dataset): the IMU records (already in the vehicle
-// frame) and the fixes are kept until the track has moved fast enough to give a heading; the
-// alignment is tried once the IMU covers the newest fix, and accepted only when the fix it starts
-// from has the two fixes after it that its velocity and acceleration need, so that it is the
+// runs over the whole data set in pipeline::prepare_dataset): the IMU records (already in the
+// vehicle frame) and the fixes are kept until the track has moved fast enough to give a heading;
+// the alignment is tried once the IMU covers the newest fix, and accepted only when the fix it
+// starts from has the two fixes after it that its velocity and acceleration need, so that it is the
 // alignment the whole data set would have given. Memory: at most buffer_s of records (a rest
 // longer than that is averaged over its last buffer_s for the gyro bias).
 #include <optional>

@@ -1,10 +1,10 @@
-#include "ins/time_alignment.hpp"
+#include "pipeline/prepare/time_alignment.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace dkf::ins {
+namespace dkf::pipeline {
 
 namespace {
 // Gyro value recorded at time t (linear interpolation), or false outside the data.
@@ -73,4 +73,4 @@ LagEstimate estimate_gyro_lag(const std::vector<ImuSample>& imu, const std::vect
   return best;
 }
 
-}  // namespace dkf::ins
+}  // namespace dkf::pipeline
