@@ -9,7 +9,7 @@
 #   3. through the filter, on the seven training drives' IMU-only t_rel (dkf motion tune): the
 #      learned sigmas' calibration, and as its baseline the fixed constraint's two sigmas in the same
 #      vehicle frame (started from the validation choice); then, each of the two kept, the four
-#      factors of the filter's IMU error model (--tune-filter-noise; MOTION_TUNE_NOISE=0 skips);
+#      factors of the filter's IMU error model (--set experimental.tune_mode=filter_noise; MOTION_TUNE_NOISE=0 skips);
 #      and per tuned variant, the consider update for the study chosen on the validation drive;
 #   4. on the test drive: IMU-only dead reckoning (fixed NHC; learned, and its ablations; both
 #      tuned) and the outage study with GNSS (EKF without constraint, fixed NHC, learned, both tuned).
@@ -113,9 +113,9 @@ run_fold() {
   # Through the filter on the training drives (the validation drive is only reported).
   local t1=$SECONDS
   "$dkf" motion tune -c "$cfg" --model "$dir/motion.dkfm" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
-    --evaluations "$tune_evals" -o "$dir/motion_tuned.dkfm" --report "$dir/tune_learned.json" >"$dir/tune_learned.log"
+    --set experimental.tune_evaluations="$tune_evals" -o "$dir/motion_tuned.dkfm" --report "$dir/tune_learned.json" >"$dir/tune_learned.log"
   "$dkf" motion tune -c "$cfg" --model "$dir/motion.dkfm" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
-    --evaluations "$tune_evals" --fixed --fixed-start "$bestv" -o "$dir/fixed_tuned.dkfm" \
+    --set experimental.tune_evaluations="$tune_evals" --set experimental.tune_mode=fixed --set experimental.tune_fixed_start_mps="$bestv" -o "$dir/fixed_tuned.dkfm" \
     --report "$dir/tune_fixed.json" >"$dir/tune_fixed.log"
   # Then the IMU error model's four factors through the filter, with each tuned calibration kept (as
   # AI-IMU learns global factors of its process and initial covariances); MOTION_TUNE_NOISE=0 skips.
@@ -123,7 +123,7 @@ run_fold() {
   if [[ ${MOTION_TUNE_NOISE:-1} == 1 ]]; then
     for tuned in motion_tuned fixed_tuned; do
       "$dkf" motion tune -c "$cfg" --model "$dir/$tuned.dkfm" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
-        --evaluations "$tune_evals" --tune-filter-noise -o "$dir/${tuned}_noise.dkfm" \
+        --set experimental.tune_evaluations="$tune_evals" --set experimental.tune_mode=filter_noise -o "$dir/${tuned}_noise.dkfm" \
         --report "$dir/tune_${tuned}_noise.json" >"$dir/tune_${tuned}_noise.log"
       noise_variants+=("${tuned}_noise")
     done

@@ -11,12 +11,12 @@
 #      training part), the tuned fixed sigmas, the learned sigmas as trained and tuned, and both
 #      tuned ones with the IMU error model's factors then tuned on the training part too; and both
 #      calibrations tuned instead on the training part's own outage study (dkf motion tune
-#      --objective outages, 20 per length inside [70, 290] s, scored on the 20 s and 30 s medians);
+#      --set experimental.tune_objective=outages, 20 per length inside [70, 290] s, scored on the 20 s and 30 s medians);
 #   5. the network trained with AI-IMU's bias augmentation (experimental.train_augment_*), at the
 #      configuration's bias sigmas (100 deg/h, 5000 mGal) and four times them, the level chosen by the
 #      validation part's loss (the training's own criterion), then tuned and studied as in 3-4;
 #   6. the head's lateral and vertical sigma rows trained through the filter (dkf motion tune
-#      --network, BOBYQA, 400 evaluations) from each learned calibration of 3-4, on its own objective
+#      --set experimental.tune_mode=network, BOBYQA, 400 evaluations) from each learned calibration of 3-4, on its own objective
 #      (the training part's IMU-only t_rel, or its outage study).
 # Nothing is chosen on the test part. Usage: scripts/motion_mems.sh [OUT] (default results/motion_mems)
 set -euo pipefail
@@ -33,15 +33,15 @@ ref="$out/gnss_reference/solution.csv"
 "$dkf" motion train -c "$cfg" --train "$train" --val "$val" --reference-solution "$ref" \
   -o "$out/motion.dkfm" --report "$out/train.json" >"$out/train.log"
 "$dkf" motion tune -c "$cfg" --model "$out/motion.dkfm" --train "$train" --val "$val" \
-  --reference-solution "$ref" --evaluations "$evals" -o "$out/motion_tuned.dkfm" \
+  --reference-solution "$ref" --set experimental.tune_evaluations="$evals" -o "$out/motion_tuned.dkfm" \
   --report "$out/tune_learned.json" >"$out/tune_learned.log"
 "$dkf" motion tune -c "$cfg" --model "$out/motion.dkfm" --train "$train" --val "$val" \
-  --reference-solution "$ref" --evaluations "$evals" --fixed --fixed-start 0.1 \
+  --reference-solution "$ref" --set experimental.tune_evaluations="$evals" --set experimental.tune_mode=fixed --set experimental.tune_fixed_start_mps=0.1 \
   -o "$out/fixed_tuned.dkfm" --report "$out/tune_fixed.json" >"$out/tune_fixed.log"
 # Then the IMU error model's four factors through the filter, each tuned calibration kept.
 for m in motion_tuned fixed_tuned; do
   "$dkf" motion tune -c "$cfg" --model "$out/$m.dkfm" --train "$train" --val "$val" \
-    --reference-solution "$ref" --evaluations "$evals" --tune-filter-noise \
+    --reference-solution "$ref" --set experimental.tune_evaluations="$evals" --set experimental.tune_mode=filter_noise \
     -o "$out/${m}_noise.dkfm" --report "$out/tune_${m}_noise.json" >"$out/tune_${m}_noise.log"
 done
 # The outage objective needs outages inside the training part: a copy of the configuration with its
@@ -50,11 +50,11 @@ sed -e "s#\.\./data/#$root/data/#" \
   -e 's/^study: .*/study: {lengths_s: [10, 20, 30], per_length: 20, first_start_s: 70, last_end_s: 290}/' \
   "$cfg" >"$out/tune_outages.yaml"
 "$dkf" motion tune -c "$out/tune_outages.yaml" --model "$out/motion.dkfm" --train "$train" \
-  --reference-solution "$ref" --evaluations "$evals" --objective outages --objective-lengths 20 30 \
+  --reference-solution "$ref" --set experimental.tune_evaluations="$evals" --set experimental.tune_objective=outages --set "experimental.tune_objective_lengths_s=[20,30]" \
   -o "$out/motion_outage_tuned.dkfm" --report "$out/tune_learned_outages.json" >"$out/tune_learned_outages.log"
 "$dkf" motion tune -c "$out/tune_outages.yaml" --model "$out/motion.dkfm" --train "$train" \
-  --reference-solution "$ref" --evaluations "$evals" --objective outages --objective-lengths 20 30 \
-  --fixed --fixed-start 0.1 -o "$out/fixed_outage_tuned.dkfm" --report "$out/tune_fixed_outages.json" \
+  --reference-solution "$ref" --set experimental.tune_evaluations="$evals" --set experimental.tune_objective=outages --set "experimental.tune_objective_lengths_s=[20,30]" \
+  --set experimental.tune_mode=fixed --set experimental.tune_fixed_start_mps=0.1 -o "$out/fixed_outage_tuned.dkfm" --report "$out/tune_fixed_outages.json" \
   >"$out/tune_fixed_outages.log"
 # 5. Bias augmentation: level 0 is the network above.
 levels=("0.000484814 0.05" "0.001939255 0.2")   # gyro rad/s (100, 400 deg/h), accelerometer m/s^2
@@ -73,19 +73,19 @@ aug_model="$out/motion.dkfm"
 [[ $best_aug != 0 ]] && aug_model="$out/motion_aug$best_aug.dkfm"
 echo "augmentation level chosen on the validation part: $best_aug" >"$out/augment_choice.txt"
 "$dkf" motion tune -c "$cfg" --model "$aug_model" --train "$train" --val "$val" \
-  --reference-solution "$ref" --evaluations "$evals" -o "$out/motion_aug_tuned.dkfm" \
+  --reference-solution "$ref" --set experimental.tune_evaluations="$evals" -o "$out/motion_aug_tuned.dkfm" \
   --report "$out/tune_learned_aug.json" >"$out/tune_learned_aug.log"
 for k in 1 2; do
   "$dkf" motion tune -c "$cfg" --model "$out/motion_aug$k.dkfm" --train "$train" --val "$val" \
-    --reference-solution "$ref" --evaluations "$evals" -o "$out/motion_aug${k}_tuned.dkfm" \
+    --reference-solution "$ref" --set experimental.tune_evaluations="$evals" -o "$out/motion_aug${k}_tuned.dkfm" \
     --report "$out/tune_learned_aug$k.json" >"$out/tune_learned_aug$k.log"
 done
 # 6. The network's sigma rows through the filter.
 "$dkf" motion tune -c "$cfg" --model "$out/motion_tuned.dkfm" --train "$train" --val "$val" \
-  --reference-solution "$ref" --network -o "$out/motion_network_tuned.dkfm" \
+  --reference-solution "$ref" --set experimental.tune_mode=network -o "$out/motion_network_tuned.dkfm" \
   --report "$out/tune_network.json" >"$out/tune_network.log"
 "$dkf" motion tune -c "$out/tune_outages.yaml" --model "$out/motion_outage_tuned.dkfm" --train "$train" \
-  --reference-solution "$ref" --network --objective outages --objective-lengths 20 30 \
+  --reference-solution "$ref" --set experimental.tune_mode=network --set experimental.tune_objective=outages --set "experimental.tune_objective_lengths_s=[20,30]" \
   -o "$out/motion_network_outage_tuned.dkfm" --report "$out/tune_network_outages.json" \
   >"$out/tune_network_outages.log"
 "$dkf" ekf -c "$cfg" -o "$out/study_fixed_nhc" >/dev/null

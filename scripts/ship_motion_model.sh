@@ -48,7 +48,7 @@ ship_rate() {
   cp "$dir/motion_$best_net.dkfm" "$dir/motion.dkfm"
   local train_s=$((SECONDS - t0)) t1=$SECONDS
   "$dkf" motion tune -c "$cfg" --model "$dir/motion.dkfm" "${train_args[@]}" --val "$(path_of "$rate" "$val")" \
-    --evaluations "$tune_evals" -o "$dir/motion_tuned.dkfm" --report "$dir/tune.json" >"$dir/tune.log"
+    --set experimental.tune_evaluations="$tune_evals" -o "$dir/motion_tuned.dkfm" --report "$dir/tune.json" >"$dir/tune.log"
   local tune_s=$((SECONDS - t1))
   local kept="" kept_t=""
   for m in motion motion_tuned; do

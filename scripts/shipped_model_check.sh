@@ -62,7 +62,7 @@ mcfg=config/mems_0708_nhc.yaml ref="$work/mems_gnss_reference/solution.csv"
 "$dkf" motion train -c "$mcfg" --train @40:290 --val @290:344 --reference-solution "$ref" \
   -o "$work/mems_own.dkfm" --report "$work/mems_own_train.json" >"$work/mems_own_train.log"
 "$dkf" motion tune -c "$mcfg" --model "$work/mems_own.dkfm" --train @40:290 --val @290:344 \
-  --reference-solution "$ref" --evaluations 100 -o "$work/mems_own_tuned.dkfm" \
+  --reference-solution "$ref" --set experimental.tune_evaluations=100 -o "$work/mems_own_tuned.dkfm" \
   --report "$work/mems_own_tune.json" >"$work/mems_own_tune.log"
 "$dkf" ekf -c "$mcfg" --motion-model "$work/mems_own.dkfm" -o "$work/mems_own" >/dev/null
 "$dkf" ekf -c "$mcfg" --motion-model "$work/mems_own_tuned.dkfm" -o "$work/mems_own_tuned" >/dev/null

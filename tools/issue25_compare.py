@@ -111,7 +111,7 @@ def tune(work, rates, evaluations):
             for k in range(n):
                 if k not in (i, (i + 1) % n):
                     args += ["--train", data_of(rate, DRIVES[k])]
-            args += ["--val", data_of(rate, fold["val"]), "--evaluations", str(evaluations), "-o", tuned + ".tmp",
+            args += ["--val", data_of(rate, fold["val"]), "--set", f"experimental.tune_evaluations={evaluations}", "-o", tuned + ".tmp",
                      "--report", os.path.join(d, "tune_learned.json")]
             dkf(*args, log=os.path.join(d, "tune_learned.log"))
             os.replace(tuned + ".tmp", tuned)

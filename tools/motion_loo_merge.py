@@ -21,7 +21,7 @@ STUDY_RUNS = ["study_ekf", "study_fixed_nhc", "study_fixed_nhc_vframe", "study_l
 # sigmas in the vehicle frame, and the learned sigmas' calibration.
 TUNED_IMU = ["imu_fixed_tuned", "imu_motion_tuned"]
 TUNED_STUDY = ["study_fixed_tuned", "study_motion_tuned"]
-# Then the IMU error model's factors tuned the same way, each calibration kept (`--tune-filter-noise`),
+# Then the IMU error model's factors tuned the same way, each calibration kept (`experimental.tune_mode: filter_noise`),
 # and the consider update in the outage study (chosen per fold on the validation drive).
 NOISE_IMU = ["imu_fixed_tuned_noise", "imu_motion_tuned_noise"]
 NOISE_STUDY = ["study_fixed_tuned_noise", "study_motion_tuned_noise", "study_fixed_tuned_consider",

@@ -16,7 +16,7 @@ constraint's two sigmas:
   the configuration). The rule, fixed before running: per fold and variant the consider-tuned model
   replaces the ordinary tuned one where its validation drive's IMU-only t_rel (each tuning's own
   report) is lower.
---mode outages: on the training drives' outage study with GNSS (`--objective outages`: the geometric
+--mode outages: on the training drives' outage study with GNSS (`experimental.tune_objective: outages`: the geometric
   mean of the 30 s and 60 s medians) instead of their IMU-only t_rel. No choice is made: the outage
   study uses the outage-tuned models, as fixed before running.
 
@@ -27,7 +27,7 @@ constraint's two sigmas:
   variant; the fixed constraint is not retrained.
 
 --mode network: the fold's tuned model (motion_tuned.dkfm, its calibration kept) with the head's lateral
-  and vertical sigma rows trained through the filter (`dkf motion tune --network`, BOBYQA, on the same
+  and vertical sigma rows trained through the filter (`dkf motion tune`, `experimental.tune_mode: network`, BOBYQA, on the same
   training drives' IMU-only t_rel; --evaluations defaults to 400 here). The rule, fixed before running:
   the network-tuned model replaces the tuned one where its validation drive's IMU-only t_rel is lower.
   Only the learned variant.
@@ -69,7 +69,7 @@ tag = {"consider": "consider", "outages": "outage", "augment": "augment", "netwo
 AUGMENT_LEVELS = [(0.000484814, 0.05), (0.001939255, 0.2)]  # gyro rad/s (100, 400 deg/h), accelerometer m/s^2
 
 base_cfg = f"config/motion/kitti_{cli.rate}hz.yaml"
-tune_cfg, run_flags, tune_flags = base_cfg, [], ["--objective", "outages"]
+tune_cfg, run_flags, tune_flags = base_cfg, [], ["--set", "experimental.tune_objective=outages"]
 if consider:
     tune_cfg = os.path.join(out, f"kitti_{cli.rate}hz_consider.yaml")
     with open(base_cfg) as f:
@@ -81,7 +81,7 @@ if consider:
 if augment:
     tune_flags = []
 if network:
-    tune_flags = ["--network"]
+    tune_flags = ["--set", "experimental.tune_mode=network"]
 
 
 def data_of(drive):
@@ -117,7 +117,8 @@ def fold(test):
     variants = [("motion_tuned", "tune_learned.json", [])]
     if not learned_only:
         variants.append(("fixed_tuned", "tune_fixed.json",
-                         ["--fixed", "--fixed-start", str(fj["nhc_vframe_sigma_mps"])]))
+                         ["--set", "experimental.tune_mode=fixed",
+                          "--set", f"experimental.tune_fixed_start_mps={fj['nhc_vframe_sigma_mps']}"]))
     for variant, rep, extra in variants:
         old = json.load(open(os.path.join(src, rep)))
         train = [a for d in old["train"] for a in ("--train", d)]
@@ -137,7 +138,7 @@ def fold(test):
             if level > 0:
                 base_model = os.path.join(dst, f"motion_aug{level}.dkfm")
         run(["motion", "tune", "-c", tune_cfg, "--model", base_model] + train +
-            ["--val"] + old["val"] + ["--evaluations", str(cli.evaluations)] + extra + tune_flags +
+            ["--val"] + old["val"] + ["--set", f"experimental.tune_evaluations={cli.evaluations}"] + extra + tune_flags +
             ["-o", model, "--report", report], log=os.path.join(dst, f"tune_{variant}_{tag}.log"))
         new = json.load(open(report))
         key = "outage_score_m" if cli.mode == "outages" else "t_rel_pct"

@@ -301,9 +301,9 @@ void init_ekf(py::module_& m) {
       "study_enabled). motion_model: a motion model file (dkf motion train / tune) whose learned "
       "measurements replace the fixed non-holonomic constraint, used as the configuration's "
       "motion: section says (all of them without one), and whose IMU error-model factors (dkf "
-      "motion tune --tune-filter-noise) scale the configuration's. imu_only: use no GNSS fix (dead "
-      "reckoning from the reference's first state; result.odometry holds t_rel). Returns an "
-      "EkfResult. Raises dkf.InputError (ValueError) on bad input and "
+      "motion tune, experimental.tune_mode filter_noise) scale the configuration's. imu_only: use "
+      "no GNSS fix (dead reckoning from the reference's first state; result.odometry holds "
+      "t_rel). Returns an EkfResult. Raises dkf.InputError (ValueError) on bad input and "
       "dkf.NumericalError (RuntimeError) naming the epoch if the solution stops being finite.");
 }
 

@@ -1,10 +1,12 @@
 // dkf motion tune: set a motion model's sigma calibration (motion/sigma_calibration.hpp) through
-// the filter, on the training drives' IMU-only dead-reckoning error (eval/motion_tuning.hpp); or,
-// with --fixed, the fixed constraint's two sigmas in the model's vehicle frame, tuned the same way,
-// the baseline that isolates what the network's sigmas add. --objective outages: on the training
-// drives' outage study with GNSS instead (the regime the outage goal names: an outage starts from a
-// GNSS-aided state, which IMU-only dead reckoning never sees). --network: the head's lateral and
-// vertical sigma rows themselves (motion/sigma_rows.hpp), trained through the filter by BOBYQA.
+// the filter, on the training drives' IMU-only dead-reckoning error (studies/motion_tuning.hpp).
+// The research settings of the search are configuration keys (experimental.tune_*, docs/motion.md
+// measured each): tune_mode fixed tunes the fixed constraint's two sigmas in the model's vehicle
+// frame the same way, the baseline that isolates what the network's sigmas add; filter_noise the
+// IMU error model's four factors; network the head's lateral and vertical sigma rows themselves
+// (motion/sigma_rows.hpp), trained through the filter by BOBYQA. tune_objective outages: on the
+// training drives' outage study with GNSS instead (the regime the outage goal names: an outage
+// starts from a GNSS-aided state, which IMU-only dead reckoning never sees).
 #include <fmt/core.h>
 #include <fmt/format.h>
 
@@ -29,15 +31,6 @@ namespace {
 struct Args {
   std::string config, model, out, report, reference_solution;
   std::vector<std::string> train, val;
-  bool fixed = false;
-  bool tune_filter_noise = false;
-  bool network = false;
-  double network_bound = 1.0;
-  double fixed_start_mps = 0.3;
-  int evaluations = 0;  ///< 0: the mode's default (60; --network 400)
-  double step = 0.0;    ///< 0: the mode's default (0.5; --network 0.1)
-  std::string objective = "t_rel";
-  std::vector<double> objective_lengths_s{30.0, 60.0};
   std::vector<std::string> sets;
 };
 
@@ -108,6 +101,13 @@ nlohmann::json noise_json(const dkf::motion::FilterNoiseCalibration& c) {
 void run(const Args& a) {
   const dkf::app::RunConfig cfg =
       dkf::app::load_run_config(a.config, dkf::app::parse_set_options(a.sets));
+  // The search's settings (experimental.tune_*), checked by the configuration reader.
+  using Mode = dkf::app::ExperimentalConfig::TuneMode;
+  const dkf::app::ExperimentalConfig& ex = cfg.experimental;
+  const bool fixed = ex.tune_mode == Mode::kFixed;
+  const bool tune_filter_noise = ex.tune_mode == Mode::kFilterNoise;
+  const bool network = ex.tune_mode == Mode::kNetwork;
+  const std::vector<double>& objective_lengths_s = ex.tune_objective_lengths_s;
   if (a.train.empty()) throw dkf::InputError("dkf motion tune: give at least one --train drive");
   dkf::motion::MotionModel base = dkf::io::read_motion_model(a.model);
   const auto tr = load(cfg, a.train, base, a.model, a.reference_solution, "--train");
@@ -127,10 +127,11 @@ void run(const Args& a) {
     std::vector<double> head;  ///< --network: added to the sigma rows; empty otherwise
   };
   const std::vector<Eigen::Index> rows = dkf::motion::sigma_row_parameters(base.net);
-  const bool outages = a.objective == "outages";
+  const bool outages = ex.tune_objective == dkf::app::ExperimentalConfig::TuneObjective::kOutages;
   if (outages && cfg.run.imu_only)
-    throw dkf::InputError(a.config +
-                          ": --objective outages needs GNSS, and the configuration sets imu_only");
+    throw dkf::InputError(
+        a.config +
+        ": experimental.tune_objective outages needs GNSS, and the configuration sets imu_only");
   // Per drive: its IMU-only t_rel (%), or its outage score (m, studies::outage_score_m; NaN for a
   // drive too short for the study's outages of those lengths).
   const auto scores_of = [&](const std::vector<std::unique_ptr<Loaded>>& drives,
@@ -148,18 +149,18 @@ void run(const Args& a) {
     for (const auto& d : drives)
       t.push_back(outages ? dkf::studies::outage_score_m(
                                 dkf::studies::outage_study_summary(d->drive, opt, cfg.study, make),
-                                a.objective_lengths_s)
+                                objective_lengths_s)
                           : dkf::studies::imu_only_odometry(d->drive, opt, make).t_rel_pct);
     return t;
   };
-  const auto candidate = [&](const std::vector<double>& x) {
+  const auto candidate = [&](const std::vector<double>& p) {
     Candidate c{base.nhc_calibration, base.filter_noise, {}};
-    if (a.network)
-      c.head = x;
-    else if (a.tune_filter_noise)
-      c.noise.log_scale = Eigen::Vector4d(x[0], x[1], x[2], x[3]);
+    if (network)
+      c.head = p;
+    else if (tune_filter_noise)
+      c.noise.log_scale = Eigen::Vector4d(p[0], p[1], p[2], p[3]);
     else
-      c.nhc = calibration(x, a.fixed);
+      c.nhc = calibration(p, fixed);
     return c;
   };
   // t_rel: the mean over the drives; outages: the geometric mean over the drives that have a score.
@@ -177,22 +178,12 @@ void run(const Args& a) {
 
   std::vector<double> x0, lo, hi;
   using SC = dkf::motion::SigmaCalibration;
-  if (a.network && (a.fixed || a.tune_filter_noise))
-    throw dkf::InputError(
-        "--network trains the network's own sigma rows, with the model's calibration and IMU error "
-        "model kept: it excludes --fixed and --tune-filter-noise");
-  if (a.network) {
-    if (!(a.network_bound > 0.0))
-      throw dkf::InputError("--network-bound: the bound must be positive");
+  if (network) {
     // Deltas from the trained values, each within +-bound.
     x0.assign(rows.size(), 0.0);
-    lo.assign(rows.size(), -a.network_bound);
-    hi.assign(rows.size(), a.network_bound);
-  } else if (a.tune_filter_noise) {
-    if (a.fixed)
-      throw dkf::InputError(
-          "--tune-filter-noise and --fixed exclude each other: tune the fixed sigmas first, then "
-          "the filter noise with the model that holds them");
+    lo.assign(rows.size(), -ex.tune_network_bound);
+    hi.assign(rows.size(), ex.tune_network_bound);
+  } else if (tune_filter_noise) {
     // The model's calibration (learned, or fixed sigmas written by --fixed) is kept.
     constexpr double kBound = 3.0;  // factors within e^±3 (1/20 to 20)
     for (int i = 0; i < 4; ++i) {
@@ -200,10 +191,8 @@ void run(const Args& a) {
       lo.push_back(-kBound);
       hi.push_back(kBound);
     }
-  } else if (a.fixed) {
-    if (!(a.fixed_start_mps > 0.0))
-      throw dkf::InputError("--fixed-start: the starting sigma must be positive");
-    const double l = std::log(a.fixed_start_mps);
+  } else if (fixed) {
+    const double l = std::log(ex.tune_fixed_start_mps);
     x0 = {l, l};
     lo = {std::log(1e-3), std::log(1e-3)};
     hi = {std::log(10.0), std::log(10.0)};
@@ -218,36 +207,38 @@ void run(const Args& a) {
   int n = 0;
   const char* what = outages ? "outage score" : "mean t_rel";
   const char* unit = outages ? "m" : "%";
-  const auto objective = [&](const std::vector<double>& x) {
-    const double f = mean(scores_of(tr, candidate(x)));
+  const auto objective = [&](const std::vector<double>& p) {
+    const double f = mean(scores_of(tr, candidate(p)));
     fmt::print("  evaluation {:3d}: {} {:.4f} {} at", ++n, what, f, unit);
-    if (a.network)  // tens of parameters: their distance from the trained values
-      fmt::print(" |delta| {:.4f}", norm(x));
+    if (network)  // tens of parameters: their distance from the trained values
+      fmt::print(" |delta| {:.4f}", norm(p));
     else
-      for (double v : x) fmt::print(" {:.4f}", v);
+      for (double v : p) fmt::print(" {:.4f}", v);
     fmt::print("\n");
     std::fflush(stdout);
     return f;
   };
   dkf::studies::SearchOptions so;
-  so.max_evaluations = a.evaluations > 0 ? a.evaluations : a.network ? 400 : 60;
-  so.initial_step = a.step > 0.0 ? a.step : a.network ? 0.1 : 0.5;
-  if (a.network) {
+  so.max_evaluations = ex.tune_evaluations > 0 ? ex.tune_evaluations : network ? 400 : 60;
+  so.initial_step = ex.tune_step > 0.0 ? ex.tune_step : network ? 0.1 : 0.5;
+  if (network) {
     so.method = dkf::studies::SearchMethod::bobyqa;
     const int least = int(2 * x0.size() + 2);
     if (so.max_evaluations < least)
+      throw dkf::InputError(
+          fmt::format("experimental.tune_evaluations {}: tune_mode network searches {} parameters "
+                      "and needs at least {} evaluations",
+                      so.max_evaluations, x0.size(), least));
+    if (so.initial_step >= ex.tune_network_bound)
       throw dkf::InputError(fmt::format(
-          "--evaluations {}: --network searches {} parameters and needs at least {} evaluations",
-          so.max_evaluations, x0.size(), least));
-    if (so.initial_step >= a.network_bound)
-      throw dkf::InputError(fmt::format("--step {} must be smaller than --network-bound {}",
-                                        so.initial_step, a.network_bound));
+          "experimental.tune_step {} must be smaller than experimental.tune_network_bound {}",
+          so.initial_step, ex.tune_network_bound));
   }
   if (outages && !std::isfinite(mean(scores_of(tr, candidate(x0)))))
     throw dkf::InputError(fmt::format(
-        "--objective outages: no training drive has outages of the lengths asked for ({} s; the "
-        "study: section of {} plans them)",
-        fmt::join(a.objective_lengths_s, ", "), a.config));
+        "experimental.tune_objective outages: no training drive has outages of the lengths asked "
+        "for ({} s; the study: section of {} plans them)",
+        fmt::join(objective_lengths_s, ", "), a.config));
   const dkf::studies::SearchResult r = dkf::studies::minimise(objective, x0, lo, hi, so);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -264,11 +255,11 @@ void run(const Args& a) {
   m.nhc_calibration = best.nhc;
   m.filter_noise = best.noise;
   if (!best.head.empty()) m.net = dkf::motion::with_deltas(base.net, rows, best.head);
-  m.net.metadata[a.network             ? "motion.network_tuned_on"
-                 : a.tune_filter_noise ? "motion.filter_noise_tuned_on"
-                                       : "motion.tuned_on"] =
+  m.net.metadata[network             ? "motion.network_tuned_on"
+                 : tune_filter_noise ? "motion.filter_noise_tuned_on"
+                                     : "motion.tuned_on"] =
       outages ? fmt::format("{} drives, outage study medians ({} s)", a.train.size(),
-                            fmt::join(a.objective_lengths_s, ", "))
+                            fmt::join(objective_lengths_s, ", "))
               : fmt::format("{} drives, mean IMU-only t_rel", a.train.size());
   dkf::io::write_motion_model(a.out, m);
   fmt::print("dkf motion tune: model written to {}\n", a.out);
@@ -277,13 +268,13 @@ void run(const Args& a) {
     // The t_rel keys keep their names (scripts read them); the outage objective has its own.
     const std::string k = outages ? "outage_score_m" : "t_rel_pct";
     for (const auto& p : r.trace)
-      trace.push_back(a.network
+      trace.push_back(network
                           ? nlohmann::json{{"delta_norm", norm(p.x)}, {"mean_" + k, p.objective}}
                           : nlohmann::json{{"x", p.x}, {"mean_" + k, p.objective}});
-    nlohmann::json j = {{"mode", a.network             ? "network"
-                                 : a.tune_filter_noise ? "filter_noise"
-                                 : a.fixed             ? "fixed"
-                                                       : "learned"},
+    nlohmann::json j = {{"mode", network             ? "network"
+                                 : tune_filter_noise ? "filter_noise"
+                                 : fixed             ? "fixed"
+                                                     : "learned"},
                         {"train", a.train},
                         {"val", a.val},
                         {"evaluations", r.trace.size()},
@@ -292,7 +283,7 @@ void run(const Args& a) {
                         {"best", calibration_json(best.nhc)},
                         {"filter_noise_factors_start", noise_json(start.noise)},
                         {"filter_noise_factors_best", noise_json(best.noise)},
-                        {"objective", a.objective},
+                        {"objective", outages ? "outages" : "t_rel"},
                         {"train_" + k + "_start", finite_or_null(tr_start)},
                         {"train_" + k + "_best", finite_or_null(tr_best)},
                         {"train_mean_" + k + "_start", mean(tr_start)},
@@ -302,13 +293,13 @@ void run(const Args& a) {
                         {"val_mean_" + k + "_start", finite_or_null(mean(va_start))},
                         {"val_mean_" + k + "_best", finite_or_null(mean(va_best))},
                         {"trace", trace}};
-    if (outages) j["objective_lengths_s"] = a.objective_lengths_s;
-    if (a.network) {
+    if (outages) j["objective_lengths_s"] = objective_lengths_s;
+    if (network) {
       j["network_parameters"] = rows.size();
-      j["network_bound"] = a.network_bound;
+      j["network_bound"] = ex.tune_network_bound;
       j["head_delta_best"] = best.head;
     }
-    if (a.fixed)
+    if (fixed)
       j["fixed_sigma_mps"] = {std::exp(best.nhc.log_scale(0)), std::exp(best.nhc.log_scale(1))};
     dkf::io::write_file_atomic(a.report, j.dump(2) + "\n");
   }
@@ -324,8 +315,13 @@ void add_motion_tune(CLI::App* motion) {
   CLI::App* cmd = motion->add_subcommand(
       "tune",
       "Fit a motion model's lateral/vertical sigma calibration through the filter (mean IMU-only "
-      "t_rel over the training drives); --fixed: the fixed constraint's sigmas instead; --network: "
-      "the network's own sigma rows");
+      "t_rel over the training drives). The search's research settings are configuration keys "
+      "(--set, docs/configuration.md), with their defaults: experimental.tune_mode=learned "
+      "(fixed: the fixed constraint's two sigmas; filter_noise: the IMU error model's four "
+      "factors; network: the network's own sigma rows), tune_fixed_start_mps=0.3, "
+      "tune_network_bound=1, tune_evaluations=60 (network: 400), tune_step=0.5 (network: 0.1), "
+      "tune_objective=t_rel (or outages: the outage study's medians), "
+      "tune_objective_lengths_s=[30,60]");
   cmd->add_option("-c,--config", args->config, "run configuration (data format, filter options)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -343,36 +339,6 @@ void add_motion_tune(CLI::App* motion) {
   cmd->add_option("-o,--out", args->out, "motion model file to write, with the calibration")
       ->required();
   cmd->add_option("--report", args->report, "also write the search as JSON");
-  cmd->add_flag("--fixed", args->fixed,
-                "tune two fixed sigmas (lateral, vertical) in the model's vehicle frame; the "
-                "network's sigmas are then ignored");
-  cmd->add_option("--fixed-start", args->fixed_start_mps, "--fixed: the starting sigma, m/s");
-  cmd->add_flag("--tune-filter-noise", args->tune_filter_noise,
-                "tune four factors of the filter's IMU error model (ARW, VRW, gyro and "
-                "accelerometer bias sigmas) with the model's constraint calibration kept; the "
-                "model file carries them and dkf ekf applies them with the model");
-  cmd->add_flag("--network", args->network,
-                "train the network's lateral and vertical sigma rows of its head (weights and "
-                "biases) through the filter (BOBYQA), the model's calibration kept");
-  cmd->add_option("--network-bound", args->network_bound,
-                  "--network: each parameter stays within this distance of its trained value")
-      ->check(dkf::cli::kPositive);
-  cmd->add_option("--evaluations", args->evaluations,
-                  "filter runs over the drives at most (default 60; --network 400)")
-      ->check(dkf::cli::kPositive)
-      ->default_str("60 (--network: 400)");
-  cmd->add_option("--step", args->step,
-                  "initial search step per parameter (default 0.5; --network 0.1)")
-      ->check(dkf::cli::kPositive)
-      ->default_str("0.5 (--network: 0.1)");
-  cmd->add_option("--objective", args->objective,
-                  "what the search minimises over the training drives: t_rel (the mean IMU-only "
-                  "t_rel) or outages (the geometric mean of the outage study's medians, with GNSS, "
-                  "the study: section of the configuration)")
-      ->check(CLI::IsMember({"t_rel", "outages"}));
-  cmd->add_option("--objective-lengths", args->objective_lengths_s,
-                  "--objective outages: the outage lengths scored, s (default 30 60)")
-      ->check(dkf::cli::kPositive);
   dkf::cli::add_set_option(cmd, args->sets);
   cmd->callback([args]() { cmd_motion_tune::run(*args); });
 }

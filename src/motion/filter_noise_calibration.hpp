@@ -3,11 +3,11 @@
 // AI-IMU learns such factors for its process and initial covariances alongside its network
 // (Brossard, Barrau, Bonnabel 2020, section V): what the constraint's updates can correct depends
 // on how the covariance grows between them, so the two are fitted together on the training drives'
-// dead-reckoning error (`dkf motion tune --tune-filter-noise`). Per factor, the configured value is
-// multiplied by exp(log_scale): the white noise of the gyros (ARW) and of the accelerometers (VRW),
-// and the steady-state sigmas of the gyro and accelerometer biases (their Gauss-Markov driving
-// noise and, where the configuration leaves the initial bias sigmas to the model, the initial
-// ones).
+// dead-reckoning error (`dkf motion tune`, experimental.tune_mode filter_noise). Per factor, the
+// configured value is multiplied by exp(log_scale): the white noise of the gyros (ARW) and of the
+// accelerometers (VRW), and the steady-state sigmas of the gyro and accelerometer biases (their
+// Gauss-Markov driving noise and, where the configuration leaves the initial bias sigmas to the
+// model, the initial ones).
 #include <Eigen/Core>
 #include <cmath>
 

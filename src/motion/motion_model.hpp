@@ -36,8 +36,9 @@ struct MotionModel {
   /// metadata "motion.nhc_calibration", optional).
   SigmaCalibration nhc_calibration;
   /// Scale factors of the filter's IMU error model that go with this model (identity unless
-  /// `dkf motion tune --tune-filter-noise` set them; metadata "motion.filter_noise_calibration",
-  /// optional). The commands that run a filter with the model apply them to the run's options.
+  /// `dkf motion tune` with experimental.tune_mode filter_noise set them; metadata
+  /// "motion.filter_noise_calibration", optional). The commands that run a filter with the model
+  /// apply them to the run's options.
   FilterNoiseCalibration filter_noise;
   std::string imu_axes = kImuAxes;  ///< "unknown" for a file written before the key
   /// How far the data's mean specific force (over its first kForceCheckSeconds) may turn away from

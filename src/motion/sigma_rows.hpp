@@ -1,10 +1,10 @@
 #pragma once
-// The part of a motion network that `dkf motion tune --network` trains through the filter: the
-// head's two rows that give the lateral and vertical log sigmas (z0, z1 of motion_head.hpp), their
-// weights over the last convolution's features and their biases. AI-IMU trains its whole network
-// through its filter by back-propagation (Brossard et al. 2020); dkf's filter is not
-// differentiable, so a derivative-free search trains these rows only: 2 (channels + 1) numbers,
-// which set how the sigmas vary with the features, not only their level and spread (the
+// The part of a motion network that `dkf motion tune` (experimental.tune_mode network) trains
+// through the filter: the head's two rows that give the lateral and vertical log sigmas (z0, z1 of
+// motion_head.hpp), their weights over the last convolution's features and their biases. AI-IMU
+// trains its whole network through its filter by back-propagation (Brossard et al. 2020); dkf's
+// filter is not differentiable, so a derivative-free search trains these rows only: 2 (channels +
+// 1) numbers, which set how the sigmas vary with the features, not only their level and spread (the
 // calibration's four numbers, sigma_calibration.hpp).
 #include <Eigen/Core>
 #include <vector>

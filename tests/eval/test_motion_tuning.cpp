@@ -145,7 +145,7 @@ TEST(MotionTuning, TheImuErrorModelsFactorsFindAnAccelerometerBiasTheConfigurati
   // sigma of 100 mGal (0.001 m/s^2), so the constraint's updates cannot move the bias estimate
   // far. The four factors, tuned through the filter with the constraint fixed, must raise the
   // accelerometer bias's and lower the dead-reckoning error by a tenth at least (measured: 2.60 to
-  // 2.23 %, the factor 4.6; `dkf motion tune --tune-filter-noise` composes the same parts).
+  // 2.23 %, the factor 4.6; `dkf motion tune`, tune_mode filter_noise, composes the same parts).
   const Dataset ds = sim_car();
   const pipeline::Options o = options();
   const studies::TuningDrive drive = studies::make_tuning_drive(ds, o);

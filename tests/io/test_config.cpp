@@ -452,3 +452,35 @@ TEST(Config, TheDefaultsAreTheLibrarysOptionStructs) {
   EXPECT_DOUBLE_EQ(lib.filter.ekf.imu.acc_bias_sigma_mps2, units::mgal(50.0));
   EXPECT_FALSE(c.motion.has_value());
 }
+
+TEST(Config, MotionTuneSearchKeysAreExperimental) {
+  // dkf motion tune's search settings (docs/configuration.md, "dkf motion tune"): the defaults are
+  // the former options', and each key is read in its unit and checked at its line.
+  using X = app::ExperimentalConfig;
+  const X d = app::default_run_config().experimental;
+  EXPECT_EQ(d.tune_mode, X::TuneMode::kLearned);
+  EXPECT_EQ(d.tune_evaluations, 0);
+  EXPECT_EQ(d.tune_objective, X::TuneObjective::kTRel);
+  EXPECT_EQ(d.tune_objective_lengths_s, (std::vector<double>{30.0, 60.0}));
+  const app::RunConfig c = app::parse_run_config(
+      "experimental: {tune_mode: network, tune_fixed_start_mps: 0.2, tune_network_bound: 0.5,\n"
+      "  tune_evaluations: 134, tune_step: 0.05, tune_objective: outages,\n"
+      "  tune_objective_lengths_s: [20, 30]}\n",
+      "c.yaml");
+  const X& x = c.experimental;
+  EXPECT_EQ(x.tune_mode, X::TuneMode::kNetwork);
+  EXPECT_DOUBLE_EQ(x.tune_fixed_start_mps, 0.2);
+  EXPECT_DOUBLE_EQ(x.tune_network_bound, 0.5);
+  EXPECT_EQ(x.tune_evaluations, 134);
+  EXPECT_DOUBLE_EQ(x.tune_step, 0.05);
+  EXPECT_EQ(x.tune_objective, X::TuneObjective::kOutages);
+  EXPECT_EQ(x.tune_objective_lengths_s, (std::vector<double>{20.0, 30.0}));
+  expect_input_error(
+      [] { app::parse_run_config("experimental:\n  tune_evaluations: 1.5\n", "c.yaml"); },
+      {"c.yaml:2", "experimental.tune_evaluations", "whole number"});
+  expect_input_error(
+      [] { app::parse_run_config("experimental: {tune_mode: both}\n", "c.yaml"); },
+      {"c.yaml:1", "experimental.tune_mode", "learned, fixed, filter_noise, network"});
+  expect_input_error([] { app::parse_run_config("experimental: {tune_step: 0}\n", "c.yaml"); },
+                     {"experimental.tune_step", "positive"});
+}

@@ -190,7 +190,7 @@ class KittiTest(unittest.TestCase):
                 dkf.run_ekf(ds100, self.cfg, study=False, motion_model=model, imu_only=True)
 
     def test_filter_noise_factors_travel_from_tune_to_both_runs(self):
-        # `dkf motion tune --tune-filter-noise` (five evaluations: only the plumbing is tested) writes
+        # `dkf motion tune`, tune_mode filter_noise (five evaluations: only the plumbing is tested) writes
         # factors into the model; `dkf ekf` and run_ekf both apply them (the same t_rel, to the bit),
         # the summary says so, and the run differs from the model without them.
         cli = os.environ["DKF_CLI"]
@@ -199,7 +199,8 @@ class KittiTest(unittest.TestCase):
             base = small_motion_model(cli, d / "m.dkfm")
             tuned = d / "n.dkfm"
             ran(self, [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train",
-                       "@0:200", "--evaluations", "5", "--step", "0.7", "--tune-filter-noise",
+                       "@0:200", "--set", "experimental.tune_evaluations=5", "--set", "experimental.tune_step=0.7",
+                       "--set", "experimental.tune_mode=filter_noise",
                        "-o", str(tuned), "--report", str(d / "t.json")])
             factors = json.loads((d / "t.json").read_text())["filter_noise_factors_best"]
             self.assertEqual(set(factors), {"arw", "vrw", "gyro_bias", "acc_bias"})
@@ -214,15 +215,17 @@ class KittiTest(unittest.TestCase):
             self.assertEqual(summary["odometry"]["t_rel_pct"], r.odometry["t_rel_pct"])
             plain = dkf.run_ekf(self.ds, self.cfg, outages=[], study=False, motion_model=base, imu_only=True)
             self.assertNotEqual(plain.odometry["t_rel_pct"], r.odometry["t_rel_pct"])
-            # --fixed and --tune-filter-noise exclude each other, and bad numbers are refused in words.
+            # An unknown tune_mode (one key: two modes cannot be asked at once) and bad numbers are
+            # refused in words.
             refused(self, [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train", "@0:200",
-                           "--fixed", "--tune-filter-noise", "-o", str(d / "x.dkfm")], "exclude each other")
+                           "--set", "experimental.tune_mode=both", "-o", str(d / "x.dkfm")],
+                    "experimental.tune_mode: 'both' is not one of learned, fixed, filter_noise, network")
             for opt, val, words in (("--nhc", "-1", "must be 0 or more, got -1"),
                                     ("--set", "filter.gnss_downweight_below_chi2=abc", "expected a number, got 'abc'")):
                 refused(self, [cli, "ekf", "-c", str(KITTI_10HZ), opt, val, "-o", str(d / "y")], opt, words)
 
     def test_motion_tune_on_the_outage_study(self):
-        # `dkf motion tune --objective outages` (three evaluations: the plumbing) scores the training
+        # `dkf motion tune`, tune_objective outages (three evaluations: the plumbing) scores the training
         # drive's outage study: its report holds the outage score, and that score at the start is the
         # geometric mean of the 30 s and 60 s medians that `dkf ekf` reports for the same model and
         # data; the model says what it was tuned on. A drive too short for such outages, a bad
@@ -231,8 +234,10 @@ class KittiTest(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             d = pathlib.Path(d)
             base = small_motion_model(cli, d / "m.dkfm")
-            tune = [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--evaluations", "3"]
-            run = ran(self, tune + ["--train", str(KITTI_DATA), "--objective", "outages", "-o", str(d / "o.dkfm"),
+            tune = [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--set",
+                    "experimental.tune_evaluations=3"]
+            outages = ["--set", "experimental.tune_objective=outages"]
+            run = ran(self, tune + ["--train", str(KITTI_DATA)] + outages + ["-o", str(d / "o.dkfm"),
                                     "--report", str(d / "o.json")])
             self.assertIn("outage score", run.stdout)
             rep = json.loads((d / "o.json").read_text())
@@ -247,28 +252,29 @@ class KittiTest(unittest.TestCase):
             meta = [l for l in (d / "o.dkfm").read_bytes().split(b"\n") if l.startswith(b"meta motion.tuned_on ")]
             self.assertEqual(len(meta), 1)
             self.assertIn(b"outage study medians (30, 60 s)", meta[0])
-            refused(self, tune + ["--train", "@0:40", "--objective", "outages", "-o", str(d / "x.dkfm")],
+            refused(self, tune + ["--train", "@0:40"] + outages + ["-o", str(d / "x.dkfm")],
                     "no training drive has outages")
             imu_only_cfg = d / "imu_only.yaml"
             imu_only_cfg.write_text(KITTI_10HZ.read_text().replace("\nfilter:\n", "\nfilter:\n  imu_only: true\n", 1))
-            refused(self, [cli, "motion", "tune", "-c", str(imu_only_cfg), "--model", str(base), "--train", "@0:200",
-                           "--objective", "outages", "-o", str(d / "x.dkfm")],
-                    "imu_only.yaml: --objective outages needs GNSS")
-            for opt, val in (("--objective", "speed"), ("--objective-lengths", "-30")):
-                refused(self, tune + ["--train", "@0:40", opt, val, "-o", str(d / "x.dkfm")], opt)
+            refused(self, [cli, "motion", "tune", "-c", str(imu_only_cfg), "--model", str(base), "--train", "@0:200"] +
+                    outages + ["-o", str(d / "x.dkfm")],
+                    "imu_only.yaml: experimental.tune_objective outages needs GNSS")
+            for key, val in (("experimental.tune_objective", "speed"), ("experimental.tune_objective_lengths_s", "[-30]")):
+                refused(self, tune + ["--train", "@0:40", "--set", f"{key}={val}", "-o", str(d / "x.dkfm")], key)
 
     def test_motion_tune_trains_the_networks_sigma_rows(self):
-        # `dkf motion tune --network` (the fewest evaluations BOBYQA takes) changes only the head's
+        # `dkf motion tune`, tune_mode network (the fewest evaluations BOBYQA takes) changes only the head's
         # lateral and vertical rows; the training t_rel it reports for its best point is what
         # `dkf ekf --imu-only` gives with the model it wrote; the model says what it was trained on.
-        # Too few evaluations, a step beyond the bound and --fixed with it are refused in words.
+        # Too few evaluations and a step beyond the bound are refused in words.
         cli = os.environ["DKF_CLI"]
         with tempfile.TemporaryDirectory() as d:
             d = pathlib.Path(d)
             base = small_motion_model(cli, d / "m.dkfm")
             tune = [cli, "motion", "tune", "-c", str(KITTI_10HZ), "--model", str(base), "--train", str(KITTI_DATA),
-                    "--network"]
-            ran(self, tune + ["--evaluations", "134", "-o", str(d / "n.dkfm"), "--report", str(d / "n.json")])
+                    "--set", "experimental.tune_mode=network"]
+            ran(self, tune + ["--set", "experimental.tune_evaluations=134", "-o", str(d / "n.dkfm"), "--report",
+                              str(d / "n.json")])
             rep = json.loads((d / "n.json").read_text())
             self.assertEqual(rep["mode"], "network")
             self.assertEqual(rep["network_parameters"], 66)  # 2 rows of 32 weights and their biases
@@ -289,10 +295,10 @@ class KittiTest(unittest.TestCase):
             self.assertAlmostEqual(t_rel, rep["train_mean_t_rel_pct_best"], places=9)
             meta = [l for l in (d / "n.dkfm").read_bytes().split(b"\n") if l.startswith(b"meta motion.network_tuned_on ")]
             self.assertEqual(len(meta), 1)
-            refused(self, tune + ["--evaluations", "100", "-o", str(d / "x.dkfm")],
-                    "--evaluations 100", "needs at least 134 evaluations")
-            refused(self, tune + ["--step", "2", "-o", str(d / "x.dkfm")], "--step 2", "--network-bound 1")
-            refused(self, tune + ["--fixed", "-o", str(d / "x.dkfm")], "--network", "excludes --fixed")
+            refused(self, tune + ["--set", "experimental.tune_evaluations=100", "-o", str(d / "x.dkfm")],
+                    "experimental.tune_evaluations 100", "needs at least 134 evaluations")
+            refused(self, tune + ["--set", "experimental.tune_step=2", "-o", str(d / "x.dkfm")],
+                    "experimental.tune_step 2", "experimental.tune_network_bound 1")
 
     def test_consider_updates_are_said_in_the_summary(self):
         # experimental.motion_corrects_position / _heading: false change what the constraint corrects: the

@@ -39,6 +39,20 @@ struct ExperimentalConfig {
   double train_augment_acc_noise_mps2 = 0.0;
   bool train_estimate_lever = false;
   bool train_estimate_attitude_lead = false;
+  /// dkf motion tune's search (docs/motion.md, "Tuning through the filter"): what it tunes
+  /// (tune_mode), the fixed sigmas' start, the bound of the network rows' deltas, the search's
+  /// budget and first step (0: the mode's default, 60 and 0.5; network 400 and 0.1), and what it
+  /// minimises over the training drives (the mean IMU-only t_rel, or the geometric mean of the
+  /// outage study's medians of these lengths).
+  enum class TuneMode { kLearned, kFixed, kFilterNoise, kNetwork };
+  TuneMode tune_mode = TuneMode::kLearned;
+  double tune_fixed_start_mps = 0.3;
+  double tune_network_bound = 1.0;
+  int tune_evaluations = 0;
+  double tune_step = 0.0;
+  enum class TuneObjective { kTRel, kOutages };
+  TuneObjective tune_objective = TuneObjective::kTRel;
+  std::vector<double> tune_objective_lengths_s{30.0, 60.0};
 };
 
 struct RunConfig {

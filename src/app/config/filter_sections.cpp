@@ -171,14 +171,31 @@ void parse_filter_section(const YamlReader& r, const YAML::Node& f, RunConfig& c
 // adapter's own keys apply after filter.gnss_adapt_tau_s, as they did there.
 void parse_experimental_section(const YamlReader& r, const YAML::Node& x, RunConfig& c) {
   r.require_map(x, "experimental");
-  r.check_keys(
-      x, "experimental.",
-      {"gnss_gm_sigma_m", "gnss_gm_tau_s", "unaided_after_s", "unaided_arw_deg_sqrt_h",
-       "unaided_vrw_mps_sqrt_h", "gnss_adapt_min_fraction", "gnss_adapt_velocity_tau_s",
-       "gnss_adapt_velocity_min_fraction", "motion_corrects_position", "motion_corrects_heading",
-       "nhc_frame", "train_augment_gyro_bias_radps", "train_augment_acc_bias_mps2",
-       "train_augment_gyro_noise_radps", "train_augment_acc_noise_mps2", "train_estimate_lever",
-       "train_estimate_attitude_lead"});
+  r.check_keys(x, "experimental.",
+               {"gnss_gm_sigma_m",
+                "gnss_gm_tau_s",
+                "unaided_after_s",
+                "unaided_arw_deg_sqrt_h",
+                "unaided_vrw_mps_sqrt_h",
+                "gnss_adapt_min_fraction",
+                "gnss_adapt_velocity_tau_s",
+                "gnss_adapt_velocity_min_fraction",
+                "motion_corrects_position",
+                "motion_corrects_heading",
+                "nhc_frame",
+                "train_augment_gyro_bias_radps",
+                "train_augment_acc_bias_mps2",
+                "train_augment_gyro_noise_radps",
+                "train_augment_acc_noise_mps2",
+                "train_estimate_lever",
+                "train_estimate_attitude_lead",
+                "tune_mode",
+                "tune_fixed_start_mps",
+                "tune_network_bound",
+                "tune_evaluations",
+                "tune_step",
+                "tune_objective",
+                "tune_objective_lengths_s"});
   // The GNSS correlated-error model (filter::GnssCorrelatedError): a sigma of 0 turns an axis
   // off. The bounds keep the discretisation meaningful: a tau under 1 ms is white noise at any
   // IMU rate, and a sigma beyond 100 m is no GNSS position error model.
@@ -253,6 +270,30 @@ void parse_experimental_section(const YamlReader& r, const YAML::Node& x, RunCon
   if (x["train_estimate_attitude_lead"])
     ex.train_estimate_attitude_lead =
         r.boolean(x["train_estimate_attitude_lead"], "experimental.train_estimate_attitude_lead");
+  // dkf motion tune's search; the enums in the order of their names.
+  if (x["tune_mode"])
+    ex.tune_mode = static_cast<ExperimentalConfig::TuneMode>(r.index_of(
+        x["tune_mode"], "experimental.tune_mode", {"learned", "fixed", "filter_noise", "network"}));
+  if (x["tune_fixed_start_mps"])
+    ex.tune_fixed_start_mps =
+        r.positive(x["tune_fixed_start_mps"], "experimental.tune_fixed_start_mps");
+  if (x["tune_network_bound"])
+    ex.tune_network_bound = r.positive(x["tune_network_bound"], "experimental.tune_network_bound");
+  if (x["tune_evaluations"]) {
+    const double n = r.positive(x["tune_evaluations"], "experimental.tune_evaluations");
+    // The bound keeps the cast to int defined.
+    if (n != std::floor(n) || n > 1e6)
+      r.fail_at(x["tune_evaluations"], "experimental.tune_evaluations",
+                "must be a whole number up to 1e6");
+    ex.tune_evaluations = static_cast<int>(n);
+  }
+  if (x["tune_step"]) ex.tune_step = r.positive(x["tune_step"], "experimental.tune_step");
+  if (x["tune_objective"])
+    ex.tune_objective = static_cast<ExperimentalConfig::TuneObjective>(
+        r.index_of(x["tune_objective"], "experimental.tune_objective", {"t_rel", "outages"}));
+  if (x["tune_objective_lengths_s"])
+    ex.tune_objective_lengths_s =
+        r.list(x["tune_objective_lengths_s"], "experimental.tune_objective_lengths_s");
 }
 
 void parse_outages_section(const YamlReader& r, const YAML::Node& o, RunConfig& c) {
