@@ -12,6 +12,7 @@
 #include "io/results/results_writer.hpp"
 #include "pipeline/prepare/gnss_faults.hpp"
 #include "pipeline/run.hpp"
+#include "pipeline/sink_thread.hpp"
 
 namespace dkf::cli {
 
@@ -98,12 +99,20 @@ pipeline::JobResult run_to_results_folder(const app::RunConfig& cfg, const Folde
   // records get them in the preparation stage, fix by fix.
   const pipeline::GnssFixStage faults =
       whole ? pipeline::GnssFixStage{} : pipeline::gnss_fault_stage(cfg.gnss_faults);
-  const pipeline::JobResult res = pipeline::run(
-      *src, sp, run_options, cfg.study,
+  pipeline::SinkThread rows(
       [&writer](const filter::EpochRecord& rec, const pipeline::EpochError& err) {
         writer.append(rec, err);
+      });
+  const pipeline::JobResult res = pipeline::run(
+      *src, sp, run_options, cfg.study,
+      [&rows](const filter::EpochRecord& rec, const pipeline::EpochError& err) {
+        rows.push(rec, err);
       },
-      run.make_step, make_motion, faults);
+      run.make_step, make_motion, faults,
+      [&writer](std::size_t window, const eval::OutageResult* result) {
+        writer.outage_closed(window, result);
+      });
+  rows.finish();
   const std::vector<std::string> files = writer.finish(res);
   fmt::print("\n{}\n", io::summary_text(res, desc));
   fmt::print("Results in {}/: {}\n", cfg.output_dir.string(), fmt::join(files, ", "));

@@ -4,14 +4,10 @@
 // records without GNSS to its outage's end and compared with the reference there. Each outage is
 // thereby evaluated exactly as in a run that has only that outage, at the cost of one run plus the
 // outage spans. The branches run on a second thread beside the main run (StudyThread).
-#include <condition_variable>
-#include <deque>
-#include <exception>
+#include <functional>
 #include <list>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -19,6 +15,7 @@
 #include "eval/reference_track.hpp"
 #include "eval/statistics.hpp"
 #include "filter/filter.hpp"
+#include "pipeline/batch_thread.hpp"
 
 namespace dkf::pipeline {
 
@@ -58,8 +55,11 @@ struct StudyEpoch {
 /// loop of the main run used to feed them.
 class StudyRun {
  public:
-  explicit StudyRun(std::vector<filter::Outage> windows)
-      : windows_(std::move(windows)), results_(windows_.size()) {}
+  /// on_close (may be empty): sees each outage as its branch closes (pipeline::OutageOutput);
+  /// its curve is then dropped from the results.
+  explicit StudyRun(std::vector<filter::Outage> windows,
+                    std::function<void(std::size_t, const eval::OutageResult*)> on_close = {})
+      : windows_(std::move(windows)), results_(windows_.size()), on_close_(std::move(on_close)) {}
 
   void epoch(StudyEpoch& e) {
     for (auto& [slot, f] : e.branches_from_main) start_branch(std::move(*f), slot);
@@ -73,7 +73,7 @@ class StudyRun {
         ++it;
         continue;
       }
-      results_[it->slot] = close_branch(*it);
+      close(*it);
       it = branches_.erase(it);
     }
     for (std::size_t k = 0; k < e.fixes.size(); ++k) {
@@ -100,7 +100,7 @@ class StudyRun {
 
   /// The results in the windows' order (those with a reference epoch).
   std::vector<eval::OutageResult> finish() {
-    for (Branch& b : branches_) results_[b.slot] = close_branch(b);
+    for (Branch& b : branches_) close(b);
     branches_.clear();
     std::vector<eval::OutageResult> out;
     for (auto& r : results_)
@@ -109,10 +109,23 @@ class StudyRun {
   }
 
  private:
+  void close(Branch& b) {
+    std::optional<eval::OutageResult>& r = results_[b.slot];
+    r = close_branch(b);
+    if (!on_close_) return;
+    on_close_(b.slot, r ? &*r : nullptr);
+    if (r) {
+      std::vector<double>().swap(r->t_since_start_s);
+      std::vector<double>().swap(r->horiz_m);
+    }
+  }
+
   void start_branch(filter::Filter f, std::size_t slot) {
     filter::OutageSchedule sched;
     sched.list = {windows_[slot]};
     f.set_outages(sched);
+    // A branch is scored on its position only and closes before GNSS returns.
+    f.navigate_without_covariance();
     Branch b{std::move(f), slot, {}, std::nullopt, {}};
     b.result.window = windows_[slot];
     branches_.push_back(std::move(b));
@@ -124,6 +137,7 @@ class StudyRun {
   std::optional<filter::Filter> base_;
   std::list<Branch> branches_;  // no moves of a filter once branched
   std::size_t next_ = 0;
+  std::function<void(std::size_t, const eval::OutageResult*)> on_close_;
 };
 
 /// The study on a second thread: the main run hands it its epochs in batches through a bounded
@@ -133,37 +147,11 @@ class StudyRun {
 /// order.
 class StudyThread {
  public:
-  explicit StudyThread(StudyRun& run) : run_(run), thread_([this] { loop(); }) {
-    batch_.reserve(kBatch);
-  }
-  StudyThread(const StudyThread&) = delete;
-  StudyThread& operator=(const StudyThread&) = delete;
-  /// Without finish() (the main run threw): stops the thread, dropping what it had not done.
-  ~StudyThread() {
-    if (!thread_.joinable()) return;
-    {
-      std::lock_guard<std::mutex> l(m_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-  }
-
-  void push(StudyEpoch&& e) {
-    batch_.push_back(std::move(e));
-    if (batch_.size() >= kBatch) flush();
-  }
+  explicit StudyThread(StudyRun& run)
+      : thread_([&run](StudyEpoch& e) { run.epoch(e); }, kBatch, kMaxBatches) {}
+  void push(StudyEpoch&& e) { thread_.push(std::move(e)); }
   /// Waits for the study's last epoch; rethrows what the study threw.
-  void finish() {
-    flush();
-    {
-      std::lock_guard<std::mutex> l(m_);
-      done_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-    if (error_) std::rethrow_exception(error_);
-  }
+  void finish() { thread_.finish(); }
 
  private:
   // The study's work comes in bursts (inside an outage window several branches run per epoch,
@@ -171,57 +159,11 @@ class StudyThread {
   // 100 Hz (kitti_0034_100hz.yaml, 15 interleaved runs, load about 1): 16 or 64 batches instead of
   // 4 gained 0.01-0.02 s of the 0.28 s run, and raised the peak RSS from 10.6-11.1 MB to
   // 11.8-18.5 MB (16) and 11.4-19.3 MB (64): the epochs queued while the main run runs ahead, and
-  // what each thread's malloc arena keeps. Not worth it against the 20 MB bound.
-  static constexpr std::size_t kBatch = 256, kMaxBatches = 4;
-
-  void flush() {
-    if (batch_.empty()) return;
-    std::unique_lock<std::mutex> l(m_);
-    cv_.wait(l, [&] { return queue_.size() < kMaxBatches || failed_; });
-    if (failed_) {
-      l.unlock();
-      thread_.join();
-      std::rethrow_exception(error_);
-    }
-    queue_.push_back(std::move(batch_));
-    l.unlock();
-    cv_.notify_all();
-    batch_ = std::vector<StudyEpoch>();
-    batch_.reserve(kBatch);
-  }
-
-  void loop() {
-    try {
-      for (;;) {
-        std::vector<StudyEpoch> b;
-        {
-          std::unique_lock<std::mutex> l(m_);
-          cv_.wait(l, [&] { return !queue_.empty() || done_ || stop_; });
-          if (stop_ || queue_.empty()) return;
-          b = std::move(queue_.front());
-          queue_.pop_front();
-        }
-        cv_.notify_all();
-        for (StudyEpoch& e : b) run_.epoch(e);
-      }
-    } catch (...) {
-      {
-        std::lock_guard<std::mutex> l(m_);
-        error_ = std::current_exception();
-        failed_ = true;
-      }
-      cv_.notify_all();
-    }
-  }
-
-  StudyRun& run_;
-  std::vector<StudyEpoch> batch_;
-  std::mutex m_;
-  std::condition_variable cv_;
-  std::deque<std::vector<StudyEpoch>> queue_;
-  bool done_ = false, stop_ = false, failed_ = false;
-  std::exception_ptr error_;
-  std::thread thread_;  // last: started after everything it uses
+  // what each thread's malloc arena keeps. Not worth it against the 20 MB bound. Batches of 64
+  // instead of 256 (issue 23's 6 MB goal): the queue's 0.44 MB down to 0.11 MB
+  // (docs/results/memory.md).
+  static constexpr std::size_t kBatch = 64, kMaxBatches = 4;
+  BatchThread<StudyEpoch> thread_;
 };
 
 }  // namespace dkf::pipeline
