@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "cli/commands.hpp"
 #include "cli/results_run.hpp"
 #include "common/error.hpp"
@@ -19,7 +21,6 @@
 #include "eval/odometry.hpp"
 #include "eval/reference_motion.hpp"
 #include "io/common/atomic_file.hpp"
-#include "io/config/config.hpp"
 #include "io/results/solution_reader.hpp"
 
 namespace cmd_eval {
@@ -77,9 +78,9 @@ void run_odometry(const OdometryArgs& a) {
     ref = dkf::io::read_solution_csv(a.reference);
     ref_name = a.reference;
   } else {
-    dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config);
+    dkf::app::RunConfig cfg = dkf::app::load_run_config(a.config);
     if (!a.data.empty()) cfg.data.path = a.data;
-    const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
+    const dkf::Dataset ds = dkf::app::load_dataset(cfg);
     if (ds.reference.empty())
       throw dkf::InputError(
           fmt::format("{}: the data set {} has no reference solution", a.config, ds.name));
@@ -161,7 +162,8 @@ struct OracleArgs {
 };
 
 void run_oracle(const OracleArgs& a) {
-  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config, dkf::io::parse_set_options(a.sets));
+  dkf::app::RunConfig cfg =
+      dkf::app::load_run_config(a.config, dkf::app::parse_set_options(a.sets));
   if (!a.data.empty()) cfg.data.path = a.data;
   if (cfg.motion)
     throw dkf::InputError(fmt::format(
@@ -177,7 +179,7 @@ void run_oracle(const OracleArgs& a) {
                        ? cfg.output_dir.string() + "_oracle_" + dkf::eval::oracle_name(opt.kind)
                        : a.out;
   // The reference on the run's own time axis (the data set read as the run reads it).
-  const dkf::Dataset ds = dkf::io::load_dataset(cfg.data);
+  const dkf::Dataset ds = dkf::app::load_dataset(cfg);
   if (ds.reference.empty())
     throw dkf::InputError(fmt::format("{}: the data set has no reference", a.config));
   if (a.recorded_velocity && !ds.reference_has_velocity)

@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "app/config/config.hpp"
 #include "cli/commands.hpp"
 #include "cli/motion_plugin.hpp"
 #include "common/error.hpp"
 #include "filter/filter.hpp"
-#include "io/config/config.hpp"
 #include "io/formats/stream_receiver.hpp"
 #include "io/formats/stream_records.hpp"
 #include "io/model/motion_model_file.hpp"
@@ -130,8 +130,8 @@ struct Args {
 };
 
 void run(const Args& a) {
-  dkf::io::RunConfig cfg =
-      dkf::io::load_run_config_or_defaults(a.config, dkf::io::parse_set_options(a.sets));
+  dkf::app::RunConfig cfg =
+      dkf::app::load_run_config_or_defaults(a.config, dkf::app::parse_set_options(a.sets));
   std::optional<dkf::motion::MotionModel> model;
   std::string model_path = a.motion_model;
   if (model_path.empty() && cfg.motion) model_path = cfg.motion->model.string();
@@ -165,7 +165,7 @@ void run(const Args& a) {
   // The same preparation as dkf ekf (time screening, gyro lag, a given mounting and clock offset),
   // the start from an init record or from the GNSS track, late fixes applied at their time.
   dkf::pipeline::LiveRun run(
-      cfg.run, cfg.data.align, live,
+      cfg.run, cfg.align, live,
       [&](const dkf::filter::EpochRecord& e) {
         dkf::io::append_solution_row(out, e);
         ++epochs;

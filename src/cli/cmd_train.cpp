@@ -4,11 +4,12 @@
 
 #include <filesystem>
 
+#include "app/config/deep_config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "dkf/training.hpp"
 #include "dkf/training_data.hpp"
-#include "io/config/deep_config.hpp"
 #include "io/model/model_file.hpp"
 #include "pipeline/job.hpp"
 
@@ -25,9 +26,9 @@ struct Args {
 };
 
 void run(const Args& a) {
-  const std::vector<dkf::io::ConfigOverride> overrides = dkf::io::parse_set_options(a.sets);
-  dkf::io::RunConfig cfg = dkf::io::load_run_config(a.config, overrides);
-  const dkf::io::DeepConfig deep = dkf::io::load_deep_config(a.config, overrides);
+  const std::vector<dkf::app::ConfigOverride> overrides = dkf::app::parse_set_options(a.sets);
+  dkf::app::RunConfig cfg = dkf::app::load_run_config(a.config, overrides);
+  const dkf::app::DeepConfig deep = dkf::app::load_deep_config(a.config, overrides);
   if (!a.format.empty()) cfg.data.format = a.format;
   std::vector<std::filesystem::path> paths;
   for (const auto& d : a.data) paths.emplace_back(d);
@@ -49,7 +50,7 @@ void run(const Args& a) {
   for (const auto& p : paths) {
     dkf::io::DataConfig dc = cfg.data;
     dc.path = p;
-    data.push_back(dkf::io::load_dataset(dc));
+    data.push_back(dkf::app::load_dataset(cfg, dc));
     dkf::cli::print_notes(data.back());
   }
   std::vector<const dkf::Dataset*> sets;

@@ -5,29 +5,30 @@
 
 #include <optional>
 
+#include "app/data/load_dataset.hpp"
 #include "cli/commands.hpp"
-#include "eval/gnss_faults.hpp"
+#include "io/formats/dataset_source.hpp"
 #include "io/formats/stream_sources.hpp"
 #include "io/results/results_writer.hpp"
-#include "pipeline/dataset_source.hpp"
+#include "pipeline/prepare/gnss_faults.hpp"
 #include "pipeline/run.hpp"
 #include "pipeline/sink_thread.hpp"
 
 namespace dkf::cli {
 
-pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const FolderRun& run) {
+pipeline::JobResult run_to_results_folder(const app::RunConfig& cfg, const FolderRun& run) {
   // Streamed from the files when the format allows and nothing needs the whole data set (an
   // align: estimate); otherwise read first.
-  pipeline::SourceOpener open = io::stream_opener(cfg.data);
+  io::SourceOpener open = app::stream_opener(cfg);
   std::optional<Dataset> whole;
   if (!open) {
-    whole = io::load_dataset(cfg.data);
-    open = pipeline::dataset_opener(*whole);
+    whole = app::load_dataset(cfg);
+    open = io::dataset_opener(*whole);
   }
   // The planning pass (time tags only): the screening report, the reference's span, the epochs.
   const pipeline::SourcePlan sp = pipeline::scan_source(*open(true), cfg.run);
-  const std::unique_ptr<pipeline::RecordSource> src = open(false);
-  const pipeline::SourceInfo& info = src->info();
+  const std::unique_ptr<io::RecordSource> src = open(false);
+  const io::SourceInfo& info = src->info();
   fmt::print("{}: {}: {} IMU records, {} GNSS fixes, {:.1f} s\n", run.command, info.name,
              sp.imu_records, sp.gnss_fixes,
              sp.imu_records == 0 ? 0.0 : sp.last_imu_t_s - sp.first_imu_t_s);
@@ -74,8 +75,8 @@ pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const Folder
         left));
     fmt::print("{}: {}\n", run.command, desc.notes.back());
   }
-  if (!whole && !cfg.data.gnss_faults.empty()) {
-    desc.notes.push_back(eval::describe_gnss_faults(cfg.data.gnss_faults));
+  if (!whole && !cfg.gnss_faults.empty()) {
+    desc.notes.push_back(pipeline::describe_gnss_faults(cfg.gnss_faults));
     fmt::print("{}: {}\n", run.command, desc.notes.back());
   }
   if (whole) desc.gps_origin_s = io::gps_time_origin(cfg.data, *whole);
@@ -94,18 +95,14 @@ pipeline::JobResult run_to_results_folder(const io::RunConfig& cfg, const Folder
   layout.point_step = sp.epochs > 20000 ? 10 : 1;  // as write_results: a viewer needs no more
   layout.outages = desc.outage_windows;
   io::ResultsWriter writer(cfg.output_dir, desc, layout);
-  // Injected GNSS faults: io::load_dataset has applied them to a data set read whole; streamed
-  // records get them here, fix by fix.
-  pipeline::GnssFixStage faults;
-  if (!whole && !cfg.data.gnss_faults.empty()) {
-    auto inj = std::make_shared<eval::GnssFaultInjector>(cfg.data.gnss_faults);
-    faults = [inj](GnssFix& f) {
-      f = inj->apply(f);
-      return true;
-    };
-  }
-  pipeline::SinkThread rows([&writer](const filter::EpochRecord& rec,
-                                      const pipeline::EpochError& err) { writer.append(rec, err); });
+  // Injected GNSS faults: app::load_dataset has applied them to a data set read whole; streamed
+  // records get them in the preparation stage, fix by fix.
+  const pipeline::GnssFixStage faults =
+      whole ? pipeline::GnssFixStage{} : pipeline::gnss_fault_stage(cfg.gnss_faults);
+  pipeline::SinkThread rows(
+      [&writer](const filter::EpochRecord& rec, const pipeline::EpochError& err) {
+        writer.append(rec, err);
+      });
   const pipeline::JobResult res = pipeline::run(
       *src, sp, run_options, cfg.study,
       [&rows](const filter::EpochRecord& rec, const pipeline::EpochError& err) {

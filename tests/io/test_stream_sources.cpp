@@ -4,12 +4,13 @@
 
 #include <fstream>
 
+#include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "io/common/text_reader.hpp"
-#include "io/config/config.hpp"
+#include "io/formats/dataset_source.hpp"
 #include "io/formats/dkf_csv.hpp"
 #include "io/formats/kitti.hpp"
 #include "io/formats/stream_sources.hpp"
-#include "pipeline/dataset_source.hpp"
 #include "pipeline/job.hpp"
 #include "pipeline/run.hpp"
 #include "test_util.hpp"
@@ -25,7 +26,7 @@ struct Streamed {
   std::vector<pipeline::EpochError> errors;
 };
 
-Streamed stream(const pipeline::SourceOpener& open, const pipeline::Options& o,
+Streamed stream(const io::SourceOpener& open, const pipeline::Options& o,
                 const eval::StudyPlan& study) {
   Streamed s;
   s.plan = pipeline::scan_source(*open(true), o);
@@ -63,7 +64,7 @@ void expect_same(const Streamed& s, const pipeline::JobResult& whole) {
 TEST(StreamSources, KittiCsvStreamedEqualsTheWholeFile) {
   // The first 90 s of drive 0034's 100 Hz stream (its first backward time tags included).
   const std::string root = dkf::test::source_dir();
-  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_100hz.yaml");
+  app::RunConfig cfg = app::load_run_config(root + "/config/kitti_0034_100hz.yaml");
   const std::string text = io::read_file(root + "/" + cfg.data.path.string());
   std::size_t pos = 0;
   for (int i = 0; i < 9000 && pos != std::string::npos; ++i) pos = text.find('\n', pos + 1);
@@ -71,10 +72,10 @@ TEST(StreamSources, KittiCsvStreamedEqualsTheWholeFile) {
   const auto file = d.path() / "short.csv";
   std::ofstream(file) << text.substr(0, pos + 1);
   cfg.data.path = file;
-  const Dataset ds = io::load_dataset(cfg.data);
+  const Dataset ds = app::load_dataset(cfg);
   const eval::StudyPlan study{true, {10.0}, 3, 20.0, 0.0, {}};
   const pipeline::JobResult whole = pipeline::run_in_memory(ds, cfg.run, study);
-  const pipeline::SourceOpener open = io::stream_opener(cfg.data);
+  const io::SourceOpener open = app::stream_opener(cfg);
   ASSERT_TRUE(open);
   const Streamed s = stream(open, cfg.run, study);
   EXPECT_EQ(s.plan.imu_records, ds.imu.size());
@@ -88,30 +89,31 @@ TEST(StreamSources, KittiCsvStreamedEqualsTheWholeFile) {
 
 TEST(StreamSources, DkfCsvStreamedEqualsTheWholeFolder) {
   const std::string root = dkf::test::source_dir();
-  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_10hz.yaml");
+  app::RunConfig cfg = app::load_run_config(root + "/config/kitti_0034_10hz.yaml");
   cfg.data.path = root + "/" + cfg.data.path.string();
-  Dataset ds = io::load_dataset(cfg.data);
+  Dataset ds = app::load_dataset(cfg);
   dkf::test::TempDir d;
   io::write_dataset_csv(ds, d.path());
   io::DataConfig dc;
   dc.format = "dkf_csv";
   dc.path = d.path();
-  const Dataset back = io::load_dataset(dc);
+  const Dataset back = app::load_dataset(app::default_run_config(), dc);
   const eval::StudyPlan study{true, {10.0, 20.0}, 2, 30.0, 0.0, {}};
   const pipeline::JobResult whole = pipeline::run_in_memory(back, cfg.run, study);
-  const pipeline::SourceOpener open = io::stream_opener(dc);
+  const io::SourceOpener open = app::stream_opener(app::default_run_config(), dc);
   ASSERT_TRUE(open);
   expect_same(stream(open, cfg.run, study), whole);
   EXPECT_FALSE(whole.study.empty());
 }
 
 TEST(StreamSources, FormatsThatNeedTheWholeDataSetAreNotStreamed) {
-  io::DataConfig dc;
-  dc.format = "kitti_csv";
-  dc.path = "x.csv";
-  dc.align.mounting = eval::PrepareOptions::Mounting::kEstimate;
-  EXPECT_FALSE(io::stream_opener(dc));
-  dc.align = {};
-  dc.format = "kitti_oxts";
-  EXPECT_FALSE(io::stream_opener(dc));
+  app::RunConfig c;
+  c.data.format = "kitti_csv";
+  c.data.path = "x.csv";
+  c.align.mounting = pipeline::PrepareOptions::Mounting::kEstimate;
+  EXPECT_FALSE(app::stream_opener(c));
+  c.align = {};
+  EXPECT_TRUE(app::stream_opener(c));
+  c.data.format = "kitti_oxts";
+  EXPECT_FALSE(app::stream_opener(c));
 }

@@ -6,8 +6,9 @@
 #include <algorithm>
 #include <fstream>
 
+#include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "io/common/text_reader.hpp"
-#include "io/config/config.hpp"
 #include "io/formats/stream_sources.hpp"
 #include "io/results/results_writer.hpp"
 #include "pipeline/run.hpp"
@@ -23,10 +24,10 @@ struct Folder {
   std::vector<std::size_t> closed;  ///< the windows in the order their branches closed
 };
 
-Folder run_to_folder(const io::RunConfig& cfg, const eval::StudyPlan& study, const fs::path& out,
+Folder run_to_folder(const app::RunConfig& cfg, const eval::StudyPlan& study, const fs::path& out,
                      bool stream_curves) {
   Folder f;
-  const pipeline::SourceOpener open = io::stream_opener(cfg.data);
+  const io::SourceOpener open = app::stream_opener(cfg);
   const pipeline::SourcePlan sp = pipeline::scan_source(*open(true), cfg.run);
   const auto src = open(false);
   io::RunDescription desc;
@@ -52,7 +53,7 @@ TEST(StreamedCurves, WrittenAsBranchesCloseEqualTheCurvesKeptToTheEnd) {
   // The first 120 s of drive 0034's 100 Hz stream; outages of 30 s and of 5 s, so that short
   // ones start after a long one and close before it: their rows must wait for it.
   const fs::path root = dkf::test::source_dir();
-  io::RunConfig cfg = io::load_run_config(root / "config" / "kitti_0034_100hz.yaml");
+  app::RunConfig cfg = app::load_run_config(root / "config" / "kitti_0034_100hz.yaml");
   const std::string text = io::read_file(root / cfg.data.path);
   std::size_t pos = 0;
   for (int i = 0; i < 12000 && pos != std::string::npos; ++i) pos = text.find('\n', pos + 1);

@@ -5,8 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/config/config.hpp"
+#include "app/data/load_dataset.hpp"
 #include "io/common/text_reader.hpp"
-#include "io/config/config.hpp"
 #include "io/results/results_writer.hpp"
 #include "io/results/track_writer.hpp"
 #include "pipeline/job.hpp"
@@ -64,9 +65,9 @@ TEST(TrackOutages, OneFeaturePerConfiguredOutageAtHundredHertzImuAndTenHertzGnss
 
 TEST(TrackOutages, ShippedHundredHertzKittiRunHasOneFeatureEachWay) {
   const std::string root = dkf::test::source_dir();
-  io::RunConfig cfg = io::load_run_config(root + "/config/kitti_0034_100hz.yaml");
+  app::RunConfig cfg = app::load_run_config(root + "/config/kitti_0034_100hz.yaml");
   cfg.data.path = root + "/" + cfg.data.path.string();
-  const Dataset ds = io::load_dataset(cfg.data);
+  const Dataset ds = app::load_dataset(cfg);
   ASSERT_EQ(cfg.run.filter.outages.list.size(), 2u);  // [[100, 30], [250, 30]]
   const auto res = pipeline::run_in_memory(ds, cfg.run, {false, {}, 0, 0.0, 0.0, {}});
   dkf::test::TempDir d;

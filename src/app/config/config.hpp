@@ -7,15 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "eval/gnss_faults.hpp"
-#include "eval/prepare.hpp"
 #include "io/formats/data_set.hpp"
 #include "motion/adaptive_source.hpp"
 #include "motion/learned_source.hpp"
 #include "pipeline/job.hpp"
 #include "pipeline/options.hpp"
+#include "pipeline/prepare/gnss_faults.hpp"
+#include "pipeline/prepare/whole_dataset.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
 
 /// The motion: section: learned vehicle-motion measurements replacing the fixed constraint.
 struct MotionConfig {
@@ -39,11 +39,30 @@ struct ExperimentalConfig {
   double train_augment_acc_noise_mps2 = 0.0;
   bool train_estimate_lever = false;
   bool train_estimate_attitude_lead = false;
+  /// dkf motion tune's search (docs/motion.md, "Tuning through the filter"): what it tunes
+  /// (tune_mode), the fixed sigmas' start, the bound of the network rows' deltas, the search's
+  /// budget and first step (0: the mode's default, 60 and 0.5; network 400 and 0.1), and what it
+  /// minimises over the training drives (the mean IMU-only t_rel, or the geometric mean of the
+  /// outage study's medians of these lengths).
+  enum class TuneMode { kLearned, kFixed, kFilterNoise, kNetwork };
+  TuneMode tune_mode = TuneMode::kLearned;
+  double tune_fixed_start_mps = 0.3;
+  double tune_network_bound = 1.0;
+  int tune_evaluations = 0;
+  double tune_step = 0.0;
+  enum class TuneObjective { kTRel, kOutages };
+  TuneObjective tune_objective = TuneObjective::kTRel;
+  std::vector<double> tune_objective_lengths_s{30.0, 60.0};
 };
 
 struct RunConfig {
   std::filesystem::path source;  ///< the YAML file (empty: defaults)
-  DataConfig data;
+  io::DataConfig data;
+  /// The align: section: mounting, IMU time offset and alignment, applied after reading
+  /// (app/data/load_dataset.hpp).
+  pipeline::PrepareOptions align;
+  /// The gnss_faults: section (and --gnss-fault): faults injected into the fixes after reading.
+  std::vector<pipeline::GnssFault> gnss_faults;
   pipeline::Options run;
   eval::StudyPlan study;
   std::optional<MotionConfig> motion;
@@ -90,4 +109,4 @@ RunConfig load_run_config_or_defaults(const std::filesystem::path& file,
 std::vector<filter::Outage> parse_outage_list(const std::string& text,
                                               const std::string& option_name);
 
-}  // namespace dkf::io
+}  // namespace dkf::app

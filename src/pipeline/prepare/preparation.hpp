@@ -2,15 +2,15 @@
 // The one preparation stage between the records as read and Filter::feed, streamed: the IMU
 // records time-screened (backward and duplicate tags dropped, gaps reported, optionally the
 // interpolated runs of a resampler dropped: filter/time_screen.hpp), the gyro re-timed by its lag
-// (ins/time_alignment.hpp), the records before an alignment's start trimmed; the GNSS fixes through
-// the per-fix stage (where simulated GNSS faults are applied). Memory: the screener's few held
-// records and the records within one gyro lag.
+// (pipeline/prepare/time_alignment.hpp), the records before an alignment's start trimmed; the GNSS
+// fixes through the per-fix stage (where simulated GNSS faults are applied). Memory: the screener's
+// few held records and the records within one gyro lag.
 #include <deque>
 #include <functional>
 #include <optional>
 
 #include "filter/time_screen.hpp"
-#include "pipeline/record_source.hpp"
+#include "io/formats/record_source.hpp"
 
 namespace dkf::pipeline {
 
@@ -59,7 +59,7 @@ class ImuPreparation {
 class RecordPreparation {
  public:
   /// src must outlive this.
-  RecordPreparation(RecordSource& src, const PreparationOptions& opt);
+  RecordPreparation(io::RecordSource& src, const PreparationOptions& opt);
   /// The next prepared IMU record (strictly increasing in time); false after the last.
   bool next_imu(ImuSample& out);
   /// The next GNSS fix that passes the per-fix stage; false after the last.
@@ -69,7 +69,7 @@ class RecordPreparation {
   const filter::TimeReport& report() const { return imu_.report(); }
 
  private:
-  RecordSource& src_;
+  io::RecordSource& src_;
   GnssFixStage gnss_stage_;
   ImuPreparation imu_;
   bool src_done_ = false;
