@@ -7,9 +7,9 @@
 #include <cmath>
 #include <limits>
 
+#include "app/motion/motion_factory.hpp"
 #include "bindings.hpp"
 #include "common/units.hpp"
-#include "io/model/motion_factory.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/results/results_writer.hpp"
 #include "motion/adaptive_source.hpp"
@@ -282,8 +282,8 @@ void init_ekf(py::module_& m) {
           if (!c.run.motion) use.max_gap_s = c.run.run.filter.max_imu_gap_s;
           motion::FilterNoiseCalibration noise;
           make_motion =
-              io::learned_motion_factory(motion_model ? *motion_model : c.run.motion->model, use,
-                                         pipeline::imu_rate_hz(*ds), ds->name, &noise);
+              app::learned_motion_factory(motion_model ? *motion_model : c.run.motion->model, use,
+                                          pipeline::imu_rate_hz(*ds), ds->name, &noise);
           // As dkf ekf: the IMU error model's factors the model carries (identity unless tuned).
           noise.apply(c.run.run.filter);
         }

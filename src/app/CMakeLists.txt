@@ -2,6 +2,8 @@
 #   config/   the YAML configurations (run, deep, data.format files, simulation profiles): they
 #             name the engine's option structs (pipeline, filter, motion, deep filter, simulator),
 #             so they sit above both the engine and the readers, not among the readers in io/
+#   data/     a data set read and prepared as a whole, or the streaming opener for it
+#   motion/   the learned motion measurements from a model file, for dkf ekf / run and Python
 add_library(dkf_app STATIC)
 target_include_directories(dkf_app PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dkf>)

@@ -4,8 +4,8 @@
 
 #include <system_error>
 
+#include "app/motion/motion_factory.hpp"
 #include "common/error.hpp"
-#include "io/model/motion_factory.hpp"
 #include "io/model/motion_model_file.hpp"
 #include "io/model/shipped_models.hpp"
 
@@ -39,8 +39,8 @@ MotionFactory learned_motion(const app::RunConfig& cfg, double imu_rate_hz,
                              const std::string& data_name,
                              motion::FilterNoiseCalibration* filter_noise) {
   if (!cfg.motion) return {};
-  return io::learned_motion_factory(cfg.motion->model, cfg.motion->use, imu_rate_hz, data_name,
-                                    filter_noise);
+  return app::learned_motion_factory(cfg.motion->model, cfg.motion->use, imu_rate_hz, data_name,
+                                     filter_noise);
 }
 
 std::string describe_filter_noise(const motion::FilterNoiseCalibration& c) {

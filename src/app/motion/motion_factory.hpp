@@ -12,7 +12,7 @@
 #include "motion/filter_noise_calibration.hpp"
 #include "motion/learned_source.hpp"
 
-namespace dkf::io {
+namespace dkf::app {
 
 using MotionFactory = std::function<std::unique_ptr<filter::MotionSource>()>;
 
@@ -24,4 +24,4 @@ MotionFactory learned_motion_factory(const std::filesystem::path& model_name_or_
                                      const std::string& data_name,
                                      motion::FilterNoiseCalibration* filter_noise = nullptr);
 
-}  // namespace dkf::io
+}  // namespace dkf::app
