@@ -10,7 +10,6 @@
 #include "app/motion/motion_factory.hpp"
 #include "bindings.hpp"
 #include "common/units.hpp"
-#include "io/model/motion_model_file.hpp"
 #include "io/results/results_writer.hpp"
 #include "motion/adaptive_source.hpp"
 #include "motion/learned_source.hpp"

@@ -160,6 +160,11 @@ void run(const Args& a) {
   write_stdout(out);
   out.clear();
   std::size_t epochs = 0, pending_rows = 0;
+  const auto flush_rows = [&] {
+    write_stdout(out);
+    out.clear();
+    pending_rows = 0;
+  };
   dkf::pipeline::LiveOptions live;
   live.replay.history_s = a.fix_history_s;
   // The same preparation as dkf ekf (time screening, gyro lag, a given mounting and clock offset),
@@ -169,11 +174,7 @@ void run(const Args& a) {
       [&](const dkf::filter::EpochRecord& e) {
         dkf::io::append_solution_row(out, e);
         ++epochs;
-        if (++pending_rows >= static_cast<std::size_t>(a.flush_every)) {
-          write_stdout(out);
-          out.clear();
-          pending_rows = 0;
-        }
+        if (++pending_rows >= static_cast<std::size_t>(a.flush_every)) flush_rows();
       },
       make_motion);
   // Latency quantiles from a fixed histogram (0.05 us bins up to 200 us): memory must not grow
@@ -199,11 +200,7 @@ void run(const Args& a) {
   for (;;) {
     // Rows held (--flush-every N > 1) go out before the stream would wait for its next line: a
     // live logger's rows leave as each line arrives, a replayed file's in batches of N.
-    if (pending_rows > 0 && !lines.line_waiting()) {
-      write_stdout(out);
-      out.clear();
-      pending_rows = 0;
-    }
+    if (pending_rows > 0 && !lines.line_waiting()) flush_rows();
     if (!lines.next(line, frame)) break;
     ++n;
     const auto t0 = clock::now();
@@ -253,7 +250,7 @@ void run(const Args& a) {
   receiver.finish();
   feed_receiver_fixes();
   run.finish();
-  write_stdout(out);
+  flush_rows();
   if (!a.quiet) fmt::print(stderr, "dkf stream: {}\n", run.start_note());
   if (!a.quiet && receiver.seen_any())
     fmt::print(stderr, "dkf stream: receiver messages: {}{}\n",

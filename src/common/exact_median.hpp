@@ -15,7 +15,7 @@ class ExactMedian {
  public:
   /// Counted in an open-addressing table keyed by the value's bits, sorted only when the median is
   /// asked for: every IMU epoch adds one value, and KITTI's 48k time steps are 2.6k distinct
-  /// doubles, for which a std::map took about 40 ns an add (a sorted array 50) and this about 10.
+  /// doubles, for which a std::map took about 40 ns an add (a sorted array 50) and this about 6.
   void add(double x) {
     ++n_;
     if (x == 0.0) x = 0.0;  // -0 and +0 are one value, as for the comparisons of nth_element

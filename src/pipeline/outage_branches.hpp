@@ -4,7 +4,6 @@
 // records without GNSS to its outage's end and compared with the reference there. Each outage is
 // thereby evaluated exactly as in a run that has only that outage, at the cost of one run plus the
 // outage spans. The branches run on a second thread beside the main run (StudyThread).
-#include <functional>
 #include <list>
 #include <memory>
 #include <optional>
@@ -16,6 +15,7 @@
 #include "eval/statistics.hpp"
 #include "filter/filter.hpp"
 #include "pipeline/batch_thread.hpp"
+#include "pipeline/run.hpp"
 
 namespace dkf::pipeline {
 
@@ -57,8 +57,7 @@ class StudyRun {
  public:
   /// on_close (may be empty): sees each outage as its branch closes (pipeline::OutageOutput);
   /// its curve is then dropped from the results.
-  explicit StudyRun(std::vector<filter::Outage> windows,
-                    std::function<void(std::size_t, const eval::OutageResult*)> on_close = {})
+  explicit StudyRun(std::vector<filter::Outage> windows, OutageOutput on_close = {})
       : windows_(std::move(windows)), results_(windows_.size()), on_close_(std::move(on_close)) {}
 
   void epoch(StudyEpoch& e) {
@@ -137,7 +136,7 @@ class StudyRun {
   std::optional<filter::Filter> base_;
   std::list<Branch> branches_;  // no moves of a filter once branched
   std::size_t next_ = 0;
-  std::function<void(std::size_t, const eval::OutageResult*)> on_close_;
+  OutageOutput on_close_;
 };
 
 /// The study on a second thread: the main run hands it its epochs in batches through a bounded
